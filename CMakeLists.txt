@@ -1,0 +1,102 @@
+cmake_minimum_required(VERSION 3.16)
+project(ricimaf VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Kinematics and constrained dynamics of the RICIMAF differential-drive robot")
+
+set(RICIMAF_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(RICIMAF_TOP_LEVEL ON)
+endif()
+
+option(RICIMAF_BUILD_TESTS "Build the tests (default: only when ricimaf is the top-level project)" ${RICIMAF_TOP_LEVEL})
+option(RICIMAF_BUILD_EXAMPLES "Build the examples" ${RICIMAF_TOP_LEVEL})
+option(RICIMAF_BUILD_BENCH "Build the benchmarks" ${RICIMAF_TOP_LEVEL})
+option(RICIMAF_BUILD_CLI "Build ricimaf-sim (needs SUNDIALS, yaml-cpp, CLI11)" ON)
+option(RICIMAF_WERROR "Treat warnings in the project's own code as errors" OFF)
+
+if(RICIMAF_TOP_LEVEL)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# --- ricimaf::core: Eigen only, header-only -------------------------------------------------
+add_library(ricimaf_core INTERFACE)
+add_library(ricimaf::core ALIAS ricimaf_core)
+set_target_properties(ricimaf_core PROPERTIES EXPORT_NAME core)
+target_include_directories(ricimaf_core INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ricimaf_core INTERFACE Eigen3::Eigen)
+target_compile_features(ricimaf_core INTERFACE cxx_std_17)
+set(RICIMAF_EXPORT_TARGETS ricimaf_core)
+
+# --- ricimaf::io (yaml-cpp) and ricimaf::ida (SUNDIALS IDA) beside the core -----------------
+find_package(yaml-cpp QUIET)
+include(cmake/FindRicimafSundials.cmake)
+
+if(yaml-cpp_FOUND)
+  add_library(ricimaf_io INTERFACE)
+  add_library(ricimaf::io ALIAS ricimaf_io)
+  set_target_properties(ricimaf_io PROPERTIES EXPORT_NAME io)
+  target_link_libraries(ricimaf_io INTERFACE ricimaf_core yaml-cpp)
+  list(APPEND RICIMAF_EXPORT_TARGETS ricimaf_io)
+endif()
+
+if(RICIMAF_SUNDIALS_FOUND)
+  add_library(ricimaf_ida INTERFACE)
+  add_library(ricimaf::ida ALIAS ricimaf_ida)
+  set_target_properties(ricimaf_ida PROPERTIES EXPORT_NAME ida)
+  target_link_libraries(ricimaf_ida INTERFACE ricimaf_core ricimaf::sundials_ida)
+  list(APPEND RICIMAF_EXPORT_TARGETS ricimaf_ida)
+endif()
+
+# Warnings for the project's own targets only.
+add_library(ricimaf_warnings INTERFACE)
+target_compile_options(ricimaf_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${RICIMAF_WERROR}>:-Werror>)
+
+if(RICIMAF_BUILD_CLI AND TARGET ricimaf_io AND TARGET ricimaf_ida)
+  find_package(CLI11 CONFIG REQUIRED)
+  add_subdirectory(src/cli)
+endif()
+
+if(RICIMAF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RICIMAF_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(RICIMAF_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+
+set(RICIMAF_HAVE_IO 0)
+set(RICIMAF_HAVE_IDA 0)
+if(TARGET ricimaf_io)
+  set(RICIMAF_HAVE_IO 1)
+endif()
+if(TARGET ricimaf_ida)
+  set(RICIMAF_HAVE_IDA 1)
+endif()
+
+# --- install and export ----------------------------------------------------------------------
+install(DIRECTORY include/ricimaf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS ${RICIMAF_EXPORT_TARGETS} EXPORT ricimafTargets)
+install(EXPORT ricimafTargets NAMESPACE ricimaf:: DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf/cmake)
+configure_package_config_file(cmake/ricimafConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/ricimafConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf/cmake)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ricimafConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/ricimafConfig.cmake ${PROJECT_BINARY_DIR}/ricimafConfigVersion.cmake
+  cmake/FindRicimafSundials.cmake
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf/cmake)
+install(FILES data/params.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf)

@@ -1,0 +1,265 @@
+/// \file constraints.hpp
+/// \brief The five nonholonomic constraints A(q) qdot = 0 (MODEL.md section 5; paper eq. 20-29),
+///        their null-space basis S(q), the time derivatives of both, and the caster kinematics
+///        (paper eq. 38-49).
+///
+/// Every function here is built on one observation: the constraints and the energy depend on
+/// the heading psi only through the rotation of (xdot, ydot) into the body frame. With the body
+/// quasi-velocity nu = R(psi) qdot = (u, w, omega, thetadot_r, thetadot_l, sigmadot, thetadot_c),
+/// A(q) = A_b(sigma) R(psi) and S(q) = R(psi)^T S_b(sigma), where A_b and S_b depend on the caster
+/// angle sigma alone. The `body_*` functions give A_b and S_b; the others give the world-frame
+/// matrices MODEL.md writes.
+#pragma once
+
+#include <cmath>
+
+#include "ricimaf/kinematics.hpp"
+
+namespace ricimaf {
+
+/// R(psi) qdot: the body quasi-velocity nu of a coordinate rate (MODEL.md section 2):
+/// u = xdot cos psi + ydot sin psi, w = -xdot sin psi + ydot cos psi; the other 5 unchanged.
+template <typename Scalar, typename Derived>
+Vector7<Scalar> to_body(Scalar psi, const Eigen::MatrixBase<Derived> &qdot) {
+  using std::cos;
+  using std::sin;
+  const Scalar c = cos(psi), s = sin(psi);
+  Vector7<Scalar> nu = qdot;
+  nu[U] = c * qdot[X] + s * qdot[Y];
+  nu[W] = -s * qdot[X] + c * qdot[Y];
+  return nu;
+}
+
+/// R(psi)^T nu: the inverse of to_body() (R is orthogonal).
+template <typename Scalar, typename Derived>
+Vector7<Scalar> to_world(Scalar psi, const Eigen::MatrixBase<Derived> &nu) {
+  using std::cos;
+  using std::sin;
+  const Scalar c = cos(psi), s = sin(psi);
+  Vector7<Scalar> v = nu;
+  v[X] = c * nu[U] - s * nu[W];
+  v[Y] = s * nu[U] + c * nu[W];
+  return v;
+}
+
+/// The rotation R(psi) (7x7, identity but for the (x, y) block) of to_body().
+template <typename Scalar>
+Matrix7<Scalar> body_rotation(Scalar psi) {
+  using std::cos;
+  using std::sin;
+  Matrix7<Scalar> R = Matrix7<Scalar>::Identity();
+  const Scalar c = cos(psi), s = sin(psi);
+  R(0, 0) = c;
+  R(0, 1) = s;
+  R(1, 0) = -s;
+  R(1, 1) = c;
+  return R;
+}
+
+/// Caster swivel rate sigmadot [rad/s] (MODEL.md section 5; the corrected paper eq. 48):
+/// sigmadot = (-u sin sigma + p omega cos sigma) / d - omega. The caster's lateral constraint
+/// solved for sigmadot with w = 0.
+template <typename Scalar>
+Scalar caster_swivel_rate(const ModelTpl<Scalar> &model, Scalar sigma, const TwistTpl<Scalar> &twist) {
+  using std::cos;
+  using std::sin;
+  return (-twist.u * sin(sigma) + model.p * twist.omega * cos(sigma)) / model.d - twist.omega;
+}
+
+/// Caster wheel spin rate thetadot_c [rad/s] (MODEL.md section 5; the corrected paper eq. 47,
+/// with the caster wheel's own radius r_c): thetadot_c = (u cos sigma + p omega sin sigma) / r_c.
+template <typename Scalar>
+Scalar caster_wheel_rate(const ModelTpl<Scalar> &model, Scalar sigma, const TwistTpl<Scalar> &twist) {
+  using std::cos;
+  using std::sin;
+  return (twist.u * cos(sigma) + model.p * twist.omega * sin(sigma)) / model.rc;
+}
+
+/// A_b(sigma) (5x7): the constraint rows on the body quasi-velocity, A(q) = A_b(sigma) R(psi).
+/// Row k is one velocity component of a contact point [m/s] (MODEL.md section 5):
+/// 1 w; 2 u + (l/2) omega - r thetadot_r; 3 u - (l/2) omega - r thetadot_l;
+/// 4 u cos sigma + (w + p omega) sin sigma - r_c thetadot_c;
+/// 5 -u sin sigma + (w + p omega) cos sigma - d (omega + sigmadot).
+template <typename Scalar>
+Matrix5x7<Scalar> body_constraint_matrix(const ModelTpl<Scalar> &model, Scalar sigma) {
+  using std::cos;
+  using std::sin;
+  const Scalar c = cos(sigma), s = sin(sigma), z = Scalar(0), hl = model.l / Scalar(2);
+  Matrix5x7<Scalar> A;
+  A << z, Scalar(1), z, z, z, z, z,                       //
+      Scalar(1), z, hl, -model.r, z, z, z,                 //
+      Scalar(1), z, -hl, z, -model.r, z, z,                //
+      c, s, model.p * s, z, z, z, -model.rc,               //
+      -s, c, model.p * c - model.d, z, z, -model.d, z;
+  return A;
+}
+
+/// d^n A_b / d sigma^n (5x7), n = 1 or 2: only the caster rows depend on sigma.
+template <typename Scalar>
+Matrix5x7<Scalar> body_constraint_matrix_dsigma(const ModelTpl<Scalar> &model, Scalar sigma, int order = 1) {
+  using std::cos;
+  using std::sin;
+  Scalar c = cos(sigma), s = sin(sigma);
+  if (order == 2) { // d/dsigma (c, s) = (-s, c), applied once more
+    const Scalar c2 = -s, s2 = c;
+    c = c2;
+    s = s2;
+  }
+  // first derivative of (c, s, p s) and (-s, c, p c): (-s, c, p c) and (-c, -s, -p s)
+  Matrix5x7<Scalar> dA = Matrix5x7<Scalar>::Zero();
+  dA(3, 0) = -s;
+  dA(3, 1) = c;
+  dA(3, 2) = model.p * c;
+  dA(4, 0) = -c;
+  dA(4, 1) = -s;
+  dA(4, 2) = -model.p * s;
+  return dA;
+}
+
+/// A(q) (5x7) of MODEL.md section 5: A(q) qdot = 0 on every admissible motion.
+template <typename Scalar, typename Derived>
+Matrix5x7<Scalar> constraint_matrix(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {
+  using std::cos;
+  using std::sin;
+  Matrix5x7<Scalar> A = body_constraint_matrix(model, Scalar(q[SIGMA]));
+  const Scalar c = cos(q[PSI]), s = sin(q[PSI]);
+  for (int i = 0; i < NC; ++i) { // A_b R: only the (x, y) columns mix
+    const Scalar au = A(i, 0), aw = A(i, 1);
+    A(i, 0) = au * c - aw * s;
+    A(i, 1) = au * s + aw * c;
+  }
+  return A;
+}
+
+/// Adot(q, qdot) (5x7): the time derivative of A(q(t)) along a motion with rate qdot.
+/// Adot = sigmadot dA_b/dsigma R + A_b dR/dt, with dR/dt = psidot P R, P the (x, y) block
+/// [[0, 1], [-1, 0]].
+template <typename Scalar, typename D1, typename D2>
+Matrix5x7<Scalar> constraint_matrix_dot(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
+                                        const Eigen::MatrixBase<D2> &qdot) {
+  const Scalar sigma = q[SIGMA];
+  const Matrix7<Scalar> R = body_rotation(Scalar(q[PSI]));
+  Matrix7<Scalar> Rdot = Matrix7<Scalar>::Zero();
+  Rdot(0, 0) = R(1, 0); // d/dpsi (c, s; -s, c) = (-s, c; -c, -s) = P R
+  Rdot(0, 1) = R(1, 1);
+  Rdot(1, 0) = -R(0, 0);
+  Rdot(1, 1) = -R(0, 1);
+  Rdot *= qdot[PSI];
+  return Scalar(qdot[SIGMA]) * body_constraint_matrix_dsigma(model, sigma) * R +
+         body_constraint_matrix(model, sigma) * Rdot;
+}
+
+/// Adot(q, qdot) qdot (5): the velocity-product term of the differentiated constraint.
+/// In body terms: sigmadot dA_b/dsigma nu + A_b rho(nu), rho = omega (w, -u, 0, ..., 0).
+template <typename Scalar, typename D1, typename D2>
+Vector5<Scalar> constraint_bias(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
+                                const Eigen::MatrixBase<D2> &qdot) {
+  using std::cos;
+  using std::sin;
+  const Vector7<Scalar> nu = to_body(Scalar(q[PSI]), qdot);
+  const Scalar c = cos(Scalar(q[SIGMA])), s = sin(Scalar(q[SIGMA]));
+  const Scalar rho_u = nu[OMEGA] * nu[W], rho_w = -nu[OMEGA] * nu[U];
+  const Scalar sd = nu[SIGMA];
+  Vector5<Scalar> b;
+  b[0] = rho_w;
+  b[1] = rho_u;
+  b[2] = rho_u;
+  b[3] = c * rho_u + s * rho_w + sd * (-s * nu[U] + c * nu[W] + model.p * c * nu[OMEGA]);
+  b[4] = -s * rho_u + c * rho_w + sd * (-c * nu[U] - s * nu[W] - model.p * s * nu[OMEGA]);
+  return b;
+}
+
+/// S_b(sigma) (7x2): nu = S_b eta for eta = (thetadot_r, thetadot_l) (MODEL.md section 5).
+/// Rows: u = r/2 (eta_r + eta_l); w = 0; omega = r/l (eta_r - eta_l); the wheel rates; the caster
+/// swivel and spin rates of caster_swivel_rate() and caster_wheel_rate().
+template <typename Scalar>
+Matrix7x2<Scalar> body_null_space_basis(const ModelTpl<Scalar> &model, Scalar sigma) {
+  using std::cos;
+  using std::sin;
+  const Scalar c = cos(sigma), s = sin(sigma);
+  const Scalar hr = model.half_r, rl = model.r_over_l;
+  // sigmadot = (-s u + p c omega)/d - omega; thetadot_c = (c u + p s omega)/r_c
+  const Scalar su = -s * hr / model.d, so = model.p * c * rl / model.d - rl;
+  const Scalar cu = c * hr / model.rc, co = model.p * s * rl / model.rc;
+  Matrix7x2<Scalar> S;
+  S << hr, hr,               //
+      Scalar(0), Scalar(0),  //
+      rl, -rl,               //
+      Scalar(1), Scalar(0),  //
+      Scalar(0), Scalar(1),  //
+      su + so, su - so,      //
+      cu + co, cu - co;
+  return S;
+}
+
+/// d S_b / d sigma (7x2): only the caster rows depend on sigma.
+template <typename Scalar>
+Matrix7x2<Scalar> body_null_space_basis_dsigma(const ModelTpl<Scalar> &model, Scalar sigma) {
+  using std::cos;
+  using std::sin;
+  const Scalar c = cos(sigma), s = sin(sigma);
+  const Scalar hr = model.half_r, rl = model.r_over_l;
+  const Scalar su = -c * hr / model.d, so = -model.p * s * rl / model.d;
+  const Scalar cu = -s * hr / model.rc, co = model.p * c * rl / model.rc;
+  Matrix7x2<Scalar> dS = Matrix7x2<Scalar>::Zero();
+  dS(SIGMA, 0) = su + so;
+  dS(SIGMA, 1) = su - so;
+  dS(THETA_C, 0) = cu + co;
+  dS(THETA_C, 1) = cu - co;
+  return dS;
+}
+
+/// S(q) (7x2) of MODEL.md section 5: qdot = S(q) eta, and A(q) S(q) = 0 identically.
+template <typename Scalar, typename Derived>
+Matrix7x2<Scalar> null_space_basis(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {
+  using std::cos;
+  using std::sin;
+  Matrix7x2<Scalar> S = body_null_space_basis(model, Scalar(q[SIGMA]));
+  const Scalar c = cos(Scalar(q[PSI])), s = sin(Scalar(q[PSI]));
+  for (int j = 0; j < NU; ++j) { // R^T S_b; the w row of S_b is zero
+    const Scalar su = S(0, j);
+    S(0, j) = c * su;
+    S(1, j) = s * su;
+  }
+  return S;
+}
+
+/// Sdot(q, eta) (7x2): the time derivative of S(q(t)) along the motion qdot = S(q) eta.
+template <typename Scalar, typename D1, typename D2>
+Matrix7x2<Scalar> null_space_basis_dot(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
+                                       const Eigen::MatrixBase<D2> &eta) {
+  using std::cos;
+  using std::sin;
+  const Scalar sigma = q[SIGMA], psi = q[PSI];
+  const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sigma);
+  const Vector7<Scalar> nu = Sb * eta;
+  Matrix7x2<Scalar> Sd = nu[SIGMA] * body_null_space_basis_dsigma(model, sigma);
+  const Scalar c = cos(psi), s = sin(psi), om = nu[OMEGA];
+  for (int j = 0; j < NU; ++j) { // d/dt (c, s) S_b(0, j) with S_b(0, j) constant
+    Sd(0, j) = -s * om * Sb(0, j);
+    Sd(1, j) = c * om * Sb(0, j);
+  }
+  return Sd;
+}
+
+/// qdot = S(q) eta (7) [m/s, rad/s]: the coordinate rates of the admissible motion with wheel
+/// rates eta = (thetadot_r, thetadot_l) [rad/s].
+template <typename Scalar, typename D1, typename D2>
+Vector7<Scalar> coordinate_rates(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
+                                 const Eigen::MatrixBase<D2> &eta) {
+  using std::cos;
+  using std::sin;
+  const TwistTpl<Scalar> tw = twist_from_wheel_rates(model, Scalar(eta[0]), Scalar(eta[1]));
+  const Scalar sigma = q[SIGMA], psi = q[PSI];
+  Vector7<Scalar> qd;
+  qd[X] = tw.u * cos(psi);
+  qd[Y] = tw.u * sin(psi);
+  qd[PSI] = tw.omega;
+  qd[THETA_R] = eta[0];
+  qd[THETA_L] = eta[1];
+  qd[SIGMA] = caster_swivel_rate(model, sigma, tw);
+  qd[THETA_C] = caster_wheel_rate(model, sigma, tw);
+  return qd;
+}
+
+} // namespace ricimaf

@@ -1,0 +1,318 @@
+/// \file dynamics.hpp
+/// \brief Constrained Lagrangian dynamics (MODEL.md sections 6-7; the corrected paper eq. 50-74):
+///        the kinetic energy body by body, M(q), c(q, qdot), B, D, the KKT forward dynamics,
+///        the reduced dynamics on the wheel rates, the inverse dynamics and the power terms.
+///
+/// Derivation (docs/derivation.md). T depends on psi only through the rotation nu = R(psi) qdot
+/// of the coordinate rates into the body quasi-velocity nu = (u, w, omega, thetadot_r,
+/// thetadot_l, sigmadot, thetadot_c), and T = 1/2 nu^T M_b(sigma) nu with M_b of
+/// body_mass_matrix(). Lagrange's equations in q are then equivalent to the Boltzmann-Hamel
+/// equations in nu,
+///
+///     M_b nudot + g(sigma, nu) = B tau - D nu + A_b^T lambda,
+///     g = sigmadot dM_b/dsigma nu + G,   G = (-omega p_w, omega p_u, u p_w - w p_u, 0, 0,
+///                                             -1/2 nu^T dM_b/dsigma nu, 0),   p = M_b nu,
+///
+/// and the world-frame terms follow as M = R^T M_b R and c = R^T (M_b rho + g) with
+/// rho = dR/dt qdot = omega (w, -u, 0, ..., 0).
+#pragma once
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "ricimaf/constraints.hpp"
+
+namespace ricimaf {
+
+/// M_b(sigma) (7x7), the mass matrix in the body quasi-velocity (MODEL.md section 6):
+/// T = 1/2 nu^T M_b nu. Nonzero entries, with k = m_cw d and c, s = cos, sin sigma:
+/// M_uu = M_ww = m; M_{u,omega} = M_{u,sigma} = k s; M_{w,omega} = m_c a + (m_f + m_cw) p - k c;
+/// M_{w,sigma} = -k c; M_{omega,omega} = I_c + m_c a^2 + m_w l^2/2 + 2 I_wd + m_f p^2 + I_f + I_cd
+/// + m_cw (p^2 + d^2 - 2 p d c); M_{omega,sigma} = I_f + I_cd + m_cw (d^2 - p d c);
+/// M_{sigma,sigma} = I_f + I_cd + m_cw d^2; M_{theta_r,theta_r} = M_{theta_l,theta_l} = J_w + N^2 J_m;
+/// M_{theta_c,theta_c} = J_c.
+/// \param order 0 for M_b, 1 or 2 for its first or second derivative in sigma.
+template <typename Scalar>
+Matrix7<Scalar> body_mass_matrix(const ModelTpl<Scalar> &model, Scalar sigma, int order = 0) {
+  using std::cos;
+  using std::sin;
+  Scalar c = cos(sigma), s = sin(sigma);
+  if (order == 1) { // d/dsigma (c, s) = (-s, c)
+    const Scalar c1 = -s;
+    s = c;
+    c = c1;
+  } else if (order == 2) { // d2/dsigma2 (c, s) = (-c, -s)
+    c = -c;
+    s = -s;
+  }
+  const Scalar one = order == 0 ? Scalar(1) : Scalar(0);
+  Matrix7<Scalar> M = Matrix7<Scalar>::Zero();
+  M(U, U) = one * model.mass;
+  M(W, W) = one * model.mass;
+  M(U, OMEGA) = M(OMEGA, U) = model.k * s;
+  M(U, SIGMA) = M(SIGMA, U) = model.k * s;
+  M(W, OMEGA) = M(OMEGA, W) = one * model.m_w_omega0 - model.k * c;
+  M(W, SIGMA) = M(SIGMA, W) = -model.k * c;
+  M(OMEGA, OMEGA) = one * model.m_omega_omega0 - Scalar(2) * model.kp * c;
+  M(OMEGA, SIGMA) = M(SIGMA, OMEGA) = one * model.m_sigma_sigma - model.kp * c;
+  M(SIGMA, SIGMA) = one * model.m_sigma_sigma;
+  M(THETA_R, THETA_R) = one * model.j_wheel;
+  M(THETA_L, THETA_L) = one * model.j_wheel;
+  M(THETA_C, THETA_C) = one * model.j_caster;
+  return M;
+}
+
+/// g(sigma, nu) (7): the velocity-product terms of the Boltzmann-Hamel equations (file comment).
+/// \param Mb body_mass_matrix(model, sigma), passed in so callers that have it do not rebuild it.
+template <typename Scalar, typename Derived>
+Vector7<Scalar> body_bias(const ModelTpl<Scalar> &model, Scalar sigma, const Matrix7<Scalar> &Mb,
+                          const Eigen::MatrixBase<Derived> &nu) {
+  using std::cos;
+  using std::sin;
+  const Scalar c = cos(sigma), s = sin(sigma);
+  const Scalar u = nu[U], w = nu[W], om = nu[OMEGA], sd = nu[SIGMA];
+  const Scalar beta = om + sd; // caster yaw rate
+  // dM_b/dsigma nu, from the entries of body_mass_matrix(order = 1)
+  Vector7<Scalar> dMnu = Vector7<Scalar>::Zero();
+  dMnu[U] = model.k * c * beta;
+  dMnu[W] = model.k * s * beta;
+  dMnu[OMEGA] = model.k * (c * u + s * w) + model.kp * s * (Scalar(2) * om + sd);
+  dMnu[SIGMA] = model.k * (c * u + s * w) + model.kp * s * om;
+  const Scalar pu = Mb.row(U).dot(nu), pw = Mb.row(W).dot(nu);
+  Vector7<Scalar> g = sd * dMnu;
+  g[U] -= om * pw;
+  g[W] += om * pu;
+  g[OMEGA] += u * pw - w * pu;
+  g[SIGMA] -= Scalar(0.5) * nu.dot(dMnu); // -dT/dsigma
+  return g;
+}
+
+/// The kinetic energy of each body [J] (MODEL.md section 6), and their sum.
+template <typename Scalar>
+struct KineticEnergyTpl {
+  Scalar chassis = Scalar(0);
+  Scalar right_wheel = Scalar(0); ///< with the right motor's rotor
+  Scalar left_wheel = Scalar(0);  ///< with the left motor's rotor
+  Scalar fork = Scalar(0);
+  Scalar caster_wheel = Scalar(0);
+  Scalar total() const { return chassis + right_wheel + left_wheel + fork + caster_wheel; }
+};
+
+/// T(q, qdot) body by body, straight from the body velocities of MODEL.md section 6 (no mass
+/// matrix): the independent route that body_mass_matrix() is tested against.
+template <typename Scalar, typename D1, typename D2>
+KineticEnergyTpl<Scalar> kinetic_energy_bodies(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
+                                               const Eigen::MatrixBase<D2> &qdot) {
+  using std::cos;
+  using std::sin;
+  const auto &in = model.params.inertia;
+  const Vector7<Scalar> nu = to_body(Scalar(q[PSI]), qdot);
+  const Scalar u = nu[U], w = nu[W], om = nu[OMEGA], half = Scalar(0.5);
+  const Scalar hl = model.l / Scalar(2);
+  auto sq = [](Scalar x, Scalar y) { return x * x + y * y; };
+  KineticEnergyTpl<Scalar> T;
+  T.chassis = half * in.chassis_mass * sq(u, w + model.a * om) + half * in.chassis_yaw_inertia * om * om;
+  T.right_wheel = half * in.wheel_mass * sq(u + om * hl, w) + half * model.j_wheel * nu[THETA_R] * nu[THETA_R] +
+                  half * in.wheel_yaw_inertia * om * om;
+  T.left_wheel = half * in.wheel_mass * sq(u - om * hl, w) + half * model.j_wheel * nu[THETA_L] * nu[THETA_L] +
+                 half * in.wheel_yaw_inertia * om * om;
+  const Scalar beta = om + nu[SIGMA];
+  T.fork = half * in.fork_mass * sq(u, w + model.p * om) + half * in.fork_yaw_inertia * beta * beta;
+  // caster wheel centre O3 = P - d h: velocity (u, w + p omega) - d beta n, n = (-sin, cos)
+  const Scalar c = cos(Scalar(q[SIGMA])), s = sin(Scalar(q[SIGMA]));
+  const Scalar vx = u + model.d * beta * s, vy = w + model.p * om - model.d * beta * c;
+  T.caster_wheel = half * in.caster_wheel_mass * sq(vx, vy) + half * model.j_caster * nu[THETA_C] * nu[THETA_C] +
+                   half * in.caster_wheel_yaw_inertia * beta * beta;
+  return T;
+}
+
+/// T(q, qdot) = 1/2 qdot^T M(q) qdot [J].
+template <typename Scalar, typename D1, typename D2>
+Scalar kinetic_energy(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
+                      const Eigen::MatrixBase<D2> &qdot) {
+  const Vector7<Scalar> nu = to_body(Scalar(q[PSI]), qdot);
+  return Scalar(0.5) * nu.dot(body_mass_matrix(model, Scalar(q[SIGMA])) * nu);
+}
+
+/// M(q) (7x7) = d2T/dqdot2 (MODEL.md section 7), = R(psi)^T M_b(sigma) R(psi). Symmetric;
+/// positive definite when every body has mass and inertia, semi-definite with a massless caster.
+template <typename Scalar, typename Derived>
+Matrix7<Scalar> mass_matrix(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {
+  const Matrix7<Scalar> R = body_rotation(Scalar(q[PSI]));
+  return R.transpose() * body_mass_matrix(model, Scalar(q[SIGMA])) * R;
+}
+
+/// c(q, qdot) (7) = Mdot qdot - dT/dq (MODEL.md section 7), = R^T (M_b rho + g).
+template <typename Scalar, typename D1, typename D2>
+Vector7<Scalar> bias_forces(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
+                            const Eigen::MatrixBase<D2> &qdot) {
+  const Scalar psi = q[PSI], sigma = q[SIGMA];
+  const Vector7<Scalar> nu = to_body(psi, qdot);
+  const Matrix7<Scalar> Mb = body_mass_matrix(model, sigma);
+  Vector7<Scalar> rho = Vector7<Scalar>::Zero();
+  rho[U] = nu[OMEGA] * nu[W];
+  rho[W] = -nu[OMEGA] * nu[U];
+  return to_world(psi, Mb * rho + body_bias(model, sigma, Mb, nu));
+}
+
+/// B (7x2): the wheel torques tau = (tau_r, tau_l) [N m] act on the theta_r and theta_l rows
+/// (MODEL.md section 7; the paper's eq. 74 lacks it, erratum 13).
+template <typename Scalar>
+Matrix7x2<Scalar> input_matrix() {
+  Matrix7x2<Scalar> B = Matrix7x2<Scalar>::Zero();
+  B(THETA_R, 0) = Scalar(1);
+  B(THETA_L, 1) = Scalar(1);
+  return B;
+}
+
+/// D (7x7, diagonal): c_w on theta_r and theta_l, c_s on sigma [N m s/rad] (MODEL.md section 7).
+template <typename Scalar>
+Matrix7<Scalar> damping_matrix(const ModelTpl<Scalar> &model) {
+  Matrix7<Scalar> D = Matrix7<Scalar>::Zero();
+  D(THETA_R, THETA_R) = model.c_w;
+  D(THETA_L, THETA_L) = model.c_w;
+  D(SIGMA, SIGMA) = model.c_s;
+  return D;
+}
+
+/// D qdot (7) [N m]: the viscous friction torques (D does not touch the (x, y) rows, so the same
+/// in world and body coordinates).
+template <typename Scalar, typename Derived>
+Vector7<Scalar> damping_forces(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &qdot) {
+  Vector7<Scalar> f = Vector7<Scalar>::Zero();
+  f[THETA_R] = model.c_w * qdot[THETA_R];
+  f[THETA_L] = model.c_w * qdot[THETA_L];
+  f[SIGMA] = model.c_s * qdot[SIGMA];
+  return f;
+}
+
+/// Mechanical power delivered by the wheel torques [W]: tau_r thetadot_r + tau_l thetadot_l.
+template <typename Scalar, typename Derived>
+Scalar power_input(const Eigen::MatrixBase<Derived> &qdot, const Vector2<Scalar> &tau) {
+  return tau[0] * qdot[THETA_R] + tau[1] * qdot[THETA_L];
+}
+
+/// Power dissipated by viscous friction [W]: qdot^T D qdot >= 0.
+template <typename Scalar, typename Derived>
+Scalar power_dissipated(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &qdot) {
+  return model.c_w * (qdot[THETA_R] * qdot[THETA_R] + qdot[THETA_L] * qdot[THETA_L]) +
+         model.c_s * qdot[SIGMA] * qdot[SIGMA];
+}
+
+/// The floor's forces on the wheel contacts [N]: the five multipliers of MODEL.md section 5 by name.
+template <typename Scalar>
+struct ContactForcesTpl {
+  Scalar lateral = Scalar(0);        ///< lambda_1: total lateral force on both driven wheels, along y_b
+  Scalar right_traction = Scalar(0); ///< lambda_2: along x_b at the right wheel
+  Scalar left_traction = Scalar(0);  ///< lambda_3: along x_b at the left wheel
+  Scalar caster_rolling = Scalar(0); ///< lambda_4: along the caster's rolling direction h
+  Scalar caster_lateral = Scalar(0); ///< lambda_5: along the caster's axle n
+  static ContactForcesTpl from_multipliers(const Vector5<Scalar> &lambda) {
+    return {lambda[0], lambda[1], lambda[2], lambda[3], lambda[4]};
+  }
+  Vector5<Scalar> multipliers() const {
+    Vector5<Scalar> v;
+    v << lateral, right_traction, left_traction, caster_rolling, caster_lateral;
+    return v;
+  }
+};
+using ContactForces = ContactForcesTpl<double>;
+
+/// Accelerations and multipliers of a forward-dynamics solve.
+template <typename Scalar>
+struct ForwardResultTpl {
+  Vector7<Scalar> qddot;  ///< [m/s^2, rad/s^2]
+  Vector5<Scalar> lambda; ///< floor forces [N], MODEL.md section 5 order
+};
+
+/// Forward dynamics by the KKT system of MODEL.md section 7 in world coordinates:
+/// [[M, -A^T], [A, 0]] [qddot; lambda] = [B tau - D qdot - c; -Adot qdot]. A dense 12x12 LU
+/// (fixed size, no heap); the cross-check route for reduced_dynamics().
+/// \param qdot must satisfy A(q) qdot = 0.
+template <typename Scalar, typename D1, typename D2>
+ForwardResultTpl<Scalar> forward_dynamics_kkt(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
+                                              const Eigen::MatrixBase<D2> &qdot, const Vector2<Scalar> &tau) {
+  Eigen::Matrix<Scalar, 12, 12> K = Eigen::Matrix<Scalar, 12, 12>::Zero();
+  const Matrix5x7<Scalar> A = constraint_matrix(model, q);
+  K.template topLeftCorner<7, 7>() = mass_matrix(model, q);
+  K.template topRightCorner<7, 5>() = -A.transpose();
+  K.template bottomLeftCorner<5, 7>() = A;
+  Eigen::Matrix<Scalar, 12, 1> rhs;
+  rhs.template head<7>() = input_matrix<Scalar>() * tau - damping_forces(model, qdot) - bias_forces(model, q, qdot);
+  rhs.template tail<5>() = -constraint_bias(model, q, qdot);
+  const Eigen::Matrix<Scalar, 12, 1> sol = Eigen::PartialPivLU<Eigen::Matrix<Scalar, 12, 12>>(K).solve(rhs);
+  return {sol.template head<7>(), sol.template tail<5>()};
+}
+
+/// Reduced dynamics (MODEL.md section 7): etadot [rad/s^2] from
+/// (S^T M S) etadot + S^T (M Sdot eta + c + D S eta) = tau, evaluated in body terms
+/// (S_b^T M_b S_b) etadot = tau - S_b^T (M_b sigmadot dS_b/dsigma eta + g + D nu). Depends on
+/// sigma and eta alone: the right-hand side of the 9-state ODE (q, eta).
+template <typename Scalar, typename D2>
+Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, Scalar sigma, const Eigen::MatrixBase<D2> &eta,
+                                 const Vector2<Scalar> &tau) {
+  const Matrix7<Scalar> Mb = body_mass_matrix(model, sigma);
+  const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sigma);
+  const Vector7<Scalar> nu = Sb * eta;
+  const Matrix7x2<Scalar> MS = Mb * Sb;
+  const Matrix2<Scalar> H = Sb.transpose() * MS;
+  const Vector7<Scalar> sdot_eta = nu[SIGMA] * (body_null_space_basis_dsigma(model, sigma) * eta);
+  const Vector2<Scalar> rhs = tau - MS.transpose() * sdot_eta -
+                              Sb.transpose() * (body_bias(model, sigma, Mb, nu) + damping_forces(model, nu));
+  const Scalar det = H(0, 0) * H(1, 1) - H(0, 1) * H(1, 0); // > 0: S^T M S is positive definite
+  return Vector2<Scalar>((H(1, 1) * rhs[0] - H(0, 1) * rhs[1]) / det,
+                         (H(0, 0) * rhs[1] - H(1, 0) * rhs[0]) / det);
+}
+
+/// Overload on the full configuration (only q[SIGMA] is used).
+template <typename Scalar, typename D1, typename D2>
+Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
+                                 const Eigen::MatrixBase<D2> &eta, const Vector2<Scalar> &tau) {
+  return reduced_dynamics(model, Scalar(q[SIGMA]), eta, tau);
+}
+
+/// Torques and multipliers of an inverse-dynamics solve.
+template <typename Scalar>
+struct InverseResultTpl {
+  Vector2<Scalar> tau;    ///< (tau_r, tau_l) [N m]
+  Vector5<Scalar> lambda; ///< floor forces [N], MODEL.md section 5 order
+};
+
+/// Inverse dynamics (MODEL.md section 7): the torques tau a motion (q, eta, etadot) needs, from the
+/// reduced equation, and the floor forces lambda from the full one.
+///
+/// With nudot = S_b etadot + sigmadot dS_b/dsigma eta and f = M_b nudot + g + D nu, tau = S_b^T f
+/// (S_b^T B = I, S_b^T A_b^T = 0) and A_b^T lambda = f - B tau. A_b has one column of its own per
+/// multiplier but the first (theta_r, theta_l, theta_c and sigma carry -r, -r, -r_c, -d), so
+/// lambda follows row by row, exactly: lambda_r = (tau_r - f_{theta_r}) / r, ... The remaining two
+/// rows hold by the choice of tau.
+template <typename Scalar, typename D2, typename D3>
+InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, Scalar sigma,
+                                          const Eigen::MatrixBase<D2> &eta, const Eigen::MatrixBase<D3> &etadot) {
+  using std::cos;
+  using std::sin;
+  const Matrix7<Scalar> Mb = body_mass_matrix(model, sigma);
+  const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sigma);
+  const Vector7<Scalar> nu = Sb * eta;
+  const Vector7<Scalar> nudot = Sb * etadot + nu[SIGMA] * (body_null_space_basis_dsigma(model, sigma) * eta);
+  const Vector7<Scalar> f = Mb * nudot + body_bias(model, sigma, Mb, nu) + damping_forces(model, nu);
+  InverseResultTpl<Scalar> out;
+  out.tau = Sb.transpose() * f;
+  const Scalar c = cos(sigma), s = sin(sigma);
+  Vector5<Scalar> &lam = out.lambda;
+  lam[RIGHT_ROLL] = (out.tau[0] - f[THETA_R]) / model.r;
+  lam[LEFT_ROLL] = (out.tau[1] - f[THETA_L]) / model.r;
+  lam[CASTER_ROLL] = -f[THETA_C] / model.rc;
+  lam[CASTER_LATERAL] = -f[SIGMA] / model.d;
+  lam[LATERAL] = f[W] - s * lam[CASTER_ROLL] - c * lam[CASTER_LATERAL];
+  return out;
+}
+
+/// Overload on the full configuration (only q[SIGMA] is used).
+template <typename Scalar, typename D1, typename D2, typename D3>
+InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
+                                          const Eigen::MatrixBase<D2> &eta, const Eigen::MatrixBase<D3> &etadot) {
+  return inverse_dynamics(model, Scalar(q[SIGMA]), eta, etadot);
+}
+
+} // namespace ricimaf

@@ -1,0 +1,14 @@
+/// \file ricimaf.hpp
+/// \brief Umbrella header of `ricimaf::core`: the Eigen-only physics of the RICIMAF robot.
+///        Pulls in nothing but Eigen and the C++ standard library's <cmath>/<limits>.
+#pragma once
+
+#include "ricimaf/version.hpp"
+#include "ricimaf/params.hpp"
+#include "ricimaf/types.hpp"
+#include "ricimaf/kinematics.hpp"
+#include "ricimaf/constraints.hpp"
+#include "ricimaf/dynamics.hpp"
+#include "ricimaf/dae.hpp"
+#include "ricimaf/loads.hpp"
+#include "ricimaf/profile.hpp"

@@ -1,0 +1,41 @@
+/// \file types.hpp
+/// \brief Fixed-size Eigen types and the coordinate layout (MODEL.md section 2).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace ricimaf {
+
+/// Sizes of the problem: 7 generalised coordinates, 5 constraints, 2 inputs (wheel torques)
+/// and 2 degrees of mobility (wheel rates).
+enum : int { NQ = 7, NC = 5, NU = 2 };
+
+/// Index of each generalised coordinate in q = (x, y, psi, theta_r, theta_l, sigma, theta_c)
+/// (MODEL.md section 2), and of the body quasi-velocity in nu = (u, w, omega, thetadot_r,
+/// thetadot_l, sigmadot, thetadot_c), which shares the layout.
+enum Coord : int { X = 0, Y = 1, PSI = 2, THETA_R = 3, THETA_L = 4, SIGMA = 5, THETA_C = 6 };
+/// Body quasi-velocity components (same slots as Coord): forward u, lateral w, yaw rate omega.
+enum BodyVel : int { U = 0, W = 1, OMEGA = 2 };
+/// Index of each constraint row / multiplier (MODEL.md section 5, INTERFACE.md column order).
+enum Constraint : int {
+  LATERAL = 0,        ///< driven axle lateral, lambda_lat
+  RIGHT_ROLL = 1,     ///< right wheel rolling, lambda_r
+  LEFT_ROLL = 2,      ///< left wheel rolling, lambda_l
+  CASTER_ROLL = 3,    ///< caster rolling, lambda_caster_roll
+  CASTER_LATERAL = 4, ///< caster lateral, lambda_caster_lat
+};
+
+template <typename S> using Vector2 = Eigen::Matrix<S, 2, 1>;
+template <typename S> using Vector3 = Eigen::Matrix<S, 3, 1>;
+template <typename S> using Vector5 = Eigen::Matrix<S, 5, 1>;
+template <typename S> using Vector7 = Eigen::Matrix<S, 7, 1>;
+template <typename S> using Matrix2 = Eigen::Matrix<S, 2, 2>;
+template <typename S> using Matrix3x2 = Eigen::Matrix<S, 3, 2>;
+template <typename S> using Matrix2x3 = Eigen::Matrix<S, 2, 3>;
+template <typename S> using Matrix5x7 = Eigen::Matrix<S, 5, 7>;
+template <typename S> using Matrix7 = Eigen::Matrix<S, 7, 7>;
+template <typename S> using Matrix7x2 = Eigen::Matrix<S, 7, 2>;
+template <typename S> using Matrix7x5 = Eigen::Matrix<S, 7, 5>;
+template <typename S> using Matrix5 = Eigen::Matrix<S, 5, 5>;
+
+} // namespace ricimaf
