@@ -12,3 +12,4 @@
 #include "ricimaf/dae.hpp"
 #include "ricimaf/loads.hpp"
 #include "ricimaf/profile.hpp"
+#include "ricimaf/trajectory.hpp"

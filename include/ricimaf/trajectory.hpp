@@ -1,0 +1,46 @@
+/// \file trajectory.hpp
+/// \brief One output row of a trajectory (the INTERFACE.md CSV columns) from a state, the
+///        torques and the multipliers, shared by the torque-driven and the motion-driven paths.
+#pragma once
+
+#include "ricimaf/loads.hpp"
+
+namespace ricimaf {
+
+/// Everything a trajectory row reports (INTERFACE.md "Trajectory CSV" and "Load columns").
+template <typename Scalar>
+struct TrajectoryRowTpl {
+  Scalar t = Scalar(0);                            ///< [s]
+  Vector7<Scalar> q = Vector7<Scalar>::Zero();     ///< coordinates [m, rad]
+  Vector7<Scalar> qdot = Vector7<Scalar>::Zero();  ///< their rates [m/s, rad/s]
+  Scalar u = Scalar(0);                            ///< forward speed [m/s] (column `v`)
+  Scalar omega = Scalar(0);                        ///< yaw rate [rad/s]
+  Vector2<Scalar> tau = Vector2<Scalar>::Zero();   ///< wheel torques [N m]
+  Vector5<Scalar> lambda = Vector5<Scalar>::Zero();///< floor forces [N]
+  Scalar kinetic_energy = Scalar(0);               ///< T [J]
+  Scalar constraint_residual = Scalar(0);          ///< |A(q) qdot| [m/s]
+  ContactLoadsTpl<Scalar> loads;                   ///< normal loads [N] and grips [-]
+};
+using TrajectoryRow = TrajectoryRowTpl<double>;
+
+/// Fills a row from (t, q, qdot, tau, lambda): the twist, T, |A qdot| and the loads.
+template <typename Scalar, typename D1, typename D2>
+TrajectoryRowTpl<Scalar> make_row(const ModelTpl<Scalar> &model, Scalar t, const Eigen::MatrixBase<D1> &q,
+                                  const Eigen::MatrixBase<D2> &qdot, const Vector2<Scalar> &tau,
+                                  const Vector5<Scalar> &lambda) {
+  TrajectoryRowTpl<Scalar> row;
+  row.t = t;
+  row.q = q;
+  row.qdot = qdot;
+  const Vector7<Scalar> nu = to_body(Scalar(q[PSI]), qdot);
+  row.u = nu[U];
+  row.omega = nu[OMEGA];
+  row.tau = tau;
+  row.lambda = lambda;
+  row.kinetic_energy = Scalar(0.5) * nu.dot(body_mass_matrix(model, Scalar(q[SIGMA])) * nu);
+  row.constraint_residual = (body_constraint_matrix(model, Scalar(q[SIGMA])) * nu).norm();
+  row.loads = contact_loads(model, Scalar(q[SIGMA]), lambda);
+  return row;
+}
+
+} // namespace ricimaf
