@@ -86,10 +86,10 @@ Matrix5x7<Scalar> body_constraint_matrix(const ModelTpl<Scalar> &model, Scalar s
   using std::sin;
   const Scalar c = cos(sigma), s = sin(sigma), z = Scalar(0), hl = model.l / Scalar(2);
   Matrix5x7<Scalar> A;
-  A << z, Scalar(1), z, z, z, z, z,                       //
-      Scalar(1), z, hl, -model.r, z, z, z,                 //
-      Scalar(1), z, -hl, z, -model.r, z, z,                //
-      c, s, model.p * s, z, z, z, -model.rc,               //
+  A << z, Scalar(1), z, z, z, z, z,          //
+      Scalar(1), z, hl, -model.r, z, z, z,   //
+      Scalar(1), z, -hl, z, -model.r, z, z,  //
+      c, s, model.p * s, z, z, z, -model.rc, //
       -s, c, model.p * c - model.d, z, z, -model.d, z;
   return A;
 }
@@ -182,12 +182,12 @@ Matrix7x2<Scalar> body_null_space_basis(const ModelTpl<Scalar> &model, Scalar si
   const Scalar su = -s * hr / model.d, so = model.p * c * rl / model.d - rl;
   const Scalar cu = c * hr / model.rc, co = model.p * s * rl / model.rc;
   Matrix7x2<Scalar> S;
-  S << hr, hr,               //
-      Scalar(0), Scalar(0),  //
-      rl, -rl,               //
-      Scalar(1), Scalar(0),  //
-      Scalar(0), Scalar(1),  //
-      su + so, su - so,      //
+  S << hr, hr,              //
+      Scalar(0), Scalar(0), //
+      rl, -rl,              //
+      Scalar(1), Scalar(0), //
+      Scalar(0), Scalar(1), //
+      su + so, su - so,     //
       cu + co, cu - co;
   return S;
 }

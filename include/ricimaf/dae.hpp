@@ -20,8 +20,10 @@ namespace ricimaf {
 /// Size and layout of the DAE unknowns: q at 0, v at 7, lambda at 14.
 enum : int { NY = 19, IQ = 0, IV = 7, ILAMBDA = 14 };
 
-template <typename S> using DaeVector = Eigen::Matrix<S, NY, 1>;
-template <typename S> using DaeMatrix = Eigen::Matrix<S, NY, NY>;
+template <typename S>
+using DaeVector = Eigen::Matrix<S, NY, 1>;
+template <typename S>
+using DaeMatrix = Eigen::Matrix<S, NY, NY>;
 
 /// F(t, y, ydot) (19) of MODEL.md section 8 for the torques tau = tau(t) [N m] and Baumgarte
 /// damping alpha >= 0 [1/s]. Rows: [m/s, rad/s] for F_q, [N, N m] for F_v, [m/s^2] for F_lambda.
@@ -40,7 +42,8 @@ DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::Matri
   a[W] -= nu[OMEGA] * nu[U];
   const Matrix7<Scalar> Mb = body_mass_matrix(model, sigma);
   const Matrix5x7<Scalar> Ab = body_constraint_matrix(model, sigma);
-  Vector7<Scalar> E = Mb * a + body_bias(model, sigma, Mb, nu) + damping_forces(model, nu) - Ab.transpose() * lambda;
+  Vector7<Scalar> E =
+      Mb * a + body_bias(model, sigma, Mb, nu) + damping_forces(model, nu) - Ab.transpose() * lambda;
   E[THETA_R] -= tau[0];
   E[THETA_L] -= tau[1];
   DaeVector<Scalar> F;
@@ -100,8 +103,8 @@ DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::Matri
   const Matrix5x7<Scalar> Ab = body_constraint_matrix(model, sigma);
   const Matrix5x7<Scalar> Ab1 = body_constraint_matrix_dsigma(model, sigma, 1);
   const Matrix5x7<Scalar> Ab2 = body_constraint_matrix_dsigma(model, sigma, 2);
-  const Vector7<Scalar> pm = Mb * nu;   // body momentum p
-  const Vector7<Scalar> p1 = Mb1 * nu;  // dp/dsigma
+  const Vector7<Scalar> pm = Mb * nu;  // body momentum p
+  const Vector7<Scalar> p1 = Mb1 * nu; // dp/dsigma
   const Vector7<Scalar> p2 = Mb2 * nu;
 
   // g = sd Mb1 nu + G(p, nu); its derivatives in nu (7x7) and sigma (7)
@@ -122,7 +125,8 @@ DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::Matri
   dg_dsigma[SIGMA] += -Scalar(0.5) * nu.dot(p2);
 
   const Vector7<Scalar> arho = a + rho;
-  Vector7<Scalar> E = Mb * arho + body_bias(model, sigma, Mb, nu) + damping_forces(model, nu) - Ab.transpose() * lambda;
+  Vector7<Scalar> E =
+      Mb * arho + body_bias(model, sigma, Mb, nu) + damping_forces(model, nu) - Ab.transpose() * lambda;
   E[THETA_R] -= tau[0];
   E[THETA_L] -= tau[1];
   const Matrix7<Scalar> D = damping_matrix(model);

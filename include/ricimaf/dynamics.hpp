@@ -112,16 +112,17 @@ KineticEnergyTpl<Scalar> kinetic_energy_bodies(const ModelTpl<Scalar> &model, co
   auto sq = [](Scalar x, Scalar y) { return x * x + y * y; };
   KineticEnergyTpl<Scalar> T;
   T.chassis = half * in.chassis_mass * sq(u, w + model.a * om) + half * in.chassis_yaw_inertia * om * om;
-  T.right_wheel = half * in.wheel_mass * sq(u + om * hl, w) + half * model.j_wheel * nu[THETA_R] * nu[THETA_R] +
-                  half * in.wheel_yaw_inertia * om * om;
-  T.left_wheel = half * in.wheel_mass * sq(u - om * hl, w) + half * model.j_wheel * nu[THETA_L] * nu[THETA_L] +
-                 half * in.wheel_yaw_inertia * om * om;
+  T.right_wheel = half * in.wheel_mass * sq(u + om * hl, w) +
+                  half * model.j_wheel * nu[THETA_R] * nu[THETA_R] + half * in.wheel_yaw_inertia * om * om;
+  T.left_wheel = half * in.wheel_mass * sq(u - om * hl, w) +
+                 half * model.j_wheel * nu[THETA_L] * nu[THETA_L] + half * in.wheel_yaw_inertia * om * om;
   const Scalar beta = om + nu[SIGMA];
   T.fork = half * in.fork_mass * sq(u, w + model.p * om) + half * in.fork_yaw_inertia * beta * beta;
   // caster wheel centre O3 = P - d h: velocity (u, w + p omega) - d beta n, n = (-sin, cos)
   const Scalar c = cos(Scalar(q[SIGMA])), s = sin(Scalar(q[SIGMA]));
   const Scalar vx = u + model.d * beta * s, vy = w + model.p * om - model.d * beta * c;
-  T.caster_wheel = half * in.caster_wheel_mass * sq(vx, vy) + half * model.j_caster * nu[THETA_C] * nu[THETA_C] +
+  T.caster_wheel = half * in.caster_wheel_mass * sq(vx, vy) +
+                   half * model.j_caster * nu[THETA_C] * nu[THETA_C] +
                    half * in.caster_wheel_yaw_inertia * beta * beta;
   return T;
 }
@@ -238,7 +239,8 @@ ForwardResultTpl<Scalar> forward_dynamics_kkt(const ModelTpl<Scalar> &model, con
   K.template topRightCorner<7, 5>() = -A.transpose();
   K.template bottomLeftCorner<5, 7>() = A;
   Eigen::Matrix<Scalar, 12, 1> rhs;
-  rhs.template head<7>() = input_matrix<Scalar>() * tau - damping_forces(model, qdot) - bias_forces(model, q, qdot);
+  rhs.template head<7>() =
+      input_matrix<Scalar>() * tau - damping_forces(model, qdot) - bias_forces(model, q, qdot);
   rhs.template tail<5>() = -constraint_bias(model, q, qdot);
   const Eigen::Matrix<Scalar, 12, 1> sol = Eigen::PartialPivLU<Eigen::Matrix<Scalar, 12, 12>>(K).solve(rhs);
   return {sol.template head<7>(), sol.template tail<5>()};
@@ -249,8 +251,8 @@ ForwardResultTpl<Scalar> forward_dynamics_kkt(const ModelTpl<Scalar> &model, con
 /// (S_b^T M_b S_b) etadot = tau - S_b^T (M_b sigmadot dS_b/dsigma eta + g + D nu). Depends on
 /// sigma and eta alone: the right-hand side of the 9-state ODE (q, eta).
 template <typename Scalar, typename D2>
-Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, Scalar sigma, const Eigen::MatrixBase<D2> &eta,
-                                 const Vector2<Scalar> &tau) {
+Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, Scalar sigma,
+                                 const Eigen::MatrixBase<D2> &eta, const Vector2<Scalar> &tau) {
   const Matrix7<Scalar> Mb = body_mass_matrix(model, sigma);
   const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sigma);
   const Vector7<Scalar> nu = Sb * eta;
@@ -288,7 +290,8 @@ struct InverseResultTpl {
 /// rows hold by the choice of tau.
 template <typename Scalar, typename D2, typename D3>
 InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, Scalar sigma,
-                                          const Eigen::MatrixBase<D2> &eta, const Eigen::MatrixBase<D3> &etadot) {
+                                          const Eigen::MatrixBase<D2> &eta,
+                                          const Eigen::MatrixBase<D3> &etadot) {
   using std::cos;
   using std::sin;
   const Matrix7<Scalar> Mb = body_mass_matrix(model, sigma);
@@ -311,7 +314,8 @@ InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, Scalar 
 /// Overload on the full configuration (only q[SIGMA] is used).
 template <typename Scalar, typename D1, typename D2, typename D3>
 InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
-                                          const Eigen::MatrixBase<D2> &eta, const Eigen::MatrixBase<D3> &etadot) {
+                                          const Eigen::MatrixBase<D2> &eta,
+                                          const Eigen::MatrixBase<D3> &etadot) {
   return inverse_dynamics(model, Scalar(q[SIGMA]), eta, etadot);
 }
 

@@ -127,8 +127,8 @@ PoseTpl<Scalar> integrate_arc(const PoseTpl<Scalar> &pose, const TwistTpl<Scalar
 /// Odometry from wheel-angle increments (e.g. encoder or step counts converted to rad): the
 /// exact arc a constant-twist motion with these increments traces. delta_r, delta_l [rad].
 template <typename Scalar>
-PoseTpl<Scalar> odometry_step(const ModelTpl<Scalar> &model, const PoseTpl<Scalar> &pose,
-                              Scalar delta_r, Scalar delta_l) {
+PoseTpl<Scalar> odometry_step(const ModelTpl<Scalar> &model, const PoseTpl<Scalar> &pose, Scalar delta_r,
+                              Scalar delta_l) {
   // A unit "dt" turns the increments into a twist with the same arc.
   return integrate_arc(pose, twist_from_wheel_rates(model, delta_r, delta_l), Scalar(1));
 }

@@ -29,7 +29,8 @@ Vector2<Scalar> mass_centre(const ModelTpl<Scalar> &model, Scalar sigma) {
   using std::sin;
   const auto &in = model.params.inertia;
   const Scalar xg = (in.chassis_mass * model.a + in.fork_mass * model.p +
-                     in.caster_wheel_mass * (model.p - model.d * cos(sigma))) / model.mass;
+                     in.caster_wheel_mass * (model.p - model.d * cos(sigma))) /
+                    model.mass;
   const Scalar yg = -in.caster_wheel_mass * model.d * sin(sigma) / model.mass;
   return {xg, yg};
 }
@@ -62,7 +63,8 @@ Vector2<Scalar> floor_force(Scalar sigma, const Vector5<Scalar> &lambda) {
 /// contact's x), so the loads are indeterminate exactly when the caster contact lies on the axle
 /// line; then `determinate` is false and every load and grip is NaN (never an invented number).
 template <typename Scalar>
-ContactLoadsTpl<Scalar> contact_loads(const ModelTpl<Scalar> &model, Scalar sigma, const Vector5<Scalar> &lambda) {
+ContactLoadsTpl<Scalar> contact_loads(const ModelTpl<Scalar> &model, Scalar sigma,
+                                      const Vector5<Scalar> &lambda) {
   using std::abs;
   using std::sqrt;
   const Scalar inf = std::numeric_limits<Scalar>::infinity();
@@ -95,15 +97,19 @@ ContactLoadsTpl<Scalar> contact_loads(const ModelTpl<Scalar> &model, Scalar sigm
   if (nr + nl > Scalar(0)) {
     const Scalar sr = nr / (nr + nl), sl = Scalar(1) - sr;
     const Scalar lat = lambda[LATERAL];
-    out.grip_r = nr > Scalar(0) ? sqrt(lambda[RIGHT_ROLL] * lambda[RIGHT_ROLL] + sr * lat * sr * lat) / out.normal_r : inf;
-    out.grip_l = nl > Scalar(0) ? sqrt(lambda[LEFT_ROLL] * lambda[LEFT_ROLL] + sl * lat * sl * lat) / out.normal_l : inf;
+    out.grip_r = nr > Scalar(0)
+                     ? sqrt(lambda[RIGHT_ROLL] * lambda[RIGHT_ROLL] + sr * lat * sr * lat) / out.normal_r
+                     : inf;
+    out.grip_l = nl > Scalar(0)
+                     ? sqrt(lambda[LEFT_ROLL] * lambda[LEFT_ROLL] + sl * lat * sl * lat) / out.normal_l
+                     : inf;
   } else {
     out.grip_r = out.grip_l = inf;
   }
-  out.grip_caster = out.normal_caster > Scalar(0)
-                        ? sqrt(lambda[CASTER_ROLL] * lambda[CASTER_ROLL] + lambda[CASTER_LATERAL] * lambda[CASTER_LATERAL]) /
-                              out.normal_caster
-                        : inf;
+  out.grip_caster = out.normal_caster > Scalar(0) ? sqrt(lambda[CASTER_ROLL] * lambda[CASTER_ROLL] +
+                                                         lambda[CASTER_LATERAL] * lambda[CASTER_LATERAL]) /
+                                                        out.normal_caster
+                                                  : inf;
   return out;
 }
 

@@ -13,26 +13,27 @@ namespace ricimaf {
 /// Geometry of the robot (MODEL.md section 3), all in metres.
 template <typename Scalar>
 struct GeometryTpl {
-  Scalar wheel_radius = Scalar(0.04);          ///< r [m], driven wheel radius (paper: 4 cm)
-  Scalar track_width = Scalar(0.20);           ///< l [m], distance between the driven wheel centres (paper: 20 cm)
-  Scalar com_offset = Scalar(0.02);            ///< a [m], chassis CoM ahead of O along x_b (estimate)
-  Scalar caster_pivot_offset = Scalar(0.10);   ///< p = a + b [m], swivel axis ahead of O (estimate; < 0: rear caster)
-  Scalar caster_trail = Scalar(0.02);          ///< d [m], swivel axis to caster wheel centre (estimate)
+  Scalar wheel_radius = Scalar(0.04); ///< r [m], driven wheel radius (paper: 4 cm)
+  Scalar track_width = Scalar(0.20);  ///< l [m], distance between the driven wheel centres (paper: 20 cm)
+  Scalar com_offset = Scalar(0.02);   ///< a [m], chassis CoM ahead of O along x_b (estimate)
+  Scalar caster_pivot_offset =
+      Scalar(0.10);                   ///< p = a + b [m], swivel axis ahead of O (estimate; < 0: rear caster)
+  Scalar caster_trail = Scalar(0.02); ///< d [m], swivel axis to caster wheel centre (estimate)
   Scalar caster_wheel_radius = Scalar(0.0125); ///< r_c [m], caster wheel radius (estimate)
-  Scalar com_height = Scalar(0.05);            ///< h_G [m], height of the whole robot's CoM (estimate; loads only)
+  Scalar com_height = Scalar(0.05); ///< h_G [m], height of the whole robot's CoM (estimate; loads only)
 };
 
 /// Masses [kg] and inertias [kg m^2] of the five bodies (MODEL.md section 3, all estimates).
 template <typename Scalar>
 struct InertiaTpl {
-  Scalar chassis_mass = Scalar(1.5);                  ///< m_c [kg]
-  Scalar chassis_yaw_inertia = Scalar(0.012);         ///< I_c [kg m^2], about the vertical through C
-  Scalar wheel_mass = Scalar(0.06);                   ///< m_w [kg], each driven wheel
-  Scalar wheel_spin_inertia = Scalar(4.8e-5);         ///< J_w [kg m^2], each driven wheel about its axle
-  Scalar wheel_yaw_inertia = Scalar(2.5e-5);          ///< I_wd [kg m^2], each driven wheel about a vertical diameter
-  Scalar fork_mass = Scalar(0.01);                    ///< m_f [kg], CoM on the swivel axis
-  Scalar fork_yaw_inertia = Scalar(1.0e-6);           ///< I_f [kg m^2], about the swivel axis
-  Scalar caster_wheel_mass = Scalar(0.015);           ///< m_cw [kg]
+  Scalar chassis_mass = Scalar(1.5);          ///< m_c [kg]
+  Scalar chassis_yaw_inertia = Scalar(0.012); ///< I_c [kg m^2], about the vertical through C
+  Scalar wheel_mass = Scalar(0.06);           ///< m_w [kg], each driven wheel
+  Scalar wheel_spin_inertia = Scalar(4.8e-5); ///< J_w [kg m^2], each driven wheel about its axle
+  Scalar wheel_yaw_inertia = Scalar(2.5e-5);  ///< I_wd [kg m^2], each driven wheel about a vertical diameter
+  Scalar fork_mass = Scalar(0.01);            ///< m_f [kg], CoM on the swivel axis
+  Scalar fork_yaw_inertia = Scalar(1.0e-6);   ///< I_f [kg m^2], about the swivel axis
+  Scalar caster_wheel_mass = Scalar(0.015);   ///< m_cw [kg]
   Scalar caster_wheel_spin_inertia = Scalar(1.17e-6); ///< J_c [kg m^2], about its axle
   Scalar caster_wheel_yaw_inertia = Scalar(5.9e-7);   ///< I_cd [kg m^2], about a vertical diameter
 };
@@ -77,18 +78,22 @@ struct ParamsTpl {
   template <typename Other>
   ParamsTpl<Other> cast() const {
     ParamsTpl<Other> o;
-    o.geometry = {Other(geometry.wheel_radius),        Other(geometry.track_width),
-                  Other(geometry.com_offset),          Other(geometry.caster_pivot_offset),
-                  Other(geometry.caster_trail),        Other(geometry.caster_wheel_radius),
+    o.geometry = {Other(geometry.wheel_radius), Other(geometry.track_width),
+                  Other(geometry.com_offset),   Other(geometry.caster_pivot_offset),
+                  Other(geometry.caster_trail), Other(geometry.caster_wheel_radius),
                   Other(geometry.com_height)};
-    o.inertia = {Other(inertia.chassis_mass),       Other(inertia.chassis_yaw_inertia),
-                 Other(inertia.wheel_mass),         Other(inertia.wheel_spin_inertia),
-                 Other(inertia.wheel_yaw_inertia),  Other(inertia.fork_mass),
-                 Other(inertia.fork_yaw_inertia),   Other(inertia.caster_wheel_mass),
-                 Other(inertia.caster_wheel_spin_inertia), Other(inertia.caster_wheel_yaw_inertia)};
+    o.inertia = {Other(inertia.chassis_mass),
+                 Other(inertia.chassis_yaw_inertia),
+                 Other(inertia.wheel_mass),
+                 Other(inertia.wheel_spin_inertia),
+                 Other(inertia.wheel_yaw_inertia),
+                 Other(inertia.fork_mass),
+                 Other(inertia.fork_yaw_inertia),
+                 Other(inertia.caster_wheel_mass),
+                 Other(inertia.caster_wheel_spin_inertia),
+                 Other(inertia.caster_wheel_yaw_inertia)};
     o.motor = {Other(motor.rotor_inertia), Other(motor.gear_ratio)};
-    o.friction = {Other(friction.axle_viscous), Other(friction.swivel_viscous),
-                  Other(friction.ground_mu)};
+    o.friction = {Other(friction.axle_viscous), Other(friction.swivel_viscous), Other(friction.ground_mu)};
     return o;
   }
 };
@@ -178,18 +183,18 @@ ParamCheck validate(const ParamsTpl<Scalar> &params) {
 template <typename Scalar>
 struct ModelTpl {
   ParamsTpl<Scalar> params;
-  Scalar r, l, a, p, d, rc;  ///< geometry [m]
-  Scalar half_r;             ///< r/2 [m]: u per unit of (thetadot_r + thetadot_l) (eq. 15)
-  Scalar r_over_l;           ///< r/l [-]: omega per unit of (thetadot_r - thetadot_l) (eq. 15)
-  Scalar mass;               ///< m [kg], total
-  Scalar m_w_omega0;         ///< m_c a + (m_f + m_cw) p [kg m]: constant part of M_{w,omega}
-  Scalar m_omega_omega0;     ///< constant part of M_{omega,omega} [kg m^2]
-  Scalar m_sigma_sigma;      ///< I_f + I_cd + m_cw d^2 [kg m^2]: M_{sigma,sigma}, constant part of M_{omega,sigma}
-  Scalar k;                  ///< m_cw d [kg m]: amplitude of the sigma-dependent entries
-  Scalar kp;                 ///< m_cw d p [kg m^2]
-  Scalar j_wheel;            ///< J_w + N^2 J_m [kg m^2]
-  Scalar j_caster;           ///< J_c [kg m^2]
-  Scalar c_w, c_s;           ///< viscous friction [N m s/rad]
+  Scalar r, l, a, p, d, rc; ///< geometry [m]
+  Scalar half_r;            ///< r/2 [m]: u per unit of (thetadot_r + thetadot_l) (eq. 15)
+  Scalar r_over_l;          ///< r/l [-]: omega per unit of (thetadot_r - thetadot_l) (eq. 15)
+  Scalar mass;              ///< m [kg], total
+  Scalar m_w_omega0;        ///< m_c a + (m_f + m_cw) p [kg m]: constant part of M_{w,omega}
+  Scalar m_omega_omega0;    ///< constant part of M_{omega,omega} [kg m^2]
+  Scalar m_sigma_sigma; ///< I_f + I_cd + m_cw d^2 [kg m^2]: M_{sigma,sigma}, constant part of M_{omega,sigma}
+  Scalar k;             ///< m_cw d [kg m]: amplitude of the sigma-dependent entries
+  Scalar kp;            ///< m_cw d p [kg m^2]
+  Scalar j_wheel;       ///< J_w + N^2 J_m [kg m^2]
+  Scalar j_caster;      ///< J_c [kg m^2]
+  Scalar c_w, c_s;      ///< viscous friction [N m s/rad]
 
   ModelTpl() : ModelTpl(ParamsTpl<Scalar>{}) {}
   explicit ModelTpl(const ParamsTpl<Scalar> &prm) : params(prm) {
@@ -205,10 +210,9 @@ struct ModelTpl {
     r_over_l = r / l;
     mass = prm.total_mass();
     m_w_omega0 = in.chassis_mass * a + (in.fork_mass + in.caster_wheel_mass) * p;
-    m_omega_omega0 = in.chassis_yaw_inertia + in.chassis_mass * a * a +
-                     in.wheel_mass * l * l / Scalar(2) + Scalar(2) * in.wheel_yaw_inertia +
-                     in.fork_mass * p * p + in.fork_yaw_inertia + in.caster_wheel_yaw_inertia +
-                     in.caster_wheel_mass * (p * p + d * d);
+    m_omega_omega0 = in.chassis_yaw_inertia + in.chassis_mass * a * a + in.wheel_mass * l * l / Scalar(2) +
+                     Scalar(2) * in.wheel_yaw_inertia + in.fork_mass * p * p + in.fork_yaw_inertia +
+                     in.caster_wheel_yaw_inertia + in.caster_wheel_mass * (p * p + d * d);
     m_sigma_sigma = in.fork_yaw_inertia + in.caster_wheel_yaw_inertia + in.caster_wheel_mass * d * d;
     k = in.caster_wheel_mass * d;
     kp = k * p;

@@ -35,8 +35,10 @@ public:
     int lo = -1, hi = count_; // invariant: t_lo <= t < t_hi
     while (hi - lo > 1) {
       const int mid = (lo + hi) / 2;
-      if (points_[mid].t <= t) lo = mid;
-      else hi = mid;
+      if (points_[mid].t <= t)
+        lo = mid;
+      else
+        hi = mid;
     }
     return lo;
   }

@@ -13,3 +13,5 @@
 #include "ricimaf/loads.hpp"
 #include "ricimaf/profile.hpp"
 #include "ricimaf/trajectory.hpp"
+#include "ricimaf/rk.hpp"
+#include "ricimaf/motion.hpp"

@@ -10,16 +10,16 @@ namespace ricimaf {
 /// Everything a trajectory row reports (INTERFACE.md "Trajectory CSV" and "Load columns").
 template <typename Scalar>
 struct TrajectoryRowTpl {
-  Scalar t = Scalar(0);                            ///< [s]
-  Vector7<Scalar> q = Vector7<Scalar>::Zero();     ///< coordinates [m, rad]
-  Vector7<Scalar> qdot = Vector7<Scalar>::Zero();  ///< their rates [m/s, rad/s]
-  Scalar u = Scalar(0);                            ///< forward speed [m/s] (column `v`)
-  Scalar omega = Scalar(0);                        ///< yaw rate [rad/s]
-  Vector2<Scalar> tau = Vector2<Scalar>::Zero();   ///< wheel torques [N m]
-  Vector5<Scalar> lambda = Vector5<Scalar>::Zero();///< floor forces [N]
-  Scalar kinetic_energy = Scalar(0);               ///< T [J]
-  Scalar constraint_residual = Scalar(0);          ///< |A(q) qdot| [m/s]
-  ContactLoadsTpl<Scalar> loads;                   ///< normal loads [N] and grips [-]
+  Scalar t = Scalar(0);                             ///< [s]
+  Vector7<Scalar> q = Vector7<Scalar>::Zero();      ///< coordinates [m, rad]
+  Vector7<Scalar> qdot = Vector7<Scalar>::Zero();   ///< their rates [m/s, rad/s]
+  Scalar u = Scalar(0);                             ///< forward speed [m/s] (column `v`)
+  Scalar omega = Scalar(0);                         ///< yaw rate [rad/s]
+  Vector2<Scalar> tau = Vector2<Scalar>::Zero();    ///< wheel torques [N m]
+  Vector5<Scalar> lambda = Vector5<Scalar>::Zero(); ///< floor forces [N]
+  Scalar kinetic_energy = Scalar(0);                ///< T [J]
+  Scalar constraint_residual = Scalar(0);           ///< |A(q) qdot| [m/s]
+  ContactLoadsTpl<Scalar> loads;                    ///< normal loads [N] and grips [-]
 };
 using TrajectoryRow = TrajectoryRowTpl<double>;
 

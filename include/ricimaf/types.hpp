@@ -25,17 +25,29 @@ enum Constraint : int {
   CASTER_LATERAL = 4, ///< caster lateral, lambda_caster_lat
 };
 
-template <typename S> using Vector2 = Eigen::Matrix<S, 2, 1>;
-template <typename S> using Vector3 = Eigen::Matrix<S, 3, 1>;
-template <typename S> using Vector5 = Eigen::Matrix<S, 5, 1>;
-template <typename S> using Vector7 = Eigen::Matrix<S, 7, 1>;
-template <typename S> using Matrix2 = Eigen::Matrix<S, 2, 2>;
-template <typename S> using Matrix3x2 = Eigen::Matrix<S, 3, 2>;
-template <typename S> using Matrix2x3 = Eigen::Matrix<S, 2, 3>;
-template <typename S> using Matrix5x7 = Eigen::Matrix<S, 5, 7>;
-template <typename S> using Matrix7 = Eigen::Matrix<S, 7, 7>;
-template <typename S> using Matrix7x2 = Eigen::Matrix<S, 7, 2>;
-template <typename S> using Matrix7x5 = Eigen::Matrix<S, 7, 5>;
-template <typename S> using Matrix5 = Eigen::Matrix<S, 5, 5>;
+template <typename S>
+using Vector2 = Eigen::Matrix<S, 2, 1>;
+template <typename S>
+using Vector3 = Eigen::Matrix<S, 3, 1>;
+template <typename S>
+using Vector5 = Eigen::Matrix<S, 5, 1>;
+template <typename S>
+using Vector7 = Eigen::Matrix<S, 7, 1>;
+template <typename S>
+using Matrix2 = Eigen::Matrix<S, 2, 2>;
+template <typename S>
+using Matrix3x2 = Eigen::Matrix<S, 3, 2>;
+template <typename S>
+using Matrix2x3 = Eigen::Matrix<S, 2, 3>;
+template <typename S>
+using Matrix5x7 = Eigen::Matrix<S, 5, 7>;
+template <typename S>
+using Matrix7 = Eigen::Matrix<S, 7, 7>;
+template <typename S>
+using Matrix7x2 = Eigen::Matrix<S, 7, 2>;
+template <typename S>
+using Matrix7x5 = Eigen::Matrix<S, 7, 5>;
+template <typename S>
+using Matrix5 = Eigen::Matrix<S, 5, 5>;
 
 } // namespace ricimaf

@@ -1,0 +1,123 @@
+/// \file motion.hpp
+/// \brief Integration along a commanded motion and along the reduced forward dynamics with the
+///        core's Dormand-Prince integrator (rk.hpp): no heap, no exceptions.
+///
+/// - MotionIntegratorTpl: q(t) from qdot = S(q) eta(t) for a piecewise-linear wheel-rate profile
+///   eta(t) (MODEL.md section 11). The caller computes tau and lambda at its output times with
+///   inverse_dynamics(model, q, profile.value(t), profile.slope(t)).
+/// - ReducedSimulatorTpl: the 9-state ODE (q, eta) of the reduced dynamics (MODEL.md section 7)
+///   under a piecewise-linear torque profile; the constraints hold by construction.
+///
+/// Both stop at every breakpoint of their profile and restart the step history there (the
+/// right-hand side has a kink in time), so no step straddles a breakpoint.
+#pragma once
+
+#include "ricimaf/dynamics.hpp"
+#include "ricimaf/profile.hpp"
+#include "ricimaf/rk.hpp"
+
+namespace ricimaf {
+
+namespace detail {
+/// Advances (t, x) to t_target through the breakpoints of `profile`, resetting `rk` at each.
+template <typename Scalar, typename Rk, typename F, typename State>
+RkStatus advance_through_breakpoints(Rk &rk, F &&f, const PiecewiseLinearTpl<Scalar> &profile, Scalar &t,
+                                     State &x, Scalar t_target) {
+  while (t < t_target) {
+    const Scalar tb = profile.next_breakpoint_after(t, t_target);
+    const Scalar stop = tb < t_target ? tb : t_target;
+    const RkStatus s = rk.integrate(f, t, x, stop);
+    if (s != RkStatus::Ok) return s;
+    if (stop == tb) rk.reset();
+  }
+  return RkStatus::Ok;
+}
+} // namespace detail
+
+/// q(t) along a commanded wheel-rate motion (MODEL.md section 11).
+template <typename Scalar>
+class MotionIntegratorTpl {
+public:
+  /// \param profile wheel rates (dtheta_r, dtheta_l) [rad/s] against t [s]; must outlive this object.
+  /// \param q0 coordinates at t0 [m, rad].
+  MotionIntegratorTpl(const ModelTpl<Scalar> &model, const PiecewiseLinearTpl<Scalar> &profile,
+                      const Vector7<Scalar> &q0, Scalar t0, const RkOptionsTpl<Scalar> &opt = {})
+      : model_(&model), profile_(&profile), rk_(opt), t_(t0), q_(q0) {}
+
+  /// Integrates to t >= time(). False when the integrator stops early (status() says why;
+  /// time() and q() hold the last accepted step).
+  bool advance_to(Scalar t) {
+    auto f = [this](Scalar tt, const Vector7<Scalar> &q, Vector7<Scalar> &qd) {
+      qd = coordinate_rates(*model_, q, profile_->value(tt));
+    };
+    status_ = detail::advance_through_breakpoints(rk_, f, *profile_, t_, q_, t);
+    return status_ == RkStatus::Ok;
+  }
+
+  Scalar time() const { return t_; }
+  const Vector7<Scalar> &q() const { return q_; }
+  /// Wheel rates eta(t) [rad/s] at time().
+  Vector2<Scalar> eta() const { return profile_->value(t_); }
+  /// qdot = S(q) eta at time().
+  Vector7<Scalar> qdot() const { return coordinate_rates(*model_, q_, eta()); }
+  RkStatus status() const { return status_; }
+  const RkStats &stats() const { return rk_.stats(); }
+
+private:
+  const ModelTpl<Scalar> *model_;
+  const PiecewiseLinearTpl<Scalar> *profile_;
+  DormandPrince<Scalar, 7> rk_;
+  Scalar t_;
+  Vector7<Scalar> q_;
+  RkStatus status_ = RkStatus::Ok;
+};
+using MotionIntegrator = MotionIntegratorTpl<double>;
+
+/// The reduced forward dynamics (MODEL.md section 7) under a torque profile, as the 9-state ODE
+/// x = (q, eta): qdot = S(q) eta, etadot = reduced_dynamics(sigma, eta, tau(t)).
+template <typename Scalar>
+class ReducedSimulatorTpl {
+public:
+  using State = Eigen::Matrix<Scalar, 9, 1>;
+
+  /// \param torque (tau_r, tau_l) [N m] against t [s]; must outlive this object.
+  /// \param eta0 initial wheel rates [rad/s].
+  ReducedSimulatorTpl(const ModelTpl<Scalar> &model, const PiecewiseLinearTpl<Scalar> &torque,
+                      const Vector7<Scalar> &q0, const Vector2<Scalar> &eta0, Scalar t0,
+                      const RkOptionsTpl<Scalar> &opt = {})
+      : model_(&model), torque_(&torque), rk_(opt), t_(t0) {
+    x_ << q0, eta0;
+  }
+
+  bool advance_to(Scalar t) {
+    auto f = [this](Scalar tt, const State &x, State &xd) {
+      const Vector2<Scalar> eta = x.template tail<2>();
+      xd.template head<7>() = coordinate_rates(*model_, x.template head<7>(), eta);
+      xd.template tail<2>() = reduced_dynamics(*model_, Scalar(x[SIGMA]), eta, torque_->value(tt));
+    };
+    status_ = detail::advance_through_breakpoints(rk_, f, *torque_, t_, x_, t);
+    return status_ == RkStatus::Ok;
+  }
+
+  Scalar time() const { return t_; }
+  Vector7<Scalar> q() const { return x_.template head<7>(); }
+  Vector2<Scalar> eta() const { return x_.template tail<2>(); }
+  const State &state() const { return x_; }
+  Vector7<Scalar> qdot() const { return coordinate_rates(*model_, q(), eta()); }
+  Vector2<Scalar> torque() const { return torque_->value(t_); }
+  /// etadot [rad/s^2] at time().
+  Vector2<Scalar> etadot() const { return reduced_dynamics(*model_, Scalar(x_[SIGMA]), eta(), torque()); }
+  RkStatus status() const { return status_; }
+  const RkStats &stats() const { return rk_.stats(); }
+
+private:
+  const ModelTpl<Scalar> *model_;
+  const PiecewiseLinearTpl<Scalar> *torque_;
+  DormandPrince<Scalar, 9> rk_;
+  Scalar t_;
+  State x_;
+  RkStatus status_ = RkStatus::Ok;
+};
+using ReducedSimulator = ReducedSimulatorTpl<double>;
+
+} // namespace ricimaf
