@@ -15,3 +15,8 @@ endfunction()
 ricimaf_add_test(test_kinematics test_kinematics.cpp)
 ricimaf_add_test(test_constraints test_constraints.cpp)
 ricimaf_add_test(test_dynamics test_dynamics.cpp)
+
+# --- YAML loaders and CSV (ricimaf::io) -----------------------------------------------------
+if(TARGET ricimaf::io)
+  ricimaf_add_test(test_io test_io.cpp LIBS ricimaf::io)
+endif()

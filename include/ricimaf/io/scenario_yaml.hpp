@@ -1,0 +1,269 @@
+/// \file scenario_yaml.hpp
+/// \brief Scenario files (torques in, for `simulate`) and motion files (wheel rates in, for
+///        `inverse`), INTERFACE.md, and the output times both share. Part of `ricimaf::io`.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "ricimaf/io/yaml_number.hpp"
+#include "ricimaf/profile.hpp"
+#include "ricimaf/types.hpp"
+
+namespace ricimaf {
+namespace io {
+
+/// A `simulate` input: initial state and a piecewise-linear torque profile.
+struct Scenario {
+  double duration = 0.0;    ///< [s], > 0
+  double output_step = 0.0; ///< [s], > 0
+  /// q(0) = (x, y, psi, theta_r, theta_l, sigma, theta_c) [m, m, rad, rad, rad, rad, rad].
+  Vector7<double> q0 = Vector7<double>::Zero();
+  /// (dtheta_r, dtheta_l)(0) [rad/s]; the other rates follow from the constraints.
+  Vector2<double> eta0 = Vector2<double>::Zero();
+  /// Breakpoints (t [s], tau_r [N m], tau_l [N m]), at least one, strictly increasing t.
+  std::vector<Breakpoint> torque;
+
+  /// The torque profile, a view on `torque` (valid while this Scenario lives and is unchanged).
+  PiecewiseLinear torque_profile() const { return PiecewiseLinear(torque.data(), int(torque.size())); }
+};
+
+/// An `inverse` input: initial configuration and a piecewise-linear wheel-rate profile.
+struct Motion {
+  double duration = 0.0;    ///< [s], > 0
+  double output_step = 0.0; ///< [s], > 0
+  /// q(0) [m, rad], as in Scenario; the initial wheel rates are the profile's value at t = 0.
+  Vector7<double> q0 = Vector7<double>::Zero();
+  /// Breakpoints (t [s], dtheta_r [rad/s], dtheta_l [rad/s]), at least one, strictly increasing t.
+  std::vector<Breakpoint> wheel_rates;
+
+  /// The wheel-rate profile, a view on `wheel_rates`.
+  PiecewiseLinear wheel_rate_profile() const {
+    return PiecewiseLinear(wheel_rates.data(), int(wheel_rates.size()));
+  }
+};
+
+/// The output times of INTERFACE.md: t_k = k * step for k = 0, 1, ... while t_k <= duration, plus
+/// a last row at t = duration when duration is not a multiple of step.
+///
+/// "Multiple" is decided with a relative tolerance of 1e-9 of the step: duration / step is computed
+/// in floating point, so 6.0 / 0.01 or 0.3 / 0.1 come out a few ulps away from the integer they
+/// stand for (0.1 has no exact binary form). Without the tolerance such a scenario would get either
+/// a last row at 5.99999... plus a near-duplicate at 6, or miss its final row. When it is a
+/// multiple, the last row is placed at exactly t = duration.
+///
+/// When the step is 1/m for an integer m (0.01, 0.02, 0.5), t_k is computed as k / m, which is the
+/// double nearest to the decimal time, so t prints as 0.57, not 0.5700000000000001 (57 * 0.01), and
+/// a row meant to sit on a breakpoint (a decimal in the file) is exactly on it.
+class OutputTimes {
+public:
+  /// \param duration [s], > 0; \param step [s], > 0 (the loaders check both).
+  OutputTimes(double duration, double step) : duration_(duration), step_(step) {
+    const double ratio = duration / step;
+    const double nearest = std::round(ratio);
+    if (std::abs(duration - nearest * step) <= kRelTol * step) {
+      regular_ = std::size_t(nearest) + 1; // k = 0 .. nearest; the last is t = duration
+      extra_ = false;
+    } else {
+      regular_ = std::size_t(std::floor(ratio)) + 1;
+      extra_ = true;
+    }
+    const double inv = 1.0 / step;
+    const double m = std::round(inv);
+    per_second_ = (m >= 1.0 && std::abs(inv - m) <= kRelTol * inv) ? m : 0.0;
+  }
+
+  /// Number of rows.
+  std::size_t count() const { return regular_ + (extra_ ? 1 : 0); }
+
+  /// The time of row k [s], 0 <= k < count().
+  double time(std::size_t k) const {
+    if (k + 1 == count()) return duration_;
+    return per_second_ > 0.0 ? double(k) / per_second_ : double(k) * step_;
+  }
+
+  /// Relative tolerance (of the step) for "duration is a multiple of the step".
+  static constexpr double kRelTol = 1e-9;
+
+private:
+  double duration_, step_;
+  std::size_t regular_ = 1;
+  bool extra_ = false;
+  double per_second_ = 0.0;
+};
+
+/// Upper bound on the number of output rows a file may ask for (a typo such as output_step 1e-9
+/// would otherwise ask for an unbounded amount of output).
+constexpr double kMaxOutputRows = 1e9;
+
+namespace detail {
+
+/// The parts common to scenario and motion files.
+struct TimedInput {
+  double duration = 0.0, output_step = 0.0;
+  Vector7<double> q0 = Vector7<double>::Zero();
+  Vector2<double> eta0 = Vector2<double>::Zero();
+  std::vector<Breakpoint> profile;
+};
+
+/// Reads a breakpoint list: a non-empty sequence of [t, right, left], strictly increasing t.
+inline std::vector<Breakpoint> read_breakpoints(const YAML::Node &node, const std::string &source,
+                                                const std::string &key, const char *right, const char *left) {
+  const std::string form = std::string("[t, ") + right + ", " + left + "]";
+  const std::string at = where(source, node);
+  if (!node.IsDefined() || node.IsNull())
+    throw InputError(at + ": " + key + " has no breakpoints; expected a list of at least one " + form);
+  if (!node.IsSequence())
+    throw InputError(at + ": " + key + " = " + show(node) + " is " + kind(node) +
+                     "; expected a list of breakpoints " + form);
+  if (node.size() == 0)
+    throw InputError(at + ": " + key + " is empty; expected at least one breakpoint " + form);
+  std::vector<Breakpoint> out;
+  const char *names[3] = {"t", right, left};
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node bp = node[i];
+    const std::string bkey = key + "[" + std::to_string(i) + "]";
+    if (!bp.IsSequence() || bp.size() != 3)
+      throw InputError(where(source, bp) + ": " + bkey + " = " + show(bp) +
+                       " is not a breakpoint; expected a list of 3 numbers " + form +
+                       (bp.IsSequence() ? " (it has " + std::to_string(bp.size()) + ")" : std::string()));
+    double v[3];
+    for (std::size_t j = 0; j < 3; ++j)
+      v[j] = read_finite(bp[j], source, bkey + " " + names[j], "a finite number");
+    if (!out.empty() && !(v[0] > out.back().t))
+      throw InputError(where(source, bp[0]) + ": " + bkey + " t = " + show(bp[0]) + " is not after " + key +
+                       "[" + std::to_string(i - 1) + "] t = " + show(node[i - 1][0]) +
+                       "; breakpoint times must be strictly increasing");
+    out.push_back({v[0], v[1], v[2]});
+  }
+  return out;
+}
+
+/// Reads a scenario (`motion` false) or a motion (`motion` true) file.
+inline TimedInput parse_timed(const std::string &text, const std::string &source, bool motion) {
+  const char *what = motion ? "motion file" : "scenario file";
+  const char *profile_key = motion ? "wheel_rates" : "torque";
+  const char *other_key = motion ? "torque" : "wheel_rates";
+  const char *right = motion ? "dtheta_r" : "tau_r";
+  const char *left = motion ? "dtheta_l" : "tau_l";
+  const std::string keys = std::string("duration, output_step, initial, ") + profile_key;
+  static const char *const coord_names[7] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
+  const std::string initial_keys = motion ? "x, y, psi, theta_r, theta_l, sigma, theta_c"
+                                          : "x, y, psi, theta_r, theta_l, sigma, theta_c, dtheta_r, dtheta_l";
+
+  const YAML::Node root = load_document(text, source);
+  if (!root.IsDefined() || root.IsNull())
+    throw InputError(source + ": the " + what + " is empty; expected the keys " + keys);
+  if (!root.IsMap())
+    throw InputError(where(source, root) + ": a " + what + " is a mapping of the keys " + keys + ", not " +
+                     kind(root));
+  TimedInput in;
+  KeySet seen;
+  for (const auto &entry : root) {
+    const std::string key = key_text(entry.first, source);
+    const std::string at = where(source, entry.first);
+    const YAML::Node &value = entry.second;
+    if (key == "duration" || key == "output_step") {
+      seen.add(key, key, at);
+      const double v = read_finite(value, source, key, "a finite number > 0 (seconds)");
+      if (!(v > 0.0))
+        throw InputError(where(source, value) + ": " + key + " = " + show(value) +
+                         " is out of range; allowed: a finite number > 0 (seconds)");
+      (key == "duration" ? in.duration : in.output_step) = v;
+    } else if (key == profile_key) {
+      seen.add(key, key, at);
+      in.profile = read_breakpoints(value, source, key, right, left);
+    } else if (key == "initial") {
+      seen.add(key, key, at);
+      if (value.IsNull()) continue; // "initial:" with nothing: all zero
+      if (!value.IsMap())
+        throw InputError(where(source, value) + ": initial = " + show(value) + " is " + kind(value) +
+                         "; expected a mapping of the keys " + initial_keys);
+      KeySet seen_initial;
+      for (const auto &init : value) {
+        const std::string name = key_text(init.first, source);
+        const std::string iat = where(source, init.first);
+        const std::string full = "initial." + name;
+        int index = -1;
+        for (int c = 0; c < 7; ++c)
+          if (name == coord_names[c]) index = c;
+        const bool rate = name == "dtheta_r" || name == "dtheta_l";
+        if (rate && motion)
+          throw InputError(iat + ": " + full +
+                           " is not allowed in a motion file: the wheel_rates profile gives the wheel "
+                           "rates (at t = 0 they are its first value); remove it");
+        if (index < 0 && !rate)
+          throw InputError(iat + ": unknown key " + full + "; the keys of initial are " + initial_keys);
+        seen_initial.add(name, full, iat);
+        const double v = read_finite(init.second, source, full, "a finite number");
+        if (index >= 0)
+          in.q0[index] = v;
+        else
+          in.eta0[name == "dtheta_r" ? 0 : 1] = v;
+      }
+    } else if (key == other_key) {
+      throw InputError(at + ": unknown key " + key + " in a " + what + " (" + key + " belongs in a " +
+                       (motion ? "scenario file, for `simulate`" : "motion file, for `inverse`") +
+                       "); the keys are " + keys);
+    } else {
+      throw InputError(at + ": unknown key " + key + "; the keys of a " + what + " are " + keys);
+    }
+  }
+  std::string missing;
+  for (const char *k : {"duration", "output_step", profile_key})
+    if (!seen.has(k)) missing += (missing.empty() ? "" : ", ") + std::string(k);
+  if (!missing.empty())
+    throw InputError(source + ": missing required key(s): " + missing +
+                     " (duration and output_step: " + "a finite number > 0 in seconds; " + profile_key +
+                     ": a list of at least one [t, " + right + ", " + left + "])");
+  if (in.duration / in.output_step > kMaxOutputRows)
+    throw InputError(source + ": duration / output_step = " + std::to_string(in.duration / in.output_step) +
+                     " rows is more than the allowed 1e9; use a larger output_step");
+  return in;
+}
+
+} // namespace detail
+
+/// Parses a scenario file's text (INTERFACE.md "Scenario file").
+/// \throws InputError on malformed YAML, an unknown key, a key given twice, a value of the wrong type,
+///         a non-finite number, a non-positive duration or output_step, a missing duration,
+///         output_step or torque, an empty torque list, a breakpoint that is not a list of 3 numbers,
+///         or breakpoint times that are not strictly increasing. Messages name file:line:col and key.
+inline Scenario parse_scenario(const std::string &yaml_text, const std::string &source_name) {
+  detail::TimedInput in = detail::parse_timed(yaml_text, source_name, false);
+  Scenario s;
+  s.duration = in.duration;
+  s.output_step = in.output_step;
+  s.q0 = in.q0;
+  s.eta0 = in.eta0;
+  s.torque = std::move(in.profile);
+  return s;
+}
+
+/// Loads a scenario file (see parse_scenario()); \throws InputError also when it cannot be read.
+inline Scenario load_scenario_file(const std::string &path) {
+  return parse_scenario(detail::read_text_file(path, "scenario file"), path);
+}
+
+/// Parses a motion file's text (INTERFACE.md "Motion file"); the same checks as parse_scenario()
+/// with wheel_rates for torque, and initial.dtheta_r / initial.dtheta_l are rejected (the profile
+/// gives the wheel rates).
+inline Motion parse_motion(const std::string &yaml_text, const std::string &source_name) {
+  detail::TimedInput in = detail::parse_timed(yaml_text, source_name, true);
+  Motion m;
+  m.duration = in.duration;
+  m.output_step = in.output_step;
+  m.q0 = in.q0;
+  m.wheel_rates = std::move(in.profile);
+  return m;
+}
+
+/// Loads a motion file (see parse_motion()); \throws InputError also when it cannot be read.
+inline Motion load_motion_file(const std::string &path) {
+  return parse_motion(detail::read_text_file(path, "motion file"), path);
+}
+
+} // namespace io
+} // namespace ricimaf

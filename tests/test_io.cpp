@@ -1,0 +1,573 @@
+// Tests of ricimaf::io: parameter, scenario and motion files, output times and the CSV format.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ricimaf/io/csv.hpp"
+#include "ricimaf/io/params_yaml.hpp"
+#include "ricimaf/io/scenario_yaml.hpp"
+
+using namespace ricimaf;
+using namespace ricimaf::io;
+
+namespace {
+
+// Every geometry and inertia key with the MODEL.md value, and nothing else.
+const std::string kRequired = R"(geometry:
+  wheel_radius: 0.04
+  track_width: 0.20
+  com_offset: 0.02
+  caster_pivot_offset: 0.10
+  caster_trail: 0.02
+  caster_wheel_radius: 0.0125
+  com_height: 0.05
+inertia:
+  chassis_mass: 1.5
+  chassis_yaw_inertia: 0.012
+  wheel_mass: 0.06
+  wheel_spin_inertia: 4.8e-5
+  wheel_yaw_inertia: 2.5e-5
+  fork_mass: 0.01
+  fork_yaw_inertia: 1.0e-6
+  caster_wheel_mass: 0.015
+  caster_wheel_spin_inertia: 1.17e-6
+  caster_wheel_yaw_inertia: 5.9e-7
+)";
+
+// kRequired with the line "  <name>: ..." of `key` ("section.name") replaced by `line`.
+std::string with_line(const std::string &key, const std::string &line) {
+  const std::string name = key.substr(key.find('.') + 1);
+  std::istringstream in(kRequired);
+  std::string out, l;
+  bool replaced = false;
+  while (std::getline(in, l)) {
+    if (l.rfind("  " + name + ":", 0) == 0) {
+      out += line + "\n";
+      replaced = true;
+    } else {
+      out += l + "\n";
+    }
+  }
+  REQUIRE(replaced);
+  return out;
+}
+
+// The message of the InputError `f` throws (fails the test when nothing is thrown).
+template <typename F>
+std::string error_of(F &&f) {
+  try {
+    f();
+  } catch (const InputError &e) {
+    return e.what();
+  }
+  FAIL("no InputError thrown");
+  return {};
+}
+
+bool contains(const std::string &s, const std::string &part) {
+  return s.find(part) != std::string::npos;
+}
+
+std::string params_error(const std::string &text) {
+  return error_of([&] { parse_params(text, "robot.yaml"); });
+}
+
+void check_model_values(const Params &p) {
+  CHECK(p.geometry.wheel_radius == 0.04);
+  CHECK(p.geometry.track_width == 0.20);
+  CHECK(p.geometry.com_offset == 0.02);
+  CHECK(p.geometry.caster_pivot_offset == 0.10);
+  CHECK(p.geometry.caster_trail == 0.02);
+  CHECK(p.geometry.caster_wheel_radius == 0.0125);
+  CHECK(p.geometry.com_height == 0.05);
+  CHECK(p.inertia.chassis_mass == 1.5);
+  CHECK(p.inertia.chassis_yaw_inertia == 0.012);
+  CHECK(p.inertia.wheel_mass == 0.06);
+  CHECK(p.inertia.wheel_spin_inertia == 4.8e-5);
+  CHECK(p.inertia.wheel_yaw_inertia == 2.5e-5);
+  CHECK(p.inertia.fork_mass == 0.01);
+  CHECK(p.inertia.fork_yaw_inertia == 1.0e-6);
+  CHECK(p.inertia.caster_wheel_mass == 0.015);
+  CHECK(p.inertia.caster_wheel_spin_inertia == 1.17e-6);
+  CHECK(p.inertia.caster_wheel_yaw_inertia == 5.9e-7);
+}
+
+void check_full_model_values(const Params &p) {
+  check_model_values(p);
+  CHECK(p.motor.rotor_inertia == 5.4e-6);
+  CHECK(p.motor.gear_ratio == 1.0);
+  CHECK(p.friction.axle_viscous == 0.0);
+  CHECK(p.friction.swivel_viscous == 0.0);
+  CHECK(p.friction.ground_mu == 0.8);
+}
+
+bool file_exists(const std::string &path) {
+  return std::ifstream(path).good();
+}
+
+} // namespace
+
+TEST_CASE("a parameter file with only the required keys takes the neutral optional values") {
+  const Params p = parse_params(kRequired, "robot.yaml");
+  check_model_values(p);
+  CHECK(p.motor.rotor_inertia == 0.0); // neutral, not the RICIMAF 5.4e-6 of Params{}
+  CHECK(p.motor.gear_ratio == 1.0);
+  CHECK(p.friction.axle_viscous == 0.0);
+  CHECK(p.friction.swivel_viscous == 0.0);
+  CHECK(p.friction.ground_mu == 0.8);
+  CHECK(Params{}.motor.rotor_inertia != p.motor.rotor_inertia);
+}
+
+TEST_CASE("optional keys are read when given; empty optional sections are allowed") {
+  const Params p = parse_params(kRequired + "motor:\n  gear_ratio: 19.2\n  rotor_inertia: 3e-06\n"
+                                            "friction:\n  ground_mu: 0.5\n  axle_viscous: 1e-4\n",
+                                "robot.yaml");
+  CHECK(p.motor.gear_ratio == 19.2);
+  CHECK(p.motor.rotor_inertia == 3e-6);
+  CHECK(p.friction.ground_mu == 0.5);
+  CHECK(p.friction.axle_viscous == 1e-4);
+  CHECK(p.friction.swivel_viscous == 0.0);
+  const Params q = parse_params(kRequired + "motor:\nfriction:\n", "robot.yaml");
+  CHECK(q.motor.rotor_inertia == 0.0);
+}
+
+TEST_CASE("data/params.yaml holds the MODEL.md values") {
+  check_full_model_values(load_params_file(std::string(RICIMAF_SOURCE_DIR) + "/data/params.yaml"));
+}
+
+TEST_CASE("the reference cases' parameter file loads with the MODEL.md values") {
+  std::string path = std::string(RICIMAF_SOURCE_DIR) + "/tests/reference/params_default.yaml";
+  if (!file_exists(path)) path = "/work/shared/reference/params_default.yaml";
+  if (!file_exists(path)) {
+    WARN("no params_default.yaml found; skipped");
+    return;
+  }
+  check_full_model_values(load_params_file(path));
+}
+
+TEST_CASE("numbers in any YAML notation") {
+  const std::vector<std::pair<std::string, double>> forms = {
+      {"3e-06", 3e-6}, {"3.0e-06", 3e-6}, {"0.000003", 3e-6}, {"3E-6", 3e-6}, {"+3e-6", 3e-6},   {".5", 0.5},
+      {"1", 1.0},      {"2.", 2.0},       {"1e2", 100.0},     {"0x10", 16.0}, {"!!float 7", 7.0}};
+  for (const auto &f : forms) {
+    INFO(f.first);
+    const Params p = parse_params(with_line("inertia.wheel_spin_inertia", "  wheel_spin_inertia: " + f.first),
+                                  "robot.yaml");
+    CHECK(p.inertia.wheel_spin_inertia == f.second);
+  }
+  // Offsets may be negative (a rear caster).
+  const Params rear =
+      parse_params(with_line("geometry.caster_pivot_offset", "  caster_pivot_offset: -0.1"), "robot.yaml");
+  CHECK(rear.geometry.caster_pivot_offset == -0.1);
+}
+
+TEST_CASE("a missing required key is named with its range") {
+  for (const std::string key : {"geometry.wheel_radius", "geometry.com_height", "inertia.chassis_mass",
+                                "inertia.caster_wheel_yaw_inertia"}) {
+    INFO(key);
+    const std::string msg = params_error(with_line(key, "  # removed"));
+    CHECK(contains(msg, "robot.yaml"));
+    CHECK(contains(msg, "missing"));
+    CHECK(contains(msg, key));
+    CHECK(contains(msg, "a finite number"));
+  }
+  const std::string msg = params_error("motor:\n  gear_ratio: 2\n");
+  CHECK(contains(msg, "geometry.wheel_radius (a finite number > 0)"));
+  CHECK(contains(msg, "inertia.wheel_mass (a finite number >= 0)"));
+}
+
+TEST_CASE("unknown keys and sections are rejected, naming the known ones") {
+  std::string msg = params_error(kRequired + "motor:\n  gear_ration: 2\n");
+  CHECK(contains(msg, "unknown key motor.gear_ration"));
+  CHECK(contains(msg, "rotor_inertia, gear_ratio"));
+  CHECK(contains(msg, "robot.yaml:21:3"));
+  msg = params_error(kRequired + "battery:\n  voltage: 12\n");
+  CHECK(contains(msg, "unknown section 'battery'"));
+  CHECK(contains(msg, "geometry, inertia, motor, friction"));
+  msg = params_error(kRequired + "motor:\n  gear_ratio: 2\n  gear_ratio: 3\n");
+  CHECK(contains(msg, "motor.gear_ratio is given twice"));
+}
+
+TEST_CASE("values of the wrong type are rejected") {
+  const std::string key = "geometry.wheel_radius";
+  struct Case {
+    std::string line, expect;
+  };
+  const std::vector<Case> cases = {
+      {"  wheel_radius: \"0.04\"", "is a quoted string"}, {"  wheel_radius: four", "is not a number"},
+      {"  wheel_radius: [0.04, 0.05]", "is a sequence"},  {"  wheel_radius: {a: 1}", "is a mapping"},
+      {"  wheel_radius: true", "is not a number"},        {"  wheel_radius:", "has no value"},
+      {"  wheel_radius: 0.04m", "is not a number"},       {"  wheel_radius: inf", "is not a number"}};
+  for (const Case &c : cases) {
+    INFO(c.line);
+    const std::string msg = params_error(with_line(key, c.line));
+    CHECK(contains(msg, key));
+    CHECK(contains(msg, c.expect));
+    CHECK(contains(msg, "a finite number > 0"));
+  }
+  CHECK(contains(params_error("geometry: 3\n"), "section geometry = 3 is a scalar"));
+  CHECK(contains(params_error("- 1\n- 2\n"), "not a sequence"));
+  CHECK(contains(params_error(""), "empty"));
+}
+
+TEST_CASE("non-finite values are rejected") {
+  for (const std::string v : {".nan", ".NaN", ".inf", "-.inf", "+.Inf", "1e999"}) {
+    INFO(v);
+    const std::string msg = params_error(with_line("inertia.chassis_mass", "  chassis_mass: " + v));
+    CHECK(contains(msg, "inertia.chassis_mass = " + v + " is not finite"));
+    CHECK(contains(msg, "a finite number > 0"));
+  }
+  const std::string msg = params_error(with_line("geometry.com_offset", "  com_offset: .nan"));
+  CHECK(contains(msg, "geometry.com_offset = .nan is not finite; expected a finite number"));
+}
+
+TEST_CASE("values out of their INTERFACE.md range are rejected") {
+  struct Case {
+    std::string key, value, allowed;
+  };
+  const std::vector<Case> cases = {
+      {"geometry.wheel_radius", "0", "> 0"},          {"geometry.track_width", "-0.2", "> 0"},
+      {"geometry.caster_trail", "0.0", "> 0"},        {"geometry.caster_wheel_radius", "-1e-3", "> 0"},
+      {"geometry.com_height", "-0.01", ">= 0"},       {"inertia.chassis_mass", "0", "> 0"},
+      {"inertia.chassis_yaw_inertia", "0", "> 0"},    {"inertia.wheel_mass", "-0.06", ">= 0"},
+      {"inertia.caster_wheel_mass", "-1e-9", ">= 0"}, {"inertia.fork_yaw_inertia", "-1e-6", ">= 0"}};
+  for (const Case &c : cases) {
+    INFO(c.key);
+    const std::string name = c.key.substr(c.key.find('.') + 1);
+    const std::string msg = params_error(with_line(c.key, "  " + name + ": " + c.value));
+    CHECK(contains(msg, c.key + " = " + c.value + " is out of range"));
+    CHECK(contains(msg, "allowed: a finite number " + c.allowed));
+  }
+  CHECK(contains(params_error(kRequired + "motor:\n  gear_ratio: 0\n"),
+                 "motor.gear_ratio = 0 is out of range; allowed: a finite number > 0"));
+  CHECK(contains(params_error(kRequired + "friction:\n  ground_mu: -0.1\n"),
+                 "friction.ground_mu = -0.1 is out of range; allowed: a finite number >= 0"));
+  CHECK(contains(params_error(kRequired + "friction:\n  swivel_viscous: -1\n"), "friction.swivel_viscous"));
+  // A massless caster, as the paper assumes, is allowed.
+  const Params p =
+      parse_params(with_line("inertia.caster_wheel_mass", "  caster_wheel_mass: 0"), "robot.yaml");
+  CHECK(p.inertia.caster_wheel_mass == 0.0);
+}
+
+TEST_CASE("malformed YAML and unreadable files") {
+  const std::string msg = params_error("geometry:\n  wheel_radius: [0.04\n");
+  CHECK(contains(msg, "robot.yaml"));
+  CHECK(contains(msg, "malformed YAML"));
+  const std::string missing = error_of([] { load_params_file("/nonexistent/robot.yaml"); });
+  CHECK(contains(missing, "cannot open parameter file '/nonexistent/robot.yaml'"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenario and motion files
+
+namespace {
+const std::string kScenario = R"(duration: 10.0
+output_step: 0.01
+initial:
+  x: 1.0
+  y: -2.0
+  psi: 0.5
+  theta_r: 3.0
+  theta_l: 4.0
+  sigma: 0.3
+  theta_c: 7.0
+  dtheta_r: 10.0
+  dtheta_l: 9e0
+torque:
+  - [0.0, 0.02, 0.02]
+  - [5.0, 0.02, -0.01]
+)";
+
+const std::string kMotion = R"(duration: 6.0
+output_step: 0.01
+initial:
+  sigma: 0.3
+wheel_rates:
+  - [0.0, 0.0, 0.0]
+  - [1.0, 10.0, 10.0]
+)";
+
+std::string scenario_error(const std::string &text) {
+  return error_of([&] { parse_scenario(text, "run.yaml"); });
+}
+std::string motion_error(const std::string &text) {
+  return error_of([&] { parse_motion(text, "move.yaml"); });
+}
+} // namespace
+
+TEST_CASE("a scenario file loads") {
+  const Scenario s = parse_scenario(kScenario, "run.yaml");
+  CHECK(s.duration == 10.0);
+  CHECK(s.output_step == 0.01);
+  CHECK(s.q0[X] == 1.0);
+  CHECK(s.q0[Y] == -2.0);
+  CHECK(s.q0[PSI] == 0.5);
+  CHECK(s.q0[THETA_R] == 3.0);
+  CHECK(s.q0[THETA_L] == 4.0);
+  CHECK(s.q0[SIGMA] == 0.3);
+  CHECK(s.q0[THETA_C] == 7.0);
+  CHECK(s.eta0[0] == 10.0);
+  CHECK(s.eta0[1] == 9.0);
+  REQUIRE(s.torque.size() == 2);
+  CHECK(s.torque[1].t == 5.0);
+  CHECK(s.torque[1].right == 0.02);
+  CHECK(s.torque[1].left == -0.01);
+  const PiecewiseLinear prof = s.torque_profile();
+  CHECK(prof.value(2.5)[1] == Approx(0.005));
+  // initial may be omitted: all zero.
+  const Scenario z = parse_scenario("duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 1, 1]\n", "run.yaml");
+  CHECK(z.q0.isZero(0.0));
+  CHECK(z.eta0.isZero(0.0));
+}
+
+TEST_CASE("a motion file loads") {
+  const Motion m = parse_motion(kMotion, "move.yaml");
+  CHECK(m.duration == 6.0);
+  CHECK(m.q0[SIGMA] == 0.3);
+  REQUIRE(m.wheel_rates.size() == 2);
+  CHECK(m.wheel_rates[1].right == 10.0);
+  CHECK(m.wheel_rate_profile().slope(0.5)[0] == Approx(10.0));
+}
+
+TEST_CASE("the reference scenario and motion files load") {
+  std::string dir = std::string(RICIMAF_SOURCE_DIR) + "/tests/reference/";
+  if (!file_exists(dir + "straight_then_turn.scenario.yaml")) dir = "/work/shared/reference/";
+  if (!file_exists(dir + "straight_then_turn.scenario.yaml")) {
+    WARN("no reference files found; skipped");
+    return;
+  }
+  const Scenario s = load_scenario_file(dir + "straight_then_turn.scenario.yaml");
+  CHECK(s.torque.size() == 5);
+  CHECK(s.q0[SIGMA] == 0.3);
+  const Scenario r = load_scenario_file(dir + "reverse_flip.scenario.yaml");
+  CHECK(r.eta0[0] == 10.0);
+  const Motion m = load_motion_file(dir + "trapezoid_turn.motion.yaml");
+  CHECK(m.wheel_rates.size() == 6);
+  CHECK(m.duration == 5.5);
+}
+
+TEST_CASE("bad scenario files are rejected with a clear message") {
+  struct Case {
+    std::string text, expect;
+  };
+  const std::string tq = "torque:\n  - [0, 1, 1]\n";
+  const std::vector<Case> cases = {
+      {"output_step: 0.1\n" + tq, "missing required key(s): duration"},
+      {"duration: 1\n" + tq, "missing required key(s): output_step"},
+      {"duration: 1\noutput_step: 0.1\n", "missing required key(s): torque"},
+      {"duration: 0\noutput_step: 0.1\n" + tq, "duration = 0 is out of range; allowed: a finite number > 0"},
+      {"duration: -1\noutput_step: 0.1\n" + tq, "duration = -1 is out of range"},
+      {"duration: 1\noutput_step: 0\n" + tq, "output_step = 0 is out of range; allowed: a finite number > 0"},
+      {"duration: .inf\noutput_step: 0.1\n" + tq, "duration = .inf is not finite"},
+      {"duration: ten\noutput_step: 0.1\n" + tq, "duration = ten is not a number"},
+      {"duration: [1]\noutput_step: 0.1\n" + tq, "duration = [1] is a sequence"},
+      {"duration: 1\noutput_step: 0.1\nspeed: 3\n" + tq, "unknown key speed"},
+      {"duration: 1\noutput_step: 0.1\ninitial:\n  z: 1\n" + tq, "unknown key initial.z"},
+      {"duration: 1\noutput_step: 0.1\ninitial:\n  sigma: .nan\n" + tq, "initial.sigma = .nan is not finite"},
+      {"duration: 1\noutput_step: 0.1\ninitial:\n  sigma: abc\n" + tq, "initial.sigma = abc is not a number"},
+      {"duration: 1\noutput_step: 0.1\ninitial: 3\n" + tq, "initial = 3 is a scalar"},
+      {"duration: 1\noutput_step: 0.1\ntorque: []\n", "torque is empty"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n", "torque has no breakpoints"},
+      {"duration: 1\noutput_step: 0.1\ntorque: 0.5\n", "torque = 0.5 is a scalar"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 1]\n", "torque[0] = [0, 1] is not a breakpoint"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 1, 1, 1]\n", "a list of 3 numbers [t, tau_r, tau_l]"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - 0\n", "torque[0] = 0 is not a breakpoint"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0, x, 1]\n", "torque[0] tau_r = x is not a number"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 1, .inf]\n", "torque[0] tau_l = .inf is not finite"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 1, 1]\n  - [0, 2, 2]\n", "strictly increasing"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [1, 1, 1]\n  - [0.5, 2, 2]\n",
+       "torque[1] t = 0.5 is not after torque[0] t = 1"},
+      {"duration: 1\noutput_step: 0.1\nwheel_rates:\n  - [0, 1, 1]\n", "belongs in a motion file"},
+      {"duration: 1\nduration: 2\noutput_step: 0.1\n" + tq, "duration is given twice"},
+      {"duration: 1e3\noutput_step: 1e-9\n" + tq, "more than the allowed"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 1, 1\n", "malformed YAML"},
+  };
+  for (const Case &c : cases) {
+    INFO(c.text);
+    const std::string msg = scenario_error(c.text);
+    CHECK(contains(msg, "run.yaml"));
+    CHECK(contains(msg, c.expect));
+  }
+  // Breakpoint times name their neighbour; tau limits are not this loader's business.
+  CHECK_NOTHROW(parse_scenario("duration: 1\noutput_step: 0.1\ntorque:\n  - [-1, 5, -5]\n", "run.yaml"));
+}
+
+TEST_CASE("bad motion files are rejected with a clear message") {
+  struct Case {
+    std::string text, expect;
+  };
+  const std::string wr = "wheel_rates:\n  - [0, 1, 1]\n";
+  const std::vector<Case> cases = {
+      {"duration: 1\noutput_step: 0.1\ninitial:\n  dtheta_r: 1\n" + wr,
+       "initial.dtheta_r is not allowed in a motion file: the wheel_rates profile gives the wheel rates"},
+      {"duration: 1\noutput_step: 0.1\ninitial:\n  dtheta_l: 1\n" + wr, "initial.dtheta_l is not allowed"},
+      {"duration: 1\noutput_step: 0.1\n", "missing required key(s): wheel_rates"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 1, 1]\n", "belongs in a scenario file"},
+      {"duration: 1\noutput_step: -0.1\n" + wr, "output_step = -0.1 is out of range"},
+      {"duration: 1\noutput_step: 0.1\nwheel_rates:\n  - [0, 1]\n", "[t, dtheta_r, dtheta_l]"},
+      {"duration: 1\noutput_step: 0.1\nwheel_rates:\n  - [0, 1, 1]\n  - [0, 1, 1]\n", "strictly increasing"},
+      {"duration: 1\noutput_step: 0.1\nwheel_rates:\n  - [0, 1, .nan]\n", "wheel_rates[0] dtheta_l = .nan"},
+      {"duration: 1\noutput_step: 0.1\nwheel_rates: []\n", "wheel_rates is empty"},
+  };
+  for (const Case &c : cases) {
+    INFO(c.text);
+    const std::string msg = motion_error(c.text);
+    CHECK(contains(msg, "move.yaml"));
+    CHECK(contains(msg, c.expect));
+  }
+}
+
+TEST_CASE("output times: duration a multiple of the step") {
+  const OutputTimes a(6.0, 0.01);
+  REQUIRE(a.count() == 601);
+  CHECK(a.time(0) == 0.0);
+  CHECK(a.time(57) == 0.57); // k / 100, the double nearest the decimal, not 57 * 0.01
+  CHECK(a.time(230) == 2.3);
+  CHECK(a.time(600) == 6.0);
+  const OutputTimes b(0.3, 0.1); // 0.3 / 0.1 = 2.9999999999999996 in floating point
+  REQUIRE(b.count() == 4);
+  CHECK(b.time(3) == 0.3);
+  const OutputTimes c(1.0, 0.25);
+  REQUIRE(c.count() == 5);
+  CHECK(c.time(2) == 0.5);
+  const OutputTimes d(7.5, 2.5); // step > 1
+  REQUIRE(d.count() == 4);
+  CHECK(d.time(1) == 2.5);
+  CHECK(d.time(3) == 7.5);
+  const OutputTimes e(0.5, 1.0); // a single interval longer than the run
+  REQUIRE(e.count() == 2);
+  CHECK(e.time(1) == 0.5);
+}
+
+TEST_CASE("output times: duration not a multiple of the step") {
+  const OutputTimes a(1.0, 0.3);
+  REQUIRE(a.count() == 5); // 0, 0.3, 0.6, 0.9, then 1.0
+  CHECK(a.time(1) == 0.3);
+  CHECK(a.time(3) == Approx(0.9).epsilon(1e-15));
+  CHECK(a.time(4) == 1.0);
+  const OutputTimes b(0.105, 0.01);
+  REQUIRE(b.count() == 12);
+  CHECK(b.time(10) == 0.1);
+  CHECK(b.time(11) == 0.105);
+  // Strictly increasing in every case.
+  for (const OutputTimes &g : {a, b, OutputTimes(6.0, 0.01), OutputTimes(10.000001, 0.01)}) {
+    for (std::size_t k = 1; k < g.count(); ++k)
+      CHECK(g.time(k) > g.time(k - 1));
+  }
+  CHECK(OutputTimes(10.000001, 0.01).count() == 1002);
+}
+
+// ---------------------------------------------------------------------------------------------
+// CSV
+
+TEST_CASE("CSV header: the fixed columns then the load columns") {
+  const std::string h = csv_header();
+  CHECK(h.rfind("t,x,y,psi,theta_r,theta_l,sigma,theta_c,dtheta_r,dtheta_l,dsigma,dtheta_c,v,omega,"
+                "tau_r,tau_l,lambda_lat,lambda_r,lambda_l,lambda_caster_roll,lambda_caster_lat,"
+                "kinetic_energy,constraint_residual,",
+                0) == 0);
+  CHECK(h.size() > 6);
+  CHECK(h.substr(h.find("constraint_residual,") + 20) ==
+        "normal_r,normal_l,normal_caster,grip_r,grip_l,grip_caster");
+  std::size_t commas = 0;
+  for (char ch : h)
+    commas += ch == ',';
+  CHECK(int(commas) + 1 == kCsvColumns);
+}
+
+TEST_CASE("CSV numbers: shortest round-trip form, inf and nan spelled out") {
+  CHECK(format_number(0.01) == "0.01");
+  CHECK(format_number(1e-5) == "1e-05");
+  CHECK(format_number(0.0) == "0");
+  CHECK(format_number(std::numeric_limits<double>::infinity()) == "inf");
+  CHECK(format_number(-std::numeric_limits<double>::infinity()) == "-inf");
+  CHECK(format_number(std::numeric_limits<double>::quiet_NaN()) == "nan");
+  CHECK(format_number(-std::numeric_limits<double>::quiet_NaN()) == "nan");
+  const std::vector<double> values = {0.1 + 0.2,          1.0 / 3.0,
+                                      290.59204339656475, -2.2250738585072014e-308,
+                                      4.9e-324,           1.7976931348623157e308,
+                                      6.02214076e23,      -0.0,
+                                      123456789.0};
+  for (double v : values) {
+    const std::string s = format_number(v);
+    INFO(s);
+    CHECK(std::strtod(s.c_str(), nullptr) == v);
+    CHECK(std::signbit(std::strtod(s.c_str(), nullptr)) == std::signbit(v));
+  }
+}
+
+TEST_CASE("CSV row: every column in order and reads back exactly") {
+  const Model model;
+  Vector7<double> q, qdot;
+  q << 1.0 / 3.0, -2.5, 0.7, 12.25, 11.0, 0.3, 40.0;
+  qdot << 0.1, 0.2, 0.05, 10.0 / 3.0, 9.5, -0.01, 21.0;
+  const Vector2<double> tau(0.02, -0.01);
+  Vector5<double> lambda;
+  lambda << 0.5, 0.7, 0.72, -0.006, 4e-5;
+  const TrajectoryRow row = make_row(model, 0.57, q, qdot, tau, lambda);
+  std::ostringstream os;
+  write_csv_header(os);
+  write_csv_row(os, row);
+  std::istringstream in(os.str());
+  std::string header, line, extra;
+  REQUIRE(std::getline(in, header));
+  REQUIRE(std::getline(in, line));
+  CHECK_FALSE(std::getline(in, extra));
+  CHECK(header == csv_header());
+  std::vector<double> cols;
+  std::size_t pos = 0;
+  while (pos <= line.size()) {
+    const std::size_t next = std::min(line.find(',', pos), line.size());
+    cols.push_back(std::strtod(line.substr(pos, next - pos).c_str(), nullptr));
+    pos = next + 1;
+  }
+  REQUIRE(int(cols.size()) == kCsvColumns);
+  const std::vector<double> expected = {row.t,
+                                        q[0],
+                                        q[1],
+                                        q[2],
+                                        q[3],
+                                        q[4],
+                                        q[5],
+                                        q[6],
+                                        qdot[3],
+                                        qdot[4],
+                                        qdot[5],
+                                        qdot[6],
+                                        row.u,
+                                        row.omega,
+                                        tau[0],
+                                        tau[1],
+                                        lambda[0],
+                                        lambda[1],
+                                        lambda[2],
+                                        lambda[3],
+                                        lambda[4],
+                                        row.kinetic_energy,
+                                        row.constraint_residual,
+                                        row.loads.normal_r,
+                                        row.loads.normal_l,
+                                        row.loads.normal_caster,
+                                        row.loads.grip_r,
+                                        row.loads.grip_l,
+                                        row.loads.grip_caster};
+  for (int i = 0; i < kCsvColumns; ++i) {
+    INFO("column " << i);
+    CHECK(cols[std::size_t(i)] == expected[std::size_t(i)]);
+  }
+  CHECK(row.kinetic_energy > 0.0);
+}
+
+TEST_CASE("CSV row: lifted contacts write inf, indeterminate loads nan") {
+  TrajectoryRow row;
+  row.loads.grip_l = std::numeric_limits<double>::infinity();
+  row.loads.normal_caster = std::numeric_limits<double>::quiet_NaN();
+  const std::string line = csv_line(row);
+  CHECK(contains(line, ",nan,"));
+  CHECK(line.substr(line.size() - 6) == ",inf,0");
+}
