@@ -15,8 +15,30 @@ endfunction()
 ricimaf_add_test(test_kinematics test_kinematics.cpp)
 ricimaf_add_test(test_constraints test_constraints.cpp)
 ricimaf_add_test(test_dynamics test_dynamics.cpp)
+ricimaf_add_test(test_loads test_loads.cpp)
+ricimaf_add_test(test_rk test_rk.cpp)
+ricimaf_add_test(test_no_malloc test_no_malloc.cpp)
+# The core umbrella header alone, with -fno-exceptions -fno-rtti (firmware settings).
+add_executable(core_no_exceptions core_no_exceptions.cpp)
+target_link_libraries(core_no_exceptions PRIVATE ricimaf::core ricimaf_warnings)
+target_compile_options(core_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
+add_test(NAME core_no_exceptions COMMAND core_no_exceptions)
+
+# --- DAE Jacobian and the IDA integrator (ricimaf::ida) --------------------------------------
+ricimaf_add_test(test_dae test_dae.cpp)
+if(TARGET ricimaf::ida)
+  ricimaf_add_test(test_ida test_ida.cpp LIBS ricimaf::ida)
+  # Not a test: the measurements of docs/ida.md (prints a table).
+  add_executable(ida_measure ida_measure.cpp)
+  target_link_libraries(ida_measure PRIVATE ricimaf::ida ricimaf_warnings)
+  target_compile_definitions(ida_measure PRIVATE RICIMAF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 # --- YAML loaders and CSV (ricimaf::io) -----------------------------------------------------
 if(TARGET ricimaf::io)
   ricimaf_add_test(test_io test_io.cpp LIBS ricimaf::io)
 endif()
+
+# --- firmware controller (examples/firmware) in float against the double core ---------------
+ricimaf_add_test(test_firmware test_firmware.cpp)
+target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/examples/firmware)

@@ -225,6 +225,7 @@ struct ForwardResultTpl {
   Vector7<Scalar> qddot;  ///< [m/s^2, rad/s^2]
   Vector5<Scalar> lambda; ///< floor forces [N], MODEL.md section 5 order
 };
+using ForwardResult = ForwardResultTpl<double>;
 
 /// Forward dynamics by the KKT system of MODEL.md section 7 in world coordinates:
 /// [[M, -A^T], [A, 0]] [qddot; lambda] = [B tau - D qdot - c; -Adot qdot]. A dense 12x12 LU
@@ -279,6 +280,7 @@ struct InverseResultTpl {
   Vector2<Scalar> tau;    ///< (tau_r, tau_l) [N m]
   Vector5<Scalar> lambda; ///< floor forces [N], MODEL.md section 5 order
 };
+using InverseResult = InverseResultTpl<double>;
 
 /// Inverse dynamics (MODEL.md section 7): the torques tau a motion (q, eta, etadot) needs, from the
 /// reduced equation, and the floor forces lambda from the full one.

@@ -45,8 +45,8 @@ Vector2<Scalar> caster_contact(const ModelTpl<Scalar> &model, Scalar sigma) {
 
 /// The floor's total horizontal force on the robot in the body frame [N] (MODEL.md section 10):
 /// F = (lambda_r + lambda_l) x_b + lambda_lat y_b + lambda_caster_roll h + lambda_caster_lat n.
-template <typename Scalar>
-Vector2<Scalar> floor_force(Scalar sigma, const Vector5<Scalar> &lambda) {
+template <typename Scalar, typename Derived>
+Vector2<Scalar> floor_force(Scalar sigma, const Eigen::MatrixBase<Derived> &lambda) {
   using std::cos;
   using std::sin;
   const Scalar c = cos(sigma), s = sin(sigma);
@@ -62,9 +62,10 @@ Vector2<Scalar> floor_force(Scalar sigma, const Vector5<Scalar> &lambda) {
 /// sum_k N_k (y_k - y_G) = -h_G F_y. The determinant of that system is -l x_c (x_c: the caster
 /// contact's x), so the loads are indeterminate exactly when the caster contact lies on the axle
 /// line; then `determinate` is false and every load and grip is NaN (never an invented number).
-template <typename Scalar>
+template <typename Scalar, typename Derived>
 ContactLoadsTpl<Scalar> contact_loads(const ModelTpl<Scalar> &model, Scalar sigma,
-                                      const Vector5<Scalar> &lambda) {
+                                      const Eigen::MatrixBase<Derived> &lambda_in) {
+  const Vector5<Scalar> lambda = lambda_in;
   using std::abs;
   using std::sqrt;
   const Scalar inf = std::numeric_limits<Scalar>::infinity();

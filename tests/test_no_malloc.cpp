@@ -1,0 +1,61 @@
+// Core calls never allocate: every core function and both core integrators under
+// EIGEN_RUNTIME_NO_MALLOC with allocation disallowed (Eigen then asserts on any heap use).
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <catch2/catch.hpp>
+
+#include <ricimaf/ricimaf.hpp>
+
+using namespace ricimaf;
+
+namespace {
+template <typename S>
+S exercise_core() {
+  const ModelTpl<S> model;
+  Vector7<S> q = Vector7<S>::Zero();
+  q[SIGMA] = S(0.3);
+  q[PSI] = S(0.2);
+  const Vector2<S> eta(S(10), S(8)), tau(S(0.02), S(0.01));
+  Eigen::internal::set_is_malloc_allowed(false);
+  S acc = 0;
+  const TwistTpl<S> tw = twist_from_wheel_rates(model, eta);
+  acc += wheel_rates_from_twist(model, tw).sum();
+  acc += wheel_rate_jacobian(model, q[PSI]).sum() + pose_rate_jacobian_pinv(q[PSI]).sum();
+  acc += integrate_arc(PoseTpl<S>{}, tw, S(0.1)).x;
+  const Vector7<S> qd = coordinate_rates(model, q, eta);
+  acc += constraint_matrix(model, q).sum() + constraint_matrix_dot(model, q, qd).sum();
+  acc += null_space_basis(model, q).sum() + null_space_basis_dot(model, q, eta).sum();
+  acc += mass_matrix(model, q).sum() + bias_forces(model, q, qd).sum() + kinetic_energy(model, q, qd);
+  acc += forward_dynamics_kkt(model, q, qd, tau).lambda.sum();
+  acc += reduced_dynamics(model, q, eta, tau).sum();
+  const InverseResultTpl<S> inv = inverse_dynamics(model, q, eta, Vector2<S>(S(1), S(2)));
+  acc += contact_loads(model, q[SIGMA], inv.lambda).normal_r;
+  DaeInitialTpl<S> init = dae_consistent_initial(model, q, eta, tau);
+  acc += dae_residual(model, init.y, init.ydot, tau).sum();
+  acc += dae_jacobian(model, init.y, init.ydot, tau, S(100)).sum();
+  BreakpointTpl<S> bp[2] = {{S(0), S(0), S(0)}, {S(0.5), S(0.02), S(0.03)}};
+  const PiecewiseLinearTpl<S> prof(bp, 2);
+  ReducedSimulatorTpl<S> sim(model, prof, q, eta, S(0));
+  sim.advance_to(S(1));
+  acc += sim.q()[X];
+  MotionIntegratorTpl<S> mi(model, prof, q, S(0));
+  mi.advance_to(S(1));
+  acc += mi.q()[X];
+  acc += make_row(model, S(0), q, qd, tau, inv.lambda).kinetic_energy;
+  Eigen::internal::set_is_malloc_allowed(true);
+  return acc;
+}
+} // namespace
+
+TEMPLATE_TEST_CASE("core calls run with heap allocation disallowed", "[nomalloc]", float, double) {
+  const TestType acc = exercise_core<TestType>();
+  CHECK(std::isfinite(acc)); // Eigen would have aborted on any allocation
+}
+
+TEST_CASE("the no-malloc guard is active (the test can fail)", "[nomalloc]") {
+  // A dynamic-size matrix must allocate: with allocation disallowed Eigen would assert, so only
+  // check that the switch reads back as set.
+  Eigen::internal::set_is_malloc_allowed(false);
+  CHECK_FALSE(Eigen::internal::is_malloc_allowed());
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(Eigen::internal::is_malloc_allowed());
+}
