@@ -87,13 +87,21 @@ public:
     State k2, k3, k4, k5, k6, k7, xs, xn, err;
     while (t < t_end) {
       if (opt_.max_steps > 0 && stats_.steps + stats_.rejected >= opt_.max_steps) return RkStatus::MaxSteps;
+      const Scalar remaining = t_end - t;
+      if (remaining <= Scalar(16) * eps * max(abs(t), Scalar(1))) {
+        // An interval at the resolution of t (e.g. an output time that rounds to just past a
+        // breakpoint): one Euler step is exact to rounding there.
+        x += remaining * k1_;
+        t = t_end;
+        break;
+      }
       Scalar h = h_;
       bool last = false;
       if (t + h >= t_end || t_end - (t + h) < Scalar(1e-3) * h) { // land exactly on t_end
         h = t_end - t;
         last = true;
       }
-      if (h < Scalar(16) * eps * max(abs(t), Scalar(1))) return RkStatus::StepTooSmall;
+      if (h < Scalar(16) * eps * max(abs(t), Scalar(1))) return RkStatus::StepTooSmall; // step size collapsed
       xs = x + h * (Scalar(a21) * k1_);
       f(t + Scalar(c2) * h, xs, k2);
       xs = x + h * (Scalar(a31) * k1_ + Scalar(a32) * k2);

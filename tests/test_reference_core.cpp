@@ -1,0 +1,110 @@
+// The four public reference cases (tests/reference/, computed independently of this project)
+// reproduced by the core's own integration paths, with no SUNDIALS and no YAML:
+// - simulate cases: the reduced 9-state ODE (ReducedSimulator, Dormand-Prince), multipliers
+//   from the inverse dynamics at each output row;
+// - inverse cases (MODEL.md section 11): q from qdot = S(q) eta(t) (MotionIntegrator), tau and
+//   lambda from inverse_dynamics with etadot the slope of the segment that starts at the row time.
+// The cases are transcribed by hand from tests/reference/*.yaml.
+#include <catch2/catch.hpp>
+
+#include <vector>
+
+#include "reference_support.hpp"
+#include <ricimaf/ricimaf.hpp>
+
+using namespace ricimaf;
+
+namespace {
+struct Case {
+  const char *name;
+  double duration, step;
+  double sigma0;
+  Vector2<double> eta0; // simulate cases only
+  std::vector<Breakpoint> profile;
+};
+
+std::vector<double> output_times(double duration, double step) {
+  std::vector<double> t;
+  for (long k = 0;; ++k) {
+    const double tk = double(k) * step;
+    if (tk > duration + 1e-9 * step) break;
+    t.push_back(tk);
+  }
+  if (duration - t.back() > 1e-9 * step) t.push_back(duration);
+  return t;
+}
+
+// Tolerances: rtol 1e-11 / atol 1e-13 leave the integration error (~1e-10 in sigma, amplified
+// ~200x in dsigma by the caster's relaxation rate u/d) two decades below the reference rule.
+const RkOptionsTpl<double> tight{1e-11, 1e-13, 0};
+
+std::vector<TrajectoryRow> run_simulate(const Model &model, const Case &c) {
+  const PiecewiseLinear torque(c.profile.data(), int(c.profile.size()));
+  Vector7<double> q0 = Vector7<double>::Zero();
+  q0[SIGMA] = c.sigma0;
+  ReducedSimulator sim(model, torque, q0, c.eta0, 0.0, tight);
+  std::vector<TrajectoryRow> rows;
+  for (double t : output_times(c.duration, c.step)) {
+    REQUIRE(sim.advance_to(t));
+    const InverseResult inv = inverse_dynamics(model, sim.q(), sim.eta(), sim.etadot());
+    rows.push_back(make_row(model, t, sim.q(), sim.qdot(), sim.torque(), inv.lambda));
+  }
+  return rows;
+}
+
+std::vector<TrajectoryRow> run_inverse(const Model &model, const Case &c) {
+  const PiecewiseLinear rates(c.profile.data(), int(c.profile.size()));
+  Vector7<double> q0 = Vector7<double>::Zero();
+  q0[SIGMA] = c.sigma0;
+  MotionIntegrator mi(model, rates, q0, 0.0, tight);
+  std::vector<TrajectoryRow> rows;
+  for (double t : output_times(c.duration, c.step)) {
+    REQUIRE(mi.advance_to(t));
+    const Vector2<double> eta = rates.value(t);
+    const InverseResult inv = inverse_dynamics(model, mi.q(), eta, rates.slope(t));
+    rows.push_back(make_row(model, t, mi.q(), mi.qdot(), inv.tau, inv.lambda));
+  }
+  return rows;
+}
+
+void check_case(const std::vector<TrajectoryRow> &rows, const char *name) {
+  const ricimaf_test::Table expected = ricimaf_test::read_csv(ricimaf_test::reference_path(std::string(name) + ".csv"));
+  const ricimaf_test::Comparison cmp = ricimaf_test::compare_to_reference(expected, ricimaf_test::table_from_rows(rows));
+  INFO(cmp.summary());
+  CHECK(cmp.problem.empty());
+  CHECK(cmp.ok);
+  // the rows are steps of the integrator, not interpolations: the worst entry is far inside the rule
+  CHECK(cmp.worst_ratio < 0.1);
+}
+} // namespace
+
+TEST_CASE("reference straight_then_turn by the reduced ODE (rk path)", "[reference][rk]") {
+  const Model model;
+  const Case c{"straight_then_turn", 6.0, 0.01, 0.3, {0, 0}, {{0, 0, 0}, {1, 0.03, 0.03}, {3, 0.03, 0.03}, {3.1, 0.03, 0}, {6, 0.03, 0}}};
+  check_case(run_simulate(model, c), c.name);
+}
+
+TEST_CASE("reference reverse_flip by the reduced ODE (rk path)", "[reference][rk]") {
+  const Model model;
+  const Case c{"reverse_flip", 4.0, 0.01, 0.1, {10, 10}, {{0, -0.04, -0.04}}};
+  check_case(run_simulate(model, c), c.name);
+}
+
+TEST_CASE("reference trapezoid_turn by the motion integrator and the inverse dynamics", "[reference][inverse]") {
+  const Model model;
+  const Case c{"trapezoid_turn", 5.5, 0.01, 0.3, {0, 0},
+               {{0, 0, 0}, {0.6, 12, 12}, {2.0, 12, 12}, {2.3, 15, 9}, {4.0, 15, 9}, {4.8, 0, 0}}};
+  check_case(run_inverse(model, c), c.name);
+}
+
+TEST_CASE("reference hard_stop by the motion integrator and the inverse dynamics", "[reference][inverse]") {
+  const Model model;
+  const Case c{"hard_stop", 2.5, 0.01, 0.1, {0, 0}, {{0, 0, 0}, {0.3, 25, 25}, {1.5, 25, 25}, {1.65, 0, 0}}};
+  const std::vector<TrajectoryRow> rows = run_inverse(model, c);
+  check_case(rows, c.name);
+  // slip is predicted from t = 1.50 s (the stop), not before: grip > mu = 0.8 on the driven wheels
+  double first_slip = -1;
+  for (const auto &r : rows)
+    if (first_slip < 0 && r.loads.normal_r > 0 && r.loads.grip_r > model.params.friction.ground_mu) first_slip = r.t;
+  CHECK(first_slip == Approx(1.50).margin(1e-9));
+}
