@@ -1,0 +1,280 @@
+// ricimaf-sim: the command line of INTERFACE.md.
+//
+//   ricimaf-sim simulate --params FILE --scenario FILE [--rtol R] [--atol A] [--output FILE]
+//   ricimaf-sim inverse  --params FILE --motion FILE   [--rtol R] [--atol A] [--output FILE]
+//
+// Exit status: 0 success, 2 bad input (files, YAML, parameters, options), 1 solver failure (the
+// rows computed before it are written and flushed first). Rows are written and flushed as they are
+// computed; diagnostics go to standard error.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include "ricimaf/ida/simulator.hpp"
+#include "ricimaf/io/csv.hpp"
+#include "ricimaf/io/params_yaml.hpp"
+#include "ricimaf/io/scenario_yaml.hpp"
+#include "ricimaf/motion.hpp"
+#include "ricimaf/version.hpp"
+
+#include "run_report.hpp"
+
+namespace {
+
+using namespace ricimaf;
+
+enum ExitCode : int { kOk = 0, kSolverFailure = 1, kBadInput = 2 };
+
+/// A bad command-line option or input, reported with exit status 2.
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Options shared by both subcommands.
+struct Common {
+  std::string params_file;
+  std::string input_file; // scenario or motion
+  std::string output_file;
+  double rtol = 1e-8;
+  double atol = 1e-10;
+  long max_steps = 0;
+  bool quiet = false;
+};
+
+void check_options(const Common &c) {
+  if (!(std::isfinite(c.rtol) && c.rtol > 0.0))
+    throw BadInput("--rtol " + cli::num(c.rtol) + ": the relative tolerance must be a finite number > 0");
+  if (!(std::isfinite(c.atol) && c.atol > 0.0))
+    throw BadInput("--atol " + cli::num(c.atol) + ": the absolute tolerance must be a finite number > 0");
+  if (c.max_steps < 0) throw BadInput("--max-steps " + std::to_string(c.max_steps) + ": must be >= 1");
+}
+
+/// Where the rows go: standard output or the --output file, flushed after every row.
+class RowSink {
+public:
+  explicit RowSink(const std::string &path) {
+    if (!path.empty()) {
+      file_ = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
+      if (!*file_) throw BadInput("cannot open the output file '" + path + "' for writing");
+    }
+  }
+  void header() {
+    io::write_csv_header(os());
+    flush();
+  }
+  void row(const TrajectoryRow &r) {
+    io::write_csv_row(os(), r);
+    flush();
+  }
+
+private:
+  std::ostream &os() { return file_ ? *file_ : std::cout; }
+  void flush() {
+    os().flush();
+    if (!os()) throw std::runtime_error("writing the trajectory failed (disk full or output closed?)");
+  }
+  std::unique_ptr<std::ofstream> file_;
+};
+
+/// Progress on standard error, only when it is a terminal and not --quiet; at most 10 updates/s.
+class Progress {
+public:
+  Progress(bool quiet, double duration) : on_(!quiet && isatty(STDERR_FILENO) != 0), duration_(duration) {}
+  void update(double t) {
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (shown_ && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    shown_ = true;
+    std::fprintf(stderr, "\r  t = %.4g / %.4g s (%3.0f%%)", t, duration_, 100.0 * t / duration_);
+    std::fflush(stderr);
+  }
+  void clear() {
+    if (on_ && shown_) std::fprintf(stderr, "\r%40s\r", "");
+    shown_ = false;
+  }
+
+private:
+  bool on_;
+  double duration_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point last_;
+};
+
+int run_simulate(const Common &c, double alpha) {
+  check_options(c);
+  if (!(std::isfinite(alpha) && alpha >= 0.0))
+    throw BadInput("--alpha " + cli::num(alpha) +
+                   ": the Baumgarte damping must be a finite number >= 0 (1/s)");
+  const Params params = io::load_params_file(c.params_file);
+  const io::Scenario scenario = io::load_scenario_file(c.input_file);
+  const Model model(params);
+  const PiecewiseLinear torque = scenario.torque_profile();
+  ida::Options opt;
+  opt.rtol = c.rtol;
+  opt.atol = c.atol;
+  opt.alpha = alpha;
+  opt.max_steps = c.max_steps;
+  opt.stop_at_outputs = true; // every row is a step end, never an interpolation (reference README)
+
+  RowSink sink(c.output_file);
+  std::unique_ptr<ida::Simulator> sim;
+  try {
+    sim = std::make_unique<ida::Simulator>(model, torque, scenario.q0, scenario.eta0, 0.0, opt);
+  } catch (const std::invalid_argument &e) {
+    throw BadInput(std::string("cannot start the simulation: ") + e.what());
+  } catch (const std::exception &e) {
+    std::cerr << "ricimaf-sim: error: cannot set up the solver: " << e.what() << '\n';
+    return kSolverFailure;
+  }
+  sink.header();
+  const io::OutputTimes times(scenario.duration, scenario.output_step);
+  cli::RunReport report(params.friction.ground_mu);
+  Progress progress(c.quiet, scenario.duration);
+  for (std::size_t k = 0; k < times.count(); ++k) {
+    const double t = times.time(k);
+    if (!sim->advance_to(t)) {
+      progress.clear();
+      std::cerr << "ricimaf-sim: error: solver failure: " << sim->error() << "; " << report.rows()
+                << " rows written\n";
+      if (!c.quiet) std::cerr << report.summary("simulate", sim->stats().steps) << '\n';
+      return kSolverFailure;
+    }
+    const DaeVector<double> &y = sim->y();
+    const Vector7<double> q = y.segment<7>(IQ), v = y.segment<7>(IV);
+    const Vector2<double> tau = sim->torque();
+    const TrajectoryRow row = make_row(model, t, q, v, tau, Vector5<double>(y.segment<5>(ILAMBDA)));
+    sink.row(row);
+    report.add(row);
+    const double p_in = power_input(v, tau);
+    const Vector7<double> vdot = sim->ydot().segment<7>(IV);
+    report.add_power(cli::kinetic_energy_rate(model, q, v, vdot) - (p_in - power_dissipated(model, v)), p_in);
+    progress.update(t);
+  }
+  progress.clear();
+  if (!c.quiet) std::cerr << report.summary("simulate", sim->stats().steps) << '\n';
+  return kOk;
+}
+
+int run_inverse(const Common &c) {
+  check_options(c);
+  const Params params = io::load_params_file(c.params_file);
+  const io::Motion motion = io::load_motion_file(c.input_file);
+  const Model model(params);
+  const PiecewiseLinear rates = motion.wheel_rate_profile();
+  RkOptionsTpl<double> opt;
+  opt.rtol = c.rtol;
+  opt.atol = c.atol;
+  opt.max_steps = c.max_steps;
+
+  RowSink sink(c.output_file);
+  MotionIntegrator integrator(model, rates, motion.q0, 0.0, opt);
+  sink.header();
+  const io::OutputTimes times(motion.duration, motion.output_step);
+  cli::RunReport report(params.friction.ground_mu);
+  Progress progress(c.quiet, motion.duration);
+  for (std::size_t k = 0; k < times.count(); ++k) {
+    const double t = times.time(k);
+    if (!integrator.advance_to(t)) {
+      progress.clear();
+      std::cerr << "ricimaf-sim: error: integration failure at t = " << cli::num(integrator.time())
+                << " s while integrating to t = " << cli::num(t)
+                << " s: " << rk_status_text(integrator.status())
+                << (c.max_steps > 0 ? " (--max-steps " + std::to_string(c.max_steps) + ")" : std::string())
+                << "; " << report.rows() << " rows written\n";
+      if (!c.quiet) std::cerr << report.summary("inverse", integrator.stats().steps) << '\n';
+      return kSolverFailure;
+    }
+    // MODEL.md section 11: at a breakpoint time, the slope of the segment that starts there.
+    const Vector7<double> &q = integrator.q();
+    const Vector2<double> eta = rates.value(t), etadot = rates.slope(t);
+    const Vector7<double> qdot = coordinate_rates(model, q, eta);
+    const InverseResult inv = inverse_dynamics(model, q, eta, etadot);
+    const TrajectoryRow row = make_row(model, t, q, qdot, inv.tau, inv.lambda);
+    sink.row(row);
+    report.add(row);
+    progress.update(t);
+  }
+  progress.clear();
+  if (!c.quiet) std::cerr << report.summary("inverse", integrator.stats().steps) << '\n';
+  return kOk;
+}
+
+void add_common(CLI::App &cmd, Common &c, const char *input_flag, const char *input_help) {
+  cmd.add_option("--params", c.params_file, "parameter file (YAML, MODEL.md section 3 keys)")
+      ->required()
+      ->type_name("FILE");
+  cmd.add_option(input_flag, c.input_file, input_help)->required()->type_name("FILE");
+  cmd.add_option("--rtol", c.rtol, "relative tolerance of the integrator (> 0)")
+      ->capture_default_str()
+      ->type_name("R");
+  cmd.add_option("--atol", c.atol, "absolute tolerance of the integrator (> 0)")
+      ->capture_default_str()
+      ->type_name("A");
+  cmd.add_option("--output,-o", c.output_file, "write the CSV to FILE instead of standard output")
+      ->type_name("FILE");
+  cmd.add_option("--max-steps", c.max_steps,
+                 "stop with a solver failure after N integrator steps (0: no cap)")
+      ->type_name("N");
+  cmd.add_flag("--quiet,-q", c.quiet, "no progress and no summary on standard error");
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+  CLI::App app{"ricimaf-sim: dynamics of the RICIMAF differential-drive robot with a caster.\n"
+               "Writes the trajectory as CSV (INTERFACE.md columns) to standard output or --output.\n"
+               "Exit status: 0 success, 1 solver failure, 2 bad input.",
+               "ricimaf-sim"};
+  app.set_version_flag("--version", "ricimaf-sim " RICIMAF_VERSION_STRING);
+  app.require_subcommand(1);
+  app.failure_message([](const CLI::App *, const CLI::Error &e) {
+    return std::string("ricimaf-sim: error: ") + e.what() + "\nRun with --help for more information.\n";
+  });
+
+  Common sim_opts;
+  double alpha = 0.0;
+  CLI::App *simulate =
+      app.add_subcommand("simulate", "forward dynamics: torques in (scenario file), motion out");
+  add_common(*simulate, sim_opts, "--scenario",
+             "scenario file (YAML: duration, output_step, initial, torque)");
+  simulate->add_option("--alpha", alpha, "Baumgarte damping of the velocity constraint [1/s] (>= 0)")
+      ->capture_default_str()
+      ->type_name("A");
+
+  Common inv_opts;
+  CLI::App *inverse =
+      app.add_subcommand("inverse", "inverse dynamics: commanded wheel rates in (motion file), torques out");
+  add_common(*inverse, inv_opts, "--motion",
+             "motion file (YAML: duration, output_step, initial, wheel_rates)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError &e) {
+    const int code = app.exit(e); // prints help / version, or the error with a hint
+    return code == 0 ? kOk : kBadInput;
+  }
+
+  try {
+    if (simulate->parsed()) return run_simulate(sim_opts, alpha);
+    return run_inverse(inv_opts);
+  } catch (const io::InputError &e) {
+    std::cerr << "ricimaf-sim: error: " << e.what() << '\n';
+    return kBadInput;
+  } catch (const BadInput &e) {
+    std::cerr << "ricimaf-sim: error: " << e.what() << '\n';
+    return kBadInput;
+  } catch (const std::exception &e) {
+    std::cerr << "ricimaf-sim: error: " << e.what() << '\n';
+    return kSolverFailure;
+  }
+}
