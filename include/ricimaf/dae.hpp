@@ -144,7 +144,7 @@ DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::Matri
   J.template block<7, 7>(IV, IV) = R.transpose() * ((Mb * Drho + Dg + D) * R + cj * (Mb * R));
   J.template block<7, 5>(IV, ILAMBDA) = -R.transpose() * Ab.transpose();
   // F_lambda = Ab (a + rho + alpha nu) + sd Ab1 nu
-  const Vector7<Scalar> anu = Ab1 * nu;
+  const Vector5<Scalar> anu = Ab1 * nu;
   J.template block<5, 1>(ILAMBDA, IQ + PSI) = Ab * (Pa + Drho * Pnu + alpha * Pnu) + sd * (Ab1 * Pnu);
   J.template block<5, 1>(ILAMBDA, IQ + SIGMA) = Ab1 * (arho + alpha * nu) + sd * (Ab2 * nu);
   Matrix5x7<Scalar> dFl_dnu = Ab * (Drho + alpha * Matrix7<Scalar>::Identity()) + sd * Ab1;
