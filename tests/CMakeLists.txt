@@ -43,3 +43,12 @@ endif()
 # --- firmware controller (examples/firmware) in float against the double core ---------------
 ricimaf_add_test(test_firmware test_firmware.cpp)
 target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/examples/firmware)
+
+# --- ricimaf-sim, driven through the shell ----------------------------------------------------
+if(TARGET ricimaf-sim)
+  ricimaf_add_test(test_cli test_cli.cpp)
+  add_dependencies(test_cli ricimaf-sim)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_tmp)
+  target_compile_definitions(test_cli PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>"
+                                              RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")
+endif()

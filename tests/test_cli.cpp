@@ -1,0 +1,409 @@
+// Tests of the ricimaf-sim command line, driving the built executable (RICIMAF_SIM_EXE) through
+// the shell: exit codes, messages on standard error, the CSV on standard output.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#if __has_include("reference_support.hpp")
+#include "reference_support.hpp"
+#define RICIMAF_HAVE_REFERENCE_SUPPORT 1
+#endif
+
+namespace {
+
+const std::string kExe = RICIMAF_SIM_EXE;
+const std::string kTmp = RICIMAF_CLI_TMP;
+const std::string kSrc = RICIMAF_SOURCE_DIR;
+const std::string kParams = kSrc + "/data/params.yaml";
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string &path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Writes `text` to kTmp/name and returns the path.
+std::string write_file(const std::string &name, const std::string &text) {
+  const std::string path = kTmp + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+/// Runs ricimaf-sim with `args` (shell words), capturing exit code, stdout and stderr.
+Result run(const std::string &args) {
+  static int counter = 0;
+  const std::string base = kTmp + "/run" + std::to_string(++counter);
+  const std::string cmd = "'" + kExe + "' " + args + " >'" + base + ".out' 2>'" + base + ".err' </dev/null";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(base + ".out");
+  r.err = slurp(base + ".err");
+  return r;
+}
+
+bool contains(const std::string &s, const std::string &part) {
+  return s.find(part) != std::string::npos;
+}
+
+std::vector<std::string> lines_of(const std::string &text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string l;
+  while (std::getline(in, l))
+    lines.push_back(l);
+  return lines;
+}
+
+std::size_t fields(const std::string &line) {
+  std::size_t n = 1;
+  for (char c : line)
+    n += c == ',';
+  return n;
+}
+
+const std::string kScenario = "duration: 0.5\noutput_step: 0.1\ninitial:\n  sigma: 0.2\n"
+                              "torque:\n  - [0.0, 0.01, 0.01]\n  - [0.3, 0.02, 0.0]\n";
+const std::string kMotion = "duration: 0.5\noutput_step: 0.1\ninitial:\n  sigma: 0.2\n"
+                            "wheel_rates:\n  - [0.0, 0.0, 0.0]\n  - [0.3, 5.0, 4.0]\n";
+
+std::string simulate_args(const std::string &params, const std::string &scenario) {
+  return "simulate --params '" + params + "' --scenario '" + scenario + "'";
+}
+std::string inverse_args(const std::string &params, const std::string &motion) {
+  return "inverse --params '" + params + "' --motion '" + motion + "'";
+}
+
+/// A parameter file: data/params.yaml with the line of `name` replaced by `line`.
+std::string params_with(const std::string &name, const std::string &line) {
+  std::istringstream in(slurp(kParams));
+  std::string out, l;
+  bool done = false;
+  while (std::getline(in, l)) {
+    if (l.rfind("  " + name + ":", 0) == 0) {
+      out += line + "\n";
+      done = true;
+    } else {
+      out += l + "\n";
+    }
+  }
+  REQUIRE(done);
+  return out;
+}
+
+} // namespace
+
+TEST_CASE("--help and --version exit 0") {
+  Result r = run("--help");
+  CHECK(r.code == 0);
+  CHECK(contains(r.out, "simulate"));
+  CHECK(contains(r.out, "inverse"));
+  r = run("simulate --help");
+  CHECK(r.code == 0);
+  CHECK(contains(r.out, "--scenario"));
+  CHECK(contains(r.out, "--rtol"));
+  r = run("inverse --help");
+  CHECK(r.code == 0);
+  CHECK(contains(r.out, "--motion"));
+  r = run("--version");
+  CHECK(r.code == 0);
+  CHECK(contains(r.out, "ricimaf-sim 0."));
+}
+
+TEST_CASE("a simulation runs: header, one row per output time, a summary on stderr") {
+  const std::string scen = write_file("ok.scenario.yaml", kScenario);
+  const Result r = run(simulate_args(kParams, scen));
+  REQUIRE(r.code == 0);
+  const std::vector<std::string> lines = lines_of(r.out);
+  REQUIRE(lines.size() == 7); // header, t = 0, 0.1, ..., 0.5
+  CHECK(lines[0].rfind("t,x,y,psi,", 0) == 0);
+  CHECK(fields(lines[0]) == 29);
+  for (std::size_t i = 1; i < lines.size(); ++i)
+    CHECK(fields(lines[i]) == 29);
+  CHECK(lines[1].rfind("0,", 0) == 0);
+  CHECK(lines[6].rfind("0.5,", 0) == 0);
+  CHECK(contains(r.err, "simulate: 6 rows"));
+  CHECK(contains(r.err, "max constraint residual"));
+  CHECK(contains(r.err, "power balance error"));
+  CHECK(contains(r.err, "slip"));
+  CHECK(contains(r.err, "lift"));
+  CHECK_FALSE(contains(r.err, "\r")); // no progress: stderr is not a terminal here
+}
+
+TEST_CASE("--output writes the CSV to a file and --quiet silences stderr") {
+  const std::string scen = write_file("ok2.scenario.yaml", kScenario);
+  const std::string out = kTmp + "/out.csv";
+  std::remove(out.c_str());
+  const Result r = run(simulate_args(kParams, scen) + " --quiet --output '" + out + "'");
+  REQUIRE(r.code == 0);
+  CHECK(r.out.empty());
+  CHECK(r.err.empty());
+  CHECK(lines_of(slurp(out)).size() == 7);
+}
+
+TEST_CASE("an inverse run: header and rows; the torques it needs") {
+  const std::string mot = write_file("ok.motion.yaml", kMotion);
+  const Result r = run(inverse_args(kParams, mot));
+  REQUIRE(r.code == 0);
+  const std::vector<std::string> lines = lines_of(r.out);
+  REQUIRE(lines.size() == 7);
+  CHECK(contains(r.err, "inverse: 6 rows"));
+  // Row t = 0: accelerating from rest, so tau_r (column 15) is positive.
+  std::vector<std::string> cols;
+  std::istringstream row(lines[1]);
+  std::string c;
+  while (std::getline(row, c, ','))
+    cols.push_back(c);
+  REQUIRE(cols.size() == 29);
+  CHECK(std::strtod(cols[14].c_str(), nullptr) > 0.0);
+}
+
+TEST_CASE("missing files, malformed YAML and an unwritable output exit 2 with a message") {
+  const std::string scen = write_file("ok3.scenario.yaml", kScenario);
+  Result r = run(simulate_args(kTmp + "/no_such_params.yaml", scen));
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "no_such_params.yaml"));
+  CHECK(r.out.empty());
+  r = run(simulate_args(kParams, kTmp + "/no_such_scenario.yaml"));
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "no_such_scenario.yaml"));
+  r = run(inverse_args(kParams, kTmp + "/no_such_motion.yaml"));
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "no_such_motion.yaml"));
+  const std::string bad = write_file("malformed.yaml", "geometry:\n  wheel_radius: [0.04\n");
+  r = run(simulate_args(bad, scen));
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "malformed.yaml"));
+  CHECK(contains(r.err, "malformed YAML"));
+  r = run(simulate_args(kParams, write_file("malformed_scen.yaml", "duration: {1\n")));
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "malformed YAML"));
+  r = run(simulate_args(kParams, scen) + " --output '" + kTmp + "/no/such/dir/out.csv'");
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "output file"));
+}
+
+TEST_CASE("each kind of bad parameter exits 2 naming the key") {
+  const std::string scen = write_file("ok4.scenario.yaml", kScenario);
+  struct Case {
+    std::string file, expect1, expect2;
+  };
+  const std::vector<Case> cases = {
+      {params_with("wheel_radius", "  # gone"), "geometry.wheel_radius", "missing"},
+      {params_with("wheel_radius", "  wheel_radius: -0.04"), "geometry.wheel_radius = -0.04", "> 0"},
+      {params_with("wheel_mass", "  wheel_mass: -1"), "inertia.wheel_mass = -1", ">= 0"},
+      {params_with("chassis_mass", "  chassis_mass: .nan"), "inertia.chassis_mass = .nan", "not finite"},
+      {params_with("track_width", "  track_width: .inf"), "geometry.track_width = .inf", "not finite"},
+      {params_with("track_width", "  track_width: wide"), "geometry.track_width = wide", "not a number"},
+      {params_with("track_width", "  track_width: [0.2]"), "geometry.track_width", "sequence"},
+      {params_with("gear_ratio", "  gear_ratio: 0"), "motor.gear_ratio = 0", "> 0"},
+      {params_with("ground_mu", "  ground_mu: -0.5"), "friction.ground_mu = -0.5", ">= 0"},
+      {params_with("ground_mu", "  ground_mu: 0.8\n  ground_nu: 1"), "friction.ground_nu", "unknown key"},
+      {slurp(kParams) + "battery:\n  volts: 12\n", "battery", "unknown section"},
+  };
+  int i = 0;
+  for (const Case &c : cases) {
+    const std::string file = write_file("bad_params" + std::to_string(i++) + ".yaml", c.file);
+    const Result r = run(simulate_args(file, scen));
+    INFO(r.err);
+    CHECK(r.code == 2);
+    CHECK(contains(r.err, "bad_params"));
+    CHECK(contains(r.err, c.expect1));
+    CHECK(contains(r.err, c.expect2));
+    CHECK(r.out.empty());
+  }
+  // The same loader serves `inverse`.
+  const Result r = run(
+      inverse_args(write_file("bad_params_inv.yaml", cases[1].file), write_file("ok4.motion.yaml", kMotion)));
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "geometry.wheel_radius"));
+}
+
+TEST_CASE("each kind of bad scenario exits 2 with a clear message") {
+  const std::string tq = "torque:\n  - [0, 0.01, 0.01]\n";
+  struct Case {
+    std::string text, expect;
+  };
+  const std::vector<Case> cases = {
+      {"output_step: 0.1\n" + tq, "missing required key(s): duration"},
+      {"duration: 1\n" + tq, "output_step"},
+      {"duration: 1\noutput_step: 0.1\n", "torque"},
+      {"duration: 0\noutput_step: 0.1\n" + tq, "duration = 0 is out of range"},
+      {"duration: 1\noutput_step: -0.1\n" + tq, "output_step = -0.1 is out of range"},
+      {"duration: .nan\noutput_step: 0.1\n" + tq, "duration = .nan is not finite"},
+      {"duration: 1\noutput_step: 0.1\nspeed: 1\n" + tq, "unknown key speed"},
+      {"duration: 1\noutput_step: 0.1\ninitial:\n  phi: 1\n" + tq, "unknown key initial.phi"},
+      {"duration: 1\noutput_step: 0.1\ninitial:\n  sigma: \"0.1\"\n" + tq, "initial.sigma"},
+      {"duration: 1\noutput_step: 0.1\ntorque: []\n", "torque is empty"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 0.01]\n", "a list of 3 numbers"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 0.01, .inf]\n", "tau_l = .inf is not finite"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0.5, 0, 0]\n  - [0.5, 1, 1]\n", "strictly increasing"},
+  };
+  int i = 0;
+  for (const Case &c : cases) {
+    const std::string file = write_file("bad_scenario" + std::to_string(i++) + ".yaml", c.text);
+    const Result r = run(simulate_args(kParams, file));
+    INFO(c.text << "\n" << r.err);
+    CHECK(r.code == 2);
+    CHECK(contains(r.err, "bad_scenario"));
+    CHECK(contains(r.err, c.expect));
+    CHECK(r.out.empty());
+  }
+}
+
+TEST_CASE("each kind of bad motion exits 2 with a clear message") {
+  const std::string wr = "wheel_rates:\n  - [0, 1, 1]\n";
+  struct Case {
+    std::string text, expect;
+  };
+  const std::vector<Case> cases = {
+      {"duration: 1\noutput_step: 0.1\ninitial:\n  dtheta_r: 2\n" + wr, "initial.dtheta_r is not allowed"},
+      {"duration: 1\noutput_step: 0.1\ninitial:\n  dtheta_l: 2\n" + wr, "the wheel_rates profile gives"},
+      {"duration: 1\noutput_step: 0.1\n", "missing required key(s): wheel_rates"},
+      {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 1, 1]\n", "belongs in a scenario file"},
+      {"duration: -1\noutput_step: 0.1\n" + wr, "duration = -1 is out of range"},
+      {"duration: 1\noutput_step: 0.1\nwheel_rates:\n  - [0, 1, 1, 1]\n", "[t, dtheta_r, dtheta_l]"},
+      {"duration: 1\noutput_step: 0.1\nwheel_rates:\n  - [1, 1, 1]\n  - [0, 1, 1]\n", "strictly increasing"},
+      {"duration: 1\noutput_step: 0.1\nwheel_rates:\n  - [0, .nan, 1]\n", "dtheta_r = .nan is not finite"},
+      {"duration: 1\noutput_step: 0.1\nwheel_rates: 5\n", "wheel_rates = 5 is a scalar"},
+  };
+  int i = 0;
+  for (const Case &c : cases) {
+    const std::string file = write_file("bad_motion" + std::to_string(i++) + ".yaml", c.text);
+    const Result r = run(inverse_args(kParams, file));
+    INFO(c.text << "\n" << r.err);
+    CHECK(r.code == 2);
+    CHECK(contains(r.err, "bad_motion"));
+    CHECK(contains(r.err, c.expect));
+    CHECK(r.out.empty());
+  }
+}
+
+TEST_CASE("unknown options, a missing subcommand and bad tolerances exit 2") {
+  const std::string scen = write_file("ok5.scenario.yaml", kScenario);
+  const std::string mot = write_file("ok5.motion.yaml", kMotion);
+  const std::string sim = simulate_args(kParams, scen);
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {sim + " --frobnicate", "--frobnicate"},
+      {"", "subcommand"},
+      {"fly " + sim, "fly"},
+      {"simulate --scenario '" + scen + "'", "--params"},
+      {sim + " --rtol 0", "--rtol"},
+      {sim + " --rtol -1e-8", "--rtol"},
+      {sim + " --rtol nan", "--rtol"},
+      {sim + " --rtol inf", "--rtol"},
+      {sim + " --rtol tight", "--rtol"},
+      {sim + " --atol 0", "--atol"},
+      {sim + " --atol -1", "--atol"},
+      {sim + " --alpha -1", "--alpha"},
+      {sim + " --max-steps -3", "--max-steps"},
+      {inverse_args(kParams, mot) + " --rtol 0", "--rtol"},
+      {inverse_args(kParams, mot) + " --alpha 1", "--alpha"}, // simulate only
+  };
+  for (const Case &c : cases) {
+    const Result r = run(c.args);
+    INFO(c.args << "\n" << r.err);
+    CHECK(r.code == 2);
+    CHECK(contains(r.err, c.expect));
+    CHECK(r.out.empty());
+  }
+}
+
+TEST_CASE("a forced solver failure exits 1 after writing the rows computed so far") {
+  const std::string scen = write_file("long.scenario.yaml", "duration: 2\noutput_step: 0.01\n"
+                                                            "torque:\n  - [0, 0.02, 0.01]\n");
+  const std::string mot = write_file("long.motion.yaml", "duration: 2\noutput_step: 0.01\n"
+                                                         "wheel_rates:\n  - [0, 0, 0]\n  - [1, 10, 5]\n");
+  for (const std::string &args : {simulate_args(kParams, scen), inverse_args(kParams, mot)}) {
+    const Result r = run(args + " --max-steps 5");
+    INFO(args << "\n" << r.err);
+    CHECK(r.code == 1);
+    CHECK(contains(r.err, "rows written"));
+    CHECK(contains(r.err, "error"));
+    const std::vector<std::string> lines = lines_of(r.out);
+    REQUIRE(lines.size() >= 2); // the header and at least the row at t = 0
+    CHECK(lines.size() < 202);  // and not the whole run
+    CHECK(lines[0].rfind("t,x,y,", 0) == 0);
+    CHECK(r.out.back() == '\n'); // the last line is complete
+    CHECK(fields(lines.back()) == 29);
+  }
+}
+
+TEST_CASE("the example scenarios and motions run") {
+  for (const std::string name : {"straight", "turn", "reverse_flip", "spin_in_place", "default"}) {
+    const Result r = run(simulate_args(kParams, kSrc + "/examples/scenarios/" + name + ".yaml") + " --quiet");
+    INFO(name << "\n" << r.err);
+    CHECK(r.code == 0);
+    CHECK(lines_of(r.out).size() > 10);
+  }
+  const Result r = run(inverse_args(kParams, kSrc + "/examples/motions/trapezoid_turn.yaml") + " --quiet");
+  INFO(r.err);
+  CHECK(r.code == 0);
+  CHECK(lines_of(r.out).size() > 10);
+}
+
+#ifdef RICIMAF_HAVE_REFERENCE_SUPPORT
+TEST_CASE("ricimaf-sim matches the reference trajectories at tight tolerances") {
+  using ricimaf_test::reference_path;
+  struct Case {
+    const char *name, *command, *input_flag, *input;
+  };
+  const std::vector<Case> cases = {
+      {"straight_then_turn", "simulate", "--scenario", "straight_then_turn.scenario.yaml"},
+      {"reverse_flip", "simulate", "--scenario", "reverse_flip.scenario.yaml"},
+      {"trapezoid_turn", "inverse", "--motion", "trapezoid_turn.motion.yaml"},
+      {"hard_stop", "inverse", "--motion", "hard_stop.motion.yaml"},
+  };
+  for (const Case &c : cases) {
+    if (!std::ifstream(reference_path(std::string(c.name) + ".csv")).good()) {
+      WARN("no reference " << c.name);
+      continue;
+    }
+    const std::string out = kTmp + "/" + c.name + ".csv";
+    const Result r = run(std::string(c.command) + " --params '" + reference_path("params_default.yaml") +
+                         "' " + c.input_flag + " '" + reference_path(c.input) +
+                         "' --rtol 1e-10 --atol 1e-12 --output '" + out + "'");
+    INFO(c.name << "\n" << r.err);
+    REQUIRE(r.code == 0);
+    const ricimaf_test::Comparison cmp = ricimaf_test::compare_to_reference(
+        ricimaf_test::read_csv(reference_path(std::string(c.name) + ".csv")), ricimaf_test::read_csv(out));
+    INFO(cmp.summary());
+    CHECK(cmp.ok);
+  }
+}
+
+TEST_CASE("the summary reports the slip and lift of reverse_flip and hard_stop") {
+  using ricimaf_test::reference_path;
+  Result r = run("simulate --params '" + reference_path("params_default.yaml") + "' --scenario '" +
+                 reference_path("reverse_flip.scenario.yaml") + "' --rtol 1e-10 --atol 1e-12");
+  REQUIRE(r.code == 0);
+  INFO(r.err);
+  // README: grip first exceeds 0.8 at 2.00 s on the left wheel; the left wheel lifts 2.21-2.55 s
+  // (35 rows), the right wheel 2.66-3.01 s (36 rows).
+  CHECK(contains(r.err, "left wheel from t = 2 s"));
+  CHECK(contains(r.err, "left wheel on the rows from t = 2.21 to 2.55 s (35 rows)"));
+  CHECK(contains(r.err, "right wheel on the rows from t = 2.66 to 3.01 s (36 rows)"));
+  r = run("inverse --params '" + reference_path("params_default.yaml") + "' --motion '" +
+          reference_path("hard_stop.motion.yaml") + "'");
+  REQUIRE(r.code == 0);
+  INFO(r.err);
+  CHECK(contains(r.err, "left wheel from t = 1.5 s, max grip 2.06"));
+  CHECK(contains(r.err, "lift (N <= 0): none"));
+}
+#endif
