@@ -407,3 +407,18 @@ TEST_CASE("the summary reports the slip and lift of reverse_flip and hard_stop")
   CHECK(contains(r.err, "lift (N <= 0): none"));
 }
 #endif
+
+TEST_CASE("collinear contacts: nan loads in the CSV and 'loads indeterminate' in the summary") {
+  // The caster contact sits on the axle line when p = d and sigma = 0; a straight run keeps sigma 0.
+  const std::string params =
+      write_file("collinear.yaml", params_with("caster_pivot_offset", "  caster_pivot_offset: 0.02"));
+  const std::string scen = write_file("collinear.scenario.yaml", "duration: 0.2\noutput_step: 0.1\n"
+                                                                 "torque:\n  - [0, 0.01, 0.01]\n");
+  const Result r = run(simulate_args(params, scen));
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(contains(r.err, "loads indeterminate (contacts collinear) on 3 rows from t = 0 s"));
+  const std::vector<std::string> lines = lines_of(r.out);
+  REQUIRE(lines.size() == 4);
+  CHECK(lines[1].substr(lines[1].size() - 24) == ",nan,nan,nan,nan,nan,nan");
+}
