@@ -20,26 +20,34 @@ namespace ricimaf {
 /// R(psi) qdot: the body quasi-velocity nu of a coordinate rate (MODEL.md section 2):
 /// u = xdot cos psi + ydot sin psi, w = -xdot sin psi + ydot cos psi; the other 5 unchanged.
 template <typename Scalar, typename Derived>
-Vector7<Scalar> to_body(Scalar psi, const Eigen::MatrixBase<Derived> &qdot) {
-  using std::cos;
-  using std::sin;
-  const Scalar c = cos(psi), s = sin(psi);
+Vector7<Scalar> to_body(const SinCos<Scalar> &heading, const Eigen::MatrixBase<Derived> &qdot) {
+  const Scalar c = heading.c, s = heading.s;
   Vector7<Scalar> nu = qdot;
   nu[U] = c * qdot[X] + s * qdot[Y];
   nu[W] = -s * qdot[X] + c * qdot[Y];
   return nu;
 }
 
+/// Overload on the heading psi [rad].
+template <typename Scalar, typename Derived>
+Vector7<Scalar> to_body(Scalar psi, const Eigen::MatrixBase<Derived> &qdot) {
+  return to_body(SinCos<Scalar>(psi), qdot);
+}
+
 /// R(psi)^T nu: the inverse of to_body() (R is orthogonal).
 template <typename Scalar, typename Derived>
-Vector7<Scalar> to_world(Scalar psi, const Eigen::MatrixBase<Derived> &nu) {
-  using std::cos;
-  using std::sin;
-  const Scalar c = cos(psi), s = sin(psi);
+Vector7<Scalar> to_world(const SinCos<Scalar> &heading, const Eigen::MatrixBase<Derived> &nu) {
+  const Scalar c = heading.c, s = heading.s;
   Vector7<Scalar> v = nu;
   v[X] = c * nu[U] - s * nu[W];
   v[Y] = s * nu[U] + c * nu[W];
   return v;
+}
+
+/// Overload on the heading psi [rad].
+template <typename Scalar, typename Derived>
+Vector7<Scalar> to_world(Scalar psi, const Eigen::MatrixBase<Derived> &nu) {
+  return to_world(SinCos<Scalar>(psi), nu);
 }
 
 /// The rotation R(psi) (7x7, identity but for the (x, y) block) of to_body().
@@ -81,10 +89,10 @@ Scalar caster_wheel_rate(const ModelTpl<Scalar> &model, Scalar sigma, const Twis
 /// 4 u cos sigma + (w + p omega) sin sigma - r_c thetadot_c;
 /// 5 -u sin sigma + (w + p omega) cos sigma - d (omega + sigmadot).
 template <typename Scalar>
-Matrix5x7<Scalar> body_constraint_matrix(const ModelTpl<Scalar> &model, Scalar sigma) {
+Matrix5x7<Scalar> body_constraint_matrix(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc) {
   using std::cos;
   using std::sin;
-  const Scalar c = cos(sigma), s = sin(sigma), z = Scalar(0), hl = model.l / Scalar(2);
+  const Scalar c = sc.c, s = sc.s, z = Scalar(0), hl = model.l / Scalar(2);
   Matrix5x7<Scalar> A;
   A << z, Scalar(1), z, z, z, z, z,          //
       Scalar(1), z, hl, -model.r, z, z, z,   //
@@ -94,12 +102,19 @@ Matrix5x7<Scalar> body_constraint_matrix(const ModelTpl<Scalar> &model, Scalar s
   return A;
 }
 
+/// Overload on the angle sigma [rad].
+template <typename Scalar>
+Matrix5x7<Scalar> body_constraint_matrix(const ModelTpl<Scalar> &model, Scalar sigma) {
+  return body_constraint_matrix(model, SinCos<Scalar>(sigma));
+}
+
 /// d^n A_b / d sigma^n (5x7), n = 1 or 2: only the caster rows depend on sigma.
 template <typename Scalar>
-Matrix5x7<Scalar> body_constraint_matrix_dsigma(const ModelTpl<Scalar> &model, Scalar sigma, int order = 1) {
+Matrix5x7<Scalar> body_constraint_matrix_dsigma(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                                int order = 1) {
   using std::cos;
   using std::sin;
-  Scalar c = cos(sigma), s = sin(sigma);
+  Scalar c = sc.c, s = sc.s;
   if (order == 2) { // d/dsigma (c, s) = (-s, c), applied once more
     const Scalar c2 = -s, s2 = c;
     c = c2;
@@ -114,6 +129,12 @@ Matrix5x7<Scalar> body_constraint_matrix_dsigma(const ModelTpl<Scalar> &model, S
   dA(4, 1) = -s;
   dA(4, 2) = -model.p * s;
   return dA;
+}
+
+/// Overload on the angle sigma [rad].
+template <typename Scalar>
+Matrix5x7<Scalar> body_constraint_matrix_dsigma(const ModelTpl<Scalar> &model, Scalar sigma, int order = 1) {
+  return body_constraint_matrix_dsigma(model, SinCos<Scalar>(sigma), order);
 }
 
 /// A(q) (5x7) of MODEL.md section 5: A(q) qdot = 0 on every admissible motion.
@@ -173,10 +194,10 @@ Vector5<Scalar> constraint_bias(const ModelTpl<Scalar> &model, const Eigen::Matr
 /// Rows: u = r/2 (eta_r + eta_l); w = 0; omega = r/l (eta_r - eta_l); the wheel rates; the caster
 /// swivel and spin rates of caster_swivel_rate() and caster_wheel_rate().
 template <typename Scalar>
-Matrix7x2<Scalar> body_null_space_basis(const ModelTpl<Scalar> &model, Scalar sigma) {
+Matrix7x2<Scalar> body_null_space_basis(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc) {
   using std::cos;
   using std::sin;
-  const Scalar c = cos(sigma), s = sin(sigma);
+  const Scalar c = sc.c, s = sc.s;
   const Scalar hr = model.half_r, rl = model.r_over_l;
   // sigmadot = (-s u + p c omega)/d - omega; thetadot_c = (c u + p s omega)/r_c
   const Scalar su = -s * hr / model.d, so = model.p * c * rl / model.d - rl;
@@ -192,12 +213,18 @@ Matrix7x2<Scalar> body_null_space_basis(const ModelTpl<Scalar> &model, Scalar si
   return S;
 }
 
+/// Overload on the angle sigma [rad].
+template <typename Scalar>
+Matrix7x2<Scalar> body_null_space_basis(const ModelTpl<Scalar> &model, Scalar sigma) {
+  return body_null_space_basis(model, SinCos<Scalar>(sigma));
+}
+
 /// d S_b / d sigma (7x2): only the caster rows depend on sigma.
 template <typename Scalar>
-Matrix7x2<Scalar> body_null_space_basis_dsigma(const ModelTpl<Scalar> &model, Scalar sigma) {
+Matrix7x2<Scalar> body_null_space_basis_dsigma(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc) {
   using std::cos;
   using std::sin;
-  const Scalar c = cos(sigma), s = sin(sigma);
+  const Scalar c = sc.c, s = sc.s;
   const Scalar hr = model.half_r, rl = model.r_over_l;
   const Scalar su = -c * hr / model.d, so = -model.p * s * rl / model.d;
   const Scalar cu = -s * hr / model.rc, co = model.p * c * rl / model.rc;
@@ -207,6 +234,12 @@ Matrix7x2<Scalar> body_null_space_basis_dsigma(const ModelTpl<Scalar> &model, Sc
   dS(THETA_C, 0) = cu + co;
   dS(THETA_C, 1) = cu - co;
   return dS;
+}
+
+/// Overload on the angle sigma [rad].
+template <typename Scalar>
+Matrix7x2<Scalar> body_null_space_basis_dsigma(const ModelTpl<Scalar> &model, Scalar sigma) {
+  return body_null_space_basis_dsigma(model, SinCos<Scalar>(sigma));
 }
 
 /// S(q) (7x2) of MODEL.md section 5: qdot = S(q) eta, and A(q) S(q) = 0 identically.

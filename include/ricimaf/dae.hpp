@@ -36,21 +36,22 @@ DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::Matri
   const Scalar psi = y[IQ + PSI], sigma = y[IQ + SIGMA];
   const Vector7<Scalar> v = y.template segment<7>(IV);
   const Vector5<Scalar> lambda = y.template segment<5>(ILAMBDA);
-  const Vector7<Scalar> nu = to_body(psi, v);
-  Vector7<Scalar> a = to_body(psi, ydot.template segment<7>(IV));
+  const SinCos<Scalar> heading(psi), sc(sigma);
+  const Vector7<Scalar> nu = to_body(heading, v);
+  Vector7<Scalar> a = to_body(heading, ydot.template segment<7>(IV));
   a[U] += nu[OMEGA] * nu[W]; // a + rho(nu)
   a[W] -= nu[OMEGA] * nu[U];
-  const Matrix7<Scalar> Mb = body_mass_matrix(model, sigma);
-  const Matrix5x7<Scalar> Ab = body_constraint_matrix(model, sigma);
+  const Matrix7<Scalar> Mb = body_mass_matrix(model, sc);
+  const Matrix5x7<Scalar> Ab = body_constraint_matrix(model, sc);
   Vector7<Scalar> E =
-      Mb * a + body_bias(model, sigma, Mb, nu) + damping_forces(model, nu) - Ab.transpose() * lambda;
+      Mb * a + body_bias(model, sc, Mb, nu) + damping_forces(model, nu) - Ab.transpose() * lambda;
   E[THETA_R] -= tau[0];
   E[THETA_L] -= tau[1];
   DaeVector<Scalar> F;
   F.template segment<7>(IQ) = ydot.template segment<7>(IQ) - v;
-  F.template segment<7>(IV) = to_world(psi, E);
+  F.template segment<7>(IV) = to_world(heading, E);
   F.template segment<5>(ILAMBDA) =
-      Ab * (a + alpha * nu) + nu[SIGMA] * (body_constraint_matrix_dsigma(model, sigma) * nu);
+      Ab * (a + alpha * nu) + nu[SIGMA] * (body_constraint_matrix_dsigma(model, sc) * nu);
   return F;
 }
 

@@ -33,10 +33,10 @@ namespace ricimaf {
 /// M_{theta_c,theta_c} = J_c.
 /// \param order 0 for M_b, 1 or 2 for its first or second derivative in sigma.
 template <typename Scalar>
-Matrix7<Scalar> body_mass_matrix(const ModelTpl<Scalar> &model, Scalar sigma, int order = 0) {
+Matrix7<Scalar> body_mass_matrix(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc, int order = 0) {
   using std::cos;
   using std::sin;
-  Scalar c = cos(sigma), s = sin(sigma);
+  Scalar c = sc.c, s = sc.s;
   if (order == 1) { // d/dsigma (c, s) = (-s, c)
     const Scalar c1 = -s;
     s = c;
@@ -62,14 +62,20 @@ Matrix7<Scalar> body_mass_matrix(const ModelTpl<Scalar> &model, Scalar sigma, in
   return M;
 }
 
+/// Overload on the angle sigma [rad].
+template <typename Scalar>
+Matrix7<Scalar> body_mass_matrix(const ModelTpl<Scalar> &model, Scalar sigma, int order = 0) {
+  return body_mass_matrix(model, SinCos<Scalar>(sigma), order);
+}
+
 /// g(sigma, nu) (7): the velocity-product terms of the Boltzmann-Hamel equations (file comment).
 /// \param Mb body_mass_matrix(model, sigma), passed in so callers that have it do not rebuild it.
 template <typename Scalar, typename Derived>
-Vector7<Scalar> body_bias(const ModelTpl<Scalar> &model, Scalar sigma, const Matrix7<Scalar> &Mb,
+Vector7<Scalar> body_bias(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc, const Matrix7<Scalar> &Mb,
                           const Eigen::MatrixBase<Derived> &nu) {
   using std::cos;
   using std::sin;
-  const Scalar c = cos(sigma), s = sin(sigma);
+  const Scalar c = sc.c, s = sc.s;
   const Scalar u = nu[U], w = nu[W], om = nu[OMEGA], sd = nu[SIGMA];
   const Scalar beta = om + sd; // caster yaw rate
   // dM_b/dsigma nu, from the entries of body_mass_matrix(order = 1)
@@ -85,6 +91,13 @@ Vector7<Scalar> body_bias(const ModelTpl<Scalar> &model, Scalar sigma, const Mat
   g[OMEGA] += u * pw - w * pu;
   g[SIGMA] -= Scalar(0.5) * nu.dot(dMnu); // -dT/dsigma
   return g;
+}
+
+/// Overload on the angle sigma [rad].
+template <typename Scalar, typename Derived>
+Vector7<Scalar> body_bias(const ModelTpl<Scalar> &model, Scalar sigma, const Matrix7<Scalar> &Mb,
+                          const Eigen::MatrixBase<Derived> &nu) {
+  return body_bias(model, SinCos<Scalar>(sigma), Mb, nu);
 }
 
 /// The kinetic energy of each body [J] (MODEL.md section 6), and their sum.
@@ -254,14 +267,15 @@ ForwardResultTpl<Scalar> forward_dynamics_kkt(const ModelTpl<Scalar> &model, con
 template <typename Scalar, typename D2>
 Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, Scalar sigma,
                                  const Eigen::MatrixBase<D2> &eta, const Vector2<Scalar> &tau) {
-  const Matrix7<Scalar> Mb = body_mass_matrix(model, sigma);
-  const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sigma);
+  const SinCos<Scalar> sc(sigma);
+  const Matrix7<Scalar> Mb = body_mass_matrix(model, sc);
+  const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sc);
   const Vector7<Scalar> nu = Sb * eta;
   const Matrix7x2<Scalar> MS = Mb * Sb;
   const Matrix2<Scalar> H = Sb.transpose() * MS;
-  const Vector7<Scalar> sdot_eta = nu[SIGMA] * (body_null_space_basis_dsigma(model, sigma) * eta);
+  const Vector7<Scalar> sdot_eta = nu[SIGMA] * (body_null_space_basis_dsigma(model, sc) * eta);
   const Vector2<Scalar> rhs = tau - MS.transpose() * sdot_eta -
-                              Sb.transpose() * (body_bias(model, sigma, Mb, nu) + damping_forces(model, nu));
+                              Sb.transpose() * (body_bias(model, sc, Mb, nu) + damping_forces(model, nu));
   const Scalar det = H(0, 0) * H(1, 1) - H(0, 1) * H(1, 0); // > 0: S^T M S is positive definite
   return Vector2<Scalar>((H(1, 1) * rhs[0] - H(0, 1) * rhs[1]) / det,
                          (H(0, 0) * rhs[1] - H(1, 0) * rhs[0]) / det);
@@ -296,14 +310,15 @@ InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, Scalar 
                                           const Eigen::MatrixBase<D3> &etadot) {
   using std::cos;
   using std::sin;
-  const Matrix7<Scalar> Mb = body_mass_matrix(model, sigma);
-  const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sigma);
+  const SinCos<Scalar> sc(sigma);
+  const Matrix7<Scalar> Mb = body_mass_matrix(model, sc);
+  const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sc);
   const Vector7<Scalar> nu = Sb * eta;
-  const Vector7<Scalar> nudot = Sb * etadot + nu[SIGMA] * (body_null_space_basis_dsigma(model, sigma) * eta);
-  const Vector7<Scalar> f = Mb * nudot + body_bias(model, sigma, Mb, nu) + damping_forces(model, nu);
+  const Vector7<Scalar> nudot = Sb * etadot + nu[SIGMA] * (body_null_space_basis_dsigma(model, sc) * eta);
+  const Vector7<Scalar> f = Mb * nudot + body_bias(model, sc, Mb, nu) + damping_forces(model, nu);
   InverseResultTpl<Scalar> out;
   out.tau = Sb.transpose() * f;
-  const Scalar c = cos(sigma), s = sin(sigma);
+  const Scalar c = sc.c, s = sc.s;
   Vector5<Scalar> &lam = out.lambda;
   lam[RIGHT_ROLL] = (out.tau[0] - f[THETA_R]) / model.r;
   lam[LEFT_ROLL] = (out.tau[1] - f[THETA_L]) / model.r;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 namespace ricimaf {
 
@@ -49,5 +50,19 @@ template <typename S>
 using Matrix7x5 = Eigen::Matrix<S, 7, 5>;
 template <typename S>
 using Matrix5 = Eigen::Matrix<S, 5, 5>;
+
+/// cos and sin of an angle, computed once and passed to the functions of the caster angle so a
+/// caller that needs several of them pays for one sincos.
+template <typename S>
+struct SinCos {
+  S c; ///< cos(angle)
+  S s; ///< sin(angle)
+  explicit SinCos(S angle) {
+    using std::cos;
+    using std::sin;
+    c = cos(angle);
+    s = sin(angle);
+  }
+};
 
 } // namespace ricimaf
