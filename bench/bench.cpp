@@ -1,0 +1,271 @@
+// ricimaf-bench: the figures of docs/performance.md.
+//
+//   ricimaf-bench percall [--repeat N]
+//   ricimaf-bench simulate --params FILE --scenario FILE [--rtol R] [--atol A] [--integrator ida|rk]
+//   [--repeat N] ricimaf-bench work-precision --params FILE --scenario FILE [--repeat N]
+//
+// Times are medians over N repeats of wall-clock time (std::chrono::steady_clock). No I/O in the
+// timed part; the output rows (multipliers, loads) are still computed.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include <ricimaf/ida/simulator.hpp>
+#include <ricimaf/io/params_yaml.hpp>
+#include <ricimaf/io/scenario_yaml.hpp>
+#include <ricimaf/ricimaf.hpp>
+
+using namespace ricimaf;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// Keeps a value alive without letting the compiler see through it.
+template <typename T>
+inline void keep(const T &v) {
+  asm volatile("" : : "g"(&v) : "memory");
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// ns per call of f, median of `repeat` batches of `inner` calls.
+template <typename F>
+double ns_per_call(F &&f, int repeat, int inner = 20000) {
+  std::vector<double> t;
+  for (int r = 0; r < repeat; ++r) {
+    const auto a = Clock::now();
+    for (int i = 0; i < inner; ++i)
+      f(i);
+    const auto b = Clock::now();
+    t.push_back(std::chrono::duration<double, std::nano>(b - a).count() / inner);
+  }
+  return median(t);
+}
+
+template <typename S>
+void percall(int repeat) {
+  const ModelTpl<S> model;
+  Vector7<S> q;
+  q << S(0.1), S(0.2), S(0.3), S(1), S(2), S(0.25), S(3);
+  volatile double jitter = 1e-9;
+  const Vector2<S> eta(S(12), S(9)), tau(S(0.02), S(0.01)), etadot(S(3), S(-2));
+  const Vector7<S> qd = coordinate_rates(model, q, eta);
+  const DaeInitialTpl<S> init = dae_consistent_initial(model, q, eta, tau);
+  const char *name = sizeof(S) == 4 ? "float" : "double";
+  auto row = [&](const char *what, double ns) { std::printf("| %-36s | %-6s | %8.1f |\n", what, name, ns); };
+  auto jq = [&](int i) {
+    Vector7<S> qq = q;
+    qq[SIGMA] += S(jitter * i);
+    return qq;
+  };
+  row("twist_from_wheel_rates",
+      ns_per_call([&](int i) { keep(twist_from_wheel_rates(model, S(eta[0] + jitter * i), eta[1])); },
+                  repeat));
+  row("wheel_rates_from_twist",
+      ns_per_call(
+          [&](int i) {
+            keep(wheel_rates_from_twist(model, TwistTpl<S>{S(0.4 + jitter * i), S(1)}));
+          },
+          repeat));
+  row("integrate_arc (odometry step)",
+      ns_per_call(
+          [&](int i) {
+            keep(integrate_arc(PoseTpl<S>{}, TwistTpl<S>{S(0.4), S(1 + jitter * i)}, S(0.01)));
+          },
+          repeat));
+  row("constraint_matrix A(q)", ns_per_call([&](int i) { keep(constraint_matrix(model, jq(i))); }, repeat));
+  row("null_space_basis S(q)", ns_per_call([&](int i) { keep(null_space_basis(model, jq(i))); }, repeat));
+  row("caster rates (swivel + wheel)",
+      ns_per_call(
+          [&](int i) {
+            const TwistTpl<S> tw{S(0.4), S(1)};
+            const S sg = S(0.25 + jitter * i);
+            keep(caster_swivel_rate(model, sg, tw) + caster_wheel_rate(model, sg, tw));
+          },
+          repeat));
+  row("mass_matrix M(q)", ns_per_call([&](int i) { keep(mass_matrix(model, jq(i))); }, repeat));
+  row("bias_forces c(q, qdot)", ns_per_call([&](int i) { keep(bias_forces(model, jq(i), qd)); }, repeat));
+  row("forward_dynamics_kkt (12x12 LU)",
+      ns_per_call([&](int i) { keep(forward_dynamics_kkt(model, jq(i), qd, tau)); }, repeat));
+  row("reduced_dynamics",
+      ns_per_call([&](int i) { keep(reduced_dynamics(model, S(0.25 + jitter * i), eta, tau)); }, repeat));
+  row("reduced ODE right-hand side (9 states)",
+      ns_per_call(
+          [&](int i) {
+            Eigen::Matrix<S, 9, 1> xd;
+            const Vector7<S> qq = jq(i);
+            xd.template head<7>() = coordinate_rates(model, qq, eta);
+            xd.template tail<2>() = reduced_dynamics(model, S(qq[SIGMA]), eta, tau);
+            keep(xd);
+          },
+          repeat));
+  row("inverse_dynamics",
+      ns_per_call([&](int i) { keep(inverse_dynamics(model, S(0.25 + jitter * i), eta, etadot)); }, repeat));
+  row("contact_loads",
+      ns_per_call([&](int i) { keep(contact_loads(model, S(0.25 + jitter * i), init.y.template tail<5>())); },
+                  repeat));
+  row("dae_residual (19)", ns_per_call(
+                               [&](int i) {
+                                 DaeVector<S> y = init.y;
+                                 y[SIGMA] += S(jitter * i);
+                                 keep(dae_residual(model, y, init.ydot, tau));
+                               },
+                               repeat));
+  row("dae_jacobian (19x19)", ns_per_call(
+                                  [&](int i) {
+                                    DaeVector<S> y = init.y;
+                                    y[SIGMA] += S(jitter * i);
+                                    keep(dae_jacobian(model, y, init.ydot, tau, S(1000)));
+                                  },
+                                  repeat, 5000));
+}
+
+struct RunResult {
+  double ms = 0;
+  long steps = 0, residual_evals = 0, jacobian_evals = 0;
+  Vector7<double> q_final = Vector7<double>::Zero();
+  bool ok = true;
+  std::string error;
+};
+
+// One whole simulation: every output row computed (multipliers and loads), nothing written.
+RunResult run_once(const Model &model, const io::Scenario &sc, const std::string &integrator, double rtol,
+                   double atol) {
+  const PiecewiseLinear torque = sc.torque_profile();
+  const io::OutputTimes times(sc.duration, sc.output_step);
+  RunResult r;
+  double sink = 0;
+  const auto a = Clock::now();
+  if (integrator == "ida") {
+    ida::Options opt;
+    opt.rtol = rtol;
+    opt.atol = atol;
+    ida::Simulator sim(model, torque, sc.q0, sc.eta0, 0.0, opt);
+    for (std::size_t k = 0; k < times.count(); ++k) {
+      if (!sim.advance_to(times.time(k))) {
+        r.ok = false;
+        r.error = sim.error();
+        break;
+      }
+      const DaeVector<double> &y = sim.y();
+      const TrajectoryRow row = make_row(model, times.time(k), y.segment<7>(IQ), y.segment<7>(IV),
+                                         sim.torque(), Vector5<double>(y.segment<5>(ILAMBDA)));
+      sink += row.loads.normal_r;
+    }
+    r.q_final = sim.y().segment<7>(IQ);
+    const ida::Stats st = sim.stats();
+    r.steps = st.steps;
+    r.residual_evals = st.residual_evals;
+    r.jacobian_evals = st.jacobian_evals;
+  } else {
+    ReducedSimulator sim(model, torque, sc.q0, sc.eta0, 0.0, RkOptionsTpl<double>{rtol, atol, 0});
+    for (std::size_t k = 0; k < times.count(); ++k) {
+      if (!sim.advance_to(times.time(k))) {
+        r.ok = false;
+        r.error = rk_status_text(sim.status());
+        break;
+      }
+      const InverseResult inv = inverse_dynamics(model, sim.q(), sim.eta(), sim.etadot());
+      const TrajectoryRow row = make_row(model, times.time(k), sim.q(), sim.qdot(), sim.torque(), inv.lambda);
+      sink += row.loads.normal_r;
+    }
+    r.q_final = sim.q();
+    r.steps = sim.stats().steps;
+    r.residual_evals = sim.stats().rhs_evals;
+  }
+  const auto b = Clock::now();
+  keep(sink);
+  r.ms = std::chrono::duration<double, std::milli>(b - a).count();
+  return r;
+}
+
+RunResult run_median(const Model &model, const io::Scenario &sc, const std::string &integrator, double rtol,
+                     double atol, int repeat) {
+  std::vector<double> t;
+  RunResult last;
+  for (int i = 0; i < repeat; ++i) {
+    last = run_once(model, sc, integrator, rtol, atol);
+    t.push_back(last.ms);
+  }
+  last.ms = median(t);
+  return last;
+}
+
+double position_error(const RunResult &a, const RunResult &ref) {
+  return std::hypot(a.q_final[X] - ref.q_final[X], a.q_final[Y] - ref.q_final[Y]);
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+  CLI::App app{"ricimaf-bench: per-call costs and whole-simulation timings of ricimaf"};
+  app.require_subcommand(1);
+  int repeat = 15;
+  std::string params_file, scenario_file, integrator = "ida";
+  double rtol = 1e-8, atol = 1e-10;
+  auto *pc = app.add_subcommand("percall", "ns per call of the core functions, float and double");
+  pc->add_option("--repeat", repeat, "batches (median)");
+  auto *sim = app.add_subcommand("simulate", "integrate a scenario N times; print median time and work");
+  auto *wp = app.add_subcommand("work-precision", "both integrators at rtol 1e-4 .. 1e-10 (atol = rtol/100)");
+  for (auto *s : {sim, wp}) {
+    s->add_option("--params", params_file, "parameter file")->required()->check(CLI::ExistingFile);
+    s->add_option("--scenario", scenario_file, "scenario file")->required()->check(CLI::ExistingFile);
+    s->add_option("--repeat", repeat, "runs (median)");
+  }
+  sim->add_option("--rtol", rtol, "relative tolerance");
+  sim->add_option("--atol", atol, "absolute tolerance");
+  sim->add_option("--integrator", integrator, "ida or rk")->check(CLI::IsMember({"ida", "rk"}));
+  CLI11_PARSE(app, argc, argv);
+  repeat = std::max(repeat, 1);
+
+  if (pc->parsed()) {
+    std::printf("| function | scalar | ns/call |\n|---|---|---|\n");
+    percall<double>(repeat);
+    percall<float>(repeat);
+    return 0;
+  }
+  try {
+    const Model model(io::load_params_file(params_file));
+    const io::Scenario sc = io::load_scenario_file(scenario_file);
+    // the most accurate run: the rk path at rtol 1e-12
+    const RunResult best = run_once(model, sc, "rk", 1e-12, 1e-14);
+    if (sim->parsed()) {
+      const RunResult r = run_median(model, sc, integrator, rtol, atol, repeat);
+      if (!r.ok) {
+        std::fprintf(stderr, "ricimaf-bench: solver failed: %s\n", r.error.c_str());
+        return 1;
+      }
+      std::printf("integration_ms_median: %.4f\nsteps: %ld\nresidual_evals: %ld\njacobian_evals: %ld\n"
+                  "final_position_error_m: %.3e\n",
+                  r.ms, r.steps, r.residual_evals, r.jacobian_evals, position_error(r, best));
+      return 0;
+    }
+    std::printf("| integrator | rtol | time [ms] | steps | rhs/residual evals | Jacobian evals | final "
+                "position error [m] | final heading error [rad] |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    for (const char *integ : {"ida", "rk"})
+      for (double rt : {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
+        const RunResult r = run_median(model, sc, integ, rt, rt / 100, repeat);
+        if (!r.ok) {
+          std::printf("| %s | %.0e | failed: %s |||||\n", integ, rt, r.error.c_str());
+          continue;
+        }
+        std::printf("| %s | %.0e | %.3f | %ld | %ld | %ld | %.2e | %.2e |\n", integ, rt, r.ms, r.steps,
+                    r.residual_evals, r.jacobian_evals, position_error(r, best),
+                    std::abs(r.q_final[PSI] - best.q_final[PSI]));
+      }
+  } catch (const std::exception &e) {
+    std::fprintf(stderr, "ricimaf-bench: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs what ricimaf needs on Debian 12 and is missing: the build tools, the libraries
+# (Eigen, SUNDIALS, yaml-cpp, CLI11, Catch2), the ARM cross toolchain for the firmware build,
+# and python3-matplotlib for the plot script. Runs apt-get only when something is missing.
+set -euo pipefail
+packages=(cmake g++ make libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev catch2
+          gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
+          python3 python3-matplotlib clang-format)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi

@@ -1,0 +1,15 @@
+# A downstream project: uses ricimaf either from an install prefix (find_package) or as a
+# subproject (add_subdirectory), chosen by RICIMAF_CONSUME=package|subdirectory.
+cmake_minimum_required(VERSION 3.16)
+project(ricimaf_consumer CXX)
+set(CMAKE_CXX_STANDARD 17)
+if(RICIMAF_CONSUME STREQUAL "subdirectory")
+  add_subdirectory(${RICIMAF_SOURCE} ricimaf)
+  if(TARGET test_kinematics OR TARGET ricimaf-bench)
+    message(FATAL_ERROR "ricimaf built its tests or benchmarks as a subproject")
+  endif()
+else()
+  find_package(ricimaf CONFIG REQUIRED)
+endif()
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE ricimaf::core)
