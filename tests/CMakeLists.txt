@@ -44,6 +44,11 @@ endif()
 ricimaf_add_test(test_firmware test_firmware.cpp)
 target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/examples/firmware)
 
+# --- packaging: find_package(ricimaf CONFIG) from an install prefix, and add_subdirectory -----
+add_test(NAME packaging
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${PROJECT_BINARY_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/packaging -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/check_packaging.cmake)
+
 # --- ricimaf-sim, driven through the shell ----------------------------------------------------
 if(TARGET ricimaf-sim)
   ricimaf_add_test(test_cli test_cli.cpp)
