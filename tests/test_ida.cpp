@@ -1,0 +1,260 @@
+// ricimaf::ida::Simulator against the independent reference trajectories (tests/reference/) and
+// against the physics it must respect: the constraints, the power balance, the reduced dynamics.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "ida_cases.hpp"
+#include "reference_support.hpp"
+#include "ricimaf/ida/simulator.hpp"
+
+using namespace ricimaf;
+using namespace ricimaf_test;
+
+namespace {
+
+ida::Options tolerances(double rtol, double atol) {
+  ida::Options o;
+  o.rtol = rtol;
+  o.atol = atol;
+  return o;
+}
+
+Comparison compare_case(const Scenario &s, const ida::Options &opt, Run *out = nullptr) {
+  const Model model;
+  Run run = run_scenario(s, model, opt);
+  INFO(s.name << ": " << run.error);
+  REQUIRE(run.ok);
+  const Comparison c =
+      compare_to_reference(read_csv(reference_path(s.name + ".csv")), table_from_rows(run.rows));
+  if (out) *out = run;
+  return c;
+}
+
+/// Largest |T(t) - T(0) - W(t) + Q(t)| over the rows, and the largest of |T|, |W|, Q, where W is
+/// the work of the torques and Q the heat of viscous friction. W and Q are integrated over the
+/// output grid by the trapezoid rule with the end correction h^2/12 (P'(a) - P'(b)) (the cubic
+/// Hermite rule, error h^5/720 |P''''| per interval). The correction needs P' = tau' thetadot +
+/// tau thetaddot, which the simulator gives exactly enough through ydot; the torque is linear
+/// between breakpoints, so tau' is the slope of the segment containing the interval's midpoint.
+/// With h = 0.01 s this leaves a quadrature error ~1e-14 of the work, far below the bound tested.
+struct Balance {
+  double worst = 0.0, scale = 0.0;
+};
+Balance power_balance(const Model &model, const Scenario &s, const Run &run) {
+  const PiecewiseLinear torque(s.torque.data(), int(s.torque.size()));
+  auto power = [&](std::size_t i, const Vector2<double> &slope, double &p_in, double &dp_in, double &p_d,
+                   double &dp_d) {
+    const TrajectoryRow &r = run.rows[i];
+    const DaeVector<double> &yd = run.ydot[i];
+    const double wr = r.qdot[THETA_R], wl = r.qdot[THETA_L], sd = r.qdot[SIGMA];
+    const double ar = yd[IV + THETA_R], al = yd[IV + THETA_L], as = yd[IV + SIGMA];
+    p_in = r.tau[0] * wr + r.tau[1] * wl;
+    dp_in = slope[0] * wr + slope[1] * wl + r.tau[0] * ar + r.tau[1] * al;
+    p_d = model.c_w * (wr * wr + wl * wl) + model.c_s * sd * sd;
+    dp_d = 2.0 * (model.c_w * (wr * ar + wl * al) + model.c_s * sd * as);
+  };
+  Balance b;
+  double work = 0.0, heat = 0.0;
+  const double T0 = run.rows[0].kinetic_energy;
+  for (std::size_t i = 0; i + 1 < run.rows.size(); ++i) {
+    const double ta = run.rows[i].t, tb = run.rows[i + 1].t, h = tb - ta;
+    const Vector2<double> slope = torque.slope(0.5 * (ta + tb));
+    double pa, dpa, qa, dqa, pb, dpb, qb, dqb;
+    power(i, slope, pa, dpa, qa, dqa);
+    power(i + 1, slope, pb, dpb, qb, dqb);
+    work += 0.5 * h * (pa + pb) + h * h / 12.0 * (dpa - dpb);
+    heat += 0.5 * h * (qa + qb) + h * h / 12.0 * (dqa - dqb);
+    const double T = run.rows[i + 1].kinetic_energy;
+    b.worst = std::max(b.worst, std::fabs(T - T0 - work + heat));
+    b.scale = std::max({b.scale, std::fabs(T), std::fabs(work), heat});
+  }
+  return b;
+}
+
+} // namespace
+
+TEST_CASE("simulate reference cases reproduced at rtol 1e-10, atol 1e-12", "[ida][reference]") {
+  // The README's rule is what a correct BDF integration reaches at these tolerances; measured
+  // here (docs/ida.md): worst 8e-4 (straight_then_turn) and 0.03 (reverse_flip) of the allowance.
+  for (const Scenario &s : {straight_then_turn(), reverse_flip()}) {
+    const Comparison c = compare_case(s, tolerances(1e-10, 1e-12));
+    WARN(s.name << " at rtol 1e-10: " << c.summary());
+    CHECK(c.ok);
+  }
+}
+
+TEST_CASE("the error against the reference falls with the tolerance", "[ida][reference]") {
+  // BDF's global error is roughly proportional to the tolerance; a factor 100 in rtol and atol
+  // must buy at least a factor 10 in the worst ratio to the README's allowance (measured: 7.5,
+  // 0.05, 8e-4 on straight_then_turn and 285, 6.4, 0.027 on reverse_flip with stop_at_outputs;
+  // docs/ida.md has both output modes).
+  for (const Scenario &s : {straight_then_turn(), reverse_flip()}) {
+    double previous = std::numeric_limits<double>::infinity();
+    for (double rtol : {1e-6, 1e-8, 1e-10}) {
+      const Comparison c = compare_case(s, tolerances(rtol, rtol * 1e-2));
+      WARN(s.name << " at rtol " << rtol << ": " << c.summary());
+      CHECK(c.worst_ratio < previous / 10.0);
+      previous = c.worst_ratio;
+    }
+    CHECK(previous <= 1.0);
+  }
+}
+
+TEST_CASE("constraint residual and power balance at the default tolerances", "[ida][physics]") {
+  // Drift: the DAE enforces d/dt (A v) = 0, not A v = 0, so A v drifts with the local errors.
+  // Measured at rtol 1e-8 (docs/ida.md): up to 1e-7 (straight_then_turn) and 6.6e-7 m/s
+  // (reverse_flip) with alpha = 0. Baumgarte damping alpha = 1000 1/s (decay time 1 ms, a tenth
+  // of the output step, still slow against the steps IDA takes in the fast phases) brings it to
+  // 3.8e-10 and 1.1e-8 m/s; the reverse_flip peak is at the caster flip (dsigma ~ 25 rad/s).
+  // Bounds: 1e-9 m/s for straight_then_turn, 3e-8 m/s for reverse_flip (its measured peak
+  // with a margin of 3; below 1e-9 it needs rtol 1e-10: 1.8e-10 m/s).
+  const Model model;
+  struct Expect {
+    Scenario s;
+    double residual_bound;
+  };
+  for (const Expect &e : {Expect{straight_then_turn(), 1e-9}, Expect{reverse_flip(), 3e-8}}) {
+    ida::Options opt;
+    opt.alpha = 1000.0;
+    const Run run = run_scenario(e.s, model, opt);
+    INFO(e.s.name << ": " << run.error);
+    REQUIRE(run.ok);
+    double residual = 0.0;
+    for (const TrajectoryRow &r : run.rows)
+      residual = std::max(residual, r.constraint_residual);
+    const Balance b = power_balance(model, e.s, run);
+    WARN(e.s.name << " at the default tolerances, alpha 1000: max |A v| = " << residual
+                  << " m/s, power balance error " << b.worst << " J of " << b.scale << " J");
+    CHECK(residual <= e.residual_bound);
+    // Power balance: the energy error of the integration is of the order of rtol times the
+    // energy (measured in docs/ida.md); 1e-7 of the largest energy or work allows 10 rtol.
+    CHECK(b.worst <= 1e-7 * b.scale);
+  }
+}
+
+TEST_CASE("power balance with viscous friction", "[ida][physics]") {
+  // The dissipation term of MODEL.md section 7 (c_w on the wheels, c_s on the swivel).
+  Params p;
+  p.friction.axle_viscous = 2e-4;
+  p.friction.swivel_viscous = 1e-5;
+  const Model model(p);
+  // A finer output grid here: the swivel heat c_s sigmadot^2 has a spike at the caster flip
+  // (sigmadot ~ 25 rad/s relaxing at u/d ~ 100 1/s), too fast for the quadrature on 0.01 s
+  // (measured 6.8e-7 of the scale on reverse_flip); 1 ms resolves it.
+  for (Scenario s : {straight_then_turn(), reverse_flip()}) {
+    s.output_step = 0.001;
+    const Run run = run_scenario(s, model, ida::Options{});
+    INFO(s.name << ": " << run.error);
+    REQUIRE(run.ok);
+    const Balance b = power_balance(model, s, run);
+    WARN(s.name << " with friction: power balance error " << b.worst << " J of " << b.scale << " J");
+    // Measured at the default tolerances: 3e-9 (straight_then_turn) and 3.3e-7 (reverse_flip) of
+    // the scale; at rtol 1e-10 4e-11 and 5.7e-9, so this is the integration error (the yaw-round
+    // of reverse_flip with the swivel friction), not the quadrature. Bound 1e-6: 3x the measured.
+    CHECK(b.worst <= 1e-6 * b.scale);
+  }
+}
+
+TEST_CASE("the accelerations agree with the reduced dynamics", "[ida][physics]") {
+  // Along the solution, vdot (IDA's) against qddot = S etadot + Sdot eta with etadot from
+  // reduced_dynamics() at the same state: a second route through the equations of motion.
+  // Both use the same q and eta, so the difference is IDA's error in vdot plus the drift of v
+  // off S(q) eta: at rtol 1e-10 measured below 1e-6 of the largest acceleration (docs/ida.md);
+  // bound 1e-5 of max(1, largest |qddot|) per row.
+  const Model model;
+  for (const Scenario &s : {straight_then_turn(), reverse_flip()}) {
+    const Run run = run_scenario(s, model, tolerances(1e-10, 1e-12));
+    REQUIRE(run.ok);
+    double amax = 1.0, worst = 0.0;
+    std::vector<Vector7<double>> expected;
+    for (const TrajectoryRow &r : run.rows) {
+      const Vector2<double> eta(r.qdot[THETA_R], r.qdot[THETA_L]);
+      const Vector2<double> etadot = reduced_dynamics(model, r.q, eta, r.tau);
+      const Vector7<double> qdd =
+          null_space_basis(model, r.q) * etadot + null_space_basis_dot(model, r.q, eta) * eta;
+      expected.push_back(qdd);
+      amax = std::max(amax, qdd.cwiseAbs().maxCoeff());
+    }
+    for (std::size_t i = 0; i < run.rows.size(); ++i)
+      worst = std::max(worst, (run.ydot[i].segment<7>(IV) - expected[i]).cwiseAbs().maxCoeff());
+    WARN(s.name << ": max |vdot - (S etadot + Sdot eta)| = " << worst << " of max |qddot| " << amax);
+    CHECK(worst <= 1e-5 * amax);
+  }
+}
+
+TEST_CASE("a one-hour run at 10 s outputs keeps the constraints", "[ida][long]") {
+  // Torques 0.03 / 0.02 N m against axle friction 2e-3 N m s/rad: the wheel rates settle near
+  // 15 and 10 rad/s, a steady circle, after ~30 s. One call of advance_to per 10 s covers
+  // thousands of steps (no per-call step limit), and memory stays constant: the simulator keeps
+  // no history. Without damping the drift of A v grows without bound (measured 2.3e-5 m/s after
+  // an hour at alpha = 0); Baumgarte alpha = 10 1/s holds it at 2.2e-8 m/s (alpha = 1000: 1.6e-8,
+  // at 6x the steps; docs/ida.md). Bound 1e-7 m/s: the measured level with a margin of 5, and
+  // 200x below the undamped drift.
+  Params p;
+  p.friction.axle_viscous = 2e-3;
+  const Model model(p);
+  const std::vector<Breakpoint> points = {{0.0, 0.0, 0.0}, {1.0, 0.03, 0.02}};
+  const PiecewiseLinear torque(points.data(), int(points.size()));
+  Vector7<double> q0 = Vector7<double>::Zero();
+  q0[SIGMA] = 0.2;
+  ida::Options opt;
+  opt.alpha = 10.0;
+  ida::Simulator sim(model, torque, q0, Vector2<double>::Zero(), 0.0, opt);
+  double worst = 0.0;
+  for (int k = 1; k <= 360; ++k) {
+    REQUIRE(sim.advance_to(10.0 * k));
+    const DaeVector<double> &y = sim.y();
+    const double r = (constraint_matrix(model, y.segment<7>(IQ)) * y.segment<7>(IV)).norm();
+    worst = std::max(worst, r);
+  }
+  CHECK(sim.time() == 3600.0);
+  WARN("3600 s: max |A v| = " << worst << " m/s at 10 s outputs, " << sim.stats().steps << " steps");
+  CHECK(worst <= 1e-7);
+  // Still moving on the circle (not stalled by a failure): wheel rates near tau / c_w minus the
+  // share the turn costs.
+  CHECK(sim.y()[IV + THETA_R] > 5.0);
+}
+
+TEST_CASE("a step cap makes advance_to fail with a message naming the time", "[ida][errors]") {
+  const Model model;
+  const Scenario s = straight_then_turn();
+  const PiecewiseLinear torque(s.torque.data(), int(s.torque.size()));
+  ida::Options opt;
+  opt.max_steps = 200;
+  ida::Simulator sim(model, torque, s.q0, s.eta0, 0.0, opt);
+  CHECK_FALSE(sim.advance_to(6.0));
+  INFO(sim.error());
+  CHECK(sim.error().find("t = ") != std::string::npos);
+  CHECK(sim.error().find("max_steps") != std::string::npos);
+  CHECK(sim.time() < 6.0);
+  CHECK(sim.stats().steps <= 200);
+  CHECK_FALSE(sim.advance_to(6.0)); // stays failed
+}
+
+TEST_CASE("bad options and inputs are rejected", "[ida][errors]") {
+  const Model model;
+  const std::vector<Breakpoint> points = {{0.0, 0.01, 0.01}};
+  const PiecewiseLinear torque(points.data(), 1);
+  const Vector7<double> q0 = Vector7<double>::Zero();
+  const Vector2<double> eta0 = Vector2<double>::Zero();
+  ida::Options bad;
+  bad.rtol = 0.0;
+  CHECK_THROWS_AS(ida::Simulator(model, torque, q0, eta0, 0.0, bad), std::invalid_argument);
+  bad = ida::Options{};
+  bad.alpha = -1.0;
+  CHECK_THROWS_AS(ida::Simulator(model, torque, q0, eta0, 0.0, bad), std::invalid_argument);
+  bad = ida::Options{};
+  bad.max_steps = -1;
+  CHECK_THROWS_AS(ida::Simulator(model, torque, q0, eta0, 0.0, bad), std::invalid_argument);
+  Vector7<double> qnan = q0;
+  qnan[0] = std::nan("");
+  CHECK_THROWS_AS(ida::Simulator(model, torque, qnan, eta0, 0.0, ida::Options{}), std::invalid_argument);
+  ida::Simulator sim(model, torque, q0, eta0, 0.0, ida::Options{});
+  REQUIRE(sim.advance_to(0.5));
+  CHECK(sim.advance_to(0.5)); // same time: nothing to do
+  CHECK_FALSE(sim.advance_to(0.25));
+  CHECK(sim.error().find("advance_to") != std::string::npos);
+}
