@@ -110,8 +110,56 @@ private:
   std::chrono::steady_clock::time_point last_;
 };
 
-int run_simulate(const Common &c, double alpha) {
+// `simulate --integrator rk`: the reduced 9-state ODE with the core's Dormand-Prince pair; the
+// multipliers at each row from the inverse dynamics (MODEL.md section 7).
+int run_simulate_rk(const Common &c) {
+  const Params params = io::load_params_file(c.params_file);
+  const io::Scenario scenario = io::load_scenario_file(c.input_file);
+  const Model model(params);
+  const PiecewiseLinear torque = scenario.torque_profile();
+  RkOptionsTpl<double> opt;
+  opt.rtol = c.rtol;
+  opt.atol = c.atol;
+  opt.max_steps = c.max_steps;
+  ReducedSimulator sim(model, torque, scenario.q0, scenario.eta0, 0.0, opt);
+  RowSink sink(c.output_file);
+  sink.header();
+  const io::OutputTimes times(scenario.duration, scenario.output_step);
+  cli::RunReport report(params.friction.ground_mu);
+  Progress progress(c.quiet, scenario.duration);
+  for (std::size_t k = 0; k < times.count(); ++k) {
+    const double t = times.time(k);
+    if (!sim.advance_to(t)) {
+      progress.clear();
+      std::cerr << "ricimaf-sim: error: integration failure at t = " << cli::num(sim.time())
+                << " s: " << rk_status_text(sim.status()) << "; " << report.rows() << " rows written\n";
+      if (!c.quiet) std::cerr << report.summary("simulate", sim.stats().steps) << '\n';
+      return kSolverFailure;
+    }
+    const Vector7<double> q = sim.q(), v = sim.qdot();
+    const Vector2<double> tau = sim.torque(), eta = sim.eta(), etadot = sim.etadot();
+    const InverseResult inv = inverse_dynamics(model, q, eta, etadot);
+    const TrajectoryRow row = make_row(model, t, q, v, tau, inv.lambda);
+    sink.row(row);
+    report.add(row);
+    const double p_in = power_input(v, tau);
+    const Vector7<double> vdot =
+        null_space_basis(model, q) * etadot + null_space_basis_dot(model, q, eta) * eta;
+    report.add_power(cli::kinetic_energy_rate(model, q, v, vdot) - (p_in - power_dissipated(model, v)), p_in);
+    progress.update(t);
+  }
+  progress.clear();
+  if (!c.quiet) std::cerr << report.summary("simulate", sim.stats().steps) << '\n';
+  return kOk;
+}
+
+int run_simulate(const Common &c, double alpha, const std::string &integrator) {
   check_options(c);
+  if (integrator == "rk") {
+    if (alpha != 0.0)
+      throw BadInput("--alpha applies to --integrator ida only (the rk path has no constraint drift)");
+    return run_simulate_rk(c);
+  }
   if (!(std::isfinite(alpha) && alpha >= 0.0))
     throw BadInput("--alpha " + cli::num(alpha) +
                    ": the Baumgarte damping must be a finite number >= 0 (1/s)");
@@ -247,6 +295,14 @@ int main(int argc, char **argv) {
       app.add_subcommand("simulate", "forward dynamics: torques in (scenario file), motion out");
   add_common(*simulate, sim_opts, "--scenario",
              "scenario file (YAML: duration, output_step, initial, torque)");
+  std::string integrator = "ida";
+  simulate
+      ->add_option(
+          "--integrator", integrator,
+          "ida: SUNDIALS IDA on the 19-unknown DAE (the reference path); rk: Dormand-Prince 5(4) on the "
+          "reduced 9-state ODE (faster)")
+      ->check(CLI::IsMember({"ida", "rk"}))
+      ->capture_default_str();
   simulate->add_option("--alpha", alpha, "Baumgarte damping of the velocity constraint [1/s] (>= 0)")
       ->capture_default_str()
       ->type_name("A");
@@ -265,7 +321,7 @@ int main(int argc, char **argv) {
   }
 
   try {
-    if (simulate->parsed()) return run_simulate(sim_opts, alpha);
+    if (simulate->parsed()) return run_simulate(sim_opts, alpha, integrator);
     return run_inverse(inv_opts);
   } catch (const io::InputError &e) {
     std::cerr << "ricimaf-sim: error: " << e.what() << '\n';
