@@ -422,3 +422,22 @@ TEST_CASE("collinear contacts: nan loads in the CSV and 'loads indeterminate' in
   REQUIRE(lines.size() == 4);
   CHECK(lines[1].substr(lines[1].size() - 24) == ",nan,nan,nan,nan,nan,nan");
 }
+
+TEST_CASE("a tall robot turning fast lifts its inner wheel, and the summary says so") {
+  // com_height 0.5 m instead of 0.05 m; a left turn at u = 1 m/s, omega = 6 rad/s (right 40,
+  // left 10 rad/s): the lateral acceleration u omega = 6 m/s^2 moves h_G m a / (l/2) = 49 N of
+  // load onto the right wheel, far more than the 6 N the left one carries.
+  const std::string params = write_file("tall.yaml", params_with("com_height", "  com_height: 0.5"));
+  const std::string motion = write_file("tall_turn.motion.yaml", "duration: 2.0\noutput_step: 0.05\n"
+                                                                  "wheel_rates:\n  - [0, 0, 0]\n"
+                                                                  "  - [1.0, 40, 10]\n");
+  const Result r = run(inverse_args(params, motion));
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(contains(r.err, "lift (N <= 0): left wheel"));
+  // and with the RICIMAF height the same turn lifts nothing
+  const Result low = run(inverse_args(kParams, motion));
+  INFO(low.err);
+  REQUIRE(low.code == 0);
+  CHECK(contains(low.err, "lift (N <= 0): none"));
+}
