@@ -98,16 +98,13 @@ void percall(int repeat) {
       ns_per_call([&](int i) { keep(forward_dynamics_kkt(model, jq(i), qd, tau)); }, repeat));
   row("reduced_dynamics",
       ns_per_call([&](int i) { keep(reduced_dynamics(model, S(0.25 + jitter * i), eta, tau)); }, repeat));
-  row("reduced ODE right-hand side (9 states)",
-      ns_per_call(
-          [&](int i) {
-            Eigen::Matrix<S, 9, 1> xd;
-            const Vector7<S> qq = jq(i);
-            xd.template head<7>() = coordinate_rates(model, qq, eta);
-            xd.template tail<2>() = reduced_dynamics(model, S(qq[SIGMA]), eta, tau);
-            keep(xd);
-          },
-          repeat));
+  row("reduced ODE right-hand side (9 states)", ns_per_call(
+                                                    [&](int i) {
+                                                      Eigen::Matrix<S, 9, 1> x;
+                                                      x << jq(i), eta;
+                                                      keep(reduced_ode_rate(model, x, tau));
+                                                    },
+                                                    repeat));
   row("inverse_dynamics",
       ns_per_call([&](int i) { keep(inverse_dynamics(model, S(0.25 + jitter * i), eta, etadot)); }, repeat));
   row("contact_loads",

@@ -137,6 +137,53 @@ Matrix5x7<Scalar> body_constraint_matrix_dsigma(const ModelTpl<Scalar> &model, S
   return body_constraint_matrix_dsigma(model, SinCos<Scalar>(sigma), order);
 }
 
+/// A_b(sigma) x (5) without forming A_b (the rows of body_constraint_matrix()).
+template <typename Scalar, typename Derived>
+Vector5<Scalar> body_constraint_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                      const Eigen::MatrixBase<Derived> &x) {
+  const Scalar c = sc.c, s = sc.s, hl = model.l / Scalar(2);
+  const Scalar wp = x[W] + model.p * x[OMEGA];
+  Vector5<Scalar> y;
+  y[LATERAL] = x[W];
+  y[RIGHT_ROLL] = x[U] + hl * x[OMEGA] - model.r * x[THETA_R];
+  y[LEFT_ROLL] = x[U] - hl * x[OMEGA] - model.r * x[THETA_L];
+  y[CASTER_ROLL] = c * x[U] + s * wp - model.rc * x[THETA_C];
+  y[CASTER_LATERAL] = -s * x[U] + c * wp - model.d * (x[OMEGA] + x[SIGMA]);
+  return y;
+}
+
+/// dA_b/dsigma x (5): only the caster rows depend on sigma.
+template <typename Scalar, typename Derived>
+Vector5<Scalar> body_constraint_dsigma_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                             const Eigen::MatrixBase<Derived> &x) {
+  const Scalar wp = x[W] + model.p * x[OMEGA];
+  Vector5<Scalar> y;
+  y[LATERAL] = y[RIGHT_ROLL] = y[LEFT_ROLL] = Scalar(0);
+  y[CASTER_ROLL] = -sc.s * x[U] + sc.c * wp;
+  y[CASTER_LATERAL] = -sc.c * x[U] - sc.s * wp;
+  return y;
+}
+
+/// A_b(sigma)^T lambda (7) [N, N m]: the generalised force of the floor's contact forces in the
+/// body quasi-velocity.
+template <typename Scalar, typename Derived>
+Vector7<Scalar> body_constraint_transpose_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                                const Eigen::MatrixBase<Derived> &lambda) {
+  const Scalar c = sc.c, s = sc.s, hl = model.l / Scalar(2);
+  const Scalar l1 = lambda[LATERAL], l2 = lambda[RIGHT_ROLL], l3 = lambda[LEFT_ROLL];
+  const Scalar l4 = lambda[CASTER_ROLL], l5 = lambda[CASTER_LATERAL];
+  const Scalar caster_w = s * l4 + c * l5; // along y_b
+  Vector7<Scalar> y;
+  y[U] = l2 + l3 + c * l4 - s * l5;
+  y[W] = l1 + caster_w;
+  y[OMEGA] = hl * (l2 - l3) + model.p * caster_w - model.d * l5;
+  y[THETA_R] = -model.r * l2;
+  y[THETA_L] = -model.r * l3;
+  y[SIGMA] = -model.d * l5;
+  y[THETA_C] = -model.rc * l4;
+  return y;
+}
+
 /// A(q) (5x7) of MODEL.md section 5: A(q) qdot = 0 on every admissible motion.
 template <typename Scalar, typename Derived>
 Matrix5x7<Scalar> constraint_matrix(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {

@@ -41,17 +41,16 @@ DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::Matri
   Vector7<Scalar> a = to_body(heading, ydot.template segment<7>(IV));
   a[U] += nu[OMEGA] * nu[W]; // a + rho(nu)
   a[W] -= nu[OMEGA] * nu[U];
-  const Matrix7<Scalar> Mb = body_mass_matrix(model, sc);
-  const Matrix5x7<Scalar> Ab = body_constraint_matrix(model, sc);
-  Vector7<Scalar> E =
-      Mb * a + body_bias(model, sc, Mb, nu) + damping_forces(model, nu) - Ab.transpose() * lambda;
+  Vector7<Scalar> E = body_mass_times(model, sc, a) +
+                      body_bias_from_momentum(model, sc, nu, body_mass_times(model, sc, nu)) +
+                      damping_forces(model, nu) - body_constraint_transpose_times(model, sc, lambda);
   E[THETA_R] -= tau[0];
   E[THETA_L] -= tau[1];
   DaeVector<Scalar> F;
   F.template segment<7>(IQ) = ydot.template segment<7>(IQ) - v;
   F.template segment<7>(IV) = to_world(heading, E);
-  F.template segment<5>(ILAMBDA) =
-      Ab * (a + alpha * nu) + nu[SIGMA] * (body_constraint_matrix_dsigma(model, sc) * nu);
+  F.template segment<5>(ILAMBDA) = body_constraint_times(model, sc, Vector7<Scalar>(a + alpha * nu)) +
+                                   nu[SIGMA] * body_constraint_dsigma_times(model, sc, nu);
   return F;
 }
 

@@ -68,29 +68,59 @@ Matrix7<Scalar> body_mass_matrix(const ModelTpl<Scalar> &model, Scalar sigma, in
   return body_mass_matrix(model, SinCos<Scalar>(sigma), order);
 }
 
+/// M_b(sigma) x (7) without forming M_b: the 12 nonzero entries of body_mass_matrix() applied to
+/// x. The fast path of the dynamics (a dense 7x7 product costs four times as much).
+template <typename Scalar, typename Derived>
+Vector7<Scalar> body_mass_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                const Eigen::MatrixBase<Derived> &x) {
+  const Scalar ks = model.k * sc.s, kc = model.k * sc.c;
+  const Scalar m_wo = model.m_w_omega0 - kc;
+  const Scalar m_oo = model.m_omega_omega0 - Scalar(2) * model.kp * sc.c;
+  const Scalar m_os = model.m_sigma_sigma - model.kp * sc.c;
+  Vector7<Scalar> y;
+  y[U] = model.mass * x[U] + ks * (x[OMEGA] + x[SIGMA]);
+  y[W] = model.mass * x[W] + m_wo * x[OMEGA] - kc * x[SIGMA];
+  y[OMEGA] = ks * x[U] + m_wo * x[W] + m_oo * x[OMEGA] + m_os * x[SIGMA];
+  y[THETA_R] = model.j_wheel * x[THETA_R];
+  y[THETA_L] = model.j_wheel * x[THETA_L];
+  y[SIGMA] = ks * x[U] - kc * x[W] + m_os * x[OMEGA] + model.m_sigma_sigma * x[SIGMA];
+  y[THETA_C] = model.j_caster * x[THETA_C];
+  return y;
+}
+
+/// g(sigma, nu) (7) from the body momentum p = M_b nu: the velocity-product terms of the
+/// Boltzmann-Hamel equations (file comment).
+template <typename Scalar, typename D1, typename D2>
+Vector7<Scalar> body_bias_from_momentum(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                        const Eigen::MatrixBase<D1> &nu, const Eigen::MatrixBase<D2> &p) {
+  const Scalar c = sc.c, s = sc.s;
+  const Scalar u = nu[U], w = nu[W], om = nu[OMEGA], sd = nu[SIGMA];
+  const Scalar beta = om + sd; // caster yaw rate
+  // dM_b/dsigma nu, from the entries of body_mass_matrix(order = 1)
+  const Scalar kcs = model.k * (c * u + s * w);
+  const Scalar d_u = model.k * c * beta, d_w = model.k * s * beta;
+  const Scalar d_om = kcs + model.kp * s * (Scalar(2) * om + sd);
+  const Scalar d_sg = kcs + model.kp * s * om;
+  const Scalar pu = p[U], pw = p[W];
+  Vector7<Scalar> g;
+  g[U] = sd * d_u - om * pw;
+  g[W] = sd * d_w + om * pu;
+  g[OMEGA] = sd * d_om + u * pw - w * pu;
+  g[THETA_R] = Scalar(0);
+  g[THETA_L] = Scalar(0);
+  // sigmadot dM_b/dsigma nu - dT/dsigma, dT/dsigma = 1/2 nu^T dM_b/dsigma nu
+  g[SIGMA] = sd * d_sg - Scalar(0.5) * (u * d_u + w * d_w + om * d_om + sd * d_sg);
+  g[THETA_C] = Scalar(0);
+  return g;
+}
+
 /// g(sigma, nu) (7): the velocity-product terms of the Boltzmann-Hamel equations (file comment).
 /// \param Mb body_mass_matrix(model, sigma), passed in so callers that have it do not rebuild it.
 template <typename Scalar, typename Derived>
 Vector7<Scalar> body_bias(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc, const Matrix7<Scalar> &Mb,
                           const Eigen::MatrixBase<Derived> &nu) {
-  using std::cos;
-  using std::sin;
-  const Scalar c = sc.c, s = sc.s;
-  const Scalar u = nu[U], w = nu[W], om = nu[OMEGA], sd = nu[SIGMA];
-  const Scalar beta = om + sd; // caster yaw rate
-  // dM_b/dsigma nu, from the entries of body_mass_matrix(order = 1)
-  Vector7<Scalar> dMnu = Vector7<Scalar>::Zero();
-  dMnu[U] = model.k * c * beta;
-  dMnu[W] = model.k * s * beta;
-  dMnu[OMEGA] = model.k * (c * u + s * w) + model.kp * s * (Scalar(2) * om + sd);
-  dMnu[SIGMA] = model.k * (c * u + s * w) + model.kp * s * om;
-  const Scalar pu = Mb.row(U).dot(nu), pw = Mb.row(W).dot(nu);
-  Vector7<Scalar> g = sd * dMnu;
-  g[U] -= om * pw;
-  g[W] += om * pu;
-  g[OMEGA] += u * pw - w * pu;
-  g[SIGMA] -= Scalar(0.5) * nu.dot(dMnu); // -dT/dsigma
-  return g;
+  const Vector7<Scalar> nuv = nu;
+  return body_bias_from_momentum(model, sc, nuv, Vector7<Scalar>(Mb * nuv));
 }
 
 /// Overload on the angle sigma [rad].
@@ -265,20 +295,85 @@ ForwardResultTpl<Scalar> forward_dynamics_kkt(const ModelTpl<Scalar> &model, con
 /// (S_b^T M_b S_b) etadot = tau - S_b^T (M_b sigmadot dS_b/dsigma eta + g + D nu). Depends on
 /// sigma and eta alone: the right-hand side of the 9-state ODE (q, eta).
 template <typename Scalar, typename D2>
+Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                 const Eigen::MatrixBase<D2> &eta, const Vector2<Scalar> &tau) {
+  // The same products as S_b^T M_b S_b etc., written out on the nonzero entries of S_b
+  // (body_null_space_basis) and M_b (body_mass_matrix): w = 0 on admissible motion, the wheel rows
+  // of S_b are the identity. ~110 flops and one sincos; tested against the KKT route.
+  const Scalar c = sc.c, s = sc.s, hr = model.half_r, rl = model.r_over_l;
+  const Scalar pd = model.p / model.d, prc = model.p / model.rc;
+  // caster rows of S_b and of dS_b/dsigma, per wheel column (r: +, l: -)
+  const Scalar su = -s * hr / model.d, so = pd * c * rl - rl;
+  const Scalar cu = c * hr / model.rc, co = prc * s * rl;
+  const Scalar dsu = -c * hr / model.d, dso = -pd * s * rl;
+  const Scalar dcu = -s * hr / model.rc, dco = prc * c * rl;
+  const Scalar sg[2] = {su + so, su - so}, cw[2] = {cu + co, cu - co}, xo[2] = {rl, -rl};
+  const Scalar er = eta[0], el = eta[1];
+  const Scalar u = hr * (er + el), om = rl * (er - el);
+  const Scalar sd = sg[0] * er + sg[1] * el; // sigmadot
+  // sigmadot dS_b/dsigma eta: its sigma and theta_c entries
+  const Scalar xs = sd * ((dsu + dso) * er + (dsu - dso) * el);
+  const Scalar xc = sd * ((dcu + dco) * er + (dcu - dco) * el);
+  // entries of M_b
+  const Scalar ks = model.k * s, kc = model.k * c;
+  const Scalar m_wo = model.m_w_omega0 - kc, m_oo = model.m_omega_omega0 - Scalar(2) * model.kp * c;
+  const Scalar m_os = model.m_sigma_sigma - model.kp * c, m_ss = model.m_sigma_sigma;
+  // M_b S_b, column j: rows u, omega, sigma, theta_c (the w row does not meet S_b's zero w row)
+  Scalar mu_[2], mo_[2], ms_[2], mc_[2];
+  for (int j = 0; j < 2; ++j) {
+    mu_[j] = model.mass * hr + ks * (xo[j] + sg[j]);
+    mo_[j] = ks * hr + m_oo * xo[j] + m_os * sg[j];
+    ms_[j] = ks * hr + m_os * xo[j] + m_ss * sg[j];
+    mc_[j] = model.j_caster * cw[j];
+  }
+  Scalar H[2][2];
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      H[i][j] = hr * mu_[j] + xo[i] * mo_[j] + sg[i] * ms_[j] + cw[i] * mc_[j] +
+                (i == j ? model.j_wheel : Scalar(0));
+  // g (body_bias_from_momentum) with w = 0, and the damping
+  const Scalar beta = om + sd;
+  const Scalar pw = m_wo * om - kc * sd;
+  const Scalar d_u = kc * beta, kcs = kc * u;
+  const Scalar d_om = kcs + model.kp * s * (Scalar(2) * om + sd), d_sg = kcs + model.kp * s * om;
+  const Scalar z_u = sd * d_u - om * pw;
+  const Scalar z_om = sd * d_om + u * pw;
+  const Scalar z_sg = sd * d_sg - Scalar(0.5) * (u * d_u + om * d_om + sd * d_sg) + model.c_s * sd;
+  const Scalar z_th[2] = {model.c_w * er, model.c_w * el};
+  Scalar rhs[2];
+  for (int j = 0; j < 2; ++j)
+    rhs[j] = tau[j] - (ms_[j] * xs + mc_[j] * xc) - (hr * z_u + xo[j] * z_om + z_th[j] + sg[j] * z_sg);
+  const Scalar det = H[0][0] * H[1][1] - H[0][1] * H[1][0]; // > 0: S^T M S is positive definite
+  return Vector2<Scalar>((H[1][1] * rhs[0] - H[0][1] * rhs[1]) / det,
+                         (H[0][0] * rhs[1] - H[1][0] * rhs[0]) / det);
+}
+
+/// Overload on the caster angle sigma [rad].
+template <typename Scalar, typename D2>
 Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, Scalar sigma,
                                  const Eigen::MatrixBase<D2> &eta, const Vector2<Scalar> &tau) {
-  const SinCos<Scalar> sc(sigma);
-  const Matrix7<Scalar> Mb = body_mass_matrix(model, sc);
-  const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sc);
-  const Vector7<Scalar> nu = Sb * eta;
-  const Matrix7x2<Scalar> MS = Mb * Sb;
-  const Matrix2<Scalar> H = Sb.transpose() * MS;
-  const Vector7<Scalar> sdot_eta = nu[SIGMA] * (body_null_space_basis_dsigma(model, sc) * eta);
-  const Vector2<Scalar> rhs = tau - MS.transpose() * sdot_eta -
-                              Sb.transpose() * (body_bias(model, sc, Mb, nu) + damping_forces(model, nu));
-  const Scalar det = H(0, 0) * H(1, 1) - H(0, 1) * H(1, 0); // > 0: S^T M S is positive definite
-  return Vector2<Scalar>((H(1, 1) * rhs[0] - H(0, 1) * rhs[1]) / det,
-                         (H(0, 0) * rhs[1] - H(1, 0) * rhs[0]) / det);
+  return reduced_dynamics(model, SinCos<Scalar>(sigma), eta, tau);
+}
+
+/// The right-hand side of the 9-state reduced ODE x = (q, eta) (MODEL.md section 7):
+/// (qdot, etadot) = (S(q) eta, reduced_dynamics), with one sincos of sigma and one of psi.
+template <typename Scalar, typename Derived>
+Eigen::Matrix<Scalar, 9, 1> reduced_ode_rate(const ModelTpl<Scalar> &model,
+                                             const Eigen::MatrixBase<Derived> &x,
+                                             const Vector2<Scalar> &tau) {
+  const SinCos<Scalar> sc{Scalar(x[SIGMA])}, heading{Scalar(x[PSI])};
+  const Vector2<Scalar> eta(x[7], x[8]);
+  const TwistTpl<Scalar> tw = twist_from_wheel_rates(model, eta[0], eta[1]);
+  Eigen::Matrix<Scalar, 9, 1> xd;
+  xd[X] = tw.u * heading.c;
+  xd[Y] = tw.u * heading.s;
+  xd[PSI] = tw.omega;
+  xd[THETA_R] = eta[0];
+  xd[THETA_L] = eta[1];
+  xd[SIGMA] = (-tw.u * sc.s + model.p * tw.omega * sc.c) / model.d - tw.omega; // caster_swivel_rate
+  xd[THETA_C] = (tw.u * sc.c + model.p * tw.omega * sc.s) / model.rc;          // caster_wheel_rate
+  xd.template tail<2>() = reduced_dynamics(model, sc, eta, tau);
+  return xd;
 }
 
 /// Overload on the full configuration (only q[SIGMA] is used).
@@ -311,11 +406,12 @@ InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, Scalar 
   using std::cos;
   using std::sin;
   const SinCos<Scalar> sc(sigma);
-  const Matrix7<Scalar> Mb = body_mass_matrix(model, sc);
   const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sc);
   const Vector7<Scalar> nu = Sb * eta;
   const Vector7<Scalar> nudot = Sb * etadot + nu[SIGMA] * (body_null_space_basis_dsigma(model, sc) * eta);
-  const Vector7<Scalar> f = Mb * nudot + body_bias(model, sc, Mb, nu) + damping_forces(model, nu);
+  const Vector7<Scalar> f = body_mass_times(model, sc, nudot) +
+                            body_bias_from_momentum(model, sc, nu, body_mass_times(model, sc, nu)) +
+                            damping_forces(model, nu);
   InverseResultTpl<Scalar> out;
   out.tau = Sb.transpose() * f;
   const Scalar c = sc.c, s = sc.s;

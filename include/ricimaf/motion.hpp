@@ -91,9 +91,7 @@ public:
 
   bool advance_to(Scalar t) {
     auto f = [this](Scalar tt, const State &x, State &xd) {
-      const Vector2<Scalar> eta = x.template tail<2>();
-      xd.template head<7>() = coordinate_rates(*model_, x.template head<7>(), eta);
-      xd.template tail<2>() = reduced_dynamics(*model_, Scalar(x[SIGMA]), eta, torque_->value(tt));
+      xd = reduced_ode_rate(*model_, x, torque_->value(tt));
     };
     status_ = detail::advance_through_breakpoints(rk_, f, *torque_, t_, x_, t);
     return status_ == RkStatus::Ok;
