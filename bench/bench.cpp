@@ -164,15 +164,15 @@ RunResult run_once(const Model &model, const io::Scenario &sc, const std::string
     r.residual_evals = st.residual_evals;
     r.jacobian_evals = st.jacobian_evals;
   } else {
-    ReducedSimulator sim(model, torque, sc.q0, sc.eta0, 0.0, RkOptionsTpl<double>{rtol, atol, 0});
+    // dense output: free steps, rows from the continuous extension (as ricimaf-sim --integrator rk)
+    ReducedSimulator sim(model, torque, sc.q0, sc.eta0, 0.0, RkOptionsTpl<double>{rtol, atol, 0, true});
     for (std::size_t k = 0; k < times.count(); ++k) {
       if (!sim.advance_to(times.time(k))) {
         r.ok = false;
         r.error = rk_status_text(sim.status());
         break;
       }
-      const InverseResult inv = inverse_dynamics(model, sim.q(), sim.eta(), sim.etadot());
-      const TrajectoryRow row = make_row(model, times.time(k), sim.q(), sim.qdot(), sim.torque(), inv.lambda);
+      const TrajectoryRow row = sim.row();
       sink += row.loads.normal_r;
     }
     r.q_final = sim.q();

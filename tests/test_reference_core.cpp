@@ -38,11 +38,13 @@ std::vector<double> output_times(double duration, double step) {
 // ~200x in dsigma by the caster's relaxation rate u/d) two decades below the reference rule.
 const RkOptionsTpl<double> tight{1e-11, 1e-13, 0};
 
-std::vector<TrajectoryRow> run_simulate(const Model &model, const Case &c) {
+std::vector<TrajectoryRow> run_simulate(const Model &model, const Case &c, bool dense = false) {
   const PiecewiseLinear torque(c.profile.data(), int(c.profile.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
   q0[SIGMA] = c.sigma0;
-  ReducedSimulator sim(model, torque, q0, c.eta0, 0.0, tight);
+  RkOptionsTpl<double> opt = tight;
+  opt.dense_output = dense;
+  ReducedSimulator sim(model, torque, q0, c.eta0, 0.0, opt);
   std::vector<TrajectoryRow> rows;
   for (double t : output_times(c.duration, c.step)) {
     REQUIRE(sim.advance_to(t));
@@ -88,6 +90,16 @@ TEST_CASE("reference reverse_flip by the reduced ODE (rk path)", "[reference][rk
   const Model model;
   const Case c{"reverse_flip", 4.0, 0.01, 0.1, {10, 10}, {{0, -0.04, -0.04}}};
   check_case(run_simulate(model, c), c.name);
+}
+
+TEST_CASE("reference cases by the reduced ODE with dense output (rows interpolated)", "[reference][rk]") {
+  // The 4th-order continuous extension between free steps: at rtol 1e-11 its error stays far
+  // inside the rule, like the steps themselves.
+  const Model model;
+  const Case a{"straight_then_turn", 6.0, 0.01, 0.3, {0, 0}, {{0, 0, 0}, {1, 0.03, 0.03}, {3, 0.03, 0.03}, {3.1, 0.03, 0}, {6, 0.03, 0}}};
+  check_case(run_simulate(model, a, true), a.name);
+  const Case b{"reverse_flip", 4.0, 0.01, 0.1, {10, 10}, {{0, -0.04, -0.04}}};
+  check_case(run_simulate(model, b, true), b.name);
 }
 
 TEST_CASE("reference trapezoid_turn by the motion integrator and the inverse dynamics", "[reference][inverse]") {

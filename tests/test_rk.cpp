@@ -61,3 +61,25 @@ TEST_CASE("Dormand-Prince: step cap and non-finite right-hand sides are reported
   CHECK(bad.integrate(nan_rhs, t2, y, 1.0) == RkStatus::NonFinite);
   CHECK(y[0] == 1.0); // nothing invented
 }
+
+TEST_CASE("Dormand-Prince: the dense output is 4th-order accurate inside the steps", "[rk]") {
+  // Free steps over (0, 10) of the oscillator; the dense output at 997 points in between against
+  // the exact solution. A wrong continuous-extension coefficient shows up as an O(h^2)-O(h^3)
+  // error, orders of magnitude above the step error.
+  for (double tol : {1e-6, 1e-9}) {
+    DormandPrince<double, 2> rk(RkOptionsTpl<double>{tol, tol * 1e-2, 0, true});
+    V2 x(1, 0);
+    double t = 0, worst = 0;
+    for (int k = 1; k <= 997; ++k) {
+      const double tk = 10.0 * k / 997;
+      if (t < tk) REQUIRE(rk.integrate(oscillator, t, x, tk, 1e9) == RkStatus::Ok);
+      REQUIRE(rk.last_step_start() <= tk);
+      const V2 d = rk.dense_output(tk);
+      worst = std::max(worst, std::hypot(d[0] - std::cos(tk), d[1] + std::sin(tk)));
+    }
+    // the step error at the end of the run (error_at) is ~10-100 tol; the interpolant adds ~ the same
+    CHECK(worst < 100 * tol);
+    // dense output reproduces the step ends exactly
+    CHECK((rk.dense_output(t) - x).cwiseAbs().maxCoeff() < 1e-15);
+  }
+}

@@ -69,55 +69,67 @@ DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::Matri
   using std::cos;
   using std::sin;
   const Scalar psi = y[IQ + PSI], sigma = y[IQ + SIGMA];
+  const SinCos<Scalar> heading(psi), sc(sigma);
+  const Scalar ch = heading.c, sh = heading.s;
   const Vector7<Scalar> v = y.template segment<7>(IV);
   const Vector5<Scalar> lambda = y.template segment<5>(ILAMBDA);
-  const Matrix7<Scalar> R = body_rotation(psi);
-  const Vector7<Scalar> nu = to_body(psi, v);
-  const Vector7<Scalar> a = to_body(psi, ydot.template segment<7>(IV));
+  const Vector7<Scalar> nu = to_body(heading, v);
+  const Vector7<Scalar> a = to_body(heading, ydot.template segment<7>(IV));
   const Scalar u = nu[U], w = nu[W], om = nu[OMEGA], sd = nu[SIGMA];
+  // R only mixes the (x, y) slots: R^T X mixes rows 0, 1 and X R columns 0, 1.
+  auto rot_rows = [ch, sh](auto &&X) { // X <- R^T X
+    for (int j = 0; j < X.cols(); ++j) {
+      const Scalar x0 = X(0, j), x1 = X(1, j);
+      X(0, j) = ch * x0 - sh * x1;
+      X(1, j) = sh * x0 + ch * x1;
+    }
+  };
+  auto rot_cols = [ch, sh](auto &&X) { // X <- X R
+    for (int i = 0; i < X.rows(); ++i) {
+      const Scalar x0 = X(i, 0), x1 = X(i, 1);
+      X(i, 0) = ch * x0 - sh * x1;
+      X(i, 1) = sh * x0 + ch * x1;
+    }
+  };
+  // X Drho for a matrix X with 7 columns: Drho = drho/dnu has rows u: (0, om, w, 0...) and
+  // w: (-om, 0, -u, 0...), so only columns u, w, omega of the product are nonzero.
+  auto times_drho = [u, w, om](const auto &X, auto &&out) {
+    out.col(U) -= om * X.col(W);
+    out.col(W) += om * X.col(U);
+    out.col(OMEGA) += w * X.col(U) - u * X.col(W);
+  };
 
   Vector7<Scalar> rho = Vector7<Scalar>::Zero();
   rho[U] = om * w;
   rho[W] = -om * u;
-  Matrix7<Scalar> Drho = Matrix7<Scalar>::Zero();
-  Drho(U, W) = om;
-  Drho(U, OMEGA) = w;
-  Drho(W, U) = -om;
-  Drho(W, OMEGA) = -u;
-  auto P = [](const Vector7<Scalar> &x) { // P x: (w, -u, 0, ...)
-    Vector7<Scalar> r = Vector7<Scalar>::Zero();
-    r[U] = x[W];
-    r[W] = -x[U];
-    return r;
-  };
-  auto Pt = [](const Vector7<Scalar> &x) { // P^T x: (-w, u, 0, ...)
-    Vector7<Scalar> r = Vector7<Scalar>::Zero();
-    r[U] = -x[W];
-    r[W] = x[U];
-    return r;
-  };
-
-  const Matrix7<Scalar> Mb = body_mass_matrix(model, sigma);
-  const Matrix7<Scalar> Mb1 = body_mass_matrix(model, sigma, 1);
-  const Matrix7<Scalar> Mb2 = body_mass_matrix(model, sigma, 2);
-  const Matrix5x7<Scalar> Ab = body_constraint_matrix(model, sigma);
-  const Matrix5x7<Scalar> Ab1 = body_constraint_matrix_dsigma(model, sigma, 1);
-  const Matrix5x7<Scalar> Ab2 = body_constraint_matrix_dsigma(model, sigma, 2);
-  const Vector7<Scalar> pm = Mb * nu;  // body momentum p
-  const Vector7<Scalar> p1 = Mb1 * nu; // dp/dsigma
-  const Vector7<Scalar> p2 = Mb2 * nu;
+  const Matrix7<Scalar> Mb = body_mass_matrix(model, sc);
+  const Matrix5x7<Scalar> Ab = body_constraint_matrix(model, sc);
+  const Matrix5x7<Scalar> Ab1 = body_constraint_matrix_dsigma(model, sc, 1);
+  const Vector7<Scalar> pm = body_mass_times(model, sc, nu);           // body momentum p
+  const Vector7<Scalar> p1 = body_mass_dsigma_times(model, sc, nu, 1); // dp/dsigma
+  const Vector7<Scalar> p2 = body_mass_dsigma_times(model, sc, nu, 2);
 
   // g = sd Mb1 nu + G(p, nu); its derivatives in nu (7x7) and sigma (7)
-  Matrix7<Scalar> Dg = sd * Mb1;
-  Dg.col(SIGMA) += p1;
-  Dg.row(U) += -om * Mb.row(W);
-  Dg(U, OMEGA) += -pm[W];
-  Dg.row(W) += om * Mb.row(U);
-  Dg(W, OMEGA) += pm[U];
-  Dg.row(OMEGA) += u * Mb.row(W) - w * Mb.row(U);
-  Dg(OMEGA, U) += pm[W];
-  Dg(OMEGA, W) += -pm[U];
-  Dg.row(SIGMA) += -p1.transpose();
+  // K becomes dE/dnu = Mb Drho + Dg + D (+ cj Mb below); first sd dM_b/dsigma, on its nonzeros
+  Matrix7<Scalar> K = Matrix7<Scalar>::Zero();
+  {
+    const Scalar ks = sd * model.k * sc.c, kc = -sd * model.k * sc.s, kpc = -sd * model.kp * sc.s;
+    K(U, OMEGA) = K(OMEGA, U) = K(U, SIGMA) = K(SIGMA, U) = ks;
+    K(W, OMEGA) = K(OMEGA, W) = K(W, SIGMA) = K(SIGMA, W) = -kc;
+    K(OMEGA, OMEGA) = -Scalar(2) * kpc;
+    K(OMEGA, SIGMA) = K(SIGMA, OMEGA) = -kpc;
+  }
+  K.col(SIGMA) += p1;
+  K.row(U) += -om * Mb.row(W);
+  K(U, OMEGA) += -pm[W];
+  K.row(W) += om * Mb.row(U);
+  K(W, OMEGA) += pm[U];
+  K.row(OMEGA) += u * Mb.row(W) - w * Mb.row(U);
+  K(OMEGA, U) += pm[W];
+  K(OMEGA, W) += -pm[U];
+  K.row(SIGMA) += -p1.transpose();
+  // (Dg so far) applied to P nu = (w, -u, 0, ...), for the psi column
+  const Vector7<Scalar> dg_pnu = w * K.col(U) - u * K.col(W);
   Vector7<Scalar> dg_dsigma = sd * p2;
   dg_dsigma[U] += -om * p1[W];
   dg_dsigma[W] += om * p1[U];
@@ -125,31 +137,56 @@ DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::Matri
   dg_dsigma[SIGMA] += -Scalar(0.5) * nu.dot(p2);
 
   const Vector7<Scalar> arho = a + rho;
-  Vector7<Scalar> E =
-      Mb * arho + body_bias(model, sigma, Mb, nu) + damping_forces(model, nu) - Ab.transpose() * lambda;
+  const Vector7<Scalar> AtL = body_constraint_transpose_times(model, sc, lambda);
+  Vector7<Scalar> E = body_mass_times(model, sc, arho) + body_bias_from_momentum(model, sc, nu, pm) +
+                      damping_forces(model, nu) - AtL;
   E[THETA_R] -= tau[0];
   E[THETA_L] -= tau[1];
-  const Matrix7<Scalar> D = damping_matrix(model);
-  const Vector7<Scalar> Pnu = P(nu), Pa = P(a);
+  // P a + Drho P nu = (a_w - om u, -a_u - om w, 0, ...)
+  const Scalar y_u = a[W] - om * u, y_w = -a[U] - om * w;
 
   DaeMatrix<Scalar> J = DaeMatrix<Scalar>::Zero();
   // F_q = qdot - v
   J.template block<7, 7>(IQ, IQ).diagonal().setConstant(cj);
   J.template block<7, 7>(IQ, IV).diagonal().setConstant(Scalar(-1));
   // F_v = R^T E
-  const Vector7<Scalar> dE_dpsi = Mb * (Pa + Drho * Pnu) + Dg * Pnu;
-  J.template block<7, 1>(IV, IQ + PSI) = to_world(psi, Vector7<Scalar>(Pt(E) + dE_dpsi));
-  J.template block<7, 1>(IV, IQ + SIGMA) =
-      to_world(psi, Vector7<Scalar>(Mb1 * arho + dg_dsigma - Ab1.transpose() * lambda));
-  J.template block<7, 7>(IV, IV) = R.transpose() * ((Mb * Drho + Dg + D) * R + cj * (Mb * R));
-  J.template block<7, 5>(IV, ILAMBDA) = -R.transpose() * Ab.transpose();
+  {
+    Vector7<Scalar> col = y_u * Mb.col(U) + y_w * Mb.col(W) + dg_pnu; // dE/dpsi
+    col[U] -= E[W];                                                   // + P^T E = (-E_w, E_u, 0, ...)
+    col[W] += E[U];
+    J.template block<7, 1>(IV, IQ + PSI) = to_world(heading, col);
+    J.template block<7, 1>(IV, IQ + SIGMA) =
+        to_world(heading, Vector7<Scalar>(body_mass_dsigma_times(model, sc, arho, 1) + dg_dsigma -
+                                          body_constraint_dsigma_transpose_times(model, sc, lambda)));
+  }
+  times_drho(Mb, K);
+  K += cj * Mb;
+  K(THETA_R, THETA_R) += model.c_w;
+  K(THETA_L, THETA_L) += model.c_w;
+  K(SIGMA, SIGMA) += model.c_s;
+  rot_rows(K);
+  rot_cols(K);
+  J.template block<7, 7>(IV, IV) = K;
+  {
+    Matrix7x5<Scalar> At = -Ab.transpose();
+    rot_rows(At);
+    J.template block<7, 5>(IV, ILAMBDA) = At;
+  }
   // F_lambda = Ab (a + rho + alpha nu) + sd Ab1 nu
   const Vector5<Scalar> anu = Ab1 * nu;
-  J.template block<5, 1>(ILAMBDA, IQ + PSI) = Ab * (Pa + Drho * Pnu + alpha * Pnu) + sd * (Ab1 * Pnu);
-  J.template block<5, 1>(ILAMBDA, IQ + SIGMA) = Ab1 * (arho + alpha * nu) + sd * (Ab2 * nu);
-  Matrix5x7<Scalar> dFl_dnu = Ab * (Drho + alpha * Matrix7<Scalar>::Identity()) + sd * Ab1;
-  dFl_dnu.col(SIGMA) += anu;
-  J.template block<5, 7>(ILAMBDA, IV) = (dFl_dnu + cj * Ab) * R;
+  {
+    const Scalar pu = w, pw = -u; // P nu
+    J.template block<5, 1>(ILAMBDA, IQ + PSI) = (y_u + alpha * pu) * Ab.col(U) +
+                                                (y_w + alpha * pw) * Ab.col(W) +
+                                                sd * (pu * Ab1.col(U) + pw * Ab1.col(W));
+    J.template block<5, 1>(ILAMBDA, IQ + SIGMA) =
+        Ab1 * (arho + alpha * nu) + sd * body_constraint_matrix_dsigma(model, sc, 2) * nu;
+  }
+  Matrix5x7<Scalar> L = (alpha + cj) * Ab + sd * Ab1;
+  times_drho(Ab, L);
+  L.col(SIGMA) += anu;
+  rot_cols(L);
+  J.template block<5, 7>(ILAMBDA, IV) = L;
   return J;
 }
 

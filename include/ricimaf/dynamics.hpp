@@ -88,6 +88,23 @@ Vector7<Scalar> body_mass_times(const ModelTpl<Scalar> &model, const SinCos<Scal
   return y;
 }
 
+/// d^n M_b / dsigma^n x (7), n = 1 or 2, without forming the matrix: only the caster entries of
+/// body_mass_matrix() depend on sigma (M_{u,omega} = M_{u,sigma} = k s, M_{w,omega} = const - k c,
+/// M_{w,sigma} = -k c, M_{omega,omega} = const - 2 k p c, M_{omega,sigma} = const - k p c).
+template <typename Scalar, typename Derived>
+Vector7<Scalar> body_mass_dsigma_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                       const Eigen::MatrixBase<Derived> &x, int order = 1) {
+  // n-th derivatives of sin and cos
+  const Scalar ds = order == 1 ? sc.c : -sc.s, dc = order == 1 ? -sc.s : -sc.c;
+  const Scalar ks = model.k * ds, kc = model.k * dc, kpc = model.kp * dc;
+  Vector7<Scalar> y = Vector7<Scalar>::Zero();
+  y[U] = ks * (x[OMEGA] + x[SIGMA]);
+  y[W] = -kc * (x[OMEGA] + x[SIGMA]);
+  y[OMEGA] = ks * x[U] - kc * x[W] - Scalar(2) * kpc * x[OMEGA] - kpc * x[SIGMA];
+  y[SIGMA] = ks * x[U] - kc * x[W] - kpc * x[OMEGA];
+  return y;
+}
+
 /// g(sigma, nu) (7) from the body momentum p = M_b nu: the velocity-product terms of the
 /// Boltzmann-Hamel equations (file comment).
 template <typename Scalar, typename D1, typename D2>
@@ -400,12 +417,9 @@ using InverseResult = InverseResultTpl<double>;
 /// lambda follows row by row, exactly: lambda_r = (tau_r - f_{theta_r}) / r, ... The remaining two
 /// rows hold by the choice of tau.
 template <typename Scalar, typename D2, typename D3>
-InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, Scalar sigma,
+InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                           const Eigen::MatrixBase<D2> &eta,
                                           const Eigen::MatrixBase<D3> &etadot) {
-  using std::cos;
-  using std::sin;
-  const SinCos<Scalar> sc(sigma);
   const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sc);
   const Vector7<Scalar> nu = Sb * eta;
   const Vector7<Scalar> nudot = Sb * etadot + nu[SIGMA] * (body_null_space_basis_dsigma(model, sc) * eta);
@@ -422,6 +436,14 @@ InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, Scalar 
   lam[CASTER_LATERAL] = -f[SIGMA] / model.d;
   lam[LATERAL] = f[W] - s * lam[CASTER_ROLL] - c * lam[CASTER_LATERAL];
   return out;
+}
+
+/// Overload on the caster angle sigma [rad].
+template <typename Scalar, typename D2, typename D3>
+InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, Scalar sigma,
+                                          const Eigen::MatrixBase<D2> &eta,
+                                          const Eigen::MatrixBase<D3> &etadot) {
+  return inverse_dynamics(model, SinCos<Scalar>(sigma), eta, etadot);
 }
 
 /// Overload on the full configuration (only q[SIGMA] is used).

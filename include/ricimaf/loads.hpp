@@ -24,34 +24,42 @@ using ContactLoads = ContactLoadsTpl<double>;
 /// The robot's mass centre G in the body frame [m] (MODEL.md section 10): the mass-weighted mean of
 /// the body centres of section 6 (it moves with sigma through the caster wheel).
 template <typename Scalar>
+Vector2<Scalar> mass_centre(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc) {
+  // (m_c a + m_f p + m_cw (p - d cos sigma)) / m, -m_cw d sin sigma / m
+  return {model.xg0 - model.kg * sc.c, -model.kg * sc.s};
+}
+
+/// Overload on the caster angle sigma [rad].
+template <typename Scalar>
 Vector2<Scalar> mass_centre(const ModelTpl<Scalar> &model, Scalar sigma) {
-  using std::cos;
-  using std::sin;
-  const auto &in = model.params.inertia;
-  const Scalar xg = (in.chassis_mass * model.a + in.fork_mass * model.p +
-                     in.caster_wheel_mass * (model.p - model.d * cos(sigma))) /
-                    model.mass;
-  const Scalar yg = -in.caster_wheel_mass * model.d * sin(sigma) / model.mass;
-  return {xg, yg};
+  return mass_centre(model, SinCos<Scalar>(sigma));
 }
 
 /// The caster wheel's contact point in the body frame [m]: (p - d cos sigma, -d sin sigma).
 template <typename Scalar>
+Vector2<Scalar> caster_contact(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc) {
+  return {model.p - model.d * sc.c, -model.d * sc.s};
+}
+
+/// Overload on the caster angle sigma [rad].
+template <typename Scalar>
 Vector2<Scalar> caster_contact(const ModelTpl<Scalar> &model, Scalar sigma) {
-  using std::cos;
-  using std::sin;
-  return {model.p - model.d * cos(sigma), -model.d * sin(sigma)};
+  return caster_contact(model, SinCos<Scalar>(sigma));
 }
 
 /// The floor's total horizontal force on the robot in the body frame [N] (MODEL.md section 10):
 /// F = (lambda_r + lambda_l) x_b + lambda_lat y_b + lambda_caster_roll h + lambda_caster_lat n.
 template <typename Scalar, typename Derived>
-Vector2<Scalar> floor_force(Scalar sigma, const Eigen::MatrixBase<Derived> &lambda) {
-  using std::cos;
-  using std::sin;
-  const Scalar c = cos(sigma), s = sin(sigma);
+Vector2<Scalar> floor_force(const SinCos<Scalar> &sc, const Eigen::MatrixBase<Derived> &lambda) {
+  const Scalar c = sc.c, s = sc.s;
   return {lambda[RIGHT_ROLL] + lambda[LEFT_ROLL] + c * lambda[CASTER_ROLL] - s * lambda[CASTER_LATERAL],
           lambda[LATERAL] + s * lambda[CASTER_ROLL] + c * lambda[CASTER_LATERAL]};
+}
+
+/// Overload on the caster angle sigma [rad].
+template <typename Scalar, typename Derived>
+Vector2<Scalar> floor_force(Scalar sigma, const Eigen::MatrixBase<Derived> &lambda) {
+  return floor_force(SinCos<Scalar>(sigma), lambda);
 }
 
 /// Normal loads and grip (MODEL.md section 10) from the caster angle and the five multipliers.
@@ -63,7 +71,7 @@ Vector2<Scalar> floor_force(Scalar sigma, const Eigen::MatrixBase<Derived> &lamb
 /// contact's x), so the loads are indeterminate exactly when the caster contact lies on the axle
 /// line; then `determinate` is false and every load and grip is NaN (never an invented number).
 template <typename Scalar, typename Derived>
-ContactLoadsTpl<Scalar> contact_loads(const ModelTpl<Scalar> &model, Scalar sigma,
+ContactLoadsTpl<Scalar> contact_loads(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                       const Eigen::MatrixBase<Derived> &lambda_in) {
   const Vector5<Scalar> lambda = lambda_in;
   using std::abs;
@@ -71,9 +79,9 @@ ContactLoadsTpl<Scalar> contact_loads(const ModelTpl<Scalar> &model, Scalar sigm
   const Scalar inf = std::numeric_limits<Scalar>::infinity();
   const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
   ContactLoadsTpl<Scalar> out;
-  const Vector2<Scalar> G = mass_centre(model, sigma);
-  const Vector2<Scalar> C = caster_contact(model, sigma);
-  const Vector2<Scalar> F = floor_force(sigma, lambda);
+  const Vector2<Scalar> G = mass_centre(model, sc);
+  const Vector2<Scalar> C = caster_contact(model, sc);
+  const Vector2<Scalar> F = floor_force(sc, lambda);
   const Scalar hl = model.l / Scalar(2);
   const Scalar weight = model.mass * gravity<Scalar>();
   const Scalar scale = abs(model.p) + model.d + model.l;
@@ -112,6 +120,13 @@ ContactLoadsTpl<Scalar> contact_loads(const ModelTpl<Scalar> &model, Scalar sigm
                                                         out.normal_caster
                                                   : inf;
   return out;
+}
+
+/// Overload on the caster angle sigma [rad].
+template <typename Scalar, typename Derived>
+ContactLoadsTpl<Scalar> contact_loads(const ModelTpl<Scalar> &model, Scalar sigma,
+                                      const Eigen::MatrixBase<Derived> &lambda) {
+  return contact_loads(model, SinCos<Scalar>(sigma), lambda);
 }
 
 } // namespace ricimaf

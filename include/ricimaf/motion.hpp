@@ -15,21 +15,33 @@
 #include "ricimaf/dynamics.hpp"
 #include "ricimaf/profile.hpp"
 #include "ricimaf/rk.hpp"
+#include "ricimaf/trajectory.hpp"
+
+#include <limits>
 
 namespace ricimaf {
 
 namespace detail {
-/// Advances (t, x) to t_target through the breakpoints of `profile`, resetting `rk` at each.
+/// Advances the integrator state (t_int, x_int) so that it covers t_target, through the breakpoints
+/// of `profile` (landing on each and resetting `rk` there), and sets x_out to the state at
+/// t_target: x_int itself when the steps end there, else the dense output of the covering step.
 template <typename Scalar, typename Rk, typename F, typename State>
-RkStatus advance_through_breakpoints(Rk &rk, F &&f, const PiecewiseLinearTpl<Scalar> &profile, Scalar &t,
-                                     State &x, Scalar t_target) {
-  while (t < t_target) {
-    const Scalar tb = profile.next_breakpoint_after(t, t_target);
-    const Scalar stop = tb < t_target ? tb : t_target;
-    const RkStatus s = rk.integrate(f, t, x, stop);
+RkStatus advance_through_breakpoints(Rk &rk, F &&f, const PiecewiseLinearTpl<Scalar> &profile, Scalar &t_int,
+                                     State &x_int, Scalar t_target, State &x_out) {
+  const bool dense = rk.options().dense_output;
+  const Scalar inf = std::numeric_limits<Scalar>::infinity();
+  while (t_int < t_target) {
+    const Scalar tb = profile.next_breakpoint_after(t_int, inf);
+    if (tb <= t_target) { // land on the breakpoint and restart there
+      const RkStatus s = rk.integrate(f, t_int, x_int, tb, tb);
+      if (s != RkStatus::Ok) return s;
+      rk.reset();
+      continue;
+    }
+    const RkStatus s = rk.integrate(f, t_int, x_int, t_target, dense ? tb : t_target);
     if (s != RkStatus::Ok) return s;
-    if (stop == tb) rk.reset();
   }
+  x_out = t_int == t_target ? x_int : rk.dense_output(t_target);
   return RkStatus::Ok;
 }
 } // namespace detail
@@ -42,7 +54,7 @@ public:
   /// \param q0 coordinates at t0 [m, rad].
   MotionIntegratorTpl(const ModelTpl<Scalar> &model, const PiecewiseLinearTpl<Scalar> &profile,
                       const Vector7<Scalar> &q0, Scalar t0, const RkOptionsTpl<Scalar> &opt = {})
-      : model_(&model), profile_(&profile), rk_(opt), t_(t0), q_(q0) {}
+      : model_(&model), profile_(&profile), rk_(opt), t_(t0), t_int_(t0), q_(q0), q_int_(q0) {}
 
   /// Integrates to t >= time(). False when the integrator stops early (status() says why;
   /// time() and q() hold the last accepted step).
@@ -50,8 +62,14 @@ public:
     auto f = [this](Scalar tt, const Vector7<Scalar> &q, Vector7<Scalar> &qd) {
       qd = coordinate_rates(*model_, q, profile_->value(tt));
     };
-    status_ = detail::advance_through_breakpoints(rk_, f, *profile_, t_, q_, t);
-    return status_ == RkStatus::Ok;
+    status_ = detail::advance_through_breakpoints(rk_, f, *profile_, t_int_, q_int_, t, q_);
+    if (status_ != RkStatus::Ok) {
+      t_ = t_int_;
+      q_ = q_int_;
+      return false;
+    }
+    t_ = t;
+    return true;
   }
 
   Scalar time() const { return t_; }
@@ -67,8 +85,8 @@ private:
   const ModelTpl<Scalar> *model_;
   const PiecewiseLinearTpl<Scalar> *profile_;
   DormandPrince<Scalar, 7> rk_;
-  Scalar t_;
-  Vector7<Scalar> q_;
+  Scalar t_, t_int_; // reported time; the integrator's own (>= t_ with dense output)
+  Vector7<Scalar> q_, q_int_;
   RkStatus status_ = RkStatus::Ok;
 };
 using MotionIntegrator = MotionIntegratorTpl<double>;
@@ -85,16 +103,23 @@ public:
   ReducedSimulatorTpl(const ModelTpl<Scalar> &model, const PiecewiseLinearTpl<Scalar> &torque,
                       const Vector7<Scalar> &q0, const Vector2<Scalar> &eta0, Scalar t0,
                       const RkOptionsTpl<Scalar> &opt = {})
-      : model_(&model), torque_(&torque), rk_(opt), t_(t0) {
+      : model_(&model), torque_(&torque), rk_(opt), t_(t0), t_int_(t0) {
     x_ << q0, eta0;
+    x_int_ = x_;
   }
 
   bool advance_to(Scalar t) {
     auto f = [this](Scalar tt, const State &x, State &xd) {
       xd = reduced_ode_rate(*model_, x, torque_->value(tt));
     };
-    status_ = detail::advance_through_breakpoints(rk_, f, *torque_, t_, x_, t);
-    return status_ == RkStatus::Ok;
+    status_ = detail::advance_through_breakpoints(rk_, f, *torque_, t_int_, x_int_, t, x_);
+    if (status_ != RkStatus::Ok) {
+      t_ = t_int_;
+      x_ = x_int_;
+      return false;
+    }
+    t_ = t;
+    return true;
   }
 
   Scalar time() const { return t_; }
@@ -108,12 +133,38 @@ public:
   RkStatus status() const { return status_; }
   const RkStats &stats() const { return rk_.stats(); }
 
+  /// The output row at time(): rates, torques, the multipliers from the inverse dynamics at the
+  /// current etadot (MODEL.md section 7), the energy, the constraint residual and the loads.
+  TrajectoryRowTpl<Scalar> row() const {
+    // make_row() on the admissible state, sharing one sincos of sigma and one of psi
+    const ModelTpl<Scalar> &m = *model_;
+    const SinCos<Scalar> sc{Scalar(x_[SIGMA])}, heading{Scalar(x_[PSI])};
+    const Vector2<Scalar> eta = x_.template tail<2>(), tau = torque();
+    const TwistTpl<Scalar> tw = twist_from_wheel_rates(m, eta[0], eta[1]);
+    Vector7<Scalar> nu; // body quasi-velocity: w = 0
+    nu << tw.u, Scalar(0), tw.omega, eta[0], eta[1], (-tw.u * sc.s + m.p * tw.omega * sc.c) / m.d - tw.omega,
+        (tw.u * sc.c + m.p * tw.omega * sc.s) / m.rc;
+    const InverseResultTpl<Scalar> inv = inverse_dynamics(m, sc, eta, reduced_dynamics(m, sc, eta, tau));
+    TrajectoryRowTpl<Scalar> r;
+    r.t = t_;
+    r.q = x_.template head<7>();
+    r.qdot = to_world(heading, nu);
+    r.u = tw.u;
+    r.omega = tw.omega;
+    r.tau = tau;
+    r.lambda = inv.lambda;
+    r.kinetic_energy = Scalar(0.5) * nu.dot(body_mass_times(m, sc, nu));
+    r.constraint_residual = body_constraint_times(m, sc, nu).norm();
+    r.loads = contact_loads(m, sc, inv.lambda);
+    return r;
+  }
+
 private:
   const ModelTpl<Scalar> *model_;
   const PiecewiseLinearTpl<Scalar> *torque_;
   DormandPrince<Scalar, 9> rk_;
-  Scalar t_;
-  State x_;
+  Scalar t_, t_int_;
+  State x_, x_int_;
   RkStatus status_ = RkStatus::Ok;
 };
 using ReducedSimulator = ReducedSimulatorTpl<double>;

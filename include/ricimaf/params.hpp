@@ -195,6 +195,8 @@ struct ModelTpl {
   Scalar j_wheel;       ///< J_w + N^2 J_m [kg m^2]
   Scalar j_caster;      ///< J_c [kg m^2]
   Scalar c_w, c_s;      ///< viscous friction [N m s/rad]
+  Scalar xg0;           ///< (m_c a + (m_f + m_cw) p) / m [m]: the mass centre's x at sigma = pi/2
+  Scalar kg;            ///< m_cw d / m [m]: the caster wheel's pull on the mass centre
 
   ModelTpl() : ModelTpl(ParamsTpl<Scalar>{}) {}
   explicit ModelTpl(const ParamsTpl<Scalar> &prm) : params(prm) {
@@ -220,6 +222,8 @@ struct ModelTpl {
     j_caster = in.caster_wheel_spin_inertia;
     c_w = prm.friction.axle_viscous;
     c_s = prm.friction.swivel_viscous;
+    xg0 = m_w_omega0 / mass;
+    kg = k / mass;
   }
 };
 

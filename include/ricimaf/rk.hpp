@@ -38,6 +38,10 @@ struct RkOptionsTpl {
   Scalar rtol = Scalar(1e-8);  ///< relative tolerance [-]
   Scalar atol = Scalar(1e-10); ///< absolute tolerance [units of the state]
   long max_steps = 0;          ///< cap on accepted + rejected steps over the integrator's life; 0: none
+  /// Simulators built on DormandPrince (motion.hpp): false, every output time is a step end;
+  /// true, the steps run freely (still stopping at breakpoints) and outputs come from the
+  /// 4th-order dense output of the step that covers them (fewer steps at the same tolerance).
+  bool dense_output = false;
 };
 
 /// Work counters (cumulative).
@@ -70,12 +74,21 @@ public:
   /// the last accepted step).
   template <typename F>
   RkStatus integrate(F &&f, Scalar &t, State &x, Scalar t_end) {
+    return integrate(f, t, x, t_end, t_end);
+  }
+
+  /// Steps from (t, x) until t >= t_goal, never past t_limit >= t_goal (where it lands exactly).
+  /// With t_limit > t_goal the last step may end beyond t_goal: dense_output() then gives the
+  /// state at t_goal.
+  template <typename F>
+  RkStatus integrate(F &&f, Scalar &t, State &x, Scalar t_goal, Scalar t_limit) {
+    const Scalar t_end = t_limit;
     using std::abs;
     using std::max;
     using std::min;
     using std::pow;
     using std::sqrt;
-    if (!(t_end > t)) return RkStatus::Ok;
+    if (!(t_goal > t)) return RkStatus::Ok;
     if (!have_k1_) {
       f(t, x, k1_);
       ++stats_.rhs_evals;
@@ -85,13 +98,20 @@ public:
     if (h_ <= Scalar(0)) h_ = initial_step(f, t, x, t_end);
     const Scalar eps = std::numeric_limits<Scalar>::epsilon();
     State k2, k3, k4, k5, k6, k7, xs, xn, err;
-    while (t < t_end) {
+    while (t < t_goal) {
       if (opt_.max_steps > 0 && stats_.steps + stats_.rejected >= opt_.max_steps) return RkStatus::MaxSteps;
       const Scalar remaining = t_end - t;
       if (remaining <= Scalar(16) * eps * max(abs(t), Scalar(1))) {
         // An interval at the resolution of t (e.g. an output time that rounds to just past a
         // breakpoint): one Euler step is exact to rounding there.
+        t_prev_ = t;
+        h_last_ = remaining;
+        r1_ = x;
         x += remaining * k1_;
+        r2_ = x - r1_;
+        r4_.setZero();
+        r5_.setZero();
+        r3_.setZero();
         t = t_end;
         break;
       }
@@ -133,6 +153,15 @@ public:
       const Scalar fac = en > Scalar(0) ? Scalar(0.9) * pow(en, Scalar(-0.2)) : Scalar(5);
       if (en <= Scalar(1)) {
         ++stats_.steps;
+        // dense output coefficients (Hairer, Norsett & Wanner, Solving ODEs I, section II.6)
+        t_prev_ = t;
+        h_last_ = h;
+        r1_ = x;
+        r2_ = xn - x;
+        r3_ = h * k1_ - r2_;
+        r4_ = r2_ - h * k7 - r3_;
+        r5_ = h * (Scalar(d1) * k1_ + Scalar(d3) * k3 + Scalar(d4) * k4 + Scalar(d5) * k5 + Scalar(d6) * k6 +
+                   Scalar(d7) * k7);
         t = last ? t_end : t + h;
         x = xn;
         k1_ = k7; // FSAL
@@ -146,6 +175,15 @@ public:
     }
     return RkStatus::Ok;
   }
+
+  /// The state at s inside the last accepted step [t_prev, t_prev + h] by the 4th-order continuous
+  /// extension of Dormand-Prince (exact at both ends).
+  State dense_output(Scalar s) const {
+    const Scalar th = h_last_ > Scalar(0) ? (s - t_prev_) / h_last_ : Scalar(1), th1 = Scalar(1) - th;
+    return r1_ + th * (r2_ + th1 * (r3_ + th * (r4_ + th1 * r5_)));
+  }
+  /// Start of the last accepted step (dense_output() is valid on [last_step_start(), t]).
+  Scalar last_step_start() const { return t_prev_; }
 
 private:
   template <typename F>
@@ -193,6 +231,10 @@ private:
   static constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
                           b6 = 11.0 / 84;
   // e = b - b_hat (the 4th-order embedded weights)
+  // dense output (Hairer's DOPRI5 contd5)
+  static constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
+                          d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
+                          d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
   static constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
                           e6 = 22.0 / 525, e7 = -1.0 / 40;
 
@@ -201,6 +243,9 @@ private:
   State k1_ = State::Zero();
   bool have_k1_ = false;
   Scalar h_ = Scalar(0);
+  Scalar t_prev_ = Scalar(0), h_last_ = Scalar(0);
+  State r1_ = State::Zero(), r2_ = State::Zero(), r3_ = State::Zero(), r4_ = State::Zero(),
+        r5_ = State::Zero();
 };
 
 } // namespace ricimaf

@@ -33,13 +33,14 @@ TrajectoryRowTpl<Scalar> make_row(const ModelTpl<Scalar> &model, Scalar t, const
   row.q = q;
   row.qdot = qdot;
   const Vector7<Scalar> nu = to_body(Scalar(q[PSI]), qdot);
+  const SinCos<Scalar> sc{Scalar(q[SIGMA])};
   row.u = nu[U];
   row.omega = nu[OMEGA];
   row.tau = tau;
   row.lambda = lambda;
-  row.kinetic_energy = Scalar(0.5) * nu.dot(body_mass_matrix(model, Scalar(q[SIGMA])) * nu);
-  row.constraint_residual = (body_constraint_matrix(model, Scalar(q[SIGMA])) * nu).norm();
-  row.loads = contact_loads(model, Scalar(q[SIGMA]), lambda);
+  row.kinetic_energy = Scalar(0.5) * nu.dot(body_mass_times(model, sc, nu));
+  row.constraint_residual = body_constraint_times(model, sc, nu).norm();
+  row.loads = contact_loads(model, sc, lambda);
   return row;
 }
 

@@ -121,6 +121,7 @@ int run_simulate_rk(const Common &c) {
   opt.rtol = c.rtol;
   opt.atol = c.atol;
   opt.max_steps = c.max_steps;
+  opt.dense_output = true; // free steps; rows from the 4th-order continuous extension
   ReducedSimulator sim(model, torque, scenario.q0, scenario.eta0, 0.0, opt);
   RowSink sink(c.output_file);
   sink.header();
