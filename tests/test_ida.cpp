@@ -119,6 +119,7 @@ TEST_CASE("constraint residual and power balance at the default tolerances", "[i
   for (const Expect &e : {Expect{straight_then_turn(), 1e-9}, Expect{reverse_flip(), 3e-8}}) {
     ida::Options opt;
     opt.alpha = 1000.0;
+    opt.stop_at_outputs = true; // the configuration the bounds above were measured in
     const Run run = run_scenario(e.s, model, opt);
     INFO(e.s.name << ": " << run.error);
     REQUIRE(run.ok);
@@ -257,4 +258,27 @@ TEST_CASE("bad options and inputs are rejected", "[ida][errors]") {
   CHECK(sim.advance_to(0.5)); // same time: nothing to do
   CHECK_FALSE(sim.advance_to(0.25));
   CHECK(sim.error().find("advance_to") != std::string::npos);
+}
+
+TEST_CASE("the fixed-size linear solver and vector operations match SUNDIALS' own", "[ida][solver]") {
+  // Same equations, same algorithms (LU with row pivoting; the same vector formulas): the runs
+  // differ only in the order of rounding, ~1e-16 relative per operation. Over ~1500 steps that
+  // stays far below the integration error at rtol 1e-8 (~1e-7 m): 1e-9 m / 1e-9 rad/s bounds.
+  const Model model;
+  const Scenario s = straight_then_turn();
+  const PiecewiseLinear torque(s.torque.data(), int(s.torque.size()));
+  auto run = [&](bool fast) {
+    ida::detail::Tuning tuning;
+    tuning.fixed_linear_solver = fast;
+    tuning.fast_vector_ops = fast;
+    ida::detail::Integrator sim(model, torque, s.q0, s.eta0, 0.0, ida::Options{}, tuning);
+    REQUIRE(sim.advance_to(s.duration));
+    return std::make_pair(DaeVector<double>(sim.y()), sim.stats().steps);
+  };
+  const auto ours = run(true), theirs = run(false);
+  INFO("steps " << ours.second << " vs " << theirs.second);
+  CHECK(std::abs(ours.first[X] - theirs.first[X]) < 1e-9);
+  CHECK(std::abs(ours.first[Y] - theirs.first[Y]) < 1e-9);
+  CHECK((ours.first.segment<7>(IV) - theirs.first.segment<7>(IV)).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(std::abs(ours.second - theirs.second) <= ours.second / 100); // the same step sequence, give or take
 }

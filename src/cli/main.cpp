@@ -154,13 +154,7 @@ int run_simulate_rk(const Common &c) {
   return kOk;
 }
 
-int run_simulate(const Common &c, double alpha, const std::string &integrator) {
-  check_options(c);
-  if (integrator == "rk") {
-    if (alpha != 0.0)
-      throw BadInput("--alpha applies to --integrator ida only (the rk path has no constraint drift)");
-    return run_simulate_rk(c);
-  }
+int run_simulate_ida(const Common &c, double alpha, bool stop_at_outputs) {
   if (!(std::isfinite(alpha) && alpha >= 0.0))
     throw BadInput("--alpha " + cli::num(alpha) +
                    ": the Baumgarte damping must be a finite number >= 0 (1/s)");
@@ -173,7 +167,7 @@ int run_simulate(const Common &c, double alpha, const std::string &integrator) {
   opt.atol = c.atol;
   opt.alpha = alpha;
   opt.max_steps = c.max_steps;
-  opt.stop_at_outputs = true; // every row is a step end, never an interpolation (reference README)
+  opt.stop_at_outputs = stop_at_outputs;
 
   RowSink sink(c.output_file);
   std::unique_ptr<ida::Simulator> sim;
@@ -212,6 +206,16 @@ int run_simulate(const Common &c, double alpha, const std::string &integrator) {
   progress.clear();
   if (!c.quiet) std::cerr << report.summary("simulate", sim->stats().steps) << '\n';
   return kOk;
+}
+
+int run_simulate(const Common &c, double alpha, const std::string &integrator, bool stop_at_outputs) {
+  check_options(c);
+  if (integrator == "rk") {
+    if (alpha != 0.0)
+      throw BadInput("--alpha applies to --integrator ida only (the rk path has no constraint drift)");
+    return run_simulate_rk(c);
+  }
+  return run_simulate_ida(c, alpha, stop_at_outputs);
 }
 
 int run_inverse(const Common &c) {
@@ -297,6 +301,9 @@ int main(int argc, char **argv) {
   add_common(*simulate, sim_opts, "--scenario",
              "scenario file (YAML: duration, output_step, initial, torque)");
   std::string integrator = "ida";
+  bool stop_at_outputs = false;
+  simulate->add_flag("--stop-at-outputs", stop_at_outputs,
+                     "ida: end a step at every output time instead of interpolating (slower; docs/ida.md)");
   simulate
       ->add_option(
           "--integrator", integrator,
@@ -322,7 +329,7 @@ int main(int argc, char **argv) {
   }
 
   try {
-    if (simulate->parsed()) return run_simulate(sim_opts, alpha, integrator);
+    if (simulate->parsed()) return run_simulate(sim_opts, alpha, integrator, stop_at_outputs);
     return run_inverse(inv_opts);
   } catch (const io::InputError &e) {
     std::cerr << "ricimaf-sim: error: " << e.what() << '\n';

@@ -26,6 +26,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "ricimaf/dae.hpp"
 #include "ricimaf/profile.hpp"
@@ -42,9 +43,10 @@ struct Options {
   double atol = 1e-10; ///< absolute tolerance [m, rad, m/s, rad/s] on q and v
   double alpha = 0.0;  ///< Baumgarte damping of the velocity constraint [1/s], >= 0 (MODEL.md section 8)
   long max_steps = 0;  ///< cap on the total number of steps over the run; 0: no cap
-  /// true: IDASetStopTime at every output time, so each output is a step end, not an
-  /// interpolation (more accurate per tolerance, slightly more steps; docs/ida.md).
-  bool stop_at_outputs = true;
+  /// true: IDASetStopTime at every output time, so each output is a step end, not IDA's
+  /// interpolation. false (default): free steps, outputs interpolated; about half the steps, and
+  /// at equal work more accurate (docs/ida.md). Torque breakpoints are stops either way.
+  bool stop_at_outputs = false;
 };
 
 /// Solver counters, cumulative over the run (summed across the restarts at breakpoints).
@@ -61,8 +63,145 @@ namespace detail {
 /// Switches used only by the measurements of docs/ida.md (tests/ida_measure.cpp); the public
 /// Simulator always runs with the defaults.
 struct Tuning {
-  bool suppress_lambda = true;   ///< keep lambda out of the error test
-  bool analytic_jacobian = true; ///< dae_jacobian(); false: IDA's internal difference quotients
+  bool suppress_lambda = true;     ///< keep lambda out of the error test
+  bool analytic_jacobian = true;   ///< dae_jacobian(); false: IDA's internal difference quotients
+  bool fixed_linear_solver = true; ///< FixedDenseSolver below; false: SUNLinSol_Dense
+  bool fast_vector_ops = true;     ///< FastVectorOps below; false: the serial N_Vector's own
+};
+
+/// Fixed-size (19) versions of the N_Vector operations IDA spends its time in, installed into the
+/// serial template vector before IDAInit (IDA's internal vectors are clones and share the ops).
+/// Same arithmetic as the serial N_Vector's; measured in docs/ida.md (callgrind: N_VLinearSum_Serial
+/// alone was a fifth of a run's instructions).
+struct FastVectorOps {
+  using V = Eigen::Map<DaeVector<double>>;
+  using CV = Eigen::Map<const DaeVector<double>>;
+  static V map(N_Vector v) { return V(N_VGetArrayPointer_Serial(v)); }
+  static CV cmap(N_Vector v) { return CV(N_VGetArrayPointer_Serial(v)); }
+
+  static void install(N_Vector v) {
+    N_Vector_Ops o = v->ops;
+    o->nvlinearsum = [](sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
+      map(z) = a * cmap(x) + b * cmap(y);
+    };
+    o->nvconst = [](sunrealtype c, N_Vector z) { map(z).setConstant(c); };
+    o->nvscale = [](sunrealtype c, N_Vector x, N_Vector z) { map(z) = c * cmap(x); };
+    o->nvaddconst = [](N_Vector x, sunrealtype b, N_Vector z) { map(z) = cmap(x).array() + b; };
+    o->nvprod = [](N_Vector x, N_Vector y, N_Vector z) { map(z) = cmap(x).cwiseProduct(cmap(y)); };
+    o->nvwsqrsumlocal = [](N_Vector x, N_Vector w) -> sunrealtype {
+      return cmap(x).cwiseProduct(cmap(w)).squaredNorm();
+    };
+    o->nvwrmsnorm = [](N_Vector x, N_Vector w) -> sunrealtype {
+      return std::sqrt(cmap(x).cwiseProduct(cmap(w)).squaredNorm() / NY);
+    };
+    // mask: the components with id > 0 (the differential unknowns)
+    o->nvwsqrsummasklocal = [](N_Vector x, N_Vector w, N_Vector id) -> sunrealtype {
+      return (cmap(id).array() > 0.0).select(cmap(x).cwiseProduct(cmap(w)).array().square(), 0.0).sum();
+    };
+    o->nvwrmsnormmask = [](N_Vector x, N_Vector w, N_Vector id) -> sunrealtype {
+      const double s =
+          (cmap(id).array() > 0.0).select(cmap(x).cwiseProduct(cmap(w)).array().square(), 0.0).sum();
+      return std::sqrt(s / NY);
+    };
+    o->nvlinearcombination = [](int n, sunrealtype *c, N_Vector *X, N_Vector z) -> int {
+      DaeVector<double> acc = c[0] * cmap(X[0]);
+      for (int i = 1; i < n; ++i)
+        acc += c[i] * cmap(X[i]);
+      map(z) = acc;
+      return 0;
+    };
+    o->nvscaleaddmulti = [](int n, sunrealtype *a, N_Vector x, N_Vector *Y, N_Vector *Z) -> int {
+      const DaeVector<double> xv = cmap(x);
+      for (int i = 0; i < n; ++i)
+        map(Z[i]) = a[i] * xv + cmap(Y[i]);
+      return 0;
+    };
+  }
+};
+
+/// A SUNDIALS direct linear solver on the dense 19x19 iteration matrix: LU with partial (row)
+/// pivoting, as SUNLinSol_Dense does, written for the fixed size so the compiler unrolls and
+/// vectorises it. SUNLinSol_Dense's back-substitution alone was a quarter of an IDA run here
+/// (docs/ida.md).
+struct FixedDenseSolver {
+  double lu[NY][NY]; // row-major copy: lu[i][j], L below the diagonal (unit), U on and above
+  int perm[NY];
+
+  static SUNLinearSolver create(SUNContext ctx) {
+    SUNLinearSolver ls = SUNLinSolNewEmpty(ctx);
+    if (!ls) return nullptr;
+    ls->content = new FixedDenseSolver();
+    ls->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+    ls->ops->setup = [](SUNLinearSolver self, SUNMatrix A) -> int {
+      return static_cast<FixedDenseSolver *>(self->content)->factor(SUNDenseMatrix_Data(A));
+    };
+    ls->ops->solve = [](SUNLinearSolver self, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) -> int {
+      static_cast<const FixedDenseSolver *>(self->content)
+          ->solve(N_VGetArrayPointer(b), N_VGetArrayPointer(x));
+      return SUNLS_SUCCESS;
+    };
+    ls->ops->free = [](SUNLinearSolver self) -> int {
+      if (!self) return SUNLS_SUCCESS;
+      delete static_cast<FixedDenseSolver *>(self->content);
+      self->content = nullptr;
+      SUNLinSolFreeEmpty(self);
+      return SUNLS_SUCCESS;
+    };
+    return ls;
+  }
+
+  /// Factors the column-major matrix `a` (SUNDenseMatrix_Data). A zero pivot (a singular
+  /// iteration matrix) is a recoverable failure: IDA then cuts the step.
+  int factor(const double *a) {
+    for (int j = 0; j < NY; ++j)
+      for (int i = 0; i < NY; ++i)
+        lu[i][j] = a[j * NY + i];
+    for (int k = 0; k < NY; ++k) {
+      int p = k;
+      double best = std::fabs(lu[k][k]);
+      for (int i = k + 1; i < NY; ++i)
+        if (std::fabs(lu[i][k]) > best) {
+          best = std::fabs(lu[i][k]);
+          p = i;
+        }
+      perm[k] = p;
+      if (best == 0.0) return SUNLS_LUFACT_FAIL;
+      if (p != k)
+        for (int j = 0; j < NY; ++j)
+          std::swap(lu[k][j], lu[p][j]);
+      const double inv = 1.0 / lu[k][k];
+      for (int i = k + 1; i < NY; ++i) {
+        const double f = lu[i][k] * inv;
+        lu[i][k] = f;
+        for (int j = k + 1; j < NY; ++j)
+          lu[i][j] -= f * lu[k][j];
+      }
+    }
+    return SUNLS_SUCCESS;
+  }
+
+  /// x = A^{-1} b (x and b may alias).
+  void solve(const double *b, double *x) const {
+    double y[NY];
+    for (int i = 0; i < NY; ++i)
+      y[i] = b[i];
+    for (int k = 0; k < NY; ++k)
+      std::swap(y[k], y[perm[k]]);
+    for (int i = 1; i < NY; ++i) {
+      double sum = y[i];
+      for (int j = 0; j < i; ++j)
+        sum -= lu[i][j] * y[j];
+      y[i] = sum;
+    }
+    for (int i = NY - 1; i >= 0; --i) {
+      double sum = y[i];
+      for (int j = i + 1; j < NY; ++j)
+        sum -= lu[i][j] * y[j];
+      y[i] = sum / lu[i][i];
+    }
+    for (int i = 0; i < NY; ++i)
+      x[i] = y[i];
+  }
 };
 
 struct ContextDeleter {
@@ -132,9 +271,13 @@ public:
     yp_nv_.reset(N_VNew_Serial(NY, ctx_.get()));
     id_nv_.reset(N_VNew_Serial(NY, ctx_.get()));
     if (!y_nv_ || !yp_nv_ || !id_nv_) throw std::runtime_error("ricimaf::ida: N_VNew_Serial failed");
+    if (tuning_.fast_vector_ops)
+      for (N_Vector v : {y_nv_.get(), yp_nv_.get(), id_nv_.get()})
+        FastVectorOps::install(v);
     matrix_.reset(SUNDenseMatrix(NY, NY, ctx_.get()));
     if (!matrix_) throw std::runtime_error("ricimaf::ida: SUNDenseMatrix failed");
-    solver_.reset(SUNLinSol_Dense(y_nv_.get(), matrix_.get(), ctx_.get()));
+    solver_.reset(tuning_.fixed_linear_solver ? FixedDenseSolver::create(ctx_.get())
+                                              : SUNLinSol_Dense(y_nv_.get(), matrix_.get(), ctx_.get()));
     if (!solver_) throw std::runtime_error("ricimaf::ida: SUNLinSol_Dense failed");
     mem_.reset(IDACreate(ctx_.get()));
     if (!mem_) throw std::runtime_error("ricimaf::ida: IDACreate failed");
