@@ -262,8 +262,9 @@ TEST_CASE("bad options and inputs are rejected", "[ida][errors]") {
 
 TEST_CASE("the fixed-size linear solver and vector operations match SUNDIALS' own", "[ida][solver]") {
   // Same equations, same algorithms (LU with row pivoting; the same vector formulas): the runs
-  // differ only in the order of rounding, ~1e-16 relative per operation. Over ~1500 steps that
-  // stays far below the integration error at rtol 1e-8 (~1e-7 m): 1e-9 m / 1e-9 rad/s bounds.
+  // differ only in the order of rounding, ~1e-16 relative per operation, accumulated over ~800
+  // steps: bounds of 1e-10 relative to each quantity's size (positions ~10 m, wheel rates ~90
+  // rad/s), far below the integration error at rtol 1e-8.
   const Model model;
   const Scenario s = straight_then_turn();
   const PiecewiseLinear torque(s.torque.data(), int(s.torque.size()));
@@ -277,8 +278,10 @@ TEST_CASE("the fixed-size linear solver and vector operations match SUNDIALS' ow
   };
   const auto ours = run(true), theirs = run(false);
   INFO("steps " << ours.second << " vs " << theirs.second);
-  CHECK(std::abs(ours.first[X] - theirs.first[X]) < 1e-9);
-  CHECK(std::abs(ours.first[Y] - theirs.first[Y]) < 1e-9);
-  CHECK((ours.first.segment<7>(IV) - theirs.first.segment<7>(IV)).cwiseAbs().maxCoeff() < 1e-9);
+  const double pos = std::max(1.0, ours.first.segment<2>(IQ).cwiseAbs().maxCoeff());
+  const double rate = std::max(1.0, ours.first.segment<7>(IV).cwiseAbs().maxCoeff());
+  CHECK(std::abs(ours.first[X] - theirs.first[X]) < 1e-10 * pos);
+  CHECK(std::abs(ours.first[Y] - theirs.first[Y]) < 1e-10 * pos);
+  CHECK((ours.first.segment<7>(IV) - theirs.first.segment<7>(IV)).cwiseAbs().maxCoeff() < 1e-10 * rate);
   CHECK(std::abs(ours.second - theirs.second) <= ours.second / 100); // the same step sequence, give or take
 }
