@@ -67,22 +67,33 @@ public:
       if (!*file_) throw BadInput("cannot open the output file '" + path + "' for writing");
     }
   }
+  /// Flushes what is buffered: every row written so far is out when the run ends, on success or on
+  /// a solver failure (the callers return through here).
+  ~RowSink() { os().flush(); }
   void header() {
     io::write_csv_header(os());
     flush();
   }
+  /// Writes a row; flushes when 20 ms have passed since the last flush, so a reader of a pipe
+  /// sees the rows as they come while a fast run does not pay a system call per row.
   void row(const TrajectoryRow &r) {
     io::write_csv_row(os(), r);
-    flush();
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_flush_ >= std::chrono::milliseconds(20))
+      flush();
+    else if (!os())
+      throw std::runtime_error("writing the trajectory failed (disk full or output closed?)");
   }
 
 private:
   std::ostream &os() { return file_ ? *file_ : std::cout; }
   void flush() {
     os().flush();
+    last_flush_ = std::chrono::steady_clock::now();
     if (!os()) throw std::runtime_error("writing the trajectory failed (disk full or output closed?)");
   }
   std::unique_ptr<std::ofstream> file_;
+  std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
 };
 
 /// Progress on standard error, only when it is a terminal and not --quiet; at most 10 updates/s.
