@@ -388,6 +388,32 @@ TEST_CASE("ricimaf-sim matches the reference trajectories at tight tolerances") 
   }
 }
 
+TEST_CASE("simulate --integrator rk reproduces the reference and agrees with the IDA path") {
+  using ricimaf_test::reference_path;
+  for (const char *name : {"straight_then_turn", "reverse_flip"}) {
+    std::string out[2];
+    const char *integrators[2] = {"ida", "rk"};
+    for (int i = 0; i < 2; ++i) {
+      out[i] = kTmp + "/" + name + "." + integrators[i] + ".csv";
+      const Result r =
+          run(std::string("simulate --params '") + reference_path("params_default.yaml") + "' --scenario '" +
+              reference_path(std::string(name) + ".scenario.yaml") +
+              "' --rtol 1e-10 --atol 1e-12 --integrator " + integrators[i] + " --output '" + out[i] + "'");
+      INFO(name << " " << integrators[i] << "\n" << r.err);
+      REQUIRE(r.code == 0);
+    }
+    const ricimaf_test::Table ida = ricimaf_test::read_csv(out[0]), rk = ricimaf_test::read_csv(out[1]);
+    const ricimaf_test::Comparison vs_ref = ricimaf_test::compare_to_reference(
+        ricimaf_test::read_csv(reference_path(std::string(name) + ".csv")), rk);
+    INFO(name << " rk vs reference: " << vs_ref.summary());
+    CHECK(vs_ref.ok);
+    // the two paths against each other, by the same rule (each is within it of the reference)
+    const ricimaf_test::Comparison vs_ida = ricimaf_test::compare_to_reference(rk, ida);
+    INFO(name << " ida vs rk: " << vs_ida.summary());
+    CHECK(vs_ida.ok);
+  }
+}
+
 TEST_CASE("the summary reports the slip and lift of reverse_flip and hard_stop") {
   using ricimaf_test::reference_path;
   Result r = run("simulate --params '" + reference_path("params_default.yaml") + "' --scenario '" +
@@ -429,8 +455,8 @@ TEST_CASE("a tall robot turning fast lifts its inner wheel, and the summary says
   // load onto the right wheel, far more than the 6 N the left one carries.
   const std::string params = write_file("tall.yaml", params_with("com_height", "  com_height: 0.5"));
   const std::string motion = write_file("tall_turn.motion.yaml", "duration: 2.0\noutput_step: 0.05\n"
-                                                                  "wheel_rates:\n  - [0, 0, 0]\n"
-                                                                  "  - [1.0, 40, 10]\n");
+                                                                 "wheel_rates:\n  - [0, 0, 0]\n"
+                                                                 "  - [1.0, 40, 10]\n");
   const Result r = run(inverse_args(params, motion));
   INFO(r.err);
   REQUIRE(r.code == 0);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <charconv>
+#include <cstring>
 #include <cmath>
 #include <ostream>
 #include <string>
@@ -26,37 +27,49 @@ inline const char *csv_header() {
          "normal_r,normal_l,normal_caster,grip_r,grip_l,grip_caster";
 }
 
-/// Appends `v` to `out` in the shortest decimal form that strtod reads back to exactly `v`
+/// Longest text of one number: the shortest round-trip form of a double has at most 24
+/// characters ("-2.2250738585072014e-308").
+constexpr int kNumberChars = 24;
+/// Room for one CSV row: every number, a comma each and the line end.
+constexpr int kCsvRowChars = kCsvColumns * (kNumberChars + 1) + 1;
+
+/// Writes `v` at `p` in the shortest decimal form that strtod reads back to exactly `v`
 /// (std::to_chars, locale-independent): 0.01, 1e-05, 290.59204339656475. Non-finite values are
 /// written inf, -inf and nan (never -nan), as the reference CSVs and Python's float() read them.
-inline void append_number(std::string &out, double v) {
+/// \return the end of the text; at most kNumberChars characters are written.
+inline char *put_number(char *p, double v) {
   if (std::isnan(v)) {
-    out += "nan";
-    return;
+    std::memcpy(p, "nan", 3);
+    return p + 3;
   }
   if (std::isinf(v)) {
-    out += v > 0 ? "inf" : "-inf";
-    return;
+    if (v < 0) *p++ = '-';
+    std::memcpy(p, "inf", 3);
+    return p + 3;
   }
-  char buf[32]; // the longest shortest form, "-2.2250738585072014e-308", is 24 characters
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
+  return std::to_chars(p, p + kNumberChars, v).ptr;
 }
 
-/// `v` formatted as append_number() does.
+/// Appends `v` to `out` as put_number() writes it.
+inline void append_number(std::string &out, double v) {
+  char buf[kNumberChars];
+  out.append(buf, put_number(buf, v));
+}
+
+/// `v` formatted as put_number() does.
 inline std::string format_number(double v) {
   std::string s;
   append_number(s, v);
   return s;
 }
 
-/// One CSV line for `row`, in header order, without the line end.
-inline std::string csv_line(const TrajectoryRow &row) {
-  std::string s;
-  s.reserve(kCsvColumns * 24);
-  auto put = [&s](double v) {
-    if (!s.empty()) s += ',';
-    append_number(s, v);
+/// Writes `row` at `p` in header order, comma-separated, without the line end; `p` must have room
+/// for kCsvRowChars characters. \return the end of the text.
+inline char *put_csv_row(char *p, const TrajectoryRow &row) {
+  char *const start = p;
+  auto put = [&p, start](double v) {
+    if (p != start) *p++ = ',';
+    p = put_number(p, v);
   };
   put(row.t);
   for (int i = 0; i < NQ; ++i)
@@ -77,7 +90,13 @@ inline std::string csv_line(const TrajectoryRow &row) {
   put(row.loads.grip_r);
   put(row.loads.grip_l);
   put(row.loads.grip_caster);
-  return s;
+  return p;
+}
+
+/// One CSV line for `row`, in header order, without the line end.
+inline std::string csv_line(const TrajectoryRow &row) {
+  char buf[kCsvRowChars];
+  return std::string(buf, put_csv_row(buf, row));
 }
 
 /// Writes the header line and '\n' to `os`.
@@ -85,11 +104,13 @@ inline void write_csv_header(std::ostream &os) {
   os << csv_header() << '\n';
 }
 
-/// Writes one row and '\n' to `os` (no flush: flushing each row is the caller's choice).
+/// Writes one row and '\n' to `os` in one call, from a stack buffer (no flush: flushing is the
+/// caller's choice).
 inline void write_csv_row(std::ostream &os, const TrajectoryRow &row) {
-  const std::string line = csv_line(row);
-  os.write(line.data(), std::streamsize(line.size()));
-  os.put('\n');
+  char buf[kCsvRowChars];
+  char *end = put_csv_row(buf, row);
+  *end++ = '\n';
+  os.write(buf, std::streamsize(end - buf));
 }
 
 } // namespace io
