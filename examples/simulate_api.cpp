@@ -13,11 +13,12 @@ int main() {
   const Model model; // the RICIMAF values of MODEL.md section 3 (also in data/params.yaml)
 
   // 1. Forward: torques in. Ramp both wheels to 0.02 N m over 1 s, then drive only the right one.
-  const std::vector<Breakpoint> torque = {{0.0, 0.0, 0.0}, {1.0, 0.02, 0.02}, {2.0, 0.02, 0.02}, {2.1, 0.02, 0.0}};
+  const std::vector<Breakpoint> torque = {
+      {0.0, 0.0, 0.0}, {1.0, 0.02, 0.02}, {2.0, 0.02, 0.02}, {2.1, 0.02, 0.0}};
   const PiecewiseLinear profile(torque.data(), int(torque.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
-  q0[SIGMA] = 0.3; // caster turned by 0.3 rad at the start
-  ida::Options opt;  // rtol 1e-8, atol 1e-10
+  q0[SIGMA] = 0.3;  // caster turned by 0.3 rad at the start
+  ida::Options opt; // rtol 1e-8, atol 1e-10
   ida::Simulator sim(model, profile, q0, Vector2<double>::Zero(), 0.0, opt);
   std::printf("t [s], x [m], y [m], psi [rad], sigma [rad], lateral force [N], N_caster [N]\n");
   for (int k = 0; k <= 8; ++k) {
@@ -41,7 +42,8 @@ int main() {
   const PiecewiseLinear wheel_rates(rates.data(), int(rates.size()));
   MotionIntegrator motion(model, wheel_rates, q0, 0.0, RkOptionsTpl<double>{1e-10, 1e-12, 0});
   motion.advance_to(0.3);
-  const InverseResult inv = inverse_dynamics(model, motion.q(), wheel_rates.value(0.3), wheel_rates.slope(0.3));
+  const InverseResult inv =
+      inverse_dynamics(model, motion.q(), wheel_rates.value(0.3), wheel_rates.slope(0.3));
   std::printf("at t = 0.3 s the ramp needs tau = (%.5f, %.5f) N m\n", inv.tau[0], inv.tau[1]);
   return 0;
 }

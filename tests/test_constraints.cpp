@@ -41,10 +41,10 @@ TEST_CASE("A(q) and S(q) with hand values at psi = 0, sigma = 0", "[constraints]
   const Vector7<double> q = Vector7<double>::Zero();
   const Matrix5x7<double> A = constraint_matrix(model, q);
   Matrix5x7<double> expect;
-  expect << 0, 1, 0, 0, 0, 0, 0,     //
-      1, 0, 0.1, -0.04, 0, 0, 0,     //
-      1, 0, -0.1, 0, -0.04, 0, 0,    //
-      1, 0, 0, 0, 0, 0, -0.0125,     //
+  expect << 0, 1, 0, 0, 0, 0, 0,  //
+      1, 0, 0.1, -0.04, 0, 0, 0,  //
+      1, 0, -0.1, 0, -0.04, 0, 0, //
+      1, 0, 0, 0, 0, 0, -0.0125,  //
       0, 1, 0.1 - 0.02, 0, 0, -0.02, 0;
   CHECK(max_abs(Matrix5x7<double>(A - expect)) < 1e-15);
   // forward motion at sigma = 0: the caster does not swivel and rolls at u / r_c
@@ -73,16 +73,19 @@ TEST_CASE("Adot and Sdot match central finite differences along random motions",
     for (int i = 0; i < 50; ++i) {
       const Vector7<double> q = rs.q();
       const Vector7<double> qd = rs.qdot();
-      const Matrix5x7<double> fd =
-          central_difference([&](double s) { return Matrix5x7<double>(constraint_matrix(model, Vector7<double>(q + s * qd))); }, h);
+      const Matrix5x7<double> fd = central_difference(
+          [&](double s) { return Matrix5x7<double>(constraint_matrix(model, Vector7<double>(q + s * qd))); },
+          h);
       CHECK(max_abs(Matrix5x7<double>(constraint_matrix_dot(model, q, qd) - fd)) < tol);
       // Adot qdot, the bias term, equals the product
-      CHECK(max_abs(Vector5<double>(constraint_bias(model, q, qd) - constraint_matrix_dot(model, q, qd) * qd)) < 1e-13);
+      CHECK(max_abs(Vector5<double>(constraint_bias(model, q, qd) -
+                                    constraint_matrix_dot(model, q, qd) * qd)) < 1e-13);
       // Sdot along the admissible motion qdot = S eta
       const Vector2<double> eta = rs.eta(10);
       const Vector7<double> v = coordinate_rates(model, q, eta);
-      const Matrix7x2<double> fdS =
-          central_difference([&](double s) { return Matrix7x2<double>(null_space_basis(model, Vector7<double>(q + s * v))); }, h);
+      const Matrix7x2<double> fdS = central_difference(
+          [&](double s) { return Matrix7x2<double>(null_space_basis(model, Vector7<double>(q + s * v))); },
+          h);
       // |v| reaches ~10 here (caster rates), so the truncation term is ~1e3 larger: tolerance scaled by |v|^3
       const double scale = std::max(1.0, std::pow(max_abs(v), 3));
       CHECK(max_abs(Matrix7x2<double>(null_space_basis_dot(model, q, eta) - fdS)) < tol * scale);
@@ -94,12 +97,15 @@ TEST_CASE("the sigma-derivatives of A_b and S_b match finite differences", "[con
   const Model model;
   for (double sigma : {-2.0, -0.3, 0.0, 0.4, 1.7, 3.0}) {
     const double h = 1e-5;
-    const Matrix5x7<double> fd1 = (body_constraint_matrix(model, sigma + h) - body_constraint_matrix(model, sigma - h)) / (2 * h);
+    const Matrix5x7<double> fd1 =
+        (body_constraint_matrix(model, sigma + h) - body_constraint_matrix(model, sigma - h)) / (2 * h);
     CHECK(max_abs(Matrix5x7<double>(body_constraint_matrix_dsigma(model, sigma, 1) - fd1)) < 1e-9);
-    const Matrix5x7<double> fd2 =
-        (body_constraint_matrix_dsigma(model, sigma + h, 1) - body_constraint_matrix_dsigma(model, sigma - h, 1)) / (2 * h);
+    const Matrix5x7<double> fd2 = (body_constraint_matrix_dsigma(model, sigma + h, 1) -
+                                   body_constraint_matrix_dsigma(model, sigma - h, 1)) /
+                                  (2 * h);
     CHECK(max_abs(Matrix5x7<double>(body_constraint_matrix_dsigma(model, sigma, 2) - fd2)) < 1e-9);
-    const Matrix7x2<double> fdS = (body_null_space_basis(model, sigma + h) - body_null_space_basis(model, sigma - h)) / (2 * h);
+    const Matrix7x2<double> fdS =
+        (body_null_space_basis(model, sigma + h) - body_null_space_basis(model, sigma - h)) / (2 * h);
     CHECK(max_abs(Matrix7x2<double>(body_null_space_basis_dsigma(model, sigma) - fdS)) < 1e-8);
   }
 }

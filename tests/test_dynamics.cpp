@@ -17,7 +17,9 @@ namespace {
 double T_bodies(const Model &m, const Vector7<double> &q, const Vector7<double> &qd) {
   return kinetic_energy_bodies(m, q, qd).total();
 }
-Vector7<double> unit(int i) { return Vector7<double>::Unit(i); }
+Vector7<double> unit(int i) {
+  return Vector7<double>::Unit(i);
+}
 } // namespace
 
 TEMPLATE_TEST_CASE("M is symmetric, positive (semi-)definite, and 1/2 qdot^T M qdot is the body-by-body T",
@@ -93,7 +95,8 @@ TEST_CASE("c equals finite differences of the Lagrangian", "[dynamics][fd]") {
       for (int i = 0; i < 7; ++i)
         dTdq[i] = (T_bodies(model, q + h * unit(i), qd) - T_bodies(model, q - h * unit(i), qd)) / (2 * h);
       const Matrix7<double> Mdot = (mass_matrix(model, Vector7<double>(q + h * qd)) -
-                                    mass_matrix(model, Vector7<double>(q - h * qd))) / (2 * h);
+                                    mass_matrix(model, Vector7<double>(q - h * qd))) /
+                                   (2 * h);
       const Vector7<double> c_fd = Mdot * qd - dTdq;
       const Vector7<double> c = bias_forces(model, q, qd);
       CHECK(max_abs(Vector7<double>(c - c_fd)) < 1e-8 * std::max(1.0, max_abs(c)));
@@ -113,7 +116,8 @@ TEST_CASE("KKT forward dynamics and the reduced route agree", "[dynamics][kkt]")
       const Vector7<double> qd = coordinate_rates(model, q, eta);
       const ForwardResultTpl<double> fw = forward_dynamics_kkt(model, q, qd, tau);
       const Vector2<double> etadot = reduced_dynamics(model, q, eta, tau);
-      const Vector7<double> qdd_reduced = null_space_basis(model, q) * etadot + null_space_basis_dot(model, q, eta) * eta;
+      const Vector7<double> qdd_reduced =
+          null_space_basis(model, q) * etadot + null_space_basis_dot(model, q, eta) * eta;
       // KKT conditioning: M spans 1e-7..1.6 and A ~ 1; a 12x12 LU loses ~1e8 of eps on the
       // caster rows whose accelerations reach ~1e5 rad/s^2 at 30 rad/s; compare relative to that.
       const double scale = std::max(1.0, max_abs(fw.qddot));
@@ -144,13 +148,16 @@ TEST_CASE("inverse dynamics after forward dynamics is the identity, with the sam
       const InverseResultTpl<double> inv = inverse_dynamics(model, q, eta, etadot);
       // tau is O(0.1) N m; the terms it is the sum of reach |H etadot| ~ 1e2 for the fast cases
       CHECK(max_abs(Vector2<double>(inv.tau - tau)) < 1e-11 * std::max(1.0, max_abs(etadot)));
-      const ForwardResultTpl<double> fw = forward_dynamics_kkt(model, q, coordinate_rates(model, q, eta), tau);
+      const ForwardResultTpl<double> fw =
+          forward_dynamics_kkt(model, q, coordinate_rates(model, q, eta), tau);
       CHECK(max_abs(Vector5<double>(inv.lambda - fw.lambda)) < 1e-9 * std::max(1.0, max_abs(fw.lambda)));
       // and lambda solves all 7 rows of the full equation (not only the 5 used to compute it)
       const Vector7<double> qd = coordinate_rates(model, q, eta);
-      const Vector7<double> qdd = null_space_basis(model, q) * etadot + null_space_basis_dot(model, q, eta) * eta;
-      const Vector7<double> r = mass_matrix(model, q) * qdd + bias_forces(model, q, qd) + damping_forces(model, qd) -
-                                input_matrix<double>() * inv.tau - constraint_matrix(model, q).transpose() * inv.lambda;
+      const Vector7<double> qdd =
+          null_space_basis(model, q) * etadot + null_space_basis_dot(model, q, eta) * eta;
+      const Vector7<double> r = mass_matrix(model, q) * qdd + bias_forces(model, q, qd) +
+                                damping_forces(model, qd) - input_matrix<double>() * inv.tau -
+                                constraint_matrix(model, q).transpose() * inv.lambda;
       CHECK(max_abs(r) < 1e-9 * std::max(1.0, max_abs(inv.lambda)));
     }
   }
@@ -170,7 +177,9 @@ TEST_CASE("power balance at a state: dT/dt = tau . thetadot - qdot^T D qdot", "[
       const Vector2<double> tau(rs.uniform(-0.2, 0.2), rs.uniform(-0.2, 0.2));
       const Vector7<double> qd = coordinate_rates(model, q, eta);
       const ForwardResultTpl<double> fw = forward_dynamics_kkt(model, q, qd, tau);
-      const double dT = (T_bodies(model, q + h * qd, qd + h * fw.qddot) - T_bodies(model, q - h * qd, qd - h * fw.qddot)) / (2 * h);
+      const double dT =
+          (T_bodies(model, q + h * qd, qd + h * fw.qddot) - T_bodies(model, q - h * qd, qd - h * fw.qddot)) /
+          (2 * h);
       const double P = power_input(qd, tau) - power_dissipated(model, qd);
       CHECK(std::abs(dT - P) < 1e-7 * std::max(1.0, std::abs(P)));
     }
@@ -210,7 +219,8 @@ TEST_CASE("power balance along a trajectory of the reduced dynamics", "[dynamics
   CHECK(std::abs(T1 - T0 - net_work) < 1e-8 * std::max(T_max, work_scale));
 }
 
-TEST_CASE("mirror symmetry: swapping the wheels mirrors accelerations and multipliers", "[dynamics][symmetry]") {
+TEST_CASE("mirror symmetry: swapping the wheels mirrors accelerations and multipliers",
+          "[dynamics][symmetry]") {
   // Mirror about the x_b-z plane: (x, y, psi) -> (x, -y, -psi), theta_r <-> theta_l,
   // sigma -> -sigma, theta_c unchanged; torques swap. Multipliers: lateral -> -lateral,
   // right <-> left traction, caster rolling unchanged, caster lateral -> -caster lateral (n = (-sin, cos)
@@ -236,12 +246,15 @@ TEST_CASE("mirror symmetry: swapping the wheels mirrors accelerations and multip
       const ForwardResultTpl<double> a = forward_dynamics_kkt(model, q, qd, tau);
       const Vector7<double> qm = mirror(q), qdm = mirror(qd);
       // the mirrored rate is admissible: it is the rate of the swapped wheel rates
-      CHECK(max_abs(Vector7<double>(qdm - coordinate_rates(model, qm, Vector2<double>(eta[1], eta[0])))) < 1e-12 * max_abs(qd));
-      const ForwardResultTpl<double> b = forward_dynamics_kkt(model, qm, qdm, Vector2<double>(tau[1], tau[0]));
+      CHECK(max_abs(Vector7<double>(qdm - coordinate_rates(model, qm, Vector2<double>(eta[1], eta[0])))) <
+            1e-12 * max_abs(qd));
+      const ForwardResultTpl<double> b =
+          forward_dynamics_kkt(model, qm, qdm, Vector2<double>(tau[1], tau[0]));
       const double s = std::max(1.0, max_abs(a.qddot));
       CHECK(max_abs(Vector7<double>(b.qddot - mirror(a.qddot))) < 1e-9 * s);
       Vector5<double> lm;
-      lm << -a.lambda[LATERAL], a.lambda[LEFT_ROLL], a.lambda[RIGHT_ROLL], a.lambda[CASTER_ROLL], -a.lambda[CASTER_LATERAL];
+      lm << -a.lambda[LATERAL], a.lambda[LEFT_ROLL], a.lambda[RIGHT_ROLL], a.lambda[CASTER_ROLL],
+          -a.lambda[CASTER_LATERAL];
       CHECK(max_abs(Vector5<double>(b.lambda - lm)) < 1e-9 * std::max(1.0, max_abs(a.lambda)));
     }
   }
@@ -250,7 +263,8 @@ TEST_CASE("mirror symmetry: swapping the wheels mirrors accelerations and multip
 TEST_CASE("a massless caster needs no caster rolling force", "[dynamics][massless]") {
   Params prm;
   prm.inertia.fork_mass = prm.inertia.fork_yaw_inertia = 0;
-  prm.inertia.caster_wheel_mass = prm.inertia.caster_wheel_spin_inertia = prm.inertia.caster_wheel_yaw_inertia = 0;
+  prm.inertia.caster_wheel_mass = prm.inertia.caster_wheel_spin_inertia =
+      prm.inertia.caster_wheel_yaw_inertia = 0;
   const Model model(prm);
   RandomStates<double> rs;
   for (int k = 0; k < 100; ++k) {
@@ -272,14 +286,16 @@ TEST_CASE("centre of mass on the axle, massless caster: turning in place needs n
   Params prm;
   prm.geometry.com_offset = 0;
   prm.inertia.fork_mass = prm.inertia.fork_yaw_inertia = 0;
-  prm.inertia.caster_wheel_mass = prm.inertia.caster_wheel_spin_inertia = prm.inertia.caster_wheel_yaw_inertia = 0;
+  prm.inertia.caster_wheel_mass = prm.inertia.caster_wheel_spin_inertia =
+      prm.inertia.caster_wheel_yaw_inertia = 0;
   const Model model(prm);
   // spinning in place at a constant rate: eta = (w, -w), etadot = 0, at any caster angle
   for (double sigma : {-2.0, 0.0, 0.5, 1.37, 3.0}) {
     Vector7<double> q = Vector7<double>::Zero();
     q[PSI] = 0.7;
     q[SIGMA] = sigma;
-    const InverseResultTpl<double> inv = inverse_dynamics(model, q, Vector2<double>(12, -12), Vector2<double>(0, 0));
+    const InverseResultTpl<double> inv =
+        inverse_dynamics(model, q, Vector2<double>(12, -12), Vector2<double>(0, 0));
     // the wheels' centripetal forces (m_w omega^2 l/2 each, opposite) cancel; rounding only
     CHECK(std::abs(inv.lambda[LATERAL]) < 1e-14);
     CHECK(std::abs(inv.tau[0]) < 1e-14);
@@ -291,9 +307,11 @@ TEST_CASE("centre of mass on the axle, massless caster: turning in place needs n
   prm2.geometry.com_offset = 0.02;
   const Model model2(prm2);
   Vector7<double> q = Vector7<double>::Zero();
-  const InverseResultTpl<double> inv2 = inverse_dynamics(model2, q, Vector2<double>(12, -12), Vector2<double>(0, 0));
+  const InverseResultTpl<double> inv2 =
+      inverse_dynamics(model2, q, Vector2<double>(12, -12), Vector2<double>(0, 0));
   const double omega = 0.04 * 24 / 0.2;
-  CHECK(inv2.lambda[RIGHT_ROLL] + inv2.lambda[LEFT_ROLL] == Approx(-1.5 * 0.02 * omega * omega).epsilon(1e-12));
+  CHECK(inv2.lambda[RIGHT_ROLL] + inv2.lambda[LEFT_ROLL] ==
+        Approx(-1.5 * 0.02 * omega * omega).epsilon(1e-12));
 }
 
 TEST_CASE("float and double dynamics agree", "[dynamics][float]") {
@@ -304,10 +322,12 @@ TEST_CASE("float and double dynamics agree", "[dynamics][float]") {
     const Vector7<double> q = rs.q();
     const Vector2<double> eta = rs.eta(10), etadot = rs.eta(50);
     const InverseResultTpl<double> d = inverse_dynamics(md, q, eta, etadot);
-    const InverseResultTpl<float> f = inverse_dynamics(mf, Vector7<float>(q.cast<float>()), Vector2<float>(eta.cast<float>()),
-                                                       Vector2<float>(etadot.cast<float>()));
+    const InverseResultTpl<float> f =
+        inverse_dynamics(mf, Vector7<float>(q.cast<float>()), Vector2<float>(eta.cast<float>()),
+                         Vector2<float>(etadot.cast<float>()));
     // float rounding (6e-8) amplified by the sums of terms of size up to ~|f| ~ 10 N m
     CHECK(max_abs(Vector2<double>(f.tau.cast<double>() - d.tau)) < 1e-4 * std::max(1.0, max_abs(d.tau)));
-    CHECK(max_abs(Vector5<double>(f.lambda.cast<double>() - d.lambda)) < 1e-4 * std::max(1.0, max_abs(d.lambda)));
+    CHECK(max_abs(Vector5<double>(f.lambda.cast<double>() - d.lambda)) <
+          1e-4 * std::max(1.0, max_abs(d.lambda)));
   }
 }

@@ -10,7 +10,8 @@
 using namespace ricimaf;
 using ricimaf_test::RandomStates;
 
-TEMPLATE_TEST_CASE("inverse kinematics after forward kinematics is the identity", "[kinematics]", float, double) {
+TEMPLATE_TEST_CASE("inverse kinematics after forward kinematics is the identity", "[kinematics]", float,
+                   double) {
   using S = TestType;
   const S eps = std::numeric_limits<S>::epsilon();
   for (const auto &set : ricimaf_test::parameter_sets<S>()) {
@@ -32,7 +33,7 @@ TEMPLATE_TEST_CASE("inverse kinematics after forward kinematics is the identity"
 TEST_CASE("twist formulas of MODEL.md section 4 with hand values", "[kinematics]") {
   const Model model; // r = 0.04 m, l = 0.2 m
   const Twist tw = twist_from_wheel_rates(model, 10.0, 5.0);
-  CHECK(tw.u == Approx(0.04 * 15 / 2).epsilon(1e-15));     // 0.3 m/s
+  CHECK(tw.u == Approx(0.04 * 15 / 2).epsilon(1e-15));      // 0.3 m/s
   CHECK(tw.omega == Approx(0.04 * 5 / 0.2).epsilon(1e-15)); // 1.0 rad/s, left turn
   const Vector2<double> eta = wheel_rates_from_twist(model, Twist{0.3, 1.0});
   CHECK(eta[0] == Approx(10.0).epsilon(1e-15));
@@ -46,7 +47,8 @@ TEMPLATE_TEST_CASE("J+ J = I and J+ is the least-squares inverse", "[kinematics]
   for (int i = 0; i < 200; ++i) {
     const S psi = S(rs.uniform(-7, 7));
     const Matrix3x2<S> J = pose_rate_jacobian(psi);
-    CHECK(ricimaf_test::max_abs(Matrix2<S>(pose_rate_jacobian_pinv(psi) * J) - Matrix2<S>::Identity()) <= 4 * eps);
+    CHECK(ricimaf_test::max_abs(Matrix2<S>(pose_rate_jacobian_pinv(psi) * J) - Matrix2<S>::Identity()) <=
+          4 * eps);
     // A pose rate with a lateral (slipping) part: J+ returns the twist that minimises |J t - pdot|,
     // i.e. the residual is orthogonal to the columns of J.
     Vector3<S> pdot(S(rs.uniform(-1, 1)), S(rs.uniform(-1, 1)), S(rs.uniform(-2, 2)));
@@ -59,11 +61,13 @@ TEMPLATE_TEST_CASE("J+ J = I and J+ is the least-squares inverse", "[kinematics]
   }
 }
 
-TEST_CASE("paper eq. (5), (6), (9) and (15) hold under the MODEL.md section 2 mapping", "[kinematics][paper]") {
+TEST_CASE("paper eq. (5), (6), (9) and (15) hold under the MODEL.md section 2 mapping",
+          "[kinematics][paper]") {
   // Paper convention: (X_p, Y_p, psi_p) = (y, x, -psi); wheel i = left, d = right.
   // Corrected eq. (5)/(6): X_p' = -v sin psi_p, Y_p' = v cos psi_p, psi_p' = w_p.
   // Corrected eq. (11)/(12): v = r (th_i + th_d) / 2, w_p = r (th_i - th_d) / l.
-  // Corrected eq. (15): [X_p'; Y_p'; psi_p'] = [[-r/2 sin, -r/2 sin], [r/2 cos, r/2 cos], [r/l, -r/l]] [th_i; th_d].
+  // Corrected eq. (15): [X_p'; Y_p'; psi_p'] = [[-r/2 sin, -r/2 sin], [r/2 cos, r/2 cos], [r/l, -r/l]] [th_i;
+  // th_d].
   const Model model;
   CHECK(model.half_r == Approx(0.02).epsilon(1e-15));  // r/2 = 0.02 m (erratum 4)
   CHECK(model.r_over_l == Approx(0.2).epsilon(1e-15)); // r/l = 0.2
@@ -79,7 +83,7 @@ TEST_CASE("paper eq. (5), (6), (9) and (15) hold under the MODEL.md section 2 ma
     // eq. (15) with the numbers of RICIMAF
     CHECK(rate[1] == Approx(-0.02 * std::sin(psi_p) * (th_i + th_d)).margin(1e-14)); // X_p' = ydot
     CHECK(rate[0] == Approx(0.02 * std::cos(psi_p) * (th_i + th_d)).margin(1e-14));  // Y_p' = xdot
-    CHECK(-rate[2] == Approx(0.2 * (th_i - th_d)).margin(1e-14));                     // psi_p' = -psidot
+    CHECK(-rate[2] == Approx(0.2 * (th_i - th_d)).margin(1e-14));                    // psi_p' = -psidot
     // eq. (5)/(6): the paper's J(psi_p) times (v, w_p)
     const Twist tw = twist_from_wheel_rates(model, eta);
     const double v = tw.u, w_p = -tw.omega;
@@ -119,7 +123,8 @@ Pose integrate_pose_rk4(Pose p0, Twist tw, double dt) {
 }
 } // namespace
 
-TEST_CASE("exact-arc odometry agrees with a fine integration of the pose equations", "[kinematics][odometry]") {
+TEST_CASE("exact-arc odometry agrees with a fine integration of the pose equations",
+          "[kinematics][odometry]") {
   RandomStates<double> rs;
   for (int i = 0; i < 20; ++i) {
     const Pose p0{rs.uniform(-1, 1), rs.uniform(-1, 1), rs.uniform(-4, 4)};
@@ -134,7 +139,8 @@ TEST_CASE("exact-arc odometry agrees with a fine integration of the pose equatio
   }
 }
 
-TEMPLATE_TEST_CASE("exact-arc odometry at omega = 0 and omega = 1e-12", "[kinematics][odometry]", float, double) {
+TEMPLATE_TEST_CASE("exact-arc odometry at omega = 0 and omega = 1e-12", "[kinematics][odometry]", float,
+                   double) {
   using S = TestType;
   const S eps = std::numeric_limits<S>::epsilon();
   const PoseTpl<S> p0{S(0.5), S(-0.25), S(0.7)};
@@ -156,7 +162,8 @@ TEMPLATE_TEST_CASE("exact-arc odometry at omega = 0 and omega = 1e-12", "[kinema
   }
 }
 
-TEST_CASE("odometry_step from wheel increments equals the arc of the matching twist", "[kinematics][odometry]") {
+TEST_CASE("odometry_step from wheel increments equals the arc of the matching twist",
+          "[kinematics][odometry]") {
   const Model model;
   const Pose p0{0, 0, 0};
   // a full circle: right wheel travels more; after the increments that turn by 2 pi the robot is back

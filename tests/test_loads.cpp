@@ -16,7 +16,7 @@ TEST_CASE("at rest the loads are the static distribution, computed by hand for R
   const double m = 1.5 + 2 * 0.06 + 0.01 + 0.015, g = 9.80665;
   const double xg = (1.5 * 0.02 + 0.01 * 0.1 + 0.015 * 0.08) / m;
   const double Nc = xg * m * g / 0.08; // moments about the axle
-  const double Nw = (m * g - Nc) / 2;   // the wheels share the rest equally (symmetric layout)
+  const double Nw = (m * g - Nc) / 2;  // the wheels share the rest equally (symmetric layout)
   const ContactLoads L = contact_loads(model, 0.0, Vector5<double>::Zero());
   REQUIRE(L.determinate);
   CHECK(L.normal_caster == Approx(Nc).epsilon(1e-14));
@@ -49,7 +49,8 @@ TEST_CASE("the loads always sum to m g and satisfy the moment equations", "[load
       const Vector2<double> F = floor_force(q[SIGMA], inv.lambda);
       const double h = model.params.geometry.com_height, hl = model.l / 2;
       const double mx = L.normal_r * (0 - G[0]) + L.normal_l * (0 - G[0]) + L.normal_caster * (C[0] - G[0]);
-      const double my = L.normal_r * (-hl - G[1]) + L.normal_l * (hl - G[1]) + L.normal_caster * (C[1] - G[1]);
+      const double my =
+          L.normal_r * (-hl - G[1]) + L.normal_l * (hl - G[1]) + L.normal_caster * (C[1] - G[1]);
       const double scale = W * (std::abs(model.p) + model.d + model.l) + h * F.norm();
       CHECK(std::abs(mx + h * F[0]) < 1e-12 * scale);
       CHECK(std::abs(my + h * F[1]) < 1e-12 * scale);
@@ -68,7 +69,8 @@ TEST_CASE("F from the multipliers is m a_G (momentum balance)", "[loads]") {
     auto G_world = [&](double s) {
       // second-order Taylor path q(s), with qdot = S eta and qddot = S etadot + Sdot eta
       const Vector7<double> qd = coordinate_rates(model, q, eta);
-      const Vector7<double> qdd = null_space_basis(model, q) * etadot + null_space_basis_dot(model, q, eta) * eta;
+      const Vector7<double> qdd =
+          null_space_basis(model, q) * etadot + null_space_basis_dot(model, q, eta) * eta;
       const Vector7<double> qs = q + s * qd + 0.5 * s * s * qdd;
       const Vector2<double> gb = mass_centre(model, qs[SIGMA]);
       const double c = std::cos(qs[PSI]), sn = std::sin(qs[PSI]);
@@ -100,7 +102,8 @@ TEST_CASE("forward acceleration moves load to the rear; a left turn loads the ri
   double sigma = 0; // find sigmadot(sigma) = 0 near 0 by Newton on the swivel equation
   for (int i = 0; i < 50; ++i) {
     const double f = caster_swivel_rate(model, sigma, tw), h = 1e-7;
-    sigma -= f / ((caster_swivel_rate(model, sigma + h, tw) - caster_swivel_rate(model, sigma - h, tw)) / (2 * h));
+    sigma -=
+        f / ((caster_swivel_rate(model, sigma + h, tw) - caster_swivel_rate(model, sigma - h, tw)) / (2 * h));
   }
   Vector7<double> qs = Vector7<double>::Zero();
   qs[SIGMA] = sigma;
@@ -133,7 +136,8 @@ TEST_CASE("collinear contacts give NaN loads, not invented numbers; a lifted con
   const Vector2<double> eta(40, 10);
   const Twist tw = twist_from_wheel_rates(mt, eta);
   Vector7<double> q = Vector7<double>::Zero();
-  q[SIGMA] = std::atan2(mt.p * tw.omega, tw.u) - std::asin(mt.d * tw.omega / std::hypot(tw.u, mt.p * tw.omega));
+  q[SIGMA] =
+      std::atan2(mt.p * tw.omega, tw.u) - std::asin(mt.d * tw.omega / std::hypot(tw.u, mt.p * tw.omega));
   REQUIRE(std::abs(caster_swivel_rate(mt, q[SIGMA], tw)) < 1e-9); // the caster's steady angle
   const InverseResult inv = inverse_dynamics(mt, q, eta, Vector2<double>(0, 0));
   const ContactLoads Lt = contact_loads(mt, q[SIGMA], inv.lambda);

@@ -70,8 +70,10 @@ std::vector<TrajectoryRow> run_inverse(const Model &model, const Case &c) {
 }
 
 void check_case(const std::vector<TrajectoryRow> &rows, const char *name) {
-  const ricimaf_test::Table expected = ricimaf_test::read_csv(ricimaf_test::reference_path(std::string(name) + ".csv"));
-  const ricimaf_test::Comparison cmp = ricimaf_test::compare_to_reference(expected, ricimaf_test::table_from_rows(rows));
+  const ricimaf_test::Table expected =
+      ricimaf_test::read_csv(ricimaf_test::reference_path(std::string(name) + ".csv"));
+  const ricimaf_test::Comparison cmp =
+      ricimaf_test::compare_to_reference(expected, ricimaf_test::table_from_rows(rows));
   INFO(cmp.summary());
   CHECK(cmp.problem.empty());
   CHECK(cmp.ok);
@@ -82,7 +84,12 @@ void check_case(const std::vector<TrajectoryRow> &rows, const char *name) {
 
 TEST_CASE("reference straight_then_turn by the reduced ODE (rk path)", "[reference][rk]") {
   const Model model;
-  const Case c{"straight_then_turn", 6.0, 0.01, 0.3, {0, 0}, {{0, 0, 0}, {1, 0.03, 0.03}, {3, 0.03, 0.03}, {3.1, 0.03, 0}, {6, 0.03, 0}}};
+  const Case c{"straight_then_turn",
+               6.0,
+               0.01,
+               0.3,
+               {0, 0},
+               {{0, 0, 0}, {1, 0.03, 0.03}, {3, 0.03, 0.03}, {3.1, 0.03, 0}, {6, 0.03, 0}}};
   check_case(run_simulate(model, c), c.name);
 }
 
@@ -96,15 +103,25 @@ TEST_CASE("reference cases by the reduced ODE with dense output (rows interpolat
   // The 4th-order continuous extension between free steps: at rtol 1e-11 its error stays far
   // inside the rule, like the steps themselves.
   const Model model;
-  const Case a{"straight_then_turn", 6.0, 0.01, 0.3, {0, 0}, {{0, 0, 0}, {1, 0.03, 0.03}, {3, 0.03, 0.03}, {3.1, 0.03, 0}, {6, 0.03, 0}}};
+  const Case a{"straight_then_turn",
+               6.0,
+               0.01,
+               0.3,
+               {0, 0},
+               {{0, 0, 0}, {1, 0.03, 0.03}, {3, 0.03, 0.03}, {3.1, 0.03, 0}, {6, 0.03, 0}}};
   check_case(run_simulate(model, a, true), a.name);
   const Case b{"reverse_flip", 4.0, 0.01, 0.1, {10, 10}, {{0, -0.04, -0.04}}};
   check_case(run_simulate(model, b, true), b.name);
 }
 
-TEST_CASE("reference trapezoid_turn by the motion integrator and the inverse dynamics", "[reference][inverse]") {
+TEST_CASE("reference trapezoid_turn by the motion integrator and the inverse dynamics",
+          "[reference][inverse]") {
   const Model model;
-  const Case c{"trapezoid_turn", 5.5, 0.01, 0.3, {0, 0},
+  const Case c{"trapezoid_turn",
+               5.5,
+               0.01,
+               0.3,
+               {0, 0},
                {{0, 0, 0}, {0.6, 12, 12}, {2.0, 12, 12}, {2.3, 15, 9}, {4.0, 15, 9}, {4.8, 0, 0}}};
   check_case(run_inverse(model, c), c.name);
 }
@@ -117,6 +134,7 @@ TEST_CASE("reference hard_stop by the motion integrator and the inverse dynamics
   // slip is predicted from t = 1.50 s (the stop), not before: grip > mu = 0.8 on the driven wheels
   double first_slip = -1;
   for (const auto &r : rows)
-    if (first_slip < 0 && r.loads.normal_r > 0 && r.loads.grip_r > model.params.friction.ground_mu) first_slip = r.t;
+    if (first_slip < 0 && r.loads.normal_r > 0 && r.loads.grip_r > model.params.friction.ground_mu)
+      first_slip = r.t;
   CHECK(first_slip == Approx(1.50).margin(1e-9));
 }

@@ -12,7 +12,8 @@ using namespace ricimaf;
 TEST_CASE("inverse then forward dynamics reproduces the commanded motion", "[roundtrip]") {
   const Model model;
   // trapezoid_turn (tests/reference/trapezoid_turn.motion.yaml): ramps, cruise, a left turn, a stop
-  const std::vector<Breakpoint> rates_bp = {{0, 0, 0}, {0.6, 12, 12}, {2.0, 12, 12}, {2.3, 15, 9}, {4.0, 15, 9}, {4.8, 0, 0}};
+  const std::vector<Breakpoint> rates_bp = {{0, 0, 0},    {0.6, 12, 12}, {2.0, 12, 12},
+                                            {2.3, 15, 9}, {4.0, 15, 9},  {4.8, 0, 0}};
   const PiecewiseLinear rates(rates_bp.data(), int(rates_bp.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
   q0[SIGMA] = 0.3;
@@ -25,12 +26,14 @@ TEST_CASE("inverse then forward dynamics reproduces the commanded motion", "[rou
   const double h = 1e-3, eps = 1e-9;
   std::vector<double> grid;
   std::vector<double> ends = {0.0};
-  for (const auto &b : rates_bp) if (b.t > 0) ends.push_back(b.t);
+  for (const auto &b : rates_bp)
+    if (b.t > 0) ends.push_back(b.t);
   ends.push_back(T);
   for (std::size_t k = 0; k + 1 < ends.size(); ++k) {
     const double a = ends[k], b = ends[k + 1];
     const int n = int(std::ceil((b - a) / h - 1e-9));
-    for (int i = 0; i < n; ++i) grid.push_back(a + (b - a) * i / n);
+    for (int i = 0; i < n; ++i)
+      grid.push_back(a + (b - a) * i / n);
     grid.push_back(b - eps);
   }
   grid.push_back(T);
@@ -58,7 +61,8 @@ TEST_CASE("inverse then forward dynamics reproduces the commanded motion", "[rou
   // reduced inertia (its smallest eigenvalue, at sigma = 0; the caster's share is tiny).
   const Matrix7x2<double> Sb = body_null_space_basis(model, 0.0);
   const Matrix2<double> H = Sb.transpose() * body_mass_matrix(model, 0.0) * Sb;
-  const double Hmin = 0.5 * (H.trace() - std::sqrt((H(0, 0) - H(1, 1)) * (H(0, 0) - H(1, 1)) + 4 * H(0, 1) * H(0, 1)));
+  const double Hmin =
+      0.5 * (H.trace() - std::sqrt((H(0, 0) - H(1, 1)) * (H(0, 0) - H(1, 1)) + 4 * H(0, 1) * H(0, 1)));
   const double dtau = h * h / 8 * tau2;
   const double eta_tol = 10 * dtau * T / Hmin; // factor 10: the error also feeds back through sigma
   INFO("max |tau''| = " << tau2 << " N m/s^2, eta tolerance " << eta_tol << " rad/s");

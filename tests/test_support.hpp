@@ -74,7 +74,8 @@ struct RandomStates {
   Vector7<S> qdot(double scale = 2.0) {
     std::uniform_real_distribution<double> d(-scale, scale);
     Vector7<S> v;
-    for (int i = 0; i < 7; ++i) v[i] = S(d(gen));
+    for (int i = 0; i < 7; ++i)
+      v[i] = S(d(gen));
     return v;
   }
   double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(gen); }
