@@ -68,5 +68,14 @@ PY
     arm-none-eabi-size build-fw/ricimaf-fw.elf
     echo '```'
   fi
+  echo
+  echo "## Reading these figures"
+  echo
+  echo "Runs of this script minutes apart on the same machine differed by up to 2x (the machine is"
+  echo "shared; \\`perf stat\\` and callgrind instruction counts are the stable measures, see docs/ida.md)."
+  echo "Ranges seen on 2026-12-13 over several runs: IDA bench10 at rtol 1e-8 3.6-5.5 ms; rk at rtol"
+  echo "1e-5 0.48-0.69 ms; the reduced ODE right-hand side 55-95 ns; inverse dynamics 97-133 ns; one"
+  echo "DAE residual 88-128 ns; one DAE Jacobian 327-670 ns; the whole ricimaf-sim process 11-15 ms (IDA)"
+  echo "and 5.5-9 ms (rk), of which ~1.4 ms is process start-up."
 } > "$out"
 echo "wrote $out" >&2
