@@ -182,6 +182,8 @@ TEST_CASE("power balance at a state: dT/dt = tau . thetadot - qdot^T D qdot", "[
           (2 * h);
       const double P = power_input(qd, tau) - power_dissipated(model, qd);
       CHECK(std::abs(dT - P) < 1e-7 * std::max(1.0, std::abs(P)));
+      // the closed form of dT/dt against the same difference quotient
+      CHECK(std::abs(kinetic_energy_rate(model, q, qd, fw.qddot) - dT) < 1e-7 * std::max(1.0, std::abs(P)));
     }
   }
 }

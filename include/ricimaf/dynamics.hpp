@@ -260,6 +260,21 @@ Scalar power_dissipated(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D
          model.c_s * qdot[SIGMA] * qdot[SIGMA];
 }
 
+/// dT/dt [W] along a motion with rates qdot and accelerations qddot: with nu = R qdot and
+/// nudot = R qddot + rho(nu), dT/dt = nu^T M_b nudot + 1/2 sigmadot nu^T dM_b/dsigma nu.
+/// Equal to power_input() - power_dissipated() on every solution (MODEL.md section 7).
+template <typename Scalar, typename D1, typename D2, typename D3>
+Scalar kinetic_energy_rate(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
+                           const Eigen::MatrixBase<D2> &qdot, const Eigen::MatrixBase<D3> &qddot) {
+  const SinCos<Scalar> heading{Scalar(q[PSI])}, sc{Scalar(q[SIGMA])};
+  const Vector7<Scalar> nu = to_body(heading, qdot);
+  Vector7<Scalar> nudot = to_body(heading, qddot);
+  nudot[U] += nu[OMEGA] * nu[W];
+  nudot[W] -= nu[OMEGA] * nu[U];
+  return nu.dot(body_mass_times(model, sc, nudot)) +
+         Scalar(0.5) * nu[SIGMA] * nu.dot(body_mass_dsigma_times(model, sc, nu, 1));
+}
+
 /// The floor's forces on the wheel contacts [N]: the five multipliers of MODEL.md section 5 by name.
 template <typename Scalar>
 struct ContactForcesTpl {

@@ -14,19 +14,8 @@
 namespace ricimaf {
 namespace cli {
 
-/// dT/dt [W] from the state and its time derivative (the DAE solver's ydot):
-/// with nu = R(psi) v, T = 1/2 nu^T M_b(sigma) nu, so dT/dt = nu^T M_b nudot + 1/2 sigmadot
-/// nu^T (dM_b/dsigma) nu, and nudot = R vdot + psidot (w, -u, 0, ...) (the body frame turns).
-inline double kinetic_energy_rate(const Model &model, const Vector7<double> &q, const Vector7<double> &v,
-                                  const Vector7<double> &vdot) {
-  const double psi = q[PSI], sigma = q[SIGMA];
-  const Vector7<double> nu = to_body(psi, v);
-  Vector7<double> nudot = to_body(psi, vdot);
-  nudot[U] += nu[OMEGA] * nu[W];
-  nudot[W] -= nu[OMEGA] * nu[U];
-  return nu.dot(body_mass_matrix(model, sigma) * nudot) +
-         0.5 * v[SIGMA] * nu.dot(body_mass_matrix(model, sigma, 1) * nu);
-}
+/// dT/dt [W]: ricimaf::kinetic_energy_rate (dynamics.hpp).
+using ricimaf::kinetic_energy_rate;
 
 /// Formats a number for the summary (6 significant digits).
 inline std::string num(double v) {
