@@ -148,10 +148,9 @@ int run_simulate_rk(const Common &c) {
       if (!c.quiet) std::cerr << report.summary("simulate", sim.stats().steps) << '\n';
       return kSolverFailure;
     }
-    const Vector7<double> q = sim.q(), v = sim.qdot();
-    const Vector2<double> tau = sim.torque(), eta = sim.eta(), etadot = sim.etadot();
-    const InverseResult inv = inverse_dynamics(model, q, eta, etadot);
-    const TrajectoryRow row = make_row(model, t, q, v, tau, inv.lambda);
+    const TrajectoryRow row = sim.row();
+    const Vector7<double> &q = row.q, &v = row.qdot;
+    const Vector2<double> tau = row.tau, eta = sim.eta(), etadot = sim.etadot();
     sink.row(row);
     report.add(row);
     const double p_in = power_input(v, tau);
