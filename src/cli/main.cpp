@@ -121,6 +121,56 @@ private:
   std::chrono::steady_clock::time_point last_;
 };
 
+/// The loop every command shares (INTERFACE.md): the header, one row per output time, streamed;
+/// progress; the end-of-run summary. `advance(t)` integrates to t and returns "" or the failure
+/// text; `make_row(t)` gives the row at t; `add_power(report, row)` adds the power-balance entry
+/// (simulate) or nothing; `steps()` is the step count so far.
+template <typename Advance, typename MakeRow, typename AddPower, typename Steps>
+int stream_rows(const Common &c, const char *command, double duration, double output_step, double mu,
+                RowSink &sink, Advance &&advance, MakeRow &&make_row_at, AddPower &&add_power,
+                Steps &&steps) {
+  sink.header();
+  const io::OutputTimes times(duration, output_step);
+  cli::RunReport report(mu);
+  Progress progress(c.quiet, duration);
+  for (std::size_t k = 0; k < times.count(); ++k) {
+    const double t = times.time(k);
+    const std::string failure = advance(t);
+    if (!failure.empty()) {
+      progress.clear();
+      std::cerr << "ricimaf-sim: error: " << failure << "; " << report.rows() << " rows written\n";
+      if (!c.quiet) std::cerr << report.summary(command, steps()) << '\n';
+      return kSolverFailure;
+    }
+    const TrajectoryRow row = make_row_at(t);
+    sink.row(row);
+    report.add(row);
+    add_power(report, row);
+    progress.update(t);
+  }
+  progress.clear();
+  if (!c.quiet) std::cerr << report.summary(command, steps()) << '\n';
+  return kOk;
+}
+
+/// Options of the core's Dormand-Prince integrator from the command line.
+RkOptionsTpl<double> rk_options(const Common &c) {
+  RkOptionsTpl<double> opt;
+  opt.rtol = c.rtol;
+  opt.atol = c.atol;
+  opt.max_steps = c.max_steps;
+  return opt;
+}
+
+/// The power-balance entry of a simulate row: dT/dt - (power in - power dissipated) [W].
+void add_power_balance(const Model &model, cli::RunReport &report, const TrajectoryRow &row,
+                       const Vector7<double> &qddot) {
+  const double p_in = power_input(row.qdot, row.tau);
+  report.add_power(cli::kinetic_energy_rate(model, row.q, row.qdot, qddot) -
+                       (p_in - power_dissipated(model, row.qdot)),
+                   p_in);
+}
+
 // `simulate --integrator rk`: the reduced 9-state ODE with the core's Dormand-Prince pair; the
 // multipliers at each row from the inverse dynamics (MODEL.md section 7).
 int run_simulate_rk(const Common &c) {
@@ -128,40 +178,25 @@ int run_simulate_rk(const Common &c) {
   const io::Scenario scenario = io::load_scenario_file(c.input_file);
   const Model model(params);
   const PiecewiseLinear torque = scenario.torque_profile();
-  RkOptionsTpl<double> opt;
-  opt.rtol = c.rtol;
-  opt.atol = c.atol;
-  opt.max_steps = c.max_steps;
+  RkOptionsTpl<double> opt = rk_options(c);
   opt.dense_output = true; // free steps; rows from the 4th-order continuous extension
   ReducedSimulator sim(model, torque, scenario.q0, scenario.eta0, 0.0, opt);
   RowSink sink(c.output_file);
-  sink.header();
-  const io::OutputTimes times(scenario.duration, scenario.output_step);
-  cli::RunReport report(params.friction.ground_mu);
-  Progress progress(c.quiet, scenario.duration);
-  for (std::size_t k = 0; k < times.count(); ++k) {
-    const double t = times.time(k);
-    if (!sim.advance_to(t)) {
-      progress.clear();
-      std::cerr << "ricimaf-sim: error: integration failure at t = " << cli::num(sim.time())
-                << " s: " << rk_status_text(sim.status()) << "; " << report.rows() << " rows written\n";
-      if (!c.quiet) std::cerr << report.summary("simulate", sim.stats().steps) << '\n';
-      return kSolverFailure;
-    }
-    const TrajectoryRow row = sim.row();
-    const Vector7<double> &q = row.q, &v = row.qdot;
-    const Vector2<double> tau = row.tau, eta = sim.eta(), etadot = sim.etadot();
-    sink.row(row);
-    report.add(row);
-    const double p_in = power_input(v, tau);
-    const Vector7<double> vdot =
-        null_space_basis(model, q) * etadot + null_space_basis_dot(model, q, eta) * eta;
-    report.add_power(cli::kinetic_energy_rate(model, q, v, vdot) - (p_in - power_dissipated(model, v)), p_in);
-    progress.update(t);
-  }
-  progress.clear();
-  if (!c.quiet) std::cerr << report.summary("simulate", sim.stats().steps) << '\n';
-  return kOk;
+  return stream_rows(
+      c, "simulate", scenario.duration, scenario.output_step, params.friction.ground_mu, sink,
+      [&](double t) {
+        return sim.advance_to(t) ? std::string()
+                                 : "integration failure at t = " + cli::num(sim.time()) +
+                                       " s: " + rk_status_text(sim.status());
+      },
+      [&](double) { return sim.row(); },
+      [&](cli::RunReport &report, const TrajectoryRow &row) {
+        const Vector2<double> eta = sim.eta();
+        const Vector7<double> qddot =
+            null_space_basis(model, row.q) * sim.etadot() + null_space_basis_dot(model, row.q, eta) * eta;
+        add_power_balance(model, report, row, qddot);
+      },
+      [&] { return sim.stats().steps; });
 }
 
 int run_simulate_ida(const Common &c, double alpha, bool stop_at_outputs) {
@@ -189,33 +224,18 @@ int run_simulate_ida(const Common &c, double alpha, bool stop_at_outputs) {
     std::cerr << "ricimaf-sim: error: cannot set up the solver: " << e.what() << '\n';
     return kSolverFailure;
   }
-  sink.header();
-  const io::OutputTimes times(scenario.duration, scenario.output_step);
-  cli::RunReport report(params.friction.ground_mu);
-  Progress progress(c.quiet, scenario.duration);
-  for (std::size_t k = 0; k < times.count(); ++k) {
-    const double t = times.time(k);
-    if (!sim->advance_to(t)) {
-      progress.clear();
-      std::cerr << "ricimaf-sim: error: solver failure: " << sim->error() << "; " << report.rows()
-                << " rows written\n";
-      if (!c.quiet) std::cerr << report.summary("simulate", sim->stats().steps) << '\n';
-      return kSolverFailure;
-    }
-    const DaeVector<double> &y = sim->y();
-    const Vector7<double> q = y.segment<7>(IQ), v = y.segment<7>(IV);
-    const Vector2<double> tau = sim->torque();
-    const TrajectoryRow row = make_row(model, t, q, v, tau, Vector5<double>(y.segment<5>(ILAMBDA)));
-    sink.row(row);
-    report.add(row);
-    const double p_in = power_input(v, tau);
-    const Vector7<double> vdot = sim->ydot().segment<7>(IV);
-    report.add_power(cli::kinetic_energy_rate(model, q, v, vdot) - (p_in - power_dissipated(model, v)), p_in);
-    progress.update(t);
-  }
-  progress.clear();
-  if (!c.quiet) std::cerr << report.summary("simulate", sim->stats().steps) << '\n';
-  return kOk;
+  return stream_rows(
+      c, "simulate", scenario.duration, scenario.output_step, params.friction.ground_mu, sink,
+      [&](double t) { return sim->advance_to(t) ? std::string() : "solver failure: " + sim->error(); },
+      [&](double t) {
+        const DaeVector<double> &y = sim->y();
+        return make_row(model, t, y.segment<7>(IQ), y.segment<7>(IV), sim->torque(),
+                        Vector5<double>(y.segment<5>(ILAMBDA)));
+      },
+      [&](cli::RunReport &report, const TrajectoryRow &row) {
+        add_power_balance(model, report, row, sim->ydot().segment<7>(IV));
+      },
+      [&] { return sim->stats().steps; });
 }
 
 int run_simulate(const Common &c, double alpha, const std::string &integrator, bool stop_at_outputs) {
@@ -234,42 +254,24 @@ int run_inverse(const Common &c) {
   const io::Motion motion = io::load_motion_file(c.input_file);
   const Model model(params);
   const PiecewiseLinear rates = motion.wheel_rate_profile();
-  RkOptionsTpl<double> opt;
-  opt.rtol = c.rtol;
-  opt.atol = c.atol;
-  opt.max_steps = c.max_steps;
-
   RowSink sink(c.output_file);
-  MotionIntegrator integrator(model, rates, motion.q0, 0.0, opt);
-  sink.header();
-  const io::OutputTimes times(motion.duration, motion.output_step);
-  cli::RunReport report(params.friction.ground_mu);
-  Progress progress(c.quiet, motion.duration);
-  for (std::size_t k = 0; k < times.count(); ++k) {
-    const double t = times.time(k);
-    if (!integrator.advance_to(t)) {
-      progress.clear();
-      std::cerr << "ricimaf-sim: error: integration failure at t = " << cli::num(integrator.time())
-                << " s while integrating to t = " << cli::num(t)
-                << " s: " << rk_status_text(integrator.status())
-                << (c.max_steps > 0 ? " (--max-steps " + std::to_string(c.max_steps) + ")" : std::string())
-                << "; " << report.rows() << " rows written\n";
-      if (!c.quiet) std::cerr << report.summary("inverse", integrator.stats().steps) << '\n';
-      return kSolverFailure;
-    }
-    // MODEL.md section 11: at a breakpoint time, the slope of the segment that starts there.
-    const Vector7<double> &q = integrator.q();
-    const Vector2<double> eta = rates.value(t), etadot = rates.slope(t);
-    const Vector7<double> qdot = coordinate_rates(model, q, eta);
-    const InverseResult inv = inverse_dynamics(model, q, eta, etadot);
-    const TrajectoryRow row = make_row(model, t, q, qdot, inv.tau, inv.lambda);
-    sink.row(row);
-    report.add(row);
-    progress.update(t);
-  }
-  progress.clear();
-  if (!c.quiet) std::cerr << report.summary("inverse", integrator.stats().steps) << '\n';
-  return kOk;
+  MotionIntegrator integrator(model, rates, motion.q0, 0.0, rk_options(c));
+  return stream_rows(
+      c, "inverse", motion.duration, motion.output_step, params.friction.ground_mu, sink,
+      [&](double t) {
+        if (integrator.advance_to(t)) return std::string();
+        return "integration failure at t = " + cli::num(integrator.time()) +
+               " s while integrating to t = " + cli::num(t) + " s: " + rk_status_text(integrator.status()) +
+               (c.max_steps > 0 ? " (--max-steps " + std::to_string(c.max_steps) + ")" : std::string());
+      },
+      [&](double t) {
+        // MODEL.md section 11: at a breakpoint time, the slope of the segment that starts there.
+        const Vector7<double> &q = integrator.q();
+        const Vector2<double> eta = rates.value(t), etadot = rates.slope(t);
+        const InverseResult inv = inverse_dynamics(model, q, eta, etadot);
+        return make_row(model, t, q, coordinate_rates(model, q, eta), inv.tau, inv.lambda);
+      },
+      [](cli::RunReport &, const TrajectoryRow &) {}, [&] { return integrator.stats().steps; });
 }
 
 void add_common(CLI::App &cmd, Common &c, const char *input_flag, const char *input_help) {
