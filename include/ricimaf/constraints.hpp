@@ -68,19 +68,41 @@ Matrix7<Scalar> body_rotation(Scalar psi) {
 /// sigmadot = (-u sin sigma + p omega cos sigma) / d - omega. The caster's lateral constraint
 /// solved for sigmadot with w = 0.
 template <typename Scalar>
+Scalar caster_swivel_rate(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                          const TwistTpl<Scalar> &twist) {
+  return (-twist.u * sc.s + model.p * twist.omega * sc.c) / model.d - twist.omega;
+}
+
+/// Overload on the caster angle sigma [rad].
+template <typename Scalar>
 Scalar caster_swivel_rate(const ModelTpl<Scalar> &model, Scalar sigma, const TwistTpl<Scalar> &twist) {
-  using std::cos;
-  using std::sin;
-  return (-twist.u * sin(sigma) + model.p * twist.omega * cos(sigma)) / model.d - twist.omega;
+  return caster_swivel_rate(model, SinCos<Scalar>(sigma), twist);
 }
 
 /// Caster wheel spin rate thetadot_c [rad/s] (MODEL.md section 5; the corrected paper eq. 47,
 /// with the caster wheel's own radius r_c): thetadot_c = (u cos sigma + p omega sin sigma) / r_c.
 template <typename Scalar>
+Scalar caster_wheel_rate(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                         const TwistTpl<Scalar> &twist) {
+  return (twist.u * sc.c + model.p * twist.omega * sc.s) / model.rc;
+}
+
+/// Overload on the caster angle sigma [rad].
+template <typename Scalar>
 Scalar caster_wheel_rate(const ModelTpl<Scalar> &model, Scalar sigma, const TwistTpl<Scalar> &twist) {
-  using std::cos;
-  using std::sin;
-  return (twist.u * cos(sigma) + model.p * twist.omega * sin(sigma)) / model.rc;
+  return caster_wheel_rate(model, SinCos<Scalar>(sigma), twist);
+}
+
+/// nu = S_b(sigma) eta (7): the body quasi-velocity of the admissible motion with wheel rates
+/// eta [rad/s] (MODEL.md sections 4-5): (u, 0, omega, eta_r, eta_l, sigmadot, thetadot_c).
+template <typename Scalar, typename Derived>
+Vector7<Scalar> admissible_body_velocity(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                         const Eigen::MatrixBase<Derived> &eta) {
+  const TwistTpl<Scalar> tw = twist_from_wheel_rates(model, Scalar(eta[0]), Scalar(eta[1]));
+  Vector7<Scalar> nu;
+  nu << tw.u, Scalar(0), tw.omega, eta[0], eta[1], caster_swivel_rate(model, sc, tw),
+      caster_wheel_rate(model, sc, tw);
+  return nu;
 }
 
 /// A_b(sigma) (5x7): the constraint rows on the body quasi-velocity, A(q) = A_b(sigma) R(psi).
@@ -341,19 +363,7 @@ Matrix7x2<Scalar> null_space_basis_dot(const ModelTpl<Scalar> &model, const Eige
 template <typename Scalar, typename D1, typename D2>
 Vector7<Scalar> coordinate_rates(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                                  const Eigen::MatrixBase<D2> &eta) {
-  using std::cos;
-  using std::sin;
-  const TwistTpl<Scalar> tw = twist_from_wheel_rates(model, Scalar(eta[0]), Scalar(eta[1]));
-  const Scalar sigma = q[SIGMA], psi = q[PSI];
-  Vector7<Scalar> qd;
-  qd[X] = tw.u * cos(psi);
-  qd[Y] = tw.u * sin(psi);
-  qd[PSI] = tw.omega;
-  qd[THETA_R] = eta[0];
-  qd[THETA_L] = eta[1];
-  qd[SIGMA] = caster_swivel_rate(model, sigma, tw);
-  qd[THETA_C] = caster_wheel_rate(model, sigma, tw);
-  return qd;
+  return to_world(Scalar(q[PSI]), admissible_body_velocity(model, SinCos<Scalar>{Scalar(q[SIGMA])}, eta));
 }
 
 } // namespace ricimaf

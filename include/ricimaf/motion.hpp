@@ -136,27 +136,12 @@ public:
   /// The output row at time(): rates, torques, the multipliers from the inverse dynamics at the
   /// current etadot (MODEL.md section 7), the energy, the constraint residual and the loads.
   TrajectoryRowTpl<Scalar> row() const {
-    // make_row() on the admissible state, sharing one sincos of sigma and one of psi
     const ModelTpl<Scalar> &m = *model_;
     const SinCos<Scalar> sc{Scalar(x_[SIGMA])}, heading{Scalar(x_[PSI])};
     const Vector2<Scalar> eta = x_.template tail<2>(), tau = torque();
-    const TwistTpl<Scalar> tw = twist_from_wheel_rates(m, eta[0], eta[1]);
-    Vector7<Scalar> nu; // body quasi-velocity: w = 0
-    nu << tw.u, Scalar(0), tw.omega, eta[0], eta[1], (-tw.u * sc.s + m.p * tw.omega * sc.c) / m.d - tw.omega,
-        (tw.u * sc.c + m.p * tw.omega * sc.s) / m.rc;
     const InverseResultTpl<Scalar> inv = inverse_dynamics(m, sc, eta, reduced_dynamics(m, sc, eta, tau));
-    TrajectoryRowTpl<Scalar> r;
-    r.t = t_;
-    r.q = x_.template head<7>();
-    r.qdot = to_world(heading, nu);
-    r.u = tw.u;
-    r.omega = tw.omega;
-    r.tau = tau;
-    r.lambda = inv.lambda;
-    r.kinetic_energy = Scalar(0.5) * nu.dot(body_mass_times(m, sc, nu));
-    r.constraint_residual = body_constraint_times(m, sc, nu).norm();
-    r.loads = contact_loads(m, sc, inv.lambda);
-    return r;
+    return make_row_body(m, t_, x_.template head<7>(), admissible_body_velocity(m, sc, eta), heading, sc, tau,
+                         inv.lambda);
   }
 
 private:

@@ -23,17 +23,17 @@ struct TrajectoryRowTpl {
 };
 using TrajectoryRow = TrajectoryRowTpl<double>;
 
-/// Fills a row from (t, q, qdot, tau, lambda): the twist, T, |A qdot| and the loads.
+/// Fills a row from the body quasi-velocity nu = R(psi) qdot, with the sines and cosines of psi and
+/// sigma already at hand (the fast path of make_row()).
 template <typename Scalar, typename D1, typename D2>
-TrajectoryRowTpl<Scalar> make_row(const ModelTpl<Scalar> &model, Scalar t, const Eigen::MatrixBase<D1> &q,
-                                  const Eigen::MatrixBase<D2> &qdot, const Vector2<Scalar> &tau,
-                                  const Vector5<Scalar> &lambda) {
+TrajectoryRowTpl<Scalar> make_row_body(const ModelTpl<Scalar> &model, Scalar t,
+                                       const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &nu,
+                                       const SinCos<Scalar> &heading, const SinCos<Scalar> &sc,
+                                       const Vector2<Scalar> &tau, const Vector5<Scalar> &lambda) {
   TrajectoryRowTpl<Scalar> row;
   row.t = t;
   row.q = q;
-  row.qdot = qdot;
-  const Vector7<Scalar> nu = to_body(Scalar(q[PSI]), qdot);
-  const SinCos<Scalar> sc{Scalar(q[SIGMA])};
+  row.qdot = to_world(heading, nu);
   row.u = nu[U];
   row.omega = nu[OMEGA];
   row.tau = tau;
@@ -41,6 +41,17 @@ TrajectoryRowTpl<Scalar> make_row(const ModelTpl<Scalar> &model, Scalar t, const
   row.kinetic_energy = Scalar(0.5) * nu.dot(body_mass_times(model, sc, nu));
   row.constraint_residual = body_constraint_times(model, sc, nu).norm();
   row.loads = contact_loads(model, sc, lambda);
+  return row;
+}
+
+/// Fills a row from (t, q, qdot, tau, lambda): the twist, T, |A qdot| and the loads.
+template <typename Scalar, typename D1, typename D2>
+TrajectoryRowTpl<Scalar> make_row(const ModelTpl<Scalar> &model, Scalar t, const Eigen::MatrixBase<D1> &q,
+                                  const Eigen::MatrixBase<D2> &qdot, const Vector2<Scalar> &tau,
+                                  const Vector5<Scalar> &lambda) {
+  const SinCos<Scalar> heading{Scalar(q[PSI])}, sc{Scalar(q[SIGMA])};
+  TrajectoryRowTpl<Scalar> row = make_row_body(model, t, q, to_body(heading, qdot), heading, sc, tau, lambda);
+  row.qdot = qdot; // exactly as given
   return row;
 }
 
