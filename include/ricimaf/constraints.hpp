@@ -100,8 +100,13 @@ Vector7<Scalar> admissible_body_velocity(const ModelTpl<Scalar> &model, const Si
                                          const Eigen::MatrixBase<Derived> &eta) {
   const TwistTpl<Scalar> tw = twist_from_wheel_rates(model, Scalar(eta[0]), Scalar(eta[1]));
   Vector7<Scalar> nu;
-  nu << tw.u, Scalar(0), tw.omega, eta[0], eta[1], caster_swivel_rate(model, sc, tw),
-      caster_wheel_rate(model, sc, tw);
+  nu[U] = tw.u;
+  nu[W] = Scalar(0);
+  nu[OMEGA] = tw.omega;
+  nu[THETA_R] = eta[0];
+  nu[THETA_L] = eta[1];
+  nu[SIGMA] = caster_swivel_rate(model, sc, tw);
+  nu[THETA_C] = caster_wheel_rate(model, sc, tw);
   return nu;
 }
 

@@ -395,8 +395,15 @@ Eigen::Matrix<Scalar, 9, 1> reduced_ode_rate(const ModelTpl<Scalar> &model,
                                              const Vector2<Scalar> &tau) {
   const SinCos<Scalar> sc{Scalar(x[SIGMA])}, heading{Scalar(x[PSI])};
   const Vector2<Scalar> eta(x[7], x[8]);
-  Eigen::Matrix<Scalar, 9, 1> xd;
-  xd.template head<7>() = to_world(heading, admissible_body_velocity(model, sc, eta));
+  const TwistTpl<Scalar> tw = twist_from_wheel_rates(model, eta[0], eta[1]);
+  Eigen::Matrix<Scalar, 9, 1> xd; // S(q) eta written out (coordinate_rates), sharing the sincos
+  xd[X] = tw.u * heading.c;
+  xd[Y] = tw.u * heading.s;
+  xd[PSI] = tw.omega;
+  xd[THETA_R] = eta[0];
+  xd[THETA_L] = eta[1];
+  xd[SIGMA] = caster_swivel_rate(model, sc, tw);
+  xd[THETA_C] = caster_wheel_rate(model, sc, tw);
   xd.template tail<2>() = reduced_dynamics(model, sc, eta, tau);
   return xd;
 }
