@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "output_times.hpp"
 #include "ricimaf/ida/simulator.hpp"
 #include "ricimaf/trajectory.hpp"
 
@@ -23,16 +24,10 @@ struct Scenario {
   std::vector<ricimaf::Breakpoint> torque;
 
   /// Output times k * output_step while <= duration, plus duration (INTERFACE.md).
-  std::vector<double> output_times() const {
-    std::vector<double> t;
-    for (long k = 0;; ++k) {
-      const double tk = double(k) * output_step;
-      if (tk > duration + 1e-9 * output_step) break;
-      t.push_back(tk);
-    }
-    if (duration - t.back() > 1e-9 * output_step) t.push_back(duration);
-    return t;
-  }
+  std::vector<double> output_times() const { return ricimaf_test::output_times(duration, output_step); }
+  if (duration - t.back() > 1e-9 * output_step) t.push_back(duration);
+  return t;
+}
 };
 
 /// tests/reference/straight_then_turn.scenario.yaml

@@ -9,6 +9,7 @@
 
 #include <vector>
 
+#include "output_times.hpp"
 #include "reference_support.hpp"
 #include <ricimaf/ricimaf.hpp>
 
@@ -23,16 +24,7 @@ struct Case {
   std::vector<Breakpoint> profile;
 };
 
-std::vector<double> output_times(double duration, double step) {
-  std::vector<double> t;
-  for (long k = 0;; ++k) {
-    const double tk = double(k) * step;
-    if (tk > duration + 1e-9 * step) break;
-    t.push_back(tk);
-  }
-  if (duration - t.back() > 1e-9 * step) t.push_back(duration);
-  return t;
-}
+using ricimaf_test::output_times;
 
 // Tolerances: rtol 1e-11 / atol 1e-13 leave the integration error (~1e-10 in sigma, amplified
 // ~200x in dsigma by the caster's relaxation rate u/d) two decades below the reference rule.
