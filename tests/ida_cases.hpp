@@ -25,9 +25,6 @@ struct Scenario {
 
   /// Output times k * output_step while <= duration, plus duration (INTERFACE.md).
   std::vector<double> output_times() const { return ricimaf_test::output_times(duration, output_step); }
-  if (duration - t.back() > 1e-9 * output_step) t.push_back(duration);
-  return t;
-}
 };
 
 /// tests/reference/straight_then_turn.scenario.yaml
