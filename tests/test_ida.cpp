@@ -104,35 +104,42 @@ TEST_CASE("the error against the reference falls with the tolerance", "[ida][ref
 }
 
 TEST_CASE("constraint residual and power balance at the default tolerances", "[ida][physics]") {
-  // Drift: the DAE enforces d/dt (A v) = 0, not A v = 0, so A v drifts with the local errors.
-  // Measured at rtol 1e-8 (docs/ida.md): up to 1e-7 (straight_then_turn) and 6.6e-7 m/s
-  // (reverse_flip) with alpha = 0. Baumgarte damping alpha = 1000 1/s (decay time 1 ms, a tenth
-  // of the output step, still slow against the steps IDA takes in the fast phases) brings it to
-  // 3.8e-10 and 1.1e-8 m/s; the reverse_flip peak is at the caster flip (dsigma ~ 25 rad/s).
-  // Bounds: 1e-9 m/s for straight_then_turn, 3e-8 m/s for reverse_flip (its measured peak
-  // with a margin of 3; below 1e-9 it needs rtol 1e-10: 1.8e-10 m/s).
+  // The DAE of MODEL.md section 8 enforces d/dt (A v) = 0, not A v = 0; Options::project (the
+  // default) projects v onto S(q) eta after every step and at every interpolated output.
+  // Requirement (issue #4): |A v| < 1e-9 m/s on every row at the default tolerances.
   const Model model;
-  struct Expect {
-    Scenario s;
-    double residual_bound;
-  };
-  for (const Expect &e : {Expect{straight_then_turn(), 1e-9}, Expect{reverse_flip(), 3e-8}}) {
-    ida::Options opt;
-    opt.alpha = 1000.0;
-    opt.stop_at_outputs = true; // the configuration the bounds above were measured in
-    const Run run = run_scenario(e.s, model, opt);
-    INFO(e.s.name << ": " << run.error);
+  for (const Scenario &s : {straight_then_turn(), reverse_flip()}) {
+    const Table expected = read_csv(reference_path(s.name + ".csv"));
+    const Run run = run_scenario(s, model, ida::Options{});
+    INFO(s.name << ": " << run.error);
     REQUIRE(run.ok);
     double residual = 0.0;
     for (const TrajectoryRow &r : run.rows)
       residual = std::max(residual, r.constraint_residual);
-    const Balance b = power_balance(model, e.s, run);
-    WARN(e.s.name << " at the default tolerances, alpha 1000: max |A v| = " << residual
-                  << " m/s, power balance error " << b.worst << " J of " << b.scale << " J");
-    CHECK(residual <= e.residual_bound);
+    const Balance b = power_balance(model, s, run);
+    const Comparison c = compare_to_reference(expected, table_from_rows(run.rows));
+    WARN(s.name << " at the default tolerances: max |A v| = " << residual << " m/s, power balance error "
+                << b.worst << " J of " << b.scale << " J, reference ratio " << c.worst_ratio);
+    CHECK(residual < 1e-9);
     // Power balance: the energy error of the integration is of the order of rtol times the
     // energy (measured in docs/ida.md); 1e-7 of the largest energy or work allows 10 rtol.
     CHECK(b.worst <= 1e-7 * b.scale);
+
+    // Counter-checks, so that the bound above is the projection's doing: the plain DAE drifts
+    // (measured 2.1e-8 and 7.2e-7 m/s) and is less accurate against the reference (ratio 0.17
+    // and 3.7 against 0.07 and 0.54 projected: the drift is error in the dependent rates).
+    ida::Options plain;
+    plain.project = false;
+    const Run unprojected = run_scenario(s, model, plain);
+    REQUIRE(unprojected.ok);
+    double drift = 0.0;
+    for (const TrajectoryRow &r : unprojected.rows)
+      drift = std::max(drift, r.constraint_residual);
+    const Comparison cu = compare_to_reference(expected, table_from_rows(unprojected.rows));
+    WARN(s.name << " without the projection: max |A v| = " << drift << " m/s, reference ratio "
+                << cu.worst_ratio);
+    CHECK(drift > 1e-9);
+    CHECK(c.worst_ratio < cu.worst_ratio);
   }
 }
 
@@ -190,10 +197,9 @@ TEST_CASE("a one-hour run at 10 s outputs keeps the constraints", "[ida][long]")
   // Torques 0.03 / 0.02 N m against axle friction 2e-3 N m s/rad: the wheel rates settle near
   // 15 and 10 rad/s, a steady circle, after ~30 s. One call of advance_to per 10 s covers
   // thousands of steps (no per-call step limit), and memory stays constant: the simulator keeps
-  // no history. Without damping the drift of A v grows without bound (measured 2.3e-5 m/s after
-  // an hour at alpha = 0); Baumgarte alpha = 10 1/s holds it at 2.2e-8 m/s (alpha = 1000: 1.6e-8,
-  // at 6x the steps; docs/ida.md). Bound 1e-7 m/s: the measured level with a margin of 5, and
-  // 200x below the undamped drift.
+  // no history. Without the projection the drift of A v grows without bound (measured 2.3e-5 m/s
+  // after an hour, docs/ida.md); with it (the default) every step ends on the constraint
+  // manifold. Requirement (issue #4): below 1e-9 m/s at the default tolerances.
   Params p;
   p.friction.axle_viscous = 2e-3;
   const Model model(p);
@@ -201,9 +207,7 @@ TEST_CASE("a one-hour run at 10 s outputs keeps the constraints", "[ida][long]")
   const PiecewiseLinear torque(points.data(), int(points.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
   q0[SIGMA] = 0.2;
-  ida::Options opt;
-  opt.alpha = 10.0;
-  ida::Simulator sim(model, torque, q0, Vector2<double>::Zero(), 0.0, opt);
+  ida::Simulator sim(model, torque, q0, Vector2<double>::Zero(), 0.0, ida::Options{});
   double worst = 0.0;
   for (int k = 1; k <= 360; ++k) {
     REQUIRE(sim.advance_to(10.0 * k));
@@ -213,7 +217,7 @@ TEST_CASE("a one-hour run at 10 s outputs keeps the constraints", "[ida][long]")
   }
   CHECK(sim.time() == 3600.0);
   WARN("3600 s: max |A v| = " << worst << " m/s at 10 s outputs, " << sim.stats().steps << " steps");
-  CHECK(worst <= 1e-7);
+  CHECK(worst < 1e-9);
   // Still moving on the circle (not stalled by a failure): wheel rates near tau / c_w minus the
   // share the turn costs.
   CHECK(sim.y()[IV + THETA_R] > 5.0);
@@ -261,27 +265,44 @@ TEST_CASE("bad options and inputs are rejected", "[ida][errors]") {
 }
 
 TEST_CASE("the fixed-size linear solver and vector operations match SUNDIALS' own", "[ida][solver]") {
-  // Same equations, same algorithms (LU with row pivoting; the same vector formulas): the runs
-  // differ only in the order of rounding, ~1e-16 relative per operation, accumulated over ~800
-  // steps: bounds of 1e-10 relative to each quantity's size (positions ~10 m, wheel rates ~90
-  // rad/s), far below the integration error at rtol 1e-8.
+  // Same equations, same algorithms (LU with row pivoting; the same vector formulas).
   const Model model;
   const Scenario s = straight_then_turn();
   const PiecewiseLinear torque(s.torque.data(), int(s.torque.size()));
-  auto run = [&](bool fast) {
+  auto run = [&](bool fast, bool project) {
     ida::detail::Tuning tuning;
     tuning.fixed_linear_solver = fast;
     tuning.fast_vector_ops = fast;
-    ida::detail::Integrator sim(model, torque, s.q0, s.eta0, 0.0, ida::Options{}, tuning);
+    ida::Options opt;
+    opt.project = project;
+    ida::detail::Integrator sim(model, torque, s.q0, s.eta0, 0.0, opt, tuning);
     REQUIRE(sim.advance_to(s.duration));
     return std::make_pair(DaeVector<double>(sim.y()), sim.stats().steps);
   };
-  const auto ours = run(true), theirs = run(false);
-  INFO("steps " << ours.second << " vs " << theirs.second);
-  const double pos = std::max(1.0, ours.first.segment<2>(IQ).cwiseAbs().maxCoeff());
-  const double rate = std::max(1.0, ours.first.segment<7>(IV).cwiseAbs().maxCoeff());
-  CHECK(std::abs(ours.first[X] - theirs.first[X]) < 1e-10 * pos);
-  CHECK(std::abs(ours.first[Y] - theirs.first[Y]) < 1e-10 * pos);
-  CHECK((ours.first.segment<7>(IV) - theirs.first.segment<7>(IV)).cwiseAbs().maxCoeff() < 1e-10 * rate);
-  CHECK(std::abs(ours.second - theirs.second) <= ours.second / 100); // the same step sequence, give or take
+  auto compare = [](const std::pair<DaeVector<double>, long> &ours,
+                    const std::pair<DaeVector<double>, long> &theirs, double rel, long steps) {
+    INFO("steps " << ours.second << " vs " << theirs.second);
+    const double pos = std::max(1.0, ours.first.segment<2>(IQ).cwiseAbs().maxCoeff());
+    const double rate = std::max(1.0, ours.first.segment<7>(IV).cwiseAbs().maxCoeff());
+    CHECK(std::abs(ours.first[X] - theirs.first[X]) < rel * pos);
+    CHECK(std::abs(ours.first[Y] - theirs.first[Y]) < rel * pos);
+    CHECK((ours.first.segment<7>(IV) - theirs.first.segment<7>(IV)).cwiseAbs().maxCoeff() < rel * rate);
+    CHECK(std::abs(ours.second - theirs.second) <= steps);
+  };
+  SECTION("the plain DAE (IDA_NORMAL): the same run") {
+    // The runs differ only in the order of rounding, ~1e-16 relative per operation (measured:
+    // bitwise equal); bounds of 1e-10 relative to each quantity's size (positions ~10 m, wheel
+    // rates ~90 rad/s), far below the integration error at rtol 1e-8, and the same steps.
+    compare(run(true, false), run(false, false), 1e-10, 0);
+  }
+  SECTION("with the velocity projection (IDA_ONE_STEP): the same solution within the tolerance") {
+    // Stepping one step at a time, IDA evaluates y(t_n) through N_VLinearCombination, which the
+    // fixed-size version sums in another order: 1e-16 differences that the dynamics amplify
+    // (measured with outputs every 1 ms: same steps, 1.6e-10 apart by t = 5 s) until one
+    // step-size decision flips (783 vs 793 steps). From then on the runs differ by the
+    // integration error: at rtol 1e-8 the reference error on this case is 7e-8 relative
+    // (test above), so 1e-6 relative and 3 % of the steps bound a correct fast path.
+    const auto ours = run(true, true);
+    compare(ours, run(false, true), 1e-6, ours.second * 3 / 100);
+  }
 }

@@ -6,13 +6,17 @@
 /// dae_jacobian(). q and v are differential, lambda algebraic and kept out of IDA's error test
 /// (IDASetId + IDASetSuppressAlg). The torque profile is piecewise linear: the integrator stops
 /// at every breakpoint (IDASetStopTime) and restarts there (IDAReInit) from consistent values, so
-/// no BDF step spans a kink. Measurements behind these choices: docs/ida.md.
+/// no BDF step spans a kink. By default v is projected onto the admissible velocities
+/// v = S(q) eta after every step and at every interpolated output (Options::project), which
+/// removes the drift of A(q) v that the index-1 DAE only controls at the acceleration level.
+/// Measurements behind these choices: docs/ida.md.
 ///
 /// Not part of the core umbrella header ricimaf/ricimaf.hpp: include it explicitly and link
 /// `ricimaf::ida` (SUNDIALS 6.x: IDA, serial N_Vector, dense matrix and linear solver).
 #pragma once
 
 #include <ida/ida.h>
+#include <ida/ida_impl.h> // IDAMem::ida_phi, for the velocity projection (see project_history)
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -36,6 +40,9 @@ namespace ida {
 
 static_assert(std::is_same<sunrealtype, double>::value,
               "ricimaf::ida needs SUNDIALS built with double precision");
+// The velocity projection writes IDA's history array (IDAMem::ida_phi[0] = y_n after a step), a
+// layout checked against SUNDIALS 6.x (Debian 12 ships 6.4.1; ida_impl.h is installed with it).
+static_assert(SUNDIALS_VERSION_MAJOR == 6, "ricimaf::ida is written against the SUNDIALS 6.x IDA internals");
 
 /// Integrator settings.
 struct Options {
@@ -43,10 +50,22 @@ struct Options {
   double atol = 1e-10; ///< absolute tolerance [m, rad, m/s, rad/s] on q and v
   double alpha = 0.0;  ///< Baumgarte damping of the velocity constraint [1/s], >= 0 (MODEL.md section 8)
   long max_steps = 0;  ///< cap on the total number of steps over the run; 0: no cap
-  /// true: IDASetStopTime at every output time, so each output is a step end, not IDA's
-  /// interpolation. false (default): free steps, outputs interpolated; about half the steps, and
-  /// at equal work more accurate (docs/ida.md). Torque breakpoints are stops either way.
-  bool stop_at_outputs = false;
+  /// true (default): IDASetStopTime at every output time, so each output row is the end of a
+  /// step. false: free steps, outputs interpolated from IDA's polynomial: about half the steps
+  /// and a third of the time, but the rows are then not states of the integration, and their
+  /// power balance is 10x worse (reverse_flip at the default tolerances: 0.7-1.7e-7 of the
+  /// energy, varying with rounding, against 0.5-1.6e-8; docs/ida.md). Torque breakpoints are
+  /// stops and restarts either way.
+  bool stop_at_outputs = true;
+  /// true (default): after every accepted step, the velocities in IDA's history are projected onto
+  /// the constraint manifold, v <- S(q) (thetadot_r, thetadot_l) (the wheel rates are kept, the
+  /// other rates follow from the constraints, as at the start and at every restart), and so is v
+  /// at every interpolated output. The index-1 DAE of MODEL.md section 8 only enforces
+  /// d/dt (A v) = 0, so without it A v drifts with the local errors (up to 7e-7 m/s at the
+  /// default tolerances on the reference cases, growing without bound over long runs); with it
+  /// |A v| is at roundoff on every row, and the reference cases come out up to 7x more accurate
+  /// (docs/ida.md). false: the plain DAE of section 8 (then alpha is the only drift control).
+  bool project = true;
 };
 
 /// Solver counters, cumulative over the run (summed across the restarts at breakpoints).
@@ -65,7 +84,10 @@ namespace detail {
 struct Tuning {
   bool suppress_lambda = true;     ///< keep lambda out of the error test
   bool analytic_jacobian = true;   ///< dae_jacobian(); false: IDA's internal difference quotients
-  bool fixed_linear_solver = true; ///< FixedDenseSolver below; false: SUNLinSol_Dense
+  bool fixed_linear_solver = true; ///< StructuredSolver below (FixedDenseSolver with the
+                                   ///< difference-quotient Jacobian); false: SUNLinSol_Dense
+  bool structured_solver = true;   ///< with fixed_linear_solver and the analytic Jacobian:
+                                   ///< StructuredSolver; false: FixedDenseSolver (19x19 LU)
   bool fast_vector_ops = true;     ///< FastVectorOps below; false: the serial N_Vector's own
 };
 
@@ -76,8 +98,10 @@ struct Tuning {
 struct FastVectorOps {
   using V = Eigen::Map<DaeVector<double>>;
   using CV = Eigen::Map<const DaeVector<double>>;
-  static V map(N_Vector v) { return V(N_VGetArrayPointer_Serial(v)); }
-  static CV cmap(N_Vector v) { return CV(N_VGetArrayPointer_Serial(v)); }
+  // NV_DATA_S: the serial vector's data pointer, inline (N_VGetArrayPointer_Serial is a call into
+  // the shared library: 2.8 % of a run's instructions).
+  static V map(N_Vector v) { return V(NV_DATA_S(v)); }
+  static CV cmap(N_Vector v) { return CV(NV_DATA_S(v)); }
 
   static void install(N_Vector v) {
     N_Vector_Ops o = v->ops;
@@ -88,6 +112,9 @@ struct FastVectorOps {
     o->nvscale = [](sunrealtype c, N_Vector x, N_Vector z) { map(z) = c * cmap(x); };
     o->nvaddconst = [](N_Vector x, sunrealtype b, N_Vector z) { map(z) = cmap(x).array() + b; };
     o->nvprod = [](N_Vector x, N_Vector y, N_Vector z) { map(z) = cmap(x).cwiseProduct(cmap(y)); };
+    // the error weights, every step: 1 / (rtol |y| + atol) through abs, scale, addconst, inv
+    o->nvabs = [](N_Vector x, N_Vector z) { map(z) = cmap(x).cwiseAbs(); };
+    o->nvinv = [](N_Vector x, N_Vector z) { map(z) = cmap(x).cwiseInverse(); };
     o->nvwsqrsumlocal = [](N_Vector x, N_Vector w) -> sunrealtype {
       return cmap(x).cwiseProduct(cmap(w)).squaredNorm();
     };
@@ -204,6 +231,124 @@ struct FixedDenseSolver {
   }
 };
 
+/// The linear solver IDA calls with the iteration matrix J = dF/dy + cj dF/dydot of
+/// dae_jacobian(), using its structure: the q rows are (cj I, -I, 0) (F_q = qdot - v), so
+/// Delta q = (b_q + Delta v) / cj and the 19x19 system reduces to the 12x12 one in (v, lambda)
+///
+///     (J_xv + J_xq / cj) Delta v + J_xlambda Delta lambda = b_x - J_xq b_q / cj,  x = v, lambda
+///
+/// factored by LU with row pivoting on a compile-time array. Measured in docs/ida.md: a quarter
+/// of the factorisation work of the 19x19 LU, and the same solution to rounding. Only valid for
+/// matrices with those q rows: used with the analytic Jacobian only.
+struct StructuredSolver {
+  enum : int { NR = NY - NQ }; // 12 reduced unknowns (v, lambda)
+  double lu[NR][NR];           // column-major, lu[j][i] = (i, j): L below the diagonal (unit), U on and above
+  double jq[NQ][NR];           // J_xq, column-major: the q columns of the (v, lambda) rows
+  int q_cols[NQ];              // the nonzero columns of J_xq (psi and sigma for dae_jacobian)
+  int nq_cols = 0;
+  double inv_cj = 0.0;
+  int perm[NR];
+
+  static SUNLinearSolver create(SUNContext ctx) {
+    SUNLinearSolver ls = SUNLinSolNewEmpty(ctx);
+    if (!ls) return nullptr;
+    ls->content = new StructuredSolver();
+    ls->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+    ls->ops->setup = [](SUNLinearSolver self, SUNMatrix A) -> int {
+      return static_cast<StructuredSolver *>(self->content)->factor(SUNDenseMatrix_Data(A));
+    };
+    ls->ops->solve = [](SUNLinearSolver self, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) -> int {
+      static_cast<const StructuredSolver *>(self->content)->solve(NV_DATA_S(b), NV_DATA_S(x));
+      return SUNLS_SUCCESS;
+    };
+    ls->ops->free = [](SUNLinearSolver self) -> int {
+      if (!self) return SUNLS_SUCCESS;
+      delete static_cast<StructuredSolver *>(self->content);
+      self->content = nullptr;
+      SUNLinSolFreeEmpty(self);
+      return SUNLS_SUCCESS;
+    };
+    return ls;
+  }
+
+  /// Factors the column-major 19x19 matrix `a` (SUNDenseMatrix_Data). A zero pivot (a singular
+  /// iteration matrix) is a recoverable failure: IDA then cuts the step.
+  int factor(const double *a) {
+    const double cj = a[IQ * NY + IQ]; // J(0, 0)
+    if (!(cj != 0.0)) return SUNLS_LUFACT_FAIL;
+    inv_cj = 1.0 / cj;
+    nq_cols = 0;
+    for (int j = 0; j < NQ; ++j) {
+      bool nonzero = false;
+      for (int i = 0; i < NR; ++i) {
+        jq[j][i] = a[(IQ + j) * NY + NQ + i];
+        nonzero = nonzero || jq[j][i] != 0.0;
+      }
+      if (nonzero) q_cols[nq_cols++] = j;
+    }
+    for (int j = 0; j < NR; ++j)
+      for (int i = 0; i < NR; ++i)
+        lu[j][i] = a[(NQ + j) * NY + NQ + i];
+    for (int n = 0; n < nq_cols; ++n) { // + J_xq / cj in the v columns
+      const int j = q_cols[n];
+      for (int i = 0; i < NR; ++i)
+        lu[j][i] += jq[j][i] * inv_cj;
+    }
+    // LU with row pivoting, column-major (right-looking: each update is an axpy on a column)
+    for (int k = 0; k < NR; ++k) {
+      int p = k;
+      double best = std::fabs(lu[k][k]);
+      for (int i = k + 1; i < NR; ++i)
+        if (std::fabs(lu[k][i]) > best) {
+          best = std::fabs(lu[k][i]);
+          p = i;
+        }
+      perm[k] = p;
+      if (best == 0.0) return SUNLS_LUFACT_FAIL;
+      if (p != k)
+        for (int j = 0; j < NR; ++j)
+          std::swap(lu[j][k], lu[j][p]);
+      const double inv = 1.0 / lu[k][k];
+      for (int i = k + 1; i < NR; ++i)
+        lu[k][i] *= inv;
+      for (int j = k + 1; j < NR; ++j) {
+        const double f = lu[j][k];
+        for (int i = k + 1; i < NR; ++i)
+          lu[j][i] -= f * lu[k][i];
+      }
+    }
+    return SUNLS_SUCCESS;
+  }
+
+  /// x = J^{-1} b (x and b may alias).
+  void solve(const double *b, double *x) const {
+    double bq[NQ], y[NR];
+    for (int j = 0; j < NQ; ++j)
+      bq[j] = b[IQ + j] * inv_cj;
+    for (int i = 0; i < NR; ++i)
+      y[i] = b[NQ + i];
+    for (int n = 0; n < nq_cols; ++n) { // - J_xq b_q / cj, on the nonzero columns of J_xq
+      const int j = q_cols[n];
+      for (int i = 0; i < NR; ++i)
+        y[i] -= jq[j][i] * bq[j];
+    }
+    for (int k = 0; k < NR; ++k) // the factorisation's row interchanges, in order
+      std::swap(y[k], y[perm[k]]);
+    for (int k = 0; k < NR; ++k) // L (unit), column by column
+      for (int i = k + 1; i < NR; ++i)
+        y[i] -= lu[k][i] * y[k];
+    for (int k = NR - 1; k >= 0; --k) { // U, column by column
+      y[k] /= lu[k][k];
+      for (int i = 0; i < k; ++i)
+        y[i] -= lu[k][i] * y[k];
+    }
+    for (int i = 0; i < NR; ++i)
+      x[NQ + i] = y[i];
+    for (int j = 0; j < NQ; ++j) // Delta q = (b_q + Delta v) / cj
+      x[IQ + j] = bq[j] + y[j] * inv_cj;
+  }
+};
+
 struct ContextDeleter {
   void operator()(SUNContext ctx) const { SUNContext_Free(&ctx); }
 };
@@ -276,8 +421,14 @@ public:
         FastVectorOps::install(v);
     matrix_.reset(SUNDenseMatrix(NY, NY, ctx_.get()));
     if (!matrix_) throw std::runtime_error("ricimaf::ida: SUNDenseMatrix failed");
-    solver_.reset(tuning_.fixed_linear_solver ? FixedDenseSolver::create(ctx_.get())
-                                              : SUNLinSol_Dense(y_nv_.get(), matrix_.get(), ctx_.get()));
+    if (!tuning_.fixed_linear_solver)
+      solver_.reset(SUNLinSol_Dense(y_nv_.get(), matrix_.get(), ctx_.get()));
+    else if (tuning_.structured_solver && tuning_.analytic_jacobian)
+      solver_.reset(StructuredSolver::create(ctx_.get()));
+    else
+      solver_.reset(FixedDenseSolver::create(ctx_.get()));
+    // IDA zeroes the matrix before every Jacobian call; dae_jacobian() writes all 361 entries.
+    if (tuning_.analytic_jacobian) matrix_->ops->zero = [](SUNMatrix) { return 0; };
     if (!solver_) throw std::runtime_error("ricimaf::ida: SUNLinSol_Dense failed");
     mem_.reset(IDACreate(ctx_.get()));
     if (!mem_) throw std::runtime_error("ricimaf::ida: IDACreate failed");
@@ -304,7 +455,6 @@ public:
       return fail("advance_to(" + time_text(tout) +
                   "): the target must be finite and >= time() = " + time_text(time_) + " s");
     }
-    void *mem = mem_.get();
     const double inf = std::numeric_limits<double>::infinity();
     for (;;) {
       // Within roundoff of the values held: nothing to integrate (IDA refuses a first step
@@ -313,55 +463,23 @@ public:
         if (tout > time_) time_ = tout;
         return true;
       }
-      const double tb = torque_.next_breakpoint_after(t_int_ + roundoff(t_int_), inf);
-      const bool to_breakpoint = tb < tout - roundoff(tout);
+      // The first breakpoint after the values held (IDA may already have stopped there while
+      // the outputs before it were interpolated).
+      const double tb = torque_.next_breakpoint_after(time_ + roundoff(time_), inf);
+      if (t_int_ >= tb - roundoff(tb)) {
+        if (tout < tb - roundoff(tb)) return interpolate(tout);
+        if (!interpolate(tb)) return false;
+        restart();
+        continue;
+      }
+      // A breakpoint at (or within roundoff of) tout is a stop and restart too.
+      const bool to_breakpoint = tb <= tout + roundoff(tout);
       const double target = to_breakpoint ? tb : tout;
-      // A stop time at the next breakpoint always; at the output too when asked to (and never
-      // behind IDA's current time, where IDA would reject it).
-      const double tstop = (to_breakpoint || opt_.stop_at_outputs) ? target : tb;
-      if (tstop < inf)
-        check(IDASetStopTime(mem, tstop), "IDASetStopTime");
-      else
-        check(IDASetStopTime(mem, std::numeric_limits<double>::max()), "IDASetStopTime");
-      if (opt_.max_steps > 0) {
-        const long left = opt_.max_steps - stats().steps;
-        if (left <= 0) {
-          return fail("ricimaf::ida: Options::max_steps = " + std::to_string(opt_.max_steps) +
-                      " steps used up at t = " + time_text(t_int_) +
-                      " s before reaching t = " + time_text(tout) + " s");
-        }
-        check(IDASetMaxNumSteps(mem, left), "IDASetMaxNumSteps");
-      } else {
-        // No cap on the run: a per-call limit so large that a long output interval never fails.
-        check(IDASetMaxNumSteps(mem, std::numeric_limits<long>::max() / 2), "IDASetMaxNumSteps");
-      }
-      double tret = t_int_;
-      last_message_.clear();
-      const int flag = IDASolve(mem, target, &tret, y_nv_.get(), yp_nv_.get(), IDA_NORMAL);
-      double tcur = tret;
-      IDAGetCurrentTime(mem, &tcur);
-      if (flag < 0) {
-        t_int_ = tcur;
-        time_ = tret;
-        copy_out();
-        std::string msg = "ricimaf::ida: IDA failed at t = " + time_text(tcur) +
-                          " s while integrating to t = " + time_text(target) + " s: " + flag_name(flag);
-        if (!last_message_.empty()) msg += " (" + last_message_ + ")";
-        if (flag == IDA_TOO_MUCH_WORK && opt_.max_steps > 0)
-          msg += "; the cap Options::max_steps = " + std::to_string(opt_.max_steps) + " was reached";
-        return fail(msg);
-      }
-      t_int_ = tcur;
-      time_ = tret;
-      copy_out();
-      if (!to_breakpoint) {
-        if (flag == IDA_TSTOP_RETURN) t_int_ = tret;
-        time_ = tout;
-        return true;
-      }
-      // At a torque breakpoint: restart from consistent values (v projected onto S(q) eta).
-      t_int_ = time_ = tb;
-      restart();
+      // A stop time at the next breakpoint always; at the output too when asked to.
+      const bool stop = to_breakpoint || opt_.stop_at_outputs;
+      if (!integrate(target, stop ? target : tb, stop)) return false;
+      if (!to_breakpoint) return true;
+      restart(); // at a torque breakpoint: restart from consistent values
     }
   }
 
@@ -380,6 +498,116 @@ public:
 private:
   static double roundoff(double t) {
     return 64.0 * std::numeric_limits<double>::epsilon() * std::fmax(1.0, std::fabs(t));
+  }
+
+  /// Sets IDA's stop time (tstop = inf: none) and its step budget from Options::max_steps.
+  /// \return false (after fail()) when the budget is used up.
+  bool prepare(double tstop, double target) {
+    void *mem = mem_.get();
+    check(IDASetStopTime(mem, std::isfinite(tstop) ? tstop : std::numeric_limits<double>::max()),
+          "IDASetStopTime");
+    if (opt_.max_steps > 0) {
+      const long left = opt_.max_steps - stats().steps;
+      if (left <= 0) {
+        return fail("ricimaf::ida: Options::max_steps = " + std::to_string(opt_.max_steps) +
+                    " steps used up at t = " + time_text(t_int_) +
+                    " s before reaching t = " + time_text(target) + " s");
+      }
+      check(IDASetMaxNumSteps(mem, left), "IDASetMaxNumSteps");
+    } else {
+      // No cap on the run: a per-call limit so large that a long output interval never fails.
+      check(IDASetMaxNumSteps(mem, std::numeric_limits<long>::max() / 2), "IDASetMaxNumSteps");
+    }
+    return true;
+  }
+
+  /// Failure of IDASolve (flag < 0) while integrating to target: keeps the point IDA reached.
+  bool solve_failed(int flag, double tret, double target) {
+    double tcur = tret;
+    IDAGetCurrentTime(mem_.get(), &tcur);
+    t_int_ = tcur;
+    time_ = tret;
+    copy_out();
+    std::string msg = "ricimaf::ida: IDA failed at t = " + time_text(tcur) +
+                      " s while integrating to t = " + time_text(target) + " s: " + flag_name(flag);
+    if (!last_message_.empty()) msg += " (" + last_message_ + ")";
+    if (flag == IDA_TOO_MUCH_WORK && opt_.max_steps > 0)
+      msg += "; the cap Options::max_steps = " + std::to_string(opt_.max_steps) + " was reached";
+    return fail(msg);
+  }
+
+  /// Integrates to target with IDA's stop time at tstop (inf: none). stop: the values at target
+  /// are a step end (target == tstop); otherwise they are interpolated. Sets time_ = target.
+  bool integrate(double target, double tstop, bool stop) {
+    void *mem = mem_.get();
+    double tret = t_int_;
+    if (!opt_.project) {
+      if (!prepare(tstop, target)) return false;
+      last_message_.clear();
+      const int flag = IDASolve(mem, target, &tret, y_nv_.get(), yp_nv_.get(), IDA_NORMAL);
+      if (flag < 0) return solve_failed(flag, tret, target);
+      IDAGetCurrentTime(mem, &t_int_);
+      if (stop) t_int_ = target;
+      time_ = target;
+      copy_out();
+      return true;
+    }
+    // One step at a time, each followed by the velocity projection; an output inside the last
+    // step is interpolated from the projected history (and projected itself).
+    if (!prepare(tstop, target)) return false;
+    for (;;) {
+      if (!stop && t_int_ >= target) return interpolate(target);
+      if (opt_.max_steps > 0 && stats().steps >= opt_.max_steps) {
+        return fail("ricimaf::ida: Options::max_steps = " + std::to_string(opt_.max_steps) +
+                    " steps used up at t = " + time_text(t_int_) +
+                    " s before reaching t = " + time_text(target) + " s");
+      }
+      last_message_.clear();
+      const int flag = IDASolve(mem, target, &tret, y_nv_.get(), yp_nv_.get(), IDA_ONE_STEP);
+      if (flag < 0) return solve_failed(flag, tret, target);
+      project_history();
+      IDAGetCurrentTime(mem, &t_int_);
+      if (flag == IDA_TSTOP_RETURN && stop) {
+        t_int_ = time_ = target;
+        copy_out();
+        return true;
+      }
+    }
+  }
+
+  /// Values at t from IDA's interpolating polynomial (t within the last step); with
+  /// Options::project, v projected as after a step. Sets time_ = t.
+  bool interpolate(double t) {
+    void *mem = mem_.get();
+    const int f0 = IDAGetDky(mem, t, 0, y_nv_.get());
+    const int f1 = f0 == IDA_SUCCESS ? IDAGetDky(mem, t, 1, yp_nv_.get()) : f0;
+    if (f1 != IDA_SUCCESS)
+      return fail("ricimaf::ida: IDAGetDky failed at t = " + time_text(t) + ": " + flag_name(f1));
+    if (opt_.project) project(N_VGetArrayPointer(y_nv_.get()));
+    time_ = t;
+    copy_out();
+    return true;
+  }
+
+  /// v <- S(q) (thetadot_r, thetadot_l) in the 19 values at y (the projection of Options::project).
+  void project(double *y) const {
+    Eigen::Map<DaeVector<double>> Y(y);
+    const Vector7<double> q = Y.segment<NQ>(IQ);
+    Y.segment<NQ>(IV) = coordinate_rates(model_, q, Vector2<double>(Y[IV + THETA_R], Y[IV + THETA_L]));
+  }
+
+  /// After an accepted step: projects y_n in IDA's history (phi[0] = y_n) and in the returned
+  /// vector. Shifting phi[0] shifts the predictor and the interpolant of the next step by the
+  /// same correction, which is the projection method for invariants (Hairer, Lubich, Wanner,
+  /// Geometric Numerical Integration, IV.4; CVODE's CVodeSetProjFn does this for ODEs, IDA 6.4
+  /// has no such hook). The higher differences phi[1..k] are left as they are.
+  void project_history() {
+    IDAMem ida = static_cast<IDAMem>(mem_.get());
+    double *phi0 = N_VGetArrayPointer(ida->ida_phi[0]);
+    project(phi0);
+    double *y = N_VGetArrayPointer(y_nv_.get());
+    for (int i = IV; i < IV + NQ; ++i)
+      y[i] = phi0[i];
   }
 
   void check(int flag, const char *what) {
@@ -413,7 +641,10 @@ private:
     ydot_ = Eigen::Map<const DaeVector<double>>(N_VGetArrayPointer(yp_nv_.get()));
   }
 
+  /// Restart at time_ (a torque breakpoint) from consistent values: v projected onto S(q) eta,
+  /// lambda and vdot from the KKT system.
   void restart() {
+    t_int_ = time_;
     add_counters(done_);
     const Vector7<double> q = y_.segment<NQ>(IQ);
     const Vector2<double> eta(y_[IV + THETA_R], y_[IV + THETA_L]);
@@ -440,8 +671,8 @@ private:
 
   static int residual(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *user) {
     const Integrator &self = *static_cast<const Integrator *>(user);
-    const Eigen::Map<const DaeVector<double>> y(N_VGetArrayPointer(yy)), ydot(N_VGetArrayPointer(yp));
-    Eigen::Map<DaeVector<double>> F(N_VGetArrayPointer(rr));
+    const Eigen::Map<const DaeVector<double>> y(NV_DATA_S(yy)), ydot(NV_DATA_S(yp));
+    Eigen::Map<DaeVector<double>> F(NV_DATA_S(rr));
     F = dae_residual(self.model_, y, ydot, self.torque_.value(t), self.opt_.alpha);
     return F.allFinite() ? 0 : 1; // 1: recoverable, IDA retries with a smaller step
   }
@@ -449,7 +680,7 @@ private:
   static int jacobian(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector, SUNMatrix Jac,
                       void *user, N_Vector, N_Vector, N_Vector) {
     const Integrator &self = *static_cast<const Integrator *>(user);
-    const Eigen::Map<const DaeVector<double>> y(N_VGetArrayPointer(yy)), ydot(N_VGetArrayPointer(yp));
+    const Eigen::Map<const DaeVector<double>> y(NV_DATA_S(yy)), ydot(NV_DATA_S(yp));
     // SUNDenseMatrix stores column-major, as Eigen does by default.
     Eigen::Map<DaeMatrix<double>> J(SUNDenseMatrix_Data(Jac));
     J = dae_jacobian(self.model_, y, ydot, self.torque_.value(t), cj, self.opt_.alpha);
