@@ -135,8 +135,9 @@ struct RunResult {
 };
 
 // One whole simulation: every output row computed (multipliers and loads), nothing written.
+// interpolate: IDA's outputs interpolated instead of step ends (ida::Options::stop_at_outputs = false)
 RunResult run_once(const Model &model, const io::Scenario &sc, const std::string &integrator, double rtol,
-                   double atol) {
+                   double atol, bool interpolate = false) {
   const PiecewiseLinear torque = sc.torque_profile();
   const io::OutputTimes times(sc.duration, sc.output_step);
   RunResult r;
@@ -146,6 +147,7 @@ RunResult run_once(const Model &model, const io::Scenario &sc, const std::string
     ida::Options opt;
     opt.rtol = rtol;
     opt.atol = atol;
+    opt.stop_at_outputs = !interpolate;
     ida::Simulator sim(model, torque, sc.q0, sc.eta0, 0.0, opt);
     for (std::size_t k = 0; k < times.count(); ++k) {
       if (!sim.advance_to(times.time(k))) {
@@ -186,11 +188,11 @@ RunResult run_once(const Model &model, const io::Scenario &sc, const std::string
 }
 
 RunResult run_median(const Model &model, const io::Scenario &sc, const std::string &integrator, double rtol,
-                     double atol, int repeat) {
+                     double atol, int repeat, bool interpolate = false) {
   std::vector<double> t;
   RunResult last;
   for (int i = 0; i < repeat; ++i) {
-    last = run_once(model, sc, integrator, rtol, atol);
+    last = run_once(model, sc, integrator, rtol, atol, interpolate);
     t.push_back(last.ms);
   }
   last.ms = median(t);
@@ -221,6 +223,10 @@ int main(int argc, char **argv) {
   sim->add_option("--rtol", rtol, "relative tolerance");
   sim->add_option("--atol", atol, "absolute tolerance");
   sim->add_option("--integrator", integrator, "ida or rk")->check(CLI::IsMember({"ida", "rk"}));
+  bool interpolate = false;
+  sim->add_flag(
+      "--interpolate", interpolate,
+      "ida: outputs interpolated from IDA's polynomial instead of step ends (as ricimaf-sim --interpolate)");
   CLI11_PARSE(app, argc, argv);
   repeat = std::max(repeat, 1);
 
@@ -236,7 +242,7 @@ int main(int argc, char **argv) {
     // the most accurate run: the rk path at rtol 1e-12
     const RunResult best = run_once(model, sc, "rk", 1e-12, 1e-14);
     if (sim->parsed()) {
-      const RunResult r = run_median(model, sc, integrator, rtol, atol, repeat);
+      const RunResult r = run_median(model, sc, integrator, rtol, atol, repeat, interpolate);
       if (!r.ok) {
         std::fprintf(stderr, "ricimaf-bench: solver failed: %s\n", r.error.c_str());
         return 1;
@@ -249,9 +255,15 @@ int main(int argc, char **argv) {
     std::printf("| integrator | rtol | time [ms] | steps | rhs/residual evals | Jacobian evals | final "
                 "position error [m] | final heading error [rad] |\n");
     std::printf("|---|---|---|---|---|---|---|---|\n");
-    for (const char *integ : {"ida", "rk"})
+    struct Path {
+      const char *integrator, *label;
+      bool interpolate;
+    };
+    for (const Path &path :
+         {Path{"ida", "ida", false}, Path{"ida", "ida --interpolate", true}, Path{"rk", "rk", false}})
       for (double rt : {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
-        const RunResult r = run_median(model, sc, integ, rt, rt / 100, repeat);
+        const char *integ = path.label;
+        const RunResult r = run_median(model, sc, path.integrator, rt, rt / 100, repeat, path.interpolate);
         if (!r.ok) {
           std::printf("| %s | %.0e | failed: %s |||||\n", integ, rt, r.error.c_str());
           continue;

@@ -199,7 +199,7 @@ int run_simulate_rk(const Common &c) {
       [&] { return sim.stats().steps; });
 }
 
-int run_simulate_ida(const Common &c, double alpha, bool stop_at_outputs) {
+int run_simulate_ida(const Common &c, double alpha, bool interpolate, bool no_projection) {
   if (!(std::isfinite(alpha) && alpha >= 0.0))
     throw BadInput("--alpha " + cli::num(alpha) +
                    ": the Baumgarte damping must be a finite number >= 0 (1/s)");
@@ -212,7 +212,8 @@ int run_simulate_ida(const Common &c, double alpha, bool stop_at_outputs) {
   opt.atol = c.atol;
   opt.alpha = alpha;
   opt.max_steps = c.max_steps;
-  opt.stop_at_outputs = stop_at_outputs;
+  opt.stop_at_outputs = !interpolate;
+  opt.project = !no_projection;
 
   RowSink sink(c.output_file);
   std::unique_ptr<ida::Simulator> sim;
@@ -238,14 +239,19 @@ int run_simulate_ida(const Common &c, double alpha, bool stop_at_outputs) {
       [&] { return sim->stats().steps; });
 }
 
-int run_simulate(const Common &c, double alpha, const std::string &integrator, bool stop_at_outputs) {
+int run_simulate(const Common &c, double alpha, const std::string &integrator, bool interpolate,
+                 bool no_projection) {
   check_options(c);
   if (integrator == "rk") {
     if (alpha != 0.0)
       throw BadInput("--alpha applies to --integrator ida only (the rk path has no constraint drift)");
+    if (interpolate || no_projection)
+      throw BadInput(std::string(interpolate ? "--interpolate" : "--no-projection") +
+                     " applies to --integrator ida only (the rk path always interpolates its dense output "
+                     "and has no constraint drift)");
     return run_simulate_rk(c);
   }
-  return run_simulate_ida(c, alpha, stop_at_outputs);
+  return run_simulate_ida(c, alpha, interpolate, no_projection);
 }
 
 int run_inverse(const Common &c) {
@@ -313,9 +319,13 @@ int main(int argc, char **argv) {
   add_common(*simulate, sim_opts, "--scenario",
              "scenario file (YAML: duration, output_step, initial, torque)");
   std::string integrator = "ida";
-  bool stop_at_outputs = false;
-  simulate->add_flag("--stop-at-outputs", stop_at_outputs,
-                     "ida: end a step at every output time instead of interpolating (slower; docs/ida.md)");
+  bool interpolate = false, no_projection = false;
+  simulate->add_flag("--interpolate", interpolate,
+                     "ida: interpolate the rows between free steps instead of ending a step at every "
+                     "output time (about 3x faster; rows less consistent, docs/ida.md)");
+  simulate->add_flag("--no-projection", no_projection,
+                     "ida: integrate the plain index-1 DAE, without projecting the velocities onto the "
+                     "constraints after each step (A v then drifts; docs/ida.md)");
   simulate
       ->add_option(
           "--integrator", integrator,
@@ -341,7 +351,7 @@ int main(int argc, char **argv) {
   }
 
   try {
-    if (simulate->parsed()) return run_simulate(sim_opts, alpha, integrator, stop_at_outputs);
+    if (simulate->parsed()) return run_simulate(sim_opts, alpha, integrator, interpolate, no_projection);
     return run_inverse(inv_opts);
   } catch (const io::InputError &e) {
     std::cerr << "ricimaf-sim: error: " << e.what() << '\n';
