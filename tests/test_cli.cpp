@@ -312,6 +312,8 @@ TEST_CASE("unknown options, a missing subcommand and bad tolerances exit 2") {
       {sim + " --atol 0", "--atol"},
       {sim + " --atol -1", "--atol"},
       {sim + " --alpha -1", "--alpha"},
+      {sim + " --integrator rk --interpolate", "--interpolate"},     // ida only
+      {sim + " --integrator rk --no-projection", "--no-projection"}, // ida only
       {sim + " --max-steps -3", "--max-steps"},
       {inverse_args(kParams, mot) + " --rtol 0", "--rtol"},
       {inverse_args(kParams, mot) + " --alpha 1", "--alpha"}, // simulate only
@@ -385,6 +387,34 @@ TEST_CASE("ricimaf-sim matches the reference trajectories at tight tolerances") 
         ricimaf_test::read_csv(reference_path(std::string(c.name) + ".csv")), ricimaf_test::read_csv(out));
     INFO(cmp.summary());
     CHECK(cmp.ok);
+  }
+}
+
+TEST_CASE("ricimaf-sim at the default tolerances: constraint_residual below 1e-9 m/s on every row") {
+  // Issue #4's requirement, through the binary: the default IDA path projects v after every step
+  // (docs/ida.md). --interpolate keeps it (outputs projected too); --no-projection is the plain
+  // index-1 DAE, whose drift (measured 2.4e-7 and 7.7e-7 m/s) shows the column measures something.
+  using ricimaf_test::reference_path;
+  for (const char *name : {"straight_then_turn", "reverse_flip"}) {
+    struct Mode {
+      const char *flags;
+      bool below;
+    };
+    for (const Mode &m : {Mode{"", true}, Mode{" --interpolate", true}, Mode{" --no-projection", false}}) {
+      const std::string out = kTmp + "/" + name + "_default.csv";
+      const Result r =
+          run("simulate --params '" + reference_path("params_default.yaml") + "' --scenario '" +
+              reference_path(std::string(name) + ".scenario.yaml") + "' --output '" + out + "'" + m.flags);
+      INFO(name << m.flags << "\n" << r.err);
+      REQUIRE(r.code == 0);
+      const ricimaf_test::Table t = ricimaf_test::read_csv(out);
+      const int j = t.column("constraint_residual");
+      double worst = 0.0;
+      for (const auto &row : t.rows)
+        worst = std::max(worst, row[std::size_t(j)]);
+      INFO("max constraint_residual " << worst << " m/s");
+      CHECK((worst < 1e-9) == m.below);
+    }
   }
 }
 
