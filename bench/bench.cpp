@@ -117,11 +117,13 @@ void percall(int repeat) {
                                  keep(dae_residual(model, y, init.ydot, tau));
                                },
                                repeat));
+  DaeMatrix<S> J; // written in place, as into IDA's matrix
   row("dae_jacobian (19x19)", ns_per_call(
                                   [&](int i) {
                                     DaeVector<S> y = init.y;
                                     y[SIGMA] += S(jitter * i);
-                                    keep(dae_jacobian(model, y, init.ydot, tau, S(1000)));
+                                    dae_jacobian_to(model, y, init.ydot, tau, S(1000), S(0), J);
+                                    keep(J);
                                   },
                                   repeat, 5000));
 }

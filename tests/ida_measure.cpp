@@ -1,6 +1,6 @@
-// Measurements behind the choices of include/ricimaf/ida/simulator.hpp (docs/ida.md): lambda in or
-// out of IDA's error test, stopping at the output times or interpolating, analytic Jacobian or
-// IDA's difference quotients. Not a test: prints a table. Build target `ida_measure`.
+// Measurements behind the choices of include/ricimaf/ida/simulator.hpp (docs/ida.md): the velocity
+// projection, lambda in or out of IDA's error test, stopping at the output times or interpolating,
+// analytic Jacobian or IDA's difference quotients. Not a test: prints a table. Build target `ida_measure`.
 //
 //   ./ida_measure [repeats]
 //
@@ -45,11 +45,13 @@ int main(int argc, char **argv) {
   } tols[] = {{1e-10, 1e-12}, {1e-8, 1e-10}, {1e-6, 1e-8}};
   struct Variant {
     const char *name;
-    bool stop, suppress, analytic;
-  } variants[] = {{"stop+lambda out+analytic J", true, true, true},
-                  {"interp+lambda out+analytic J", false, true, true},
-                  {"stop+lambda IN+analytic J", true, false, true},
-                  {"stop+lambda out+FD J", true, true, false}};
+    bool stop, project, suppress, analytic;
+  } variants[] = {{"stop+project (default)", true, true, true, true},
+                  {"interp+project", false, true, true, true},
+                  {"stop, no projection", true, false, true, true},
+                  {"interp, no projection", false, false, true, true},
+                  {"stop+project, lambda IN", true, true, false, true},
+                  {"stop+project, FD J", true, true, true, false}};
   std::printf("%-18s %-6s %-30s %6s %5s %5s %7s %5s %10s %10s %8s %9s\n", "case", "rtol", "variant", "steps",
               "etf", "ncf", "res", "jac", "ratio", "state_err", "ms", "max|Av|");
   for (const Scenario &s : cases) {
@@ -60,6 +62,7 @@ int main(int argc, char **argv) {
         opt.rtol = tol.rtol;
         opt.atol = tol.atol;
         opt.stop_at_outputs = v.stop;
+        opt.project = v.project;
         ricimaf::ida::detail::Tuning tuning;
         tuning.suppress_lambda = v.suppress;
         tuning.analytic_jacobian = v.analytic;

@@ -2,7 +2,9 @@
 // against central differences of dae_residual(), and consistent initial values.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -143,6 +145,32 @@ TEST_CASE("dae_consistent_initial satisfies F = 0 and A v = 0", "[dae]") {
       // v = S(q) eta: A S = 0 up to rounding of entries ~ rates 30 x lengths 1: ~1e-14 m/s.
       CHECK(Av.cwiseAbs().maxCoeff() <= 1e-12);
       CHECK(init.y.segment<NU>(IV + THETA_R).isApprox(eta, 0.0));
+    }
+  }
+}
+
+TEST_CASE("dae_jacobian_to writes every entry of the matrix it is given", "[dae]") {
+  // The IDA wrapper skips IDA's zeroing of its matrix before each Jacobian call, so the in-place
+  // form must write all 361 entries: a matrix full of NaN before the call must come out equal
+  // (exactly: the same arithmetic) to dae_jacobian(), into a plain matrix and into a Map.
+  std::mt19937 rng(7);
+  for (const Case &c : cases()) {
+    const Model model(c.params);
+    for (int trial = 0; trial < 5; ++trial) {
+      DaeVector<double> y, yd;
+      Vector2<double> tau;
+      random_point(rng, y, yd, tau);
+      const DaeMatrix<double> expected = dae_jacobian(model, y, yd, tau, 250.0, c.alpha);
+      DaeMatrix<double> J = DaeMatrix<double>::Constant(std::numeric_limits<double>::quiet_NaN());
+      dae_jacobian_to(model, y, yd, tau, 250.0, c.alpha, J);
+      CHECK(J.allFinite());
+      CHECK(J == expected);
+      double storage[NY * NY];
+      std::fill(storage, storage + NY * NY, std::numeric_limits<double>::quiet_NaN());
+      Eigen::Map<DaeMatrix<double>> M(storage);
+      dae_jacobian_to(model, y, yd, tau, 250.0, c.alpha, M);
+      CHECK(M.allFinite());
+      CHECK(M == expected);
     }
   }
 }

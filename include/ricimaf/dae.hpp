@@ -54,18 +54,20 @@ DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::Matri
   return F;
 }
 
-/// dF/dy + cj dF/dydot (19x19), the iteration matrix IDA asks for (analytic; tested against
-/// central finite differences). Independent of tau.
+/// Writes dF/dy + cj dF/dydot (19x19) into J (every entry), the iteration matrix IDA asks for (analytic;
+/// tested against central finite differences). Independent of tau.
 ///
 /// With P the (x, y) block [[0, 1], [-1, 0]] (dR/dpsi = P R, so dnu/dpsi = P nu, da/dpsi = P a) and
 /// Drho = drho/dnu:
 ///   dF_v/dpsi = R^T (P^T E + M_b (P a + Drho P nu) + dg/dnu P nu), dF_v/dsigma = R^T (M_b' (a + rho)
 ///   + dg/dsigma - A_b'^T lambda), dF_v/dv = R^T (M_b Drho + dg/dnu + D) R, dF_v/dvdot = M,
 ///   dF_v/dlambda = -A^T; F_lambda likewise with A_b in place of M_b.
-template <typename Scalar, typename D1, typename D2>
-DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &y,
-                               const Eigen::MatrixBase<D2> &ydot, const Vector2<Scalar> &tau, Scalar cj,
-                               Scalar alpha = Scalar(0)) {
+template <typename Scalar, typename D1, typename D2, typename DJ>
+void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &y,
+                     const Eigen::MatrixBase<D2> &ydot, const Vector2<Scalar> &tau, Scalar cj, Scalar alpha,
+                     Eigen::MatrixBase<DJ> &J) {
+  static_assert(int(DJ::RowsAtCompileTime) == int(NY) && int(DJ::ColsAtCompileTime) == int(NY),
+                "J must be 19x19");
   using std::cos;
   using std::sin;
   const Scalar psi = y[IQ + PSI], sigma = y[IQ + SIGMA];
@@ -145,11 +147,22 @@ DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::Matri
   // P a + Drho P nu = (a_w - om u, -a_u - om w, 0, ...)
   const Scalar y_u = a[W] - om * u, y_w = -a[U] - om * w;
 
-  DaeMatrix<Scalar> J = DaeMatrix<Scalar>::Zero();
-  // F_q = qdot - v
-  J.template block<7, 7>(IQ, IQ).diagonal().setConstant(cj);
-  J.template block<7, 7>(IQ, IV).diagonal().setConstant(Scalar(-1));
-  // F_v = R^T E
+  // Every entry of J is written once, column by column (J is column-major, so each zero run is
+  // contiguous): the nonzero blocks below, zeros elsewhere. F_q = qdot - v gives the q rows
+  // (cj I, -I, 0); F_v and F_lambda depend on q only through psi and sigma.
+  for (int c = 0; c < NQ; ++c) {
+    if (c == PSI || c == SIGMA)
+      J.col(IQ + c).template segment<NQ>(IQ).setZero();
+    else
+      J.col(IQ + c).setZero();
+    J(IQ + c, IQ + c) = cj;
+    J.col(IV + c).template segment<NQ>(IQ).setZero();
+    J(IQ + c, IV + c) = Scalar(-1);
+  }
+  for (int c = ILAMBDA; c < NY; ++c) {
+    J.col(c).template segment<NQ>(IQ).setZero();
+    J.col(c).template segment<NC>(ILAMBDA).setZero();
+  }
   {
     Vector7<Scalar> col = y_u * Mb.col(U) + y_w * Mb.col(W) + dg_pnu; // dE/dpsi
     col[U] -= E[W];                                                   // + P^T E = (-E_w, E_u, 0, ...)
@@ -168,9 +181,9 @@ DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::Matri
   rot_cols(K);
   J.template block<7, 7>(IV, IV) = K;
   {
-    Matrix7x5<Scalar> At = -Ab.transpose();
+    auto At = J.template block<7, 5>(IV, ILAMBDA); // -R^T A_b^T
+    At = -Ab.transpose();
     rot_rows(At);
-    J.template block<7, 5>(IV, ILAMBDA) = At;
   }
   // F_lambda = Ab (a + rho + alpha nu) + sd Ab1 nu
   const Vector5<Scalar> anu = Ab1 * nu;
@@ -182,11 +195,23 @@ DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::Matri
     J.template block<5, 1>(ILAMBDA, IQ + SIGMA) =
         Ab1 * (arho + alpha * nu) + sd * body_constraint_matrix_dsigma(model, sc, 2) * nu;
   }
-  Matrix5x7<Scalar> L = (alpha + cj) * Ab + sd * Ab1;
-  times_drho(Ab, L);
-  L.col(SIGMA) += anu;
-  rot_cols(L);
-  J.template block<5, 7>(ILAMBDA, IV) = L;
+  {
+    auto L = J.template block<5, 7>(ILAMBDA, IV);
+    L = (alpha + cj) * Ab + sd * Ab1;
+    times_drho(Ab, L);
+    L.col(SIGMA) += anu;
+    rot_cols(L);
+  }
+}
+
+/// dF/dy + cj dF/dydot (19x19), as dae_jacobian_to() (which writes into a given matrix, e.g. the
+/// solver's, without a copy).
+template <typename Scalar, typename D1, typename D2>
+DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &y,
+                               const Eigen::MatrixBase<D2> &ydot, const Vector2<Scalar> &tau, Scalar cj,
+                               Scalar alpha = Scalar(0)) {
+  DaeMatrix<Scalar> J;
+  dae_jacobian_to(model, y, ydot, tau, cj, alpha, J);
   return J;
 }
 

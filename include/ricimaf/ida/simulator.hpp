@@ -427,7 +427,7 @@ public:
       solver_.reset(StructuredSolver::create(ctx_.get()));
     else
       solver_.reset(FixedDenseSolver::create(ctx_.get()));
-    // IDA zeroes the matrix before every Jacobian call; dae_jacobian() writes all 361 entries.
+    // IDA zeroes the matrix before every Jacobian call; dae_jacobian_to() writes all 361 entries.
     if (tuning_.analytic_jacobian) matrix_->ops->zero = [](SUNMatrix) { return 0; };
     if (!solver_) throw std::runtime_error("ricimaf::ida: SUNLinSol_Dense failed");
     mem_.reset(IDACreate(ctx_.get()));
@@ -683,7 +683,7 @@ private:
     const Eigen::Map<const DaeVector<double>> y(NV_DATA_S(yy)), ydot(NV_DATA_S(yp));
     // SUNDenseMatrix stores column-major, as Eigen does by default.
     Eigen::Map<DaeMatrix<double>> J(SUNDenseMatrix_Data(Jac));
-    J = dae_jacobian(self.model_, y, ydot, self.torque_.value(t), cj, self.opt_.alpha);
+    dae_jacobian_to(self.model_, y, ydot, self.torque_.value(t), cj, self.opt_.alpha, J);
     return J.allFinite() ? 0 : 1;
   }
 
