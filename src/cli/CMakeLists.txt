@@ -1,5 +1,31 @@
 # ricimaf-sim: the command line (INTERFACE.md). Files, options, terminals and exit codes live
 # only here; the libraries below it know none of them.
-add_executable(ricimaf-sim main.cpp run_report.hpp)
-target_link_libraries(ricimaf-sim PRIVATE ricimaf::io ricimaf::ida CLI11::CLI11 ricimaf_warnings)
+find_package(Threads REQUIRED)
+add_executable(ricimaf-sim main.cpp row_sink.hpp run_report.hpp)
+target_link_libraries(ricimaf-sim PRIVATE ricimaf::io ricimaf::ida CLI11::CLI11 Threads::Threads ricimaf_warnings)
+
+# Startup: loading and relocating the shared yaml-cpp, SUNDIALS and libstdc++ took ~1 ms of a
+# ~5 ms run (docs/performance.md). Debian ships the static archives of all three; when they are
+# there, the executable links them (the libraries' CMake targets stay shared for other users).
+option(RICIMAF_STATIC_SIM "Link ricimaf-sim against the static yaml-cpp, SUNDIALS and libstdc++" ON)
+if(RICIMAF_STATIC_SIM AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(_ricimaf_archives "")
+  foreach(_lib yaml-cpp sundials_ida sundials_sunlinsoldense sundials_sunmatrixdense sundials_nvecserial)
+    find_library(RICIMAF_STATIC_${_lib} NAMES lib${_lib}.a)
+    if(RICIMAF_STATIC_${_lib})
+      list(APPEND _ricimaf_archives "${RICIMAF_STATIC_${_lib}}")
+    else()
+      set(_ricimaf_archives "")
+      message(STATUS "ricimaf-sim: no static lib${_lib}.a, linking the shared libraries")
+      break()
+    endif()
+  endforeach()
+  if(_ricimaf_archives)
+    # The archives come first, so they define the symbols; --as-needed then drops the shared
+    # libraries the imported targets also name.
+    target_link_options(ricimaf-sim PRIVATE -Wl,--as-needed -static-libstdc++ -static-libgcc)
+    target_link_libraries(ricimaf-sim PRIVATE ${_ricimaf_archives})
+    message(STATUS "ricimaf-sim: static yaml-cpp, SUNDIALS and libstdc++")
+  endif()
+endif()
 install(TARGETS ricimaf-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -26,6 +26,7 @@
 #include "ricimaf/motion.hpp"
 #include "ricimaf/version.hpp"
 
+#include "row_sink.hpp"
 #include "run_report.hpp"
 
 namespace {
@@ -58,43 +59,7 @@ void check_options(const Common &c) {
   if (c.max_steps < 0) throw BadInput("--max-steps " + std::to_string(c.max_steps) + ": must be >= 1");
 }
 
-/// Where the rows go: standard output or the --output file, flushed after every row.
-class RowSink {
-public:
-  explicit RowSink(const std::string &path) {
-    if (!path.empty()) {
-      file_ = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
-      if (!*file_) throw BadInput("cannot open the output file '" + path + "' for writing");
-    }
-  }
-  /// Flushes what is buffered: every row written so far is out when the run ends, on success or on
-  /// a solver failure (the callers return through here).
-  ~RowSink() { os().flush(); }
-  void header() {
-    io::write_csv_header(os());
-    flush();
-  }
-  /// Writes a row; flushes when 20 ms have passed since the last flush, so a reader of a pipe
-  /// sees the rows as they come while a fast run does not pay a system call per row.
-  void row(const TrajectoryRow &r) {
-    io::write_csv_row(os(), r);
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_flush_ >= std::chrono::milliseconds(20))
-      flush();
-    else if (!os())
-      throw std::runtime_error("writing the trajectory failed (disk full or output closed?)");
-  }
-
-private:
-  std::ostream &os() { return file_ ? *file_ : std::cout; }
-  void flush() {
-    os().flush();
-    last_flush_ = std::chrono::steady_clock::now();
-    if (!os()) throw std::runtime_error("writing the trajectory failed (disk full or output closed?)");
-  }
-  std::unique_ptr<std::ofstream> file_;
-  std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
-};
+using cli::RowSink;
 
 /// Progress on standard error, only when it is a terminal and not --quiet; at most 10 updates/s.
 class Progress {
@@ -137,6 +102,7 @@ int stream_rows(const Common &c, const char *command, double duration, double ou
     const double t = times.time(k);
     const std::string failure = advance(t);
     if (!failure.empty()) {
+      sink.finish(); // the rows before the failure are out before the message
       progress.clear();
       std::cerr << "ricimaf-sim: error: " << failure << "; " << report.rows() << " rows written\n";
       if (!c.quiet) std::cerr << report.summary(command, steps()) << '\n';
@@ -148,6 +114,7 @@ int stream_rows(const Common &c, const char *command, double duration, double ou
     add_power(report, row);
     progress.update(t);
   }
+  sink.finish(); // every row written and flushed (a write error throws here)
   progress.clear();
   if (!c.quiet) std::cerr << report.summary(command, steps()) << '\n';
   return kOk;
@@ -181,7 +148,8 @@ int run_simulate_rk(const Common &c) {
   RkOptionsTpl<double> opt = rk_options(c);
   opt.dense_output = true; // free steps; rows from the 4th-order continuous extension
   ReducedSimulator sim(model, torque, scenario.q0, scenario.eta0, 0.0, opt);
-  RowSink sink(c.output_file);
+  const std::unique_ptr<RowSink> sink_owner = RowSink::open<BadInput>(c.output_file);
+  RowSink &sink = *sink_owner;
   return stream_rows(
       c, "simulate", scenario.duration, scenario.output_step, params.friction.ground_mu, sink,
       [&](double t) {
@@ -215,7 +183,8 @@ int run_simulate_ida(const Common &c, double alpha, bool interpolate, bool no_pr
   opt.stop_at_outputs = !interpolate;
   opt.project = !no_projection;
 
-  RowSink sink(c.output_file);
+  const std::unique_ptr<RowSink> sink_owner = RowSink::open<BadInput>(c.output_file);
+  RowSink &sink = *sink_owner;
   std::unique_ptr<ida::Simulator> sim;
   try {
     sim = std::make_unique<ida::Simulator>(model, torque, scenario.q0, scenario.eta0, 0.0, opt);
@@ -260,7 +229,8 @@ int run_inverse(const Common &c) {
   const io::Motion motion = io::load_motion_file(c.input_file);
   const Model model(params);
   const PiecewiseLinear rates = motion.wheel_rate_profile();
-  RowSink sink(c.output_file);
+  const std::unique_ptr<RowSink> sink_owner = RowSink::open<BadInput>(c.output_file);
+  RowSink &sink = *sink_owner;
   MotionIntegrator integrator(model, rates, motion.q0, 0.0, rk_options(c));
   return stream_rows(
       c, "inverse", motion.duration, motion.output_step, params.friction.ground_mu, sink,

@@ -1,0 +1,193 @@
+// ricimaf-sim: where the CSV rows go. The rows are formatted (std::to_chars, shortest round-trip:
+// about half of a fast run's instructions) by writer threads while the integration goes on, and
+// written in order, through a bounded queue of chunks (constant memory).
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <exception>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "ricimaf/io/csv.hpp"
+
+namespace ricimaf {
+namespace cli {
+
+/// Standard output or the --output file. row() hands rows to the writer threads in chunks of
+/// kChunkRows; a chunk also goes as soon as 20 ms have passed since the last one, and the writer
+/// flushes after each chunk that follows a 20 ms pause, so a reader of a pipe sees the rows as
+/// they come while a fast run pays neither a system call nor a wake-up per row. finish() (and the
+/// destructor, on every return path including a solver failure) writes and flushes everything
+/// handed over. A write error is reported by the next row() or finish() as std::runtime_error.
+class RowSink {
+public:
+  static constexpr std::size_t kChunkRows = 64;
+  static constexpr std::size_t kMaxChunksQueued = 4; ///< the producer waits beyond this
+
+  /// Throws `BadInputError` (constructed from the message) when the file cannot be opened.
+  template <typename BadInputError>
+  static std::unique_ptr<RowSink> open(const std::string &path) {
+    std::unique_ptr<std::ofstream> file;
+    if (!path.empty()) {
+      file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
+      if (!*file) throw BadInputError("cannot open the output file '" + path + "' for writing");
+    }
+    return std::unique_ptr<RowSink>(new RowSink(std::move(file)));
+  }
+
+  RowSink(const RowSink &) = delete;
+  RowSink &operator=(const RowSink &) = delete;
+  ~RowSink() {
+    try {
+      finish();
+    } catch (...) {
+      // the error was (or could not be) reported; nothing else to do in a destructor
+    }
+  }
+
+  /// The header line, written and flushed at once (before any row).
+  void header() {
+    io::write_csv_header(os());
+    os().flush();
+    if (!os()) throw std::runtime_error(kWriteFailed);
+  }
+
+  void row(const TrajectoryRow &r) {
+    current_.push_back(r);
+    const auto now = std::chrono::steady_clock::now();
+    if (current_.size() == kChunkRows || now - last_handoff_ >= std::chrono::milliseconds(20)) {
+      hand_over(false);
+      last_handoff_ = now;
+    }
+  }
+
+  /// Writes everything handed over, flushes, stops the writer thread; rethrows a write error.
+  void finish() {
+    if (workers_.empty()) {
+      rethrow();
+      return;
+    }
+    hand_over(true);
+    for (std::thread &w : workers_)
+      w.join();
+    workers_.clear();
+    os().flush();
+    if (!os()) failed_ = true;
+    rethrow();
+  }
+
+private:
+  static constexpr const char *kWriteFailed = "writing the trajectory failed (disk full or output closed?)";
+
+  explicit RowSink(std::unique_ptr<std::ofstream> file) : file_(std::move(file)) {
+    current_.reserve(kChunkRows);
+    // Two writers: one formats while the other writes, or both format while the integration
+    // goes on (measured on 2 cores, the whole rk process on bench10: 5.6-5.8 ms median with two,
+    // 5.9-6.2 with one, 8.8 formatting in the main thread). One where there is a single core.
+    const unsigned n = std::thread::hardware_concurrency() > 1 ? 2 : 1;
+    for (unsigned i = 0; i < n; ++i)
+      workers_.emplace_back([this] { write_loop(); });
+  }
+
+  std::ostream &os() { return file_ ? *file_ : std::cout; }
+
+  void rethrow() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (failed_) throw std::runtime_error(kWriteFailed);
+  }
+
+  /// Queues the current chunk (if any) and, with last, the end marker.
+  void hand_over(bool last) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (failed_) {
+      current_.clear();
+      if (!last) throw std::runtime_error(kWriteFailed);
+    }
+    if (!current_.empty()) {
+      space_.wait(lock, [this] { return queue_.size() < kMaxChunksQueued; });
+      queue_.push_back({queued_++, std::move(current_)});
+      current_ = take_spare();
+      current_.reserve(kChunkRows);
+    }
+    if (last) done_ = true;
+    lock.unlock();
+    if (last)
+      ready_.notify_all();
+    else
+      ready_.notify_one();
+  }
+
+  std::vector<TrajectoryRow> take_spare() {
+    if (spare_.empty()) return {};
+    std::vector<TrajectoryRow> v = std::move(spare_.back());
+    spare_.pop_back();
+    v.clear();
+    return v;
+  }
+
+  /// A writer: takes the oldest chunk, formats it, and writes it when every older chunk is out.
+  void write_loop() {
+    std::vector<char> text;
+    for (;;) {
+      std::size_t seq = 0;
+      std::vector<TrajectoryRow> chunk;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        ready_.wait(lock, [this] { return !queue_.empty() || done_; });
+        if (queue_.empty()) return; // done_ and nothing left
+        seq = queue_.front().first;
+        chunk = std::move(queue_.front().second);
+        queue_.pop_front();
+      }
+      space_.notify_one();
+      text.resize(chunk.size() * (io::kCsvRowChars + 1));
+      char *p = text.data();
+      for (const TrajectoryRow &r : chunk)
+        p = io::put_csv_row(p, r), *p++ = '\n';
+      std::unique_lock<std::mutex> lock(mutex_);
+      turn_.wait(lock, [this, seq] { return written_ == seq; });
+      lock.unlock(); // only this writer writes until written_ moves on
+      os().write(text.data(), std::streamsize(p - text.data()));
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_flush_ >= std::chrono::milliseconds(20)) {
+        os().flush();
+        last_flush_ = now;
+      }
+      const bool bad = !os();
+      lock.lock();
+      ++written_;
+      if (bad) failed_ = true;
+      if (spare_.size() < kMaxChunksQueued) spare_.push_back(std::move(chunk));
+      lock.unlock();
+      turn_.notify_all();
+    }
+  }
+
+  std::unique_ptr<std::ofstream> file_;
+  std::vector<TrajectoryRow> current_; ///< the chunk being filled (producer only)
+  std::chrono::steady_clock::time_point last_handoff_ = std::chrono::steady_clock::now();
+  std::mutex mutex_;
+  std::condition_variable ready_, space_, turn_;
+  std::deque<std::pair<std::size_t, std::vector<TrajectoryRow>>> queue_; ///< (sequence, chunk) to write
+  std::vector<std::vector<TrajectoryRow>> spare_; ///< written chunks, reused (no allocation per chunk)
+  std::size_t queued_ = 0;                        ///< chunks handed over (producer, under mutex_)
+  std::size_t written_ = 0;                       ///< chunks written, in order (under mutex_)
+  std::chrono::steady_clock::time_point last_flush_ =
+      std::chrono::steady_clock::now(); ///< writer whose turn it is
+  bool done_ = false, failed_ = false;
+  std::vector<std::thread> workers_;
+};
+
+} // namespace cli
+} // namespace ricimaf
