@@ -30,12 +30,12 @@ out=docs/performance.md
   echo
   echo "Every output row (0.01 s) computed with multipliers and loads, no I/O. Final position error against the rk path at rtol 1e-12."
   echo
-  for spec in "ida 1e-8 1e-10" "rk 1e-8 1e-10" "rk 1e-5 1e-7" "rk 1e-6 1e-8"; do
+  for spec in "ida 1e-8 1e-10" "ida 1e-8 1e-10 --interpolate" "rk 1e-8 1e-10" "rk 1e-5 1e-7" "rk 1e-6 1e-8"; do
     set -- $spec
-    echo "\`ricimaf-bench simulate --params $P --scenario $S --integrator $1 --rtol $2 --atol $3 --repeat 21\`:"
+    echo "\`ricimaf-bench simulate --params $P --scenario $S --integrator $1 --rtol $2 --atol $3 --repeat 21 ${4:-}\`:"
     echo
     echo '```'
-    "$bench" simulate --params $P --scenario $S --integrator "$1" --rtol "$2" --atol "$3" --repeat 21
+    "$bench" simulate --params $P --scenario $S --integrator "$1" --rtol "$2" --atol "$3" --repeat 21 ${4:-}
     echo '```'
     echo
   done
@@ -69,13 +69,43 @@ PY
     echo '```'
   fi
   echo
-  echo "## Reading these figures"
-  echo
-  echo "Runs of this script minutes apart on the same machine differed by up to 2x (the machine is"
-  echo "shared; \\`perf stat\\` and callgrind instruction counts are the stable measures, see docs/ida.md)."
-  echo "Ranges seen on 2026-12-13 over several runs: IDA bench10 at rtol 1e-8 3.6-5.5 ms; rk at rtol"
-  echo "1e-5 0.48-0.69 ms; the reduced ODE right-hand side 55-95 ns; inverse dynamics 97-133 ns; one"
-  echo "DAE residual 88-128 ns; one DAE Jacobian 327-670 ns; the whole ricimaf-sim process 11-15 ms (IDA)"
-  echo "and 5.5-9 ms (rk), of which ~1.4 ms is process start-up."
+  cat <<'TEXT'
+## Reading these figures
+
+Runs of this script minutes apart on the same machine differed by up to 2x (the machine is
+shared; callgrind instruction counts are the stable measure, `perf stat` has no hardware counters
+on this virtual machine). The ranges below were seen on 2026-12-13 over several runs.
+
+## Where the whole-process time goes (bench10)
+
+`ricimaf-sim --version` alone takes 1.3-1.4 ms here (a bare `/bin/true` 0.8 ms); it took 2.2 ms
+before ricimaf-sim linked the static yaml-cpp, SUNDIALS and libstdc++ archives Debian ships
+(`RICIMAF_STATIC_SIM`, on by default: the dynamic loader's symbol lookups were ~2 M instructions).
+The same run with one output row takes 2.6 ms: the rest of the start is yaml-cpp reading the two
+small YAML files (2.9 M instructions, 2.3 M of them for the 2.5 KB commented parameter file).
+
+Of the 28.5 M instructions of the rk run (callgrind), 15.1 M (53 %) are libstdc++'s
+`__floating_to_chars_shortest`: the 29 shortest-round-trip numbers per row that INTERFACE.md
+requires, ~520 instructions each, 29 029 of them. The rows are therefore formatted and written by
+two writer threads, in order, through a bounded queue of 64-row chunks, while the integration goes
+on (src/cli/row_sink.hpp): median 8.8 ms with the formatting in the main thread, 5.9-6.2 ms with
+one writer, 5.5-5.8 ms with two. Tried and dropped: building the plain `to_chars` text from the
+shortest scientific form (byte-identical on 14 M test values, but 87-97 ns a number against
+65-73 ns for the plain call). The 5 ms target for the rk process is met on the best runs (minimum
+4.4 ms) but not by the median (5.5-5.8 ms); the IDA process (10.5-11 ms) meets its 15 ms.
+
+## Where the DAE Jacobian's time goes
+
+`dae_jacobian_to` writes the 19x19 matrix in place (into IDA's own matrix: no copy, and IDA's
+zeroing before each call is switched off because every entry is written; tested with a NaN-filled
+matrix), column by column with its zero runs: ~2750 instructions a call (was ~3000-3680 returning
+a zeroed matrix by value), 327-381 ns against the 300 ns target (missed by ~10 %). What is left:
+the two-sided rotation R^T K R of the 7x7 velocity block and the 5x7 and 7x5 blocks (~340
+instructions), the 7x7 block updates of the gyroscopic terms, and the two `sincos` (~200). A
+dense M_b x instead of the sparse `body_mass_times` was tried: 3270 instructions, slower (odd
+7-element columns vectorise badly). On bench10 the Jacobian is evaluated ~180 times interpolating
+and ~1100 times stopping at the outputs, 0.06-0.4 ms of the run; the linear solver's factorisation
+(12x12 after eliminating the q rows, docs/ida.md) costs more.
+TEXT
 } > "$out"
 echo "wrote $out" >&2
