@@ -8,7 +8,8 @@ target_link_libraries(ricimaf-sim PRIVATE ricimaf::io ricimaf::ida CLI11::CLI11 
 # ~5 ms run (docs/performance.md). Debian ships the static archives of all three; when they are
 # there, the executable links them (the libraries' CMake targets stay shared for other users).
 option(RICIMAF_STATIC_SIM "Link ricimaf-sim against the static yaml-cpp, SUNDIALS and libstdc++" ON)
-if(RICIMAF_STATIC_SIM AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+# Not with sanitizers: their runtimes replace operator new/delete and expect the shared libstdc++.
+if(RICIMAF_STATIC_SIM AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set(_ricimaf_archives "")
   foreach(_lib yaml-cpp sundials_ida sundials_sunlinsoldense sundials_sunmatrixdense sundials_nvecserial)
     find_library(RICIMAF_STATIC_${_lib} NAMES lib${_lib}.a)
