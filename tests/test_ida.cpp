@@ -81,7 +81,7 @@ Balance power_balance(const Model &model, const Scenario &s, const Run &run) {
 
 TEST_CASE("simulate reference cases reproduced at rtol 1e-10, atol 1e-12", "[ida][reference]") {
   // The README's rule is what a correct BDF integration reaches at these tolerances; measured
-  // here (docs/ida.md): worst 8e-4 (straight_then_turn) and 0.03 (reverse_flip) of the allowance.
+  // here (docs/ida.md): worst 2.5e-4 (straight_then_turn) and 0.006 (reverse_flip) of the allowance.
   for (const Scenario &s : {straight_then_turn(), reverse_flip()}) {
     const Comparison c = compare_case(s, tolerances(1e-10, 1e-12));
     WARN(s.name << " at rtol 1e-10: " << c.summary());
@@ -91,9 +91,9 @@ TEST_CASE("simulate reference cases reproduced at rtol 1e-10, atol 1e-12", "[ida
 
 TEST_CASE("the error against the reference falls with the tolerance", "[ida][reference]") {
   // BDF's global error is roughly proportional to the tolerance; a factor 100 in rtol and atol
-  // must buy at least a factor 10 in the worst ratio to the README's allowance (measured: 7.5,
-  // 0.05, 8e-4 on straight_then_turn and 285, 6.4, 0.027 on reverse_flip with stop_at_outputs;
-  // docs/ida.md has both output modes).
+  // must buy at least a factor 10 in the worst ratio to the README's allowance (measured with
+  // the defaults, projection and rows at step ends: 3.4, 0.038, 2.5e-4 on straight_then_turn and
+  // 15.5, 0.19, 0.006 on reverse_flip; docs/ida.md has the other modes).
   for (const Scenario &s : {straight_then_turn(), reverse_flip()}) {
     double previous = std::numeric_limits<double>::infinity();
     for (double rtol : {1e-6, 1e-8, 1e-10}) {
