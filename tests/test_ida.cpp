@@ -267,37 +267,40 @@ TEST_CASE("bad options and inputs are rejected", "[ida][errors]") {
   CHECK(sim.error().find("advance_to") != std::string::npos);
 }
 
-TEST_CASE("the structured linear solver solves the iteration matrix", "[ida][solver]") {
-  // StructuredSolver eliminates the q rows (cj I, -I, 0) and factors the 12x12 rest; against
-  // Eigen's 19x19 LU on dae_jacobian() at random states and step sizes (cj = 1/h-like, 10 to
-  // 1e8). Both are backward stable: the residual |J x - b| is bounded by a few eps |J| |x|,
-  // and x agrees to cond(J) eps; the bound 1e-8 relative allows cond(J) up to ~1e7.
-  RandomStates<double> rs;
-  for (const NamedParams<double> &set : parameter_sets<double>()) {
-    const Model model(set.params);
-    for (int k = 0; k < 50; ++k) {
-      const Vector7<double> q = rs.q();
-      DaeVector<double> y, ydot;
-      y << q, coordinate_rates(model, q, rs.eta()), Vector5<double>::Random();
-      ydot << rs.qdot(), rs.qdot(20.0), Vector5<double>::Zero();
-      const double cj = std::pow(10.0, rs.uniform(1.0, 8.0));
-      const DaeMatrix<double> J = dae_jacobian(model, y, ydot, Vector2<double>(0.02, -0.01), cj);
-      ida::detail::StructuredSolver solver;
-      REQUIRE(solver.factor(J.data()) == SUNLS_SUCCESS);
-      DaeVector<double> b = DaeVector<double>::Random(), x;
-      solver.solve(b.data(), x.data());
-      const DaeVector<double> expected = J.fullPivLu().solve(b);
-      INFO(set.name << ", cj " << cj);
-      CHECK((J * x - b).norm() <= 1e-12 * J.norm() * x.norm());
-      CHECK((x - expected).norm() <= 1e-8 * expected.norm());
-      solver.solve(b.data(), b.data()); // in place (IDA may pass x == b)
-      CHECK((b - x).norm() == 0.0);
+TEST_CASE("the fixed-size linear solvers solve the iteration matrix", "[ida][solver]") {
+  // StructuredSolver eliminates the q rows (cj I, -I, 0) and factors the 12x12 rest;
+  // FixedDenseSolver factors all 19x19 (the difference-quotient Jacobian's path). Against Eigen's
+  // full-pivoting LU on dae_jacobian() at random states and step sizes (cj = 1/h-like, 10 to
+  // 1e8). Both are backward stable: the residual |J x - b| is bounded by a few eps |J| |x|, and
+  // x agrees to cond(J) eps; the bound 1e-8 relative allows cond(J) up to ~1e7.
+  auto check_solver = [](auto solver, const char *name) {
+    RandomStates<double> rs;
+    for (const NamedParams<double> &set : parameter_sets<double>()) {
+      const Model model(set.params);
+      for (int k = 0; k < 50; ++k) {
+        const Vector7<double> q = rs.q();
+        DaeVector<double> y, ydot;
+        y << q, coordinate_rates(model, q, rs.eta()), Vector5<double>::Random();
+        ydot << rs.qdot(), rs.qdot(20.0), Vector5<double>::Zero();
+        const double cj = std::pow(10.0, rs.uniform(1.0, 8.0));
+        const DaeMatrix<double> J = dae_jacobian(model, y, ydot, Vector2<double>(0.02, -0.01), cj);
+        REQUIRE(solver.factor(J.data()) == SUNLS_SUCCESS);
+        DaeVector<double> b = DaeVector<double>::Random(), x;
+        solver.solve(b.data(), x.data());
+        const DaeVector<double> expected = J.fullPivLu().solve(b);
+        INFO(name << ", " << set.name << ", cj " << cj);
+        CHECK((J * x - b).norm() <= 1e-12 * J.norm() * x.norm());
+        CHECK((x - expected).norm() <= 1e-8 * expected.norm());
+        solver.solve(b.data(), b.data()); // in place (IDA may pass x == b)
+        CHECK((b - x).norm() == 0.0);
+      }
     }
-  }
-  // A zero pivot is IDA's recoverable failure, not a division by zero.
-  ida::detail::StructuredSolver solver;
-  const DaeMatrix<double> zero = DaeMatrix<double>::Zero();
-  CHECK(solver.factor(zero.data()) == SUNLS_LUFACT_FAIL);
+    // A zero pivot is IDA's recoverable failure, not a division by zero.
+    const DaeMatrix<double> zero = DaeMatrix<double>::Zero();
+    CHECK(solver.factor(zero.data()) == SUNLS_LUFACT_FAIL);
+  };
+  check_solver(ida::detail::StructuredSolver{}, "StructuredSolver");
+  check_solver(ida::detail::FixedDenseSolver{}, "FixedDenseSolver");
 }
 
 TEST_CASE("the fixed-size linear solver and vector operations match SUNDIALS' own", "[ida][solver]") {

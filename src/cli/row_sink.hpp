@@ -151,10 +151,18 @@ private:
         queue_.pop_front();
       }
       space_.notify_one();
-      text.resize(chunk.size() * (io::kCsvRowChars + 1));
-      char *p = text.data();
-      for (const TrajectoryRow &r : chunk)
-        p = io::put_csv_row(p, r), *p++ = '\n';
+      char *p = nullptr;
+      try {
+        text.resize(chunk.size() * (io::kCsvRowChars + 1));
+        p = text.data();
+        for (const TrajectoryRow &r : chunk)
+          p = io::put_csv_row(p, r), *p++ = '\n';
+      } catch (...) { // out of memory: reported as a write failure, the chunk is lost
+        text.clear();
+        p = text.data();
+        std::lock_guard<std::mutex> lock(mutex_);
+        failed_ = true;
+      }
       std::unique_lock<std::mutex> lock(mutex_);
       turn_.wait(lock, [this, seq] { return written_ == seq; });
       lock.unlock(); // only this writer writes until written_ moves on

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -146,88 +147,100 @@ struct FastVectorOps {
   }
 };
 
+/// A SUNDIALS direct linear solver whose content is a `Solver` with
+/// `int factor(const double *column_major_19x19)` (0 or SUNLS_LUFACT_FAIL) and
+/// `void solve(const double *b, double *x) const` (x and b may alias).
+template <typename Solver>
+SUNLinearSolver make_direct_solver(SUNContext ctx) {
+  SUNLinearSolver ls = SUNLinSolNewEmpty(ctx);
+  if (!ls) return nullptr;
+  ls->content = new Solver();
+  ls->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+  ls->ops->setup = [](SUNLinearSolver self, SUNMatrix A) -> int {
+    return static_cast<Solver *>(self->content)->factor(SUNDenseMatrix_Data(A));
+  };
+  ls->ops->solve = [](SUNLinearSolver self, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) -> int {
+    static_cast<const Solver *>(self->content)->solve(NV_DATA_S(b), NV_DATA_S(x));
+    return SUNLS_SUCCESS;
+  };
+  ls->ops->free = [](SUNLinearSolver self) -> int {
+    if (!self) return SUNLS_SUCCESS;
+    delete static_cast<Solver *>(self->content);
+    self->content = nullptr;
+    SUNLinSolFreeEmpty(self);
+    return SUNLS_SUCCESS;
+  };
+  return ls;
+}
+
+/// LU with row pivoting of the N x N matrix in `lu`, stored column-major (lu[j][i] = entry (i, j)),
+/// in place: L below the diagonal (unit), U on and above; right-looking, so each update is an
+/// axpy on a contiguous column. \return 0, or SUNLS_LUFACT_FAIL on a zero pivot (a singular
+/// iteration matrix: IDA then cuts the step).
+template <int N>
+int lu_factor(double (&lu)[N][N], int (&perm)[N]) {
+  for (int k = 0; k < N; ++k) {
+    int p = k;
+    double best = std::fabs(lu[k][k]);
+    for (int i = k + 1; i < N; ++i)
+      if (std::fabs(lu[k][i]) > best) {
+        best = std::fabs(lu[k][i]);
+        p = i;
+      }
+    perm[k] = p;
+    if (best == 0.0) return SUNLS_LUFACT_FAIL;
+    if (p != k)
+      for (int j = 0; j < N; ++j)
+        std::swap(lu[j][k], lu[j][p]);
+    const double inv = 1.0 / lu[k][k];
+    for (int i = k + 1; i < N; ++i)
+      lu[k][i] *= inv;
+    for (int j = k + 1; j < N; ++j) {
+      const double f = lu[j][k];
+      for (int i = k + 1; i < N; ++i)
+        lu[j][i] -= f * lu[k][i];
+    }
+  }
+  return SUNLS_SUCCESS;
+}
+
+/// y <- A^{-1} y with the factors of lu_factor().
+template <int N>
+void lu_solve(const double (&lu)[N][N], const int (&perm)[N], double *y) {
+  for (int k = 0; k < N; ++k) // the factorisation's row interchanges, in order
+    std::swap(y[k], y[perm[k]]);
+  for (int k = 0; k < N; ++k) // L (unit), column by column
+    for (int i = k + 1; i < N; ++i)
+      y[i] -= lu[k][i] * y[k];
+  for (int k = N - 1; k >= 0; --k) { // U, column by column
+    y[k] /= lu[k][k];
+    for (int i = 0; i < k; ++i)
+      y[i] -= lu[k][i] * y[k];
+  }
+}
+
 /// A SUNDIALS direct linear solver on the dense 19x19 iteration matrix: LU with partial (row)
-/// pivoting, as SUNLinSol_Dense does, written for the fixed size so the compiler unrolls and
-/// vectorises it. SUNLinSol_Dense's back-substitution alone was a quarter of an IDA run here
-/// (docs/ida.md).
+/// pivoting, as SUNLinSol_Dense does (same pivots, another order of the sums), written for the
+/// fixed size so the compiler unrolls and vectorises it. SUNLinSol_Dense's back-substitution alone was a
+/// quarter of an IDA run here (docs/ida.md).
 struct FixedDenseSolver {
-  double lu[NY][NY]; // row-major copy: lu[i][j], L below the diagonal (unit), U on and above
+  double lu[NY][NY]; // column-major, as SUNDIALS stores the matrix: lu[j][i] = entry (i, j)
   int perm[NY];
 
-  static SUNLinearSolver create(SUNContext ctx) {
-    SUNLinearSolver ls = SUNLinSolNewEmpty(ctx);
-    if (!ls) return nullptr;
-    ls->content = new FixedDenseSolver();
-    ls->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
-    ls->ops->setup = [](SUNLinearSolver self, SUNMatrix A) -> int {
-      return static_cast<FixedDenseSolver *>(self->content)->factor(SUNDenseMatrix_Data(A));
-    };
-    ls->ops->solve = [](SUNLinearSolver self, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) -> int {
-      static_cast<const FixedDenseSolver *>(self->content)
-          ->solve(N_VGetArrayPointer(b), N_VGetArrayPointer(x));
-      return SUNLS_SUCCESS;
-    };
-    ls->ops->free = [](SUNLinearSolver self) -> int {
-      if (!self) return SUNLS_SUCCESS;
-      delete static_cast<FixedDenseSolver *>(self->content);
-      self->content = nullptr;
-      SUNLinSolFreeEmpty(self);
-      return SUNLS_SUCCESS;
-    };
-    return ls;
-  }
+  static SUNLinearSolver create(SUNContext ctx) { return make_direct_solver<FixedDenseSolver>(ctx); }
 
-  /// Factors the column-major matrix `a` (SUNDenseMatrix_Data). A zero pivot (a singular
-  /// iteration matrix) is a recoverable failure: IDA then cuts the step.
+  /// Factors the column-major matrix `a` (SUNDenseMatrix_Data).
   int factor(const double *a) {
-    for (int j = 0; j < NY; ++j)
-      for (int i = 0; i < NY; ++i)
-        lu[i][j] = a[j * NY + i];
-    for (int k = 0; k < NY; ++k) {
-      int p = k;
-      double best = std::fabs(lu[k][k]);
-      for (int i = k + 1; i < NY; ++i)
-        if (std::fabs(lu[i][k]) > best) {
-          best = std::fabs(lu[i][k]);
-          p = i;
-        }
-      perm[k] = p;
-      if (best == 0.0) return SUNLS_LUFACT_FAIL;
-      if (p != k)
-        for (int j = 0; j < NY; ++j)
-          std::swap(lu[k][j], lu[p][j]);
-      const double inv = 1.0 / lu[k][k];
-      for (int i = k + 1; i < NY; ++i) {
-        const double f = lu[i][k] * inv;
-        lu[i][k] = f;
-        for (int j = k + 1; j < NY; ++j)
-          lu[i][j] -= f * lu[k][j];
-      }
-    }
-    return SUNLS_SUCCESS;
+    std::memcpy(lu, a, sizeof lu);
+    return lu_factor(lu, perm);
   }
 
   /// x = A^{-1} b (x and b may alias).
   void solve(const double *b, double *x) const {
     double y[NY];
-    for (int i = 0; i < NY; ++i)
-      y[i] = b[i];
-    for (int k = 0; k < NY; ++k)
-      std::swap(y[k], y[perm[k]]);
-    for (int i = 1; i < NY; ++i) {
-      double sum = y[i];
-      for (int j = 0; j < i; ++j)
-        sum -= lu[i][j] * y[j];
-      y[i] = sum;
-    }
-    for (int i = NY - 1; i >= 0; --i) {
-      double sum = y[i];
-      for (int j = i + 1; j < NY; ++j)
-        sum -= lu[i][j] * y[j];
-      y[i] = sum / lu[i][i];
-    }
-    for (int i = 0; i < NY; ++i)
-      x[i] = y[i];
+    std::memcpy(y, b, sizeof y);
+    lu_solve(lu, perm, y);
+    std::memcpy(x, y, sizeof y);
   }
 };
 
@@ -249,27 +262,7 @@ struct StructuredSolver {
   double inv_cj = 0.0;
   int perm[NR];
 
-  static SUNLinearSolver create(SUNContext ctx) {
-    SUNLinearSolver ls = SUNLinSolNewEmpty(ctx);
-    if (!ls) return nullptr;
-    ls->content = new StructuredSolver();
-    ls->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
-    ls->ops->setup = [](SUNLinearSolver self, SUNMatrix A) -> int {
-      return static_cast<StructuredSolver *>(self->content)->factor(SUNDenseMatrix_Data(A));
-    };
-    ls->ops->solve = [](SUNLinearSolver self, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) -> int {
-      static_cast<const StructuredSolver *>(self->content)->solve(NV_DATA_S(b), NV_DATA_S(x));
-      return SUNLS_SUCCESS;
-    };
-    ls->ops->free = [](SUNLinearSolver self) -> int {
-      if (!self) return SUNLS_SUCCESS;
-      delete static_cast<StructuredSolver *>(self->content);
-      self->content = nullptr;
-      SUNLinSolFreeEmpty(self);
-      return SUNLS_SUCCESS;
-    };
-    return ls;
-  }
+  static SUNLinearSolver create(SUNContext ctx) { return make_direct_solver<StructuredSolver>(ctx); }
 
   /// Factors the column-major 19x19 matrix `a` (SUNDenseMatrix_Data). A zero pivot (a singular
   /// iteration matrix) is a recoverable failure: IDA then cuts the step.
@@ -294,30 +287,7 @@ struct StructuredSolver {
       for (int i = 0; i < NR; ++i)
         lu[j][i] += jq[j][i] * inv_cj;
     }
-    // LU with row pivoting, column-major (right-looking: each update is an axpy on a column)
-    for (int k = 0; k < NR; ++k) {
-      int p = k;
-      double best = std::fabs(lu[k][k]);
-      for (int i = k + 1; i < NR; ++i)
-        if (std::fabs(lu[k][i]) > best) {
-          best = std::fabs(lu[k][i]);
-          p = i;
-        }
-      perm[k] = p;
-      if (best == 0.0) return SUNLS_LUFACT_FAIL;
-      if (p != k)
-        for (int j = 0; j < NR; ++j)
-          std::swap(lu[j][k], lu[j][p]);
-      const double inv = 1.0 / lu[k][k];
-      for (int i = k + 1; i < NR; ++i)
-        lu[k][i] *= inv;
-      for (int j = k + 1; j < NR; ++j) {
-        const double f = lu[j][k];
-        for (int i = k + 1; i < NR; ++i)
-          lu[j][i] -= f * lu[k][i];
-      }
-    }
-    return SUNLS_SUCCESS;
+    return lu_factor(lu, perm);
   }
 
   /// x = J^{-1} b (x and b may alias).
@@ -332,16 +302,7 @@ struct StructuredSolver {
       for (int i = 0; i < NR; ++i)
         y[i] -= jq[j][i] * bq[j];
     }
-    for (int k = 0; k < NR; ++k) // the factorisation's row interchanges, in order
-      std::swap(y[k], y[perm[k]]);
-    for (int k = 0; k < NR; ++k) // L (unit), column by column
-      for (int i = k + 1; i < NR; ++i)
-        y[i] -= lu[k][i] * y[k];
-    for (int k = NR - 1; k >= 0; --k) { // U, column by column
-      y[k] /= lu[k][k];
-      for (int i = 0; i < k; ++i)
-        y[i] -= lu[k][i] * y[k];
-    }
+    lu_solve(lu, perm, y);
     for (int i = 0; i < NR; ++i)
       x[NQ + i] = y[i];
     for (int j = 0; j < NQ; ++j) // Delta q = (b_q + Delta v) / cj
