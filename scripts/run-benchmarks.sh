@@ -94,6 +94,15 @@ shortest scientific form (byte-identical on 14 M test values, but 87-97 ns a num
 65-73 ns for the plain call). The 5 ms target for the rk process is met on the best runs (minimum
 4.4 ms) but not by the median (5.5-5.8 ms); the IDA process (10.5-11 ms) meets its 15 ms.
 
+The phases of one rk run (timestamps from the start of `main`'s translation unit, five runs):
+the command line parsed at 0.15-0.2 ms; the two YAML files read and the model set up by
+0.6-0.95 ms; the output file opened by +0.12 ms when it is new, +0.55 ms when an existing 0.5 MB
+CSV has to be truncated (the benchmark overwrites the same file each time, so it pays this); the
+1001 rows computed and handed over in 2.1-2.9 ms, bound by the formatting (the main thread waits
+for queue space: ~0.8 ms of integration and rows against ~2.8 ms of `to_chars` on two cores);
+the writers done 0.2-0.3 ms later. Before all that, `exec` and the static initialisation take
+the ~1 ms that separate `--version` from `/bin/true`.
+
 ## Where the DAE Jacobian's time goes
 
 `dae_jacobian_to` writes the 19x19 matrix in place (into IDA's own matrix: no copy, and IDA's
