@@ -25,27 +25,38 @@ using DaeVector = Eigen::Matrix<S, NY, 1>;
 template <typename S>
 using DaeMatrix = Eigen::Matrix<S, NY, NY>;
 
+namespace detail {
+/// E = M_b (a + rho) + g(sigma, nu) + D nu - A_b^T lambda - B tau (7) [N, N m]: the equations of
+/// motion in the body quasi-velocity (MODEL.md section 7; F_v = R^T E), from arho = a + rho(nu)
+/// and the body momentum p = M_b nu. Shared by dae_residual() and dae_jacobian_to().
+template <typename Scalar>
+Vector7<Scalar> body_force_balance(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                   const Vector7<Scalar> &nu, const Vector7<Scalar> &arho,
+                                   const Vector7<Scalar> &p, const Vector5<Scalar> &lambda,
+                                   const Vector2<Scalar> &tau) {
+  Vector7<Scalar> E = body_mass_times(model, sc, arho) + body_bias_from_momentum(model, sc, nu, p) +
+                      damping_forces(model, nu) - body_constraint_transpose_times(model, sc, lambda);
+  E[THETA_R] -= tau[0];
+  E[THETA_L] -= tau[1];
+  return E;
+}
+} // namespace detail
+
 /// F(t, y, ydot) (19) of MODEL.md section 8 for the torques tau = tau(t) [N m] and Baumgarte
 /// damping alpha >= 0 [1/s]. Rows: [m/s, rad/s] for F_q, [N, N m] for F_v, [m/s^2] for F_lambda.
 template <typename Scalar, typename D1, typename D2>
 DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &y,
                                const Eigen::MatrixBase<D2> &ydot, const Vector2<Scalar> &tau,
                                Scalar alpha = Scalar(0)) {
-  using std::cos;
-  using std::sin;
-  const Scalar psi = y[IQ + PSI], sigma = y[IQ + SIGMA];
+  const SinCos<Scalar> heading{Scalar(y[IQ + PSI])}, sc{Scalar(y[IQ + SIGMA])};
   const Vector7<Scalar> v = y.template segment<7>(IV);
   const Vector5<Scalar> lambda = y.template segment<5>(ILAMBDA);
-  const SinCos<Scalar> heading(psi), sc(sigma);
   const Vector7<Scalar> nu = to_body(heading, v);
   Vector7<Scalar> a = to_body(heading, ydot.template segment<7>(IV));
   a[U] += nu[OMEGA] * nu[W]; // a + rho(nu)
   a[W] -= nu[OMEGA] * nu[U];
-  Vector7<Scalar> E = body_mass_times(model, sc, a) +
-                      body_bias_from_momentum(model, sc, nu, body_mass_times(model, sc, nu)) +
-                      damping_forces(model, nu) - body_constraint_transpose_times(model, sc, lambda);
-  E[THETA_R] -= tau[0];
-  E[THETA_L] -= tau[1];
+  const Vector7<Scalar> E =
+      detail::body_force_balance(model, sc, nu, a, body_mass_times(model, sc, nu), lambda, tau);
   DaeVector<Scalar> F;
   F.template segment<7>(IQ) = ydot.template segment<7>(IQ) - v;
   F.template segment<7>(IV) = to_world(heading, E);
@@ -68,10 +79,7 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
                      Eigen::MatrixBase<DJ> &J) {
   static_assert(int(DJ::RowsAtCompileTime) == int(NY) && int(DJ::ColsAtCompileTime) == int(NY),
                 "J must be 19x19");
-  using std::cos;
-  using std::sin;
-  const Scalar psi = y[IQ + PSI], sigma = y[IQ + SIGMA];
-  const SinCos<Scalar> heading(psi), sc(sigma);
+  const SinCos<Scalar> heading{Scalar(y[IQ + PSI])}, sc{Scalar(y[IQ + SIGMA])};
   const Scalar ch = heading.c, sh = heading.s;
   const Vector7<Scalar> v = y.template segment<7>(IV);
   const Vector5<Scalar> lambda = y.template segment<5>(ILAMBDA);
@@ -139,11 +147,7 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
   dg_dsigma[SIGMA] += -Scalar(0.5) * nu.dot(p2);
 
   const Vector7<Scalar> arho = a + rho;
-  const Vector7<Scalar> AtL = body_constraint_transpose_times(model, sc, lambda);
-  Vector7<Scalar> E = body_mass_times(model, sc, arho) + body_bias_from_momentum(model, sc, nu, pm) +
-                      damping_forces(model, nu) - AtL;
-  E[THETA_R] -= tau[0];
-  E[THETA_L] -= tau[1];
+  const Vector7<Scalar> E = detail::body_force_balance(model, sc, nu, arho, pm, lambda, tau);
   // P a + Drho P nu = (a_w - om u, -a_u - om w, 0, ...)
   const Scalar y_u = a[W] - om * u, y_w = -a[U] - om * w;
 
