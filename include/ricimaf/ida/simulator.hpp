@@ -64,7 +64,7 @@ struct Options {
   /// at every interpolated output. The index-1 DAE of MODEL.md section 8 only enforces
   /// d/dt (A v) = 0, so without it A v drifts with the local errors (up to 7e-7 m/s at the
   /// default tolerances on the reference cases, growing without bound over long runs); with it
-  /// |A v| is at roundoff on every row, and the reference cases come out up to 7x more accurate
+  /// |A v| is at roundoff on every row, and the reference cases come out 2-38x more accurate
   /// (docs/ida.md). false: the plain DAE of section 8 (then alpha is the only drift control).
   bool project = true;
 };
@@ -104,6 +104,11 @@ struct FastVectorOps {
   static V map(N_Vector v) { return V(NV_DATA_S(v)); }
   static CV cmap(N_Vector v) { return CV(NV_DATA_S(v)); }
 
+  /// sum of (x_i w_i)^2 over the components with id_i > 0
+  static sunrealtype masked_square_sum(N_Vector x, N_Vector w, N_Vector id) {
+    return (cmap(id).array() > 0.0).select(cmap(x).cwiseProduct(cmap(w)).array().square(), 0.0).sum();
+  }
+
   static void install(N_Vector v) {
     N_Vector_Ops o = v->ops;
     o->nvlinearsum = [](sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
@@ -123,13 +128,9 @@ struct FastVectorOps {
       return std::sqrt(cmap(x).cwiseProduct(cmap(w)).squaredNorm() / NY);
     };
     // mask: the components with id > 0 (the differential unknowns)
-    o->nvwsqrsummasklocal = [](N_Vector x, N_Vector w, N_Vector id) -> sunrealtype {
-      return (cmap(id).array() > 0.0).select(cmap(x).cwiseProduct(cmap(w)).array().square(), 0.0).sum();
-    };
+    o->nvwsqrsummasklocal = &masked_square_sum;
     o->nvwrmsnormmask = [](N_Vector x, N_Vector w, N_Vector id) -> sunrealtype {
-      const double s =
-          (cmap(id).array() > 0.0).select(cmap(x).cwiseProduct(cmap(w)).array().square(), 0.0).sum();
-      return std::sqrt(s / NY);
+      return std::sqrt(masked_square_sum(x, w, id) / NY);
     };
     o->nvlinearcombination = [](int n, sunrealtype *c, N_Vector *X, N_Vector z) -> int {
       DaeVector<double> acc = c[0] * cmap(X[0]);
@@ -390,7 +391,7 @@ public:
       solver_.reset(FixedDenseSolver::create(ctx_.get()));
     // IDA zeroes the matrix before every Jacobian call; dae_jacobian_to() writes all 361 entries.
     if (tuning_.analytic_jacobian) matrix_->ops->zero = [](SUNMatrix) { return 0; };
-    if (!solver_) throw std::runtime_error("ricimaf::ida: SUNLinSol_Dense failed");
+    if (!solver_) throw std::runtime_error("ricimaf::ida: creating the linear solver failed");
     mem_.reset(IDACreate(ctx_.get()));
     if (!mem_) throw std::runtime_error("ricimaf::ida: IDACreate failed");
 
@@ -469,17 +470,20 @@ private:
           "IDASetStopTime");
     if (opt_.max_steps > 0) {
       const long left = opt_.max_steps - stats().steps;
-      if (left <= 0) {
-        return fail("ricimaf::ida: Options::max_steps = " + std::to_string(opt_.max_steps) +
-                    " steps used up at t = " + time_text(t_int_) +
-                    " s before reaching t = " + time_text(target) + " s");
-      }
+      if (left <= 0) return steps_used_up(target);
       check(IDASetMaxNumSteps(mem, left), "IDASetMaxNumSteps");
     } else {
       // No cap on the run: a per-call limit so large that a long output interval never fails.
       check(IDASetMaxNumSteps(mem, std::numeric_limits<long>::max() / 2), "IDASetMaxNumSteps");
     }
     return true;
+  }
+
+  /// The step cap of Options::max_steps reached before target [s].
+  bool steps_used_up(double target) {
+    return fail("ricimaf::ida: Options::max_steps = " + std::to_string(opt_.max_steps) +
+                " steps used up at t = " + time_text(t_int_) + " s before reaching t = " + time_text(target) +
+                " s");
   }
 
   /// Failure of IDASolve (flag < 0) while integrating to target: keeps the point IDA reached.
@@ -502,8 +506,8 @@ private:
   bool integrate(double target, double tstop, bool stop) {
     void *mem = mem_.get();
     double tret = t_int_;
+    if (!prepare(tstop, target)) return false;
     if (!opt_.project) {
-      if (!prepare(tstop, target)) return false;
       last_message_.clear();
       const int flag = IDASolve(mem, target, &tret, y_nv_.get(), yp_nv_.get(), IDA_NORMAL);
       if (flag < 0) return solve_failed(flag, tret, target);
@@ -515,14 +519,9 @@ private:
     }
     // One step at a time, each followed by the velocity projection; an output inside the last
     // step is interpolated from the projected history (and projected itself).
-    if (!prepare(tstop, target)) return false;
     for (;;) {
       if (!stop && t_int_ >= target) return interpolate(target);
-      if (opt_.max_steps > 0 && stats().steps >= opt_.max_steps) {
-        return fail("ricimaf::ida: Options::max_steps = " + std::to_string(opt_.max_steps) +
-                    " steps used up at t = " + time_text(t_int_) +
-                    " s before reaching t = " + time_text(target) + " s");
-      }
+      if (opt_.max_steps > 0 && stats().steps >= opt_.max_steps) return steps_used_up(target);
       last_message_.clear();
       const int flag = IDASolve(mem, target, &tret, y_nv_.get(), yp_nv_.get(), IDA_ONE_STEP);
       if (flag < 0) return solve_failed(flag, tret, target);
