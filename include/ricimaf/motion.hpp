@@ -23,24 +23,27 @@ namespace ricimaf {
 
 namespace detail {
 /// Advances the integrator state (t_int, x_int) so that it covers t_target, through the breakpoints
-/// of `profile` (landing on each and resetting `rk` there), and sets x_out to the state at
+/// of `profile` (landing on each and resetting `rk` there), and sets (t_out, x_out) to the state at
 /// t_target: x_int itself when the steps end there, else the dense output of the covering step.
+/// On failure (t_out, x_out) is the last accepted step.
 template <typename Scalar, typename Rk, typename F, typename State>
 RkStatus advance_through_breakpoints(Rk &rk, F &&f, const PiecewiseLinearTpl<Scalar> &profile, Scalar &t_int,
-                                     State &x_int, Scalar t_target, State &x_out) {
+                                     State &x_int, Scalar t_target, Scalar &t_out, State &x_out) {
   const bool dense = rk.options().dense_output;
   const Scalar inf = std::numeric_limits<Scalar>::infinity();
   while (t_int < t_target) {
     const Scalar tb = profile.next_breakpoint_after(t_int, inf);
-    if (tb <= t_target) { // land on the breakpoint and restart there
-      const RkStatus s = rk.integrate(f, t_int, x_int, tb, tb);
-      if (s != RkStatus::Ok) return s;
-      rk.reset();
-      continue;
+    const bool land = tb <= t_target; // land on the breakpoint and restart there
+    const RkStatus s = land ? rk.integrate(f, t_int, x_int, tb, tb)
+                            : rk.integrate(f, t_int, x_int, t_target, dense ? tb : t_target);
+    if (s != RkStatus::Ok) {
+      t_out = t_int;
+      x_out = x_int;
+      return s;
     }
-    const RkStatus s = rk.integrate(f, t_int, x_int, t_target, dense ? tb : t_target);
-    if (s != RkStatus::Ok) return s;
+    if (land) rk.reset();
   }
+  t_out = t_target;
   x_out = t_int == t_target ? x_int : rk.dense_output(t_target);
   return RkStatus::Ok;
 }
@@ -62,14 +65,8 @@ public:
     auto f = [this](Scalar tt, const Vector7<Scalar> &q, Vector7<Scalar> &qd) {
       qd = coordinate_rates(*model_, q, profile_->value(tt));
     };
-    status_ = detail::advance_through_breakpoints(rk_, f, *profile_, t_int_, q_int_, t, q_);
-    if (status_ != RkStatus::Ok) {
-      t_ = t_int_;
-      q_ = q_int_;
-      return false;
-    }
-    t_ = t;
-    return true;
+    status_ = detail::advance_through_breakpoints(rk_, f, *profile_, t_int_, q_int_, t, t_, q_);
+    return status_ == RkStatus::Ok;
   }
 
   Scalar time() const { return t_; }
@@ -112,14 +109,8 @@ public:
     auto f = [this](Scalar tt, const State &x, State &xd) {
       xd = reduced_ode_rate(*model_, x, torque_->value(tt));
     };
-    status_ = detail::advance_through_breakpoints(rk_, f, *torque_, t_int_, x_int_, t, x_);
-    if (status_ != RkStatus::Ok) {
-      t_ = t_int_;
-      x_ = x_int_;
-      return false;
-    }
-    t_ = t;
-    return true;
+    status_ = detail::advance_through_breakpoints(rk_, f, *torque_, t_int_, x_int_, t, t_, x_);
+    return status_ == RkStatus::Ok;
   }
 
   Scalar time() const { return t_; }
@@ -140,8 +131,8 @@ public:
     const SinCos<Scalar> sc{Scalar(x_[SIGMA])}, heading{Scalar(x_[PSI])};
     const Vector2<Scalar> eta = x_.template tail<2>(), tau = torque();
     const InverseResultTpl<Scalar> inv = inverse_dynamics(m, sc, eta, reduced_dynamics(m, sc, eta, tau));
-    return make_row_body(m, t_, x_.template head<7>(), admissible_body_velocity(m, sc, eta), heading, sc, tau,
-                         inv.lambda);
+    const Vector7<Scalar> nu = admissible_body_velocity(m, sc, eta);
+    return make_row_body(m, t_, x_.template head<7>(), to_world(heading, nu), nu, sc, tau, inv.lambda);
   }
 
 private:

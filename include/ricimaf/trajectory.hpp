@@ -23,17 +23,17 @@ struct TrajectoryRowTpl {
 };
 using TrajectoryRow = TrajectoryRowTpl<double>;
 
-/// Fills a row from the body quasi-velocity nu = R(psi) qdot, with the sines and cosines of psi and
-/// sigma already at hand (the fast path of make_row()).
-template <typename Scalar, typename D1, typename D2>
+/// Fills a row from qdot and its body quasi-velocity nu = R(psi) qdot, with the sine and cosine of
+/// sigma already at hand (the fast path of make_row(), for callers that have both).
+template <typename Scalar, typename D1, typename D2, typename D3>
 TrajectoryRowTpl<Scalar> make_row_body(const ModelTpl<Scalar> &model, Scalar t,
-                                       const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &nu,
-                                       const SinCos<Scalar> &heading, const SinCos<Scalar> &sc,
+                                       const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qdot,
+                                       const Eigen::MatrixBase<D3> &nu, const SinCos<Scalar> &sc,
                                        const Vector2<Scalar> &tau, const Vector5<Scalar> &lambda) {
   TrajectoryRowTpl<Scalar> row;
   row.t = t;
   row.q = q;
-  row.qdot = to_world(heading, nu);
+  row.qdot = qdot;
   row.u = nu[U];
   row.omega = nu[OMEGA];
   row.tau = tau;
@@ -49,10 +49,8 @@ template <typename Scalar, typename D1, typename D2>
 TrajectoryRowTpl<Scalar> make_row(const ModelTpl<Scalar> &model, Scalar t, const Eigen::MatrixBase<D1> &q,
                                   const Eigen::MatrixBase<D2> &qdot, const Vector2<Scalar> &tau,
                                   const Vector5<Scalar> &lambda) {
-  const SinCos<Scalar> heading{Scalar(q[PSI])}, sc{Scalar(q[SIGMA])};
-  TrajectoryRowTpl<Scalar> row = make_row_body(model, t, q, to_body(heading, qdot), heading, sc, tau, lambda);
-  row.qdot = qdot; // exactly as given
-  return row;
+  return make_row_body(model, t, q, qdot, to_body(Scalar(q[PSI]), qdot), SinCos<Scalar>{Scalar(q[SIGMA])},
+                       tau, lambda);
 }
 
 } // namespace ricimaf
