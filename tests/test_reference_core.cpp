@@ -26,6 +26,19 @@ struct Case {
 
 using ricimaf_test::output_times;
 
+// tests/reference/*.scenario.yaml, written out (this test uses the core alone, no YAML loader)
+Case straight_then_turn() {
+  return {"straight_then_turn",
+          6.0,
+          0.01,
+          0.3,
+          {0, 0},
+          {{0, 0, 0}, {1, 0.03, 0.03}, {3, 0.03, 0.03}, {3.1, 0.03, 0}, {6, 0.03, 0}}};
+}
+Case reverse_flip() {
+  return {"reverse_flip", 4.0, 0.01, 0.1, {10, 10}, {{0, -0.04, -0.04}}};
+}
+
 // Tolerances: rtol 1e-11 / atol 1e-13 leave the integration error (~1e-10 in sigma, amplified
 // ~200x in dsigma by the caster's relaxation rate u/d) two decades below the reference rule.
 const RkOptionsTpl<double> tight{1e-11, 1e-13, 0};
@@ -76,18 +89,13 @@ void check_case(const std::vector<TrajectoryRow> &rows, const char *name) {
 
 TEST_CASE("reference straight_then_turn by the reduced ODE (rk path)", "[reference][rk]") {
   const Model model;
-  const Case c{"straight_then_turn",
-               6.0,
-               0.01,
-               0.3,
-               {0, 0},
-               {{0, 0, 0}, {1, 0.03, 0.03}, {3, 0.03, 0.03}, {3.1, 0.03, 0}, {6, 0.03, 0}}};
+  const Case c = straight_then_turn();
   check_case(run_simulate(model, c), c.name);
 }
 
 TEST_CASE("reference reverse_flip by the reduced ODE (rk path)", "[reference][rk]") {
   const Model model;
-  const Case c{"reverse_flip", 4.0, 0.01, 0.1, {10, 10}, {{0, -0.04, -0.04}}};
+  const Case c = reverse_flip();
   check_case(run_simulate(model, c), c.name);
 }
 
@@ -95,15 +103,8 @@ TEST_CASE("reference cases by the reduced ODE with dense output (rows interpolat
   // The 4th-order continuous extension between free steps: at rtol 1e-11 its error stays far
   // inside the rule, like the steps themselves.
   const Model model;
-  const Case a{"straight_then_turn",
-               6.0,
-               0.01,
-               0.3,
-               {0, 0},
-               {{0, 0, 0}, {1, 0.03, 0.03}, {3, 0.03, 0.03}, {3.1, 0.03, 0}, {6, 0.03, 0}}};
-  check_case(run_simulate(model, a, true), a.name);
-  const Case b{"reverse_flip", 4.0, 0.01, 0.1, {10, 10}, {{0, -0.04, -0.04}}};
-  check_case(run_simulate(model, b, true), b.name);
+  for (const Case &c : {straight_then_turn(), reverse_flip()})
+    check_case(run_simulate(model, c, true), c.name);
 }
 
 TEST_CASE("reference trapezoid_turn by the motion integrator and the inverse dynamics",

@@ -133,9 +133,8 @@ RkOptionsTpl<double> rk_options(const Common &c) {
 void add_power_balance(const Model &model, cli::RunReport &report, const TrajectoryRow &row,
                        const Vector7<double> &qddot) {
   const double p_in = power_input(row.qdot, row.tau);
-  report.add_power(cli::kinetic_energy_rate(model, row.q, row.qdot, qddot) -
-                       (p_in - power_dissipated(model, row.qdot)),
-                   p_in);
+  report.add_power(
+      kinetic_energy_rate(model, row.q, row.qdot, qddot) - (p_in - power_dissipated(model, row.qdot)), p_in);
 }
 
 // `simulate --integrator rk`: the reduced 9-state ODE with the core's Dormand-Prince pair; the

@@ -14,9 +14,6 @@
 namespace ricimaf {
 namespace cli {
 
-/// dT/dt [W]: ricimaf::kinetic_energy_rate (dynamics.hpp).
-using ricimaf::kinetic_energy_rate;
-
 /// Formats a number for the summary (6 significant digits).
 inline std::string num(double v) {
   char buf[32];
