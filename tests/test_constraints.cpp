@@ -93,6 +93,21 @@ TEST_CASE("Adot and Sdot match central finite differences along random motions",
   }
 }
 
+TEST_CASE("SinCos::derivative is the n-th derivative of (cos, sin)", "[constraints][fd]") {
+  // central differences of derivative(n - 1), h = 1e-5: truncation h^2/6 ~ 2e-11, rounding
+  // eps / h ~ 2e-11 (the values are at most 1); order 0 is the value itself, exactly
+  for (double angle : {-2.0, -0.3, 0.0, 0.4, 1.7, 3.0}) {
+    const SinCos<double> sc(angle), sp(angle + 1e-5), sm(angle - 1e-5);
+    CHECK(sc.derivative(0).c == std::cos(angle));
+    CHECK(sc.derivative(0).s == std::sin(angle));
+    for (int n = 1; n <= 5; ++n) {
+      INFO("angle " << angle << ", n = " << n);
+      CHECK(std::abs(sc.derivative(n).c - (sp.derivative(n - 1).c - sm.derivative(n - 1).c) / 2e-5) < 1e-9);
+      CHECK(std::abs(sc.derivative(n).s - (sp.derivative(n - 1).s - sm.derivative(n - 1).s) / 2e-5) < 1e-9);
+    }
+  }
+}
+
 TEST_CASE("the sigma-derivatives of A_b and S_b match finite differences", "[constraints][fd]") {
   const Model model;
   for (double sigma : {-2.0, -0.3, 0.0, 0.4, 1.7, 3.0}) {

@@ -110,22 +110,41 @@ Vector7<Scalar> admissible_body_velocity(const ModelTpl<Scalar> &model, const Si
   return nu;
 }
 
+/// A_b(sigma) on the coupled components b = (u, w, omega, sigmadot) (5x4, slot i is
+/// nu[COUPLED[i]]), or its n-th sigma derivative (order n = 1 or 2: only the caster rows 4, 5
+/// depend on sigma). The wheel-angle columns of body_constraint_matrix() are constant.
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE Matrix5x4<Scalar> body_constraint_block(const ModelTpl<Scalar> &model,
+                                                            const SinCos<Scalar> &sc, int order = 0) {
+  const SinCos<Scalar> dn = sc.derivative(order);
+  const Scalar c = dn.c, s = dn.s;
+  // the constant entries, which the derivatives drop (selected, not multiplied by 0: folds away)
+  const bool d0 = order == 0;
+  const Scalar z = Scalar(0), one = d0 ? Scalar(1) : z, hl = d0 ? model.l / Scalar(2) : z,
+               d = d0 ? model.d : z;
+  Matrix5x4<Scalar> A; // written column by column (Eigen's comma initialiser costs more here)
+  A.col(0) << z, one, one, c, -s;
+  A.col(1) << one, z, z, s, c;
+  A.col(2) << z, hl, -hl, model.p * s, model.p * c - d;
+  A.col(3) << z, z, z, z, -d;
+  return A;
+}
+
 /// A_b(sigma) (5x7): the constraint rows on the body quasi-velocity, A(q) = A_b(sigma) R(psi).
 /// Row k is one velocity component of a contact point [m/s] (MODEL.md section 5):
 /// 1 w; 2 u + (l/2) omega - r thetadot_r; 3 u - (l/2) omega - r thetadot_l;
 /// 4 u cos sigma + (w + p omega) sin sigma - r_c thetadot_c;
 /// 5 -u sin sigma + (w + p omega) cos sigma - d (omega + sigmadot).
+/// The columns of body_constraint_block() on b and the constant wheel-angle columns.
 template <typename Scalar>
 Matrix5x7<Scalar> body_constraint_matrix(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc) {
-  using std::cos;
-  using std::sin;
-  const Scalar c = sc.c, s = sc.s, z = Scalar(0), hl = model.l / Scalar(2);
-  Matrix5x7<Scalar> A;
-  A << z, Scalar(1), z, z, z, z, z,          //
-      Scalar(1), z, hl, -model.r, z, z, z,   //
-      Scalar(1), z, -hl, z, -model.r, z, z,  //
-      c, s, model.p * s, z, z, z, -model.rc, //
-      -s, c, model.p * c - model.d, z, z, -model.d, z;
+  const Matrix5x4<Scalar> Ab = body_constraint_block(model, sc);
+  Matrix5x7<Scalar> A = Matrix5x7<Scalar>::Zero();
+  for (int j = 0; j < 4; ++j)
+    A.col(COUPLED[j]) = Ab.col(j);
+  A(RIGHT_ROLL, THETA_R) = -model.r;
+  A(LEFT_ROLL, THETA_L) = -model.r;
+  A(CASTER_ROLL, THETA_C) = -model.rc;
   return A;
 }
 
@@ -135,26 +154,15 @@ Matrix5x7<Scalar> body_constraint_matrix(const ModelTpl<Scalar> &model, Scalar s
   return body_constraint_matrix(model, SinCos<Scalar>(sigma));
 }
 
-/// d^n A_b / d sigma^n (5x7), n = 1 or 2: only the caster rows depend on sigma.
+/// d^n A_b / d sigma^n (5x7), n = 1 or 2: only the caster rows depend on sigma
+/// (body_constraint_block()).
 template <typename Scalar>
 Matrix5x7<Scalar> body_constraint_matrix_dsigma(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                                 int order = 1) {
-  using std::cos;
-  using std::sin;
-  Scalar c = sc.c, s = sc.s;
-  if (order == 2) { // d/dsigma (c, s) = (-s, c), applied once more
-    const Scalar c2 = -s, s2 = c;
-    c = c2;
-    s = s2;
-  }
-  // first derivative of (c, s, p s) and (-s, c, p c): (-s, c, p c) and (-c, -s, -p s)
+  const Matrix5x4<Scalar> Ab = body_constraint_block(model, sc, order);
   Matrix5x7<Scalar> dA = Matrix5x7<Scalar>::Zero();
-  dA(3, 0) = -s;
-  dA(3, 1) = c;
-  dA(3, 2) = model.p * c;
-  dA(4, 0) = -c;
-  dA(4, 1) = -s;
-  dA(4, 2) = -model.p * s;
+  for (int j = 0; j < 4; ++j)
+    dA.col(COUPLED[j]) = Ab.col(j);
   return dA;
 }
 

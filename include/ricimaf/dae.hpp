@@ -73,139 +73,144 @@ DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::Matri
 ///   dF_v/dpsi = R^T (P^T E + M_b (P a + Drho P nu) + dg/dnu P nu), dF_v/dsigma = R^T (M_b' (a + rho)
 ///   + dg/dsigma - A_b'^T lambda), dF_v/dv = R^T (M_b Drho + dg/dnu + D) R, dF_v/dvdot = M,
 ///   dF_v/dlambda = -A^T; F_lambda likewise with A_b in place of M_b.
+///
+/// Only b = (u, w, omega, sigmadot) couple: M_b, its sigma derivatives, g and rho involve the
+/// three wheel angles' rates through nothing but constant diagonal terms (J_w, J_c, the damping)
+/// and constant columns of A_b. So the blocks are formed on b (4x4, 5x4) and the wheel-angle
+/// entries written directly; J is zeroed once and the nonzeros scattered into it.
 template <typename Scalar, typename D1, typename D2, typename DJ>
 void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &y,
                      const Eigen::MatrixBase<D2> &ydot, const Vector2<Scalar> &tau, Scalar cj, Scalar alpha,
                      Eigen::MatrixBase<DJ> &J) {
   static_assert(int(DJ::RowsAtCompileTime) == int(NY) && int(DJ::ColsAtCompileTime) == int(NY),
                 "J must be 19x19");
+  using Vector4 = ricimaf::Vector4<Scalar>;
+  using Matrix4 = ricimaf::Matrix4<Scalar>;
+  using Matrix5x4 = ricimaf::Matrix5x4<Scalar>;
   const SinCos<Scalar> heading{Scalar(y[IQ + PSI])}, sc{Scalar(y[IQ + SIGMA])};
-  const Scalar ch = heading.c, sh = heading.s;
+  const Scalar ch = heading.c, sh = heading.s, c = sc.c, s = sc.s;
   const Vector7<Scalar> v = y.template segment<7>(IV);
   const Vector5<Scalar> lambda = y.template segment<5>(ILAMBDA);
   const Vector7<Scalar> nu = to_body(heading, v);
   const Vector7<Scalar> a = to_body(heading, ydot.template segment<7>(IV));
   const Scalar u = nu[U], w = nu[W], om = nu[OMEGA], sd = nu[SIGMA];
-  // R only mixes the (x, y) slots: R^T X mixes rows 0, 1 and X R columns 0, 1.
-  auto rot_rows = [ch, sh](auto &&X) { // X <- R^T X
-    for (int j = 0; j < X.cols(); ++j) {
-      const Scalar x0 = X(0, j), x1 = X(1, j);
-      X(0, j) = ch * x0 - sh * x1;
-      X(1, j) = sh * x0 + ch * x1;
-    }
-  };
-  auto rot_cols = [ch, sh](auto &&X) { // X <- X R
-    for (int i = 0; i < X.rows(); ++i) {
-      const Scalar x0 = X(i, 0), x1 = X(i, 1);
-      X(i, 0) = ch * x0 - sh * x1;
-      X(i, 1) = sh * x0 + ch * x1;
-    }
-  };
-  // X Drho for a matrix X with 7 columns: Drho = drho/dnu has rows u: (0, om, w, 0...) and
-  // w: (-om, 0, -u, 0...), so only columns u, w, omega of the product are nonzero.
-  auto times_drho = [u, w, om](const auto &X, auto &&out) {
-    out.col(U) -= om * X.col(W);
-    out.col(W) += om * X.col(U);
-    out.col(OMEGA) += w * X.col(U) - u * X.col(W);
-  };
+  const Vector4 nub(u, w, om, sd);
+  const Vector4 arhob(a[U] + om * w, a[W] - om * u, a[OMEGA], a[SIGMA]); // a + rho(nu) on b
+  (void)tau;                                                             // F is affine in tau
 
-  Vector7<Scalar> rho = Vector7<Scalar>::Zero();
-  rho[U] = om * w;
-  rho[W] = -om * u;
-  const Matrix7<Scalar> Mb = body_mass_matrix(model, sc);
-  const Matrix5x7<Scalar> Ab = body_constraint_matrix(model, sc);
-  const Matrix5x7<Scalar> Ab1 = body_constraint_matrix_dsigma(model, sc, 1);
-  const Vector7<Scalar> pm = body_mass_times(model, sc, nu);           // body momentum p
-  const Vector7<Scalar> p1 = body_mass_dsigma_times(model, sc, nu, 1); // dp/dsigma
-  const Vector7<Scalar> p2 = body_mass_dsigma_times(model, sc, nu, 2);
+  // M_b, A_b and their first two sigma derivatives on b (slots of COUPLED)
+  const Matrix4 Mb = body_mass_block(model, sc), M1 = body_mass_block(model, sc, 1),
+                M2 = body_mass_block(model, sc, 2);
+  const Matrix5x4 Ab = body_constraint_block(model, sc), Ab1 = body_constraint_block(model, sc, 1),
+                  Ab2 = body_constraint_block(model, sc, 2);
+  const Scalar p = model.p;
 
-  // g = sd Mb1 nu + G(p, nu); its derivatives in nu (7x7) and sigma (7)
-  // K becomes dE/dnu = Mb Drho + Dg + D (+ cj Mb below); first sd dM_b/dsigma, on its nonzeros
-  Matrix7<Scalar> K = Matrix7<Scalar>::Zero();
-  {
-    const Scalar ks = sd * model.k * sc.c, kc = -sd * model.k * sc.s, kpc = -sd * model.kp * sc.s;
-    K(U, OMEGA) = K(OMEGA, U) = K(U, SIGMA) = K(SIGMA, U) = ks;
-    K(W, OMEGA) = K(OMEGA, W) = K(W, SIGMA) = K(SIGMA, W) = -kc;
-    K(OMEGA, OMEGA) = -Scalar(2) * kpc;
-    K(OMEGA, SIGMA) = K(SIGMA, OMEGA) = -kpc;
-  }
-  K.col(SIGMA) += p1;
-  K.row(U) += -om * Mb.row(W);
-  K(U, OMEGA) += -pm[W];
-  K.row(W) += om * Mb.row(U);
-  K(W, OMEGA) += pm[U];
-  K.row(OMEGA) += u * Mb.row(W) - w * Mb.row(U);
-  K(OMEGA, U) += pm[W];
-  K(OMEGA, W) += -pm[U];
-  K.row(SIGMA) += -p1.transpose();
+  const Vector4 pm = Mb * nub, p1 = M1 * nub, p2 = M2 * nub; // momentum p = M_b nu and its sigma derivatives
+  const Scalar pu = pm[0], pw = pm[1];
+
+  // K becomes dE/dnu on b: sd dM_b/dsigma + d(g)/dnu, then M_b Drho, cj M_b and D
+  Matrix4 K = sd * M1;
+  K.col(3) += p1;
+  K.row(0) += -om * Mb.row(1);
+  K(0, 2) -= pw;
+  K.row(1) += om * Mb.row(0);
+  K(1, 2) += pu;
+  K.row(2) += u * Mb.row(1) - w * Mb.row(0);
+  K(2, 0) += pw;
+  K(2, 1) -= pu;
+  K.row(3) -= p1.transpose();
   // (Dg so far) applied to P nu = (w, -u, 0, ...), for the psi column
-  const Vector7<Scalar> dg_pnu = w * K.col(U) - u * K.col(W);
-  Vector7<Scalar> dg_dsigma = sd * p2;
-  dg_dsigma[U] += -om * p1[W];
-  dg_dsigma[W] += om * p1[U];
-  dg_dsigma[OMEGA] += u * p1[W] - w * p1[U];
-  dg_dsigma[SIGMA] += -Scalar(0.5) * nu.dot(p2);
+  const Vector4 dg_pnu = w * K.col(0) - u * K.col(1);
+  Vector4 dg_dsigma = sd * p2;
+  dg_dsigma[0] += -om * p1[1];
+  dg_dsigma[1] += om * p1[0];
+  dg_dsigma[2] += u * p1[1] - w * p1[0];
+  dg_dsigma[3] += -Scalar(0.5) * nub.dot(p2);
 
-  const Vector7<Scalar> arho = a + rho;
-  const Vector7<Scalar> E = detail::body_force_balance(model, sc, nu, arho, pm, lambda, tau);
+  // the u and w rows of E = M_b (a + rho) + g - A_b^T lambda (D nu and B tau have none), with
+  // g_u = sd p1_u - om p_w, g_w = sd p1_w + om p_u (body_bias_from_momentum())
+  const Vector4 mb_arho = Mb * arhob;
+  const Scalar E_u = mb_arho[0] + sd * p1[0] - om * pw - Ab.col(0).dot(lambda);
+  const Scalar E_w = mb_arho[1] + sd * p1[1] + om * pu - Ab.col(1).dot(lambda);
   // P a + Drho P nu = (a_w - om u, -a_u - om w, 0, ...)
   const Scalar y_u = a[W] - om * u, y_w = -a[U] - om * w;
+  Vector4 col_psi = y_u * Mb.col(0) + y_w * Mb.col(1) + dg_pnu; // dE/dpsi
+  col_psi[0] -= E_w;                                            // + P^T E = (-E_w, E_u, 0, ...)
+  col_psi[1] += E_u;
+  const Scalar l4 = lambda[CASTER_ROLL], l5 = lambda[CASTER_LATERAL];
+  const Scalar a1t_w = c * l4 - s * l5; // dA_b/dsigma^T lambda = (-s l4 - c l5, a1t_w, p a1t_w, 0)
+  Vector4 col_sigma = M1 * arhob + dg_dsigma;
+  col_sigma[0] -= -s * l4 - c * l5;
+  col_sigma[1] -= a1t_w;
+  col_sigma[2] -= p * a1t_w;
 
-  // Every entry of J is written once, column by column (J is column-major, so each zero run is
-  // contiguous): the nonzero blocks below, zeros elsewhere. F_q = qdot - v gives the q rows
-  // (cj I, -I, 0); F_v and F_lambda depend on q only through psi and sigma.
-  for (int c = 0; c < NQ; ++c) {
-    if (c == PSI || c == SIGMA)
-      J.col(IQ + c).template segment<NQ>(IQ).setZero();
-    else
-      J.col(IQ + c).setZero();
-    J(IQ + c, IQ + c) = cj;
-    J.col(IV + c).template segment<NQ>(IQ).setZero();
-    J(IQ + c, IV + c) = Scalar(-1);
-  }
-  for (int c = ILAMBDA; c < NY; ++c) {
-    J.col(c).template segment<NQ>(IQ).setZero();
-    J.col(c).template segment<NC>(ILAMBDA).setZero();
-  }
-  {
-    Vector7<Scalar> col = y_u * Mb.col(U) + y_w * Mb.col(W) + dg_pnu; // dE/dpsi
-    col[U] -= E[W];                                                   // + P^T E = (-E_w, E_u, 0, ...)
-    col[W] += E[U];
-    J.template block<7, 1>(IV, IQ + PSI) = to_world(heading, col);
-    J.template block<7, 1>(IV, IQ + SIGMA) =
-        to_world(heading, Vector7<Scalar>(body_mass_dsigma_times(model, sc, arho, 1) + dg_dsigma -
-                                          body_constraint_dsigma_transpose_times(model, sc, lambda)));
-  }
-  times_drho(Mb, K);
+  K.col(0) -= om * Mb.col(1); // K Drho
+  K.col(1) += om * Mb.col(0);
+  K.col(2) += w * Mb.col(0) - u * Mb.col(1);
   K += cj * Mb;
-  K(THETA_R, THETA_R) += model.c_w;
-  K(THETA_L, THETA_L) += model.c_w;
-  K(SIGMA, SIGMA) += model.c_s;
-  rot_rows(K);
-  rot_cols(K);
-  J.template block<7, 7>(IV, IV) = K;
-  {
-    auto At = J.template block<7, 5>(IV, ILAMBDA); // -R^T A_b^T
-    At = -Ab.transpose();
-    rot_rows(At);
-  }
+  K(3, 3) += model.c_s;
+
   // F_lambda = Ab (a + rho + alpha nu) + sd Ab1 nu
-  const Vector5<Scalar> anu = Ab1 * nu;
-  {
-    const Scalar pu = w, pw = -u; // P nu
-    J.template block<5, 1>(ILAMBDA, IQ + PSI) = (y_u + alpha * pu) * Ab.col(U) +
-                                                (y_w + alpha * pw) * Ab.col(W) +
-                                                sd * (pu * Ab1.col(U) + pw * Ab1.col(W));
-    J.template block<5, 1>(ILAMBDA, IQ + SIGMA) =
-        Ab1 * (arho + alpha * nu) + sd * body_constraint_matrix_dsigma(model, sc, 2) * nu;
+  const Vector5<Scalar> lam_psi =
+      (y_u + alpha * w) * Ab.col(0) + (y_w - alpha * u) * Ab.col(1) + sd * (w * Ab1.col(0) - u * Ab1.col(1));
+  const Vector5<Scalar> lam_sigma = Ab1 * (arhob + alpha * nub) + sd * (Ab2 * nub);
+  Matrix5x4 L = (alpha + cj) * Ab + sd * Ab1;
+  L.col(0) -= om * Ab.col(1);
+  L.col(1) += om * Ab.col(0);
+  L.col(2) += w * Ab.col(0) - u * Ab.col(1);
+  L.col(3) += Ab1 * nub;
+
+  // R^T X mixes the first two slots of a column, X R the first two columns
+  auto rot = [ch, sh](Scalar &x0, Scalar &x1) {
+    const Scalar t0 = x0, t1 = x1;
+    x0 = ch * t0 - sh * t1;
+    x1 = sh * t0 + ch * t1;
+  };
+  rot(col_psi[0], col_psi[1]);
+  rot(col_sigma[0], col_sigma[1]);
+  for (int j = 0; j < 4; ++j)
+    rot(K(0, j), K(1, j));
+  for (int i = 0; i < 4; ++i)
+    rot(K(i, 0), K(i, 1));
+  for (int i = 0; i < NC; ++i)
+    rot(L(i, 0), L(i, 1));
+
+  J.setZero();
+  for (int k = 0; k < NQ; ++k) { // F_q = qdot - v
+    J(IQ + k, IQ + k) = cj;
+    J(IQ + k, IV + k) = Scalar(-1);
   }
-  {
-    auto L = J.template block<5, 7>(ILAMBDA, IV);
-    L = (alpha + cj) * Ab + sd * Ab1;
-    times_drho(Ab, L);
-    L.col(SIGMA) += anu;
-    rot_cols(L);
+  for (int i = 0; i < 4; ++i) {
+    J(IV + COUPLED[i], IQ + PSI) = col_psi[i];
+    J(IV + COUPLED[i], IQ + SIGMA) = col_sigma[i];
+    for (int j = 0; j < 4; ++j)
+      J(IV + COUPLED[i], IV + COUPLED[j]) = K(i, j);
   }
+  J(IV + THETA_R, IV + THETA_R) = cj * model.j_wheel + model.c_w;
+  J(IV + THETA_L, IV + THETA_L) = cj * model.j_wheel + model.c_w;
+  J(IV + THETA_C, IV + THETA_C) = cj * model.j_caster;
+  for (int k = 0; k < NC; ++k) { // dF_v/dlambda = -R^T A_b^T on b
+    Scalar t0 = -Ab(k, 0), t1 = -Ab(k, 1);
+    rot(t0, t1);
+    J(IV + U, ILAMBDA + k) = t0;
+    J(IV + W, ILAMBDA + k) = t1;
+    J(IV + OMEGA, ILAMBDA + k) = -Ab(k, 2);
+    J(IV + SIGMA, ILAMBDA + k) = -Ab(k, 3);
+  }
+  // the wheel-angle columns of A_b: -r, -r, -r_c in the rolling rows
+  J(IV + THETA_R, ILAMBDA + RIGHT_ROLL) = model.r;
+  J(IV + THETA_L, ILAMBDA + LEFT_ROLL) = model.r;
+  J(IV + THETA_C, ILAMBDA + CASTER_ROLL) = model.rc;
+  const Scalar ac = alpha + cj;
+  for (int k = 0; k < NC; ++k) {
+    J(ILAMBDA + k, IQ + PSI) = lam_psi[k];
+    J(ILAMBDA + k, IQ + SIGMA) = lam_sigma[k];
+    for (int j = 0; j < 4; ++j)
+      J(ILAMBDA + k, IV + COUPLED[j]) = L(k, j);
+  }
+  J(ILAMBDA + RIGHT_ROLL, IV + THETA_R) = -ac * model.r;
+  J(ILAMBDA + LEFT_ROLL, IV + THETA_L) = -ac * model.r;
+  J(ILAMBDA + CASTER_ROLL, IV + THETA_C) = -ac * model.rc;
 }
 
 /// dF/dy + cj dF/dydot (19x19), as dae_jacobian_to() (which writes into a given matrix, e.g. the

@@ -24,41 +24,52 @@
 
 namespace ricimaf {
 
+/// M_b(sigma) on the coupled components b = (u, w, omega, sigmadot) (4x4, slot i is nu[COUPLED[i]]):
+/// every entry of body_mass_matrix() but the wheel angles' constant diagonal. With k = m_cw d,
+/// kp = m_cw d p and c, s = cos, sin sigma: M_uu = M_ww = m; M_{u,omega} = M_{u,sigma} = k s;
+/// M_{w,omega} = m_c a + (m_f + m_cw) p - k c; M_{w,sigma} = -k c; M_{omega,omega} = I_c + m_c a^2
+/// + m_w l^2/2 + 2 I_wd + m_f p^2 + I_f + I_cd + m_cw (p^2 + d^2) - 2 kp c; M_{omega,sigma} = I_f
+/// + I_cd + m_cw d^2 - kp c; M_{sigma,sigma} = I_f + I_cd + m_cw d^2 (MODEL.md section 6).
+/// \param order 0 for the block of M_b, 1 or 2 for that of its first or second derivative in sigma.
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE Matrix4<Scalar> body_mass_block(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                                    int order = 0) {
+  const SinCos<Scalar> dn = sc.derivative(order);
+  const Scalar c = dn.c, s = dn.s;
+  // the constant parts, which the derivatives drop (selected, not multiplied by 0: folds away)
+  const bool d0 = order == 0;
+  const Scalar z = Scalar(0), m = d0 ? model.mass : z, m_wo0 = d0 ? model.m_w_omega0 : z;
+  const Scalar m_oo0 = d0 ? model.m_omega_omega0 : z, m_ss = d0 ? model.m_sigma_sigma : z;
+  const Scalar ks = model.k * s, kc = model.k * c, kpc = model.kp * c;
+  const Scalar m_wo = m_wo0 - kc, m_os = m_ss - kpc;
+  Matrix4<Scalar> M; // symmetric; written entry by entry (Eigen's comma initialiser costs more here)
+  M(0, 0) = M(1, 1) = m;
+  M(0, 1) = M(1, 0) = z;
+  M(0, 2) = M(2, 0) = M(0, 3) = M(3, 0) = ks;
+  M(1, 2) = M(2, 1) = m_wo;
+  M(1, 3) = M(3, 1) = -kc;
+  M(2, 2) = m_oo0 - Scalar(2) * kpc;
+  M(2, 3) = M(3, 2) = m_os;
+  M(3, 3) = m_ss;
+  return M;
+}
+
 /// M_b(sigma) (7x7), the mass matrix in the body quasi-velocity (MODEL.md section 6):
-/// T = 1/2 nu^T M_b nu. Nonzero entries, with k = m_cw d and c, s = cos, sin sigma:
-/// M_uu = M_ww = m; M_{u,omega} = M_{u,sigma} = k s; M_{w,omega} = m_c a + (m_f + m_cw) p - k c;
-/// M_{w,sigma} = -k c; M_{omega,omega} = I_c + m_c a^2 + m_w l^2/2 + 2 I_wd + m_f p^2 + I_f + I_cd
-/// + m_cw (p^2 + d^2 - 2 p d c); M_{omega,sigma} = I_f + I_cd + m_cw (d^2 - p d c);
-/// M_{sigma,sigma} = I_f + I_cd + m_cw d^2; M_{theta_r,theta_r} = M_{theta_l,theta_l} = J_w + N^2 J_m;
-/// M_{theta_c,theta_c} = J_c.
+/// T = 1/2 nu^T M_b nu. The entries of body_mass_block() on b = (u, w, omega, sigmadot) and the
+/// constant diagonal M_{theta_r,theta_r} = M_{theta_l,theta_l} = J_w + N^2 J_m, M_{theta_c,theta_c} = J_c.
 /// \param order 0 for M_b, 1 or 2 for its first or second derivative in sigma.
 template <typename Scalar>
 Matrix7<Scalar> body_mass_matrix(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc, int order = 0) {
-  using std::cos;
-  using std::sin;
-  Scalar c = sc.c, s = sc.s;
-  if (order == 1) { // d/dsigma (c, s) = (-s, c)
-    const Scalar c1 = -s;
-    s = c;
-    c = c1;
-  } else if (order == 2) { // d2/dsigma2 (c, s) = (-c, -s)
-    c = -c;
-    s = -s;
-  }
-  const Scalar one = order == 0 ? Scalar(1) : Scalar(0);
+  const Matrix4<Scalar> Mb = body_mass_block(model, sc, order);
   Matrix7<Scalar> M = Matrix7<Scalar>::Zero();
-  M(U, U) = one * model.mass;
-  M(W, W) = one * model.mass;
-  M(U, OMEGA) = M(OMEGA, U) = model.k * s;
-  M(U, SIGMA) = M(SIGMA, U) = model.k * s;
-  M(W, OMEGA) = M(OMEGA, W) = one * model.m_w_omega0 - model.k * c;
-  M(W, SIGMA) = M(SIGMA, W) = -model.k * c;
-  M(OMEGA, OMEGA) = one * model.m_omega_omega0 - Scalar(2) * model.kp * c;
-  M(OMEGA, SIGMA) = M(SIGMA, OMEGA) = one * model.m_sigma_sigma - model.kp * c;
-  M(SIGMA, SIGMA) = one * model.m_sigma_sigma;
-  M(THETA_R, THETA_R) = one * model.j_wheel;
-  M(THETA_L, THETA_L) = one * model.j_wheel;
-  M(THETA_C, THETA_C) = one * model.j_caster;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      M(COUPLED[i], COUPLED[j]) = Mb(i, j);
+  if (order == 0) {
+    M(THETA_R, THETA_R) = model.j_wheel;
+    M(THETA_L, THETA_L) = model.j_wheel;
+    M(THETA_C, THETA_C) = model.j_caster;
+  }
   return M;
 }
 
@@ -95,7 +106,8 @@ template <typename Scalar, typename Derived>
 Vector7<Scalar> body_mass_dsigma_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                        const Eigen::MatrixBase<Derived> &x, int order = 1) {
   // n-th derivatives of sin and cos
-  const Scalar ds = order == 1 ? sc.c : -sc.s, dc = order == 1 ? -sc.s : -sc.c;
+  const SinCos<Scalar> dn = sc.derivative(order);
+  const Scalar ds = dn.s, dc = dn.c;
   const Scalar ks = model.k * ds, kc = model.k * dc, kpc = model.kp * dc;
   Vector7<Scalar> y = Vector7<Scalar>::Zero();
   y[U] = ks * (x[OMEGA] + x[SIGMA]);

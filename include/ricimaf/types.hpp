@@ -17,6 +17,10 @@ enum : int { NQ = 7, NC = 5, NU = 2 };
 enum Coord : int { X = 0, Y = 1, PSI = 2, THETA_R = 3, THETA_L = 4, SIGMA = 5, THETA_C = 6 };
 /// Body quasi-velocity components (same slots as Coord): forward u, lateral w, yaw rate omega.
 enum BodyVel : int { U = 0, W = 1, OMEGA = 2 };
+/// The body quasi-velocity components that couple, b = (u, w, omega, sigmadot): slot i of the
+/// *_block() matrices (body_mass_block(), body_constraint_block()) is nu[COUPLED[i]]. The wheel
+/// angles' rates enter M_b and A_b only through constant diagonal entries and constant columns.
+inline constexpr int COUPLED[4] = {U, W, OMEGA, SIGMA};
 /// Index of each constraint row / multiplier (MODEL.md section 5, INTERFACE.md column order).
 enum Constraint : int {
   LATERAL = 0,        ///< driven axle lateral, lambda_lat
@@ -28,6 +32,12 @@ enum Constraint : int {
 
 template <typename S>
 using Vector2 = Eigen::Matrix<S, 2, 1>;
+template <typename S>
+using Vector4 = Eigen::Matrix<S, 4, 1>;
+template <typename S>
+using Matrix4 = Eigen::Matrix<S, 4, 4>;
+template <typename S>
+using Matrix5x4 = Eigen::Matrix<S, 5, 4>;
 template <typename S>
 using Vector3 = Eigen::Matrix<S, 3, 1>;
 template <typename S>
@@ -62,6 +72,21 @@ struct SinCos {
     using std::sin;
     c = cos(angle);
     s = sin(angle);
+  }
+  SinCos(S cos_value, S sin_value) : c(cos_value), s(sin_value) {}
+  /// The n-th derivative (n >= 0) in the angle of (cos, sin): (-sin, cos) for n = 1,
+  /// (-cos, -sin) for n = 2, and so on with period 4.
+  SinCos derivative(int n) const {
+    switch (n & 3) {
+    case 0:
+      return *this;
+    case 1:
+      return {-s, c};
+    case 2:
+      return {-c, -s};
+    default:
+      return {s, -c};
+    }
   }
 };
 
