@@ -154,6 +154,27 @@ TEST_CASE("--output writes the CSV to a file and --quiet silences stderr") {
   CHECK(lines_of(slurp(out)).size() == 7);
 }
 
+TEST_CASE("--output replaces an existing longer file entirely (it is truncated, after the inputs are read)") {
+  // RowSink opens an existing file without truncating it and truncates it in the writer thread
+  // before the header: the result must be exactly the CSV, nothing of the old content after it.
+  const std::string scen = write_file("ok3.scenario.yaml", kScenario);
+  const std::string out = kTmp + "/out_long.csv";
+  const std::string old_content(200000, 'x');
+  write_file("out_long.csv", old_content);
+  REQUIRE(slurp(out) == old_content);
+  const Result r = run(simulate_args(kParams, scen) + " --quiet --output '" + out + "'");
+  REQUIRE(r.code == 0);
+  const Result to_stdout = run(simulate_args(kParams, scen) + " --quiet");
+  REQUIRE(to_stdout.code == 0);
+  CHECK(slurp(out) == to_stdout.out);
+  // bad input leaves an existing output file as it was
+  write_file("out_long.csv", old_content);
+  const std::string bad = write_file("bad3.scenario.yaml", "duration: 1\n");
+  const Result rb = run(simulate_args(kParams, bad) + " --output '" + out + "'");
+  CHECK(rb.code == 2);
+  CHECK(slurp(out) == old_content);
+}
+
 TEST_CASE("an inverse run: header and rows; the torques it needs") {
   const std::string mot = write_file("ok.motion.yaml", kMotion);
   const Result r = run(inverse_args(kParams, mot));

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <deque>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -36,14 +37,25 @@ public:
   static constexpr std::size_t kMaxChunksQueued = 4; ///< the producer waits beyond this
 
   /// Throws `BadInputError` (constructed from the message) when the file cannot be opened.
+  /// An existing file is opened without truncating it; the first writer truncates it before it
+  /// writes the header (freeing the old file's blocks took 0.4-0.6 ms of a 5 ms run on the main
+  /// thread, docs/performance.md).
   template <typename BadInputError>
   static std::unique_ptr<RowSink> open(const std::string &path) {
     std::unique_ptr<std::ofstream> file;
+    std::string truncate_path;
     if (!path.empty()) {
-      file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
-      if (!*file) throw BadInputError("cannot open the output file '" + path + "' for writing");
+      // opening for update does not truncate, and fails where there is no file yet (or no read
+      // permission): then open for writing, which creates or truncates as usual
+      file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::in | std::ios::out);
+      if (*file) {
+        truncate_path = path;
+      } else {
+        file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
+        if (!*file) throw BadInputError("cannot open the output file '" + path + "' for writing");
+      }
     }
-    return std::unique_ptr<RowSink>(new RowSink(std::move(file)));
+    return std::unique_ptr<RowSink>(new RowSink(std::move(file), std::move(truncate_path)));
   }
 
   RowSink(const RowSink &) = delete;
@@ -56,11 +68,14 @@ public:
     }
   }
 
-  /// The header line, written and flushed at once (before any row).
+  /// The header line: handed to the writers first, and flushed as soon as it is written (before
+  /// any row). A write error is reported by the next row() or finish().
   void header() {
-    io::write_csv_header(os());
-    os().flush();
-    if (!os()) throw std::runtime_error(kWriteFailed);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.push_back({queued_++, {}, true});
+    }
+    ready_.notify_one();
   }
 
   void row(const TrajectoryRow &r) {
@@ -90,7 +105,8 @@ public:
 private:
   static constexpr const char *kWriteFailed = "writing the trajectory failed (disk full or output closed?)";
 
-  explicit RowSink(std::unique_ptr<std::ofstream> file) : file_(std::move(file)) {
+  RowSink(std::unique_ptr<std::ofstream> file, std::string truncate_path)
+      : file_(std::move(file)), truncate_path_(std::move(truncate_path)) {
     current_.reserve(kChunkRows);
     // Two writers: one formats while the other writes, or both format while the integration
     // goes on (measured on 2 cores, the whole rk process on bench10: 5.6-5.8 ms median with two,
@@ -116,7 +132,7 @@ private:
     }
     if (!current_.empty()) {
       space_.wait(lock, [this] { return queue_.size() < kMaxChunksQueued; });
-      queue_.push_back({queued_++, std::move(current_)});
+      queue_.push_back({queued_++, std::move(current_), false});
       current_ = take_spare();
       current_.reserve(kChunkRows);
     }
@@ -140,17 +156,21 @@ private:
   void write_loop() {
     std::vector<char> text;
     for (;;) {
-      std::size_t seq = 0;
-      std::vector<TrajectoryRow> chunk;
+      Job job;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         ready_.wait(lock, [this] { return !queue_.empty() || done_; });
         if (queue_.empty()) return; // done_ and nothing left
-        seq = queue_.front().first;
-        chunk = std::move(queue_.front().second);
+        job = std::move(queue_.front());
         queue_.pop_front();
       }
       space_.notify_one();
+      if (job.header) { // the first job: nothing is written before it
+        write_header();
+        continue;
+      }
+      const std::size_t seq = job.seq;
+      std::vector<TrajectoryRow> &chunk = job.rows;
       char *p = nullptr;
       try {
         text.resize(chunk.size() * (io::kCsvRowChars + 1));
@@ -182,12 +202,41 @@ private:
     }
   }
 
+  /// Truncates an existing output file (regular files only: a FIFO or a device is left as it
+  /// is), then writes the header and flushes it. Runs as the first job of the writer order.
+  void write_header() {
+    bool bad = false;
+    if (!truncate_path_.empty()) {
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(truncate_path_, ec))
+        std::filesystem::resize_file(truncate_path_, 0, ec);
+      bad = bool(ec);
+    }
+    if (!bad) {
+      io::write_csv_header(os());
+      os().flush();
+      bad = !os();
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    ++written_;
+    if (bad) failed_ = true;
+    lock.unlock();
+    turn_.notify_all();
+  }
+
+  struct Job {
+    std::size_t seq = 0;             ///< position in the output
+    std::vector<TrajectoryRow> rows; ///< a chunk of rows, or
+    bool header = false;             ///< the header line
+  };
+
   std::unique_ptr<std::ofstream> file_;
+  std::string truncate_path_;          ///< an existing file opened without truncation (empty: none)
   std::vector<TrajectoryRow> current_; ///< the chunk being filled (producer only)
   std::chrono::steady_clock::time_point last_handoff_ = std::chrono::steady_clock::now();
   std::mutex mutex_;
   std::condition_variable ready_, space_, turn_;
-  std::deque<std::pair<std::size_t, std::vector<TrajectoryRow>>> queue_; ///< (sequence, chunk) to write
+  std::deque<Job> queue_;                         ///< jobs to write, in sequence order
   std::vector<std::vector<TrajectoryRow>> spare_; ///< written chunks, reused (no allocation per chunk)
   std::size_t queued_ = 0;                        ///< chunks handed over (producer, under mutex_)
   std::size_t written_ = 0;                       ///< chunks written, in order (under mutex_)
