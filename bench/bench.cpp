@@ -1,11 +1,13 @@
 // ricimaf-bench: the figures of docs/performance.md.
 //
 //   ricimaf-bench percall [--repeat N]
-//   ricimaf-bench simulate --params FILE --scenario FILE [--rtol R] [--atol A] [--integrator ida|rk]
-//   [--repeat N] ricimaf-bench work-precision --params FILE --scenario FILE [--repeat N]
+//   ricimaf-bench simulate --params FILE --scenario FILE [--rtol R] [--atol A]
+//                          [--integrator ida|rk] [--repeat N] [--interpolate]
+//   ricimaf-bench work-precision --params FILE --scenario FILE [--repeat N]
 //
-// Times are medians over N repeats of wall-clock time (std::chrono::steady_clock). No I/O in the
-// timed part; the output rows (multipliers, loads) are still computed.
+// Times are medians over N repeats of wall-clock time (std::chrono::steady_clock); percall also
+// prints the fastest batch. No I/O in the timed part; the output rows (multipliers, loads) are
+// still computed.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -38,8 +40,14 @@ double median(std::vector<double> v) {
 }
 
 // ns per call of f, median of `repeat` batches of `inner` calls.
+/// Median and fastest batch [ns per call]. On a shared machine the noise only ever adds time, so
+/// the fastest batch is the figure least disturbed by other jobs; the median is the typical one.
+struct PerCall {
+  double median_ns, fastest_ns;
+};
+
 template <typename F>
-double ns_per_call(F &&f, int repeat, int inner = 20000) {
+PerCall ns_per_call(F &&f, int repeat, int inner = 20000) {
   std::vector<double> t;
   for (int r = 0; r < repeat; ++r) {
     const auto a = Clock::now();
@@ -48,7 +56,7 @@ double ns_per_call(F &&f, int repeat, int inner = 20000) {
     const auto b = Clock::now();
     t.push_back(std::chrono::duration<double, std::nano>(b - a).count() / inner);
   }
-  return median(t);
+  return {median(t), *std::min_element(t.begin(), t.end())};
 }
 
 template <typename S>
@@ -61,7 +69,9 @@ void percall(int repeat) {
   const Vector7<S> qd = coordinate_rates(model, q, eta);
   const DaeInitialTpl<S> init = dae_consistent_initial(model, q, eta, tau);
   const char *name = sizeof(S) == 4 ? "float" : "double";
-  auto row = [&](const char *what, double ns) { std::printf("| %-36s | %-6s | %8.1f |\n", what, name, ns); };
+  auto row = [&](const char *what, PerCall ns) {
+    std::printf("| %-36s | %-6s | %8.1f | %8.1f |\n", what, name, ns.median_ns, ns.fastest_ns);
+  };
   auto jq = [&](int i) {
     Vector7<S> qq = q;
     qq[SIGMA] += S(jitter * i);
@@ -233,7 +243,7 @@ int main(int argc, char **argv) {
   repeat = std::max(repeat, 1);
 
   if (pc->parsed()) {
-    std::printf("| function | scalar | ns/call |\n|---|---|---|\n");
+    std::printf("| function | scalar | ns/call, median | ns/call, fastest batch |\n|---|---|---|---|\n");
     percall<double>(repeat);
     percall<float>(repeat);
     return 0;

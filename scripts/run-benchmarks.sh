@@ -20,37 +20,37 @@ out=docs/performance.md
   echo
   echo "- machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(free -g | awk '/Mem:/ {print $2}') GiB"
   echo "- compiler: $(g++ --version | head -1); flags: CMake Release (-O3 -DNDEBUG for the benchmark)"
-  echo "- times are medians of repeated runs in one process (wall clock); the machines are shared and noisy: read ratios more than absolute figures"
+  echo "- times are medians of repeated runs in one process (wall clock; per call also the fastest batch, the figure least disturbed by other jobs); the machine is shared and noisy: read ratios more than absolute figures"
   echo
   echo "## Per call (\`ricimaf-bench percall\`)"
   echo
-  "$bench" percall --repeat 15
+  "$bench" percall --repeat 51
   echo
-  echo "## bench10, whole integration (\`ricimaf-bench simulate ... --repeat 21\`)"
+  echo "## bench10, whole integration (\`ricimaf-bench simulate ... --repeat 101\`)"
   echo
   echo "Every output row (0.01 s) computed with multipliers and loads, no I/O. Final position error against the rk path at rtol 1e-12."
   echo
   for spec in "ida 1e-8 1e-10" "ida 1e-8 1e-10 --interpolate" "rk 1e-8 1e-10" "rk 1e-5 1e-7" "rk 1e-6 1e-8"; do
     set -- $spec
-    echo "\`ricimaf-bench simulate --params $P --scenario $S --integrator $1 --rtol $2 --atol $3 --repeat 21 ${4:-}\`:"
+    echo "\`ricimaf-bench simulate --params $P --scenario $S --integrator $1 --rtol $2 --atol $3 --repeat 101 ${4:-}\`:"
     echo
     echo '```'
-    "$bench" simulate --params $P --scenario $S --integrator "$1" --rtol "$2" --atol "$3" --repeat 21 ${4:-}
+    "$bench" simulate --params $P --scenario $S --integrator "$1" --rtol "$2" --atol "$3" --repeat 101 ${4:-}
     echo '```'
     echo
   done
   echo "## Work-precision, bench10 (\`ricimaf-bench work-precision\`, atol = rtol / 100)"
   echo
-  "$bench" work-precision --params $P --scenario $S --repeat 7
+  "$bench" work-precision --params $P --scenario $S --repeat 21
   echo
-  echo "## The whole ricimaf-sim process on bench10, CSV to a file (median of 21 runs)"
+  echo "## The whole ricimaf-sim process on bench10, CSV to a file (median of 61 runs)"
   echo
   for integ in ida rk; do
     ms=$(/usr/bin/python3 - "$sim" "$integ" <<'PY'
 import subprocess, sys, time, statistics
 sim, integ = sys.argv[1], sys.argv[2]
 ts = []
-for _ in range(21):
+for _ in range(61):
     a = time.perf_counter()
     subprocess.run([sim, "simulate", "--params", "data/params.yaml", "--scenario", "examples/scenarios/bench10.yaml",
                     "--integrator", integ, "--output", "/tmp/ricimaf-bench10.csv", "--quiet"], check=True)
@@ -74,47 +74,60 @@ PY
 
 Runs of this script minutes apart on the same machine differed by up to 2x (the machine is
 shared; callgrind instruction counts are the stable measure, `perf stat` has no hardware counters
-on this virtual machine). The ranges below were seen on 2026-12-13 over several runs.
+on this virtual machine). The ranges below were seen on 2026-12-13/14 over several runs.
 
 ## Where the whole-process time goes (bench10)
 
-`ricimaf-sim --version` alone takes 1.3-1.4 ms here (a bare `/bin/true` 0.8 ms); it took 2.2 ms
-before ricimaf-sim linked the static yaml-cpp, SUNDIALS and libstdc++ archives Debian ships
-(`RICIMAF_STATIC_SIM`, on by default: the dynamic loader's symbol lookups were ~2 M instructions).
-The same run with one output row takes 2.6 ms: the rest of the start is yaml-cpp reading the two
-small YAML files (2.9 M instructions, 2.3 M of them for the 2.5 KB commented parameter file).
+`ricimaf-sim --version` alone takes 1.1-1.4 ms here (a bare `/bin/true` 0.7-0.8 ms; 0.67 M
+instructions, a third of them CLI11 building the options); it took 2.2 ms before ricimaf-sim
+linked the static yaml-cpp, SUNDIALS and libstdc++ archives Debian ships (`RICIMAF_STATIC_SIM`,
+on by default: the dynamic loader's symbol lookups were ~2 M instructions). A fully static
+executable (static glibc too) was tried: no faster on the rk run, and slower to start. yaml-cpp
+reads the two small YAML files in 2.8 M instructions, 2.3 M of them for the 2.5 KB parameter
+file (1.5 M with every comment removed: the scanner, not the comments, is the cost).
 
-Of the 28.5 M instructions of the rk run (callgrind), 15.1 M (53 %) are libstdc++'s
-`__floating_to_chars_shortest`: the 29 shortest-round-trip numbers per row that INTERFACE.md
-requires, ~520 instructions each, 29 029 of them. The rows are therefore formatted and written by
-two writer threads, in order, through a bounded queue of 64-row chunks, while the integration goes
-on (src/cli/row_sink.hpp): median 8.8 ms with the formatting in the main thread, 5.9-6.2 ms with
-one writer, 5.5-5.8 ms with two. Tried and dropped: building the plain `to_chars` text from the
-shortest scientific form (byte-identical on 14 M test values, but 87-97 ns a number against
-65-73 ns for the plain call). The 5 ms target for the rk process is met on the best runs (minimum
-4.4 ms) but not by the median (5.5-5.8 ms); the IDA process (10.5-11 ms) meets its 15 ms.
+Of the 28.6 M instructions of the rk run (callgrind), 16.0 M (56 %) are libstdc++'s
+`std::to_chars`: 29 numbers a row in the shortest form that reads back to the same double
+(INTERFACE.md asks for full precision, at least 12 significant digits; ricimaf writes the exact
+round-trip form, ~550 instructions a number, 29 029 of them). The rows are therefore formatted and
+written by two writer threads, in order, through a bounded queue of 64-row chunks, while the
+integration goes on (src/cli/row_sink.hpp): median 8.8 ms with the formatting in the main thread,
+5.9-6.2 ms with one writer, 5.5-5.8 ms with two. Tried and dropped: building the plain `to_chars`
+text from the shortest scientific form (byte-identical on 14 M test values, but 87-97 ns a
+number against 65-73 ns for the plain call).
+
+An existing output file is no longer truncated when it is opened: truncating the 0.5 MB CSV of
+the previous run (which the benchmark overwrites each time) took 0.4-0.6 ms on the main thread,
+before the integration could start. It is now opened for update, and the first writer truncates
+it just before it writes the header, while the main thread integrates (a test checks that a
+longer old file is replaced exactly, and kept on bad input). Measured on the same build, 41 runs
+each: overwriting 5.4-5.5 ms and a fresh file 4.8-5.2 ms before; 4.7-5.1 and 4.6-4.8 after.
+The rk process's median is now 3.8-4.6 ms over the runs of this script (5 ms target); the IDA
+process 8.7-10.5 ms (15 ms).
 
 The phases of one rk run (timestamps from the start of `main`'s translation unit, five runs):
 the command line parsed at 0.15-0.2 ms; the two YAML files read and the model set up by
-0.6-0.95 ms; the output file opened by +0.12 ms when it is new, +0.55 ms when an existing 0.5 MB
-CSV has to be truncated (the benchmark overwrites the same file each time, so it pays this); the
-1001 rows computed and handed over in 2.1-2.9 ms, bound by the formatting (the main thread waits
-for queue space: ~0.8 ms of integration and rows against ~2.8 ms of `to_chars` on two cores);
-the writers done 0.2-0.3 ms later. Before all that, `exec` and the static initialisation take
-the ~1 ms that separate `--version` from `/bin/true`.
+0.6-0.95 ms; the output file opened (+0.12 ms when new; +0.55 ms for an existing one before
+the change above); the 1001 rows computed and handed over in
+2.1-2.9 ms, bound by the formatting (the main thread waits for queue space: ~0.8 ms of
+integration and rows against ~2.8 ms of `to_chars` on two cores); the writers done 0.2-0.3 ms
+later. Before all that, `exec` and the static initialisation take the time that separates
+`--version` from `/bin/true`.
 
 ## Where the DAE Jacobian's time goes
 
 `dae_jacobian_to` writes the 19x19 matrix in place (into IDA's own matrix: no copy, and IDA's
-zeroing before each call is switched off because every entry is written; tested with a NaN-filled
-matrix), column by column with its zero runs: ~2750 instructions a call (was ~3000-3680 returning
-a zeroed matrix by value), 327-381 ns against the 300 ns target (missed by ~10 %). What is left:
-the two-sided rotation R^T K R of the 7x7 velocity block and the 5x7 and 7x5 blocks (~340
-instructions), the 7x7 block updates of the gyroscopic terms, and the two `sincos` (~200). A
-dense M_b x instead of the sparse `body_mass_times` was tried: 3270 instructions, slower (odd
-7-element columns vectorise badly). On bench10 the Jacobian is evaluated ~180 times interpolating
-and ~1100 times stopping at the outputs, 0.06-0.4 ms of the run; the linear solver's factorisation
-(12x12 after eliminating the q rows, docs/ida.md) costs more.
+zeroing before each call is switched off because every entry is written; tested with a
+NaN-filled matrix). It works on the coupled block b = (u, w, omega, sigmadot) only: the wheel
+angles' rates enter M_b, g and A_b through constant diagonal entries and constant columns, so the
+7x7 and 5x7 blocks of the earlier version (~3000 instructions a call, 290-600 ns) are 4x4 and
+5x4 (`body_mass_block`, `body_constraint_block`, which also define the 7-wide matrices), ~2000
+instructions: 159-190 ns in the fastest batch, 166-300 ns as the median of the batches (the
+table above; 51 batches of 5000 calls) depending on the machine's load, against 300 ns.
+Of the rest: zeroing the 361 entries ~35 ns (measured by leaving it out), the two `sincos`
+~350 instructions. On bench10 the Jacobian is evaluated ~180 times interpolating and ~1000 times
+stopping at the outputs, 0.03-0.2 ms of the run; the linear solver's factorisation (12x12 after
+eliminating the q rows, docs/ida.md) costs more.
 TEXT
 } > "$out"
 echo "wrote $out" >&2
