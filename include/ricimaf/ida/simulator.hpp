@@ -175,11 +175,12 @@ SUNLinearSolver make_direct_solver(SUNContext ctx) {
 }
 
 /// LU with row pivoting of the N x N matrix in `lu`, stored column-major (lu[j][i] = entry (i, j)),
-/// in place: L below the diagonal (unit), U on and above; right-looking, so each update is an
+/// in place: L below the diagonal (unit), U on and above, and the reciprocals of U's diagonal in
+/// inv_diag (so lu_solve() multiplies instead of dividing); right-looking, so each update is an
 /// axpy on a contiguous column. \return 0, or SUNLS_LUFACT_FAIL on a zero pivot (a singular
 /// iteration matrix: IDA then cuts the step).
 template <int N>
-int lu_factor(double (&lu)[N][N], int (&perm)[N]) {
+int lu_factor(double (&lu)[N][N], int (&perm)[N], double (&inv_diag)[N]) {
   for (int k = 0; k < N; ++k) {
     int p = k;
     double best = std::fabs(lu[k][k]);
@@ -194,6 +195,7 @@ int lu_factor(double (&lu)[N][N], int (&perm)[N]) {
       for (int j = 0; j < N; ++j)
         std::swap(lu[j][k], lu[j][p]);
     const double inv = 1.0 / lu[k][k];
+    inv_diag[k] = inv;
     for (int i = k + 1; i < N; ++i)
       lu[k][i] *= inv;
     for (int j = k + 1; j < N; ++j) {
@@ -205,19 +207,31 @@ int lu_factor(double (&lu)[N][N], int (&perm)[N]) {
   return SUNLS_SUCCESS;
 }
 
-/// y <- A^{-1} y with the factors of lu_factor().
+/// y <- A^{-1} y with the factors of lu_factor(). Works on a local copy of y: through the pointer
+/// the compiler would have to assume y may alias the factors and reload every entry.
 template <int N>
-void lu_solve(const double (&lu)[N][N], const int (&perm)[N], double *y) {
+void lu_solve(const double (&lu)[N][N], const int (&perm)[N], const double (&inv_diag)[N], double *y_io) {
+  double y[N];
+  for (int k = 0; k < N; ++k)
+    y[k] = y_io[k];
   for (int k = 0; k < N; ++k) // the factorisation's row interchanges, in order
     std::swap(y[k], y[perm[k]]);
+    // Fully unrolled (N is 12 or 19): 3x faster than the loops with their varying trip counts
+    // (measured for N = 12: ~230 -> 76-100 ns); unrolling lu_factor likewise made it slower.
+#pragma GCC unroll 32
   for (int k = 0; k < N; ++k) // L (unit), column by column
+#pragma GCC unroll 32
     for (int i = k + 1; i < N; ++i)
       y[i] -= lu[k][i] * y[k];
+#pragma GCC unroll 32
   for (int k = N - 1; k >= 0; --k) { // U, column by column
-    y[k] /= lu[k][k];
+    y[k] *= inv_diag[k];
+#pragma GCC unroll 32
     for (int i = 0; i < k; ++i)
       y[i] -= lu[k][i] * y[k];
   }
+  for (int k = 0; k < N; ++k)
+    y_io[k] = y[k];
 }
 
 /// A SUNDIALS direct linear solver on the dense 19x19 iteration matrix: LU with partial (row)
@@ -227,20 +241,21 @@ void lu_solve(const double (&lu)[N][N], const int (&perm)[N], double *y) {
 struct FixedDenseSolver {
   double lu[NY][NY]; // column-major, as SUNDIALS stores the matrix: lu[j][i] = entry (i, j)
   int perm[NY];
+  double inv_diag[NY];
 
   static SUNLinearSolver create(SUNContext ctx) { return make_direct_solver<FixedDenseSolver>(ctx); }
 
   /// Factors the column-major matrix `a` (SUNDenseMatrix_Data).
   int factor(const double *a) {
     std::memcpy(lu, a, sizeof lu);
-    return lu_factor(lu, perm);
+    return lu_factor(lu, perm, inv_diag);
   }
 
   /// x = A^{-1} b (x and b may alias).
   void solve(const double *b, double *x) const {
     double y[NY];
     std::memcpy(y, b, sizeof y);
-    lu_solve(lu, perm, y);
+    lu_solve(lu, perm, inv_diag, y);
     std::memcpy(x, y, sizeof y);
   }
 };
@@ -262,6 +277,7 @@ struct StructuredSolver {
   int nq_cols = 0;
   double inv_cj = 0.0;
   int perm[NR];
+  double inv_diag[NR];
 
   static SUNLinearSolver create(SUNContext ctx) { return make_direct_solver<StructuredSolver>(ctx); }
 
@@ -288,7 +304,7 @@ struct StructuredSolver {
       for (int i = 0; i < NR; ++i)
         lu[j][i] += jq[j][i] * inv_cj;
     }
-    return lu_factor(lu, perm);
+    return lu_factor(lu, perm, inv_diag);
   }
 
   /// x = J^{-1} b (x and b may alias).
@@ -303,7 +319,7 @@ struct StructuredSolver {
       for (int i = 0; i < NR; ++i)
         y[i] -= jq[j][i] * bq[j];
     }
-    lu_solve(lu, perm, y);
+    lu_solve(lu, perm, inv_diag, y);
     for (int i = 0; i < NR; ++i)
       x[NQ + i] = y[i];
     for (int j = 0; j < NQ; ++j) // Delta q = (b_q + Delta v) / cj
