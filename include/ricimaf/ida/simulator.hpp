@@ -660,7 +660,10 @@ private:
     // SUNDenseMatrix stores column-major, as Eigen does by default.
     Eigen::Map<DaeMatrix<double>> J(SUNDenseMatrix_Data(Jac));
     dae_jacobian_to(self.model_, y, ydot, self.torque_.value(t), cj, self.opt_.alpha, J);
-    return J.allFinite() ? 0 : 1;
+    // Any NaN or inf entry makes the sum NaN or inf (a sum that overflows, entries ~1e306, is a
+    // harmless false alarm: IDA retries with a smaller step). One vectorised reduction: the
+    // entry-by-entry allFinite() cost more than the Jacobian itself (~2700 instructions).
+    return std::isfinite(J.sum()) ? 0 : 1;
   }
 
   static void error_handler(int, const char *module, const char *function, char *msg, void *user) {
