@@ -139,7 +139,8 @@ void percall(int repeat) {
 }
 
 struct RunResult {
-  double ms = 0;
+  double ms = 0;         ///< one run, or the median of run_median()'s runs
+  double fastest_ms = 0; ///< run_median(): the fastest run (the least disturbed by other jobs)
   long steps = 0, residual_evals = 0, jacobian_evals = 0;
   Vector7<double> q_final = Vector7<double>::Zero();
   bool ok = true;
@@ -208,6 +209,7 @@ RunResult run_median(const Model &model, const io::Scenario &sc, const std::stri
     t.push_back(last.ms);
   }
   last.ms = median(t);
+  last.fastest_ms = *std::min_element(t.begin(), t.end());
   return last;
 }
 
@@ -260,8 +262,8 @@ int main(int argc, char **argv) {
         return 1;
       }
       std::printf("integration_ms_median: %.4f\nsteps: %ld\nresidual_evals: %ld\njacobian_evals: %ld\n"
-                  "final_position_error_m: %.3e\n",
-                  r.ms, r.steps, r.residual_evals, r.jacobian_evals, position_error(r, best));
+                  "final_position_error_m: %.3e\nintegration_ms_fastest: %.4f\n",
+                  r.ms, r.steps, r.residual_evals, r.jacobian_evals, position_error(r, best), r.fastest_ms);
       return 0;
     }
     std::printf("| integrator | rtol | time [ms] | steps | rhs/residual evals | Jacobian evals | final "

@@ -55,10 +55,10 @@ for _ in range(61):
     subprocess.run([sim, "simulate", "--params", "data/params.yaml", "--scenario", "examples/scenarios/bench10.yaml",
                     "--integrator", integ, "--output", "/tmp/ricimaf-bench10.csv", "--quiet"], check=True)
     ts.append((time.perf_counter() - a) * 1e3)
-print(f"{statistics.median(ts):.2f}")
+print(f"{statistics.median(ts):.2f} ms median, {min(ts):.2f} ms fastest")
 PY
 )
-    echo "- \`ricimaf-sim simulate --params $P --scenario $S --integrator $integ --output FILE\`: $ms ms"
+    echo "- \`ricimaf-sim simulate --params $P --scenario $S --integrator $integ --output FILE\`: $ms"
   done
   echo
   if command -v arm-none-eabi-size > /dev/null && [ -f build-fw/ricimaf-fw.elf ]; then
