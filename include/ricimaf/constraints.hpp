@@ -70,7 +70,7 @@ Matrix7<Scalar> body_rotation(Scalar psi) {
 template <typename Scalar>
 Scalar caster_swivel_rate(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                           const TwistTpl<Scalar> &twist) {
-  return (-twist.u * sc.s + model.p * twist.omega * sc.c) / model.d - twist.omega;
+  return (-twist.u * sc.s + model.p * twist.omega * sc.c) * model.inv_d - twist.omega;
 }
 
 /// Overload on the caster angle sigma [rad].
@@ -84,7 +84,7 @@ Scalar caster_swivel_rate(const ModelTpl<Scalar> &model, Scalar sigma, const Twi
 template <typename Scalar>
 Scalar caster_wheel_rate(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                          const TwistTpl<Scalar> &twist) {
-  return (twist.u * sc.c + model.p * twist.omega * sc.s) / model.rc;
+  return (twist.u * sc.c + model.p * twist.omega * sc.s) * model.inv_rc;
 }
 
 /// Overload on the caster angle sigma [rad].
@@ -296,8 +296,8 @@ Matrix7x2<Scalar> body_null_space_basis(const ModelTpl<Scalar> &model, const Sin
   const Scalar c = sc.c, s = sc.s;
   const Scalar hr = model.half_r, rl = model.r_over_l;
   // sigmadot = (-s u + p c omega)/d - omega; thetadot_c = (c u + p s omega)/r_c
-  const Scalar su = -s * hr / model.d, so = model.p * c * rl / model.d - rl;
-  const Scalar cu = c * hr / model.rc, co = model.p * s * rl / model.rc;
+  const Scalar su = -s * hr * model.inv_d, so = model.p * c * rl * model.inv_d - rl;
+  const Scalar cu = c * hr * model.inv_rc, co = model.p * s * rl * model.inv_rc;
   Matrix7x2<Scalar> S;
   S << hr, hr,              //
       Scalar(0), Scalar(0), //
@@ -322,8 +322,8 @@ Matrix7x2<Scalar> body_null_space_basis_dsigma(const ModelTpl<Scalar> &model, co
   using std::sin;
   const Scalar c = sc.c, s = sc.s;
   const Scalar hr = model.half_r, rl = model.r_over_l;
-  const Scalar su = -c * hr / model.d, so = -model.p * s * rl / model.d;
-  const Scalar cu = -s * hr / model.rc, co = model.p * c * rl / model.rc;
+  const Scalar su = -c * hr * model.inv_d, so = -model.p * s * rl * model.inv_d;
+  const Scalar cu = -s * hr * model.inv_rc, co = model.p * c * rl * model.inv_rc;
   Matrix7x2<Scalar> dS = Matrix7x2<Scalar>::Zero();
   dS(SIGMA, 0) = su + so;
   dS(SIGMA, 1) = su - so;

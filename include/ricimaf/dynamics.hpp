@@ -345,12 +345,13 @@ Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, const SinCos<Sca
   // (body_null_space_basis) and M_b (body_mass_matrix): w = 0 on admissible motion, the wheel rows
   // of S_b are the identity. ~110 flops and one sincos; tested against the KKT route.
   const Scalar c = sc.c, s = sc.s, hr = model.half_r, rl = model.r_over_l;
-  const Scalar pd = model.p / model.d, prc = model.p / model.rc;
+  const Scalar pd = model.p * model.inv_d, prc = model.p * model.inv_rc;
   // caster rows of S_b and of dS_b/dsigma, per wheel column (r: +, l: -)
-  const Scalar su = -s * hr / model.d, so = pd * c * rl - rl;
-  const Scalar cu = c * hr / model.rc, co = prc * s * rl;
-  const Scalar dsu = -c * hr / model.d, dso = -pd * s * rl;
-  const Scalar dcu = -s * hr / model.rc, dco = prc * c * rl;
+  const Scalar hrd = hr * model.inv_d, hrc = hr * model.inv_rc;
+  const Scalar su = -s * hrd, so = pd * c * rl - rl;
+  const Scalar cu = c * hrc, co = prc * s * rl;
+  const Scalar dsu = -c * hrd, dso = -pd * s * rl;
+  const Scalar dcu = -s * hrc, dco = prc * c * rl;
   const Scalar sg[2] = {su + so, su - so}, cw[2] = {cu + co, cu - co}, xo[2] = {rl, -rl};
   const Scalar er = eta[0], el = eta[1];
   const Scalar u = hr * (er + el), om = rl * (er - el);
@@ -457,10 +458,10 @@ InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, const S
   out.tau = Sb.transpose() * f;
   const Scalar c = sc.c, s = sc.s;
   Vector5<Scalar> &lam = out.lambda;
-  lam[RIGHT_ROLL] = (out.tau[0] - f[THETA_R]) / model.r;
-  lam[LEFT_ROLL] = (out.tau[1] - f[THETA_L]) / model.r;
-  lam[CASTER_ROLL] = -f[THETA_C] / model.rc;
-  lam[CASTER_LATERAL] = -f[SIGMA] / model.d;
+  lam[RIGHT_ROLL] = (out.tau[0] - f[THETA_R]) * model.inv_r;
+  lam[LEFT_ROLL] = (out.tau[1] - f[THETA_L]) * model.inv_r;
+  lam[CASTER_ROLL] = -f[THETA_C] * model.inv_rc;
+  lam[CASTER_LATERAL] = -f[SIGMA] * model.inv_d;
   lam[LATERAL] = f[W] - s * lam[CASTER_ROLL] - c * lam[CASTER_LATERAL];
   return out;
 }

@@ -49,7 +49,7 @@ TwistTpl<Scalar> twist_from_wheel_rates(const ModelTpl<Scalar> &model, const Vec
 template <typename Scalar>
 Vector2<Scalar> wheel_rates_from_twist(const ModelTpl<Scalar> &model, const TwistTpl<Scalar> &twist) {
   const Scalar half_turn = twist.omega * model.l / Scalar(2);
-  return {(twist.u + half_turn) / model.r, (twist.u - half_turn) / model.r};
+  return {(twist.u + half_turn) * model.inv_r, (twist.u - half_turn) * model.inv_r};
 }
 
 /// J(psi) (3x2), pose rate = J [u, omega]^T (MODEL.md section 4; paper eq. 4-6 in this

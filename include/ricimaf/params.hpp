@@ -183,12 +183,13 @@ ParamCheck validate(const ParamsTpl<Scalar> &params) {
 template <typename Scalar>
 struct ModelTpl {
   ParamsTpl<Scalar> params;
-  Scalar r, l, a, p, d, rc; ///< geometry [m]
-  Scalar half_r;            ///< r/2 [m]: u per unit of (thetadot_r + thetadot_l) (eq. 15)
-  Scalar r_over_l;          ///< r/l [-]: omega per unit of (thetadot_r - thetadot_l) (eq. 15)
-  Scalar mass;              ///< m [kg], total
-  Scalar m_w_omega0;        ///< m_c a + (m_f + m_cw) p [kg m]: constant part of M_{w,omega}
-  Scalar m_omega_omega0;    ///< constant part of M_{omega,omega} [kg m^2]
+  Scalar r, l, a, p, d, rc;    ///< geometry [m]
+  Scalar half_r;               ///< r/2 [m]: u per unit of (thetadot_r + thetadot_l) (eq. 15)
+  Scalar inv_r, inv_d, inv_rc; ///< 1/r, 1/d, 1/r_c [1/m]: the hot paths multiply instead of dividing
+  Scalar r_over_l;             ///< r/l [-]: omega per unit of (thetadot_r - thetadot_l) (eq. 15)
+  Scalar mass;                 ///< m [kg], total
+  Scalar m_w_omega0;           ///< m_c a + (m_f + m_cw) p [kg m]: constant part of M_{w,omega}
+  Scalar m_omega_omega0;       ///< constant part of M_{omega,omega} [kg m^2]
   Scalar m_sigma_sigma; ///< I_f + I_cd + m_cw d^2 [kg m^2]: M_{sigma,sigma}, constant part of M_{omega,sigma}
   Scalar k;             ///< m_cw d [kg m]: amplitude of the sigma-dependent entries
   Scalar kp;            ///< m_cw d p [kg m^2]
@@ -209,6 +210,9 @@ struct ModelTpl {
     d = g.caster_trail;
     rc = g.caster_wheel_radius;
     half_r = r / Scalar(2);
+    inv_r = Scalar(1) / r;
+    inv_d = Scalar(1) / d;
+    inv_rc = Scalar(1) / rc;
     r_over_l = r / l;
     mass = prm.total_mass();
     m_w_omega0 = in.chassis_mass * a + (in.fork_mass + in.caster_wheel_mass) * p;
