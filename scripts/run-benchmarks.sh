@@ -74,7 +74,25 @@ PY
 
 Runs of this script minutes apart on the same machine differed by up to 2x (the machine is
 shared; callgrind instruction counts are the stable measure, `perf stat` has no hardware counters
-on this virtual machine). The ranges below were seen on 2026-12-13/14 over several runs.
+on this virtual machine). The medians move most: on 2026-12-14 the same rk run (unchanged code)
+had a median of 0.44-0.45 ms in the first hour and 0.55-0.63 ms in the second, while its fastest
+run stayed at 0.44-0.45 ms. Disturbed runs, not slower code: the fastest run is therefore
+printed beside the median. Figures of one build against another were taken interleaved.
+
+Summary against the targets of issue #6, this build, the script's runs of 2026-12-14 (median of
+each run; fastest run or batch in brackets):
+
+| target | figures |
+|---|---|
+| IDA bench10 rtol 1e-8: <= 7 ms, <= 3e-7 m | 4.0-6.4 ms (4.0-4.4), 1.3e-7 m |
+| rk bench10: <= 0.6 ms at <= 3e-7 m | 0.45-0.63 ms (0.44-0.45) at 8.8e-8 m (rtol 1e-5) |
+| rk bench10: <= 1 ms at <= 1e-9 m | 0.70-0.76 ms at 5.2e-10 m (rtol 1e-7) |
+| reduced RHS <= 100 ns | 49-61 ns (47-50) |
+| inverse dynamics <= 150 ns, DAE residual <= 150 ns | 99-104 ns (96-100), 85-119 ns (82-87) |
+| DAE Jacobian <= 300 ns | 182-293 ns (161-168) |
+| ricimaf-sim process, IDA <= 15 ms | 9.2-9.5 ms (6.7-7.2) |
+| ricimaf-sim process, rk <= 5 ms | 4.2-4.9 ms (3.3-3.8) |
+| firmware text <= 16 KB | 9108 bytes |
 
 ## Where the whole-process time goes (bench10)
 
@@ -102,8 +120,9 @@ before the integration could start. It is now opened for update, and the first w
 it just before it writes the header, while the main thread integrates (a test checks that a
 longer old file is replaced exactly, and kept on bad input). Measured on the same build, 41 runs
 each: overwriting 5.4-5.5 ms and a fresh file 4.8-5.2 ms before; 4.7-5.1 and 4.6-4.8 after.
-The rk process's median is now 3.8-4.6 ms over the runs of this script (5 ms target); the IDA
-process 8.7-10.5 ms (15 ms).
+The rk process's median is now 4.2-4.9 ms over this build's runs of the script, the fastest run
+3.3-3.8 ms (5 ms target; the previous build reached 5.2-5.7 ms in the disturbed hour); the IDA
+process 9.2-9.5 ms (15 ms).
 
 The phases of one rk run (timestamps from the start of `main`'s translation unit, five runs):
 the command line parsed at 0.15-0.2 ms; the two YAML files read and the model set up by
@@ -122,8 +141,12 @@ NaN-filled matrix). It works on the coupled block b = (u, w, omega, sigmadot) on
 angles' rates enter M_b, g and A_b through constant diagonal entries and constant columns, so the
 7x7 and 5x7 blocks of the earlier version (~3000 instructions a call, 290-600 ns) are 4x4 and
 5x4 (`body_mass_block`, `body_constraint_block`, which also define the 7-wide matrices), ~2000
-instructions: 159-190 ns in the fastest batch, 166-300 ns as the median of the batches (the
-table above; 51 batches of 5000 calls) depending on the machine's load, against 300 ns.
+instructions: in the same harness, minutes apart, 162-203 ns against 318-369 ns for the earlier
+version; in this script's table (51 batches of 5000 calls) 182-293 ns as the median and 161-168
+ns in the fastest batch, against 300 ns. Its median moves more than the other functions' in
+disturbed runs (up to 1.9x against 1.4-1.5x, seen with the previous build at 300-329 ns): it is
+the one dominated by stores (the 361 entries written), which a busy neighbour on the same core
+competes for (an explanation, not a measurement: there are no hardware counters here).
 Of the rest: zeroing the 361 entries ~35 ns (measured by leaving it out), the two `sincos`
 ~350 instructions. On bench10 the Jacobian is evaluated ~180 times interpolating and ~1000 times
 stopping at the outputs, 0.03-0.2 ms of the run; the linear solver's factorisation (12x12 after
