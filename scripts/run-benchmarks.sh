@@ -84,7 +84,7 @@ each run; fastest run or batch in brackets):
 
 | target | figures |
 |---|---|
-| IDA bench10 rtol 1e-8: <= 7 ms, <= 3e-7 m | 4.0-6.4 ms (4.0-4.4), 1.3e-7 m |
+| IDA bench10 rtol 1e-8: <= 7 ms, <= 3e-7 m | 4.0-6.6 ms (4.0-4.4), 1.3e-7 m |
 | rk bench10: <= 0.6 ms at <= 3e-7 m | 0.45-0.63 ms (0.44-0.45) at 8.8e-8 m (rtol 1e-5) |
 | rk bench10: <= 1 ms at <= 1e-9 m | 0.70-0.76 ms at 5.2e-10 m (rtol 1e-7) |
 | reduced RHS <= 100 ns | 49-61 ns (47-50) |
