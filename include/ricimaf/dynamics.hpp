@@ -389,8 +389,9 @@ Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, const SinCos<Sca
   for (int j = 0; j < 2; ++j)
     rhs[j] = tau[j] - (ms_[j] * xs + mc_[j] * xc) - (hr * z_u + xo[j] * z_om + z_th[j] + sg[j] * z_sg);
   const Scalar det = H[0][0] * H[1][1] - H[0][1] * H[1][0]; // > 0: S^T M S is positive definite
-  return Vector2<Scalar>((H[1][1] * rhs[0] - H[0][1] * rhs[1]) / det,
-                         (H[0][0] * rhs[1] - H[1][0] * rhs[0]) / det);
+  const Scalar inv_det = Scalar(1) / det;
+  return Vector2<Scalar>((H[1][1] * rhs[0] - H[0][1] * rhs[1]) * inv_det,
+                         (H[0][0] * rhs[1] - H[1][0] * rhs[0]) * inv_det);
 }
 
 /// Overload on the caster angle sigma [rad].
