@@ -88,7 +88,7 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
   using Matrix4 = ricimaf::Matrix4<Scalar>;
   using Matrix5x4 = ricimaf::Matrix5x4<Scalar>;
   const SinCos<Scalar> heading{Scalar(y[IQ + PSI])}, sc{Scalar(y[IQ + SIGMA])};
-  const Scalar ch = heading.c, sh = heading.s, c = sc.c, s = sc.s;
+  const Scalar ch = heading.c, sh = heading.s;
   const Vector7<Scalar> v = y.template segment<7>(IV);
   const Vector5<Scalar> lambda = y.template segment<5>(ILAMBDA);
   const Vector7<Scalar> nu = to_body(heading, v);
@@ -103,7 +103,6 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
                 M2 = body_mass_block(model, sc, 2);
   const Matrix5x4 Ab = body_constraint_block(model, sc), Ab1 = body_constraint_block(model, sc, 1),
                   Ab2 = body_constraint_block(model, sc, 2);
-  const Scalar p = model.p;
 
   const Vector4 pm = Mb * nub, p1 = M1 * nub, p2 = M2 * nub; // momentum p = M_b nu and its sigma derivatives
   const Scalar pu = pm[0], pw = pm[1];
@@ -137,12 +136,7 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
   Vector4 col_psi = y_u * Mb.col(0) + y_w * Mb.col(1) + dg_pnu; // dE/dpsi
   col_psi[0] -= E_w;                                            // + P^T E = (-E_w, E_u, 0, ...)
   col_psi[1] += E_u;
-  const Scalar l4 = lambda[CASTER_ROLL], l5 = lambda[CASTER_LATERAL];
-  const Scalar a1t_w = c * l4 - s * l5; // dA_b/dsigma^T lambda = (-s l4 - c l5, a1t_w, p a1t_w, 0)
-  Vector4 col_sigma = M1 * arhob + dg_dsigma;
-  col_sigma[0] -= -s * l4 - c * l5;
-  col_sigma[1] -= a1t_w;
-  col_sigma[2] -= p * a1t_w;
+  Vector4 col_sigma = M1 * arhob + dg_dsigma - Ab1.transpose() * lambda; // dE/dsigma
 
   K.col(0) -= om * Mb.col(1); // K Drho
   K.col(1) += om * Mb.col(0);
