@@ -85,13 +85,13 @@ each run; fastest run or batch in brackets):
 | target | figures |
 |---|---|
 | IDA bench10 rtol 1e-8: <= 7 ms, <= 3e-7 m | 4.0-6.6 ms (4.0-4.4), 1.3e-7 m |
-| rk bench10: <= 0.6 ms at <= 3e-7 m | 0.45-0.63 ms (0.44-0.45) at 8.8e-8 m (rtol 1e-5) |
+| rk bench10: <= 0.6 ms at <= 3e-7 m | 0.44-0.63 ms (0.44-0.45) at 8.8e-8 m (rtol 1e-5) |
 | rk bench10: <= 1 ms at <= 1e-9 m | 0.70-0.76 ms at 5.2e-10 m (rtol 1e-7) |
-| reduced RHS <= 100 ns | 49-61 ns (47-50) |
-| inverse dynamics <= 150 ns, DAE residual <= 150 ns | 99-104 ns (96-100), 85-119 ns (82-87) |
-| DAE Jacobian <= 300 ns | 182-293 ns (161-168) |
-| ricimaf-sim process, IDA <= 15 ms | 9.2-9.5 ms (6.7-7.2) |
-| ricimaf-sim process, rk <= 5 ms | 4.2-4.9 ms (3.3-3.8) |
+| reduced RHS <= 100 ns | 49-67 ns (47-52) |
+| inverse dynamics <= 150 ns, DAE residual <= 150 ns | 99-116 ns (96-102), 85-119 ns (82-87) |
+| DAE Jacobian <= 300 ns | 182-293 ns (161-174) |
+| ricimaf-sim process, IDA <= 15 ms | 9.2-9.5 ms (6.6-7.2) |
+| ricimaf-sim process, rk <= 5 ms | 4.1-4.9 ms (3.3-3.8) |
 | firmware text <= 16 KB | 9108 bytes |
 
 ## Where the whole-process time goes (bench10)
@@ -120,7 +120,7 @@ before the integration could start. It is now opened for update, and the first w
 it just before it writes the header, while the main thread integrates (a test checks that a
 longer old file is replaced exactly, and kept on bad input). Measured on the same build, 41 runs
 each: overwriting 5.4-5.5 ms and a fresh file 4.8-5.2 ms before; 4.7-5.1 and 4.6-4.8 after.
-The rk process's median is now 4.2-4.9 ms over this build's runs of the script, the fastest run
+The rk process's median is now 4.1-4.9 ms over this build's runs of the script, the fastest run
 3.3-3.8 ms (5 ms target; the previous build reached 5.2-5.7 ms in the disturbed hour); the IDA
 process 9.2-9.5 ms (15 ms).
 
@@ -142,7 +142,7 @@ angles' rates enter M_b, g and A_b through constant diagonal entries and constan
 7x7 and 5x7 blocks of the earlier version (~3000 instructions a call, 290-600 ns) are 4x4 and
 5x4 (`body_mass_block`, `body_constraint_block`, which also define the 7-wide matrices), ~2000
 instructions: in the same harness, minutes apart, 162-203 ns against 318-369 ns for the earlier
-version; in this script's table (51 batches of 5000 calls) 182-293 ns as the median and 161-168
+version; in this script's table (51 batches of 5000 calls) 182-293 ns as the median and 161-174
 ns in the fastest batch, against 300 ns. Its median moves more than the other functions' in
 disturbed runs (up to 1.9x against 1.4-1.5x, seen with the previous build at 300-329 ns): it is
 the one dominated by stores (the 361 entries written), which a busy neighbour on the same core
