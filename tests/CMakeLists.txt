@@ -54,6 +54,8 @@ add_test(NAME packaging
 if(TARGET ricimaf-sim)
   ricimaf_add_test(test_cli test_cli.cpp)
   add_dependencies(test_cli ricimaf-sim)
+  find_package(Threads REQUIRED)
+  target_link_libraries(test_cli PRIVATE Threads::Threads) # the FIFO test's reader
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_tmp)
   target_compile_definitions(test_cli PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>"
                                               RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")

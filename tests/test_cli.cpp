@@ -2,13 +2,19 @@
 // the shell: exit codes, messages on standard error, the CSV on standard output.
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #if __has_include("reference_support.hpp")
@@ -167,12 +173,48 @@ TEST_CASE("--output replaces an existing longer file entirely (it is truncated, 
   const Result to_stdout = run(simulate_args(kParams, scen) + " --quiet");
   REQUIRE(to_stdout.code == 0);
   CHECK(slurp(out) == to_stdout.out);
-  // bad input leaves an existing output file as it was
+  // bad input leaves an existing output file as it was: the inputs are read before the output
+  // is opened (this guards that order, which the deferred truncation must not change)
   write_file("out_long.csv", old_content);
   const std::string bad = write_file("bad3.scenario.yaml", "duration: 1\n");
   const Result rb = run(simulate_args(kParams, bad) + " --output '" + out + "'");
   CHECK(rb.code == 2);
   CHECK(slurp(out) == old_content);
+}
+
+TEST_CASE("--output to a FIFO waits for its reader and delivers every row") {
+  // A FIFO is opened for writing as the shell's `>` opens it (the open waits for a reader), never
+  // for update: a reader that comes 300 ms late still gets the whole CSV. (Opened read-write, the
+  // process would hold a read end itself, not wait, and the rows would be lost with it.)
+  const std::string scen = write_file("fifo.scenario.yaml", kScenario);
+  const std::string fifo = kTmp + "/out.fifo";
+  std::remove(fifo.c_str());
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  std::atomic<bool> opened{false};
+  std::string received;
+  std::thread reader([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    const int fd = ::open(fifo.c_str(), O_RDONLY);
+    opened = true;
+    if (fd < 0) return;
+    char buf[4096];
+    for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;)
+      received.append(buf, std::size_t(n));
+    ::close(fd);
+  });
+  const Result r = run(simulate_args(kParams, scen) + " --quiet --output '" + fifo + "'");
+  // If ricimaf-sim has gone without waiting, the reader's open would wait for ever: a writer end
+  // held here until it is through lets it return (and read nothing).
+  const int hold = ::open(fifo.c_str(), O_RDWR | O_NONBLOCK);
+  for (int i = 0; i < 500 && !opened; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (hold >= 0) ::close(hold);
+  reader.join();
+  std::remove(fifo.c_str());
+  REQUIRE(r.code == 0);
+  const Result to_stdout = run(simulate_args(kParams, scen) + " --quiet");
+  REQUIRE(to_stdout.code == 0);
+  CHECK(received == to_stdout.out);
 }
 
 TEST_CASE("an inverse run: header and rows; the torques it needs") {

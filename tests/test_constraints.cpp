@@ -95,11 +95,12 @@ TEST_CASE("Adot and Sdot match central finite differences along random motions",
 
 TEST_CASE("SinCos::derivative is the n-th derivative of (cos, sin)", "[constraints][fd]") {
   // central differences of derivative(n - 1), h = 1e-5: truncation h^2/6 ~ 2e-11, rounding
-  // eps / h ~ 2e-11 (the values are at most 1); order 0 is the value itself, exactly
+  // eps / h ~ 2e-11 (the values are at most 1); order 0 is the value itself
   for (double angle : {-2.0, -0.3, 0.0, 0.4, 1.7, 3.0}) {
     const SinCos<double> sc(angle), sp(angle + 1e-5), sm(angle - 1e-5);
-    CHECK(sc.derivative(0).c == std::cos(angle));
-    CHECK(sc.derivative(0).s == std::sin(angle));
+    // (the constructor may use a fused sincos: equal to std::cos, std::sin within an ulp)
+    CHECK(std::abs(sc.derivative(0).c - std::cos(angle)) <= 2.3e-16);
+    CHECK(std::abs(sc.derivative(0).s - std::sin(angle)) <= 2.3e-16);
     for (int n = 1; n <= 5; ++n) {
       INFO("angle " << angle << ", n = " << n);
       CHECK(std::abs(sc.derivative(n).c - (sp.derivative(n - 1).c - sm.derivative(n - 1).c) / 2e-5) < 1e-9);

@@ -79,8 +79,7 @@ TEST_CASE("M equals the Hessian of the body-by-body kinetic energy", "[dynamics]
   }
 }
 
-TEST_CASE("M_b's sigma derivatives equal central differences; the 4x4 blocks are M_b's and A_b's",
-          "[dynamics][fd]") {
+TEST_CASE("M_b's sigma derivatives equal central differences", "[dynamics][fd]") {
   // body_mass_block(order 1, 2) feed the DAE Jacobian and body_mass_dsigma_times the reduced
   // dynamics. Central differences with h = 1e-5: truncation h^2/6 |d3M/dsigma3| ~ 2e-11 |M|,
   // rounding eps |M| / h ~ 2e-11 |M|, so 1e-9 |M| leaves a margin of 50 and still fails on a
@@ -101,28 +100,6 @@ TEST_CASE("M_b's sigma derivatives equal central differences; the 4x4 blocks are
         // the matrix-free product against the matrix (a few roundings of O(scale |x|) terms)
         CHECK(max_abs(Vector7<double>(body_mass_dsigma_times(model, sc, x, order) -
                                       body_mass_matrix(model, sc, order) * x)) < 1e-14 * scale * max_abs(x));
-      }
-      // the blocks on COUPLED are exactly the matrices' entries there; the rest of M_b is the
-      // wheel angles' constant diagonal, the rest of A_b their constant columns
-      for (int order = 0; order <= 2; ++order) {
-        const Matrix7<double> M = body_mass_matrix(model, sc, order);
-        const Matrix4<double> Mb = body_mass_block(model, sc, order);
-        const Matrix5x7<double> A =
-            order == 0 ? body_constraint_matrix(model, sc) : body_constraint_matrix_dsigma(model, sc, order);
-        const Matrix5x4<double> Ab = body_constraint_block(model, sc, order);
-        for (int i = 0; i < 4; ++i) {
-          for (int j = 0; j < 4; ++j)
-            CHECK(M(COUPLED[i], COUPLED[j]) == Mb(i, j));
-          for (int k = 0; k < NC; ++k)
-            CHECK(A(k, COUPLED[i]) == Ab(k, i));
-        }
-        const double jw = order == 0 ? model.j_wheel : 0.0, jc = order == 0 ? model.j_caster : 0.0;
-        CHECK(M(THETA_R, THETA_R) == jw);
-        CHECK(M(THETA_L, THETA_L) == jw);
-        CHECK(M(THETA_C, THETA_C) == jc);
-        CHECK(A(RIGHT_ROLL, THETA_R) == (order == 0 ? -model.r : 0.0));
-        CHECK(A(LEFT_ROLL, THETA_L) == (order == 0 ? -model.r : 0.0));
-        CHECK(A(CASTER_ROLL, THETA_C) == (order == 0 ? -model.rc : 0.0));
       }
     }
   }

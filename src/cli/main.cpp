@@ -182,8 +182,6 @@ int run_simulate_ida(const Common &c, double alpha, bool interpolate, bool no_pr
   opt.stop_at_outputs = !interpolate;
   opt.project = !no_projection;
 
-  const std::unique_ptr<RowSink> sink_owner = RowSink::open<BadInput>(c.output_file);
-  RowSink &sink = *sink_owner;
   std::unique_ptr<ida::Simulator> sim;
   try {
     sim = std::make_unique<ida::Simulator>(model, torque, scenario.q0, scenario.eta0, 0.0, opt);
@@ -193,6 +191,9 @@ int run_simulate_ida(const Common &c, double alpha, bool interpolate, bool no_pr
     std::cerr << "ricimaf-sim: error: cannot set up the solver: " << e.what() << '\n';
     return kSolverFailure;
   }
+  // the output is opened once everything that can refuse the inputs has accepted them
+  const std::unique_ptr<RowSink> sink_owner = RowSink::open<BadInput>(c.output_file);
+  RowSink &sink = *sink_owner;
   return stream_rows(
       c, "simulate", scenario.duration, scenario.output_step, params.friction.ground_mu, sink,
       [&](double t) { return sim->advance_to(t) ? std::string() : "solver failure: " + sim->error(); },
@@ -228,9 +229,9 @@ int run_inverse(const Common &c) {
   const io::Motion motion = io::load_motion_file(c.input_file);
   const Model model(params);
   const PiecewiseLinear rates = motion.wheel_rate_profile();
+  MotionIntegrator integrator(model, rates, motion.q0, 0.0, rk_options(c));
   const std::unique_ptr<RowSink> sink_owner = RowSink::open<BadInput>(c.output_file);
   RowSink &sink = *sink_owner;
-  MotionIntegrator integrator(model, rates, motion.q0, 0.0, rk_options(c));
   return stream_rows(
       c, "inverse", motion.duration, motion.output_step, params.friction.ground_mu, sink,
       [&](double t) {

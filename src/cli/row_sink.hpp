@@ -9,7 +9,6 @@
 #include <cstddef>
 #include <deque>
 #include <exception>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -19,6 +18,10 @@
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "ricimaf/io/csv.hpp"
 
@@ -37,25 +40,35 @@ public:
   static constexpr std::size_t kMaxChunksQueued = 4; ///< the producer waits beyond this
 
   /// Throws `BadInputError` (constructed from the message) when the file cannot be opened.
-  /// An existing file is opened without truncating it; the first writer truncates it before it
-  /// writes the header (freeing the old file's blocks took 0.4-0.6 ms of a 5 ms run on the main
-  /// thread, docs/performance.md).
+  ///
+  /// An existing, non-empty regular file is opened without truncating it, together with a
+  /// descriptor of the same file, through which the first writer truncates it just before the
+  /// header (freeing the old file's blocks took 0.4-0.6 ms of a 5 ms run on the main thread,
+  /// docs/performance.md); finish() truncates it if no header was written. Everything else (a new
+  /// file, a FIFO, a device, a file it may not read) is opened for writing as usual: truncated at
+  /// once, and a FIFO waits for its reader in the open, as with the shell's `>`.
   template <typename BadInputError>
   static std::unique_ptr<RowSink> open(const std::string &path) {
     std::unique_ptr<std::ofstream> file;
-    std::string truncate_path;
+    int truncate_fd = -1;
     if (!path.empty()) {
-      // opening for update does not truncate, and fails where there is no file yet (or no read
-      // permission): then open for writing, which creates or truncates as usual
-      file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::in | std::ios::out);
-      if (*file) {
-        truncate_path = path;
-      } else {
+      struct stat before {};
+      if (::stat(path.c_str(), &before) == 0 && S_ISREG(before.st_mode) && before.st_size > 0) {
+        // a regular file: opening it does not block; the descriptor must be the file stat saw
+        const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+        struct stat st {};
+        if (fd >= 0 && ::fstat(fd, &st) == 0 && st.st_dev == before.st_dev && st.st_ino == before.st_ino) {
+          file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::in | std::ios::out);
+          if (*file) truncate_fd = fd;
+        }
+        if (truncate_fd < 0 && fd >= 0) ::close(fd);
+      }
+      if (truncate_fd < 0) {
         file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
         if (!*file) throw BadInputError("cannot open the output file '" + path + "' for writing");
       }
     }
-    return std::unique_ptr<RowSink>(new RowSink(std::move(file), std::move(truncate_path)));
+    return std::unique_ptr<RowSink>(new RowSink(std::move(file), truncate_fd));
   }
 
   RowSink(const RowSink &) = delete;
@@ -74,6 +87,7 @@ public:
     {
       std::lock_guard<std::mutex> lock(mutex_);
       queue_.push_back({queued_++, {}, true});
+      header_queued_ = true;
     }
     ready_.notify_one();
   }
@@ -89,6 +103,12 @@ public:
 
   /// Writes everything handed over, flushes, stops the writer thread; rethrows a write error.
   void finish() {
+    if (!header_queued_ && truncate_fd_ >= 0) { // nothing was written: the old content goes all the same
+      if (!truncate_now()) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        failed_ = true;
+      }
+    }
     if (workers_.empty()) {
       rethrow();
       return;
@@ -105,8 +125,8 @@ public:
 private:
   static constexpr const char *kWriteFailed = "writing the trajectory failed (disk full or output closed?)";
 
-  RowSink(std::unique_ptr<std::ofstream> file, std::string truncate_path)
-      : file_(std::move(file)), truncate_path_(std::move(truncate_path)) {
+  RowSink(std::unique_ptr<std::ofstream> file, int truncate_fd)
+      : file_(std::move(file)), truncate_fd_(truncate_fd) {
     current_.reserve(kChunkRows);
     // Two writers: one formats while the other writes, or both format while the integration
     // goes on (measured on 2 cores, the whole rk process on bench10: 5.6-5.8 ms median with two,
@@ -185,12 +205,16 @@ private:
       }
       std::unique_lock<std::mutex> lock(mutex_);
       turn_.wait(lock, [this, seq] { return written_ == seq; });
+      const bool skip =
+          failed_;   // after a failure nothing more is written (no gaps, nothing over old content)
       lock.unlock(); // only this writer writes until written_ moves on
-      os().write(text.data(), std::streamsize(p - text.data()));
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_flush_ >= std::chrono::milliseconds(20)) {
-        os().flush();
-        last_flush_ = now;
+      if (!skip) {
+        os().write(text.data(), std::streamsize(p - text.data()));
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_flush_ >= std::chrono::milliseconds(20)) {
+          os().flush();
+          last_flush_ = now;
+        }
       }
       const bool bad = !os();
       lock.lock();
@@ -202,16 +226,19 @@ private:
     }
   }
 
-  /// Truncates an existing output file (regular files only: a FIFO or a device is left as it
-  /// is), then writes the header and flushes it. Runs as the first job of the writer order.
+  /// Truncates the existing file open() kept a descriptor of, and closes that descriptor.
+  bool truncate_now() {
+    const bool ok = ::ftruncate(truncate_fd_, 0) == 0;
+    ::close(truncate_fd_);
+    truncate_fd_ = -1;
+    return ok;
+  }
+
+  /// Truncates an existing output file (see open()), then writes the header and flushes it. The
+  /// first job of the writer order; when the truncation fails nothing is written.
   void write_header() {
     bool bad = false;
-    if (!truncate_path_.empty()) {
-      std::error_code ec;
-      if (std::filesystem::is_regular_file(truncate_path_, ec))
-        std::filesystem::resize_file(truncate_path_, 0, ec);
-      bad = bool(ec);
-    }
+    if (truncate_fd_ >= 0) bad = !truncate_now();
     if (!bad) {
       io::write_csv_header(os());
       os().flush();
@@ -231,7 +258,8 @@ private:
   };
 
   std::unique_ptr<std::ofstream> file_;
-  std::string truncate_path_;          ///< an existing file opened without truncation (empty: none)
+  int truncate_fd_ = -1;               ///< an existing file opened without truncation (-1: none)
+  bool header_queued_ = false;         ///< header() was called (producer only)
   std::vector<TrajectoryRow> current_; ///< the chunk being filled (producer only)
   std::chrono::steady_clock::time_point last_handoff_ = std::chrono::steady_clock::now();
   std::mutex mutex_;
