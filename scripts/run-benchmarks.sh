@@ -116,9 +116,11 @@ number against 65-73 ns for the plain call).
 
 An existing output file is no longer truncated when it is opened: truncating the 0.5 MB CSV of
 the previous run (which the benchmark overwrites each time) took 0.4-0.6 ms on the main thread,
-before the integration could start. It is now opened for update, and the first writer truncates
-it just before it writes the header, while the main thread integrates (a test checks that a
-longer old file is replaced exactly, and kept on bad input). Measured on the same build, 41 runs
+before the integration could start. An existing non-empty regular file is now opened for
+update, and the first writer truncates it (through a descriptor of the same file) just before it
+writes the header, while the main thread integrates; a FIFO, a pipe or a device is opened for
+writing as before (tests: a longer old file is replaced exactly and kept on bad input; a FIFO's
+late reader gets every row). Measured on the same build, 41 runs
 each: overwriting 5.4-5.5 ms and a fresh file 4.8-5.2 ms before; 4.7-5.1 and 4.6-4.8 after.
 The rk process's median is now 4.1-4.9 ms over this build's runs of the script, the fastest run
 3.3-3.8 ms (5 ms target; the previous build reached 5.2-5.7 ms in the disturbed hour); the IDA
