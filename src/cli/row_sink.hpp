@@ -3,18 +3,18 @@
 // written in order, through a bounded queue of chunks (constant memory).
 #pragma once
 
-#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
-#include <exception>
 #include <fstream>
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -87,7 +87,6 @@ public:
     {
       std::lock_guard<std::mutex> lock(mutex_);
       queue_.push_back({queued_++, {}, true});
-      header_queued_ = true;
     }
     ready_.notify_one();
   }
@@ -103,11 +102,10 @@ public:
 
   /// Writes everything handed over, flushes, stops the writer thread; rethrows a write error.
   void finish() {
-    if (!header_queued_ && truncate_fd_ >= 0) { // nothing was written: the old content goes all the same
-      if (!truncate_now()) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        failed_ = true;
-      }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      // nothing handed over, so no writer truncates: the old content goes all the same
+      if (queued_ == 0 && truncate_fd_ >= 0 && !truncate_now()) failed_ = true;
     }
     if (workers_.empty()) {
       rethrow();
@@ -172,7 +170,10 @@ private:
     return v;
   }
 
-  /// A writer: takes the oldest chunk, formats it, and writes it when every older chunk is out.
+  /// A writer: takes the oldest job, formats it, and writes it when every older job is out. The
+  /// first job (sequence 0) truncates an existing file first (see open()); the header is flushed
+  /// at once, rows after a 20 ms pause. After a failure nothing more is written (no gaps, nothing
+  /// over old content).
   void write_loop() {
     std::vector<char> text;
     for (;;) {
@@ -185,42 +186,43 @@ private:
         queue_.pop_front();
       }
       space_.notify_one();
-      if (job.header) { // the first job: nothing is written before it
-        write_header();
-        continue;
-      }
-      const std::size_t seq = job.seq;
-      std::vector<TrajectoryRow> &chunk = job.rows;
       char *p = nullptr;
       try {
-        text.resize(chunk.size() * (io::kCsvRowChars + 1));
-        p = text.data();
-        for (const TrajectoryRow &r : chunk)
-          p = io::put_csv_row(p, r), *p++ = '\n';
-      } catch (...) { // out of memory: reported as a write failure, the chunk is lost
+        if (job.header) {
+          const std::string_view h = io::csv_header();
+          text.resize(h.size() + 1);
+          p = std::copy(h.begin(), h.end(), text.data());
+          *p++ = '\n';
+        } else {
+          text.resize(job.rows.size() * (io::kCsvRowChars + 1));
+          p = text.data();
+          for (const TrajectoryRow &r : job.rows)
+            p = io::put_csv_row(p, r), *p++ = '\n';
+        }
+      } catch (...) { // out of memory: reported as a write failure, the job is lost
         text.clear();
         p = text.data();
         std::lock_guard<std::mutex> lock(mutex_);
         failed_ = true;
       }
       std::unique_lock<std::mutex> lock(mutex_);
-      turn_.wait(lock, [this, seq] { return written_ == seq; });
-      const bool skip =
-          failed_;   // after a failure nothing more is written (no gaps, nothing over old content)
+      turn_.wait(lock, [this, &job] { return written_ == job.seq; });
+      bool bad = failed_;
       lock.unlock(); // only this writer writes until written_ moves on
-      if (!skip) {
+      if (!bad && job.seq == 0 && truncate_fd_ >= 0) bad = !truncate_now();
+      if (!bad) {
         os().write(text.data(), std::streamsize(p - text.data()));
         const auto now = std::chrono::steady_clock::now();
-        if (now - last_flush_ >= std::chrono::milliseconds(20)) {
+        if (job.header || now - last_flush_ >= std::chrono::milliseconds(20)) {
           os().flush();
           last_flush_ = now;
         }
+        bad = !os();
       }
-      const bool bad = !os();
       lock.lock();
       ++written_;
       if (bad) failed_ = true;
-      if (spare_.size() < kMaxChunksQueued) spare_.push_back(std::move(chunk));
+      if (!job.header && spare_.size() < kMaxChunksQueued) spare_.push_back(std::move(job.rows));
       lock.unlock();
       turn_.notify_all();
     }
@@ -234,23 +236,6 @@ private:
     return ok;
   }
 
-  /// Truncates an existing output file (see open()), then writes the header and flushes it. The
-  /// first job of the writer order; when the truncation fails nothing is written.
-  void write_header() {
-    bool bad = false;
-    if (truncate_fd_ >= 0) bad = !truncate_now();
-    if (!bad) {
-      io::write_csv_header(os());
-      os().flush();
-      bad = !os();
-    }
-    std::unique_lock<std::mutex> lock(mutex_);
-    ++written_;
-    if (bad) failed_ = true;
-    lock.unlock();
-    turn_.notify_all();
-  }
-
   struct Job {
     std::size_t seq = 0;             ///< position in the output
     std::vector<TrajectoryRow> rows; ///< a chunk of rows, or
@@ -259,17 +244,16 @@ private:
 
   std::unique_ptr<std::ofstream> file_;
   int truncate_fd_ = -1;               ///< an existing file opened without truncation (-1: none)
-  bool header_queued_ = false;         ///< header() was called (producer only)
   std::vector<TrajectoryRow> current_; ///< the chunk being filled (producer only)
   std::chrono::steady_clock::time_point last_handoff_ = std::chrono::steady_clock::now();
   std::mutex mutex_;
   std::condition_variable ready_, space_, turn_;
   std::deque<Job> queue_;                         ///< jobs to write, in sequence order
   std::vector<std::vector<TrajectoryRow>> spare_; ///< written chunks, reused (no allocation per chunk)
-  std::size_t queued_ = 0;                        ///< chunks handed over (producer, under mutex_)
-  std::size_t written_ = 0;                       ///< chunks written, in order (under mutex_)
-  std::chrono::steady_clock::time_point last_flush_ =
-      std::chrono::steady_clock::now(); ///< writer whose turn it is
+  std::size_t queued_ = 0;                        ///< jobs handed over (producer, under mutex_)
+  std::size_t written_ = 0;                       ///< jobs written, in order (under mutex_)
+  /// the last flush (used by the writer whose turn it is)
+  std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
   bool done_ = false, failed_ = false;
   std::vector<std::thread> workers_;
 };
