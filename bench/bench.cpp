@@ -132,7 +132,7 @@ void percall(int repeat) {
                                   [&](int i) {
                                     DaeVector<S> y = init.y;
                                     y[SIGMA] += S(jitter * i);
-                                    dae_jacobian_to(model, y, init.ydot, tau, S(1000), S(0), J);
+                                    dae_jacobian_to(model, y, init.ydot, S(1000), S(0), J);
                                     keep(J);
                                   },
                                   repeat, 5000));

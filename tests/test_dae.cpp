@@ -75,9 +75,9 @@ TEST_CASE("dae_jacobian equals central differences of dae_residual", "[dae]") {
       Vector2<double> tau;
       random_point(rng, y, yd, tau);
       const double cj = std::pow(10.0, logcj(rng)); // IDA's cj = alpha_s / h: 1 .. 1e5 1/s
-      const DaeMatrix<double> J = dae_jacobian(model, y, yd, tau, cj, c.alpha);
-      const DaeMatrix<double> J0 = dae_jacobian(model, y, yd, tau, 0.0, c.alpha);      // dF/dy
-      const DaeMatrix<double> Jd = dae_jacobian(model, y, yd, tau, 1.0, c.alpha) - J0; // dF/dydot
+      const DaeMatrix<double> J = dae_jacobian(model, y, yd, cj, c.alpha);
+      const DaeMatrix<double> J0 = dae_jacobian(model, y, yd, 0.0, c.alpha);      // dF/dy
+      const DaeMatrix<double> Jd = dae_jacobian(model, y, yd, 1.0, c.alpha) - J0; // dF/dydot
       // Central differences, column by column, of F in y and, separately, in ydot (so that cj
       // does not amplify the differencing error). Step h_j = 3e-5 max(1, |y_j|): F is a
       // trigonometric polynomial in psi, sigma and at most quadratic in the rates, with |F| and
@@ -160,15 +160,15 @@ TEST_CASE("dae_jacobian_to writes every entry of the matrix it is given", "[dae]
       DaeVector<double> y, yd;
       Vector2<double> tau;
       random_point(rng, y, yd, tau);
-      const DaeMatrix<double> expected = dae_jacobian(model, y, yd, tau, 250.0, c.alpha);
+      const DaeMatrix<double> expected = dae_jacobian(model, y, yd, 250.0, c.alpha);
       DaeMatrix<double> J = DaeMatrix<double>::Constant(std::numeric_limits<double>::quiet_NaN());
-      dae_jacobian_to(model, y, yd, tau, 250.0, c.alpha, J);
+      dae_jacobian_to(model, y, yd, 250.0, c.alpha, J);
       CHECK(J.allFinite());
       CHECK(J == expected);
       double storage[NY * NY];
       std::fill(storage, storage + NY * NY, std::numeric_limits<double>::quiet_NaN());
       Eigen::Map<DaeMatrix<double>> M(storage);
-      dae_jacobian_to(model, y, yd, tau, 250.0, c.alpha, M);
+      dae_jacobian_to(model, y, yd, 250.0, c.alpha, M);
       CHECK(M.allFinite());
       CHECK(M == expected);
     }

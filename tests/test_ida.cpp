@@ -283,7 +283,7 @@ TEST_CASE("the fixed-size linear solvers solve the iteration matrix", "[ida][sol
         y << q, coordinate_rates(model, q, rs.eta()), Vector5<double>::Random();
         ydot << rs.qdot(), rs.qdot(20.0), Vector5<double>::Zero();
         const double cj = std::pow(10.0, rs.uniform(1.0, 8.0));
-        const DaeMatrix<double> J = dae_jacobian(model, y, ydot, Vector2<double>(0.02, -0.01), cj);
+        const DaeMatrix<double> J = dae_jacobian(model, y, ydot, cj);
         REQUIRE(solver.factor(J.data()) == SUNLS_SUCCESS);
         DaeVector<double> b = DaeVector<double>::Random(), x;
         solver.solve(b.data(), x.data());

@@ -31,7 +31,7 @@ S exercise_core() {
   acc += contact_loads(model, q[SIGMA], inv.lambda).normal_r;
   DaeInitialTpl<S> init = dae_consistent_initial(model, q, eta, tau);
   acc += dae_residual(model, init.y, init.ydot, tau).sum();
-  acc += dae_jacobian(model, init.y, init.ydot, tau, S(100)).sum();
+  acc += dae_jacobian(model, init.y, init.ydot, S(100)).sum();
   BreakpointTpl<S> bp[2] = {{S(0), S(0), S(0)}, {S(0.5), S(0.02), S(0.03)}};
   const PiecewiseLinearTpl<S> prof(bp, 2);
   ReducedSimulatorTpl<S> sim(model, prof, q, eta, S(0));

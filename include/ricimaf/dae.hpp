@@ -66,7 +66,7 @@ DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::Matri
 }
 
 /// Writes dF/dy + cj dF/dydot (19x19) into J (every entry), the iteration matrix IDA asks for (analytic;
-/// tested against central finite differences). Independent of tau.
+/// tested against central finite differences). F is affine in the torques, so J takes none.
 ///
 /// With P the (x, y) block [[0, 1], [-1, 0]] (dR/dpsi = P R, so dnu/dpsi = P nu, da/dpsi = P a) and
 /// Drho = drho/dnu:
@@ -80,8 +80,7 @@ DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::Matri
 /// entries written directly; J is zeroed once and the nonzeros scattered into it.
 template <typename Scalar, typename D1, typename D2, typename DJ>
 void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &y,
-                     const Eigen::MatrixBase<D2> &ydot, const Vector2<Scalar> &tau, Scalar cj, Scalar alpha,
-                     Eigen::MatrixBase<DJ> &J) {
+                     const Eigen::MatrixBase<D2> &ydot, Scalar cj, Scalar alpha, Eigen::MatrixBase<DJ> &J) {
   static_assert(int(DJ::RowsAtCompileTime) == int(NY) && int(DJ::ColsAtCompileTime) == int(NY),
                 "J must be 19x19");
   using Vector4 = ricimaf::Vector4<Scalar>;
@@ -96,7 +95,6 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
   const Scalar u = nu[U], w = nu[W], om = nu[OMEGA], sd = nu[SIGMA];
   const Vector4 nub(u, w, om, sd);
   const Vector4 arhob(a[U] + om * w, a[W] - om * u, a[OMEGA], a[SIGMA]); // a + rho(nu) on b
-  (void)tau;                                                             // F is affine in tau
 
   // M_b, A_b and their first two sigma derivatives on b (slots of COUPLED)
   const Matrix4 Mb = body_mass_block(model, sc), M1 = body_mass_block(model, sc, 1),
@@ -211,10 +209,9 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
 /// solver's, without a copy).
 template <typename Scalar, typename D1, typename D2>
 DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &y,
-                               const Eigen::MatrixBase<D2> &ydot, const Vector2<Scalar> &tau, Scalar cj,
-                               Scalar alpha = Scalar(0)) {
+                               const Eigen::MatrixBase<D2> &ydot, Scalar cj, Scalar alpha = Scalar(0)) {
   DaeMatrix<Scalar> J;
-  dae_jacobian_to(model, y, ydot, tau, cj, alpha, J);
+  dae_jacobian_to(model, y, ydot, cj, alpha, J);
   return J;
 }
 

@@ -653,13 +653,13 @@ private:
     return F.allFinite() ? 0 : 1; // 1: recoverable, IDA retries with a smaller step
   }
 
-  static int jacobian(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector, SUNMatrix Jac,
+  static int jacobian(sunrealtype, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector, SUNMatrix Jac,
                       void *user, N_Vector, N_Vector, N_Vector) {
     const Integrator &self = *static_cast<const Integrator *>(user);
     const Eigen::Map<const DaeVector<double>> y(NV_DATA_S(yy)), ydot(NV_DATA_S(yp));
     // SUNDenseMatrix stores column-major, as Eigen does by default.
     Eigen::Map<DaeMatrix<double>> J(SUNDenseMatrix_Data(Jac));
-    dae_jacobian_to(self.model_, y, ydot, self.torque_.value(t), cj, self.opt_.alpha, J);
+    dae_jacobian_to(self.model_, y, ydot, cj, self.opt_.alpha, J);
     // Any NaN or inf entry makes the sum NaN or inf (a sum that overflows, entries ~1e306, is a
     // harmless false alarm: IDA retries with a smaller step). One vectorised reduction: the
     // entry-by-entry allFinite() cost more than the Jacobian itself (~2700 instructions).
