@@ -292,7 +292,7 @@ int main(int argc, char **argv) {
   bool interpolate = false, no_projection = false;
   simulate->add_flag("--interpolate", interpolate,
                      "ida: interpolate the rows between free steps instead of ending a step at every "
-                     "output time (about 3x faster; rows less consistent, docs/ida.md)");
+                     "output time (about 2x faster; rows less consistent, docs/ida.md)");
   simulate->add_flag("--no-projection", no_projection,
                      "ida: integrate the plain index-1 DAE, without projecting the velocities onto the "
                      "constraints after each step (A v then drifts; docs/ida.md)");

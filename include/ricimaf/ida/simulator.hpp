@@ -53,7 +53,7 @@ struct Options {
   long max_steps = 0;  ///< cap on the total number of steps over the run; 0: no cap
   /// true (default): IDASetStopTime at every output time, so each output row is the end of a
   /// step. false: free steps, outputs interpolated from IDA's polynomial: about half the steps
-  /// and a third of the time, but the rows are then not states of the integration, and their
+  /// and half the time, but the rows are then not states of the integration, and their
   /// power balance is 10x worse (reverse_flip at the default tolerances: 0.7-1.7e-7 of the
   /// energy, varying with rounding, against 0.5-1.6e-8; docs/ida.md). Torque breakpoints are
   /// stops and restarts either way.
@@ -214,10 +214,11 @@ void lu_solve(const double (&lu)[N][N], const int (&perm)[N], const double (&inv
   double y[N];
   for (int k = 0; k < N; ++k)
     y[k] = y_io[k];
-  for (int k = 0; k < N; ++k) // the factorisation's row interchanges, in order
+  for (int k = 0; k < N; ++k) { // the factorisation's row interchanges, in order
     std::swap(y[k], y[perm[k]]);
-    // Fully unrolled (N is 12 or 19): 3x faster than the loops with their varying trip counts
-    // (measured for N = 12: ~230 -> 76-100 ns); unrolling lu_factor likewise made it slower.
+  }
+  // Fully unrolled (N is 12 or 19): 3x faster than the loops with their varying trip counts
+  // (measured for N = 12: ~230 -> 76-100 ns); unrolling lu_factor likewise made it slower.
 #pragma GCC unroll 32
   for (int k = 0; k < N; ++k) // L (unit), column by column
 #pragma GCC unroll 32
