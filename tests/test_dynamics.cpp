@@ -93,11 +93,15 @@ TEST_CASE("M_b's sigma derivatives equal central differences", "[dynamics][fd]")
       const SinCos<double> sc(sigma), sp(sigma + h), sm(sigma - h);
       const double scale = std::max(1.0, max_abs(body_mass_matrix(model, sc)));
       const Vector7<double> x = (Vector7<double>() << 0.3, -1.2, 0.7, 5.0, -4.0, 2.2, 9.0).finished();
+      // the hand-written fast products restate M_b's entries: against the one definition (the
+      // matrix, built from body_mass_block), a few roundings of O(scale |x|) terms
+      CHECK(max_abs(Vector7<double>(body_mass_times(model, sc, x) - body_mass_matrix(model, sc) * x)) <
+            1e-14 * scale * max_abs(x));
       for (int order = 1; order <= 2; ++order) {
         const Matrix7<double> fd =
             (body_mass_matrix(model, sp, order - 1) - body_mass_matrix(model, sm, order - 1)) / (2 * h);
         CHECK(max_abs(Matrix7<double>(body_mass_matrix(model, sc, order) - fd)) < 1e-9 * scale);
-        // the matrix-free product against the matrix (a few roundings of O(scale |x|) terms)
+        // the matrix-free product against the matrix
         CHECK(max_abs(Vector7<double>(body_mass_dsigma_times(model, sc, x, order) -
                                       body_mass_matrix(model, sc, order) * x)) < 1e-14 * scale * max_abs(x));
       }
