@@ -74,7 +74,7 @@ void percall(int repeat) {
   };
   auto jq = [&](int i) {
     Vector7<S> qq = q;
-    qq[SIGMA] += S(jitter * i);
+    qq[coord::SIGMA] += S(jitter * i);
     return qq;
   };
   row("twist_from_wheel_rates",
@@ -123,7 +123,7 @@ void percall(int repeat) {
   row("dae_residual (19)", ns_per_call(
                                [&](int i) {
                                  DaeVector<S> y = init.y;
-                                 y[SIGMA] += S(jitter * i);
+                                 y[coord::SIGMA] += S(jitter * i);
                                  keep(dae_residual(model, y, init.ydot, tau));
                                },
                                repeat));
@@ -131,7 +131,7 @@ void percall(int repeat) {
   row("dae_jacobian (19x19)", ns_per_call(
                                   [&](int i) {
                                     DaeVector<S> y = init.y;
-                                    y[SIGMA] += S(jitter * i);
+                                    y[coord::SIGMA] += S(jitter * i);
                                     dae_jacobian_to(model, y, init.ydot, S(1000), S(0), J);
                                     keep(J);
                                   },
@@ -214,7 +214,7 @@ RunResult run_median(const Model &model, const io::Scenario &sc, const std::stri
 }
 
 double position_error(const RunResult &a, const RunResult &ref) {
-  return std::hypot(a.q_final[X] - ref.q_final[X], a.q_final[Y] - ref.q_final[Y]);
+  return std::hypot(a.q_final[coord::X] - ref.q_final[coord::X], a.q_final[coord::Y] - ref.q_final[coord::Y]);
 }
 
 } // namespace
@@ -284,7 +284,7 @@ int main(int argc, char **argv) {
         }
         std::printf("| %s | %.0e | %.3f | %ld | %ld | %ld | %.2e | %.2e |\n", integ, rt, r.ms, r.steps,
                     r.residual_evals, r.jacobian_evals, position_error(r, best),
-                    std::abs(r.q_final[PSI] - best.q_final[PSI]));
+                    std::abs(r.q_final[coord::PSI] - best.q_final[coord::PSI]));
       }
   } catch (const std::exception &e) {
     std::fprintf(stderr, "ricimaf-bench: %s\n", e.what());

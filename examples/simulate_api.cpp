@@ -17,8 +17,8 @@ int main() {
       {0.0, 0.0, 0.0}, {1.0, 0.02, 0.02}, {2.0, 0.02, 0.02}, {2.1, 0.02, 0.0}};
   const PiecewiseLinear profile(torque.data(), int(torque.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
-  q0[SIGMA] = 0.3;  // caster turned by 0.3 rad at the start
-  ida::Options opt; // rtol 1e-8, atol 1e-10
+  q0[coord::SIGMA] = 0.3; // caster turned by 0.3 rad at the start
+  ida::Options opt;       // rtol 1e-8, atol 1e-10
   ida::Simulator sim(model, profile, q0, Vector2<double>::Zero(), 0.0, opt);
   std::printf("t [s], x [m], y [m], psi [rad], sigma [rad], lateral force [N], N_caster [N]\n");
   for (int k = 0; k <= 8; ++k) {
@@ -30,8 +30,8 @@ int main() {
     const DaeVector<double> &y = sim.y();
     const TrajectoryRow row = make_row(model, t, y.segment<7>(IQ), y.segment<7>(IV), sim.torque(),
                                        Vector5<double>(y.segment<5>(ILAMBDA)));
-    std::printf("%.2f, %.5f, %.5f, %.4f, %.4f, %.4f, %.3f\n", t, row.q[X], row.q[Y], row.q[PSI], row.q[SIGMA],
-                row.lambda[LATERAL], row.loads.normal_caster);
+    std::printf("%.2f, %.5f, %.5f, %.4f, %.4f, %.4f, %.3f\n", t, row.q[coord::X], row.q[coord::Y],
+                row.q[coord::PSI], row.q[coord::SIGMA], row.lambda[LATERAL], row.loads.normal_caster);
   }
   const ida::Stats st = sim.stats();
   std::printf("IDA: %ld steps, %ld residual and %ld Jacobian evaluations\n", st.steps, st.residual_evals,

@@ -33,7 +33,7 @@ inline Scenario straight_then_turn() {
   s.name = "straight_then_turn";
   s.duration = 6.0;
   s.output_step = 0.01;
-  s.q0[ricimaf::SIGMA] = 0.3;
+  s.q0[ricimaf::coord::SIGMA] = 0.3;
   s.torque = {{0.0, 0.0, 0.0}, {1.0, 0.03, 0.03}, {3.0, 0.03, 0.03}, {3.1, 0.03, 0.0}, {6.0, 0.03, 0.0}};
   return s;
 }
@@ -44,7 +44,7 @@ inline Scenario reverse_flip() {
   s.name = "reverse_flip";
   s.duration = 4.0;
   s.output_step = 0.01;
-  s.q0[ricimaf::SIGMA] = 0.1;
+  s.q0[ricimaf::coord::SIGMA] = 0.1;
   s.eta0 << 10.0, 10.0;
   s.torque = {{0.0, -0.04, -0.04}};
   return s;

@@ -49,8 +49,8 @@ TEST_CASE("A(q) and S(q) with hand values at psi = 0, sigma = 0", "[constraints]
   CHECK(max_abs(Matrix5x7<double>(A - expect)) < 1e-15);
   // forward motion at sigma = 0: the caster does not swivel and rolls at u / r_c
   const Vector7<double> qd = coordinate_rates(model, q, Vector2<double>(10, 10));
-  CHECK(qd[SIGMA] == Approx(0).margin(1e-15));
-  CHECK(qd[THETA_C] == Approx(0.4 / 0.0125).epsilon(1e-14));
+  CHECK(qd[coord::SIGMA] == Approx(0).margin(1e-15));
+  CHECK(qd[coord::THETA_C] == Approx(0.4 / 0.0125).epsilon(1e-14));
 }
 
 namespace {

@@ -144,7 +144,7 @@ TEST_CASE("dae_consistent_initial satisfies F = 0 and A v = 0", "[dae]") {
       const Vector5<double> Av = constraint_matrix(model, q) * init.y.segment<NQ>(IV);
       // v = S(q) eta: A S = 0 up to rounding of entries ~ rates 30 x lengths 1: ~1e-14 m/s.
       CHECK(Av.cwiseAbs().maxCoeff() <= 1e-12);
-      CHECK(init.y.segment<NU>(IV + THETA_R).isApprox(eta, 0.0));
+      CHECK(init.y.segment<NU>(IV + coord::THETA_R).isApprox(eta, 0.0));
     }
   }
 }

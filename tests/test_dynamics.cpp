@@ -229,7 +229,7 @@ TEST_CASE("power balance along a trajectory of the reduced dynamics", "[dynamics
   std::vector<Breakpoint> bp = {{0, 0, 0}, {0.5, 0.05, 0.03}, {1.5, -0.02, 0.04}, {2.0, 0.01, 0.01}};
   const PiecewiseLinear torque(bp.data(), int(bp.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
-  q0[SIGMA] = 0.4;
+  q0[coord::SIGMA] = 0.4;
   ReducedSimulator sim(model, torque, q0, Vector2<double>(2, 1), 0.0, RkOptionsTpl<double>{1e-11, 1e-13, 0});
   const double T0 = kinetic_energy(model, sim.q(), sim.qdot());
   const double dt = 1e-3;
@@ -259,11 +259,11 @@ TEST_CASE("mirror symmetry: swapping the wheels mirrors accelerations and multip
   // maps onto -n at -sigma).
   auto mirror = [](const Vector7<double> &v) {
     Vector7<double> m = v;
-    m[Y] = -v[Y];
-    m[PSI] = -v[PSI];
-    m[THETA_R] = v[THETA_L];
-    m[THETA_L] = v[THETA_R];
-    m[SIGMA] = -v[SIGMA];
+    m[coord::Y] = -v[coord::Y];
+    m[coord::PSI] = -v[coord::PSI];
+    m[coord::THETA_R] = v[coord::THETA_L];
+    m[coord::THETA_L] = v[coord::THETA_R];
+    m[coord::SIGMA] = -v[coord::SIGMA];
     return m;
   };
   for (const auto &set : ricimaf_test::parameter_sets<double>()) {
@@ -324,8 +324,8 @@ TEST_CASE("centre of mass on the axle, massless caster: turning in place needs n
   // spinning in place at a constant rate: eta = (w, -w), etadot = 0, at any caster angle
   for (double sigma : {-2.0, 0.0, 0.5, 1.37, 3.0}) {
     Vector7<double> q = Vector7<double>::Zero();
-    q[PSI] = 0.7;
-    q[SIGMA] = sigma;
+    q[coord::PSI] = 0.7;
+    q[coord::SIGMA] = sigma;
     const InverseResultTpl<double> inv =
         inverse_dynamics(model, q, Vector2<double>(12, -12), Vector2<double>(0, 0));
     // the wheels' centripetal forces (m_w omega^2 l/2 each, opposite) cancel; rounding only

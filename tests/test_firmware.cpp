@@ -311,7 +311,7 @@ TEST_CASE("firmware: feed-forward torques match the double inverse dynamics", "[
         const ricimaf::Vector7<double> nu = Sb * ed;
         const ricimaf::Vector7<double> nudot =
             Sb.cwiseAbs() * ad.cwiseAbs() +
-            std::abs(nu[ricimaf::SIGMA]) *
+            std::abs(nu[ricimaf::coord::SIGMA]) *
                 (ricimaf::body_null_space_basis_dsigma(md, s).cwiseAbs() * ed.cwiseAbs());
         const ricimaf::Vector7<double> mag = Mb.cwiseAbs() * nudot + 4 * (Mb.cwiseAbs() + Mb1.cwiseAbs()) *
                                                                          nu.cwiseAbs() *

@@ -52,8 +52,8 @@ Balance power_balance(const Model &model, const Scenario &s, const Run &run) {
                    double &dp_d) {
     const TrajectoryRow &r = run.rows[i];
     const DaeVector<double> &yd = run.ydot[i];
-    const double wr = r.qdot[THETA_R], wl = r.qdot[THETA_L], sd = r.qdot[SIGMA];
-    const double ar = yd[IV + THETA_R], al = yd[IV + THETA_L], as = yd[IV + SIGMA];
+    const double wr = r.qdot[coord::THETA_R], wl = r.qdot[coord::THETA_L], sd = r.qdot[coord::SIGMA];
+    const double ar = yd[IV + coord::THETA_R], al = yd[IV + coord::THETA_L], as = yd[IV + coord::SIGMA];
     p_in = r.tau[0] * wr + r.tau[1] * wl;
     dp_in = slope[0] * wr + slope[1] * wl + r.tau[0] * ar + r.tau[1] * al;
     p_d = model.c_w * (wr * wr + wl * wl) + model.c_s * sd * sd;
@@ -182,7 +182,7 @@ TEST_CASE("the accelerations agree with the reduced dynamics", "[ida][physics]")
     double amax = 1.0, worst = 0.0;
     std::vector<Vector7<double>> expected;
     for (const TrajectoryRow &r : run.rows) {
-      const Vector2<double> eta(r.qdot[THETA_R], r.qdot[THETA_L]);
+      const Vector2<double> eta(r.qdot[coord::THETA_R], r.qdot[coord::THETA_L]);
       const Vector2<double> etadot = reduced_dynamics(model, r.q, eta, r.tau);
       const Vector7<double> qdd =
           null_space_basis(model, r.q) * etadot + null_space_basis_dot(model, r.q, eta) * eta;
@@ -209,7 +209,7 @@ TEST_CASE("a one-hour run at 10 s outputs keeps the constraints", "[ida][long]")
   const std::vector<Breakpoint> points = {{0.0, 0.0, 0.0}, {1.0, 0.03, 0.02}};
   const PiecewiseLinear torque(points.data(), int(points.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
-  q0[SIGMA] = 0.2;
+  q0[coord::SIGMA] = 0.2;
   ida::Simulator sim(model, torque, q0, Vector2<double>::Zero(), 0.0, ida::Options{});
   double worst = 0.0;
   for (int k = 1; k <= 360; ++k) {
@@ -223,7 +223,7 @@ TEST_CASE("a one-hour run at 10 s outputs keeps the constraints", "[ida][long]")
   CHECK(worst < 1e-9);
   // Still moving on the circle (not stalled by a failure): wheel rates near tau / c_w minus the
   // share the turn costs.
-  CHECK(sim.y()[IV + THETA_R] > 5.0);
+  CHECK(sim.y()[IV + coord::THETA_R] > 5.0);
 }
 
 TEST_CASE("a step cap makes advance_to fail with a message naming the time", "[ida][errors]") {
@@ -323,8 +323,8 @@ TEST_CASE("the fixed-size linear solver and vector operations match SUNDIALS' ow
     INFO("steps " << ours.second << " vs " << theirs.second);
     const double pos = std::max(1.0, ours.first.segment<2>(IQ).cwiseAbs().maxCoeff());
     const double rate = std::max(1.0, ours.first.segment<7>(IV).cwiseAbs().maxCoeff());
-    CHECK(std::abs(ours.first[X] - theirs.first[X]) < rel * pos);
-    CHECK(std::abs(ours.first[Y] - theirs.first[Y]) < rel * pos);
+    CHECK(std::abs(ours.first[coord::X] - theirs.first[coord::X]) < rel * pos);
+    CHECK(std::abs(ours.first[coord::Y] - theirs.first[coord::Y]) < rel * pos);
     CHECK((ours.first.segment<7>(IV) - theirs.first.segment<7>(IV)).cwiseAbs().maxCoeff() < rel * rate);
     CHECK(std::abs(ours.second - theirs.second) <= steps);
   };

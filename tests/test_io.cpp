@@ -304,13 +304,13 @@ TEST_CASE("a scenario file loads") {
   const Scenario s = parse_scenario(kScenario, "run.yaml");
   CHECK(s.duration == 10.0);
   CHECK(s.output_step == 0.01);
-  CHECK(s.q0[X] == 1.0);
-  CHECK(s.q0[Y] == -2.0);
-  CHECK(s.q0[PSI] == 0.5);
-  CHECK(s.q0[THETA_R] == 3.0);
-  CHECK(s.q0[THETA_L] == 4.0);
-  CHECK(s.q0[SIGMA] == 0.3);
-  CHECK(s.q0[THETA_C] == 7.0);
+  CHECK(s.q0[coord::X] == 1.0);
+  CHECK(s.q0[coord::Y] == -2.0);
+  CHECK(s.q0[coord::PSI] == 0.5);
+  CHECK(s.q0[coord::THETA_R] == 3.0);
+  CHECK(s.q0[coord::THETA_L] == 4.0);
+  CHECK(s.q0[coord::SIGMA] == 0.3);
+  CHECK(s.q0[coord::THETA_C] == 7.0);
   CHECK(s.eta0[0] == 10.0);
   CHECK(s.eta0[1] == 9.0);
   REQUIRE(s.torque.size() == 2);
@@ -328,7 +328,7 @@ TEST_CASE("a scenario file loads") {
 TEST_CASE("a motion file loads") {
   const Motion m = parse_motion(kMotion, "move.yaml");
   CHECK(m.duration == 6.0);
-  CHECK(m.q0[SIGMA] == 0.3);
+  CHECK(m.q0[coord::SIGMA] == 0.3);
   REQUIRE(m.wheel_rates.size() == 2);
   CHECK(m.wheel_rates[1].right == 10.0);
   CHECK(m.wheel_rate_profile().slope(0.5)[0] == Approx(10.0));
@@ -343,7 +343,7 @@ TEST_CASE("the reference scenario and motion files load") {
   }
   const Scenario s = load_scenario_file(dir + "straight_then_turn.scenario.yaml");
   CHECK(s.torque.size() == 5);
-  CHECK(s.q0[SIGMA] == 0.3);
+  CHECK(s.q0[coord::SIGMA] == 0.3);
   const Scenario r = load_scenario_file(dir + "reverse_flip.scenario.yaml");
   CHECK(r.eta0[0] == 10.0);
   const Motion m = load_motion_file(dir + "trapezoid_turn.motion.yaml");

@@ -41,12 +41,13 @@ TEST_CASE("the loads always sum to m g and satisfy the moment equations", "[load
     for (int k = 0; k < 100; ++k) {
       const Vector7<double> q = rs.q();
       const InverseResult inv = inverse_dynamics(model, q, rs.eta(20), rs.eta(40));
-      const ContactLoads L = contact_loads(model, q[SIGMA], inv.lambda);
+      const ContactLoads L = contact_loads(model, q[coord::SIGMA], inv.lambda);
       if (!L.determinate) continue;
       const double W = model.mass * gravity<double>();
       CHECK(L.normal_r + L.normal_l + L.normal_caster == Approx(W).epsilon(1e-12));
-      const Vector2<double> G = mass_centre(model, q[SIGMA]), C = caster_contact(model, q[SIGMA]);
-      const Vector2<double> F = floor_force(q[SIGMA], inv.lambda);
+      const Vector2<double> G = mass_centre(model, q[coord::SIGMA]),
+                            C = caster_contact(model, q[coord::SIGMA]);
+      const Vector2<double> F = floor_force(q[coord::SIGMA], inv.lambda);
       const double h = model.params.geometry.com_height, hl = model.l / 2;
       const double mx = L.normal_r * (0 - G[0]) + L.normal_l * (0 - G[0]) + L.normal_caster * (C[0] - G[0]);
       const double my =
@@ -72,15 +73,15 @@ TEST_CASE("F from the multipliers is m a_G (momentum balance)", "[loads]") {
       const Vector7<double> qdd =
           null_space_basis(model, q) * etadot + null_space_basis_dot(model, q, eta) * eta;
       const Vector7<double> qs = q + s * qd + 0.5 * s * s * qdd;
-      const Vector2<double> gb = mass_centre(model, qs[SIGMA]);
-      const double c = std::cos(qs[PSI]), sn = std::sin(qs[PSI]);
-      return Vector2<double>(qs[X] + c * gb[0] - sn * gb[1], qs[Y] + sn * gb[0] + c * gb[1]);
+      const Vector2<double> gb = mass_centre(model, qs[coord::SIGMA]);
+      const double c = std::cos(qs[coord::PSI]), sn = std::sin(qs[coord::PSI]);
+      return Vector2<double>(qs[coord::X] + c * gb[0] - sn * gb[1], qs[coord::Y] + sn * gb[0] + c * gb[1]);
     };
     const double h = 1e-4; // truncation h^2 x'''' ~ 1e-8 * 1e3, rounding eps / h^2 ~ 2e-8 m/s^2
     const Vector2<double> aw = (G_world(h) - 2 * G_world(0) + G_world(-h)) / (h * h);
-    const double c = std::cos(q[PSI]), sn = std::sin(q[PSI]);
+    const double c = std::cos(q[coord::PSI]), sn = std::sin(q[coord::PSI]);
     const Vector2<double> ab(c * aw[0] + sn * aw[1], -sn * aw[0] + c * aw[1]);
-    const Vector2<double> F = floor_force(q[SIGMA], inv.lambda);
+    const Vector2<double> F = floor_force(q[coord::SIGMA], inv.lambda);
     CHECK((F - model.mass * ab).norm() < 1e-4 * std::max(1.0, F.norm()));
   }
 }
@@ -106,7 +107,7 @@ TEST_CASE("forward acceleration moves load to the rear; a left turn loads the ri
         f / ((caster_swivel_rate(model, sigma + h, tw) - caster_swivel_rate(model, sigma - h, tw)) / (2 * h));
   }
   Vector7<double> qs = Vector7<double>::Zero();
-  qs[SIGMA] = sigma;
+  qs[coord::SIGMA] = sigma;
   const InverseResult turn = inverse_dynamics(model, qs, eta, Vector2<double>(0, 0));
   const ContactLoads Lt = contact_loads(model, sigma, turn.lambda);
   CHECK(turn.lambda[LATERAL] > 0); // centripetal, towards the left
@@ -136,11 +137,11 @@ TEST_CASE("collinear contacts give NaN loads, not invented numbers; a lifted con
   const Vector2<double> eta(40, 10);
   const Twist tw = twist_from_wheel_rates(mt, eta);
   Vector7<double> q = Vector7<double>::Zero();
-  q[SIGMA] =
+  q[coord::SIGMA] =
       std::atan2(mt.p * tw.omega, tw.u) - std::asin(mt.d * tw.omega / std::hypot(tw.u, mt.p * tw.omega));
-  REQUIRE(std::abs(caster_swivel_rate(mt, q[SIGMA], tw)) < 1e-9); // the caster's steady angle
+  REQUIRE(std::abs(caster_swivel_rate(mt, q[coord::SIGMA], tw)) < 1e-9); // the caster's steady angle
   const InverseResult inv = inverse_dynamics(mt, q, eta, Vector2<double>(0, 0));
-  const ContactLoads Lt = contact_loads(mt, q[SIGMA], inv.lambda);
+  const ContactLoads Lt = contact_loads(mt, q[coord::SIGMA], inv.lambda);
   CHECK(Lt.normal_l < 0);
   CHECK(std::isinf(Lt.grip_l));
   CHECK(std::isfinite(Lt.grip_r));

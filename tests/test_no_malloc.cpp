@@ -12,14 +12,14 @@ template <typename S>
 S exercise_core() {
   const ModelTpl<S> model;
   Vector7<S> q = Vector7<S>::Zero();
-  q[SIGMA] = S(0.3);
-  q[PSI] = S(0.2);
+  q[coord::SIGMA] = S(0.3);
+  q[coord::PSI] = S(0.2);
   const Vector2<S> eta(S(10), S(8)), tau(S(0.02), S(0.01));
   Eigen::internal::set_is_malloc_allowed(false);
   S acc = 0;
   const TwistTpl<S> tw = twist_from_wheel_rates(model, eta);
   acc += wheel_rates_from_twist(model, tw).sum();
-  acc += wheel_rate_jacobian(model, q[PSI]).sum() + pose_rate_jacobian_pinv(q[PSI]).sum();
+  acc += wheel_rate_jacobian(model, q[coord::PSI]).sum() + pose_rate_jacobian_pinv(q[coord::PSI]).sum();
   acc += integrate_arc(PoseTpl<S>{}, tw, S(0.1)).x;
   const Vector7<S> qd = coordinate_rates(model, q, eta);
   acc += constraint_matrix(model, q).sum() + constraint_matrix_dot(model, q, qd).sum();
@@ -28,7 +28,7 @@ S exercise_core() {
   acc += forward_dynamics_kkt(model, q, qd, tau).lambda.sum();
   acc += reduced_dynamics(model, q, eta, tau).sum();
   const InverseResultTpl<S> inv = inverse_dynamics(model, q, eta, Vector2<S>(S(1), S(2)));
-  acc += contact_loads(model, q[SIGMA], inv.lambda).normal_r;
+  acc += contact_loads(model, q[coord::SIGMA], inv.lambda).normal_r;
   DaeInitialTpl<S> init = dae_consistent_initial(model, q, eta, tau);
   acc += dae_residual(model, init.y, init.ydot, tau).sum();
   acc += dae_jacobian(model, init.y, init.ydot, S(100)).sum();
@@ -36,10 +36,10 @@ S exercise_core() {
   const PiecewiseLinearTpl<S> prof(bp, 2);
   ReducedSimulatorTpl<S> sim(model, prof, q, eta, S(0));
   sim.advance_to(S(1));
-  acc += sim.q()[X];
+  acc += sim.q()[coord::X];
   MotionIntegratorTpl<S> mi(model, prof, q, S(0));
   mi.advance_to(S(1));
-  acc += mi.q()[X];
+  acc += mi.q()[coord::X];
   acc += make_row(model, S(0), q, qd, tau, inv.lambda).kinetic_energy;
   Eigen::internal::set_is_malloc_allowed(true);
   return acc;

@@ -46,7 +46,7 @@ const RkOptionsTpl<double> tight{1e-11, 1e-13, 0};
 std::vector<TrajectoryRow> run_simulate(const Model &model, const Case &c, bool dense = false) {
   const PiecewiseLinear torque(c.profile.data(), int(c.profile.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
-  q0[SIGMA] = c.sigma0;
+  q0[coord::SIGMA] = c.sigma0;
   RkOptionsTpl<double> opt = tight;
   opt.dense_output = dense;
   ReducedSimulator sim(model, torque, q0, c.eta0, 0.0, opt);
@@ -62,7 +62,7 @@ std::vector<TrajectoryRow> run_simulate(const Model &model, const Case &c, bool 
 std::vector<TrajectoryRow> run_inverse(const Model &model, const Case &c) {
   const PiecewiseLinear rates(c.profile.data(), int(c.profile.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
-  q0[SIGMA] = c.sigma0;
+  q0[coord::SIGMA] = c.sigma0;
   MotionIntegrator mi(model, rates, q0, 0.0, tight);
   std::vector<TrajectoryRow> rows;
   for (double t : output_times(c.duration, c.step)) {

@@ -16,7 +16,7 @@ TEST_CASE("inverse then forward dynamics reproduces the commanded motion", "[rou
                                             {2.3, 15, 9}, {4.0, 15, 9},  {4.8, 0, 0}};
   const PiecewiseLinear rates(rates_bp.data(), int(rates_bp.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
-  q0[SIGMA] = 0.3;
+  q0[coord::SIGMA] = 0.3;
   const double T = 5.5;
   const RkOptionsTpl<double> tight{1e-11, 1e-13, 0};
 
@@ -74,7 +74,8 @@ TEST_CASE("inverse then forward dynamics reproduces the commanded motion", "[rou
   for (std::size_t i = 0; i < grid.size(); i += 10) {
     REQUIRE(sim.advance_to(grid[i]));
     worst_eta = std::max(worst_eta, (sim.eta() - rates.value(grid[i])).cwiseAbs().maxCoeff());
-    worst_pos = std::max(worst_pos, std::hypot(sim.q()[X] - q_cmd[i][X], sim.q()[Y] - q_cmd[i][Y]));
+    worst_pos = std::max(worst_pos, std::hypot(sim.q()[coord::X] - q_cmd[i][coord::X],
+                                               sim.q()[coord::Y] - q_cmd[i][coord::Y]));
   }
   INFO("worst wheel-rate error " << worst_eta << " rad/s, position error " << worst_pos << " m");
   CHECK(worst_eta < eta_tol);

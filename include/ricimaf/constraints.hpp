@@ -23,8 +23,8 @@ template <typename Scalar, typename Derived>
 Vector7<Scalar> to_body(const SinCos<Scalar> &heading, const Eigen::MatrixBase<Derived> &qdot) {
   const Scalar c = heading.c, s = heading.s;
   Vector7<Scalar> nu = qdot;
-  nu[U] = c * qdot[X] + s * qdot[Y];
-  nu[W] = -s * qdot[X] + c * qdot[Y];
+  nu[body::U] = c * qdot[coord::X] + s * qdot[coord::Y];
+  nu[body::W] = -s * qdot[coord::X] + c * qdot[coord::Y];
   return nu;
 }
 
@@ -39,8 +39,8 @@ template <typename Scalar, typename Derived>
 Vector7<Scalar> to_world(const SinCos<Scalar> &heading, const Eigen::MatrixBase<Derived> &nu) {
   const Scalar c = heading.c, s = heading.s;
   Vector7<Scalar> v = nu;
-  v[X] = c * nu[U] - s * nu[W];
-  v[Y] = s * nu[U] + c * nu[W];
+  v[coord::X] = c * nu[body::U] - s * nu[body::W];
+  v[coord::Y] = s * nu[body::U] + c * nu[body::W];
   return v;
 }
 
@@ -100,13 +100,13 @@ Vector7<Scalar> admissible_body_velocity(const ModelTpl<Scalar> &model, const Si
                                          const Eigen::MatrixBase<Derived> &eta) {
   const TwistTpl<Scalar> tw = twist_from_wheel_rates(model, Scalar(eta[0]), Scalar(eta[1]));
   Vector7<Scalar> nu;
-  nu[U] = tw.u;
-  nu[W] = Scalar(0);
-  nu[OMEGA] = tw.omega;
-  nu[THETA_R] = eta[0];
-  nu[THETA_L] = eta[1];
-  nu[SIGMA] = caster_swivel_rate(model, sc, tw);
-  nu[THETA_C] = caster_wheel_rate(model, sc, tw);
+  nu[body::U] = tw.u;
+  nu[body::W] = Scalar(0);
+  nu[body::OMEGA] = tw.omega;
+  nu[coord::THETA_R] = eta[0];
+  nu[coord::THETA_L] = eta[1];
+  nu[coord::SIGMA] = caster_swivel_rate(model, sc, tw);
+  nu[coord::THETA_C] = caster_wheel_rate(model, sc, tw);
   return nu;
 }
 
@@ -142,9 +142,9 @@ Matrix5x7<Scalar> body_constraint_matrix(const ModelTpl<Scalar> &model, const Si
   Matrix5x7<Scalar> A = Matrix5x7<Scalar>::Zero();
   for (int j = 0; j < 4; ++j)
     A.col(COUPLED[j]) = Ab.col(j);
-  A(RIGHT_ROLL, THETA_R) = -model.r;
-  A(LEFT_ROLL, THETA_L) = -model.r;
-  A(CASTER_ROLL, THETA_C) = -model.rc;
+  A(RIGHT_ROLL, coord::THETA_R) = -model.r;
+  A(LEFT_ROLL, coord::THETA_L) = -model.r;
+  A(CASTER_ROLL, coord::THETA_C) = -model.rc;
   return A;
 }
 
@@ -177,13 +177,13 @@ template <typename Scalar, typename Derived>
 Vector5<Scalar> body_constraint_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                       const Eigen::MatrixBase<Derived> &x) {
   const Scalar c = sc.c, s = sc.s, hl = model.l / Scalar(2);
-  const Scalar wp = x[W] + model.p * x[OMEGA];
+  const Scalar wp = x[body::W] + model.p * x[body::OMEGA];
   Vector5<Scalar> y;
-  y[LATERAL] = x[W];
-  y[RIGHT_ROLL] = x[U] + hl * x[OMEGA] - model.r * x[THETA_R];
-  y[LEFT_ROLL] = x[U] - hl * x[OMEGA] - model.r * x[THETA_L];
-  y[CASTER_ROLL] = c * x[U] + s * wp - model.rc * x[THETA_C];
-  y[CASTER_LATERAL] = -s * x[U] + c * wp - model.d * (x[OMEGA] + x[SIGMA]);
+  y[LATERAL] = x[body::W];
+  y[RIGHT_ROLL] = x[body::U] + hl * x[body::OMEGA] - model.r * x[coord::THETA_R];
+  y[LEFT_ROLL] = x[body::U] - hl * x[body::OMEGA] - model.r * x[coord::THETA_L];
+  y[CASTER_ROLL] = c * x[body::U] + s * wp - model.rc * x[coord::THETA_C];
+  y[CASTER_LATERAL] = -s * x[body::U] + c * wp - model.d * (x[body::OMEGA] + x[coord::SIGMA]);
   return y;
 }
 
@@ -191,11 +191,11 @@ Vector5<Scalar> body_constraint_times(const ModelTpl<Scalar> &model, const SinCo
 template <typename Scalar, typename Derived>
 Vector5<Scalar> body_constraint_dsigma_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                              const Eigen::MatrixBase<Derived> &x) {
-  const Scalar wp = x[W] + model.p * x[OMEGA];
+  const Scalar wp = x[body::W] + model.p * x[body::OMEGA];
   Vector5<Scalar> y;
   y[LATERAL] = y[RIGHT_ROLL] = y[LEFT_ROLL] = Scalar(0);
-  y[CASTER_ROLL] = -sc.s * x[U] + sc.c * wp;
-  y[CASTER_LATERAL] = -sc.c * x[U] - sc.s * wp;
+  y[CASTER_ROLL] = -sc.s * x[body::U] + sc.c * wp;
+  y[CASTER_LATERAL] = -sc.c * x[body::U] - sc.s * wp;
   return y;
 }
 
@@ -207,9 +207,9 @@ Vector7<Scalar> body_constraint_dsigma_transpose_times(const ModelTpl<Scalar> &m
   // rows 4, 5 of dA_b/dsigma: (-s, c, p c, 0...) and (-c, -s, -p s, 0...)
   const Scalar l4 = lambda[CASTER_ROLL], l5 = lambda[CASTER_LATERAL];
   Vector7<Scalar> y = Vector7<Scalar>::Zero();
-  y[U] = -sc.s * l4 - sc.c * l5;
-  y[W] = sc.c * l4 - sc.s * l5;
-  y[OMEGA] = model.p * (sc.c * l4 - sc.s * l5);
+  y[body::U] = -sc.s * l4 - sc.c * l5;
+  y[body::W] = sc.c * l4 - sc.s * l5;
+  y[body::OMEGA] = model.p * (sc.c * l4 - sc.s * l5);
   return y;
 }
 
@@ -223,13 +223,13 @@ Vector7<Scalar> body_constraint_transpose_times(const ModelTpl<Scalar> &model, c
   const Scalar l4 = lambda[CASTER_ROLL], l5 = lambda[CASTER_LATERAL];
   const Scalar caster_w = s * l4 + c * l5; // along y_b
   Vector7<Scalar> y;
-  y[U] = l2 + l3 + c * l4 - s * l5;
-  y[W] = l1 + caster_w;
-  y[OMEGA] = hl * (l2 - l3) + model.p * caster_w - model.d * l5;
-  y[THETA_R] = -model.r * l2;
-  y[THETA_L] = -model.r * l3;
-  y[SIGMA] = -model.d * l5;
-  y[THETA_C] = -model.rc * l4;
+  y[body::U] = l2 + l3 + c * l4 - s * l5;
+  y[body::W] = l1 + caster_w;
+  y[body::OMEGA] = hl * (l2 - l3) + model.p * caster_w - model.d * l5;
+  y[coord::THETA_R] = -model.r * l2;
+  y[coord::THETA_L] = -model.r * l3;
+  y[coord::SIGMA] = -model.d * l5;
+  y[coord::THETA_C] = -model.rc * l4;
   return y;
 }
 
@@ -238,8 +238,8 @@ template <typename Scalar, typename Derived>
 Matrix5x7<Scalar> constraint_matrix(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {
   using std::cos;
   using std::sin;
-  Matrix5x7<Scalar> A = body_constraint_matrix(model, Scalar(q[SIGMA]));
-  const Scalar c = cos(q[PSI]), s = sin(q[PSI]);
+  Matrix5x7<Scalar> A = body_constraint_matrix(model, Scalar(q[coord::SIGMA]));
+  const Scalar c = cos(q[coord::PSI]), s = sin(q[coord::PSI]);
   for (int i = 0; i < NC; ++i) { // A_b R: only the (x, y) columns mix
     const Scalar au = A(i, 0), aw = A(i, 1);
     A(i, 0) = au * c - aw * s;
@@ -254,15 +254,15 @@ Matrix5x7<Scalar> constraint_matrix(const ModelTpl<Scalar> &model, const Eigen::
 template <typename Scalar, typename D1, typename D2>
 Matrix5x7<Scalar> constraint_matrix_dot(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                                         const Eigen::MatrixBase<D2> &qdot) {
-  const Scalar sigma = q[SIGMA];
-  const Matrix7<Scalar> R = body_rotation(Scalar(q[PSI]));
+  const Scalar sigma = q[coord::SIGMA];
+  const Matrix7<Scalar> R = body_rotation(Scalar(q[coord::PSI]));
   Matrix7<Scalar> Rdot = Matrix7<Scalar>::Zero();
   Rdot(0, 0) = R(1, 0); // d/dpsi (c, s; -s, c) = (-s, c; -c, -s) = P R
   Rdot(0, 1) = R(1, 1);
   Rdot(1, 0) = -R(0, 0);
   Rdot(1, 1) = -R(0, 1);
-  Rdot *= qdot[PSI];
-  return Scalar(qdot[SIGMA]) * body_constraint_matrix_dsigma(model, sigma) * R +
+  Rdot *= qdot[coord::PSI];
+  return Scalar(qdot[coord::SIGMA]) * body_constraint_matrix_dsigma(model, sigma) * R +
          body_constraint_matrix(model, sigma) * Rdot;
 }
 
@@ -273,16 +273,16 @@ Vector5<Scalar> constraint_bias(const ModelTpl<Scalar> &model, const Eigen::Matr
                                 const Eigen::MatrixBase<D2> &qdot) {
   using std::cos;
   using std::sin;
-  const Vector7<Scalar> nu = to_body(Scalar(q[PSI]), qdot);
-  const Scalar c = cos(Scalar(q[SIGMA])), s = sin(Scalar(q[SIGMA]));
-  const Scalar rho_u = nu[OMEGA] * nu[W], rho_w = -nu[OMEGA] * nu[U];
-  const Scalar sd = nu[SIGMA];
+  const Vector7<Scalar> nu = to_body(Scalar(q[coord::PSI]), qdot);
+  const Scalar c = cos(Scalar(q[coord::SIGMA])), s = sin(Scalar(q[coord::SIGMA]));
+  const Scalar rho_u = nu[body::OMEGA] * nu[body::W], rho_w = -nu[body::OMEGA] * nu[body::U];
+  const Scalar sd = nu[coord::SIGMA];
   Vector5<Scalar> b;
   b[0] = rho_w;
   b[1] = rho_u;
   b[2] = rho_u;
-  b[3] = c * rho_u + s * rho_w + sd * (-s * nu[U] + c * nu[W] + model.p * c * nu[OMEGA]);
-  b[4] = -s * rho_u + c * rho_w + sd * (-c * nu[U] - s * nu[W] - model.p * s * nu[OMEGA]);
+  b[3] = c * rho_u + s * rho_w + sd * (-s * nu[body::U] + c * nu[body::W] + model.p * c * nu[body::OMEGA]);
+  b[4] = -s * rho_u + c * rho_w + sd * (-c * nu[body::U] - s * nu[body::W] - model.p * s * nu[body::OMEGA]);
   return b;
 }
 
@@ -325,10 +325,10 @@ Matrix7x2<Scalar> body_null_space_basis_dsigma(const ModelTpl<Scalar> &model, co
   const Scalar su = -c * hr * model.inv_d, so = -model.p * s * rl * model.inv_d;
   const Scalar cu = -s * hr * model.inv_rc, co = model.p * c * rl * model.inv_rc;
   Matrix7x2<Scalar> dS = Matrix7x2<Scalar>::Zero();
-  dS(SIGMA, 0) = su + so;
-  dS(SIGMA, 1) = su - so;
-  dS(THETA_C, 0) = cu + co;
-  dS(THETA_C, 1) = cu - co;
+  dS(coord::SIGMA, 0) = su + so;
+  dS(coord::SIGMA, 1) = su - so;
+  dS(coord::THETA_C, 0) = cu + co;
+  dS(coord::THETA_C, 1) = cu - co;
   return dS;
 }
 
@@ -343,8 +343,8 @@ template <typename Scalar, typename Derived>
 Matrix7x2<Scalar> null_space_basis(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {
   using std::cos;
   using std::sin;
-  Matrix7x2<Scalar> S = body_null_space_basis(model, Scalar(q[SIGMA]));
-  const Scalar c = cos(Scalar(q[PSI])), s = sin(Scalar(q[PSI]));
+  Matrix7x2<Scalar> S = body_null_space_basis(model, Scalar(q[coord::SIGMA]));
+  const Scalar c = cos(Scalar(q[coord::PSI])), s = sin(Scalar(q[coord::PSI]));
   for (int j = 0; j < NU; ++j) { // R^T S_b; the w row of S_b is zero
     const Scalar su = S(0, j);
     S(0, j) = c * su;
@@ -359,11 +359,11 @@ Matrix7x2<Scalar> null_space_basis_dot(const ModelTpl<Scalar> &model, const Eige
                                        const Eigen::MatrixBase<D2> &eta) {
   using std::cos;
   using std::sin;
-  const Scalar sigma = q[SIGMA], psi = q[PSI];
+  const Scalar sigma = q[coord::SIGMA], psi = q[coord::PSI];
   const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sigma);
   const Vector7<Scalar> nu = Sb * eta;
-  Matrix7x2<Scalar> Sd = nu[SIGMA] * body_null_space_basis_dsigma(model, sigma);
-  const Scalar c = cos(psi), s = sin(psi), om = nu[OMEGA];
+  Matrix7x2<Scalar> Sd = nu[coord::SIGMA] * body_null_space_basis_dsigma(model, sigma);
+  const Scalar c = cos(psi), s = sin(psi), om = nu[body::OMEGA];
   for (int j = 0; j < NU; ++j) { // d/dt (c, s) S_b(0, j) with S_b(0, j) constant
     Sd(0, j) = -s * om * Sb(0, j);
     Sd(1, j) = c * om * Sb(0, j);
@@ -376,7 +376,8 @@ Matrix7x2<Scalar> null_space_basis_dot(const ModelTpl<Scalar> &model, const Eige
 template <typename Scalar, typename D1, typename D2>
 Vector7<Scalar> coordinate_rates(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                                  const Eigen::MatrixBase<D2> &eta) {
-  return to_world(Scalar(q[PSI]), admissible_body_velocity(model, SinCos<Scalar>{Scalar(q[SIGMA])}, eta));
+  return to_world(Scalar(q[coord::PSI]),
+                  admissible_body_velocity(model, SinCos<Scalar>{Scalar(q[coord::SIGMA])}, eta));
 }
 
 } // namespace ricimaf

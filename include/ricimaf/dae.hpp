@@ -36,8 +36,8 @@ Vector7<Scalar> body_force_balance(const ModelTpl<Scalar> &model, const SinCos<S
                                    const Vector2<Scalar> &tau) {
   Vector7<Scalar> E = body_mass_times(model, sc, arho) + body_bias_from_momentum(model, sc, nu, p) +
                       damping_forces(model, nu) - body_constraint_transpose_times(model, sc, lambda);
-  E[THETA_R] -= tau[0];
-  E[THETA_L] -= tau[1];
+  E[coord::THETA_R] -= tau[0];
+  E[coord::THETA_L] -= tau[1];
   return E;
 }
 } // namespace detail
@@ -48,20 +48,20 @@ template <typename Scalar, typename D1, typename D2>
 DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &y,
                                const Eigen::MatrixBase<D2> &ydot, const Vector2<Scalar> &tau,
                                Scalar alpha = Scalar(0)) {
-  const SinCos<Scalar> heading{Scalar(y[IQ + PSI])}, sc{Scalar(y[IQ + SIGMA])};
+  const SinCos<Scalar> heading{Scalar(y[IQ + coord::PSI])}, sc{Scalar(y[IQ + coord::SIGMA])};
   const Vector7<Scalar> v = y.template segment<7>(IV);
   const Vector5<Scalar> lambda = y.template segment<5>(ILAMBDA);
   const Vector7<Scalar> nu = to_body(heading, v);
   Vector7<Scalar> a = to_body(heading, ydot.template segment<7>(IV));
-  a[U] += nu[OMEGA] * nu[W]; // a + rho(nu)
-  a[W] -= nu[OMEGA] * nu[U];
+  a[body::U] += nu[body::OMEGA] * nu[body::W]; // a + rho(nu)
+  a[body::W] -= nu[body::OMEGA] * nu[body::U];
   const Vector7<Scalar> E =
       detail::body_force_balance(model, sc, nu, a, body_mass_times(model, sc, nu), lambda, tau);
   DaeVector<Scalar> F;
   F.template segment<7>(IQ) = ydot.template segment<7>(IQ) - v;
   F.template segment<7>(IV) = to_world(heading, E);
   F.template segment<5>(ILAMBDA) = body_constraint_times(model, sc, Vector7<Scalar>(a + alpha * nu)) +
-                                   nu[SIGMA] * body_constraint_dsigma_times(model, sc, nu);
+                                   nu[coord::SIGMA] * body_constraint_dsigma_times(model, sc, nu);
   return F;
 }
 
@@ -86,15 +86,16 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
   using Vector4 = ricimaf::Vector4<Scalar>;
   using Matrix4 = ricimaf::Matrix4<Scalar>;
   using Matrix5x4 = ricimaf::Matrix5x4<Scalar>;
-  const SinCos<Scalar> heading{Scalar(y[IQ + PSI])}, sc{Scalar(y[IQ + SIGMA])};
+  const SinCos<Scalar> heading{Scalar(y[IQ + coord::PSI])}, sc{Scalar(y[IQ + coord::SIGMA])};
   const Scalar ch = heading.c, sh = heading.s;
   const Vector7<Scalar> v = y.template segment<7>(IV);
   const Vector5<Scalar> lambda = y.template segment<5>(ILAMBDA);
   const Vector7<Scalar> nu = to_body(heading, v);
   const Vector7<Scalar> a = to_body(heading, ydot.template segment<7>(IV));
-  const Scalar u = nu[U], w = nu[W], om = nu[OMEGA], sd = nu[SIGMA];
+  const Scalar u = nu[body::U], w = nu[body::W], om = nu[body::OMEGA], sd = nu[coord::SIGMA];
   const Vector4 nub(u, w, om, sd);
-  const Vector4 arhob(a[U] + om * w, a[W] - om * u, a[OMEGA], a[SIGMA]); // a + rho(nu) on b
+  const Vector4 arhob(a[body::U] + om * w, a[body::W] - om * u, a[body::OMEGA],
+                      a[coord::SIGMA]); // a + rho(nu) on b
 
   // M_b, A_b and their first two sigma derivatives on b (slots of COUPLED)
   const Matrix4 Mb = body_mass_block(model, sc), M1 = body_mass_block(model, sc, 1),
@@ -130,7 +131,7 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
   const Scalar E_u = mb_arho[0] + sd * p1[0] - om * pw - Ab.col(0).dot(lambda);
   const Scalar E_w = mb_arho[1] + sd * p1[1] + om * pu - Ab.col(1).dot(lambda);
   // P a + Drho P nu = (a_w - om u, -a_u - om w, 0, ...)
-  const Scalar y_u = a[W] - om * u, y_w = -a[U] - om * w;
+  const Scalar y_u = a[body::W] - om * u, y_w = -a[body::U] - om * w;
   Vector4 col_psi = y_u * Mb.col(0) + y_w * Mb.col(1) + dg_pnu; // dE/dpsi
   col_psi[0] -= E_w;                                            // + P^T E = (-E_w, E_u, 0, ...)
   col_psi[1] += E_u;
@@ -173,36 +174,36 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
     J(IQ + k, IV + k) = Scalar(-1);
   }
   for (int i = 0; i < 4; ++i) {
-    J(IV + COUPLED[i], IQ + PSI) = col_psi[i];
-    J(IV + COUPLED[i], IQ + SIGMA) = col_sigma[i];
+    J(IV + COUPLED[i], IQ + coord::PSI) = col_psi[i];
+    J(IV + COUPLED[i], IQ + coord::SIGMA) = col_sigma[i];
     for (int j = 0; j < 4; ++j)
       J(IV + COUPLED[i], IV + COUPLED[j]) = K(i, j);
   }
-  J(IV + THETA_R, IV + THETA_R) = cj * model.j_wheel + model.c_w;
-  J(IV + THETA_L, IV + THETA_L) = cj * model.j_wheel + model.c_w;
-  J(IV + THETA_C, IV + THETA_C) = cj * model.j_caster;
+  J(IV + coord::THETA_R, IV + coord::THETA_R) = cj * model.j_wheel + model.c_w;
+  J(IV + coord::THETA_L, IV + coord::THETA_L) = cj * model.j_wheel + model.c_w;
+  J(IV + coord::THETA_C, IV + coord::THETA_C) = cj * model.j_caster;
   for (int k = 0; k < NC; ++k) { // dF_v/dlambda = -R^T A_b^T on b
     Scalar t0 = -Ab(k, 0), t1 = -Ab(k, 1);
     rot(t0, t1);
-    J(IV + U, ILAMBDA + k) = t0;
-    J(IV + W, ILAMBDA + k) = t1;
-    J(IV + OMEGA, ILAMBDA + k) = -Ab(k, 2);
-    J(IV + SIGMA, ILAMBDA + k) = -Ab(k, 3);
+    J(IV + body::U, ILAMBDA + k) = t0;
+    J(IV + body::W, ILAMBDA + k) = t1;
+    J(IV + body::OMEGA, ILAMBDA + k) = -Ab(k, 2);
+    J(IV + coord::SIGMA, ILAMBDA + k) = -Ab(k, 3);
   }
   // the wheel-angle columns of A_b: -r, -r, -r_c in the rolling rows
-  J(IV + THETA_R, ILAMBDA + RIGHT_ROLL) = model.r;
-  J(IV + THETA_L, ILAMBDA + LEFT_ROLL) = model.r;
-  J(IV + THETA_C, ILAMBDA + CASTER_ROLL) = model.rc;
+  J(IV + coord::THETA_R, ILAMBDA + RIGHT_ROLL) = model.r;
+  J(IV + coord::THETA_L, ILAMBDA + LEFT_ROLL) = model.r;
+  J(IV + coord::THETA_C, ILAMBDA + CASTER_ROLL) = model.rc;
   const Scalar ac = alpha + cj;
   for (int k = 0; k < NC; ++k) {
-    J(ILAMBDA + k, IQ + PSI) = lam_psi[k];
-    J(ILAMBDA + k, IQ + SIGMA) = lam_sigma[k];
+    J(ILAMBDA + k, IQ + coord::PSI) = lam_psi[k];
+    J(ILAMBDA + k, IQ + coord::SIGMA) = lam_sigma[k];
     for (int j = 0; j < 4; ++j)
       J(ILAMBDA + k, IV + COUPLED[j]) = L(k, j);
   }
-  J(ILAMBDA + RIGHT_ROLL, IV + THETA_R) = -ac * model.r;
-  J(ILAMBDA + LEFT_ROLL, IV + THETA_L) = -ac * model.r;
-  J(ILAMBDA + CASTER_ROLL, IV + THETA_C) = -ac * model.rc;
+  J(ILAMBDA + RIGHT_ROLL, IV + coord::THETA_R) = -ac * model.r;
+  J(ILAMBDA + LEFT_ROLL, IV + coord::THETA_L) = -ac * model.r;
+  J(ILAMBDA + CASTER_ROLL, IV + coord::THETA_C) = -ac * model.rc;
 }
 
 /// dF/dy + cj dF/dydot (19x19), as dae_jacobian_to() (which writes into a given matrix, e.g. the

@@ -66,9 +66,9 @@ Matrix7<Scalar> body_mass_matrix(const ModelTpl<Scalar> &model, const SinCos<Sca
     for (int j = 0; j < 4; ++j)
       M(COUPLED[i], COUPLED[j]) = Mb(i, j);
   if (order == 0) {
-    M(THETA_R, THETA_R) = model.j_wheel;
-    M(THETA_L, THETA_L) = model.j_wheel;
-    M(THETA_C, THETA_C) = model.j_caster;
+    M(coord::THETA_R, coord::THETA_R) = model.j_wheel;
+    M(coord::THETA_L, coord::THETA_L) = model.j_wheel;
+    M(coord::THETA_C, coord::THETA_C) = model.j_caster;
   }
   return M;
 }
@@ -89,13 +89,14 @@ Vector7<Scalar> body_mass_times(const ModelTpl<Scalar> &model, const SinCos<Scal
   const Scalar m_oo = model.m_omega_omega0 - Scalar(2) * model.kp * sc.c;
   const Scalar m_os = model.m_sigma_sigma - model.kp * sc.c;
   Vector7<Scalar> y;
-  y[U] = model.mass * x[U] + ks * (x[OMEGA] + x[SIGMA]);
-  y[W] = model.mass * x[W] + m_wo * x[OMEGA] - kc * x[SIGMA];
-  y[OMEGA] = ks * x[U] + m_wo * x[W] + m_oo * x[OMEGA] + m_os * x[SIGMA];
-  y[THETA_R] = model.j_wheel * x[THETA_R];
-  y[THETA_L] = model.j_wheel * x[THETA_L];
-  y[SIGMA] = ks * x[U] - kc * x[W] + m_os * x[OMEGA] + model.m_sigma_sigma * x[SIGMA];
-  y[THETA_C] = model.j_caster * x[THETA_C];
+  y[body::U] = model.mass * x[body::U] + ks * (x[body::OMEGA] + x[coord::SIGMA]);
+  y[body::W] = model.mass * x[body::W] + m_wo * x[body::OMEGA] - kc * x[coord::SIGMA];
+  y[body::OMEGA] = ks * x[body::U] + m_wo * x[body::W] + m_oo * x[body::OMEGA] + m_os * x[coord::SIGMA];
+  y[coord::THETA_R] = model.j_wheel * x[coord::THETA_R];
+  y[coord::THETA_L] = model.j_wheel * x[coord::THETA_L];
+  y[coord::SIGMA] =
+      ks * x[body::U] - kc * x[body::W] + m_os * x[body::OMEGA] + model.m_sigma_sigma * x[coord::SIGMA];
+  y[coord::THETA_C] = model.j_caster * x[coord::THETA_C];
   return y;
 }
 
@@ -110,10 +111,11 @@ Vector7<Scalar> body_mass_dsigma_times(const ModelTpl<Scalar> &model, const SinC
   const Scalar ds = dn.s, dc = dn.c;
   const Scalar ks = model.k * ds, kc = model.k * dc, kpc = model.kp * dc;
   Vector7<Scalar> y = Vector7<Scalar>::Zero();
-  y[U] = ks * (x[OMEGA] + x[SIGMA]);
-  y[W] = -kc * (x[OMEGA] + x[SIGMA]);
-  y[OMEGA] = ks * x[U] - kc * x[W] - Scalar(2) * kpc * x[OMEGA] - kpc * x[SIGMA];
-  y[SIGMA] = ks * x[U] - kc * x[W] - kpc * x[OMEGA];
+  y[body::U] = ks * (x[body::OMEGA] + x[coord::SIGMA]);
+  y[body::W] = -kc * (x[body::OMEGA] + x[coord::SIGMA]);
+  y[body::OMEGA] =
+      ks * x[body::U] - kc * x[body::W] - Scalar(2) * kpc * x[body::OMEGA] - kpc * x[coord::SIGMA];
+  y[coord::SIGMA] = ks * x[body::U] - kc * x[body::W] - kpc * x[body::OMEGA];
   return y;
 }
 
@@ -123,23 +125,23 @@ template <typename Scalar, typename D1, typename D2>
 Vector7<Scalar> body_bias_from_momentum(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                         const Eigen::MatrixBase<D1> &nu, const Eigen::MatrixBase<D2> &p) {
   const Scalar c = sc.c, s = sc.s;
-  const Scalar u = nu[U], w = nu[W], om = nu[OMEGA], sd = nu[SIGMA];
+  const Scalar u = nu[body::U], w = nu[body::W], om = nu[body::OMEGA], sd = nu[coord::SIGMA];
   const Scalar beta = om + sd; // caster yaw rate
   // dM_b/dsigma nu, from the entries of body_mass_matrix(order = 1)
   const Scalar kcs = model.k * (c * u + s * w);
   const Scalar d_u = model.k * c * beta, d_w = model.k * s * beta;
   const Scalar d_om = kcs + model.kp * s * (Scalar(2) * om + sd);
   const Scalar d_sg = kcs + model.kp * s * om;
-  const Scalar pu = p[U], pw = p[W];
+  const Scalar pu = p[body::U], pw = p[body::W];
   Vector7<Scalar> g;
-  g[U] = sd * d_u - om * pw;
-  g[W] = sd * d_w + om * pu;
-  g[OMEGA] = sd * d_om + u * pw - w * pu;
-  g[THETA_R] = Scalar(0);
-  g[THETA_L] = Scalar(0);
+  g[body::U] = sd * d_u - om * pw;
+  g[body::W] = sd * d_w + om * pu;
+  g[body::OMEGA] = sd * d_om + u * pw - w * pu;
+  g[coord::THETA_R] = Scalar(0);
+  g[coord::THETA_L] = Scalar(0);
   // sigmadot dM_b/dsigma nu - dT/dsigma, dT/dsigma = 1/2 nu^T dM_b/dsigma nu
-  g[SIGMA] = sd * d_sg - Scalar(0.5) * (u * d_u + w * d_w + om * d_om + sd * d_sg);
-  g[THETA_C] = Scalar(0);
+  g[coord::SIGMA] = sd * d_sg - Scalar(0.5) * (u * d_u + w * d_w + om * d_om + sd * d_sg);
+  g[coord::THETA_C] = Scalar(0);
   return g;
 }
 
@@ -178,23 +180,25 @@ KineticEnergyTpl<Scalar> kinetic_energy_bodies(const ModelTpl<Scalar> &model, co
   using std::cos;
   using std::sin;
   const auto &in = model.params.inertia;
-  const Vector7<Scalar> nu = to_body(Scalar(q[PSI]), qdot);
-  const Scalar u = nu[U], w = nu[W], om = nu[OMEGA], half = Scalar(0.5);
+  const Vector7<Scalar> nu = to_body(Scalar(q[coord::PSI]), qdot);
+  const Scalar u = nu[body::U], w = nu[body::W], om = nu[body::OMEGA], half = Scalar(0.5);
   const Scalar hl = model.l / Scalar(2);
   auto sq = [](Scalar x, Scalar y) { return x * x + y * y; };
   KineticEnergyTpl<Scalar> T;
   T.chassis = half * in.chassis_mass * sq(u, w + model.a * om) + half * in.chassis_yaw_inertia * om * om;
   T.right_wheel = half * in.wheel_mass * sq(u + om * hl, w) +
-                  half * model.j_wheel * nu[THETA_R] * nu[THETA_R] + half * in.wheel_yaw_inertia * om * om;
+                  half * model.j_wheel * nu[coord::THETA_R] * nu[coord::THETA_R] +
+                  half * in.wheel_yaw_inertia * om * om;
   T.left_wheel = half * in.wheel_mass * sq(u - om * hl, w) +
-                 half * model.j_wheel * nu[THETA_L] * nu[THETA_L] + half * in.wheel_yaw_inertia * om * om;
-  const Scalar beta = om + nu[SIGMA];
+                 half * model.j_wheel * nu[coord::THETA_L] * nu[coord::THETA_L] +
+                 half * in.wheel_yaw_inertia * om * om;
+  const Scalar beta = om + nu[coord::SIGMA];
   T.fork = half * in.fork_mass * sq(u, w + model.p * om) + half * in.fork_yaw_inertia * beta * beta;
   // caster wheel centre O3 = P - d h: velocity (u, w + p omega) - d beta n, n = (-sin, cos)
-  const Scalar c = cos(Scalar(q[SIGMA])), s = sin(Scalar(q[SIGMA]));
+  const Scalar c = cos(Scalar(q[coord::SIGMA])), s = sin(Scalar(q[coord::SIGMA]));
   const Scalar vx = u + model.d * beta * s, vy = w + model.p * om - model.d * beta * c;
   T.caster_wheel = half * in.caster_wheel_mass * sq(vx, vy) +
-                   half * model.j_caster * nu[THETA_C] * nu[THETA_C] +
+                   half * model.j_caster * nu[coord::THETA_C] * nu[coord::THETA_C] +
                    half * in.caster_wheel_yaw_inertia * beta * beta;
   return T;
 }
@@ -203,28 +207,28 @@ KineticEnergyTpl<Scalar> kinetic_energy_bodies(const ModelTpl<Scalar> &model, co
 template <typename Scalar, typename D1, typename D2>
 Scalar kinetic_energy(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                       const Eigen::MatrixBase<D2> &qdot) {
-  const Vector7<Scalar> nu = to_body(Scalar(q[PSI]), qdot);
-  return Scalar(0.5) * nu.dot(body_mass_matrix(model, Scalar(q[SIGMA])) * nu);
+  const Vector7<Scalar> nu = to_body(Scalar(q[coord::PSI]), qdot);
+  return Scalar(0.5) * nu.dot(body_mass_matrix(model, Scalar(q[coord::SIGMA])) * nu);
 }
 
 /// M(q) (7x7) = d2T/dqdot2 (MODEL.md section 7), = R(psi)^T M_b(sigma) R(psi). Symmetric;
 /// positive definite when every body has mass and inertia, semi-definite with a massless caster.
 template <typename Scalar, typename Derived>
 Matrix7<Scalar> mass_matrix(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {
-  const Matrix7<Scalar> R = body_rotation(Scalar(q[PSI]));
-  return R.transpose() * body_mass_matrix(model, Scalar(q[SIGMA])) * R;
+  const Matrix7<Scalar> R = body_rotation(Scalar(q[coord::PSI]));
+  return R.transpose() * body_mass_matrix(model, Scalar(q[coord::SIGMA])) * R;
 }
 
 /// c(q, qdot) (7) = Mdot qdot - dT/dq (MODEL.md section 7), = R^T (M_b rho + g).
 template <typename Scalar, typename D1, typename D2>
 Vector7<Scalar> bias_forces(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                             const Eigen::MatrixBase<D2> &qdot) {
-  const Scalar psi = q[PSI], sigma = q[SIGMA];
+  const Scalar psi = q[coord::PSI], sigma = q[coord::SIGMA];
   const Vector7<Scalar> nu = to_body(psi, qdot);
   const Matrix7<Scalar> Mb = body_mass_matrix(model, sigma);
   Vector7<Scalar> rho = Vector7<Scalar>::Zero();
-  rho[U] = nu[OMEGA] * nu[W];
-  rho[W] = -nu[OMEGA] * nu[U];
+  rho[body::U] = nu[body::OMEGA] * nu[body::W];
+  rho[body::W] = -nu[body::OMEGA] * nu[body::U];
   return to_world(psi, Mb * rho + body_bias(model, sigma, Mb, nu));
 }
 
@@ -233,8 +237,8 @@ Vector7<Scalar> bias_forces(const ModelTpl<Scalar> &model, const Eigen::MatrixBa
 template <typename Scalar>
 Matrix7x2<Scalar> input_matrix() {
   Matrix7x2<Scalar> B = Matrix7x2<Scalar>::Zero();
-  B(THETA_R, 0) = Scalar(1);
-  B(THETA_L, 1) = Scalar(1);
+  B(coord::THETA_R, 0) = Scalar(1);
+  B(coord::THETA_L, 1) = Scalar(1);
   return B;
 }
 
@@ -242,9 +246,9 @@ Matrix7x2<Scalar> input_matrix() {
 template <typename Scalar>
 Matrix7<Scalar> damping_matrix(const ModelTpl<Scalar> &model) {
   Matrix7<Scalar> D = Matrix7<Scalar>::Zero();
-  D(THETA_R, THETA_R) = model.c_w;
-  D(THETA_L, THETA_L) = model.c_w;
-  D(SIGMA, SIGMA) = model.c_s;
+  D(coord::THETA_R, coord::THETA_R) = model.c_w;
+  D(coord::THETA_L, coord::THETA_L) = model.c_w;
+  D(coord::SIGMA, coord::SIGMA) = model.c_s;
   return D;
 }
 
@@ -253,23 +257,24 @@ Matrix7<Scalar> damping_matrix(const ModelTpl<Scalar> &model) {
 template <typename Scalar, typename Derived>
 Vector7<Scalar> damping_forces(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &qdot) {
   Vector7<Scalar> f = Vector7<Scalar>::Zero();
-  f[THETA_R] = model.c_w * qdot[THETA_R];
-  f[THETA_L] = model.c_w * qdot[THETA_L];
-  f[SIGMA] = model.c_s * qdot[SIGMA];
+  f[coord::THETA_R] = model.c_w * qdot[coord::THETA_R];
+  f[coord::THETA_L] = model.c_w * qdot[coord::THETA_L];
+  f[coord::SIGMA] = model.c_s * qdot[coord::SIGMA];
   return f;
 }
 
 /// Mechanical power delivered by the wheel torques [W]: tau_r thetadot_r + tau_l thetadot_l.
 template <typename Scalar, typename Derived>
 Scalar power_input(const Eigen::MatrixBase<Derived> &qdot, const Vector2<Scalar> &tau) {
-  return tau[0] * qdot[THETA_R] + tau[1] * qdot[THETA_L];
+  return tau[0] * qdot[coord::THETA_R] + tau[1] * qdot[coord::THETA_L];
 }
 
 /// Power dissipated by viscous friction [W]: qdot^T D qdot >= 0.
 template <typename Scalar, typename Derived>
 Scalar power_dissipated(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &qdot) {
-  return model.c_w * (qdot[THETA_R] * qdot[THETA_R] + qdot[THETA_L] * qdot[THETA_L]) +
-         model.c_s * qdot[SIGMA] * qdot[SIGMA];
+  return model.c_w *
+             (qdot[coord::THETA_R] * qdot[coord::THETA_R] + qdot[coord::THETA_L] * qdot[coord::THETA_L]) +
+         model.c_s * qdot[coord::SIGMA] * qdot[coord::SIGMA];
 }
 
 /// dT/dt [W] along a motion with rates qdot and accelerations qddot: with nu = R qdot and
@@ -278,13 +283,13 @@ Scalar power_dissipated(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D
 template <typename Scalar, typename D1, typename D2, typename D3>
 Scalar kinetic_energy_rate(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                            const Eigen::MatrixBase<D2> &qdot, const Eigen::MatrixBase<D3> &qddot) {
-  const SinCos<Scalar> heading{Scalar(q[PSI])}, sc{Scalar(q[SIGMA])};
+  const SinCos<Scalar> heading{Scalar(q[coord::PSI])}, sc{Scalar(q[coord::SIGMA])};
   const Vector7<Scalar> nu = to_body(heading, qdot);
   Vector7<Scalar> nudot = to_body(heading, qddot);
-  nudot[U] += nu[OMEGA] * nu[W];
-  nudot[W] -= nu[OMEGA] * nu[U];
+  nudot[body::U] += nu[body::OMEGA] * nu[body::W];
+  nudot[body::W] -= nu[body::OMEGA] * nu[body::U];
   return nu.dot(body_mass_times(model, sc, nudot)) +
-         Scalar(0.5) * nu[SIGMA] * nu.dot(body_mass_dsigma_times(model, sc, nu, 1));
+         Scalar(0.5) * nu[coord::SIGMA] * nu.dot(body_mass_dsigma_times(model, sc, nu, 1));
 }
 
 /// The floor's forces on the wheel contacts [N]: the five multipliers of MODEL.md section 5 by name.
@@ -407,26 +412,26 @@ template <typename Scalar, typename Derived>
 Eigen::Matrix<Scalar, 9, 1> reduced_ode_rate(const ModelTpl<Scalar> &model,
                                              const Eigen::MatrixBase<Derived> &x,
                                              const Vector2<Scalar> &tau) {
-  const SinCos<Scalar> sc{Scalar(x[SIGMA])}, heading{Scalar(x[PSI])};
+  const SinCos<Scalar> sc{Scalar(x[coord::SIGMA])}, heading{Scalar(x[coord::PSI])};
   const Vector2<Scalar> eta(x[7], x[8]);
   const TwistTpl<Scalar> tw = twist_from_wheel_rates(model, eta[0], eta[1]);
   Eigen::Matrix<Scalar, 9, 1> xd; // S(q) eta written out (coordinate_rates), sharing the sincos
-  xd[X] = tw.u * heading.c;
-  xd[Y] = tw.u * heading.s;
-  xd[PSI] = tw.omega;
-  xd[THETA_R] = eta[0];
-  xd[THETA_L] = eta[1];
-  xd[SIGMA] = caster_swivel_rate(model, sc, tw);
-  xd[THETA_C] = caster_wheel_rate(model, sc, tw);
+  xd[coord::X] = tw.u * heading.c;
+  xd[coord::Y] = tw.u * heading.s;
+  xd[coord::PSI] = tw.omega;
+  xd[coord::THETA_R] = eta[0];
+  xd[coord::THETA_L] = eta[1];
+  xd[coord::SIGMA] = caster_swivel_rate(model, sc, tw);
+  xd[coord::THETA_C] = caster_wheel_rate(model, sc, tw);
   xd.template tail<2>() = reduced_dynamics(model, sc, eta, tau);
   return xd;
 }
 
-/// Overload on the full configuration (only q[SIGMA] is used).
+/// Overload on the full configuration (only q[coord::SIGMA] is used).
 template <typename Scalar, typename D1, typename D2>
 Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                                  const Eigen::MatrixBase<D2> &eta, const Vector2<Scalar> &tau) {
-  return reduced_dynamics(model, Scalar(q[SIGMA]), eta, tau);
+  return reduced_dynamics(model, Scalar(q[coord::SIGMA]), eta, tau);
 }
 
 /// Torques and multipliers of an inverse-dynamics solve.
@@ -451,7 +456,8 @@ InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, const S
                                           const Eigen::MatrixBase<D3> &etadot) {
   const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sc);
   const Vector7<Scalar> nu = Sb * eta;
-  const Vector7<Scalar> nudot = Sb * etadot + nu[SIGMA] * (body_null_space_basis_dsigma(model, sc) * eta);
+  const Vector7<Scalar> nudot =
+      Sb * etadot + nu[coord::SIGMA] * (body_null_space_basis_dsigma(model, sc) * eta);
   const Vector7<Scalar> f = body_mass_times(model, sc, nudot) +
                             body_bias_from_momentum(model, sc, nu, body_mass_times(model, sc, nu)) +
                             damping_forces(model, nu);
@@ -459,11 +465,11 @@ InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, const S
   out.tau = Sb.transpose() * f;
   const Scalar c = sc.c, s = sc.s;
   Vector5<Scalar> &lam = out.lambda;
-  lam[RIGHT_ROLL] = (out.tau[0] - f[THETA_R]) * model.inv_r;
-  lam[LEFT_ROLL] = (out.tau[1] - f[THETA_L]) * model.inv_r;
-  lam[CASTER_ROLL] = -f[THETA_C] * model.inv_rc;
-  lam[CASTER_LATERAL] = -f[SIGMA] * model.inv_d;
-  lam[LATERAL] = f[W] - s * lam[CASTER_ROLL] - c * lam[CASTER_LATERAL];
+  lam[RIGHT_ROLL] = (out.tau[0] - f[coord::THETA_R]) * model.inv_r;
+  lam[LEFT_ROLL] = (out.tau[1] - f[coord::THETA_L]) * model.inv_r;
+  lam[CASTER_ROLL] = -f[coord::THETA_C] * model.inv_rc;
+  lam[CASTER_LATERAL] = -f[coord::SIGMA] * model.inv_d;
+  lam[LATERAL] = f[body::W] - s * lam[CASTER_ROLL] - c * lam[CASTER_LATERAL];
   return out;
 }
 
@@ -475,12 +481,12 @@ InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, Scalar 
   return inverse_dynamics(model, SinCos<Scalar>(sigma), eta, etadot);
 }
 
-/// Overload on the full configuration (only q[SIGMA] is used).
+/// Overload on the full configuration (only q[coord::SIGMA] is used).
 template <typename Scalar, typename D1, typename D2, typename D3>
 InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                                           const Eigen::MatrixBase<D2> &eta,
                                           const Eigen::MatrixBase<D3> &etadot) {
-  return inverse_dynamics(model, Scalar(q[SIGMA]), eta, etadot);
+  return inverse_dynamics(model, Scalar(q[coord::SIGMA]), eta, etadot);
 }
 
 } // namespace ricimaf

@@ -120,7 +120,9 @@ public:
   Vector7<Scalar> qdot() const { return coordinate_rates(*model_, q(), eta()); }
   Vector2<Scalar> torque() const { return torque_->value(t_); }
   /// etadot [rad/s^2] at time().
-  Vector2<Scalar> etadot() const { return reduced_dynamics(*model_, Scalar(x_[SIGMA]), eta(), torque()); }
+  Vector2<Scalar> etadot() const {
+    return reduced_dynamics(*model_, Scalar(x_[coord::SIGMA]), eta(), torque());
+  }
   RkStatus status() const { return status_; }
   const RkStats &stats() const { return rk_.stats(); }
 
@@ -128,7 +130,7 @@ public:
   /// current etadot (MODEL.md section 7), the energy, the constraint residual and the loads.
   TrajectoryRowTpl<Scalar> row() const {
     const ModelTpl<Scalar> &m = *model_;
-    const SinCos<Scalar> sc{Scalar(x_[SIGMA])}, heading{Scalar(x_[PSI])};
+    const SinCos<Scalar> sc{Scalar(x_[coord::SIGMA])}, heading{Scalar(x_[coord::PSI])};
     const Vector2<Scalar> eta = x_.template tail<2>(), tau = torque();
     const InverseResultTpl<Scalar> inv = inverse_dynamics(m, sc, eta, reduced_dynamics(m, sc, eta, tau));
     const Vector7<Scalar> nu = admissible_body_velocity(m, sc, eta);

@@ -34,8 +34,8 @@ TrajectoryRowTpl<Scalar> make_row_body(const ModelTpl<Scalar> &model, Scalar t,
   row.t = t;
   row.q = q;
   row.qdot = qdot;
-  row.u = nu[U];
-  row.omega = nu[OMEGA];
+  row.u = nu[body::U];
+  row.omega = nu[body::OMEGA];
   row.tau = tau;
   row.lambda = lambda;
   row.kinetic_energy = Scalar(0.5) * nu.dot(body_mass_times(model, sc, nu));
@@ -49,8 +49,8 @@ template <typename Scalar, typename D1, typename D2>
 TrajectoryRowTpl<Scalar> make_row(const ModelTpl<Scalar> &model, Scalar t, const Eigen::MatrixBase<D1> &q,
                                   const Eigen::MatrixBase<D2> &qdot, const Vector2<Scalar> &tau,
                                   const Vector5<Scalar> &lambda) {
-  return make_row_body(model, t, q, qdot, to_body(Scalar(q[PSI]), qdot), SinCos<Scalar>{Scalar(q[SIGMA])},
-                       tau, lambda);
+  return make_row_body(model, t, q, qdot, to_body(Scalar(q[coord::PSI]), qdot),
+                       SinCos<Scalar>{Scalar(q[coord::SIGMA])}, tau, lambda);
 }
 
 } // namespace ricimaf

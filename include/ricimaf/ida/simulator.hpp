@@ -570,7 +570,8 @@ private:
   void project(double *y) const {
     Eigen::Map<DaeVector<double>> Y(y);
     const Vector7<double> q = Y.segment<NQ>(IQ);
-    Y.segment<NQ>(IV) = coordinate_rates(model_, q, Vector2<double>(Y[IV + THETA_R], Y[IV + THETA_L]));
+    Y.segment<NQ>(IV) =
+        coordinate_rates(model_, q, Vector2<double>(Y[IV + coord::THETA_R], Y[IV + coord::THETA_L]));
   }
 
   /// After an accepted step: projects y_n in IDA's history (phi[0] = y_n) and in the returned
@@ -624,7 +625,7 @@ private:
     t_int_ = time_;
     add_counters(done_);
     const Vector7<double> q = y_.segment<NQ>(IQ);
-    const Vector2<double> eta(y_[IV + THETA_R], y_[IV + THETA_L]);
+    const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
     load_consistent(q, eta);
     check(IDAReInit(mem_.get(), time_, y_nv_.get(), yp_nv_.get()), "IDAReInit");
   }

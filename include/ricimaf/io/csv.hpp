@@ -74,7 +74,7 @@ inline char *put_csv_row(char *p, const TrajectoryRow &row) {
   put(row.t);
   for (int i = 0; i < NQ; ++i)
     put(row.q[i]);
-  for (int i = THETA_R; i < NQ; ++i)
+  for (int i = coord::THETA_R; i < NQ; ++i)
     put(row.qdot[i]); // dtheta_r, dtheta_l, dsigma, dtheta_c
   put(row.u);
   put(row.omega);
