@@ -10,7 +10,8 @@ endif()
 option(RICIMAF_BUILD_TESTS "Build the tests (default: only when ricimaf is the top-level project)" ${RICIMAF_TOP_LEVEL})
 option(RICIMAF_BUILD_EXAMPLES "Build the examples" ${RICIMAF_TOP_LEVEL})
 option(RICIMAF_BUILD_BENCH "Build the benchmarks" ${RICIMAF_TOP_LEVEL})
-option(RICIMAF_BUILD_CLI "Build ricimaf-sim (needs SUNDIALS, yaml-cpp, CLI11)" ON)
+option(RICIMAF_BUILD_CLI "Build ricimaf-sim (needs SUNDIALS, yaml-cpp, CLI11; default: only at top level)" ${RICIMAF_TOP_LEVEL})
+option(RICIMAF_INSTALL "Generate the install rules (default: only at top level)" ${RICIMAF_TOP_LEVEL})
 option(RICIMAF_WERROR "Treat warnings in the project's own code as errors" OFF)
 
 if(RICIMAF_TOP_LEVEL)
@@ -38,6 +39,13 @@ target_link_libraries(ricimaf_core INTERFACE Eigen3::Eigen)
 target_compile_features(ricimaf_core INTERFACE cxx_std_17)
 set(RICIMAF_EXPORT_TARGETS ricimaf_core)
 
+# --- ricimaf::run: the host layer (run loop, column recorder, summary, plain inputs) ----------
+add_library(ricimaf_run INTERFACE)
+add_library(ricimaf::run ALIAS ricimaf_run)
+set_target_properties(ricimaf_run PROPERTIES EXPORT_NAME run)
+target_link_libraries(ricimaf_run INTERFACE ricimaf_core)
+list(APPEND RICIMAF_EXPORT_TARGETS ricimaf_run)
+
 # --- ricimaf::io (yaml-cpp) and ricimaf::ida (SUNDIALS IDA) beside the core -----------------
 find_package(yaml-cpp QUIET)
 include(cmake/FindRicimafSundials.cmake)
@@ -46,7 +54,7 @@ if(yaml-cpp_FOUND)
   add_library(ricimaf_io INTERFACE)
   add_library(ricimaf::io ALIAS ricimaf_io)
   set_target_properties(ricimaf_io PROPERTIES EXPORT_NAME io)
-  target_link_libraries(ricimaf_io INTERFACE ricimaf_core yaml-cpp)
+  target_link_libraries(ricimaf_io INTERFACE ricimaf_run yaml-cpp)
   list(APPEND RICIMAF_EXPORT_TARGETS ricimaf_io)
 endif()
 
@@ -56,6 +64,12 @@ if(RICIMAF_SUNDIALS_FOUND)
   set_target_properties(ricimaf_ida PROPERTIES EXPORT_NAME ida)
   target_link_libraries(ricimaf_ida INTERFACE ricimaf_core ricimaf::sundials_ida)
   list(APPEND RICIMAF_EXPORT_TARGETS ricimaf_ida)
+  # --- ricimaf::commands: simulate, inverse, ... as library functions (run + ida) -----------
+  add_library(ricimaf_commands INTERFACE)
+  add_library(ricimaf::commands ALIAS ricimaf_commands)
+  set_target_properties(ricimaf_commands PROPERTIES EXPORT_NAME commands)
+  target_link_libraries(ricimaf_commands INTERFACE ricimaf_run ricimaf_ida)
+  list(APPEND RICIMAF_EXPORT_TARGETS ricimaf_commands)
 endif()
 
 # Warnings for the project's own targets only.
@@ -88,6 +102,7 @@ if(TARGET ricimaf_ida)
 endif()
 
 # --- install and export ----------------------------------------------------------------------
+if(RICIMAF_INSTALL)
 install(DIRECTORY include/ricimaf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS ${RICIMAF_EXPORT_TARGETS} EXPORT ricimafTargets)
 install(EXPORT ricimafTargets NAMESPACE ricimaf:: DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf/cmake)
@@ -100,3 +115,4 @@ install(FILES ${PROJECT_BINARY_DIR}/ricimafConfig.cmake ${PROJECT_BINARY_DIR}/ri
   cmake/FindRicimafSundials.cmake
   DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf/cmake)
 install(FILES data/params.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf)
+endif()

@@ -5,3 +5,13 @@ if(TARGET ricimaf_io AND TARGET ricimaf_ida)
   target_link_libraries(ricimaf-bench PRIVATE ricimaf::io ricimaf::ida CLI11::CLI11 ricimaf_warnings)
   target_compile_options(ricimaf-bench PRIVATE $<$<CONFIG:Release>:-O3>)
 endif()
+
+# ida-variants: the measurements of docs/ida.md (prints a table; the IDA setups it compares are
+# defined in the program, the library has only the default). Uses the reference cases' helpers.
+if(TARGET ricimaf_ida)
+  add_executable(ida-variants ida_variants.cpp)
+  target_link_libraries(ida-variants PRIVATE ricimaf::ida ricimaf_warnings)
+  target_include_directories(ida-variants PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(ida-variants PRIVATE RICIMAF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(ida-variants PRIVATE $<$<CONFIG:Release>:-O3>)
+endif()

@@ -151,7 +151,7 @@ struct RunResult {
 // interpolate: IDA's outputs interpolated instead of step ends (ida::Options::stop_at_outputs = false)
 RunResult run_once(const Model &model, const io::Scenario &sc, const std::string &integrator, double rtol,
                    double atol, bool interpolate = false) {
-  const PiecewiseLinear torque = sc.torque_profile();
+  const TorqueProfile torque = sc.torque_profile();
   const io::OutputTimes times(sc.duration, sc.output_step);
   RunResult r;
   double sink = 0;
@@ -161,16 +161,14 @@ RunResult run_once(const Model &model, const io::Scenario &sc, const std::string
     opt.rtol = rtol;
     opt.atol = atol;
     opt.stop_at_outputs = !interpolate;
-    ida::Simulator sim(model, torque, sc.q0, sc.eta0, 0.0, opt);
+    ida::Simulator<> sim(model, torque, sc.q0, sc.eta0, 0.0, opt);
     for (std::size_t k = 0; k < times.count(); ++k) {
       if (!sim.advance_to(times.time(k))) {
         r.ok = false;
         r.error = sim.error();
         break;
       }
-      const DaeVector<double> &y = sim.y();
-      const TrajectoryRow row = make_row(model, times.time(k), y.segment<7>(IQ), y.segment<7>(IV),
-                                         sim.torque(), Vector5<double>(y.segment<5>(ILAMBDA)));
+      const TrajectoryRow row = sim.row();
       sink += row.loads.normal_r;
     }
     r.q_final = sim.y().segment<7>(IQ);

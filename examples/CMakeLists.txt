@@ -2,7 +2,9 @@
 # (cmake/arm-none-eabi.cmake) and is not built from here.
 
 # Scenario and motion files for ricimaf-sim: installed with the data.
-install(DIRECTORY scenarios motions DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf/examples)
+if(RICIMAF_INSTALL)
+  install(DIRECTORY scenarios motions DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf/examples)
+endif()
 
 # A C++ program using the library API directly (IDA simulation and inverse dynamics).
 if(TARGET ricimaf_ida)

@@ -15,11 +15,12 @@ int main() {
   // 1. Forward: torques in. Ramp both wheels to 0.02 N m over 1 s, then drive only the right one.
   const std::vector<Breakpoint> torque = {
       {0.0, 0.0, 0.0}, {1.0, 0.02, 0.02}, {2.0, 0.02, 0.02}, {2.1, 0.02, 0.0}};
-  const PiecewiseLinear profile(torque.data(), int(torque.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
   q0[coord::SIGMA] = 0.3; // caster turned by 0.3 rad at the start
   ida::Options opt;       // rtol 1e-8, atol 1e-10
-  ida::Simulator sim(model, profile, q0, Vector2<double>::Zero(), 0.0, opt);
+  // The simulator owns its input: here a torque profile viewing `torque`, which outlives it.
+  ida::Simulator<> sim(model, torque_profile(torque.data(), int(torque.size())), q0, Vector2<double>::Zero(),
+                       0.0, opt);
   std::printf("t [s], x [m], y [m], psi [rad], sigma [rad], lateral force [N], N_caster [N]\n");
   for (int k = 0; k <= 8; ++k) {
     const double t = 0.5 * k;
@@ -27,9 +28,7 @@ int main() {
       std::fprintf(stderr, "solver failure: %s\n", sim.error().c_str());
       return 1;
     }
-    const DaeVector<double> &y = sim.y();
-    const TrajectoryRow row = make_row(model, t, y.segment<7>(IQ), y.segment<7>(IV), sim.torque(),
-                                       Vector5<double>(y.segment<5>(ILAMBDA)));
+    const TrajectoryRow row = sim.row(); // q, rates, torques, floor forces, loads at t
     std::printf("%.2f, %.5f, %.5f, %.4f, %.4f, %.4f, %.3f\n", t, row.q[coord::X], row.q[coord::Y],
                 row.q[coord::PSI], row.q[coord::SIGMA], row.lambda[LATERAL], row.loads.normal_caster);
   }
@@ -42,8 +41,7 @@ int main() {
   const PiecewiseLinear wheel_rates(rates.data(), int(rates.size()));
   MotionIntegrator motion(model, wheel_rates, q0, 0.0, RkOptionsTpl<double>{1e-10, 1e-12, 0});
   motion.advance_to(0.3);
-  const InverseResult inv =
-      inverse_dynamics(model, motion.q(), wheel_rates.value(0.3), wheel_rates.slope(0.3));
-  std::printf("at t = 0.3 s the ramp needs tau = (%.5f, %.5f) N m\n", inv.tau[0], inv.tau[1]);
+  const TrajectoryRow need = motion.row(); // the inverse dynamics at t = 0.3 s
+  std::printf("at t = 0.3 s the ramp needs tau = (%.5f, %.5f) N m\n", need.tau[0], need.tau[1]);
   return 0;
 }

@@ -30,10 +30,6 @@ add_test(NAME core_no_exceptions COMMAND core_no_exceptions)
 ricimaf_add_test(test_dae test_dae.cpp)
 if(TARGET ricimaf::ida)
   ricimaf_add_test(test_ida test_ida.cpp LIBS ricimaf::ida)
-  # Not a test: the measurements of docs/ida.md (prints a table).
-  add_executable(ida_measure ida_measure.cpp)
-  target_link_libraries(ida_measure PRIVATE ricimaf::ida ricimaf_warnings)
-  target_compile_definitions(ida_measure PRIVATE RICIMAF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # --- YAML loaders and CSV (ricimaf::io) -----------------------------------------------------

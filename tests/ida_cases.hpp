@@ -70,9 +70,9 @@ void collect(Sim &sim, const ricimaf::Model &model, const std::vector<double> &t
       run.stats = sim.stats();
       return;
     }
-    const ricimaf::DaeVector<double> &y = sim.y();
+    const ricimaf::DaeVector<double> &y = sim.y(), &yd = sim.ydot();
     run.rows.push_back(ricimaf::make_row(model, sim.time(), y.segment<7>(ricimaf::IQ),
-                                         y.segment<7>(ricimaf::IV), sim.torque(),
+                                         y.segment<7>(ricimaf::IV), yd.segment<7>(ricimaf::IV), sim.torque(),
                                          ricimaf::Vector5<double>(y.segment<5>(ricimaf::ILAMBDA))));
     run.ydot.push_back(sim.ydot());
   }
@@ -81,8 +81,8 @@ void collect(Sim &sim, const ricimaf::Model &model, const std::vector<double> &t
 }
 
 inline Run run_scenario(const Scenario &s, const ricimaf::Model &model, const ricimaf::ida::Options &opt) {
-  const ricimaf::PiecewiseLinear torque(s.torque.data(), int(s.torque.size()));
-  ricimaf::ida::Simulator sim(model, torque, s.q0, s.eta0, 0.0, opt);
+  ricimaf::ida::Simulator<> sim(model, ricimaf::torque_profile(s.torque.data(), int(s.torque.size())), s.q0,
+                                s.eta0, 0.0, opt);
   Run run;
   collect(sim, model, s.output_times(), run);
   return run;

@@ -171,10 +171,10 @@ TEST_CASE("caster: forward motion aligns it, backward motion flips it, spinning 
   // i.e. where the caster axle n points at O, the centre of rotation, so the caster wheel rolls on
   // a circle about O. For omega > 0, d(sigmadot)/dsigma = -omega p sin(sigma) / d < 0 at
   // sigma = +acos(d/p): that root is stable; for omega < 0 the root at -acos(d/p) is.
-  const double eq = std::acos(model.d / model.p);
+  const double eq = std::acos(model.d() / model.p());
   const double spin_pos = caster_angle_after(model, 0.3, Twist{0.0, 2.0}, 10.0);
   CHECK(std::abs(spin_pos - eq) < 1e-8);
-  CHECK(std::abs(std::cos(spin_pos) - model.d / model.p) < 1e-8);
+  CHECK(std::abs(std::cos(spin_pos) - model.d() / model.p()) < 1e-8);
   const double spin_neg = caster_angle_after(model, 0.3, Twist{0.0, -2.0}, 10.0);
   CHECK(std::abs(spin_neg + eq) < 1e-8);
 }

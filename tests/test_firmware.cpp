@@ -48,7 +48,7 @@ double rad_per_count_d(std::int32_t cpr, double gear) {
 TEST_CASE("firmware: wheel rates of a commanded twist match the double core", "[firmware]") {
   const MotorControllerTpl<float> ctl(config_f());
   const ricimaf::Model md;
-  const double r = md.r, l = md.l;
+  const double r = md.r(), l = md.l();
   for (float v : {-0.8f, -0.1f, 0.0f, 0.05f, 0.37f, 1.2f}) {
     for (float w : {-6.0f, -0.7f, 0.0f, 1e-4f, 0.9f, 4.5f}) {
       const ricimaf::Twistf tf{v, w};
@@ -69,7 +69,7 @@ TEST_CASE("firmware: wheel rates of a commanded twist match the double core", "[
 TEST_CASE("firmware: one odometry period is the double exact arc", "[firmware]") {
   const std::int32_t cpr = 4096;
   const ricimaf::Model md;
-  const double k = rad_per_count_d(cpr, md.params.motor.gear_ratio);
+  const double k = rad_per_count_d(cpr, md.params().motor.gear_ratio);
   const std::int32_t cases[][2] = {{5, 3}, {3, 5}, {40, 40}, {-7, -7}, {12, -12}, {0, 1}, {-250, 90}, {0, 0}};
   for (const auto &c : cases) {
     MotorControllerTpl<float> ctl(config_f(cpr));
@@ -88,8 +88,8 @@ TEST_CASE("firmware: one odometry period is the double exact arc", "[firmware]")
     // sinc, sin/cos of the mid heading, the product) has about 10 roundings of relative size u and
     // two libm calls of 1-2 ulp; the heading psi0 + dpsi sits at |psi| <= pi, so its rounding is
     // u pi. The position also carries one rounding of |x|, |y| in the sum.
-    const double ds = std::abs(md.half_r * (c[0] + c[1]) * k);
-    const double dpsi = std::abs(md.r_over_l * (c[0] - c[1]) * k);
+    const double ds = std::abs(md.half_r() * (c[0] + c[1]) * k);
+    const double dpsi = std::abs(md.r_over_l() * (c[0] - c[1]) * k);
     const double tol_xy = 16 * u * ds + ds * 4 * u * pi + 2 * u * 1.5;
     const double tol_psi = 8 * u * (dpsi + pi);
     INFO("counts " << c[0] << ", " << c[1]);
@@ -109,8 +109,8 @@ TEST_CASE("firmware: odometry drift over 10^6 periods along a circle", "[firmwar
   const std::int32_t cpr = 4096, nr = 5, nl = 3;
   const long periods = 1000000;
   const ricimaf::Model md;
-  const double k = rad_per_count_d(cpr, md.params.motor.gear_ratio);
-  const double R = md.l / 2 * (nr + nl) / (nr - nl);
+  const double k = rad_per_count_d(cpr, md.params().motor.gear_ratio);
+  const double R = md.l() / 2 * (nr + nl) / (nr - nl);
 
   MotorControllerTpl<float> ctl(config_f(cpr));
   // The naive float odometry for comparison: the core's odometry_step() with psi summed in float.
@@ -121,7 +121,7 @@ TEST_CASE("firmware: odometry drift over 10^6 periods along a circle", "[firmwar
     ctl.update(nr, nl);
     naive = ricimaf::odometry_step(mf, naive, float(nr) * kf, float(nl) * kf);
   }
-  const double psi = 2.0 * double(periods) * md.r_over_l * k; // 614 rad, 98 turns
+  const double psi = 2.0 * double(periods) * md.r_over_l() * k; // 614 rad, 98 turns
   const double x = R * std::sin(psi), y = R * (1 - std::cos(psi));
   const ricimaf::Posef pf = ctl.pose();
   const double err_psi = std::abs(angle_diff(double(pf.psi), psi));
@@ -156,7 +156,7 @@ namespace {
 struct CasterBounds {
   double L, rate;
   CasterBounds(const ricimaf::Model &md, const ricimaf::Twist &tw)
-      : L((std::abs(tw.u) + std::abs(md.p * tw.omega)) / md.d), rate(L + std::abs(tw.omega)) {}
+      : L((std::abs(tw.u) + std::abs(md.p() * tw.omega)) / md.d()), rate(L + std::abs(tw.omega)) {}
   /// Float rounding added in one period of T [s]: the 4 evaluations of caster_swivel_rate (about
   /// 8 operations and a sin/cos each) and the RK4 combination (6) make the increment's relative
   /// error <= 45 u; the float parameters (p, d, r, l, 2 pi / counts) perturb f by <= 8 u
@@ -174,7 +174,7 @@ struct CasterBounds {
   /// plus what f' can change by within the period (|f''| <= L, |dsigma| <= T rate) and from the
   /// error itself (L e).
   double growth(const ricimaf::Model &md, const ricimaf::Twist &tw, double sigma, double T, double e) const {
-    const double fp = (-tw.u * std::cos(sigma) - md.p * tw.omega * std::sin(sigma)) / md.d;
+    const double fp = (-tw.u * std::cos(sigma) - md.p() * tw.omega * std::sin(sigma)) / md.d();
     return std::exp(T * (fp + L * T * rate + L * e));
   }
 };
@@ -186,7 +186,7 @@ TEST_CASE("firmware: one caster period, float against double", "[firmware]") {
   // rounding of a single period, without propagation.
   const ricimaf::Model md;
   const std::int32_t cpr = 4096;
-  const double T = 1e-3, k = rad_per_count_d(cpr, md.params.motor.gear_ratio);
+  const double T = 1e-3, k = rad_per_count_d(cpr, md.params().motor.gear_ratio);
   const std::int32_t counts[][2] = {{6, 6}, {9, 4}, {5, -5}, {-6, -4}, {-10, -10}, {20, 2}, {0, 0}, {1, 0}};
   for (const auto &c : counts) {
     const ricimaf::Twist tw = ricimaf::twist_from_wheel_rates(md, c[0] * k / T, c[1] * k / T);
@@ -218,7 +218,7 @@ TEST_CASE("firmware: caster tracking along a drive", "[firmware]") {
   const std::int32_t cpr = 4096;
   const double T = 1e-3;
   const ricimaf::Model md;
-  const double k = rad_per_count_d(cpr, md.params.motor.gear_ratio);
+  const double k = rad_per_count_d(cpr, md.params().motor.gear_ratio);
 
   MotorControllerTpl<float> cf(config_f(cpr, float(T)));
   MotorControllerTpl<double> cd(config_d(cpr, T));
@@ -325,7 +325,7 @@ TEST_CASE("firmware: feed-forward torques match the double inverse dynamics", "[
           CHECK(err <= tol);
           worst_ratio = std::max(worst_ratio, err / tol);
           // tau / N: one more rounding (N = 1 by default, so also try the definition directly).
-          CHECK(std::abs(double(ff.motor_torque[j]) - inv.tau[j] / md.params.motor.gear_ratio) <=
+          CHECK(std::abs(double(ff.motor_torque[j]) - inv.tau[j] / md.params().motor.gear_ratio) <=
                 tol + u * std::abs(inv.tau[j]));
         }
       }

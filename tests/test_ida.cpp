@@ -8,6 +8,8 @@
 
 #include <Eigen/LU>
 
+#include <sunlinsol/sunlinsol_dense.h>
+
 #include "ida_cases.hpp"
 #include "reference_support.hpp"
 #include "test_support.hpp"
@@ -56,8 +58,8 @@ Balance power_balance(const Model &model, const Scenario &s, const Run &run) {
     const double ar = yd[IV + coord::THETA_R], al = yd[IV + coord::THETA_L], as = yd[IV + coord::SIGMA];
     p_in = r.tau[0] * wr + r.tau[1] * wl;
     dp_in = slope[0] * wr + slope[1] * wl + r.tau[0] * ar + r.tau[1] * al;
-    p_d = model.c_w * (wr * wr + wl * wl) + model.c_s * sd * sd;
-    dp_d = 2.0 * (model.c_w * (wr * ar + wl * al) + model.c_s * sd * as);
+    p_d = model.c_w() * (wr * wr + wl * wl) + model.c_s() * sd * sd;
+    dp_d = 2.0 * (model.c_w() * (wr * ar + wl * al) + model.c_s() * sd * as);
   };
   Balance b;
   double work = 0.0, heat = 0.0;
@@ -77,6 +79,17 @@ Balance power_balance(const Model &model, const Scenario &s, const Run &run) {
   return b;
 }
 
+} // namespace
+
+namespace {
+/// The IDA setup with SUNDIALS' own serial vector operations and dense linear solver, against
+/// which the fixed-size ones of the default setup are checked.
+struct SundialsOwnSetup : ida::DefaultSetup {
+  static void install_vector_ops(N_Vector) {}
+  static SUNLinearSolver linear_solver(N_Vector y, SUNMatrix A, SUNContext ctx) {
+    return SUNLinSol_Dense(y, A, ctx);
+  }
+};
 } // namespace
 
 TEST_CASE("simulate reference cases reproduced at rtol 1e-10, atol 1e-12", "[ida][reference]") {
@@ -207,10 +220,10 @@ TEST_CASE("a one-hour run at 10 s outputs keeps the constraints", "[ida][long]")
   p.friction.axle_viscous = 2e-3;
   const Model model(p);
   const std::vector<Breakpoint> points = {{0.0, 0.0, 0.0}, {1.0, 0.03, 0.02}};
-  const PiecewiseLinear torque(points.data(), int(points.size()));
   Vector7<double> q0 = Vector7<double>::Zero();
   q0[coord::SIGMA] = 0.2;
-  ida::Simulator sim(model, torque, q0, Vector2<double>::Zero(), 0.0, ida::Options{});
+  ida::Simulator<> sim(model, torque_profile(points.data(), int(points.size())), q0, Vector2<double>::Zero(),
+                       0.0, ida::Options{});
   double worst = 0.0;
   for (int k = 1; k <= 360; ++k) {
     REQUIRE(sim.advance_to(10.0 * k));
@@ -229,10 +242,9 @@ TEST_CASE("a one-hour run at 10 s outputs keeps the constraints", "[ida][long]")
 TEST_CASE("a step cap makes advance_to fail with a message naming the time", "[ida][errors]") {
   const Model model;
   const Scenario s = straight_then_turn();
-  const PiecewiseLinear torque(s.torque.data(), int(s.torque.size()));
   ida::Options opt;
   opt.max_steps = 200;
-  ida::Simulator sim(model, torque, s.q0, s.eta0, 0.0, opt);
+  ida::Simulator<> sim(model, torque_profile(s.torque.data(), int(s.torque.size())), s.q0, s.eta0, 0.0, opt);
   CHECK_FALSE(sim.advance_to(6.0));
   INFO(sim.error());
   CHECK(sim.error().find("t = ") != std::string::npos);
@@ -245,32 +257,31 @@ TEST_CASE("a step cap makes advance_to fail with a message naming the time", "[i
 TEST_CASE("bad options and inputs are rejected", "[ida][errors]") {
   const Model model;
   const std::vector<Breakpoint> points = {{0.0, 0.01, 0.01}};
-  const PiecewiseLinear torque(points.data(), 1);
+  const TorqueProfile torque = torque_profile(points.data(), 1);
   const Vector7<double> q0 = Vector7<double>::Zero();
   const Vector2<double> eta0 = Vector2<double>::Zero();
   ida::Options bad;
   bad.rtol = 0.0;
-  CHECK_THROWS_AS(ida::Simulator(model, torque, q0, eta0, 0.0, bad), std::invalid_argument);
+  CHECK_THROWS_AS(ida::Simulator<>(model, torque, q0, eta0, 0.0, bad), std::invalid_argument);
   bad = ida::Options{};
   bad.alpha = -1.0;
-  CHECK_THROWS_AS(ida::Simulator(model, torque, q0, eta0, 0.0, bad), std::invalid_argument);
+  CHECK_THROWS_AS(ida::Simulator<>(model, torque, q0, eta0, 0.0, bad), std::invalid_argument);
   bad = ida::Options{};
   bad.max_steps = -1;
-  CHECK_THROWS_AS(ida::Simulator(model, torque, q0, eta0, 0.0, bad), std::invalid_argument);
+  CHECK_THROWS_AS(ida::Simulator<>(model, torque, q0, eta0, 0.0, bad), std::invalid_argument);
   Vector7<double> qnan = q0;
   qnan[0] = std::nan("");
-  CHECK_THROWS_AS(ida::Simulator(model, torque, qnan, eta0, 0.0, ida::Options{}), std::invalid_argument);
-  ida::Simulator sim(model, torque, q0, eta0, 0.0, ida::Options{});
+  CHECK_THROWS_AS(ida::Simulator<>(model, torque, qnan, eta0, 0.0, ida::Options{}), std::invalid_argument);
+  ida::Simulator<> sim(model, torque, q0, eta0, 0.0, ida::Options{});
   REQUIRE(sim.advance_to(0.5));
   CHECK(sim.advance_to(0.5)); // same time: nothing to do
   CHECK_FALSE(sim.advance_to(0.25));
   CHECK(sim.error().find("advance_to") != std::string::npos);
 }
 
-TEST_CASE("the fixed-size linear solvers solve the iteration matrix", "[ida][solver]") {
-  // StructuredSolver eliminates the q rows (cj I, -I, 0) and factors the 12x12 rest;
-  // FixedDenseSolver factors all 19x19 (the difference-quotient Jacobian's path). Against Eigen's
-  // full-pivoting LU on dae_jacobian() at random states and step sizes (cj = 1/h-like, 10 to
+TEST_CASE("the structured linear solver solves the iteration matrix", "[ida][solver]") {
+  // StructuredSolver eliminates the q rows (cj I, -I, 0) and factors the 12x12 rest. Against
+  // Eigen's full-pivoting LU on dae_jacobian() at random states and step sizes (cj = 1/h-like, 10 to
   // 1e8). Both are backward stable: the residual |J x - b| is bounded by a few eps |J| |x|, and
   // x agrees to cond(J) eps; the bound 1e-8 relative allows cond(J) up to ~1e7.
   auto check_solver = [](auto solver, const char *name) {
@@ -300,23 +311,26 @@ TEST_CASE("the fixed-size linear solvers solve the iteration matrix", "[ida][sol
     CHECK(solver.factor(zero.data()) == SUNLS_LUFACT_FAIL);
   };
   check_solver(ida::detail::StructuredSolver{}, "StructuredSolver");
-  check_solver(ida::detail::FixedDenseSolver{}, "FixedDenseSolver");
 }
 
 TEST_CASE("the fixed-size linear solver and vector operations match SUNDIALS' own", "[ida][solver]") {
   // Same equations, same algorithms (LU with row pivoting; the same vector formulas).
   const Model model;
   const Scenario s = straight_then_turn();
-  const PiecewiseLinear torque(s.torque.data(), int(s.torque.size()));
+  const TorqueProfile torque = torque_profile(s.torque.data(), int(s.torque.size()));
   auto run = [&](bool fast, bool project) {
-    ida::detail::Tuning tuning;
-    tuning.fixed_linear_solver = fast;
-    tuning.fast_vector_ops = fast;
     ida::Options opt;
     opt.project = project;
-    ida::detail::Integrator sim(model, torque, s.q0, s.eta0, 0.0, opt, tuning);
-    REQUIRE(sim.advance_to(s.duration));
-    return std::make_pair(DaeVector<double>(sim.y()), sim.stats().steps);
+    auto go = [&](auto &sim) {
+      REQUIRE(sim.advance_to(s.duration));
+      return std::make_pair(DaeVector<double>(sim.y()), sim.stats().steps);
+    };
+    if (fast) {
+      ida::detail::Integrator<TorqueProfile> sim(model, torque, s.q0, s.eta0, 0.0, opt);
+      return go(sim);
+    }
+    ida::detail::Integrator<TorqueProfile, SundialsOwnSetup> sim(model, torque, s.q0, s.eta0, 0.0, opt);
+    return go(sim);
   };
   auto compare = [](const std::pair<DaeVector<double>, long> &ours,
                     const std::pair<DaeVector<double>, long> &theirs, double rel, long steps) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ricimaf/io/csv.hpp"
+#include "ricimaf/run/recorder.hpp"
 #include "ricimaf/io/params_yaml.hpp"
 #include "ricimaf/io/scenario_yaml.hpp"
 
@@ -466,7 +467,7 @@ TEST_CASE("output times: duration not a multiple of the step") {
 // CSV
 
 TEST_CASE("CSV header: the fixed columns then the load columns") {
-  const std::string h = csv_header();
+  const std::string h = run::standard_columns().header();
   CHECK(h.rfind("t,x,y,psi,theta_r,theta_l,sigma,theta_c,dtheta_r,dtheta_l,dsigma,dtheta_c,v,omega,"
                 "tau_r,tau_l,lambda_lat,lambda_r,lambda_l,lambda_caster_roll,lambda_caster_lat,"
                 "kinetic_energy,constraint_residual,",
@@ -477,7 +478,8 @@ TEST_CASE("CSV header: the fixed columns then the load columns") {
   std::size_t commas = 0;
   for (char ch : h)
     commas += ch == ',';
-  CHECK(int(commas) + 1 == kCsvColumns);
+  CHECK(int(commas) + 1 == 29);
+  CHECK(run::standard_columns().size() == 29);
 }
 
 TEST_CASE("CSV numbers: shortest round-trip form, inf and nan spelled out") {
@@ -509,16 +511,12 @@ TEST_CASE("CSV row: every column in order and reads back exactly") {
   const Vector2<double> tau(0.02, -0.01);
   Vector5<double> lambda;
   lambda << 0.5, 0.7, 0.72, -0.006, 4e-5;
-  const TrajectoryRow row = make_row(model, 0.57, q, qdot, tau, lambda);
-  std::ostringstream os;
-  write_csv_header(os);
-  write_csv_row(os, row);
-  std::istringstream in(os.str());
-  std::string header, line, extra;
-  REQUIRE(std::getline(in, header));
-  REQUIRE(std::getline(in, line));
-  CHECK_FALSE(std::getline(in, extra));
-  CHECK(header == csv_header());
+  const TrajectoryRow row = make_row(model, 0.57, q, qdot, Vector7<double>::Zero(), tau, lambda);
+  const run::Recorder rec = run::standard_columns();
+  std::vector<double> values(rec.size());
+  rec.record(row, values.data());
+  const std::string line = csv_line(values.data(), values.size());
+  CHECK(line.find('\n') == std::string::npos);
   std::vector<double> cols;
   std::size_t pos = 0;
   while (pos <= line.size()) {
@@ -526,7 +524,7 @@ TEST_CASE("CSV row: every column in order and reads back exactly") {
     cols.push_back(std::strtod(line.substr(pos, next - pos).c_str(), nullptr));
     pos = next + 1;
   }
-  REQUIRE(int(cols.size()) == kCsvColumns);
+  REQUIRE(cols.size() == 29);
   const std::vector<double> expected = {row.t,
                                         q[0],
                                         q[1],
@@ -556,7 +554,7 @@ TEST_CASE("CSV row: every column in order and reads back exactly") {
                                         row.loads.grip_r,
                                         row.loads.grip_l,
                                         row.loads.grip_caster};
-  for (int i = 0; i < kCsvColumns; ++i) {
+  for (int i = 0; i < 29; ++i) {
     INFO("column " << i);
     CHECK(cols[std::size_t(i)] == expected[std::size_t(i)]);
   }
@@ -567,7 +565,10 @@ TEST_CASE("CSV row: lifted contacts write inf, indeterminate loads nan") {
   TrajectoryRow row;
   row.loads.grip_l = std::numeric_limits<double>::infinity();
   row.loads.normal_caster = std::numeric_limits<double>::quiet_NaN();
-  const std::string line = csv_line(row);
+  const run::Recorder rec = run::standard_columns();
+  std::vector<double> values(rec.size());
+  rec.record(row, values.data());
+  const std::string line = csv_line(values.data(), values.size());
   CHECK(contains(line, ",nan,"));
   CHECK(line.substr(line.size() - 6) == ",inf,0");
 }

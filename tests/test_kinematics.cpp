@@ -69,8 +69,8 @@ TEST_CASE("paper eq. (5), (6), (9) and (15) hold under the MODEL.md section 2 ma
   // Corrected eq. (15): [X_p'; Y_p'; psi_p'] = [[-r/2 sin, -r/2 sin], [r/2 cos, r/2 cos], [r/l, -r/l]] [th_i;
   // th_d].
   const Model model;
-  CHECK(model.half_r == Approx(0.02).epsilon(1e-15));  // r/2 = 0.02 m (erratum 4)
-  CHECK(model.r_over_l == Approx(0.2).epsilon(1e-15)); // r/l = 0.2
+  CHECK(model.half_r() == Approx(0.02).epsilon(1e-15));  // r/2 = 0.02 m (erratum 4)
+  CHECK(model.r_over_l() == Approx(0.2).epsilon(1e-15)); // r/l = 0.2
   RandomStates<double> rs;
   for (int i = 0; i < 100; ++i) {
     const double psi = rs.uniform(-4, 4);
@@ -91,7 +91,7 @@ TEST_CASE("paper eq. (5), (6), (9) and (15) hold under the MODEL.md section 2 ma
     Jp << -std::sin(psi_p), 0, std::cos(psi_p), 0, 0, 1;
     const Vector3<double> paper_rate(rate[1], rate[0], -rate[2]);
     CHECK(ricimaf_test::max_abs(Vector3<double>(Jp * Vector2<double>(v, w_p) - paper_rate)) <= 1e-14);
-    CHECK(w_p == Approx(model.r * (th_i - th_d) / model.l).margin(1e-14)); // eq. (12)
+    CHECK(w_p == Approx(model.r() * (th_i - th_d) / model.l()).margin(1e-14)); // eq. (12)
     // eq. (9): (v, w_p) = J(psi_p)^T (X_p', Y_p', psi_p')
     const Vector2<double> back = Jp.transpose() * paper_rate;
     CHECK(back[0] == Approx(v).margin(1e-14));

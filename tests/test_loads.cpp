@@ -43,16 +43,16 @@ TEST_CASE("the loads always sum to m g and satisfy the moment equations", "[load
       const InverseResult inv = inverse_dynamics(model, q, rs.eta(20), rs.eta(40));
       const ContactLoads L = contact_loads(model, q[coord::SIGMA], inv.lambda);
       if (!L.determinate) continue;
-      const double W = model.mass * gravity<double>();
+      const double W = model.mass() * gravity<double>();
       CHECK(L.normal_r + L.normal_l + L.normal_caster == Approx(W).epsilon(1e-12));
       const Vector2<double> G = mass_centre(model, q[coord::SIGMA]),
                             C = caster_contact(model, q[coord::SIGMA]);
       const Vector2<double> F = floor_force(q[coord::SIGMA], inv.lambda);
-      const double h = model.params.geometry.com_height, hl = model.l / 2;
+      const double h = model.params().geometry.com_height, hl = model.l() / 2;
       const double mx = L.normal_r * (0 - G[0]) + L.normal_l * (0 - G[0]) + L.normal_caster * (C[0] - G[0]);
       const double my =
           L.normal_r * (-hl - G[1]) + L.normal_l * (hl - G[1]) + L.normal_caster * (C[1] - G[1]);
-      const double scale = W * (std::abs(model.p) + model.d + model.l) + h * F.norm();
+      const double scale = W * (std::abs(model.p()) + model.d() + model.l()) + h * F.norm();
       CHECK(std::abs(mx + h * F[0]) < 1e-12 * scale);
       CHECK(std::abs(my + h * F[1]) < 1e-12 * scale);
     }
@@ -82,7 +82,7 @@ TEST_CASE("F from the multipliers is m a_G (momentum balance)", "[loads]") {
     const double c = std::cos(q[coord::PSI]), sn = std::sin(q[coord::PSI]);
     const Vector2<double> ab(c * aw[0] + sn * aw[1], -sn * aw[0] + c * aw[1]);
     const Vector2<double> F = floor_force(q[coord::SIGMA], inv.lambda);
-    CHECK((F - model.mass * ab).norm() < 1e-4 * std::max(1.0, F.norm()));
+    CHECK((F - model.mass() * ab).norm() < 1e-4 * std::max(1.0, F.norm()));
   }
 }
 
@@ -137,8 +137,8 @@ TEST_CASE("collinear contacts give NaN loads, not invented numbers; a lifted con
   const Vector2<double> eta(40, 10);
   const Twist tw = twist_from_wheel_rates(mt, eta);
   Vector7<double> q = Vector7<double>::Zero();
-  q[coord::SIGMA] =
-      std::atan2(mt.p * tw.omega, tw.u) - std::asin(mt.d * tw.omega / std::hypot(tw.u, mt.p * tw.omega));
+  q[coord::SIGMA] = std::atan2(mt.p() * tw.omega, tw.u) -
+                    std::asin(mt.d() * tw.omega / std::hypot(tw.u, mt.p() * tw.omega));
   REQUIRE(std::abs(caster_swivel_rate(mt, q[coord::SIGMA], tw)) < 1e-9); // the caster's steady angle
   const InverseResult inv = inverse_dynamics(mt, q, eta, Vector2<double>(0, 0));
   const ContactLoads Lt = contact_loads(mt, q[coord::SIGMA], inv.lambda);

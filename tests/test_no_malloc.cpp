@@ -40,7 +40,8 @@ S exercise_core() {
   MotionIntegratorTpl<S> mi(model, prof, q, S(0));
   mi.advance_to(S(1));
   acc += mi.q()[coord::X];
-  acc += make_row(model, S(0), q, qd, tau, inv.lambda).kinetic_energy;
+  acc += make_row(model, S(0), q, qd, qd, tau, inv.lambda).kinetic_energy;
+  acc += sim.row().kinetic_energy + mi.row().kinetic_energy;
   Eigen::internal::set_is_malloc_allowed(true);
   return acc;
 }

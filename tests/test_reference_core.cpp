@@ -53,8 +53,7 @@ std::vector<TrajectoryRow> run_simulate(const Model &model, const Case &c, bool 
   std::vector<TrajectoryRow> rows;
   for (double t : output_times(c.duration, c.step)) {
     REQUIRE(sim.advance_to(t));
-    const InverseResult inv = inverse_dynamics(model, sim.q(), sim.eta(), sim.etadot());
-    rows.push_back(make_row(model, t, sim.q(), sim.qdot(), sim.torque(), inv.lambda));
+    rows.push_back(sim.row()); // lambda from the inverse dynamics at the current etadot
   }
   return rows;
 }
@@ -67,9 +66,7 @@ std::vector<TrajectoryRow> run_inverse(const Model &model, const Case &c) {
   std::vector<TrajectoryRow> rows;
   for (double t : output_times(c.duration, c.step)) {
     REQUIRE(mi.advance_to(t));
-    const Vector2<double> eta = rates.value(t);
-    const InverseResult inv = inverse_dynamics(model, mi.q(), eta, rates.slope(t));
-    rows.push_back(make_row(model, t, mi.q(), mi.qdot(), inv.tau, inv.lambda));
+    rows.push_back(mi.row()); // tau, lambda from the inverse dynamics with the profile's slope at t
   }
   return rows;
 }
@@ -127,7 +124,7 @@ TEST_CASE("reference hard_stop by the motion integrator and the inverse dynamics
   // slip is predicted from t = 1.50 s (the stop), not before: grip > mu = 0.8 on the driven wheels
   double first_slip = -1;
   for (const auto &r : rows)
-    if (first_slip < 0 && r.loads.normal_r > 0 && r.loads.grip_r > model.params.friction.ground_mu)
+    if (first_slip < 0 && r.loads.normal_r > 0 && r.loads.grip_r > model.params().friction.ground_mu)
       first_slip = r.t;
   CHECK(first_slip == Approx(1.50).margin(1e-9));
 }

@@ -79,5 +79,5 @@ TEST_CASE("inverse then forward dynamics reproduces the commanded motion", "[rou
   }
   INFO("worst wheel-rate error " << worst_eta << " rad/s, position error " << worst_pos << " m");
   CHECK(worst_eta < eta_tol);
-  CHECK(worst_pos < eta_tol * model.r * T); // position error: the integral of r * eta error
+  CHECK(worst_pos < eta_tol * model.r() * T); // position error: the integral of r * eta error
 }

@@ -75,7 +75,7 @@ public:
       : model_(config.params), period_(config.period),
         rad_per_count_(Scalar(6.283185307179586477) /
                        (Scalar(config.counts_per_rev) * config.params.motor.gear_ratio)),
-        heading_per_count_(model_.r_over_l * rad_per_count_) {}
+        heading_per_count_(model_.r_over_l() * rad_per_count_) {}
 
   /// The robot's model (derived constants), e.g. for logging.
   const ModelTpl<Scalar> &model() const { return model_; }
@@ -92,7 +92,7 @@ public:
   /// [rad/s] and their rates of change `accel` [rad/s^2], at the tracked caster angle.
   FeedForwardTpl<Scalar> feed_forward(const Vector2<Scalar> &rate, const Vector2<Scalar> &accel) const {
     const InverseResultTpl<Scalar> inv = inverse_dynamics(model_, sigma_, rate, accel);
-    return {inv.tau, inv.tau / model_.params.motor.gear_ratio};
+    return {inv.tau, inv.tau / model_.params().motor.gear_ratio};
   }
 
   /// Everything one period commands: the wheel rates and accelerations of the twist `command`
@@ -197,7 +197,7 @@ private:
     using std::abs;
     using std::ceil;
     using std::floor;
-    const Scalar stiffness = (abs(twist.u) + abs(model_.p * twist.omega)) / model_.d; // L [1/s]
+    const Scalar stiffness = (abs(twist.u) + abs(model_.p() * twist.omega)) / model_.d(); // L [1/s]
     const Scalar wanted = ceil(period_ * stiffness / kMaxCasterStiffnessStep);
     int n = 1;
     if (wanted > Scalar(kMaxCasterSubsteps))

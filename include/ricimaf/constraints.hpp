@@ -70,7 +70,7 @@ Matrix7<Scalar> body_rotation(Scalar psi) {
 template <typename Scalar>
 Scalar caster_swivel_rate(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                           const TwistTpl<Scalar> &twist) {
-  return (-twist.u * sc.s + model.p * twist.omega * sc.c) * model.inv_d - twist.omega;
+  return (-twist.u * sc.s + model.p() * twist.omega * sc.c) * model.inv_d() - twist.omega;
 }
 
 /// Overload on the caster angle sigma [rad].
@@ -84,7 +84,7 @@ Scalar caster_swivel_rate(const ModelTpl<Scalar> &model, Scalar sigma, const Twi
 template <typename Scalar>
 Scalar caster_wheel_rate(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                          const TwistTpl<Scalar> &twist) {
-  return (twist.u * sc.c + model.p * twist.omega * sc.s) * model.inv_rc;
+  return (twist.u * sc.c + model.p() * twist.omega * sc.s) * model.inv_rc();
 }
 
 /// Overload on the caster angle sigma [rad].
@@ -120,12 +120,12 @@ EIGEN_ALWAYS_INLINE Matrix5x4<Scalar> body_constraint_block(const ModelTpl<Scala
   const Scalar c = dn.c, s = dn.s;
   // the constant entries, which the derivatives drop (selected, not multiplied by 0: folds away)
   const bool d0 = order == 0;
-  const Scalar z = Scalar(0), one = d0 ? Scalar(1) : z, hl = d0 ? model.l / Scalar(2) : z,
-               d = d0 ? model.d : z;
+  const Scalar z = Scalar(0), one = d0 ? Scalar(1) : z, hl = d0 ? model.l() / Scalar(2) : z,
+               d = d0 ? model.d() : z;
   Matrix5x4<Scalar> A; // written column by column (Eigen's comma initialiser costs more here)
   A.col(0) << z, one, one, c, -s;
   A.col(1) << one, z, z, s, c;
-  A.col(2) << z, hl, -hl, model.p * s, model.p * c - d;
+  A.col(2) << z, hl, -hl, model.p() * s, model.p() * c - d;
   A.col(3) << z, z, z, z, -d;
   return A;
 }
@@ -142,9 +142,9 @@ Matrix5x7<Scalar> body_constraint_matrix(const ModelTpl<Scalar> &model, const Si
   Matrix5x7<Scalar> A = Matrix5x7<Scalar>::Zero();
   for (int j = 0; j < 4; ++j)
     A.col(COUPLED[j]) = Ab.col(j);
-  A(RIGHT_ROLL, coord::THETA_R) = -model.r;
-  A(LEFT_ROLL, coord::THETA_L) = -model.r;
-  A(CASTER_ROLL, coord::THETA_C) = -model.rc;
+  A(RIGHT_ROLL, coord::THETA_R) = -model.r();
+  A(LEFT_ROLL, coord::THETA_L) = -model.r();
+  A(CASTER_ROLL, coord::THETA_C) = -model.rc();
   return A;
 }
 
@@ -176,14 +176,14 @@ Matrix5x7<Scalar> body_constraint_matrix_dsigma(const ModelTpl<Scalar> &model, S
 template <typename Scalar, typename Derived>
 Vector5<Scalar> body_constraint_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                       const Eigen::MatrixBase<Derived> &x) {
-  const Scalar c = sc.c, s = sc.s, hl = model.l / Scalar(2);
-  const Scalar wp = x[body::W] + model.p * x[body::OMEGA];
+  const Scalar c = sc.c, s = sc.s, hl = model.l() / Scalar(2);
+  const Scalar wp = x[body::W] + model.p() * x[body::OMEGA];
   Vector5<Scalar> y;
   y[LATERAL] = x[body::W];
-  y[RIGHT_ROLL] = x[body::U] + hl * x[body::OMEGA] - model.r * x[coord::THETA_R];
-  y[LEFT_ROLL] = x[body::U] - hl * x[body::OMEGA] - model.r * x[coord::THETA_L];
-  y[CASTER_ROLL] = c * x[body::U] + s * wp - model.rc * x[coord::THETA_C];
-  y[CASTER_LATERAL] = -s * x[body::U] + c * wp - model.d * (x[body::OMEGA] + x[coord::SIGMA]);
+  y[RIGHT_ROLL] = x[body::U] + hl * x[body::OMEGA] - model.r() * x[coord::THETA_R];
+  y[LEFT_ROLL] = x[body::U] - hl * x[body::OMEGA] - model.r() * x[coord::THETA_L];
+  y[CASTER_ROLL] = c * x[body::U] + s * wp - model.rc() * x[coord::THETA_C];
+  y[CASTER_LATERAL] = -s * x[body::U] + c * wp - model.d() * (x[body::OMEGA] + x[coord::SIGMA]);
   return y;
 }
 
@@ -191,7 +191,7 @@ Vector5<Scalar> body_constraint_times(const ModelTpl<Scalar> &model, const SinCo
 template <typename Scalar, typename Derived>
 Vector5<Scalar> body_constraint_dsigma_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                              const Eigen::MatrixBase<Derived> &x) {
-  const Scalar wp = x[body::W] + model.p * x[body::OMEGA];
+  const Scalar wp = x[body::W] + model.p() * x[body::OMEGA];
   Vector5<Scalar> y;
   y[LATERAL] = y[RIGHT_ROLL] = y[LEFT_ROLL] = Scalar(0);
   y[CASTER_ROLL] = -sc.s * x[body::U] + sc.c * wp;
@@ -209,7 +209,7 @@ Vector7<Scalar> body_constraint_dsigma_transpose_times(const ModelTpl<Scalar> &m
   Vector7<Scalar> y = Vector7<Scalar>::Zero();
   y[body::U] = -sc.s * l4 - sc.c * l5;
   y[body::W] = sc.c * l4 - sc.s * l5;
-  y[body::OMEGA] = model.p * (sc.c * l4 - sc.s * l5);
+  y[body::OMEGA] = model.p() * (sc.c * l4 - sc.s * l5);
   return y;
 }
 
@@ -218,18 +218,18 @@ Vector7<Scalar> body_constraint_dsigma_transpose_times(const ModelTpl<Scalar> &m
 template <typename Scalar, typename Derived>
 Vector7<Scalar> body_constraint_transpose_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                                 const Eigen::MatrixBase<Derived> &lambda) {
-  const Scalar c = sc.c, s = sc.s, hl = model.l / Scalar(2);
+  const Scalar c = sc.c, s = sc.s, hl = model.l() / Scalar(2);
   const Scalar l1 = lambda[LATERAL], l2 = lambda[RIGHT_ROLL], l3 = lambda[LEFT_ROLL];
   const Scalar l4 = lambda[CASTER_ROLL], l5 = lambda[CASTER_LATERAL];
   const Scalar caster_w = s * l4 + c * l5; // along y_b
   Vector7<Scalar> y;
   y[body::U] = l2 + l3 + c * l4 - s * l5;
   y[body::W] = l1 + caster_w;
-  y[body::OMEGA] = hl * (l2 - l3) + model.p * caster_w - model.d * l5;
-  y[coord::THETA_R] = -model.r * l2;
-  y[coord::THETA_L] = -model.r * l3;
-  y[coord::SIGMA] = -model.d * l5;
-  y[coord::THETA_C] = -model.rc * l4;
+  y[body::OMEGA] = hl * (l2 - l3) + model.p() * caster_w - model.d() * l5;
+  y[coord::THETA_R] = -model.r() * l2;
+  y[coord::THETA_L] = -model.r() * l3;
+  y[coord::SIGMA] = -model.d() * l5;
+  y[coord::THETA_C] = -model.rc() * l4;
   return y;
 }
 
@@ -281,8 +281,8 @@ Vector5<Scalar> constraint_bias(const ModelTpl<Scalar> &model, const Eigen::Matr
   b[0] = rho_w;
   b[1] = rho_u;
   b[2] = rho_u;
-  b[3] = c * rho_u + s * rho_w + sd * (-s * nu[body::U] + c * nu[body::W] + model.p * c * nu[body::OMEGA]);
-  b[4] = -s * rho_u + c * rho_w + sd * (-c * nu[body::U] - s * nu[body::W] - model.p * s * nu[body::OMEGA]);
+  b[3] = c * rho_u + s * rho_w + sd * (-s * nu[body::U] + c * nu[body::W] + model.p() * c * nu[body::OMEGA]);
+  b[4] = -s * rho_u + c * rho_w + sd * (-c * nu[body::U] - s * nu[body::W] - model.p() * s * nu[body::OMEGA]);
   return b;
 }
 
@@ -294,10 +294,10 @@ Matrix7x2<Scalar> body_null_space_basis(const ModelTpl<Scalar> &model, const Sin
   using std::cos;
   using std::sin;
   const Scalar c = sc.c, s = sc.s;
-  const Scalar hr = model.half_r, rl = model.r_over_l;
+  const Scalar hr = model.half_r(), rl = model.r_over_l();
   // sigmadot = (-s u + p c omega)/d - omega; thetadot_c = (c u + p s omega)/r_c
-  const Scalar su = -s * hr * model.inv_d, so = model.p * c * rl * model.inv_d - rl;
-  const Scalar cu = c * hr * model.inv_rc, co = model.p * s * rl * model.inv_rc;
+  const Scalar su = -s * hr * model.inv_d(), so = model.p() * c * rl * model.inv_d() - rl;
+  const Scalar cu = c * hr * model.inv_rc(), co = model.p() * s * rl * model.inv_rc();
   Matrix7x2<Scalar> S;
   S << hr, hr,              //
       Scalar(0), Scalar(0), //
@@ -321,9 +321,9 @@ Matrix7x2<Scalar> body_null_space_basis_dsigma(const ModelTpl<Scalar> &model, co
   using std::cos;
   using std::sin;
   const Scalar c = sc.c, s = sc.s;
-  const Scalar hr = model.half_r, rl = model.r_over_l;
-  const Scalar su = -c * hr * model.inv_d, so = -model.p * s * rl * model.inv_d;
-  const Scalar cu = -s * hr * model.inv_rc, co = model.p * c * rl * model.inv_rc;
+  const Scalar hr = model.half_r(), rl = model.r_over_l();
+  const Scalar su = -c * hr * model.inv_d(), so = -model.p() * s * rl * model.inv_d();
+  const Scalar cu = -s * hr * model.inv_rc(), co = model.p() * c * rl * model.inv_rc();
   Matrix7x2<Scalar> dS = Matrix7x2<Scalar>::Zero();
   dS(coord::SIGMA, 0) = su + so;
   dS(coord::SIGMA, 1) = su - so;
@@ -378,6 +378,24 @@ Vector7<Scalar> coordinate_rates(const ModelTpl<Scalar> &model, const Eigen::Mat
                                  const Eigen::MatrixBase<D2> &eta) {
   return to_world(Scalar(q[coord::PSI]),
                   admissible_body_velocity(model, SinCos<Scalar>{Scalar(q[coord::SIGMA])}, eta));
+}
+
+/// qddot (7) [m/s^2, rad/s^2] of the admissible motion with wheel rates eta [rad/s] and wheel
+/// accelerations etadot [rad/s^2]: d/dt (S(q) eta) = S etadot + Sdot eta, evaluated in body terms
+/// (nudot = S_b etadot + sigmadot dS_b/dsigma eta; w = 0 throughout, so xddot = c udot - s omega u,
+/// yddot = s udot + c omega u), with the sines and cosines of sigma and psi at hand.
+template <typename Scalar, typename D1, typename D2>
+Vector7<Scalar> admissible_acceleration(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
+                                        const SinCos<Scalar> &heading, const Eigen::MatrixBase<D1> &eta,
+                                        const Eigen::MatrixBase<D2> &etadot) {
+  const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sc);
+  const Vector2<Scalar> e = eta, ed = etadot;
+  const Scalar sigmadot = Sb.row(coord::SIGMA).dot(e);
+  Vector7<Scalar> a = Sb * ed + sigmadot * (body_null_space_basis_dsigma(model, sc) * e);
+  const Scalar u = Sb.row(body::U).dot(e), om = Sb.row(body::OMEGA).dot(e), udot = a[body::U];
+  a[coord::X] = heading.c * udot - heading.s * om * u;
+  a[coord::Y] = heading.s * udot + heading.c * om * u;
+  return a;
 }
 
 } // namespace ricimaf

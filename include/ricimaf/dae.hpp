@@ -42,16 +42,18 @@ Vector7<Scalar> body_force_balance(const ModelTpl<Scalar> &model, const SinCos<S
 }
 } // namespace detail
 
-/// F(t, y, ydot) (19) of MODEL.md section 8 for the torques tau = tau(t) [N m] and Baumgarte
-/// damping alpha >= 0 [1/s]. Rows: [m/s, rad/s] for F_q, [N, N m] for F_v, [m/s^2] for F_lambda.
-template <typename Scalar, typename D1, typename D2>
-DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &y,
-                               const Eigen::MatrixBase<D2> &ydot, const Vector2<Scalar> &tau,
+/// F(t, y, ydot) (19) of MODEL.md section 8 for the wheel-torque input tau(t, q, v) (input.hpp)
+/// at time t [s] and Baumgarte damping alpha >= 0 [1/s]. Rows: [m/s, rad/s] for F_q, [N, N m] for
+/// F_v, [m/s^2] for F_lambda.
+template <typename Scalar, typename D1, typename D2, typename Input>
+DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, Scalar t, const Eigen::MatrixBase<D1> &y,
+                               const Eigen::MatrixBase<D2> &ydot, const Input &input,
                                Scalar alpha = Scalar(0)) {
   const SinCos<Scalar> heading{Scalar(y[IQ + coord::PSI])}, sc{Scalar(y[IQ + coord::SIGMA])};
   const Vector7<Scalar> v = y.template segment<7>(IV);
   const Vector5<Scalar> lambda = y.template segment<5>(ILAMBDA);
   const Vector7<Scalar> nu = to_body(heading, v);
+  const Vector2<Scalar> tau = input.torque(t, Vector7<Scalar>(y.template segment<7>(IQ)), v);
   Vector7<Scalar> a = to_body(heading, ydot.template segment<7>(IV));
   a[body::U] += nu[body::OMEGA] * nu[body::W]; // a + rho(nu)
   a[body::W] -= nu[body::OMEGA] * nu[body::U];
@@ -65,8 +67,17 @@ DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::Matri
   return F;
 }
 
+/// F(y, ydot) (19) for wheel torques tau [N m] held constant.
+template <typename Scalar, typename D1, typename D2>
+DaeVector<Scalar> dae_residual(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &y,
+                               const Eigen::MatrixBase<D2> &ydot, const Vector2<Scalar> &tau,
+                               Scalar alpha = Scalar(0)) {
+  return dae_residual(model, Scalar(0), y, ydot, ConstantTorqueTpl<Scalar>(tau), alpha);
+}
+
 /// Writes dF/dy + cj dF/dydot (19x19) into J (every entry), the iteration matrix IDA asks for (analytic;
-/// tested against central finite differences). F is affine in the torques, so J takes none.
+/// tested against central finite differences), for torques that do not depend on the state (F is
+/// affine in tau, so J takes none; the overload with an input adds d tau / d(q, v)).
 ///
 /// With P the (x, y) block [[0, 1], [-1, 0]] (dR/dpsi = P R, so dnu/dpsi = P nu, da/dpsi = P a) and
 /// Drho = drho/dnu:
@@ -141,7 +152,7 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
   K.col(1) += om * Mb.col(0);
   K.col(2) += w * Mb.col(0) - u * Mb.col(1);
   K += cj * Mb;
-  K(3, 3) += model.c_s;
+  K(3, 3) += model.c_s();
 
   // F_lambda = Ab (a + rho + alpha nu) + sd Ab1 nu
   const Vector5<Scalar> lam_psi =
@@ -179,9 +190,9 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
     for (int j = 0; j < 4; ++j)
       J(IV + COUPLED[i], IV + COUPLED[j]) = K(i, j);
   }
-  J(IV + coord::THETA_R, IV + coord::THETA_R) = cj * model.j_wheel + model.c_w;
-  J(IV + coord::THETA_L, IV + coord::THETA_L) = cj * model.j_wheel + model.c_w;
-  J(IV + coord::THETA_C, IV + coord::THETA_C) = cj * model.j_caster;
+  J(IV + coord::THETA_R, IV + coord::THETA_R) = cj * model.j_wheel() + model.c_w();
+  J(IV + coord::THETA_L, IV + coord::THETA_L) = cj * model.j_wheel() + model.c_w();
+  J(IV + coord::THETA_C, IV + coord::THETA_C) = cj * model.j_caster();
   for (int k = 0; k < NC; ++k) { // dF_v/dlambda = -R^T A_b^T on b
     Scalar t0 = -Ab(k, 0), t1 = -Ab(k, 1);
     rot(t0, t1);
@@ -191,9 +202,9 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
     J(IV + coord::SIGMA, ILAMBDA + k) = -Ab(k, 3);
   }
   // the wheel-angle columns of A_b: -r, -r, -r_c in the rolling rows
-  J(IV + coord::THETA_R, ILAMBDA + RIGHT_ROLL) = model.r;
-  J(IV + coord::THETA_L, ILAMBDA + LEFT_ROLL) = model.r;
-  J(IV + coord::THETA_C, ILAMBDA + CASTER_ROLL) = model.rc;
+  J(IV + coord::THETA_R, ILAMBDA + RIGHT_ROLL) = model.r();
+  J(IV + coord::THETA_L, ILAMBDA + LEFT_ROLL) = model.r();
+  J(IV + coord::THETA_C, ILAMBDA + CASTER_ROLL) = model.rc();
   const Scalar ac = alpha + cj;
   for (int k = 0; k < NC; ++k) {
     J(ILAMBDA + k, IQ + coord::PSI) = lam_psi[k];
@@ -201,9 +212,38 @@ void dae_jacobian_to(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> 
     for (int j = 0; j < 4; ++j)
       J(ILAMBDA + k, IV + COUPLED[j]) = L(k, j);
   }
-  J(ILAMBDA + RIGHT_ROLL, IV + coord::THETA_R) = -ac * model.r;
-  J(ILAMBDA + LEFT_ROLL, IV + coord::THETA_L) = -ac * model.r;
-  J(ILAMBDA + CASTER_ROLL, IV + coord::THETA_C) = -ac * model.rc;
+  J(ILAMBDA + RIGHT_ROLL, IV + coord::THETA_R) = -ac * model.r();
+  J(ILAMBDA + LEFT_ROLL, IV + coord::THETA_L) = -ac * model.r();
+  J(ILAMBDA + CASTER_ROLL, IV + coord::THETA_C) = -ac * model.rc();
+}
+
+/// J += the torque terms of an input whose torques depend on the state: F_v's theta_r and theta_l
+/// rows hold -tau (the rotation R^T leaves them alone), so they gain -d tau / d(q, v) in the q and
+/// v columns.
+template <typename Scalar, typename DJ>
+void add_input_jacobian(const InputJacobianTpl<Scalar> &dtau, Eigen::MatrixBase<DJ> &J) {
+  for (int j = 0; j < NQ; ++j) {
+    J(IV + coord::THETA_R, IQ + j) -= dtau(0, j);
+    J(IV + coord::THETA_L, IQ + j) -= dtau(1, j);
+    J(IV + coord::THETA_R, IV + j) -= dtau(0, NQ + j);
+    J(IV + coord::THETA_L, IV + j) -= dtau(1, NQ + j);
+  }
+}
+
+/// dF/dy + cj dF/dydot (19x19) into J for the wheel-torque input tau(t, q, v) (input.hpp) at
+/// time t [s]: dae_jacobian_to() plus, when Input::kStateDependent, add_input_jacobian() of the
+/// input's own Jacobian.
+template <typename Scalar, typename D1, typename D2, typename Input, typename DJ>
+void dae_jacobian_to(const ModelTpl<Scalar> &model, Scalar t, const Eigen::MatrixBase<D1> &y,
+                     const Eigen::MatrixBase<D2> &ydot, Scalar cj, Scalar alpha, const Input &input,
+                     Eigen::MatrixBase<DJ> &J) {
+  dae_jacobian_to(model, y, ydot, cj, alpha, J);
+  if constexpr (Input::kStateDependent) {
+    InputJacobianTpl<Scalar> dtau;
+    input.torque(t, Vector7<Scalar>(y.template segment<7>(IQ)), Vector7<Scalar>(y.template segment<7>(IV)),
+                 &dtau);
+    add_input_jacobian(dtau, J);
+  }
 }
 
 /// dF/dy + cj dF/dydot (19x19), as dae_jacobian_to() (which writes into a given matrix, e.g. the
@@ -235,6 +275,16 @@ DaeInitialTpl<Scalar> dae_consistent_initial(const ModelTpl<Scalar> &model, cons
   init.ydot.template segment<7>(IQ) = v;
   init.ydot.template segment<7>(IV) = fw.qddot;
   return init;
+}
+
+/// Consistent initial values at time t [s] for a wheel-torque input (input.hpp): as above with
+/// tau = input.torque(t, q, S(q) eta).
+template <typename Scalar, typename D1, typename D2, typename Input>
+DaeInitialTpl<Scalar> dae_consistent_initial(const ModelTpl<Scalar> &model, Scalar t,
+                                             const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &eta,
+                                             const Input &input) {
+  const Vector7<Scalar> qv = q, v = coordinate_rates(model, qv, eta);
+  return dae_consistent_initial(model, qv, eta, input.torque(t, qv, v));
 }
 
 } // namespace ricimaf

@@ -21,6 +21,7 @@
 #include <cmath>
 
 #include "ricimaf/constraints.hpp"
+#include "ricimaf/input.hpp"
 
 namespace ricimaf {
 
@@ -38,9 +39,9 @@ EIGEN_ALWAYS_INLINE Matrix4<Scalar> body_mass_block(const ModelTpl<Scalar> &mode
   const Scalar c = dn.c, s = dn.s;
   // the constant parts, which the derivatives drop (selected, not multiplied by 0: folds away)
   const bool d0 = order == 0;
-  const Scalar z = Scalar(0), m = d0 ? model.mass : z, m_wo0 = d0 ? model.m_w_omega0 : z;
-  const Scalar m_oo0 = d0 ? model.m_omega_omega0 : z, m_ss = d0 ? model.m_sigma_sigma : z;
-  const Scalar ks = model.k * s, kc = model.k * c, kpc = model.kp * c;
+  const Scalar z = Scalar(0), m = d0 ? model.mass() : z, m_wo0 = d0 ? model.m_w_omega0() : z;
+  const Scalar m_oo0 = d0 ? model.m_omega_omega0() : z, m_ss = d0 ? model.m_sigma_sigma() : z;
+  const Scalar ks = model.k() * s, kc = model.k() * c, kpc = model.kp() * c;
   const Scalar m_wo = m_wo0 - kc, m_os = m_ss - kpc;
   Matrix4<Scalar> M; // symmetric; written entry by entry (Eigen's comma initialiser costs more here)
   M(0, 0) = M(1, 1) = m;
@@ -66,9 +67,9 @@ Matrix7<Scalar> body_mass_matrix(const ModelTpl<Scalar> &model, const SinCos<Sca
     for (int j = 0; j < 4; ++j)
       M(COUPLED[i], COUPLED[j]) = Mb(i, j);
   if (order == 0) {
-    M(coord::THETA_R, coord::THETA_R) = model.j_wheel;
-    M(coord::THETA_L, coord::THETA_L) = model.j_wheel;
-    M(coord::THETA_C, coord::THETA_C) = model.j_caster;
+    M(coord::THETA_R, coord::THETA_R) = model.j_wheel();
+    M(coord::THETA_L, coord::THETA_L) = model.j_wheel();
+    M(coord::THETA_C, coord::THETA_C) = model.j_caster();
   }
   return M;
 }
@@ -84,19 +85,19 @@ Matrix7<Scalar> body_mass_matrix(const ModelTpl<Scalar> &model, Scalar sigma, in
 template <typename Scalar, typename Derived>
 Vector7<Scalar> body_mass_times(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                 const Eigen::MatrixBase<Derived> &x) {
-  const Scalar ks = model.k * sc.s, kc = model.k * sc.c;
-  const Scalar m_wo = model.m_w_omega0 - kc;
-  const Scalar m_oo = model.m_omega_omega0 - Scalar(2) * model.kp * sc.c;
-  const Scalar m_os = model.m_sigma_sigma - model.kp * sc.c;
+  const Scalar ks = model.k() * sc.s, kc = model.k() * sc.c;
+  const Scalar m_wo = model.m_w_omega0() - kc;
+  const Scalar m_oo = model.m_omega_omega0() - Scalar(2) * model.kp() * sc.c;
+  const Scalar m_os = model.m_sigma_sigma() - model.kp() * sc.c;
   Vector7<Scalar> y;
-  y[body::U] = model.mass * x[body::U] + ks * (x[body::OMEGA] + x[coord::SIGMA]);
-  y[body::W] = model.mass * x[body::W] + m_wo * x[body::OMEGA] - kc * x[coord::SIGMA];
+  y[body::U] = model.mass() * x[body::U] + ks * (x[body::OMEGA] + x[coord::SIGMA]);
+  y[body::W] = model.mass() * x[body::W] + m_wo * x[body::OMEGA] - kc * x[coord::SIGMA];
   y[body::OMEGA] = ks * x[body::U] + m_wo * x[body::W] + m_oo * x[body::OMEGA] + m_os * x[coord::SIGMA];
-  y[coord::THETA_R] = model.j_wheel * x[coord::THETA_R];
-  y[coord::THETA_L] = model.j_wheel * x[coord::THETA_L];
+  y[coord::THETA_R] = model.j_wheel() * x[coord::THETA_R];
+  y[coord::THETA_L] = model.j_wheel() * x[coord::THETA_L];
   y[coord::SIGMA] =
-      ks * x[body::U] - kc * x[body::W] + m_os * x[body::OMEGA] + model.m_sigma_sigma * x[coord::SIGMA];
-  y[coord::THETA_C] = model.j_caster * x[coord::THETA_C];
+      ks * x[body::U] - kc * x[body::W] + m_os * x[body::OMEGA] + model.m_sigma_sigma() * x[coord::SIGMA];
+  y[coord::THETA_C] = model.j_caster() * x[coord::THETA_C];
   return y;
 }
 
@@ -109,7 +110,7 @@ Vector7<Scalar> body_mass_dsigma_times(const ModelTpl<Scalar> &model, const SinC
   // n-th derivatives of sin and cos
   const SinCos<Scalar> dn = sc.derivative(order);
   const Scalar ds = dn.s, dc = dn.c;
-  const Scalar ks = model.k * ds, kc = model.k * dc, kpc = model.kp * dc;
+  const Scalar ks = model.k() * ds, kc = model.k() * dc, kpc = model.kp() * dc;
   Vector7<Scalar> y = Vector7<Scalar>::Zero();
   y[body::U] = ks * (x[body::OMEGA] + x[coord::SIGMA]);
   y[body::W] = -kc * (x[body::OMEGA] + x[coord::SIGMA]);
@@ -128,10 +129,10 @@ Vector7<Scalar> body_bias_from_momentum(const ModelTpl<Scalar> &model, const Sin
   const Scalar u = nu[body::U], w = nu[body::W], om = nu[body::OMEGA], sd = nu[coord::SIGMA];
   const Scalar beta = om + sd; // caster yaw rate
   // dM_b/dsigma nu, from the entries of body_mass_matrix(order = 1)
-  const Scalar kcs = model.k * (c * u + s * w);
-  const Scalar d_u = model.k * c * beta, d_w = model.k * s * beta;
-  const Scalar d_om = kcs + model.kp * s * (Scalar(2) * om + sd);
-  const Scalar d_sg = kcs + model.kp * s * om;
+  const Scalar kcs = model.k() * (c * u + s * w);
+  const Scalar d_u = model.k() * c * beta, d_w = model.k() * s * beta;
+  const Scalar d_om = kcs + model.kp() * s * (Scalar(2) * om + sd);
+  const Scalar d_sg = kcs + model.kp() * s * om;
   const Scalar pu = p[body::U], pw = p[body::W];
   Vector7<Scalar> g;
   g[body::U] = sd * d_u - om * pw;
@@ -179,26 +180,26 @@ KineticEnergyTpl<Scalar> kinetic_energy_bodies(const ModelTpl<Scalar> &model, co
                                                const Eigen::MatrixBase<D2> &qdot) {
   using std::cos;
   using std::sin;
-  const auto &in = model.params.inertia;
+  const auto &in = model.params().inertia;
   const Vector7<Scalar> nu = to_body(Scalar(q[coord::PSI]), qdot);
   const Scalar u = nu[body::U], w = nu[body::W], om = nu[body::OMEGA], half = Scalar(0.5);
-  const Scalar hl = model.l / Scalar(2);
+  const Scalar hl = model.l() / Scalar(2);
   auto sq = [](Scalar x, Scalar y) { return x * x + y * y; };
   KineticEnergyTpl<Scalar> T;
-  T.chassis = half * in.chassis_mass * sq(u, w + model.a * om) + half * in.chassis_yaw_inertia * om * om;
+  T.chassis = half * in.chassis_mass * sq(u, w + model.a() * om) + half * in.chassis_yaw_inertia * om * om;
   T.right_wheel = half * in.wheel_mass * sq(u + om * hl, w) +
-                  half * model.j_wheel * nu[coord::THETA_R] * nu[coord::THETA_R] +
+                  half * model.j_wheel() * nu[coord::THETA_R] * nu[coord::THETA_R] +
                   half * in.wheel_yaw_inertia * om * om;
   T.left_wheel = half * in.wheel_mass * sq(u - om * hl, w) +
-                 half * model.j_wheel * nu[coord::THETA_L] * nu[coord::THETA_L] +
+                 half * model.j_wheel() * nu[coord::THETA_L] * nu[coord::THETA_L] +
                  half * in.wheel_yaw_inertia * om * om;
   const Scalar beta = om + nu[coord::SIGMA];
-  T.fork = half * in.fork_mass * sq(u, w + model.p * om) + half * in.fork_yaw_inertia * beta * beta;
+  T.fork = half * in.fork_mass * sq(u, w + model.p() * om) + half * in.fork_yaw_inertia * beta * beta;
   // caster wheel centre O3 = P - d h: velocity (u, w + p omega) - d beta n, n = (-sin, cos)
   const Scalar c = cos(Scalar(q[coord::SIGMA])), s = sin(Scalar(q[coord::SIGMA]));
-  const Scalar vx = u + model.d * beta * s, vy = w + model.p * om - model.d * beta * c;
+  const Scalar vx = u + model.d() * beta * s, vy = w + model.p() * om - model.d() * beta * c;
   T.caster_wheel = half * in.caster_wheel_mass * sq(vx, vy) +
-                   half * model.j_caster * nu[coord::THETA_C] * nu[coord::THETA_C] +
+                   half * model.j_caster() * nu[coord::THETA_C] * nu[coord::THETA_C] +
                    half * in.caster_wheel_yaw_inertia * beta * beta;
   return T;
 }
@@ -246,9 +247,9 @@ Matrix7x2<Scalar> input_matrix() {
 template <typename Scalar>
 Matrix7<Scalar> damping_matrix(const ModelTpl<Scalar> &model) {
   Matrix7<Scalar> D = Matrix7<Scalar>::Zero();
-  D(coord::THETA_R, coord::THETA_R) = model.c_w;
-  D(coord::THETA_L, coord::THETA_L) = model.c_w;
-  D(coord::SIGMA, coord::SIGMA) = model.c_s;
+  D(coord::THETA_R, coord::THETA_R) = model.c_w();
+  D(coord::THETA_L, coord::THETA_L) = model.c_w();
+  D(coord::SIGMA, coord::SIGMA) = model.c_s();
   return D;
 }
 
@@ -257,9 +258,9 @@ Matrix7<Scalar> damping_matrix(const ModelTpl<Scalar> &model) {
 template <typename Scalar, typename Derived>
 Vector7<Scalar> damping_forces(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &qdot) {
   Vector7<Scalar> f = Vector7<Scalar>::Zero();
-  f[coord::THETA_R] = model.c_w * qdot[coord::THETA_R];
-  f[coord::THETA_L] = model.c_w * qdot[coord::THETA_L];
-  f[coord::SIGMA] = model.c_s * qdot[coord::SIGMA];
+  f[coord::THETA_R] = model.c_w() * qdot[coord::THETA_R];
+  f[coord::THETA_L] = model.c_w() * qdot[coord::THETA_L];
+  f[coord::SIGMA] = model.c_s() * qdot[coord::SIGMA];
   return f;
 }
 
@@ -272,9 +273,9 @@ Scalar power_input(const Eigen::MatrixBase<Derived> &qdot, const Vector2<Scalar>
 /// Power dissipated by viscous friction [W]: qdot^T D qdot >= 0.
 template <typename Scalar, typename Derived>
 Scalar power_dissipated(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &qdot) {
-  return model.c_w *
+  return model.c_w() *
              (qdot[coord::THETA_R] * qdot[coord::THETA_R] + qdot[coord::THETA_L] * qdot[coord::THETA_L]) +
-         model.c_s * qdot[coord::SIGMA] * qdot[coord::SIGMA];
+         model.c_s() * qdot[coord::SIGMA] * qdot[coord::SIGMA];
 }
 
 /// dT/dt [W] along a motion with rates qdot and accelerations qddot: with nu = R qdot and
@@ -349,10 +350,10 @@ Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, const SinCos<Sca
   // The same products as S_b^T M_b S_b etc., written out on the nonzero entries of S_b
   // (body_null_space_basis) and M_b (body_mass_matrix): w = 0 on admissible motion, the wheel rows
   // of S_b are the identity. ~110 flops and one sincos; tested against the KKT route.
-  const Scalar c = sc.c, s = sc.s, hr = model.half_r, rl = model.r_over_l;
-  const Scalar pd = model.p * model.inv_d, prc = model.p * model.inv_rc;
+  const Scalar c = sc.c, s = sc.s, hr = model.half_r(), rl = model.r_over_l();
+  const Scalar pd = model.p() * model.inv_d(), prc = model.p() * model.inv_rc();
   // caster rows of S_b and of dS_b/dsigma, per wheel column (r: +, l: -)
-  const Scalar hrd = hr * model.inv_d, hrc = hr * model.inv_rc;
+  const Scalar hrd = hr * model.inv_d(), hrc = hr * model.inv_rc();
   const Scalar su = -s * hrd, so = pd * c * rl - rl;
   const Scalar cu = c * hrc, co = prc * s * rl;
   const Scalar dsu = -c * hrd, dso = -pd * s * rl;
@@ -365,31 +366,31 @@ Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, const SinCos<Sca
   const Scalar xs = sd * ((dsu + dso) * er + (dsu - dso) * el);
   const Scalar xc = sd * ((dcu + dco) * er + (dcu - dco) * el);
   // entries of M_b
-  const Scalar ks = model.k * s, kc = model.k * c;
-  const Scalar m_wo = model.m_w_omega0 - kc, m_oo = model.m_omega_omega0 - Scalar(2) * model.kp * c;
-  const Scalar m_os = model.m_sigma_sigma - model.kp * c, m_ss = model.m_sigma_sigma;
+  const Scalar ks = model.k() * s, kc = model.k() * c;
+  const Scalar m_wo = model.m_w_omega0() - kc, m_oo = model.m_omega_omega0() - Scalar(2) * model.kp() * c;
+  const Scalar m_os = model.m_sigma_sigma() - model.kp() * c, m_ss = model.m_sigma_sigma();
   // M_b S_b, column j: rows u, omega, sigma, theta_c (the w row does not meet S_b's zero w row)
   Scalar mu_[2], mo_[2], ms_[2], mc_[2];
   for (int j = 0; j < 2; ++j) {
-    mu_[j] = model.mass * hr + ks * (xo[j] + sg[j]);
+    mu_[j] = model.mass() * hr + ks * (xo[j] + sg[j]);
     mo_[j] = ks * hr + m_oo * xo[j] + m_os * sg[j];
     ms_[j] = ks * hr + m_os * xo[j] + m_ss * sg[j];
-    mc_[j] = model.j_caster * cw[j];
+    mc_[j] = model.j_caster() * cw[j];
   }
   Scalar H[2][2];
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
       H[i][j] = hr * mu_[j] + xo[i] * mo_[j] + sg[i] * ms_[j] + cw[i] * mc_[j] +
-                (i == j ? model.j_wheel : Scalar(0));
+                (i == j ? model.j_wheel() : Scalar(0));
   // g (body_bias_from_momentum) with w = 0, and the damping
   const Scalar beta = om + sd;
   const Scalar pw = m_wo * om - kc * sd;
   const Scalar d_u = kc * beta, kcs = kc * u;
-  const Scalar d_om = kcs + model.kp * s * (Scalar(2) * om + sd), d_sg = kcs + model.kp * s * om;
+  const Scalar d_om = kcs + model.kp() * s * (Scalar(2) * om + sd), d_sg = kcs + model.kp() * s * om;
   const Scalar z_u = sd * d_u - om * pw;
   const Scalar z_om = sd * d_om + u * pw;
-  const Scalar z_sg = sd * d_sg - Scalar(0.5) * (u * d_u + om * d_om + sd * d_sg) + model.c_s * sd;
-  const Scalar z_th[2] = {model.c_w * er, model.c_w * el};
+  const Scalar z_sg = sd * d_sg - Scalar(0.5) * (u * d_u + om * d_om + sd * d_sg) + model.c_s() * sd;
+  const Scalar z_th[2] = {model.c_w() * er, model.c_w() * el};
   Scalar rhs[2];
   for (int j = 0; j < 2; ++j)
     rhs[j] = tau[j] - (ms_[j] * xs + mc_[j] * xc) - (hr * z_u + xo[j] * z_om + z_th[j] + sg[j] * z_sg);
@@ -406,12 +407,12 @@ Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, Scalar sigma,
   return reduced_dynamics(model, SinCos<Scalar>(sigma), eta, tau);
 }
 
-/// The right-hand side of the 9-state reduced ODE x = (q, eta) (MODEL.md section 7):
-/// (qdot, etadot) = (S(q) eta, reduced_dynamics), with one sincos of sigma and one of psi.
-template <typename Scalar, typename Derived>
-Eigen::Matrix<Scalar, 9, 1> reduced_ode_rate(const ModelTpl<Scalar> &model,
-                                             const Eigen::MatrixBase<Derived> &x,
-                                             const Vector2<Scalar> &tau) {
+/// The right-hand side of the 9-state reduced ODE x = (q, eta) (MODEL.md section 7) under a
+/// wheel-torque input (input.hpp): (qdot, etadot) = (S(q) eta, reduced_dynamics(sigma, eta,
+/// tau(t, q, qdot))), with one sincos of sigma and one of psi.
+template <typename Scalar, typename Derived, typename Input>
+Eigen::Matrix<Scalar, 9, 1> reduced_ode_rate(const ModelTpl<Scalar> &model, Scalar t,
+                                             const Eigen::MatrixBase<Derived> &x, const Input &input) {
   const SinCos<Scalar> sc{Scalar(x[coord::SIGMA])}, heading{Scalar(x[coord::PSI])};
   const Vector2<Scalar> eta(x[7], x[8]);
   const TwistTpl<Scalar> tw = twist_from_wheel_rates(model, eta[0], eta[1]);
@@ -423,8 +424,17 @@ Eigen::Matrix<Scalar, 9, 1> reduced_ode_rate(const ModelTpl<Scalar> &model,
   xd[coord::THETA_L] = eta[1];
   xd[coord::SIGMA] = caster_swivel_rate(model, sc, tw);
   xd[coord::THETA_C] = caster_wheel_rate(model, sc, tw);
-  xd.template tail<2>() = reduced_dynamics(model, sc, eta, tau);
+  const Vector7<Scalar> q = x.template head<7>(), qdot = xd.template head<7>();
+  xd.template tail<2>() = reduced_dynamics(model, sc, eta, input.torque(t, q, qdot));
   return xd;
+}
+
+/// The same for torques tau [N m] held constant.
+template <typename Scalar, typename Derived>
+Eigen::Matrix<Scalar, 9, 1> reduced_ode_rate(const ModelTpl<Scalar> &model,
+                                             const Eigen::MatrixBase<Derived> &x,
+                                             const Vector2<Scalar> &tau) {
+  return reduced_ode_rate(model, Scalar(0), x, ConstantTorqueTpl<Scalar>(tau));
 }
 
 /// Overload on the full configuration (only q[coord::SIGMA] is used).
@@ -465,10 +475,10 @@ InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, const S
   out.tau = Sb.transpose() * f;
   const Scalar c = sc.c, s = sc.s;
   Vector5<Scalar> &lam = out.lambda;
-  lam[RIGHT_ROLL] = (out.tau[0] - f[coord::THETA_R]) * model.inv_r;
-  lam[LEFT_ROLL] = (out.tau[1] - f[coord::THETA_L]) * model.inv_r;
-  lam[CASTER_ROLL] = -f[coord::THETA_C] * model.inv_rc;
-  lam[CASTER_LATERAL] = -f[coord::SIGMA] * model.inv_d;
+  lam[RIGHT_ROLL] = (out.tau[0] - f[coord::THETA_R]) * model.inv_r();
+  lam[LEFT_ROLL] = (out.tau[1] - f[coord::THETA_L]) * model.inv_r();
+  lam[CASTER_ROLL] = -f[coord::THETA_C] * model.inv_rc();
+  lam[CASTER_LATERAL] = -f[coord::SIGMA] * model.inv_d();
   lam[LATERAL] = f[body::W] - s * lam[CASTER_ROLL] - c * lam[CASTER_LATERAL];
   return out;
 }

@@ -35,7 +35,7 @@ using Twistf = TwistTpl<float>;
 /// thetadot_l) / l.
 template <typename Scalar>
 TwistTpl<Scalar> twist_from_wheel_rates(const ModelTpl<Scalar> &model, Scalar rate_r, Scalar rate_l) {
-  return {model.half_r * (rate_r + rate_l), model.r_over_l * (rate_r - rate_l)};
+  return {model.half_r() * (rate_r + rate_l), model.r_over_l() * (rate_r - rate_l)};
 }
 
 /// Overload on eta = (thetadot_r, thetadot_l) [rad/s].
@@ -48,8 +48,8 @@ TwistTpl<Scalar> twist_from_wheel_rates(const ModelTpl<Scalar> &model, const Vec
 /// thetadot_r = (u + omega l/2) / r, thetadot_l = (u - omega l/2) / r.
 template <typename Scalar>
 Vector2<Scalar> wheel_rates_from_twist(const ModelTpl<Scalar> &model, const TwistTpl<Scalar> &twist) {
-  const Scalar half_turn = twist.omega * model.l / Scalar(2);
-  return {(twist.u + half_turn) * model.inv_r, (twist.u - half_turn) * model.inv_r};
+  const Scalar half_turn = twist.omega * model.l() / Scalar(2);
+  return {(twist.u + half_turn) * model.inv_r(), (twist.u - half_turn) * model.inv_r()};
 }
 
 /// J(psi) (3x2), pose rate = J [u, omega]^T (MODEL.md section 4; paper eq. 4-6 in this
@@ -82,7 +82,7 @@ TwistTpl<Scalar> twist_from_pose_rate(Scalar psi, const Vector3<Scalar> &pose_ra
 template <typename Scalar>
 Matrix2<Scalar> twist_wheel_matrix(const ModelTpl<Scalar> &model) {
   Matrix2<Scalar> T;
-  T << model.half_r, model.half_r, model.r_over_l, -model.r_over_l;
+  T << model.half_r(), model.half_r(), model.r_over_l(), -model.r_over_l();
   return T;
 }
 

@@ -26,7 +26,7 @@ using ContactLoads = ContactLoadsTpl<double>;
 template <typename Scalar>
 Vector2<Scalar> mass_centre(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc) {
   // (m_c a + m_f p + m_cw (p - d cos sigma)) / m, -m_cw d sin sigma / m
-  return {model.xg0 - model.kg * sc.c, -model.kg * sc.s};
+  return {model.xg0() - model.kg() * sc.c, -model.kg() * sc.s};
 }
 
 /// Overload on the caster angle sigma [rad].
@@ -38,7 +38,7 @@ Vector2<Scalar> mass_centre(const ModelTpl<Scalar> &model, Scalar sigma) {
 /// The caster wheel's contact point in the body frame [m]: (p - d cos sigma, -d sin sigma).
 template <typename Scalar>
 Vector2<Scalar> caster_contact(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc) {
-  return {model.p - model.d * sc.c, -model.d * sc.s};
+  return {model.p() - model.d() * sc.c, -model.d() * sc.s};
 }
 
 /// Overload on the caster angle sigma [rad].
@@ -82,16 +82,16 @@ ContactLoadsTpl<Scalar> contact_loads(const ModelTpl<Scalar> &model, const SinCo
   const Vector2<Scalar> G = mass_centre(model, sc);
   const Vector2<Scalar> C = caster_contact(model, sc);
   const Vector2<Scalar> F = floor_force(sc, lambda);
-  const Scalar hl = model.l / Scalar(2);
-  const Scalar weight = model.mass * gravity<Scalar>();
-  const Scalar scale = abs(model.p) + model.d + model.l;
+  const Scalar hl = model.l() / Scalar(2);
+  const Scalar weight = model.mass() * gravity<Scalar>();
+  const Scalar scale = abs(model.p()) + model.d() + model.l();
   if (!(abs(C[0]) > Scalar(64) * std::numeric_limits<Scalar>::epsilon() * scale)) {
     out.determinate = false;
     out.normal_r = out.normal_l = out.normal_caster = nan;
     out.grip_r = out.grip_l = out.grip_caster = nan;
     return out;
   }
-  const Scalar h = model.params.geometry.com_height;
+  const Scalar h = model.params().geometry.com_height;
   // Moments about G: x-equation gives N_c directly (the wheels sit at x = 0).
   // sum N_k x_k - x_G m g = -h F_x  ->  N_c x_c = x_G m g - h F_x
   out.normal_caster = (G[0] * weight - h * F[0]) / C[0];

@@ -4,83 +4,182 @@
 ///
 /// - MotionIntegratorTpl: q(t) from qdot = S(q) eta(t) for a piecewise-linear wheel-rate profile
 ///   eta(t) (MODEL.md section 11). The caller computes tau and lambda at its output times with
-///   inverse_dynamics(model, q, profile.value(t), profile.slope(t)).
+///   inverse_dynamics(model, q, profile.value(t), profile.slope(t)), or takes row().
 /// - ReducedSimulatorTpl: the 9-state ODE (q, eta) of the reduced dynamics (MODEL.md section 7)
-///   under a piecewise-linear torque profile; the constraints hold by construction.
+///   under a wheel-torque input (input.hpp); the constraints hold by construction.
 ///
-/// Both stop at every breakpoint of their profile and restart the step history there (the
-/// right-hand side has a kink in time), so no step straddles a breakpoint.
+/// Both own what they integrate: the model (copied) and the profile or input (held by value; a
+/// view input refers to breakpoints its creator keeps). Both stop at every event (profile
+/// breakpoints, an input's event times) and restart the step history there (the right-hand side
+/// has a kink or a jump in time), so no step straddles one; ReducedSimulatorTpl also stops where a
+/// switching function of its input changes sign (input.hpp).
 #pragma once
 
 #include "ricimaf/dynamics.hpp"
+#include "ricimaf/input.hpp"
 #include "ricimaf/profile.hpp"
 #include "ricimaf/rk.hpp"
 #include "ricimaf/trajectory.hpp"
 
 #include <limits>
+#include <utility>
 
 namespace ricimaf {
 
 namespace detail {
-/// Advances the integrator state (t_int, x_int) so that it covers t_target, through the breakpoints
-/// of `profile` (landing on each and resetting `rk` there), and sets (t_out, x_out) to the state at
-/// t_target: x_int itself when the steps end there, else the dense output of the covering step.
-/// On failure (t_out, x_out) is the last accepted step.
-template <typename Scalar, typename Rk, typename F, typename State>
-RkStatus advance_through_breakpoints(Rk &rk, F &&f, const PiecewiseLinearTpl<Scalar> &profile, Scalar &t_int,
-                                     State &x_int, Scalar t_target, Scalar &t_out, State &x_out) {
-  const bool dense = rk.options().dense_output;
-  const Scalar inf = std::numeric_limits<Scalar>::infinity();
+
+/// True when g moved from one side of 0 to the other (or onto 0) between a and b.
+template <typename Scalar>
+bool sign_changed(Scalar a, Scalar b) {
+  return (a < Scalar(0) && b >= Scalar(0)) || (a > Scalar(0) && b <= Scalar(0));
+}
+
+/// Integrates (t, x) to `goal` one step at a time and, where a switching function of `ev` changes
+/// sign inside a step, redoes that step so that it ends on the sign change (located on the step's
+/// dense output by bisection to the resolution of t) and restarts the step history there. The
+/// function that just changed sign keeps its new side until it really changes sign again.
+template <typename Scalar, typename Rk, typename F, typename State, typename Events>
+RkStatus integrate_switching(Rk &rk, F &&f, const Events &ev, Scalar &t, State &x, Scalar goal) {
+  constexpr int K = Events::kSwitches;
+  Scalar g0[K], g1[K], gm[K];
+  ev.switching(t, x, g0);
+  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+  while (t < goal) {
+    const Scalar t0 = t;
+    const State x0 = x;
+    RkStatus s = rk.step(f, t, x, goal);
+    if (s != RkStatus::Ok) return s;
+    ev.switching(t, x, g1);
+    Scalar t_root = t;
+    int hit = -1;
+    for (int i = 0; i < K; ++i) {
+      if (!sign_changed(g0[i], g1[i])) continue;
+      Scalar lo = t0, hi = t; // g_i has g0's sign at lo, g1's at hi
+      for (int it = 0; it < 200 && hi - lo > Scalar(4) * eps * (Scalar(1) + (hi < 0 ? -hi : hi)); ++it) {
+        const Scalar mid = lo + (hi - lo) / Scalar(2);
+        ev.switching(mid, rk.dense_output(mid), gm);
+        (sign_changed(g0[i], gm[i]) ? hi : lo) = mid;
+      }
+      if (hi < t_root || hit < 0) {
+        t_root = hi;
+        hit = i;
+      }
+    }
+    if (hit < 0) {
+      for (int i = 0; i < K; ++i)
+        g0[i] = g1[i];
+      continue;
+    }
+    if (t_root < t) { // redo the step, ending on the sign change
+      t = t0;
+      x = x0;
+      rk.discard_derivative();
+      s = rk.integrate(f, t, x, t_root, t_root);
+      if (s != RkStatus::Ok) return s;
+    }
+    rk.reset(); // a kink of the right-hand side: restart the step history
+    ev.switching(t, x, g0);
+    g0[hit] = g1[hit]; // already on its new side (|g| is at rounding level here)
+  }
+  return RkStatus::Ok;
+}
+
+/// Advances the integrator state (t_int, x_int) so that it covers t_target, through the events of
+/// `ev` (`ev.next(t)`: the first event time after t; landing on each, resetting `rk` and calling
+/// `ev.at_event(t, x)` there), and sets (t_out, x_out) to the state at t_target: x_int itself when
+/// the steps end there, else the dense output of the covering step. On failure (t_out, x_out) is
+/// the last accepted step. With switching functions (Events::kSwitches > 0) every output time is
+/// a step end.
+template <typename Scalar, typename Rk, typename F, typename State, typename Events>
+RkStatus advance_through_events(Rk &rk, F &&f, Events &ev, Scalar &t_int, State &x_int, Scalar t_target,
+                                Scalar &t_out, State &x_out) {
+  const bool dense = rk.options().dense_output && Events::kSwitches == 0;
   while (t_int < t_target) {
-    const Scalar tb = profile.next_breakpoint_after(t_int, inf);
-    const bool land = tb <= t_target; // land on the breakpoint and restart there
-    const RkStatus s = land ? rk.integrate(f, t_int, x_int, tb, tb)
-                            : rk.integrate(f, t_int, x_int, t_target, dense ? tb : t_target);
+    const Scalar tb = ev.next(t_int);
+    const bool land = tb <= t_target; // land on the event and restart there
+    const Scalar goal = land ? tb : t_target;
+    RkStatus s;
+    if constexpr (Events::kSwitches > 0)
+      s = integrate_switching(rk, f, ev, t_int, x_int, goal);
+    else
+      s = rk.integrate(f, t_int, x_int, goal, land || !dense ? goal : tb);
     if (s != RkStatus::Ok) {
       t_out = t_int;
       x_out = x_int;
       return s;
     }
-    if (land) rk.reset();
+    if (land && t_int == tb) {
+      rk.reset();
+      ev.at_event(t_int, x_int);
+    }
   }
   t_out = t_target;
   x_out = t_int == t_target ? x_int : rk.dense_output(t_target);
   return RkStatus::Ok;
 }
+
 } // namespace detail
 
 /// q(t) along a commanded wheel-rate motion (MODEL.md section 11).
-template <typename Scalar>
+/// \tparam Profile the wheel-rate profile, PiecewiseLinearTpl<Scalar> (a view) by default or one
+///         that owns its breakpoints.
+template <typename Scalar, typename Profile = PiecewiseLinearTpl<Scalar>>
 class MotionIntegratorTpl {
 public:
-  /// \param profile wheel rates (dtheta_r, dtheta_l) [rad/s] against t [s]; must outlive this object.
+  /// \param profile wheel rates (dtheta_r, dtheta_l) [rad/s] against t [s] (held by value).
   /// \param q0 coordinates at t0 [m, rad].
-  MotionIntegratorTpl(const ModelTpl<Scalar> &model, const PiecewiseLinearTpl<Scalar> &profile,
-                      const Vector7<Scalar> &q0, Scalar t0, const RkOptionsTpl<Scalar> &opt = {})
-      : model_(&model), profile_(&profile), rk_(opt), t_(t0), t_int_(t0), q_(q0), q_int_(q0) {}
+  MotionIntegratorTpl(const ModelTpl<Scalar> &model, Profile profile, const Vector7<Scalar> &q0, Scalar t0,
+                      const RkOptionsTpl<Scalar> &opt = {})
+      : model_(model), profile_(std::move(profile)), rk_(opt), t_(t0), t_int_(t0), q_(q0), q_int_(q0) {}
 
   /// Integrates to t >= time(). False when the integrator stops early (status() says why;
   /// time() and q() hold the last accepted step).
   bool advance_to(Scalar t) {
     auto f = [this](Scalar tt, const Vector7<Scalar> &q, Vector7<Scalar> &qd) {
-      qd = coordinate_rates(*model_, q, profile_->value(tt));
+      qd = coordinate_rates(model_, q, profile_.value(tt));
     };
-    status_ = detail::advance_through_breakpoints(rk_, f, *profile_, t_int_, q_int_, t, t_, q_);
+    Events ev{&profile_};
+    status_ = detail::advance_through_events(rk_, f, ev, t_int_, q_int_, t, t_, q_);
     return status_ == RkStatus::Ok;
   }
 
   Scalar time() const { return t_; }
   const Vector7<Scalar> &q() const { return q_; }
   /// Wheel rates eta(t) [rad/s] at time().
-  Vector2<Scalar> eta() const { return profile_->value(t_); }
+  Vector2<Scalar> eta() const { return profile_.value(t_); }
+  /// Their rate of change [rad/s^2] at time(): the slope of the segment that starts at or contains
+  /// time() (MODEL.md section 11).
+  Vector2<Scalar> etadot() const { return profile_.slope(t_); }
   /// qdot = S(q) eta at time().
-  Vector7<Scalar> qdot() const { return coordinate_rates(*model_, q_, eta()); }
+  Vector7<Scalar> qdot() const { return coordinate_rates(model_, q_, eta()); }
   RkStatus status() const { return status_; }
   const RkStats &stats() const { return rk_.stats(); }
+  const ModelTpl<Scalar> &model() const { return model_; }
+  const Profile &profile() const { return profile_; }
+
+  /// The output row at time(): the torques and floor forces the motion needs (inverse dynamics,
+  /// MODEL.md sections 7 and 11), the accelerations S etadot + Sdot eta, the energy and the loads.
+  TrajectoryRowTpl<Scalar> row() const {
+    const Vector2<Scalar> e = eta(), ed = etadot();
+    const InverseResultTpl<Scalar> inv = inverse_dynamics(model_, q_, e, ed);
+    const SinCos<Scalar> sc{Scalar(q_[coord::SIGMA])}, heading{Scalar(q_[coord::PSI])};
+    const Vector7<Scalar> qdd = admissible_acceleration(model_, sc, heading, e, ed);
+    return make_row(model_, t_, q_, qdot(), qdd, inv.tau, inv.lambda);
+  }
 
 private:
-  const ModelTpl<Scalar> *model_;
-  const PiecewiseLinearTpl<Scalar> *profile_;
+  struct Events {
+    static constexpr int kSwitches = 0;
+    const Profile *profile;
+    Scalar next(Scalar t) const {
+      return profile->next_breakpoint_after(t, std::numeric_limits<Scalar>::infinity());
+    }
+    void at_event(Scalar, const Vector7<Scalar> &) const {}
+    void switching(Scalar, const Vector7<Scalar> &, Scalar *) const {}
+  };
+
+  ModelTpl<Scalar> model_;
+  Profile profile_;
   DormandPrince<Scalar, 7> rk_;
   Scalar t_, t_int_; // reported time; the integrator's own (>= t_ with dense output)
   Vector7<Scalar> q_, q_int_;
@@ -88,28 +187,30 @@ private:
 };
 using MotionIntegrator = MotionIntegratorTpl<double>;
 
-/// The reduced forward dynamics (MODEL.md section 7) under a torque profile, as the 9-state ODE
-/// x = (q, eta): qdot = S(q) eta, etadot = reduced_dynamics(sigma, eta, tau(t)).
-template <typename Scalar>
+/// The reduced forward dynamics (MODEL.md section 7) under a wheel-torque input (input.hpp), as
+/// the 9-state ODE x = (q, eta): qdot = S(q) eta, etadot = reduced_dynamics(sigma, eta,
+/// tau(t, q, qdot)).
+/// \tparam Input TorqueProfileTpl<Scalar> (a scenario's torques) by default; any type with the
+///         members input.hpp lists.
+template <typename Scalar, typename Input = TorqueProfileTpl<Scalar>>
 class ReducedSimulatorTpl {
 public:
   using State = Eigen::Matrix<Scalar, 9, 1>;
 
-  /// \param torque (tau_r, tau_l) [N m] against t [s]; must outlive this object.
-  /// \param eta0 initial wheel rates [rad/s].
-  ReducedSimulatorTpl(const ModelTpl<Scalar> &model, const PiecewiseLinearTpl<Scalar> &torque,
-                      const Vector7<Scalar> &q0, const Vector2<Scalar> &eta0, Scalar t0,
-                      const RkOptionsTpl<Scalar> &opt = {})
-      : model_(&model), torque_(&torque), rk_(opt), t_(t0), t_int_(t0) {
+  /// \param input the wheel torques (held by value; its sample() is called here at t0).
+  /// \param q0 initial coordinates [m, rad]; \param eta0 initial wheel rates [rad/s].
+  ReducedSimulatorTpl(const ModelTpl<Scalar> &model, Input input, const Vector7<Scalar> &q0,
+                      const Vector2<Scalar> &eta0, Scalar t0, const RkOptionsTpl<Scalar> &opt = {})
+      : model_(model), input_(std::move(input)), rk_(opt), t_(t0), t_int_(t0) {
     x_ << q0, eta0;
     x_int_ = x_;
+    input_.sample(t0, q0, qdot());
   }
 
   bool advance_to(Scalar t) {
-    auto f = [this](Scalar tt, const State &x, State &xd) {
-      xd = reduced_ode_rate(*model_, x, torque_->value(tt));
-    };
-    status_ = detail::advance_through_breakpoints(rk_, f, *torque_, t_int_, x_int_, t, t_, x_);
+    auto f = [this](Scalar tt, const State &x, State &xd) { xd = reduced_ode_rate(model_, tt, x, input_); };
+    Events ev{this};
+    status_ = detail::advance_through_events(rk_, f, ev, t_int_, x_int_, t, t_, x_);
     return status_ == RkStatus::Ok;
   }
 
@@ -117,29 +218,50 @@ public:
   Vector7<Scalar> q() const { return x_.template head<7>(); }
   Vector2<Scalar> eta() const { return x_.template tail<2>(); }
   const State &state() const { return x_; }
-  Vector7<Scalar> qdot() const { return coordinate_rates(*model_, q(), eta()); }
-  Vector2<Scalar> torque() const { return torque_->value(t_); }
+  Vector7<Scalar> qdot() const { return coordinate_rates(model_, q(), eta()); }
+  /// The input's torques [N m] at time() and the current state.
+  Vector2<Scalar> torque() const { return input_.torque(t_, q(), qdot()); }
   /// etadot [rad/s^2] at time().
   Vector2<Scalar> etadot() const {
-    return reduced_dynamics(*model_, Scalar(x_[coord::SIGMA]), eta(), torque());
+    return reduced_dynamics(model_, Scalar(x_[coord::SIGMA]), eta(), torque());
   }
   RkStatus status() const { return status_; }
   const RkStats &stats() const { return rk_.stats(); }
+  const ModelTpl<Scalar> &model() const { return model_; }
+  const Input &input() const { return input_; }
 
-  /// The output row at time(): rates, torques, the multipliers from the inverse dynamics at the
-  /// current etadot (MODEL.md section 7), the energy, the constraint residual and the loads.
+  /// The output row at time(): rates, accelerations, torques, the multipliers from the inverse
+  /// dynamics at the current etadot (MODEL.md section 7), the energy, the constraint residual and
+  /// the loads.
   TrajectoryRowTpl<Scalar> row() const {
-    const ModelTpl<Scalar> &m = *model_;
     const SinCos<Scalar> sc{Scalar(x_[coord::SIGMA])}, heading{Scalar(x_[coord::PSI])};
-    const Vector2<Scalar> eta = x_.template tail<2>(), tau = torque();
-    const InverseResultTpl<Scalar> inv = inverse_dynamics(m, sc, eta, reduced_dynamics(m, sc, eta, tau));
-    const Vector7<Scalar> nu = admissible_body_velocity(m, sc, eta);
-    return make_row_body(m, t_, x_.template head<7>(), to_world(heading, nu), nu, sc, tau, inv.lambda);
+    const Vector2<Scalar> e = eta();
+    const Vector7<Scalar> nu = admissible_body_velocity(model_, sc, e), qd = to_world(heading, nu);
+    const Vector2<Scalar> tau = input_.torque(t_, q(), qd);
+    const Vector2<Scalar> ed = reduced_dynamics(model_, sc, e, tau);
+    const InverseResultTpl<Scalar> inv = inverse_dynamics(model_, sc, e, ed);
+    const Vector7<Scalar> qdd = admissible_acceleration(model_, sc, heading, e, ed);
+    return make_row_body(model_, t_, x_.template head<7>(), qd, nu, qdd, sc, tau, inv.lambda);
   }
 
 private:
-  const ModelTpl<Scalar> *model_;
-  const PiecewiseLinearTpl<Scalar> *torque_;
+  /// The input's events and switching functions, on the ODE state.
+  struct Events {
+    static constexpr int kSwitches = Input::kSwitches;
+    ReducedSimulatorTpl *sim;
+    Scalar next(Scalar t) const { return sim->input_.next_event(t); }
+    void at_event(Scalar t, const State &x) const {
+      const Vector7<Scalar> q = x.template head<7>();
+      sim->input_.sample(t, q, coordinate_rates(sim->model_, q, Vector2<Scalar>(x.template tail<2>())));
+    }
+    void switching(Scalar t, const State &x, Scalar *g) const {
+      const Vector7<Scalar> q = x.template head<7>();
+      sim->input_.switching(t, q, coordinate_rates(sim->model_, q, Vector2<Scalar>(x.template tail<2>())), g);
+    }
+  };
+
+  ModelTpl<Scalar> model_;
+  Input input_;
   DormandPrince<Scalar, 9> rk_;
   Scalar t_, t_int_;
   State x_, x_int_;

@@ -2,11 +2,17 @@
 /// \brief The robot's parameters (MODEL.md section 3), their validation, and the derived
 ///        constants every other core header uses.
 ///
-/// Part of `ricimaf::core`: Eigen-free even, no heap, no exceptions.
+/// Part of `ricimaf::core`: Eigen-free even, no heap; exceptions only where the compiler has them
+/// (the ModelTpl constructor's InvalidParameter), ModelTpl::create() for builds without.
 #pragma once
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
+#if defined(__cpp_exceptions)
+#include <stdexcept>
+#endif
 
 namespace ricimaf {
 
@@ -54,7 +60,7 @@ struct FrictionTpl {
 };
 
 /// All parameters of the robot. Default-constructed, it holds the RICIMAF values of MODEL.md
-/// section 3. Constant during a run (the Model half of a Model/Data split).
+/// section 3. Plain values: ModelTpl validates them and derives its constants from them.
 template <typename Scalar>
 struct ParamsTpl {
   GeometryTpl<Scalar> geometry;
@@ -122,6 +128,22 @@ struct ParamCheck {
   Range allowed = Range::Finite;
 };
 
+/// A fixed-size message (no heap): the sentence the parameter-file loader gives for a value out of
+/// range, without the file position, e.g. "geometry.caster_trail = 0 is out of range; allowed: a
+/// finite number > 0".
+struct ParamMessage {
+  char text[160];
+};
+
+/// The message for a failed ParamCheck (empty text when `check.ok`).
+inline ParamMessage describe(const ParamCheck &check) {
+  ParamMessage m{};
+  if (!check.ok)
+    std::snprintf(m.text, sizeof m.text, "%s = %.17g is out of range; allowed: %s", check.key, check.value,
+                  range_text(check.allowed));
+  return m;
+}
+
 /// Calls `f(key, value_ref, range)` for every parameter, in parameter-file order. The one list
 /// of keys and ranges that validate() and the YAML loader both use.
 /// `P` is `ParamsTpl<Scalar>` or `const ParamsTpl<Scalar>`.
@@ -176,59 +198,181 @@ ParamCheck validate(const ParamsTpl<Scalar> &params) {
   return result;
 }
 
-/// Constants derived once from the parameters (the products that appear in the mass matrix of
-/// MODEL.md section 6). Every physics function takes a ModelTpl, so it never recomputes them.
+#if defined(__cpp_exceptions)
+/// Thrown by the ModelTpl constructor when the parameters fail validate(); what() is the same
+/// sentence the parameter-file loader gives for that key (without the file position).
+class InvalidParameter : public std::invalid_argument {
+public:
+  explicit InvalidParameter(const ParamCheck &check) : std::invalid_argument(describe(check).text) {}
+};
+#endif
+
+/// What the ModelTpl constructor calls on invalid parameters when exceptions are off
+/// (-fno-exceptions): a function that must not return normally (it may reset the controller).
+/// Default: __builtin_trap() (no library call, nothing linked). Firmware that wants a status instead uses
+/// ModelTpl::create().
+using InvalidParameterHandler = void (*)(const ParamCheck &);
+inline InvalidParameterHandler &invalid_parameter_handler() {
+  static InvalidParameterHandler handler = [](const ParamCheck &) { __builtin_trap(); };
+  return handler;
+}
+
+/// The robot: its parameters (MODEL.md section 3), validated, and the constants derived from them
+/// once (the products that appear in the mass matrix of MODEL.md section 6). Every physics
+/// function takes a ModelTpl, so it never recomputes them. Immutable: the accessors are read-only,
+/// so the cache cannot disagree with the parameters; to change a parameter, build a new model
+/// from modified ParamsTpl (which validates it again). There is no separate workspace ("Data")
+/// object: every function of the core returns its fixed-size result by value.
 ///
 /// Notation (MODEL.md section 3): r, l, a, p = a + b, d, r_c; masses m_c, m_w, m_f, m_cw.
 template <typename Scalar>
-struct ModelTpl {
-  ParamsTpl<Scalar> params;
-  Scalar r, l, a, p, d, rc;    ///< geometry [m]
-  Scalar half_r;               ///< r/2 [m]: u per unit of (thetadot_r + thetadot_l) (eq. 15)
-  Scalar inv_r, inv_d, inv_rc; ///< 1/r, 1/d, 1/r_c [1/m]: the hot paths multiply instead of dividing
-  Scalar r_over_l;             ///< r/l [-]: omega per unit of (thetadot_r - thetadot_l) (eq. 15)
-  Scalar mass;                 ///< m [kg], total
-  Scalar m_w_omega0;           ///< m_c a + (m_f + m_cw) p [kg m]: constant part of M_{w,omega}
-  Scalar m_omega_omega0;       ///< constant part of M_{omega,omega} [kg m^2]
-  Scalar m_sigma_sigma; ///< I_f + I_cd + m_cw d^2 [kg m^2]: M_{sigma,sigma}, constant part of M_{omega,sigma}
-  Scalar k;             ///< m_cw d [kg m]: amplitude of the sigma-dependent entries
-  Scalar kp;            ///< m_cw d p [kg m^2]
-  Scalar j_wheel;       ///< J_w + N^2 J_m [kg m^2]
-  Scalar j_caster;      ///< J_c [kg m^2]
-  Scalar c_w, c_s;      ///< viscous friction [N m s/rad]
-  Scalar xg0;           ///< (m_c a + (m_f + m_cw) p) / m [m]: the mass centre's x at sigma = pi/2
-  Scalar kg;            ///< m_cw d / m [m]: the caster wheel's pull on the mass centre
+class ModelTpl {
+public:
+  /// The RICIMAF values of MODEL.md section 3 (ParamsTpl's defaults).
+  ModelTpl() { derive(); }
 
-  ModelTpl() : ModelTpl(ParamsTpl<Scalar>{}) {}
-  explicit ModelTpl(const ParamsTpl<Scalar> &prm) : params(prm) {
-    const auto &g = prm.geometry;
-    const auto &in = prm.inertia;
-    r = g.wheel_radius;
-    l = g.track_width;
-    a = g.com_offset;
-    p = g.caster_pivot_offset;
-    d = g.caster_trail;
-    rc = g.caster_wheel_radius;
-    half_r = r / Scalar(2);
-    inv_r = Scalar(1) / r;
-    inv_d = Scalar(1) / d;
-    inv_rc = Scalar(1) / rc;
-    r_over_l = r / l;
-    mass = prm.total_mass();
-    m_w_omega0 = in.chassis_mass * a + (in.fork_mass + in.caster_wheel_mass) * p;
-    m_omega_omega0 = in.chassis_yaw_inertia + in.chassis_mass * a * a + in.wheel_mass * l * l / Scalar(2) +
-                     Scalar(2) * in.wheel_yaw_inertia + in.fork_mass * p * p + in.fork_yaw_inertia +
-                     in.caster_wheel_yaw_inertia + in.caster_wheel_mass * (p * p + d * d);
-    m_sigma_sigma = in.fork_yaw_inertia + in.caster_wheel_yaw_inertia + in.caster_wheel_mass * d * d;
-    k = in.caster_wheel_mass * d;
-    kp = k * p;
-    j_wheel = prm.effective_wheel_spin_inertia();
-    j_caster = in.caster_wheel_spin_inertia;
-    c_w = prm.friction.axle_viscous;
-    c_s = prm.friction.swivel_viscous;
-    xg0 = m_w_omega0 / mass;
-    kg = k / mass;
+  /// Validates `prm` (validate(): INTERFACE.md's ranges) and derives the constants. On invalid
+  /// parameters: throws InvalidParameter when exceptions are on; otherwise calls
+  /// invalid_parameter_handler() (a trap by default). Firmware: see create().
+  explicit ModelTpl(const ParamsTpl<Scalar> &prm) : params_(prm) {
+    const ParamCheck check = validate(prm);
+    if (!check.ok) {
+#if defined(__cpp_exceptions)
+      throw InvalidParameter(check);
+#else
+      invalid_parameter_handler()(check);
+      __builtin_trap(); // the handler must not return
+#endif
+    }
+    derive();
   }
+
+  /// The firmware form of the validating constructor: no exception, no abort. On success `out`
+  /// holds the model of `prm`; on failure `out` is unchanged. \return the outcome of validate().
+  static ParamCheck create(const ParamsTpl<Scalar> &prm, ModelTpl &out) {
+    const ParamCheck check = validate(prm);
+    if (check.ok) {
+      out.params_ = prm;
+      out.derive();
+    }
+    return check;
+  }
+
+  /// The same model in another scalar type (e.g. `model.template cast<float>()`).
+  template <typename Other>
+  ModelTpl<Other> cast() const {
+    return ModelTpl<Other>(params_.template cast<Other>());
+  }
+
+  const ParamsTpl<Scalar> &params() const {
+    return params_;
+  }
+  Scalar r() const {
+    return r_;
+  } ///< wheel radius r [m]
+  Scalar l() const {
+    return l_;
+  } ///< track width l [m]
+  Scalar a() const {
+    return a_;
+  } ///< chassis CoM offset a [m]
+  Scalar p() const {
+    return p_;
+  } ///< swivel axis offset p = a + b [m]
+  Scalar d() const {
+    return d_;
+  } ///< caster trail d [m]
+  Scalar rc() const {
+    return rc_;
+  } ///< caster wheel radius r_c [m]
+  Scalar half_r() const {
+    return half_r_;
+  } ///< r/2 [m]: u per unit of (thetadot_r + thetadot_l) (eq. 15)
+  Scalar inv_r() const {
+    return inv_r_;
+  } ///< 1/r [1/m]
+  Scalar inv_d() const {
+    return inv_d_;
+  } ///< 1/d [1/m]
+  Scalar inv_rc() const {
+    return inv_rc_;
+  } ///< 1/r_c [1/m]
+  Scalar r_over_l() const {
+    return r_over_l_;
+  } ///< r/l [-]: omega per unit of (thetadot_r - thetadot_l) (eq. 15)
+  Scalar mass() const {
+    return mass_;
+  } ///< m [kg], total
+  Scalar m_w_omega0() const {
+    return m_w_omega0_;
+  } ///< m_c a + (m_f + m_cw) p [kg m]: constant part of M_{w,omega}
+  Scalar m_omega_omega0() const {
+    return m_omega_omega0_;
+  } ///< constant part of M_{omega,omega} [kg m^2]
+  /// I_f + I_cd + m_cw d^2 [kg m^2]: M_{sigma,sigma}, constant part of M_{omega,sigma}
+  Scalar m_sigma_sigma() const {
+    return m_sigma_sigma_;
+  }
+  Scalar k() const {
+    return k_;
+  } ///< m_cw d [kg m]: amplitude of the sigma-dependent entries
+  Scalar kp() const {
+    return kp_;
+  } ///< m_cw d p [kg m^2]
+  Scalar j_wheel() const {
+    return j_wheel_;
+  } ///< J_w + N^2 J_m [kg m^2]
+  Scalar j_caster() const {
+    return j_caster_;
+  } ///< J_c [kg m^2]
+  Scalar c_w() const {
+    return c_w_;
+  } ///< axle viscous friction c_w [N m s/rad]
+  Scalar c_s() const {
+    return c_s_;
+  } ///< swivel viscous friction c_s [N m s/rad]
+  Scalar xg0() const {
+    return xg0_;
+  } ///< (m_c a + (m_f + m_cw) p) / m [m]: the mass centre's x at sigma = pi/2
+  Scalar kg() const {
+    return kg_;
+  } ///< m_cw d / m [m]: the caster wheel's pull on the mass centre
+
+private:
+  void derive() {
+    const auto &g = params_.geometry;
+    const auto &in = params_.inertia;
+    r_ = g.wheel_radius;
+    l_ = g.track_width;
+    a_ = g.com_offset;
+    p_ = g.caster_pivot_offset;
+    d_ = g.caster_trail;
+    rc_ = g.caster_wheel_radius;
+    half_r_ = r_ / Scalar(2);
+    inv_r_ = Scalar(1) / r_;
+    inv_d_ = Scalar(1) / d_;
+    inv_rc_ = Scalar(1) / rc_;
+    r_over_l_ = r_ / l_;
+    mass_ = params_.total_mass();
+    m_w_omega0_ = in.chassis_mass * a_ + (in.fork_mass + in.caster_wheel_mass) * p_;
+    m_omega_omega0_ = in.chassis_yaw_inertia + in.chassis_mass * a_ * a_ +
+                      in.wheel_mass * l_ * l_ / Scalar(2) + Scalar(2) * in.wheel_yaw_inertia +
+                      in.fork_mass * p_ * p_ + in.fork_yaw_inertia + in.caster_wheel_yaw_inertia +
+                      in.caster_wheel_mass * (p_ * p_ + d_ * d_);
+    m_sigma_sigma_ = in.fork_yaw_inertia + in.caster_wheel_yaw_inertia + in.caster_wheel_mass * d_ * d_;
+    k_ = in.caster_wheel_mass * d_;
+    kp_ = k_ * p_;
+    j_wheel_ = params_.effective_wheel_spin_inertia();
+    j_caster_ = in.caster_wheel_spin_inertia;
+    c_w_ = params_.friction.axle_viscous;
+    c_s_ = params_.friction.swivel_viscous;
+    xg0_ = m_w_omega0_ / mass_;
+    kg_ = k_ / mass_;
+  }
+
+  ParamsTpl<Scalar> params_;
+  Scalar r_, l_, a_, p_, d_, rc_, half_r_, inv_r_, inv_d_, inv_rc_, r_over_l_, mass_;
+  Scalar m_w_omega0_, m_omega_omega0_, m_sigma_sigma_, k_, kp_, j_wheel_, j_caster_, c_w_, c_s_, xg0_, kg_;
 };
 
 using Model = ModelTpl<double>;

@@ -1,7 +1,15 @@
 /// \file profile.hpp
 /// \brief Piecewise-linear two-channel profiles: the torque breakpoints of a scenario and the
-///        wheel-rate breakpoints of a motion (INTERFACE.md). A view on caller-owned storage: no heap.
+///        wheel-rate breakpoints of a motion (INTERFACE.md).
+///
+/// The breakpoints live in a storage the profile holds by value: in the core a BreakpointView
+/// (a pointer and a count, no heap: the caller keeps the array alive), on a host any container
+/// with data() and size(), e.g. `PiecewiseLinearTpl<double, std::vector<Breakpoint>>`, which owns
+/// its breakpoints (ricimaf/run/inputs.hpp names it `run::Profile`).
 #pragma once
+
+#include <type_traits>
+#include <utility>
 
 #include "ricimaf/types.hpp"
 
@@ -17,25 +25,47 @@ struct BreakpointTpl {
 };
 using Breakpoint = BreakpointTpl<double>;
 
-/// Linear between breakpoints, held before the first and after the last (INTERFACE.md).
-/// Holds a pointer to `count` breakpoints with strictly increasing t, owned by the caller;
-/// an empty profile is identically zero.
+/// `count` breakpoints owned by someone else (the core's storage: no heap).
 template <typename Scalar>
+class BreakpointView {
+public:
+  BreakpointView() = default;
+  BreakpointView(const BreakpointTpl<Scalar> *points, int count) : points_(points), count_(count) {}
+  const BreakpointTpl<Scalar> *data() const { return points_; }
+  int size() const { return count_; }
+
+private:
+  const BreakpointTpl<Scalar> *points_ = nullptr;
+  int count_ = 0;
+};
+
+/// Linear between breakpoints, held before the first and after the last (INTERFACE.md). The
+/// breakpoints have strictly increasing t (the loaders check it); an empty profile is zero.
+/// \tparam Storage BreakpointView<Scalar> (default) or an owning container of BreakpointTpl<Scalar>.
+template <typename Scalar, typename Storage = BreakpointView<Scalar>>
 class PiecewiseLinearTpl {
 public:
   PiecewiseLinearTpl() = default;
-  PiecewiseLinearTpl(const BreakpointTpl<Scalar> *points, int count) : points_(points), count_(count) {}
+  explicit PiecewiseLinearTpl(Storage points) : points_(std::move(points)) {}
+  /// A view on `count` caller-owned breakpoints (only with the default storage).
+  template <typename S = Storage,
+            typename = typename std::enable_if<std::is_same<S, BreakpointView<Scalar>>::value>::type>
+  PiecewiseLinearTpl(const BreakpointTpl<Scalar> *points, int count) : points_(points, count) {}
 
-  int size() const { return count_; }
-  const BreakpointTpl<Scalar> &operator[](int k) const { return points_[k]; }
+  int size() const { return int(points_.size()); }
+  const BreakpointTpl<Scalar> &operator[](int k) const { return points_.data()[k]; }
+  const Storage &storage() const { return points_; }
+  /// A view on the same breakpoints (valid while this profile lives and is unchanged).
+  PiecewiseLinearTpl<Scalar> view() const { return PiecewiseLinearTpl<Scalar>(points_.data(), size()); }
 
   /// Index of the segment that contains t: the largest k with t_k <= t, or -1 before the first.
   /// At a breakpoint time this is the segment that starts there (MODEL.md section 11).
   int segment(Scalar t) const {
-    int lo = -1, hi = count_; // invariant: t_lo <= t < t_hi
+    const BreakpointTpl<Scalar> *p = points_.data();
+    int lo = -1, hi = size(); // invariant: t_lo <= t < t_hi
     while (hi - lo > 1) {
       const int mid = (lo + hi) / 2;
-      if (points_[mid].t <= t)
+      if (p[mid].t <= t)
         lo = mid;
       else
         hi = mid;
@@ -45,11 +75,13 @@ public:
 
   /// The profile's value at t.
   Vector2<Scalar> value(Scalar t) const {
-    if (count_ == 0) return Vector2<Scalar>::Zero();
+    const int n = size();
+    if (n == 0) return Vector2<Scalar>::Zero();
+    const BreakpointTpl<Scalar> *p = points_.data();
     const int k = segment(t);
-    if (k < 0) return {points_[0].right, points_[0].left};
-    if (k >= count_ - 1) return {points_[count_ - 1].right, points_[count_ - 1].left};
-    const BreakpointTpl<Scalar> &a = points_[k], &b = points_[k + 1];
+    if (k < 0) return {p[0].right, p[0].left};
+    if (k >= n - 1) return {p[n - 1].right, p[n - 1].left};
+    const BreakpointTpl<Scalar> &a = p[k], &b = p[k + 1];
     const Scalar f = (t - a.t) / (b.t - a.t);
     return {a.right + f * (b.right - a.right), a.left + f * (b.left - a.left)};
   }
@@ -58,8 +90,8 @@ public:
   /// first breakpoint and from the last one on (MODEL.md section 11).
   Vector2<Scalar> slope(Scalar t) const {
     const int k = segment(t);
-    if (k < 0 || k >= count_ - 1) return Vector2<Scalar>::Zero();
-    const BreakpointTpl<Scalar> &a = points_[k], &b = points_[k + 1];
+    if (k < 0 || k >= size() - 1) return Vector2<Scalar>::Zero();
+    const BreakpointTpl<Scalar> &a = points_.data()[k], &b = points_.data()[k + 1];
     const Scalar dt = b.t - a.t;
     return {(b.right - a.right) / dt, (b.left - a.left) / dt};
   }
@@ -67,12 +99,11 @@ public:
   /// The first breakpoint time strictly after t, or `fallback` when there is none.
   Scalar next_breakpoint_after(Scalar t, Scalar fallback) const {
     const int k = segment(t);
-    return k + 1 < count_ ? points_[k + 1].t : fallback;
+    return k + 1 < size() ? points_.data()[k + 1].t : fallback;
   }
 
 private:
-  const BreakpointTpl<Scalar> *points_ = nullptr;
-  int count_ = 0;
+  Storage points_;
 };
 using PiecewiseLinear = PiecewiseLinearTpl<double>;
 

@@ -82,23 +82,61 @@ public:
   /// state at t_goal.
   template <typename F>
   RkStatus integrate(F &&f, Scalar &t, State &x, Scalar t_goal, Scalar t_limit) {
-    const Scalar t_end = t_limit;
-    using std::abs;
-    using std::max;
-    using std::min;
-    using std::pow;
-    using std::sqrt;
     if (!(t_goal > t)) return RkStatus::Ok;
+    RkStatus s = prepare(f, t, x, t_limit);
+    while (s == RkStatus::Ok && t < t_goal)
+      s = one_step(f, t, x, t_limit);
+    return s;
+  }
+
+  /// One accepted step from (t, x) (rejected attempts included), never past t_limit, where it
+  /// lands exactly. For callers that inspect every step (switching functions, motion.hpp).
+  template <typename F>
+  RkStatus step(F &&f, Scalar &t, State &x, Scalar t_limit) {
+    if (!(t_limit > t)) return RkStatus::Ok;
+    const RkStatus s = prepare(f, t, x, t_limit);
+    return s == RkStatus::Ok ? one_step(f, t, x, t_limit) : s;
+  }
+
+  /// Forget the stored derivative f(t, x) but keep the step size (after the caller moved the
+  /// state back to an earlier point, e.g. the start of a step it wants to redo shorter).
+  void discard_derivative() { have_k1_ = false; }
+
+  /// The state at s inside the last accepted step [t_prev, t_prev + h] by the 4th-order continuous
+  /// extension of Dormand-Prince (exact at both ends).
+  State dense_output(Scalar s) const {
+    const Scalar th = h_last_ > Scalar(0) ? (s - t_prev_) / h_last_ : Scalar(1), th1 = Scalar(1) - th;
+    return r1_ + th * (r2_ + th1 * (r3_ + th * (r4_ + th1 * r5_)));
+  }
+  /// Start of the last accepted step (dense_output() is valid on [last_step_start(), t]).
+  Scalar last_step_start() const { return t_prev_; }
+
+private:
+  /// Evaluates the stored derivative and the first step size when they are missing.
+  template <typename F>
+  RkStatus prepare(F &&f, Scalar t, const State &x, Scalar t_limit) {
     if (!have_k1_) {
       f(t, x, k1_);
       ++stats_.rhs_evals;
       if (!k1_.allFinite()) return RkStatus::NonFinite;
       have_k1_ = true;
     }
-    if (h_ <= Scalar(0)) h_ = initial_step(f, t, x, t_end);
+    if (h_ <= Scalar(0)) h_ = initial_step(f, t, x, t_limit);
+    return RkStatus::Ok;
+  }
+
+  /// One accepted step (see step()); prepare() has run.
+  template <typename F>
+  RkStatus one_step(F &&f, Scalar &t, State &x, Scalar t_limit) {
+    using std::abs;
+    using std::max;
+    using std::min;
+    using std::pow;
+    using std::sqrt;
+    const Scalar t_end = t_limit;
     const Scalar eps = std::numeric_limits<Scalar>::epsilon();
     State k2, k3, k4, k5, k6, k7, xs, xn, err;
-    while (t < t_goal) {
+    for (;;) {
       if (opt_.max_steps > 0 && stats_.steps + stats_.rejected >= opt_.max_steps) return RkStatus::MaxSteps;
       const Scalar remaining = t_end - t;
       if (remaining <= Scalar(16) * eps * max(abs(t), Scalar(1))) {
@@ -113,7 +151,7 @@ public:
         r5_.setZero();
         r3_.setZero();
         t = t_end;
-        break;
+        return RkStatus::Ok;
       }
       Scalar h = h_;
       bool last = false;
@@ -168,24 +206,14 @@ public:
         // keep h_ from growing off a forced short last step
         const Scalar grown = h * min(Scalar(5), max(Scalar(0.2), fac));
         h_ = last ? max(h_, grown) : grown;
+        return RkStatus::Ok;
       } else {
         ++stats_.rejected;
         h_ = h * min(Scalar(1), max(Scalar(0.2), fac));
       }
     }
-    return RkStatus::Ok;
   }
 
-  /// The state at s inside the last accepted step [t_prev, t_prev + h] by the 4th-order continuous
-  /// extension of Dormand-Prince (exact at both ends).
-  State dense_output(Scalar s) const {
-    const Scalar th = h_last_ > Scalar(0) ? (s - t_prev_) / h_last_ : Scalar(1), th1 = Scalar(1) - th;
-    return r1_ + th * (r2_ + th1 * (r3_ + th * (r4_ + th1 * r5_)));
-  }
-  /// Start of the last accepted step (dense_output() is valid on [last_step_start(), t]).
-  Scalar last_step_start() const { return t_prev_; }
-
-private:
   template <typename F>
   Scalar initial_step(F &&f, Scalar t, const State &x, Scalar t_end) {
     // Hairer, Norsett & Wanner, Solving ODEs I, section II.4: h from |x| / |f| and a probe step.

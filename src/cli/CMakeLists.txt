@@ -1,8 +1,8 @@
 # ricimaf-sim: the command line (INTERFACE.md). Files, options, terminals and exit codes live
 # only here; the libraries below it know none of them.
 find_package(Threads REQUIRED)
-add_executable(ricimaf-sim main.cpp row_sink.hpp run_report.hpp)
-target_link_libraries(ricimaf-sim PRIVATE ricimaf::io ricimaf::ida CLI11::CLI11 Threads::Threads ricimaf_warnings)
+add_executable(ricimaf-sim main.cpp cmd_simulate.cpp cmd_inverse.cpp commands.hpp common.hpp csv_sink.hpp)
+target_link_libraries(ricimaf-sim PRIVATE ricimaf::commands ricimaf::io CLI11::CLI11 Threads::Threads ricimaf_warnings)
 
 # Startup: loading and relocating the shared yaml-cpp, SUNDIALS and libstdc++ took ~1 ms of a
 # ~5 ms run (docs/performance.md). Debian ships the static archives of all three; when they are
@@ -29,4 +29,6 @@ if(RICIMAF_STATIC_SIM AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CXX
     message(STATUS "ricimaf-sim: static yaml-cpp, SUNDIALS and libstdc++")
   endif()
 endif()
-install(TARGETS ricimaf-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(RICIMAF_INSTALL)
+  install(TARGETS ricimaf-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,6 +1,7 @@
 /// \file scenario_yaml.hpp
 /// \brief Scenario files (torques in, for `simulate`) and motion files (wheel rates in, for
-///        `inverse`), INTERFACE.md, and the output times both share. Part of `ricimaf::io`.
+///        `inverse`), INTERFACE.md, read into the plain values of ricimaf/run/inputs.hpp. Part of
+///        `ricimaf::io`.
 #pragma once
 
 #include <cmath>
@@ -9,90 +10,16 @@
 #include <vector>
 
 #include "ricimaf/io/yaml_number.hpp"
-#include "ricimaf/profile.hpp"
-#include "ricimaf/types.hpp"
+#include "ricimaf/run/inputs.hpp"
+#include "ricimaf/run/output_times.hpp"
 
 namespace ricimaf {
 namespace io {
 
-/// A `simulate` input: initial state and a piecewise-linear torque profile.
-struct Scenario {
-  double duration = 0.0;    ///< [s], > 0
-  double output_step = 0.0; ///< [s], > 0
-  /// q(0) = (x, y, psi, theta_r, theta_l, sigma, theta_c) [m, m, rad, rad, rad, rad, rad].
-  Vector7<double> q0 = Vector7<double>::Zero();
-  /// (dtheta_r, dtheta_l)(0) [rad/s]; the other rates follow from the constraints.
-  Vector2<double> eta0 = Vector2<double>::Zero();
-  /// Breakpoints (t [s], tau_r [N m], tau_l [N m]), at least one, strictly increasing t.
-  std::vector<Breakpoint> torque;
-
-  /// The torque profile, a view on `torque` (valid while this Scenario lives and is unchanged).
-  PiecewiseLinear torque_profile() const { return PiecewiseLinear(torque.data(), int(torque.size())); }
-};
-
-/// An `inverse` input: initial configuration and a piecewise-linear wheel-rate profile.
-struct Motion {
-  double duration = 0.0;    ///< [s], > 0
-  double output_step = 0.0; ///< [s], > 0
-  /// q(0) [m, rad], as in Scenario; the initial wheel rates are the profile's value at t = 0.
-  Vector7<double> q0 = Vector7<double>::Zero();
-  /// Breakpoints (t [s], dtheta_r [rad/s], dtheta_l [rad/s]), at least one, strictly increasing t.
-  std::vector<Breakpoint> wheel_rates;
-
-  /// The wheel-rate profile, a view on `wheel_rates`.
-  PiecewiseLinear wheel_rate_profile() const {
-    return PiecewiseLinear(wheel_rates.data(), int(wheel_rates.size()));
-  }
-};
-
-/// The output times of INTERFACE.md: t_k = k * step for k = 0, 1, ... while t_k <= duration, plus
-/// a last row at t = duration when duration is not a multiple of step.
-///
-/// "Multiple" is decided with a relative tolerance of 1e-9 of the step: duration / step is computed
-/// in floating point, so 6.0 / 0.01 or 0.3 / 0.1 come out a few ulps away from the integer they
-/// stand for (0.1 has no exact binary form). Without the tolerance such a scenario would get either
-/// a last row at 5.99999... plus a near-duplicate at 6, or miss its final row. When it is a
-/// multiple, the last row is placed at exactly t = duration.
-///
-/// When the step is 1/m for an integer m (0.01, 0.02, 0.5), t_k is computed as k / m, which is the
-/// double nearest to the decimal time, so t prints as 0.57, not 0.5700000000000001 (57 * 0.01), and
-/// a row meant to sit on a breakpoint (a decimal in the file) is exactly on it.
-class OutputTimes {
-public:
-  /// \param duration [s], > 0; \param step [s], > 0 (the loaders check both).
-  OutputTimes(double duration, double step) : duration_(duration), step_(step) {
-    const double ratio = duration / step;
-    const double nearest = std::round(ratio);
-    if (std::abs(duration - nearest * step) <= kRelTol * step) {
-      regular_ = std::size_t(nearest) + 1; // k = 0 .. nearest; the last is t = duration
-      extra_ = false;
-    } else {
-      regular_ = std::size_t(std::floor(ratio)) + 1;
-      extra_ = true;
-    }
-    const double inv = 1.0 / step;
-    const double m = std::round(inv);
-    per_second_ = (m >= 1.0 && std::abs(inv - m) <= kRelTol * inv) ? m : 0.0;
-  }
-
-  /// Number of rows.
-  std::size_t count() const { return regular_ + (extra_ ? 1 : 0); }
-
-  /// The time of row k [s], 0 <= k < count().
-  double time(std::size_t k) const {
-    if (k + 1 == count()) return duration_;
-    return per_second_ > 0.0 ? double(k) / per_second_ : double(k) * step_;
-  }
-
-  /// Relative tolerance (of the step) for "duration is a multiple of the step".
-  static constexpr double kRelTol = 1e-9;
-
-private:
-  double duration_, step_;
-  std::size_t regular_ = 1;
-  bool extra_ = false;
-  double per_second_ = 0.0;
-};
+/// The plain values the loaders fill (ricimaf/run/): a scenario, a motion, the output times.
+using Scenario = run::Scenario;
+using Motion = run::Motion;
+using OutputTimes = run::OutputTimes;
 
 /// Upper bound on the number of output rows a file may ask for (a typo such as output_step 1e-9
 /// would otherwise ask for an unbounded amount of output).

@@ -1,8 +1,10 @@
-// Measurements behind the choices of include/ricimaf/ida/simulator.hpp (docs/ida.md): the velocity
-// projection, lambda in or out of IDA's error test, stopping at the output times or interpolating,
-// analytic Jacobian or IDA's difference quotients. Not a test: prints a table. Build target `ida_measure`.
+// Measurements behind the choices of include/ricimaf/ida/ (docs/ida.md): the velocity projection,
+// lambda in or out of IDA's error test, stopping at the output times or interpolating, analytic
+// Jacobian (with the structured solver) or IDA's difference quotients (with SUNDIALS' dense LU).
+// Not a test: prints a table. Build target `ida-variants`. The variants are IDA setups (the
+// Setup policy of ida::detail::Integrator) defined here; the library itself has only the default.
 //
-//   ./ida_measure [repeats]
+//   ./build/bench/ida-variants [repeats]
 //
 // For each case, tolerance and variant: steps, error-test and Newton failures, residual and
 // Jacobian evaluations, the worst ratio to the reference README's allowance, the worst state error
@@ -11,6 +13,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+
+#include <sunlinsol/sunlinsol_dense.h>
 
 #include "ida_cases.hpp"
 #include "reference_support.hpp"
@@ -32,6 +36,25 @@ double state_error(const Table &e, const Table &a) {
       worst = std::max(worst, std::fabs(a.rows[i][std::size_t(ja)] - e.rows[i][std::size_t(je)]) / m);
   }
   return worst;
+}
+
+/// The default setup with lambda in or out of the error test and the analytic Jacobian (structured
+/// solver) or IDA's difference quotients (SUNDIALS' dense LU: the structured solver relies on the
+/// exact q rows of the analytic Jacobian).
+template <bool Suppress, bool Analytic>
+struct Setup : ricimaf::ida::DefaultSetup {
+  static constexpr bool suppress_lambda = Suppress;
+  static constexpr bool analytic_jacobian = Analytic;
+  static SUNLinearSolver linear_solver(N_Vector y, SUNMatrix A, SUNContext ctx) {
+    return Analytic ? ricimaf::ida::detail::StructuredSolver::create(ctx) : SUNLinSol_Dense(y, A, ctx);
+  }
+};
+
+template <typename S>
+void run_with(const ricimaf::Model &model, const Scenario &s, const ricimaf::ida::Options &opt, Run &run) {
+  ricimaf::ida::detail::Integrator<ricimaf::TorqueProfile, S> sim(
+      model, ricimaf::torque_profile(s.torque.data(), int(s.torque.size())), s.q0, s.eta0, 0.0, opt);
+  collect(sim, model, s.output_times(), run);
 }
 
 } // namespace
@@ -63,17 +86,17 @@ int main(int argc, char **argv) {
         opt.atol = tol.atol;
         opt.stop_at_outputs = v.stop;
         opt.project = v.project;
-        ricimaf::ida::detail::Tuning tuning;
-        tuning.suppress_lambda = v.suppress;
-        tuning.analytic_jacobian = v.analytic;
         std::vector<double> ms;
         Run run;
         for (int k = 0; k < repeats; ++k) {
           run = Run{};
-          const ricimaf::PiecewiseLinear torque(s.torque.data(), int(s.torque.size()));
           const auto t0 = std::chrono::steady_clock::now();
-          ricimaf::ida::detail::Integrator sim(model, torque, s.q0, s.eta0, 0.0, opt, tuning);
-          collect(sim, model, s.output_times(), run);
+          if (!v.suppress)
+            run_with<Setup<false, true>>(model, s, opt, run);
+          else if (!v.analytic)
+            run_with<Setup<true, false>>(model, s, opt, run);
+          else
+            run_with<ricimaf::ida::DefaultSetup>(model, s, opt, run);
           ms.push_back(
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         }

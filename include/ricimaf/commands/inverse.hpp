@@ -1,0 +1,34 @@
+/// \file inverse.hpp
+/// \brief `inverse`: commanded wheel rates in (a motion), the torques the motion needs and the
+///        floor forces out (MODEL.md section 11, INTERFACE.md). The command as a library function.
+#pragma once
+
+#include "ricimaf/commands/options.hpp"
+#include "ricimaf/run/inputs.hpp"
+#include "ricimaf/run/loop.hpp"
+
+namespace ricimaf {
+namespace commands {
+
+/// The settings of `inverse`.
+struct InverseOptions {
+  Tolerances tolerances;
+};
+
+/// Integrates q along the motion (qdot = S(q) eta(t), the core's Dormand-Prince stopping at every
+/// output time and breakpoint) and writes the standard columns with the inverse dynamics' tau and
+/// lambda at each row (at a breakpoint, the slope of the segment that starts there).
+/// \throws OptionError for bad tolerances (before anything reaches the sink); what the sink throws.
+inline run::RunResult inverse(const Model &model, const run::Motion &motion, const InverseOptions &opt,
+                              run::RowSink &sink, const run::RunHooks &hooks = {}) {
+  check(opt.tolerances);
+  const run::OutputTimes times(motion.duration, motion.output_step);
+  const run::Recorder columns = run::standard_columns();
+  run::SummaryBuilder summary(model, "inverse", false);
+  run::InverseRunner runner(model, motion.owned_wheel_rate_profile(), motion.q0,
+                            rk_options(opt.tolerances, false));
+  return run::run_rows(runner, times, columns, sink, summary, hooks);
+}
+
+} // namespace commands
+} // namespace ricimaf

@@ -1,0 +1,453 @@
+/// \file integrator.hpp
+/// \brief The IDA integration of the index-reduced DAE of MODEL.md section 8 (dae.hpp) under a
+///        wheel-torque input (input.hpp): options, counters and the integrator that owns every
+///        SUNDIALS object. ida::Simulator (simulator.hpp) is its public face.
+///
+/// Unknowns y = (q, v, lambda), 7 + 7 + 5 = 19, with BDF (IDA), the analytic iteration matrix of
+/// dae_jacobian_to() (with the input's d tau / d(q, v) when its torques depend on the state) and
+/// the structured linear solver of linear_solver.hpp. q and v are differential, lambda algebraic
+/// and kept out of IDA's error test (IDASetId + IDASetSuppressAlg). The integrator stops at every
+/// event of the input (IDASetStopTime: torque breakpoints, controller samples), calls the input's
+/// sample() there and restarts (IDAReInit) from consistent values, so no BDF step spans a kink;
+/// where a switching function of the input changes sign (IDARootInit) it restarts as well. By
+/// default v is projected onto the admissible velocities v = S(q) eta after every step and at
+/// every interpolated output (Options::project). Measurements behind these choices: docs/ida.md.
+#pragma once
+
+#include <ida/ida_impl.h> // IDAMem::ida_phi, for the velocity projection (see project_history)
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "ricimaf/dae.hpp"
+#include "ricimaf/ida/linear_solver.hpp"
+#include "ricimaf/ida/sundials.hpp"
+#include "ricimaf/ida/vector_ops.hpp"
+#include "ricimaf/input.hpp"
+
+namespace ricimaf {
+namespace ida {
+
+// The velocity projection writes IDA's history array (IDAMem::ida_phi[0] = y_n after a step), a
+// layout checked against SUNDIALS 6.x (Debian 12 ships 6.4.1; ida_impl.h is installed with it).
+static_assert(SUNDIALS_VERSION_MAJOR == 6, "ricimaf::ida is written against the SUNDIALS 6.x IDA internals");
+
+/// Integrator settings.
+struct Options {
+  double rtol = 1e-8;  ///< relative tolerance [-] (INTERFACE.md default of ricimaf-sim)
+  double atol = 1e-10; ///< absolute tolerance [m, rad, m/s, rad/s] on q and v
+  double alpha = 0.0;  ///< Baumgarte damping of the velocity constraint [1/s], >= 0 (MODEL.md section 8)
+  long max_steps = 0;  ///< cap on the total number of steps over the run; 0: no cap
+  /// true (default): IDASetStopTime at every output time, so each output row is the end of a
+  /// step. false: free steps, outputs interpolated from IDA's polynomial: about half the steps
+  /// and half the time, but the rows are then not states of the integration, and their
+  /// power balance is 10x worse (reverse_flip at the default tolerances: 0.7-1.7e-7 of the
+  /// energy, varying with rounding, against 0.5-1.6e-8; docs/ida.md). Events are stops and
+  /// restarts either way.
+  bool stop_at_outputs = true;
+  /// true (default): after every accepted step, the velocities in IDA's history are projected onto
+  /// the constraint manifold, v <- S(q) (thetadot_r, thetadot_l) (the wheel rates are kept, the
+  /// other rates follow from the constraints, as at the start and at every restart), and so is v
+  /// at every interpolated output. The index-1 DAE of MODEL.md section 8 only enforces
+  /// d/dt (A v) = 0, so without it A v drifts with the local errors (up to 7e-7 m/s at the
+  /// default tolerances on the reference cases, growing without bound over long runs); with it
+  /// |A v| is at roundoff on every row, and the reference cases come out 2-38x more accurate
+  /// (docs/ida.md). false: the plain DAE of section 8 (then alpha is the only drift control).
+  bool project = true;
+};
+
+/// Solver counters, cumulative over the run (summed across the restarts).
+struct Stats {
+  long steps = 0;                   ///< BDF steps taken
+  long residual_evals = 0;          ///< residual calls (including those of a difference-quotient Jacobian)
+  long jacobian_evals = 0;          ///< iteration-matrix evaluations
+  long error_test_failures = 0;     ///< rejected steps (local error test)
+  long nonlinear_conv_failures = 0; ///< Newton convergence failures
+  long restarts = 0;                ///< restarts at events and sign changes of switching functions
+};
+
+/// How the integrator sets IDA up. The measurements of docs/ida.md compare other setups
+/// (bench/ida_variants.cpp); the simulators always use this one.
+struct DefaultSetup {
+  static constexpr bool analytic_jacobian = true; ///< dae_jacobian_to(); false: IDA's difference quotients
+  static constexpr bool suppress_lambda = true;   ///< keep lambda out of the error test
+  /// The fixed-size vector operations of vector_ops.hpp (docs/ida.md: the serial N_Vector's
+  /// N_VLinearSum alone was a fifth of a run's instructions).
+  static void install_vector_ops(N_Vector v) { detail::FastVectorOps::install(v); }
+  /// The structured 12x12 solver (docs/ida.md: a quarter of the factorisation work of the dense
+  /// 19x19 LU); it relies on the q rows of the analytic Jacobian.
+  static SUNLinearSolver linear_solver(N_Vector, SUNMatrix, SUNContext ctx) {
+    return detail::StructuredSolver::create(ctx);
+  }
+};
+
+namespace detail {
+
+/// The integrator behind Simulator: owns the model, the input and every SUNDIALS object, and is
+/// itself owned through a unique_ptr so that IDA's user-data pointer to it stays valid when a
+/// Simulator is moved.
+template <typename Input, typename Setup = DefaultSetup>
+class Integrator {
+public:
+  Integrator(const Model &model, Input input, const Vector7<double> &q0, const Vector2<double> &eta0,
+             double t0, const Options &opt)
+      : model_(model), input_(std::move(input)), opt_(opt) {
+    if (!(opt.rtol > 0.0) || !std::isfinite(opt.rtol))
+      throw std::invalid_argument("ricimaf::ida: rtol must be a finite number > 0, got " +
+                                  time_text(opt.rtol));
+    if (!(opt.atol > 0.0) || !std::isfinite(opt.atol))
+      throw std::invalid_argument("ricimaf::ida: atol must be a finite number > 0, got " +
+                                  time_text(opt.atol));
+    if (!(opt.alpha >= 0.0) || !std::isfinite(opt.alpha))
+      throw std::invalid_argument("ricimaf::ida: alpha must be a finite number >= 0 [1/s], got " +
+                                  time_text(opt.alpha));
+    if (opt.max_steps < 0)
+      throw std::invalid_argument("ricimaf::ida: max_steps must be >= 0 (0: no cap), got " +
+                                  std::to_string(opt.max_steps));
+    if (!std::isfinite(t0)) throw std::invalid_argument("ricimaf::ida: t0 must be finite");
+    if (!q0.allFinite() || !eta0.allFinite())
+      throw std::invalid_argument("ricimaf::ida: the initial coordinates and wheel rates must be finite");
+
+    SUNContext raw_ctx = nullptr;
+    if (SUNContext_Create(nullptr, &raw_ctx) != 0 || !raw_ctx)
+      throw std::runtime_error("ricimaf::ida: SUNContext_Create failed");
+    ctx_.reset(raw_ctx);
+    y_nv_.reset(N_VNew_Serial(NY, ctx_.get()));
+    yp_nv_.reset(N_VNew_Serial(NY, ctx_.get()));
+    id_nv_.reset(N_VNew_Serial(NY, ctx_.get()));
+    if (!y_nv_ || !yp_nv_ || !id_nv_) throw std::runtime_error("ricimaf::ida: N_VNew_Serial failed");
+    for (N_Vector v : {y_nv_.get(), yp_nv_.get(), id_nv_.get()})
+      Setup::install_vector_ops(v);
+    matrix_.reset(SUNDenseMatrix(NY, NY, ctx_.get()));
+    if (!matrix_) throw std::runtime_error("ricimaf::ida: SUNDenseMatrix failed");
+    solver_.reset(Setup::linear_solver(y_nv_.get(), matrix_.get(), ctx_.get()));
+    if (!solver_) throw std::runtime_error("ricimaf::ida: creating the linear solver failed");
+    mem_.reset(IDACreate(ctx_.get()));
+    if (!mem_) throw std::runtime_error("ricimaf::ida: IDACreate failed");
+
+    time_ = t_int_ = t0;
+    input_.sample(t0, q0, coordinate_rates(model_, q0, eta0));
+    load_consistent(q0, eta0);
+    void *mem = mem_.get();
+    check(IDASetErrHandlerFn(mem, &Integrator::error_handler, this), "IDASetErrHandlerFn");
+    check(IDAInit(mem, &Integrator::residual, t0, y_nv_.get(), yp_nv_.get()), "IDAInit");
+    check(IDASStolerances(mem, opt.rtol, opt.atol), "IDASStolerances");
+    check(IDASetUserData(mem, this), "IDASetUserData");
+    check(IDASetLinearSolver(mem, solver_.get(), matrix_.get()), "IDASetLinearSolver");
+    if (Setup::analytic_jacobian) check(IDASetJacFn(mem, &Integrator::jacobian), "IDASetJacFn");
+    Eigen::Map<DaeVector<double>> id(N_VGetArrayPointer(id_nv_.get()));
+    id.setOnes();
+    id.segment<NC>(ILAMBDA).setZero(); // lambda is algebraic
+    check(IDASetId(mem, id_nv_.get()), "IDASetId");
+    if (Setup::suppress_lambda) check(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg");
+    if (Input::kSwitches > 0)
+      check(IDARootInit(mem, Input::kSwitches, &Integrator::switching), "IDARootInit");
+  }
+
+  bool advance_to(double tout) {
+    if (failed_) return false;
+    if (!std::isfinite(tout) || tout < time_) {
+      return fail("advance_to(" + time_text(tout) +
+                  "): the target must be finite and >= time() = " + time_text(time_) + " s");
+    }
+    for (;;) {
+      // Within roundoff of the values held: nothing to integrate (IDA refuses a first step
+      // shorter than its roundoff bound).
+      if (tout - time_ <= roundoff(tout)) {
+        if (tout > time_) time_ = tout;
+        return true;
+      }
+      // The first event after the values held (IDA may already have stopped there while the
+      // outputs before it were interpolated).
+      const double tb = input_.next_event(time_ + roundoff(time_));
+      if (t_int_ >= tb - roundoff(tb)) {
+        if (tout < tb - roundoff(tb)) return interpolate(tout);
+        if (!interpolate(tb)) return false;
+        restart(true);
+        continue;
+      }
+      // An event at (or within roundoff of) tout is a stop and restart too.
+      const bool to_event = tb <= tout + roundoff(tout);
+      const double target = to_event ? tb : tout;
+      // A stop time at the next event always; at the output too when asked to.
+      const bool stop = to_event || opt_.stop_at_outputs;
+      if (!integrate(target, stop ? target : tb, stop)) return false;
+      if (!to_event) return true;
+      restart(true); // at an event: the input samples, then a restart from consistent values
+    }
+  }
+
+  const std::string &error() const { return error_; }
+  double time() const { return time_; }
+  const DaeVector<double> &y() const { return y_; }
+  const DaeVector<double> &ydot() const { return ydot_; }
+  const Model &model() const { return model_; }
+  const Input &input() const { return input_; }
+  /// The input's torques [N m] at time() and the state held.
+  Vector2<double> torque() const {
+    return input_.torque(time_, Vector7<double>(y_.segment<NQ>(IQ)), Vector7<double>(y_.segment<NQ>(IV)));
+  }
+
+  Stats stats() const {
+    Stats s = done_;
+    add_counters(s);
+    return s;
+  }
+
+  /// IDA's memory, for measurements that change its settings (bench/ida_variants.cpp).
+  void *ida_memory() const { return mem_.get(); }
+
+private:
+  static double roundoff(double t) {
+    return 64.0 * std::numeric_limits<double>::epsilon() * std::fmax(1.0, std::fabs(t));
+  }
+
+  /// Sets IDA's stop time (tstop = inf: none) and its step budget from Options::max_steps.
+  /// \return false (after fail()) when the budget is used up.
+  bool prepare(double tstop, double target) {
+    void *mem = mem_.get();
+    check(IDASetStopTime(mem, std::isfinite(tstop) ? tstop : std::numeric_limits<double>::max()),
+          "IDASetStopTime");
+    if (opt_.max_steps > 0) {
+      const long left = opt_.max_steps - stats().steps;
+      if (left <= 0) return steps_used_up(target);
+      check(IDASetMaxNumSteps(mem, left), "IDASetMaxNumSteps");
+    } else {
+      // No cap on the run: a per-call limit so large that a long output interval never fails.
+      check(IDASetMaxNumSteps(mem, std::numeric_limits<long>::max() / 2), "IDASetMaxNumSteps");
+    }
+    return true;
+  }
+
+  /// The step cap of Options::max_steps reached before target [s].
+  bool steps_used_up(double target) {
+    return fail("ricimaf::ida: Options::max_steps = " + std::to_string(opt_.max_steps) +
+                " steps used up at t = " + time_text(t_int_) + " s before reaching t = " + time_text(target) +
+                " s");
+  }
+
+  /// Failure of IDASolve (flag < 0) while integrating to target: keeps the point IDA reached.
+  bool solve_failed(int flag, double tret, double target) {
+    double tcur = tret;
+    IDAGetCurrentTime(mem_.get(), &tcur);
+    t_int_ = tcur;
+    time_ = tret;
+    copy_out();
+    std::string msg = "ricimaf::ida: IDA failed at t = " + time_text(tcur) +
+                      " s while integrating to t = " + time_text(target) + " s: " + flag_name(flag);
+    if (!last_message_.empty()) msg += " (" + last_message_ + ")";
+    if (flag == IDA_TOO_MUCH_WORK && opt_.max_steps > 0)
+      msg += "; the cap Options::max_steps = " + std::to_string(opt_.max_steps) + " was reached";
+    return fail(msg);
+  }
+
+  /// A switching function changed sign at tret (IDA_ROOT_RETURN; y and ydot hold the values
+  /// interpolated there): restart from there.
+  void at_root(double tret) {
+    t_int_ = time_ = tret;
+    if (opt_.project) project(N_VGetArrayPointer(y_nv_.get()));
+    copy_out();
+    restart(false);
+  }
+
+  /// Integrates to target with IDA's stop time at tstop (inf: none). stop: the values at target
+  /// are a step end (target == tstop); otherwise they are interpolated. Sets time_ = target.
+  bool integrate(double target, double tstop, bool stop) {
+    void *mem = mem_.get();
+    double tret = t_int_;
+    if (!prepare(tstop, target)) return false;
+    if (!opt_.project) {
+      for (;;) {
+        last_message_.clear();
+        const int flag = IDASolve(mem, target, &tret, y_nv_.get(), yp_nv_.get(), IDA_NORMAL);
+        if (flag < 0) return solve_failed(flag, tret, target);
+        if (flag == IDA_ROOT_RETURN) {
+          at_root(tret);
+          if (!prepare(tstop, target)) return false;
+          continue;
+        }
+        IDAGetCurrentTime(mem, &t_int_);
+        if (stop) t_int_ = target;
+        time_ = target;
+        copy_out();
+        return true;
+      }
+    }
+    // One step at a time, each followed by the velocity projection; an output inside the last
+    // step is interpolated from the projected history (and projected itself).
+    for (;;) {
+      if (!stop && t_int_ >= target) return interpolate(target);
+      if (opt_.max_steps > 0 && stats().steps >= opt_.max_steps) return steps_used_up(target);
+      last_message_.clear();
+      const int flag = IDASolve(mem, target, &tret, y_nv_.get(), yp_nv_.get(), IDA_ONE_STEP);
+      if (flag < 0) return solve_failed(flag, tret, target);
+      if (flag == IDA_ROOT_RETURN) {
+        at_root(tret);
+        if (!prepare(tstop, target)) return false;
+        continue;
+      }
+      project_history();
+      IDAGetCurrentTime(mem, &t_int_);
+      if (flag == IDA_TSTOP_RETURN && stop) {
+        t_int_ = time_ = target;
+        copy_out();
+        return true;
+      }
+    }
+  }
+
+  /// Values at t from IDA's interpolating polynomial (t within the last step); with
+  /// Options::project, v projected as after a step. Sets time_ = t.
+  bool interpolate(double t) {
+    void *mem = mem_.get();
+    const int f0 = IDAGetDky(mem, t, 0, y_nv_.get());
+    const int f1 = f0 == IDA_SUCCESS ? IDAGetDky(mem, t, 1, yp_nv_.get()) : f0;
+    if (f1 != IDA_SUCCESS)
+      return fail("ricimaf::ida: IDAGetDky failed at t = " + time_text(t) + ": " + flag_name(f1));
+    if (opt_.project) project(N_VGetArrayPointer(y_nv_.get()));
+    time_ = t;
+    copy_out();
+    return true;
+  }
+
+  /// v <- S(q) (thetadot_r, thetadot_l) in the 19 values at y (the projection of Options::project).
+  void project(double *y) const {
+    Eigen::Map<DaeVector<double>> Y(y);
+    const Vector7<double> q = Y.segment<NQ>(IQ);
+    Y.segment<NQ>(IV) =
+        coordinate_rates(model_, q, Vector2<double>(Y[IV + coord::THETA_R], Y[IV + coord::THETA_L]));
+  }
+
+  /// After an accepted step: projects y_n in IDA's history (phi[0] = y_n) and in the returned
+  /// vector. Shifting phi[0] shifts the predictor and the interpolant of the next step by the
+  /// same correction, which is the projection method for invariants (Hairer, Lubich, Wanner,
+  /// Geometric Numerical Integration, IV.4; CVODE's CVodeSetProjFn does this for ODEs, IDA 6.4
+  /// has no such hook). The higher differences phi[1..k] are left as they are.
+  void project_history() {
+    IDAMem ida = static_cast<IDAMem>(mem_.get());
+    double *phi0 = N_VGetArrayPointer(ida->ida_phi[0]);
+    project(phi0);
+    double *y = N_VGetArrayPointer(y_nv_.get());
+    for (int i = IV; i < IV + NQ; ++i)
+      y[i] = phi0[i];
+  }
+
+  void check(int flag, const char *what) {
+    if (flag < 0) {
+      std::string msg = std::string("ricimaf::ida: ") + what + " failed: " + flag_name(flag);
+      if (!last_message_.empty()) msg += " (" + last_message_ + ")";
+      throw std::runtime_error(msg);
+    }
+  }
+
+  bool fail(const std::string &msg) {
+    failed_ = true;
+    error_ = msg;
+    return false;
+  }
+
+  /// Consistent (y, ydot) at time_ from q and eta into the N_Vectors (dae_consistent_initial).
+  void load_consistent(const Vector7<double> &q, const Vector2<double> &eta) {
+    const DaeInitialTpl<double> init = dae_consistent_initial(model_, time_, q, eta, input_);
+    if (!init.y.allFinite() || !init.ydot.allFinite())
+      throw std::runtime_error("ricimaf::ida: consistent initial values are not finite at t = " +
+                               time_text(time_));
+    Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(y_nv_.get())) = init.y;
+    Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(yp_nv_.get())) = init.ydot;
+    y_ = init.y;
+    ydot_ = init.ydot;
+  }
+
+  void copy_out() {
+    y_ = Eigen::Map<const DaeVector<double>>(N_VGetArrayPointer(y_nv_.get()));
+    ydot_ = Eigen::Map<const DaeVector<double>>(N_VGetArrayPointer(yp_nv_.get()));
+  }
+
+  /// Restart at time_ from consistent values: v projected onto S(q) eta, lambda and vdot from
+  /// the KKT system. At an event (`event`), the input samples the state first.
+  void restart(bool event) {
+    t_int_ = time_;
+    add_counters(done_);
+    ++done_.restarts;
+    const Vector7<double> q = y_.segment<NQ>(IQ);
+    const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
+    if (event) input_.sample(time_, q, coordinate_rates(model_, q, eta));
+    load_consistent(q, eta);
+    check(IDAReInit(mem_.get(), time_, y_nv_.get(), yp_nv_.get()), "IDAReInit");
+  }
+
+  /// Adds IDA's counters since the last (re)initialisation to s (IDAReInit zeroes them).
+  void add_counters(Stats &s) const {
+    void *mem = mem_.get();
+    long n = 0;
+    if (IDAGetNumSteps(mem, &n) == IDA_SUCCESS) s.steps += n;
+    n = 0;
+    if (IDAGetNumResEvals(mem, &n) == IDA_SUCCESS) s.residual_evals += n;
+    n = 0;
+    if (IDAGetNumLinResEvals(mem, &n) == IDA_SUCCESS) s.residual_evals += n;
+    n = 0;
+    if (IDAGetNumJacEvals(mem, &n) == IDA_SUCCESS) s.jacobian_evals += n;
+    n = 0;
+    if (IDAGetNumErrTestFails(mem, &n) == IDA_SUCCESS) s.error_test_failures += n;
+    n = 0;
+    if (IDAGetNumNonlinSolvConvFails(mem, &n) == IDA_SUCCESS) s.nonlinear_conv_failures += n;
+  }
+
+  static int residual(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *user) {
+    const Integrator &self = *static_cast<const Integrator *>(user);
+    const Eigen::Map<const DaeVector<double>> y(NV_DATA_S(yy)), ydot(NV_DATA_S(yp));
+    Eigen::Map<DaeVector<double>> F(NV_DATA_S(rr));
+    F = dae_residual(self.model_, double(t), y, ydot, self.input_, self.opt_.alpha);
+    return F.allFinite() ? 0 : 1; // 1: recoverable, IDA retries with a smaller step
+  }
+
+  static int jacobian(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector, SUNMatrix Jac,
+                      void *user, N_Vector, N_Vector, N_Vector) {
+    const Integrator &self = *static_cast<const Integrator *>(user);
+    const Eigen::Map<const DaeVector<double>> y(NV_DATA_S(yy)), ydot(NV_DATA_S(yp));
+    // SUNDenseMatrix stores column-major, as Eigen does by default.
+    Eigen::Map<DaeMatrix<double>> J(SUNDenseMatrix_Data(Jac));
+    dae_jacobian_to(self.model_, double(t), y, ydot, double(cj), self.opt_.alpha, self.input_, J);
+    // Any NaN or inf entry makes the sum NaN or inf (a sum that overflows, entries ~1e306, is a
+    // harmless false alarm: IDA retries with a smaller step). One vectorised reduction: the
+    // entry-by-entry allFinite() cost more than the Jacobian itself (~2700 instructions).
+    return std::isfinite(J.sum()) ? 0 : 1;
+  }
+
+  static int switching(sunrealtype t, N_Vector yy, N_Vector, sunrealtype *gout, void *user) {
+    const Integrator &self = *static_cast<const Integrator *>(user);
+    const Eigen::Map<const DaeVector<double>> y(NV_DATA_S(yy));
+    self.input_.switching(double(t), Vector7<double>(y.segment<NQ>(IQ)), Vector7<double>(y.segment<NQ>(IV)),
+                          gout);
+    return 0;
+  }
+
+  static void error_handler(int, const char *module, const char *function, char *msg, void *user) {
+    Integrator &self = *static_cast<Integrator *>(user);
+    self.last_message_ =
+        std::string(module ? module : "IDA") + "/" + (function ? function : "?") + ": " + (msg ? msg : "");
+  }
+
+  Model model_;
+  Input input_;
+  Options opt_;
+  // Declaration order = reverse destruction order: IDA memory first, the context last.
+  ContextPtr ctx_;
+  VectorPtr y_nv_, yp_nv_, id_nv_;
+  MatrixPtr matrix_;
+  LinearSolverPtr solver_;
+  IdaPtr mem_;
+  double time_ = 0.0;  ///< time of the values in y_, ydot_ [s]
+  double t_int_ = 0.0; ///< IDA's own time [s] (ahead of time_ when interpolating)
+  DaeVector<double> y_ = DaeVector<double>::Zero(), ydot_ = DaeVector<double>::Zero();
+  Stats done_; ///< counters of the segments before the last restart
+  bool failed_ = false;
+  std::string error_, last_message_;
+};
+
+} // namespace detail
+} // namespace ida
+} // namespace ricimaf

@@ -1,0 +1,111 @@
+/// \file input.hpp
+/// \brief The wheel-torque input of the simulators: tau(t, q, v), its optional Jacobian, the events
+///        where the integrators stop and restart, and the first implementations.
+///
+/// An *input* for scalar type Scalar is any type with these members (a compile-time interface: the
+/// integrators are templates on it, so a time-only profile costs nothing for the state arguments it
+/// ignores):
+///
+///     static constexpr bool kStateDependent;    // false: tau depends on t only (no Jacobian terms)
+///     static constexpr int kSwitches;           // number of switching functions (0: none)
+///     Vector2<Scalar> torque(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v,
+///                            InputJacobianTpl<Scalar> *J = nullptr) const;
+///     Scalar next_event(Scalar t) const;        // the first event time > t, +inf if none
+///     void sample(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v);
+///     void switching(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, Scalar *g) const;
+///
+/// - torque(): the wheel torques (tau_r, tau_l) [N m] on the axles (MODEL.md section 7: B tau)
+///   at time t [s], coordinates q and coordinate rates v = qdot [m/s, rad/s]. When J is not null,
+///   also d tau / d(q, v) into it (2 x 14: the q columns, then the v columns); a null J must cost
+///   nothing (manif's optional-Jacobian pattern).
+/// - next_event(): the times where tau(t, ...) has a kink or a jump in t (profile breakpoints,
+///   controller samples). Both integrators stop exactly there and restart their step history
+///   (MODEL.md section 8: consistent values again), so no step spans one.
+/// - sample(): called by the integrators at the start time and at every event time they reach,
+///   with the state there, before they integrate on: a discrete-time controller samples its
+///   sensors and sets the output it holds until the next event (zero-order hold). The row written
+///   at an event time shows the torque after the sample. A stateless input does nothing.
+/// - switching(): g_i(t, q, v) for i < kSwitches, functions of the state whose sign changes mark
+///   kinks of tau in the state (e.g. where a motor's voltage limit begins); an integrator that
+///   supports them stops where one changes sign and restarts there.
+///
+/// Simulators own their input (they hold it by value); an input may itself hold a view of
+/// caller-owned data (BreakpointView), or own it (a host-side container).
+#pragma once
+
+#include <limits>
+#include <utility>
+
+#include "ricimaf/profile.hpp"
+
+namespace ricimaf {
+
+/// d tau / d(q, v) (2 x 14) [N m / m, N m / rad, N m s / m, N m s / rad]: columns 0-6 the
+/// coordinates q, columns 7-13 their rates v.
+template <typename Scalar>
+using InputJacobianTpl = Eigen::Matrix<Scalar, 2, 14>;
+using InputJacobian = InputJacobianTpl<double>;
+
+/// Wheel torques held constant (tau_r, tau_l) [N m]: no events, no state dependence.
+template <typename Scalar>
+class ConstantTorqueTpl {
+public:
+  static constexpr bool kStateDependent = false;
+  static constexpr int kSwitches = 0;
+
+  ConstantTorqueTpl() = default;
+  explicit ConstantTorqueTpl(const Vector2<Scalar> &tau) : tau_(tau) {}
+
+  Vector2<Scalar> torque(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &,
+                         InputJacobianTpl<Scalar> *J = nullptr) const {
+    if (J) J->setZero();
+    return tau_;
+  }
+  Scalar next_event(Scalar) const { return std::numeric_limits<Scalar>::infinity(); }
+  void sample(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &) {}
+  void switching(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &, Scalar *) const {}
+
+private:
+  Vector2<Scalar> tau_ = Vector2<Scalar>::Zero();
+};
+using ConstantTorque = ConstantTorqueTpl<double>;
+
+/// The torques of a scenario file (INTERFACE.md): a piecewise-linear profile of t, whose
+/// breakpoints are the events.
+/// \tparam Storage the profile's storage (BreakpointView: caller-owned; a container: owned).
+template <typename Scalar, typename Storage = BreakpointView<Scalar>>
+class TorqueProfileTpl {
+public:
+  static constexpr bool kStateDependent = false;
+  static constexpr int kSwitches = 0;
+  using Profile = PiecewiseLinearTpl<Scalar, Storage>;
+
+  TorqueProfileTpl() = default;
+  /// Implicit: a profile of torques is a torque input.
+  TorqueProfileTpl(Profile profile) : profile_(std::move(profile)) {}
+
+  Vector2<Scalar> torque(Scalar t, const Vector7<Scalar> &, const Vector7<Scalar> &,
+                         InputJacobianTpl<Scalar> *J = nullptr) const {
+    if (J) J->setZero();
+    return profile_.value(t);
+  }
+  Scalar next_event(Scalar t) const {
+    return profile_.next_breakpoint_after(t, std::numeric_limits<Scalar>::infinity());
+  }
+  void sample(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &) {}
+  void switching(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &, Scalar *) const {}
+
+  const Profile &profile() const { return profile_; }
+
+private:
+  Profile profile_;
+};
+using TorqueProfile = TorqueProfileTpl<double>;
+
+/// A torque profile over a view of `count` caller-owned breakpoints (they must outlive its use).
+template <typename Scalar>
+TorqueProfileTpl<Scalar> torque_profile(const BreakpointTpl<Scalar> *points, int count) {
+  return TorqueProfileTpl<Scalar>(PiecewiseLinearTpl<Scalar>(points, count));
+}
+
+} // namespace ricimaf

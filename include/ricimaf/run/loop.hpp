@@ -1,0 +1,141 @@
+/// \file loop.hpp
+/// \brief The run loop every command shares: one row per output time, computed, recorded by the
+///        columns of a Recorder, handed to a sink as it comes, and summarised. Part of
+///        `ricimaf::run` (the host layer: core + the standard library).
+///
+/// A *runner* is what the loop drives: anything with
+///
+///     bool advance_to(double t);        // integrate to t; false on failure
+///     std::string failure() const;      // why it failed (after advance_to returned false)
+///     TrajectoryRow row() const;        // the physics at the time reached
+///     long steps() const;               // integrator steps so far
+///
+/// (RkRunner and InverseRunner below; commands/ adds the IDA runner). A *sink* is where the rows
+/// go: the CLI's CSV writer, a binding's arrays.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ricimaf/motion.hpp"
+#include "ricimaf/run/inputs.hpp"
+#include "ricimaf/run/output_times.hpp"
+#include "ricimaf/run/recorder.hpp"
+#include "ricimaf/run/summary.hpp"
+
+namespace ricimaf {
+namespace run {
+
+/// Where the rows of a run go. begin() comes first (once the run's inputs have been accepted),
+/// then one row() per output row, then finish(), also after a solver failure, so the rows
+/// computed so far are kept. Any of them may throw (e.g. a write error); the run then ends.
+class RowSink {
+public:
+  virtual ~RowSink() = default;
+  /// The columns of every row to come and the number of rows planned.
+  virtual void begin(const Recorder &columns, std::size_t planned_rows) = 0;
+  /// One row: columns.size() values in the order of the recorder.
+  virtual void row(const double *values) = 0;
+  /// Every row handed over is delivered (written, flushed).
+  virtual void finish() = 0;
+};
+
+/// Optional callbacks of a run.
+struct RunHooks {
+  /// After each row, with its time [s] and the run's duration [s] (a progress line).
+  std::function<void(double t, double duration)> progress;
+};
+
+/// How a run ended.
+enum class RunStatus {
+  Ok,            ///< every row computed
+  SolverFailure, ///< the integrator failed; the rows before the failure were delivered
+};
+
+/// The outcome of a run: its status, the failure text, and the summary of the rows delivered.
+struct RunResult {
+  RunStatus status = RunStatus::Ok;
+  std::string error; ///< why the integrator failed (empty when Ok)
+  RunSummary summary;
+  bool ok() const { return status == RunStatus::Ok; }
+};
+
+/// Runs `runner` over `times`: for each output time, advance, build the row, record it with
+/// `columns` into `sink`, add it to `summary`; hooks.progress after each row. On a solver failure
+/// the rows so far are delivered (sink.finish()) and the result says why.
+template <typename Runner>
+RunResult run_rows(Runner &runner, const OutputTimes &times, const Recorder &columns, RowSink &sink,
+                   SummaryBuilder &summary, const RunHooks &hooks = {}) {
+  sink.begin(columns, times.count());
+  std::vector<double> values(columns.size());
+  RunResult result;
+  const double duration = times.time(times.count() - 1);
+  for (std::size_t k = 0; k < times.count(); ++k) {
+    const double t = times.time(k);
+    if (!runner.advance_to(t)) {
+      result.status = RunStatus::SolverFailure;
+      result.error = runner.failure();
+      break;
+    }
+    const TrajectoryRow row = runner.row();
+    columns.record(row, values.data());
+    sink.row(values.data());
+    summary.add(row);
+    if (hooks.progress) hooks.progress(t, duration);
+  }
+  sink.finish();
+  result.summary = summary.result(runner.steps());
+  return result;
+}
+
+/// The text of a failed core integration at time t [s].
+inline std::string rk_failure(double t, RkStatus status) {
+  return "integration failure at t = " + summary_number(t) + " s: " + rk_status_text(status);
+}
+
+/// A runner on the core's reduced-ODE simulator (Dormand-Prince, ReducedSimulatorTpl).
+template <typename Input>
+class RkRunner {
+public:
+  RkRunner(const Model &model, Input input, const Vector7<double> &q0, const Vector2<double> &eta0,
+           const RkOptionsTpl<double> &opt)
+      : sim_(model, std::move(input), q0, eta0, 0.0, opt) {}
+  bool advance_to(double t) { return sim_.advance_to(t); }
+  std::string failure() const { return rk_failure(sim_.time(), sim_.status()); }
+  TrajectoryRow row() const { return sim_.row(); }
+  long steps() const { return sim_.stats().steps; }
+  const ReducedSimulatorTpl<double, Input> &simulator() const { return sim_; }
+
+private:
+  ReducedSimulatorTpl<double, Input> sim_;
+};
+
+/// A runner on the motion integrator with the inverse dynamics at each row (MODEL.md section 11).
+class InverseRunner {
+public:
+  InverseRunner(const Model &model, Profile rates, const Vector7<double> &q0, const RkOptionsTpl<double> &opt)
+      : mi_(model, std::move(rates), q0, 0.0, opt), max_steps_(opt.max_steps) {}
+  bool advance_to(double t) {
+    target_ = t;
+    return mi_.advance_to(t);
+  }
+  std::string failure() const {
+    return "integration failure at t = " + summary_number(mi_.time()) +
+           " s while integrating to t = " + summary_number(target_) + " s: " + rk_status_text(mi_.status()) +
+           (max_steps_ > 0 ? " (max_steps " + std::to_string(max_steps_) + ")" : std::string());
+  }
+  TrajectoryRow row() const { return mi_.row(); }
+  long steps() const { return mi_.stats().steps; }
+  const MotionIntegratorTpl<double, Profile> &integrator() const { return mi_; }
+
+private:
+  MotionIntegratorTpl<double, Profile> mi_;
+  long max_steps_;
+  double target_ = 0.0;
+};
+
+} // namespace run
+} // namespace ricimaf

@@ -1,0 +1,116 @@
+/// \file recorder.hpp
+/// \brief The columns of a trajectory table: a list of named columns (name, unit, getter) that a
+///        command or a binding composes, and the column sets of INTERFACE.md. Part of
+///        `ricimaf::run`.
+///
+/// A getter reads one number from the physics of one instant (a TrajectoryRow, trajectory.hpp);
+/// a getter that needs more (a stepper's load angle, a tracking error) captures what it reads
+/// from (the simulator's input, say). The CSV writer, the end-of-run tables of a binding and the
+/// tests all take their columns from a Recorder, so a column is defined once.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ricimaf/trajectory.hpp"
+
+namespace ricimaf {
+namespace run {
+
+/// One column of a trajectory table.
+struct Column {
+  std::string name; ///< header name (INTERFACE.md), e.g. "lambda_r"
+  std::string unit; ///< SI unit, e.g. "N", "rad/s", "N m", "1" for a pure number
+  std::function<double(const TrajectoryRow &)> value; ///< the value at one output row
+};
+
+/// An ordered list of columns with unique names.
+class Recorder {
+public:
+  /// Appends a column. \throws std::invalid_argument when the name is already taken.
+  Recorder &add(Column column) {
+    if (index(column.name) >= 0)
+      throw std::invalid_argument("ricimaf::run: column '" + column.name + "' twice");
+    columns_.push_back(std::move(column));
+    return *this;
+  }
+  /// Appends the column `name` [unit] with getter `value`.
+  template <typename F>
+  Recorder &add(std::string name, std::string unit, F &&value) {
+    return add(Column{std::move(name), std::move(unit), std::function<double(const TrajectoryRow &)>(value)});
+  }
+
+  std::size_t size() const { return columns_.size(); }
+  const Column &operator[](std::size_t k) const { return columns_[k]; }
+  const std::vector<Column> &columns() const { return columns_; }
+  /// Position of the column `name`, or -1.
+  int index(const std::string &name) const {
+    for (std::size_t k = 0; k < columns_.size(); ++k)
+      if (columns_[k].name == name) return int(k);
+    return -1;
+  }
+  /// The header line: the names, comma-separated (no line end).
+  std::string header() const {
+    std::string h;
+    for (const Column &c : columns_)
+      h += (h.empty() ? "" : ",") + c.name;
+    return h;
+  }
+  /// Writes the size() values of `row` into out[0 .. size()).
+  void record(const TrajectoryRow &row, double *out) const {
+    for (std::size_t k = 0; k < columns_.size(); ++k)
+      out[k] = columns_[k].value(row);
+  }
+
+private:
+  std::vector<Column> columns_;
+};
+
+/// Appends the 23 fixed columns of INTERFACE.md ("Trajectory CSV"), in their order.
+inline Recorder &add_trajectory_columns(Recorder &rec) {
+  rec.add("t", "s", [](const TrajectoryRow &r) { return r.t; });
+  static const char *const names[NQ] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
+  static const char *const units[NQ] = {"m", "m", "rad", "rad", "rad", "rad", "rad"};
+  for (int i = 0; i < NQ; ++i)
+    rec.add(names[i], units[i], [i](const TrajectoryRow &r) { return r.q[i]; });
+  static const char *const rates[4] = {"dtheta_r", "dtheta_l", "dsigma", "dtheta_c"};
+  for (int i = coord::THETA_R; i < NQ; ++i)
+    rec.add(rates[i - coord::THETA_R], "rad/s", [i](const TrajectoryRow &r) { return r.qdot[i]; });
+  rec.add("v", "m/s", [](const TrajectoryRow &r) { return r.u; });
+  rec.add("omega", "rad/s", [](const TrajectoryRow &r) { return r.omega; });
+  rec.add("tau_r", "N m", [](const TrajectoryRow &r) { return r.tau[0]; });
+  rec.add("tau_l", "N m", [](const TrajectoryRow &r) { return r.tau[1]; });
+  static const char *const lambdas[NC] = {"lambda_lat", "lambda_r", "lambda_l", "lambda_caster_roll",
+                                          "lambda_caster_lat"};
+  for (int i = 0; i < NC; ++i)
+    rec.add(lambdas[i], "N", [i](const TrajectoryRow &r) { return r.lambda[i]; });
+  rec.add("kinetic_energy", "J", [](const TrajectoryRow &r) { return r.kinetic_energy; });
+  rec.add("constraint_residual", "m/s", [](const TrajectoryRow &r) { return r.constraint_residual; });
+  return rec;
+}
+
+/// Appends the 6 load columns of INTERFACE.md ("Load columns"): normal loads [N] and grips [1].
+inline Recorder &add_load_columns(Recorder &rec) {
+  rec.add("normal_r", "N", [](const TrajectoryRow &r) { return r.loads.normal_r; });
+  rec.add("normal_l", "N", [](const TrajectoryRow &r) { return r.loads.normal_l; });
+  rec.add("normal_caster", "N", [](const TrajectoryRow &r) { return r.loads.normal_caster; });
+  rec.add("grip_r", "1", [](const TrajectoryRow &r) { return r.loads.grip_r; });
+  rec.add("grip_l", "1", [](const TrajectoryRow &r) { return r.loads.grip_l; });
+  rec.add("grip_caster", "1", [](const TrajectoryRow &r) { return r.loads.grip_caster; });
+  return rec;
+}
+
+/// The 29 columns `simulate` and `inverse` write: the fixed columns, then the load columns.
+inline Recorder standard_columns() {
+  Recorder rec;
+  add_trajectory_columns(rec);
+  add_load_columns(rec);
+  return rec;
+}
+
+} // namespace run
+} // namespace ricimaf

@@ -1,0 +1,14 @@
+// ricimaf-sim: the subcommands, one file each (cmd_*.cpp). Each adds itself to the application
+// and sets exit_code from its callback.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace ricimaf {
+namespace cli {
+
+void add_simulate(CLI::App &app, int &exit_code);
+void add_inverse(CLI::App &app, int &exit_code);
+
+} // namespace cli
+} // namespace ricimaf
