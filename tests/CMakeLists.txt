@@ -18,6 +18,7 @@ ricimaf_add_test(test_dynamics test_dynamics.cpp)
 ricimaf_add_test(test_loads test_loads.cpp)
 ricimaf_add_test(test_rk test_rk.cpp)
 ricimaf_add_test(test_no_malloc test_no_malloc.cpp)
+ricimaf_add_test(test_stepper test_stepper.cpp)
 ricimaf_add_test(test_reference_core test_reference_core.cpp)
 ricimaf_add_test(test_roundtrip test_roundtrip.cpp)
 # The core umbrella header alone, with -fno-exceptions -fno-rtti (firmware settings).

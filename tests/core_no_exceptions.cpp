@@ -10,5 +10,10 @@ int main() {
   const ricimaf::ParamCheck chk = ricimaf::validate(model.params);
   // inverse after forward: the torques come back (float rounding, |tau| ~ 0.02 N m)
   const float err = (inv.tau - tau).cwiseAbs().maxCoeff();
-  return (chk.ok && err < 1e-5f) ? 0 : 1;
+  // the stepper law (MODEL.md section 13) at standstill and zero load angle: only the detent,
+  // which is 0 at theta = 0, so no torque; the amplitude is T_hold I_run / I_rated
+  const ricimaf::StepperMotorf motor(model.params.stepper, model.params.motor.gear_ratio);
+  const float t0 = motor.amplitude(0.f), tau0 = motor.wheel_torque(0.f, 0.f, 0.f);
+  const bool stepper_ok = std::abs(t0 - 0.4f * 1.2f / 1.7f) < 1e-6f && tau0 == 0.f;
+  return (chk.ok && err < 1e-5f && stepper_ok) ? 0 : 1;
 }

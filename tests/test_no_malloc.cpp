@@ -41,6 +41,18 @@ S exercise_core() {
   mi.advance_to(S(1));
   acc += mi.q()[coord::X];
   acc += make_row(model, S(0), q, qd, tau, inv.lambda).kinetic_energy;
+  // the stepper drives (MODEL.md section 13)
+  const StepperMotorTpl<S> motor(model.params.stepper, S(2));
+  S d1 = 0, d2 = 0, d3 = 0;
+  acc += motor.amplitude(S(40), &d1) + d1 + motor.pullout_torque(S(20));
+  acc += motor.wheel_torque(S(0.01), S(0.005), S(19), &d1, &d2, &d3) + d1 + d2 + d3;
+  acc += motor.motor_torque(S(0.3), S(0.1), S(38), &d1, &d2, &d3) + d1 + d2 + d3;
+  acc += S(StepperMotorTpl<S>::lost_steps(S(7))) + StepperMotorTpl<S>::torque_margin(S(0.2));
+  acc += motor.steady_torque_margin(S(0.1), S(5)) + motor.load_angle(S(1), S(0.99)) +
+         motor.wheel_torque_limit(S(3));
+  PullOutRowTpl<S> rows[16];
+  acc += S(pullout_curve(motor, S(0.04), rows, 16)) + rows[15].wheel_rate;
+  acc += S(validate(model.params.stepper).ok);
   Eigen::internal::set_is_malloc_allowed(true);
   return acc;
 }

@@ -53,6 +53,9 @@ struct FrictionTpl {
   Scalar ground_mu = Scalar(0.8);      ///< mu [-], floor friction coefficient (slip checks only)
 };
 
+template <typename Scalar>
+struct StepperTpl; // the stepper drives (MODEL.md section 13), ricimaf/stepper.hpp
+
 /// All parameters of the robot. Default-constructed, it holds the RICIMAF values of MODEL.md
 /// section 3. Constant during a run (the Model half of a Model/Data split).
 template <typename Scalar>
@@ -61,6 +64,8 @@ struct ParamsTpl {
   InertiaTpl<Scalar> inertia;
   MotorTpl<Scalar> motor;
   FrictionTpl<Scalar> friction;
+  StepperTpl<Scalar> stepper; ///< the wheel motors (MODEL.md section 13), used when has_stepper
+  bool has_stepper = true;    ///< false when a parameter file has no `stepper:` section
 
   /// p = a + b [m]: the swivel axis position along x_b.
   Scalar pivot() const { return geometry.caster_pivot_offset; }
@@ -94,6 +99,8 @@ struct ParamsTpl {
                  Other(inertia.caster_wheel_yaw_inertia)};
     o.motor = {Other(motor.rotor_inertia), Other(motor.gear_ratio)};
     o.friction = {Other(friction.axle_viscous), Other(friction.swivel_viscous), Other(friction.ground_mu)};
+    o.stepper = stepper.template cast<Other>();
+    o.has_stepper = has_stepper;
     return o;
   }
 };
@@ -173,6 +180,7 @@ ParamCheck validate(const ParamsTpl<Scalar> &params) {
       result.allowed = r;
     }
   });
+  if (result.ok && params.has_stepper) return validate(params.stepper); // ricimaf/stepper.hpp
   return result;
 }
 
@@ -241,3 +249,6 @@ constexpr Scalar gravity() {
 }
 
 } // namespace ricimaf
+
+// StepperTpl, a member of ParamsTpl, is completed here: its header needs Range and ParamCheck above.
+#include "ricimaf/stepper.hpp"

@@ -11,6 +11,7 @@
 #include "ricimaf/dynamics.hpp"
 #include "ricimaf/dae.hpp"
 #include "ricimaf/loads.hpp"
+#include "ricimaf/stepper.hpp"
 #include "ricimaf/profile.hpp"
 #include "ricimaf/trajectory.hpp"
 #include "ricimaf/rk.hpp"
