@@ -4,7 +4,9 @@
 # Everything else below is our estimate for a small two-wheeled robot of that size; replace the
 # estimates with measured values when you have them. Every geometry and inertia key is required;
 # a motor or friction key left out takes its neutral value (rotor_inertia 0, gear_ratio 1,
-# axle_viscous 0, swivel_viscous 0, ground_mu 0.8).
+# axle_viscous 0, swivel_viscous 0, ground_mu 0.8). The stepper section (MODEL.md section 13) may
+# be left out as a whole (then only the torque-driven commands run); when it is there every key in
+# it is required but run_current, which defaults to rated_current.
 
 geometry:
   wheel_radius: 0.04            # r [m], from the paper
@@ -35,3 +37,14 @@ friction:
   axle_viscous: 0.0             # c_w [N m s/rad]: the paper neglects friction
   swivel_viscous: 0.0           # c_s [N m s/rad]: the paper neglects friction
   ground_mu: 0.8                # mu [-], estimate: rubber on a hard floor (only for the slip report)
+
+stepper:
+  rotor_teeth: 50               # N_r [-], datasheet: a 1.8 degree hybrid stepper (200 full steps per turn); an integer
+  holding_torque: 0.40          # T_hold [N m], datasheet (17HS4401 class): both phases at the rated current
+  rated_current: 1.7            # I_rated [A RMS], datasheet: rated phase current
+  phase_resistance: 1.5         # R [ohm], datasheet: per phase
+  phase_inductance: 2.8e-3      # L [H], datasheet: per phase
+  detent_torque: 0.015          # T_d [N m], estimate: detent amplitude (the datasheet gives at most 0.022)
+  damping: 5.0e-3               # b_m [N m s/rad], estimate: eddy currents and the driver, at the shaft
+  run_current: 1.2              # I_run [A RMS], estimate: the driver's current setting (70 % of rated)
+  supply_voltage: 12.0          # V_s [V], estimate: the driver's supply (a 12 V battery)

@@ -263,6 +263,201 @@ TEST_CASE("malformed YAML and unreadable files") {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The stepper: section (MODEL.md section 13)
+
+namespace {
+
+// The RICIMAF stepper section (MODEL.md section 13's table), every key given.
+const std::string kStepper = R"(stepper:
+  rotor_teeth: 50
+  holding_torque: 0.40
+  rated_current: 1.7
+  phase_resistance: 1.5
+  phase_inductance: 2.8e-3
+  detent_torque: 0.015
+  damping: 5.0e-3
+  run_current: 1.2
+  supply_voltage: 12.0
+)";
+
+// The stepper keys with the text of their allowed values (MODEL.md section 13), as the loader must
+// write it; written out here, not taken from the code's list.
+const std::vector<std::pair<std::string, std::string>> kStepperKeys = {
+    {"rotor_teeth", "an integer >= 1"},          {"holding_torque", "a finite number > 0"},
+    {"rated_current", "a finite number > 0"},    {"phase_resistance", "a finite number > 0"},
+    {"phase_inductance", "a finite number > 0"}, {"detent_torque", "a finite number >= 0"},
+    {"damping", "a finite number >= 0"},         {"run_current", "a finite number > 0"},
+    {"supply_voltage", "a finite number > 0"}};
+
+// kRequired plus kStepper with the line of stepper key `name` replaced by `line`.
+std::string with_stepper_line(const std::string &name, const std::string &line) {
+  std::istringstream in(kStepper);
+  std::string out, l;
+  bool replaced = false;
+  while (std::getline(in, l)) {
+    if (l.rfind("  " + name + ":", 0) == 0) {
+      out += line + "\n";
+      replaced = true;
+    } else {
+      out += l + "\n";
+    }
+  }
+  REQUIRE(replaced);
+  return kRequired + out;
+}
+
+void check_stepper_values(const Params &p) {
+  CHECK(p.has_stepper);
+  CHECK(p.stepper.rotor_teeth == 50);
+  CHECK(p.stepper.holding_torque == 0.40);
+  CHECK(p.stepper.rated_current == 1.7);
+  CHECK(p.stepper.phase_resistance == 1.5);
+  CHECK(p.stepper.phase_inductance == 2.8e-3);
+  CHECK(p.stepper.detent_torque == 0.015);
+  CHECK(p.stepper.damping == 5.0e-3);
+  CHECK(p.stepper.run_current == 1.2);
+  CHECK(p.stepper.supply_voltage == 12.0);
+}
+
+} // namespace
+
+TEST_CASE("stepper: the section loads; without it there are no stepper drives") {
+  check_stepper_values(parse_params(kRequired + kStepper, "robot.yaml"));
+  CHECK_FALSE(parse_params(kRequired, "robot.yaml").has_stepper);
+  // run_current may be left out: the driver then runs at the rated current
+  const Params p = parse_params(with_stepper_line("run_current", "  # none"), "robot.yaml");
+  CHECK(p.has_stepper);
+  CHECK(p.stepper.run_current == 1.7);
+  const Params q = parse_params(with_stepper_line("rated_current", "  rated_current: 2.5"), "robot.yaml");
+  CHECK(q.stepper.run_current == 1.2); // given: kept
+  CHECK(validate(p).ok);
+}
+
+TEST_CASE("stepper: data/params.yaml holds the MODEL.md section 13 values") {
+  const Params p = load_params_file(std::string(RICIMAF_SOURCE_DIR) + "/data/params.yaml");
+  check_full_model_values(p);
+  check_stepper_values(p);
+}
+
+TEST_CASE("stepper: the drive reference cases' parameter files load with the expected values") {
+  int found = 0;
+  for (const std::string name : {"stepper_gentle.params.yaml", "stepper_stall.params.yaml"}) {
+    std::string path = std::string(RICIMAF_SOURCE_DIR) + "/tests/reference/" + name;
+    if (!file_exists(path)) path = "/work/shared/reference/" + name;
+    if (!file_exists(path)) {
+      WARN("no " << name << " found; skipped");
+      continue;
+    }
+    ++found;
+    INFO(path);
+    const Params p = load_params_file(path);
+    check_full_model_values(p);
+    check_stepper_values(p);
+  }
+  if (found == 0) WARN("no drive reference parameter file found");
+}
+
+TEST_CASE("stepper: every key but run_current is required when the section is there") {
+  for (const auto &k : kStepperKeys) {
+    if (k.first == "run_current") continue;
+    INFO(k.first);
+    const std::string msg = params_error(with_stepper_line(k.first, "  # removed"));
+    CHECK(contains(msg, "robot.yaml: missing required key(s): stepper." + k.first + " (" + k.second + ")"));
+  }
+  // an empty section names all eight
+  const std::string msg = params_error(kRequired + "stepper:\n");
+  for (const auto &k : kStepperKeys) {
+    INFO(k.first);
+    CHECK(contains(msg, "stepper." + k.first) == (k.first != "run_current"));
+  }
+}
+
+TEST_CASE("stepper: values of the wrong type are rejected, naming the key") {
+  struct Form {
+    std::string value, expect;
+  };
+  const std::vector<Form> forms = {
+      {"\"1\"", "is a quoted string"}, {"[1, 2]", "is a sequence"}, {"{a: 1}", "is a mapping"},
+      {"true", "is not a number"},     {"", "has no value"},        {"12V", "is not a number"}};
+  for (const auto &k : kStepperKeys) {
+    for (const Form &f : forms) {
+      INFO(k.first << ": " << f.value);
+      const std::string msg = params_error(with_stepper_line(k.first, "  " + k.first + ": " + f.value));
+      CHECK(contains(msg, "stepper." + k.first));
+      CHECK(contains(msg, f.expect));
+      CHECK(contains(msg, k.second));
+      CHECK(contains(msg, "robot.yaml:"));
+    }
+  }
+}
+
+TEST_CASE("stepper: non-finite values are rejected, naming the key") {
+  for (const auto &k : kStepperKeys) {
+    for (const std::string v : {".nan", ".inf", "-.inf", "1e999"}) {
+      INFO(k.first << ": " << v);
+      const std::string msg = params_error(with_stepper_line(k.first, "  " + k.first + ": " + v));
+      // rotor_teeth is an integer: a non-finite value is not one
+      const std::string expect = k.first == "rotor_teeth" ? " is not an integer" : " is not finite";
+      CHECK(contains(msg, "stepper." + k.first + " = " + v + expect + "; expected " + k.second));
+    }
+  }
+}
+
+TEST_CASE("stepper: values out of their MODEL.md range are rejected, naming the key") {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"rotor_teeth", "0"},        {"rotor_teeth", "-50"},      {"holding_torque", "0"},
+      {"holding_torque", "-0.4"},  {"rated_current", "0"},      {"phase_resistance", "-1.5"},
+      {"phase_inductance", "0.0"}, {"detent_torque", "-0.015"}, {"damping", "-1e-9"},
+      {"run_current", "0"},        {"supply_voltage", "-12"}};
+  for (const auto &c : cases) {
+    std::string allowed;
+    for (const auto &k : kStepperKeys)
+      if (k.first == c.first) allowed = k.second;
+    INFO(c.first << ": " << c.second);
+    const std::string msg = params_error(with_stepper_line(c.first, "  " + c.first + ": " + c.second));
+    CHECK(contains(msg, "stepper." + c.first + " = " + c.second + " is out of range; allowed: " + allowed));
+  }
+  // zero detent torque and damping are allowed
+  const Params p = parse_params(with_stepper_line("damping", "  damping: 0"), "robot.yaml");
+  CHECK(p.stepper.damping == 0.0);
+}
+
+TEST_CASE("stepper: rotor_teeth must be written as an integer") {
+  for (const std::string v : {"50.5", "50.0", "5e1", "50.", "!!float 50"}) {
+    INFO(v);
+    const std::string msg = params_error(with_stepper_line("rotor_teeth", "  rotor_teeth: " + v));
+    CHECK(contains(msg, "stepper.rotor_teeth = "));
+    CHECK(contains(msg, " is not an integer; expected an integer >= 1"));
+  }
+  CHECK(contains(params_error(with_stepper_line("rotor_teeth", "  rotor_teeth: \"50\"")),
+                 "is a quoted string"));
+  CHECK(contains(params_error(with_stepper_line("rotor_teeth", "  rotor_teeth: fifty")), "is not a number"));
+  CHECK(contains(
+      params_error(with_stepper_line("rotor_teeth", "  rotor_teeth: 99999999999")),
+      "stepper.rotor_teeth = 99999999999 is out of range; allowed: an integer >= 1 (at most 2147483647)"));
+  CHECK(contains(params_error(with_stepper_line("rotor_teeth", "  rotor_teeth: 99999999999999999999999")),
+                 "is out of range"));
+  // integer notations YAML's core schema knows
+  for (const auto &f : std::vector<std::pair<std::string, int>>{
+           {"50", 50}, {"+50", 50}, {"0x32", 50}, {"0o62", 50}, {"!!int 50", 50}, {"1", 1}, {"200", 200}}) {
+    INFO(f.first);
+    CHECK(parse_params(with_stepper_line("rotor_teeth", "  rotor_teeth: " + f.first), "robot.yaml")
+              .stepper.rotor_teeth == f.second);
+  }
+}
+
+TEST_CASE("stepper: unknown stepper keys are rejected, naming the known ones") {
+  const std::string msg = params_error(kRequired + kStepper + "  rotor_teth: 50\n");
+  CHECK(contains(msg, "unknown key stepper.rotor_teth"));
+  CHECK(contains(msg, "rotor_teeth, holding_torque, rated_current, phase_resistance, phase_inductance, "
+                      "detent_torque, damping, run_current, supply_voltage"));
+  CHECK(contains(params_error(kRequired + kStepper + "  damping: 1e-3\n"), "stepper.damping is given twice"));
+  CHECK(contains(params_error(kRequired + "stepper: 3\n"), "section stepper = 3 is a scalar"));
+  CHECK(contains(params_error(kRequired + "battery:\n  v: 1\n"),
+                 "geometry, inertia, motor, friction, stepper"));
+}
+
+// ---------------------------------------------------------------------------------------------
 // Scenario and motion files
 
 namespace {

@@ -1,13 +1,17 @@
 /// \file params_yaml.hpp
 /// \brief The parameter file (INTERFACE.md "Parameter file"): YAML sections geometry, inertia,
-///        motor, friction with the keys of MODEL.md section 3. Part of `ricimaf::io`.
+///        motor, friction with the keys of MODEL.md section 3, and the optional stepper section of
+///        MODEL.md section 13. Part of `ricimaf::io`.
 ///
-/// The key names and ranges come from ricimaf::for_each_parameter(), the single list the core's
-/// validate() uses too, so the loader cannot drift from the core.
+/// The key names and ranges come from ricimaf::for_each_parameter() and
+/// ricimaf::for_each_stepper_parameter(), the lists the core's validate() uses too, so the loader
+/// cannot drift from the core.
 #pragma once
 
 #include <cstring>
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "ricimaf/io/yaml_number.hpp"
@@ -19,9 +23,11 @@ namespace io {
 /// Parameters with the neutral values of MODEL.md section 3 for the optional keys: rotor_inertia
 /// 0 [kg m^2], gear_ratio 1, axle_viscous 0 and swivel_viscous 0 [N m s/rad], ground_mu 0.8.
 /// (Params{} holds the RICIMAF values instead, whose rotor_inertia is 5.4e-6.) The geometry and
-/// inertia members keep the RICIMAF values; a parameter file must give every one of them.
+/// inertia members keep the RICIMAF values; a parameter file must give every one of them. No
+/// stepper drives (has_stepper false) until a file has a `stepper:` section.
 inline Params neutral_params() {
   Params p;
+  p.has_stepper = false;
   p.motor.rotor_inertia = 0.0;
   p.motor.gear_ratio = 1.0;
   p.friction.axle_viscous = 0.0;
@@ -31,22 +37,41 @@ inline Params neutral_params() {
 }
 
 namespace detail {
-/// One parameter of for_each_parameter(), split into section and name.
+/// One parameter of for_each_parameter() or for_each_stepper_parameter(), split into section
+/// and name. Exactly one of `value` and `integer` is set.
 struct ParamSlot {
   std::string section, name, full;
   double *value;
+  int *integer;
   Range range;
-  bool required;
+  bool required; ///< required whenever its section is (geometry, inertia: always; stepper: when present)
   bool seen = false;
 };
 
+/// What a slot's value may be, for messages: "a finite number > 0", "an integer >= 1".
+inline std::string allowed_text(const ParamSlot &s) {
+  return s.integer != nullptr ? std::string("an integer >= 1") : std::string(range_text(s.range));
+}
+
 inline std::vector<ParamSlot> param_slots(Params &p) {
   std::vector<ParamSlot> slots;
-  for_each_parameter(p, [&](const char *key, double &v, Range r) {
+  const auto add = [&](const char *key, double *v, int *n, Range r) {
     const char *dot = std::strchr(key, '.');
     std::string section(key, std::size_t(dot - key));
-    const bool required = section == "geometry" || section == "inertia";
-    slots.push_back({section, std::string(dot + 1), std::string(key), &v, r, required});
+    const std::string name(dot + 1);
+    // stepper.run_current defaults to stepper.rated_current (MODEL.md section 13).
+    const bool required =
+        section == "geometry" || section == "inertia" || (section == "stepper" && name != "run_current");
+    slots.push_back({section, name, std::string(key), v, n, r, required});
+  };
+  for_each_parameter(p, [&](const char *key, double &v, Range r) { add(key, &v, nullptr, r); });
+  // The stepper section has one integer key (rotor_teeth; Range::Positive there means >= 1,
+  // which is what allowed_text() says) beside the double ones.
+  for_each_stepper_parameter(p.stepper, [&](const char *key, auto &v, Range r) {
+    if constexpr (std::is_same<std::decay_t<decltype(v)>, int>::value)
+      add(key, nullptr, &v, r);
+    else
+      add(key, &v, nullptr, r);
   });
   return slots;
 }
@@ -70,10 +95,15 @@ inline std::string list_names(const std::vector<ParamSlot> &slots, const std::st
 /// \param yaml_text   the YAML document.
 /// \param source_name the file name to put in messages.
 /// \return the parameters; a missing motor/friction key takes its neutral value (neutral_params()).
-/// \throws InputError on malformed YAML, a missing geometry/inertia key, an unknown section or key,
-///         a key given twice, a value that is not a number (string, sequence, boolean, empty), a
-///         non-finite number (.nan, .inf) or one outside its INTERFACE.md range. The message names
-///         the file, line and column, the key ("geometry.wheel_radius"), the value and what is allowed.
+///         With a `stepper:` section has_stepper is true and every stepper key is required but
+///         run_current, which defaults to rated_current (MODEL.md section 13); without one
+///         has_stepper is false.
+/// \throws InputError on malformed YAML, a missing geometry/inertia key (or stepper key, when the
+///         section is there), an unknown section or key, a key given twice, a value that is not a
+///         number (string, sequence, boolean, empty), a non-finite number (.nan, .inf), one outside
+///         its INTERFACE.md / MODEL.md range, or a rotor_teeth that is not written as an integer.
+///         The message names the file, line and column, the key ("geometry.wheel_radius"), the
+///         value and what is allowed.
 inline Params parse_params(const std::string &yaml_text, const std::string &source_name) {
   Params params = neutral_params();
   std::vector<detail::ParamSlot> slots = detail::param_slots(params);
@@ -112,6 +142,17 @@ inline Params parse_params(const std::string &yaml_text, const std::string &sour
                          " are " + detail::list_names(slots, section));
       if (slot->seen) throw InputError(key_at + ": " + slot->full + " is given twice");
       slot->seen = true;
+      if (slot->integer != nullptr) {
+        const long long n =
+            detail::read_integer(entry.second, source_name, slot->full, detail::allowed_text(*slot));
+        if (n < 1 || n > std::numeric_limits<int>::max())
+          throw InputError(
+              detail::where(source_name, entry.second) + ": " + slot->full + " = " +
+              detail::show(entry.second) + " is out of range; allowed: " + detail::allowed_text(*slot) +
+              (n < 1 ? std::string() : " (at most " + std::to_string(std::numeric_limits<int>::max()) + ")"));
+        *slot->integer = int(n);
+        continue;
+      }
       const double v = detail::read_finite(entry.second, source_name, slot->full, range_text(slot->range));
       if (!in_range(v, slot->range))
         throw InputError(detail::where(source_name, entry.second) + ": " + slot->full + " = " +
@@ -120,11 +161,18 @@ inline Params parse_params(const std::string &yaml_text, const std::string &sour
       *slot->value = v;
     }
   }
+  params.has_stepper = sections.has("stepper");
   std::string missing;
   for (const auto &s : slots)
-    if (s.required && !s.seen)
-      missing += (missing.empty() ? "" : ", ") + s.full + " (" + range_text(s.range) + ")";
+    if (s.required && !s.seen && (s.section != "stepper" || params.has_stepper))
+      missing += (missing.empty() ? "" : ", ") + s.full + " (" + detail::allowed_text(s) + ")";
   if (!missing.empty()) throw InputError(source_name + ": missing required key(s): " + missing);
+  if (params.has_stepper) {
+    bool run_current_given = false;
+    for (const auto &s : slots)
+      run_current_given = run_current_given || (s.full == "stepper.run_current" && s.seen);
+    if (!run_current_given) params.stepper.run_current = params.stepper.rated_current;
+  }
   const ParamCheck check = validate(params); // the core's own check; holds by construction here
   if (!check.ok)
     throw InputError(source_name + ": " + check.key + " out of range: " + range_text(check.allowed));

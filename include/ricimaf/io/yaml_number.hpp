@@ -143,6 +143,49 @@ inline double read_finite(const YAML::Node &node, const std::string &source, con
   return v;
 }
 
+/// Reads a node that must hold an integer written as one (YAML 1.2 core schema: [-+]?[0-9]+,
+/// 0x.. or 0o.., or tagged !!int); a number in float notation (50.5, 50.0, 5e1, .inf) is
+/// rejected too, because the value it stands for is not read as an integer by YAML either.
+/// `key` and `allowed` as for read_finite(). A value beyond the range of long long is returned as
+/// its saturated value (the caller's range check then names it).
+/// \throws InputError naming the position, the key, the value and `allowed`.
+inline long long read_integer(const YAML::Node &node, const std::string &source, const std::string &key,
+                              const std::string &allowed) {
+  const std::string at = where(source, node);
+  if (!node.IsDefined() || node.IsNull())
+    throw InputError(at + ": " + key + " has no value; expected " + allowed);
+  if (!node.IsScalar())
+    throw InputError(at + ": " + key + " = " + show(node) + " is " + kind(node) + "; expected " + allowed);
+  const std::string &tag = node.Tag();
+  if (tag == "!")
+    throw InputError(at + ": " + key + " = " + show(node) + " is a quoted string; expected " + allowed +
+                     " (write numbers without quotes)");
+  const std::string &text = node.Scalar();
+  std::size_t i = (!text.empty() && (text[0] == '+' || text[0] == '-')) ? 1 : 0;
+  const bool negative = i == 1 && text[0] == '-';
+  int base = 10;
+  if (i == 0 && text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'o')) {
+    base = text[1] == 'x' ? 16 : 8;
+    i = 2;
+  }
+  unsigned long long magnitude = 0;
+  const char *first = text.data() + i, *last = text.data() + text.size();
+  const auto r = std::from_chars(first, last, magnitude, base);
+  const bool digits_only =
+      first != last && r.ptr == last && (r.ec == std::errc() || r.ec == std::errc::result_out_of_range);
+  const bool int_tag = tag == "?" || tag == "tag:yaml.org,2002:int";
+  if (!int_tag || !digits_only) {
+    double v = 0.0;
+    const bool number = (tag == "?" || tag == "tag:yaml.org,2002:float") && parse_number(text, v);
+    throw InputError(at + ": " + key + " = " + show(node) +
+                     (number ? " is not an integer" : " is not a number") + "; expected " + allowed);
+  }
+  const unsigned long long limit = static_cast<unsigned long long>(std::numeric_limits<long long>::max());
+  if (r.ec == std::errc::result_out_of_range || magnitude > limit)
+    return negative ? std::numeric_limits<long long>::min() : std::numeric_limits<long long>::max();
+  return negative ? -static_cast<long long>(magnitude) : static_cast<long long>(magnitude);
+}
+
 /// The scalar text of a mapping key, or an error when a key is itself a sequence or mapping.
 inline std::string key_text(const YAML::Node &key, const std::string &source) {
   if (!key.IsScalar())
