@@ -371,3 +371,153 @@ TEST_CASE("firmware: heading wrap keeps large angles accurate", "[firmware]") {
     }
   }
 }
+
+namespace {
+
+/// Twist and twist rate of the wheel rates `rate` and accelerations `accel` (the map is linear),
+/// in float from the float model, as the controller's caller would form them.
+ricimaf::Twistf twist_of(const ricimaf::Modelf &mf, float a, float b) {
+  return ricimaf::twist_from_wheel_rates(mf, a, b);
+}
+
+} // namespace
+
+TEST_CASE("firmware: the stepper torque check passes a gentle ramp and scales one the motors cannot give",
+          "[firmware][stepper]") {
+  // The two reference drive ramps from rest (tests/reference/README.md): stepper_gentle, 12.5
+  // rad/s^2 on both wheels at sigma 0.3 (no step lost), and stepper_stall, 160 / 100 rad/s^2 at
+  // sigma 0.1 (the right motor slips at 0.047 s). At rest the inverse dynamics has no velocity
+  // terms, tau = H(sigma) etadot, so the scale the right motor allows is, by hand,
+  // k = (1 - m) T_0 N / |tau_j(1)|, the smallest over the wheels.
+  const ricimaf::Model md;
+  const ricimaf::Modelf mf;
+  const ricimaf::StepperMotor motor_d(md.params.stepper, md.params.motor.gear_ratio);
+  const double m_min = double(ricimaf::firmware::ControllerConfigf{}.min_torque_margin);
+  CHECK(m_min == Approx(0.3));
+  const double t0 = motor_d.amplitude(0.0), N = md.params.motor.gear_ratio;
+  struct Ramp {
+    const char *name;
+    float sigma, ar, al;
+    bool limited;
+  };
+  for (const Ramp &c : {Ramp{"stepper_gentle", 0.3f, 12.5f, 12.5f, false},
+                        Ramp{"stepper_stall", 0.1f, 160.0f, 100.0f, true}}) {
+    MotorControllerTpl<float> ctl(config_f());
+    ctl.reset(ricimaf::Posef{}, c.sigma);
+    const ricimaf::firmware::SetpointTpl<float> sp =
+        ctl.setpoint(twist_of(mf, 0, 0), twist_of(mf, c.ar, c.al));
+    const ricimaf::InverseResultTpl<double> full =
+        ricimaf::inverse_dynamics(md, double(c.sigma), ricimaf::Vector2<double>::Zero(),
+                                  ricimaf::Vector2<double>(double(c.ar), double(c.al)));
+    const double k_hand =
+        std::min(1.0, (1 - m_min) * t0 * N / std::max(std::abs(full.tau[0]), std::abs(full.tau[1])));
+    INFO(c.name << ": scale " << sp.accel_scale << " (by hand " << k_hand << "), margins "
+                << sp.torque_margin[0] << ", " << sp.torque_margin[1]);
+    CHECK(sp.torque_ok);
+    // The float torques carry the feed-forward's rounding (64u of |tau|, the test above) and T_0
+    // its 32u: the scale and the margins a few dozen u of their size.
+    CHECK(std::abs(double(sp.accel_scale) - k_hand) <= 128 * u * k_hand);
+    CHECK((sp.accel_scale < 1.0f) == c.limited);
+    for (int j = 0; j < 2; ++j) {
+      const double requested = j == 0 ? c.ar : c.al;
+      const double tau = k_hand * full.tau[j]; // the torque of the scaled ramp
+      CHECK(std::abs(double(sp.wheel_accel[j]) - double(sp.accel_scale) * requested) <= 4 * u * requested);
+      CHECK(std::abs(double(sp.torque.wheel_torque[j]) - tau) <= 160 * u * std::abs(full.tau[j]));
+      // the margin of that torque at rest: 1 - |tau| / (N T_0)
+      CHECK(std::abs(double(sp.torque_margin[j]) - (1 - std::abs(tau) / (N * t0))) <= 160 * u);
+      CHECK(double(sp.torque_margin[j]) >= m_min - 160 * u);
+    }
+    if (c.limited) { // the binding motor is the right one, at the margin asked for
+      CHECK(std::abs(double(sp.torque_margin[0]) - m_min) <= 160 * u);
+      CHECK(sp.torque_margin[1] > sp.torque_margin[0]);
+    }
+  }
+  // With the threshold at 0 the check lets through what the motor can give at all: the stall ramp
+  // (margins 0.24 and 0.49 at rest) is then not limited.
+  ControllerConfigTpl<float> lenient = config_f();
+  lenient.min_torque_margin = 0.0f;
+  MotorControllerTpl<float> ctl(lenient);
+  ctl.reset(ricimaf::Posef{}, 0.1f);
+  const ricimaf::firmware::SetpointTpl<float> sp = ctl.setpoint(twist_of(mf, 0, 0), twist_of(mf, 160, 100));
+  CHECK(sp.accel_scale == 1.0f);
+  CHECK(std::abs(double(sp.torque_margin[0]) - 0.241) < 1e-3); // the figure of the reference's right motor
+}
+
+TEST_CASE("firmware: a wheel rate the motors cannot hold is flagged; braking is allowed",
+          "[firmware][stepper]") {
+  // At 40 rad/s (past the onset, 35.7) the motor's own damping takes b_m 40 = 0.2 N m of
+  // T_0(40) = 0.241: a margin of 0.17, below 0.3, whatever the acceleration (unless it brakes).
+  // At 45 rad/s it is past the pull-out speed (43.1 rad/s): no margin at all.
+  const ricimaf::Modelf mf;
+  MotorControllerTpl<float> ctl(config_f());
+  const ricimaf::StepperMotor motor_d;
+  for (float rate : {40.0f, 45.0f}) {
+    for (float accel : {0.0f, 10.0f}) {
+      const ricimaf::firmware::SetpointTpl<float> sp =
+          ctl.setpoint(twist_of(mf, rate, rate), twist_of(mf, accel, accel));
+      INFO("rate " << rate << ", accel " << accel);
+      CHECK_FALSE(sp.torque_ok);
+      CHECK(sp.accel_scale == 0.0f);
+      CHECK(sp.wheel_accel.isZero());
+      // the margin of holding the rate: 1 - b_m omega / T_0 (at rest on the caster's axis the bias
+      // torque of a straight run is 0, as c_w = 0)
+      const double want = 1 - 5e-3 * rate / motor_d.amplitude(double(rate));
+      CHECK(std::abs(double(sp.torque_margin[0]) - want) <= 64 * u);
+      CHECK(sp.torque_margin[0] < 0.3f);
+    }
+  }
+  // Braking at 40 rad/s: the deceleration's torque opposes the damping's, so the motor needs less.
+  // The limit (1 - 0.3) T_0 = 0.169 N m against b_m 40 = 0.2 needs a braking torque of at least
+  // 0.031 N m: J_eff = 1.375e-3 kg m^2 per wheel (the reference README) makes that 23 rad/s^2.
+  // 20 rad/s^2 is not enough (flagged), 60 is (passed as requested).
+  CHECK_FALSE(ctl.setpoint(twist_of(mf, 40, 40), twist_of(mf, -20, -20)).torque_ok);
+  const ricimaf::firmware::SetpointTpl<float> brake =
+      ctl.setpoint(twist_of(mf, 40, 40), twist_of(mf, -60, -60));
+  CHECK(brake.torque_ok);
+  CHECK(brake.accel_scale == 1.0f);
+  CHECK(brake.torque_margin.minCoeff() >= 0.3f);
+}
+
+TEST_CASE("firmware: without stepper parameters the set-point is not limited", "[firmware][stepper]") {
+  ControllerConfigTpl<float> c = config_f();
+  c.params.has_stepper = false;
+  const MotorControllerTpl<float> ctl(c);
+  const ricimaf::Modelf mf;
+  const ricimaf::firmware::SetpointTpl<float> sp = ctl.setpoint(twist_of(mf, 0, 0), twist_of(mf, 500, 400));
+  CHECK(sp.accel_scale == 1.0f);
+  CHECK(sp.torque_ok);
+  CHECK(sp.torque_margin[0] == std::numeric_limits<float>::infinity());
+  const ricimaf::firmware::FeedForwardTpl<float> ff = ctl.feed_forward(sp.wheel_rate, sp.wheel_accel);
+  CHECK(sp.torque.wheel_torque == ff.wheel_torque);
+}
+
+TEST_CASE("firmware: the acceleration scale at speed leaves room for the motors' damping",
+          "[firmware][stepper]") {
+  // At 30 rad/s straight (below the onset: T_0 = 0.2824 N m) the damping takes b_m 30 = 0.15 N m
+  // of it; a 100 rad/s^2 ramp needs about J_eff 100 = 0.14 N m more, past (1 - 0.3) T_0 = 0.198.
+  // By hand, with tau(k) = tau_hold + k (tau_full - tau_hold) from the double inverse dynamics,
+  // the largest k has tau(k) / N + b_m omega_m = (1 - m) T_0 on the binding wheel.
+  const ricimaf::Model md;
+  const ricimaf::Modelf mf;
+  const ricimaf::StepperMotor motor_d;
+  const double rate = 30, accel = 100, b = 5e-3, m_min = 0.3;
+  const ricimaf::Vector2<double> eta(rate, rate);
+  const ricimaf::InverseResultTpl<double> hold =
+      ricimaf::inverse_dynamics(md, 0.0, eta, ricimaf::Vector2<double>::Zero());
+  const ricimaf::InverseResultTpl<double> full =
+      ricimaf::inverse_dynamics(md, 0.0, eta, ricimaf::Vector2<double>(accel, accel));
+  double k_hand = 1;
+  for (int j = 0; j < 2; ++j)
+    k_hand = std::min(k_hand, ((1 - m_min) * motor_d.amplitude(rate) - hold.tau[j] - b * rate) /
+                                  (full.tau[j] - hold.tau[j]));
+  MotorControllerTpl<float> ctl(config_f());
+  const ricimaf::firmware::SetpointTpl<float> sp = ctl.setpoint(twist_of(mf, 30, 30), twist_of(mf, 100, 100));
+  INFO("scale " << sp.accel_scale << ", by hand " << k_hand);
+  CHECK(k_hand > 0.2);
+  CHECK(k_hand < 0.5);
+  CHECK(sp.torque_ok);
+  // k = (limit - c) / d with c = b_m omega + hold ~ 0.15, d ~ 0.14: the float rounding of c and
+  // the limit (~32u of 0.2 each) over d, and of d itself (64u): ~128u relative to k.
+  CHECK(std::abs(double(sp.accel_scale) - k_hand) <= 128 * u * (1 + 0.4 / (k_hand * 0.14)) * k_hand);
+  CHECK(std::abs(double(sp.torque_margin.minCoeff()) - m_min) <= 160 * u);
+}

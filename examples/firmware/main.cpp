@@ -16,12 +16,15 @@ namespace {
 // --- stand-ins for the peripherals -----------------------------------------------------------
 volatile std::int32_t encoder_right = 0;  // hardware counter of the right motor's encoder [counts]
 volatile std::int32_t encoder_left = 0;   // same, left
-volatile float command_u = 0.3f;          // commanded forward speed [m/s]
-volatile float command_omega = 0.5f;      // commanded yaw rate [rad/s]
-volatile float command_u_rate = 0.0f;     // its rate of change [m/s^2]
-volatile float command_omega_rate = 0.0f; // [rad/s^2]
+volatile float command_u = 0.3f;          // target forward speed [m/s]
+volatile float command_omega = 0.5f;      // target yaw rate [rad/s]
+volatile float command_u_rate = 0.5f;     // how fast to ramp the speed towards it [m/s^2]
+volatile float command_omega_rate = 2.0f; // and the yaw rate [rad/s^2]
 volatile float out_rate[2];               // wheel-rate set-points for the step generators [rad/s]
-volatile float out_motor_torque[2];       // feed-forward motor torques for the current loop [N m]
+volatile float out_accel[2];              // their ramp over the period [rad/s^2]
+volatile float out_motor_torque[2];       // feed-forward motor torques (telemetry, or a current loop) [N m]
+volatile float out_torque_margin[2];      // the motors' torque margin at the set-point [-]
+volatile bool out_torque_fault = false;   // the motors cannot hold the commanded speed under this load
 volatile float out_pose[3];               // odometry (x, y, psi) for telemetry [m, m, rad]
 volatile float out_caster;                // caster angle estimate [rad]
 volatile std::uint32_t timer_ticks = 0;   // control-period timer (an interrupt would set it)
@@ -34,6 +37,14 @@ void wait_for_period() {
   timer_ticks = timer_ticks + 1;
 }
 
+/// The rate [1/s] that moves `from` to `to` within one period `period` [s], at most `max_rate`.
+float ramp_rate(float from, float to, float max_rate, float period) {
+  const float step = to - from, limit = max_rate * period;
+  if (step > limit) return max_rate;
+  if (step < -limit) return -max_rate;
+  return step / period;
+}
+
 } // namespace
 
 int main() {
@@ -43,6 +54,7 @@ int main() {
   ricimaf::firmware::MotorControllerf controller(config);
 
   std::int32_t last_right = encoder_right, last_left = encoder_left;
+  ricimaf::Twistf twist; // what the step generators are commanded now; ramps towards the target
 #ifdef RICIMAF_FW_HOST_PERIODS
   for (long k = 0; k < RICIMAF_FW_HOST_PERIODS; ++k) {
 #else
@@ -57,17 +69,24 @@ int main() {
     last_right = right;
     last_left = left;
 
-    ricimaf::Twistf command, command_rate;
-    command.u = command_u;
-    command.omega = command_omega;
-    command_rate.u = command_u_rate;
-    command_rate.omega = command_omega_rate;
-    const ricimaf::firmware::SetpointTpl<float> sp = controller.setpoint(command, command_rate);
+    // Ramp towards the target at the requested rates; the set-point checks that the steppers can
+    // give the torque of that ramp and scales it down when they cannot (MODEL.md section 13).
+    ricimaf::Twistf rate;
+    rate.u = ramp_rate(twist.u, command_u, command_u_rate, config.period);
+    rate.omega = ramp_rate(twist.omega, command_omega, command_omega_rate, config.period);
+    const ricimaf::firmware::SetpointTpl<float> sp = controller.setpoint(twist, rate);
+    twist.u += sp.accel_scale * rate.u * config.period;
+    twist.omega += sp.accel_scale * rate.omega * config.period;
 
     out_rate[0] = sp.wheel_rate[0];
     out_rate[1] = sp.wheel_rate[1];
+    out_accel[0] = sp.wheel_accel[0];
+    out_accel[1] = sp.wheel_accel[1];
     out_motor_torque[0] = sp.torque.motor_torque[0];
     out_motor_torque[1] = sp.torque.motor_torque[1];
+    out_torque_margin[0] = sp.torque_margin[0];
+    out_torque_margin[1] = sp.torque_margin[1];
+    out_torque_fault = !sp.torque_ok;
     const ricimaf::Posef pose = controller.pose();
     out_pose[0] = pose.x;
     out_pose[1] = pose.y;
