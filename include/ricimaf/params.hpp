@@ -59,6 +59,9 @@ struct FrictionTpl {
   Scalar ground_mu = Scalar(0.8);      ///< mu [-], floor friction coefficient (slip checks only)
 };
 
+template <typename Scalar>
+struct StepperTpl; // the stepper drives (MODEL.md section 13), ricimaf/stepper.hpp
+
 /// All parameters of the robot. Default-constructed, it holds the RICIMAF values of MODEL.md
 /// section 3. Plain values: ModelTpl validates them and derives its constants from them.
 template <typename Scalar>
@@ -67,6 +70,8 @@ struct ParamsTpl {
   InertiaTpl<Scalar> inertia;
   MotorTpl<Scalar> motor;
   FrictionTpl<Scalar> friction;
+  StepperTpl<Scalar> stepper; ///< the wheel motors (MODEL.md section 13), used when has_stepper
+  bool has_stepper = true;    ///< false when a parameter file has no `stepper:` section
 
   /// p = a + b [m]: the swivel axis position along x_b.
   Scalar pivot() const { return geometry.caster_pivot_offset; }
@@ -100,6 +105,8 @@ struct ParamsTpl {
                  Other(inertia.caster_wheel_yaw_inertia)};
     o.motor = {Other(motor.rotor_inertia), Other(motor.gear_ratio)};
     o.friction = {Other(friction.axle_viscous), Other(friction.swivel_viscous), Other(friction.ground_mu)};
+    o.stepper = stepper.template cast<Other>();
+    o.has_stepper = has_stepper;
     return o;
   }
 };
@@ -195,6 +202,7 @@ ParamCheck validate(const ParamsTpl<Scalar> &params) {
       result.allowed = r;
     }
   });
+  if (result.ok && params.has_stepper) return validate(params.stepper); // ricimaf/stepper.hpp
   return result;
 }
 
@@ -385,3 +393,6 @@ constexpr Scalar gravity() {
 }
 
 } // namespace ricimaf
+
+// StepperTpl, a member of ParamsTpl, is completed here: its header needs Range and ParamCheck above.
+#include "ricimaf/stepper.hpp"
