@@ -28,7 +28,12 @@ add_test(NAME core_no_exceptions COMMAND core_no_exceptions)
 
 # --- DAE Jacobian and the IDA integrator (ricimaf::ida) --------------------------------------
 ricimaf_add_test(test_dae test_dae.cpp)
+# The holonomic invariant of paper eq. (24), and its drift along a reduced-ODE run and, when
+# ricimaf::ida is built, an IDA run (the IDA part is compiled only then).
+ricimaf_add_test(test_paper_holonomic test_paper_holonomic.cpp)
 if(TARGET ricimaf::ida)
+  target_link_libraries(test_paper_holonomic PRIVATE ricimaf::ida)
+  target_compile_definitions(test_paper_holonomic PRIVATE RICIMAF_TEST_IDA=1)
   ricimaf_add_test(test_ida test_ida.cpp LIBS ricimaf::ida)
   # Not a test: the measurements of docs/ida.md (prints a table).
   add_executable(ida_measure ida_measure.cpp)

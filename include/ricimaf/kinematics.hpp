@@ -1,7 +1,8 @@
 /// \file kinematics.hpp
 /// \brief Differential-drive kinematics (MODEL.md section 4; paper eq. 1-15): wheel rates and
 ///        body twist, the pose-rate Jacobian J(psi) and its pseudo-inverse, the wheel-rate
-///        Jacobian of eq. (15), exact-arc odometry, and the paper-convention mapping.
+///        Jacobian of eq. (15), exact-arc odometry, the holonomic invariant of eq. (24), and the
+///        paper-convention mapping.
 #pragma once
 
 #include <cmath>
@@ -131,6 +132,22 @@ PoseTpl<Scalar> odometry_step(const ModelTpl<Scalar> &model, const PoseTpl<Scala
                               Scalar delta_l) {
   // A unit "dt" turns the increments into a twist with the same arc.
   return integrate_arc(pose, twist_from_wheel_rates(model, delta_r, delta_l), Scalar(1));
+}
+
+/// The holonomic invariant of the driven wheels (MODEL.md section 9 item 17 / paper eq. (24)):
+/// psi - (r/l)(theta_r - theta_l) [rad]. The two rolling rows of A(q) (MODEL.md section 5, rows 2
+/// and 3) differ by l omega - r (thetadot_r - thetadot_l) = l d/dt of this value, so it stays
+/// constant along every admissible motion; the paper's integrated (24) states it with the
+/// constant taken as 0. Along a simulation its change from t = 0 is a position-level check
+/// beside the velocity residual |A(q) qdot|: both of the library's integrators keep it to
+/// rounding at any tolerance, since it is linear in q with constant coefficients
+/// (tests/test_paper_holonomic.cpp), so a larger change means a state that left the
+/// constraints some other way.
+/// \param q coordinates (x, y, psi, theta_r, theta_l, sigma, theta_c) [m, rad] (dim 7)
+/// \return psi - (r/l)(theta_r - theta_l) [rad]
+template <typename Scalar, typename Derived>
+Scalar holonomic_invariant(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {
+  return Scalar(q[coord::PSI]) - model.r_over_l * (Scalar(q[coord::THETA_R]) - Scalar(q[coord::THETA_L]));
 }
 
 /// The paper's first-section convention (eq. 1-15) as a pose: heading along the body j axis,
