@@ -20,6 +20,8 @@ ricimaf_add_test(test_rk test_rk.cpp)
 ricimaf_add_test(test_no_malloc test_no_malloc.cpp)
 ricimaf_add_test(test_reference_core test_reference_core.cpp)
 ricimaf_add_test(test_roundtrip test_roundtrip.cpp)
+# The paper's equations under docs/paper-mapping.md's convention mappings, through library calls.
+ricimaf_add_test(test_paper_mapping test_paper_mapping.cpp)
 # The core umbrella header alone, with -fno-exceptions -fno-rtti (firmware settings).
 add_executable(core_no_exceptions core_no_exceptions.cpp)
 target_link_libraries(core_no_exceptions PRIVATE ricimaf::core ricimaf_warnings)
