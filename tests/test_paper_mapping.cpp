@@ -494,9 +494,9 @@ TEST_CASE(
   // p_lib = a_P + b_P), satisfies (35) and (40), but with phi turning against psi_P: for no
   // orientation-preserving or reversing map of phi onto sigma with any quarter-turn offset does
   // s phidot of the corrected (48) equal the library's sigmadot. A match would leave rounding
-  // (~1e-12 rad/s); the smallest mismatch measured over these samples is ~12 rad/s (wheel rates
-  // up to 30 rad/s), so 1 rad/s separates the two. The M3 reading, run through the same code,
-  // matches.
+  // (~1e-12 rad/s); the worst mismatch over these samples is 20 rad/s or more for each of the
+  // eight maps (wheel rates up to 30 rad/s), so 1 rad/s separates the two. The M3 reading, run
+  // through the same code, matches.
   const double aP = 0.03, bP = 0.06;
   Params ahead, behind;
   ahead.geometry.com_offset = aP;
