@@ -17,6 +17,9 @@ geometry:
 
 inertia:
   chassis_mass: 1.5             # m_c [kg], estimate: frame, motors, electronics and battery
+  # I_c is about the vertical through C, the chassis mass centre. The paper's I_c is about the axle
+  # midpoint O, I_c(paper) = I_c + m_c a^2: take m_c a^2 off a value about O before it goes here
+  # (docs/paper-mapping.md, erratum 14).
   chassis_yaw_inertia: 0.012    # I_c [kg m^2], estimate: about the vertical through the chassis mass centre
   wheel_mass: 0.06              # m_w [kg], estimate, for each driven wheel
   wheel_spin_inertia: 4.8e-5    # J_w [kg m^2], estimate: a uniform disc, m_w r^2 / 2
