@@ -21,6 +21,8 @@ ricimaf_add_test(test_no_malloc test_no_malloc.cpp)
 ricimaf_add_test(test_stepper test_stepper.cpp)
 ricimaf_add_test(test_reference_core test_reference_core.cpp)
 ricimaf_add_test(test_roundtrip test_roundtrip.cpp)
+# The paper's equations under docs/paper-mapping.md's convention mappings, through library calls.
+ricimaf_add_test(test_paper_mapping test_paper_mapping.cpp)
 # The core umbrella header alone, with -fno-exceptions -fno-rtti (firmware settings).
 add_executable(core_no_exceptions core_no_exceptions.cpp)
 target_link_libraries(core_no_exceptions PRIVATE ricimaf::core ricimaf_warnings)
@@ -29,7 +31,12 @@ add_test(NAME core_no_exceptions COMMAND core_no_exceptions)
 
 # --- DAE Jacobian and the IDA integrator (ricimaf::ida) --------------------------------------
 ricimaf_add_test(test_dae test_dae.cpp)
+# The holonomic invariant of paper eq. (24), and its drift along a reduced-ODE run and, when
+# ricimaf::ida is built, an IDA run (the IDA part is compiled only then).
+ricimaf_add_test(test_paper_holonomic test_paper_holonomic.cpp)
 if(TARGET ricimaf::ida)
+  target_link_libraries(test_paper_holonomic PRIVATE ricimaf::ida)
+  target_compile_definitions(test_paper_holonomic PRIVATE RICIMAF_TEST_IDA=1)
   ricimaf_add_test(test_ida test_ida.cpp LIBS ricimaf::ida)
 endif()
 
