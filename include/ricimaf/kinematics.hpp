@@ -147,7 +147,7 @@ PoseTpl<Scalar> odometry_step(const ModelTpl<Scalar> &model, const PoseTpl<Scala
 /// \return psi - (r/l)(theta_r - theta_l) [rad]
 template <typename Scalar, typename Derived>
 Scalar holonomic_invariant(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {
-  return Scalar(q[coord::PSI]) - model.r_over_l * (Scalar(q[coord::THETA_R]) - Scalar(q[coord::THETA_L]));
+  return Scalar(q[coord::PSI]) - model.r_over_l() * (Scalar(q[coord::THETA_R]) - Scalar(q[coord::THETA_L]));
 }
 
 /// The paper's first-section convention (eq. 1-15) as a pose: heading along the body j axis,

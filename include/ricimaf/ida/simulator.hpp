@@ -74,5 +74,11 @@ private:
   std::unique_ptr<detail::Integrator<Input>> impl_;
 };
 
+/// A profile of torques given where an input is expected is a torque profile input:
+/// `ida::Simulator sim(model, PiecewiseLinear(points, n), ...)` is a Simulator<TorqueProfile>.
+template <typename Storage>
+Simulator(const Model &, PiecewiseLinearTpl<double, Storage>, const Vector7<double> &,
+          const Vector2<double> &, double, const Options &) -> Simulator<TorqueProfileTpl<double, Storage>>;
+
 } // namespace ida
 } // namespace ricimaf
