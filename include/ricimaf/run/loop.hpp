@@ -63,12 +63,18 @@ struct RunResult {
   bool ok() const { return status == RunStatus::Ok; }
 };
 
+/// Something that watches every row of a run (a command's own report: a stepper's lost steps, a
+/// tracking error), called after the row is recorded.
+using RowObserver = std::function<void(const TrajectoryRow &)>;
+
 /// Runs `runner` over `times`: for each output time, advance, build the row, record it with
-/// `columns` into `sink`, add it to `summary`; hooks.progress after each row. On a solver failure
-/// the rows so far are delivered (sink.finish()) and the result says why.
+/// `columns` into `sink`, add it to `summary` and show it to each observer; hooks.progress after
+/// each row. On a solver failure the rows so far are delivered (sink.finish()) and the result
+/// says why.
 template <typename Runner>
 RunResult run_rows(Runner &runner, const OutputTimes &times, const Recorder &columns, RowSink &sink,
-                   SummaryBuilder &summary, const RunHooks &hooks = {}) {
+                   SummaryBuilder &summary, const RunHooks &hooks = {},
+                   const std::vector<RowObserver> &observers = {}) {
   sink.begin(columns, times.count());
   std::vector<double> values(columns.size());
   RunResult result;
@@ -84,6 +90,8 @@ RunResult run_rows(Runner &runner, const OutputTimes &times, const Recorder &col
     columns.record(row, values.data());
     sink.row(values.data());
     summary.add(row);
+    for (const RowObserver &observe : observers)
+      observe(row);
     if (hooks.progress) hooks.progress(t, duration);
   }
   sink.finish();

@@ -33,11 +33,15 @@ struct ContactSummary {
 
 /// The end-of-run report of a command (the one-line summary of ricimaf-sim).
 struct RunSummary {
-  const char *command = "";               ///< "simulate", "inverse", ...
-  long rows = 0;                          ///< rows written
-  double t_end = 0.0;                     ///< time of the last row [s]
-  long steps = 0;                         ///< integrator steps
-  double max_constraint_residual = 0.0;   ///< largest |A(q) qdot| over the rows [m/s]
+  const char *command = "";             ///< "simulate", "inverse", ...
+  long rows = 0;                        ///< rows written
+  double t_end = 0.0;                   ///< time of the last row [s]
+  long steps = 0;                       ///< integrator steps
+  double max_constraint_residual = 0.0; ///< largest |A(q) qdot| over the rows [m/s]
+  /// largest |h(q(t)) - h(q(0))| over the rows [rad], h = psi - (r/l)(theta_r - theta_l) the
+  /// holonomic invariant (MODEL.md section 9 item 17, paper eq. 24; holonomic_invariant()). Both
+  /// integrators keep it to rounding (docs/derivation.md section 7): a larger value is a defect.
+  double max_holonomic_drift = 0.0;
   bool has_power_balance = false;         ///< whether the power balance below was computed
   double max_power_error = 0.0;           ///< largest |dT/dt - (P_in - P_diss)| [W] (MODEL.md section 7)
   double max_power = 0.0;                 ///< largest |P_in| [W], its scale
@@ -59,7 +63,8 @@ inline std::string summary_text(const RunSummary &s) {
   const auto num = summary_number;
   std::string out = std::string("ricimaf-sim ") + s.command + ": " + std::to_string(s.rows) +
                     " rows to t = " + num(s.t_end) + " s, " + std::to_string(s.steps) +
-                    " steps; max constraint residual " + num(s.max_constraint_residual) + " m/s";
+                    " steps; max constraint residual " + num(s.max_constraint_residual) +
+                    " m/s, holonomic drift " + num(s.max_holonomic_drift) + " rad";
   if (s.has_power_balance)
     out +=
         "; power balance error " + num(s.max_power_error) + " W (max input power " + num(s.max_power) + " W)";
@@ -107,6 +112,9 @@ public:
     ++s_.rows;
     s_.t_end = row.t;
     s_.max_constraint_residual = std::max(s_.max_constraint_residual, row.constraint_residual);
+    const double h = holonomic_invariant(model_, row.q);
+    if (s_.rows == 1) h0_ = h;
+    s_.max_holonomic_drift = std::max(s_.max_holonomic_drift, std::abs(h - h0_));
     if (s_.has_power_balance) {
       const double p_in = power_input(row.qdot, row.tau);
       const double err = kinetic_energy_rate(model_, row.q, row.qdot, row.qddot) -
@@ -157,6 +165,7 @@ private:
 
   Model model_;
   RunSummary s_;
+  double h0_ = 0.0; ///< the holonomic invariant on the first row [rad]
   std::array<bool, 3> lifted_now_{{false, false, false}};
 };
 
