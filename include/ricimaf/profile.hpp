@@ -96,6 +96,31 @@ public:
     return {(b.right - a.right) / dt, (b.left - a.left) / dt};
   }
 
+  /// The integral of the profile from the first breakpoint time t_0 to t [unit s] (negative for
+  /// t < t_0, where the first value is held), exact for the piecewise-linear profile: the
+  /// trapezoids of the whole segments before t plus the part of t's segment. O(segment(t)).
+  Vector2<Scalar> antiderivative(Scalar t) const {
+    return antiderivative_from(t, segment(t), 0, Vector2<Scalar>::Zero());
+  }
+
+  /// antiderivative(t) when antiderivative(t_j) = F_j is already known for a breakpoint j <=
+  /// segment(t) (k = segment(t)): only the segments j .. k are summed.
+  Vector2<Scalar> antiderivative_from(Scalar t, int k, int j, Vector2<Scalar> F_j) const {
+    const int n = size();
+    if (n == 0) return Vector2<Scalar>::Zero();
+    const BreakpointTpl<Scalar> *p = points_.data();
+    if (k < 0) return Vector2<Scalar>(p[0].right, p[0].left) * (t - p[0].t);
+    for (int i = j; i < k; ++i) { // whole segments
+      const Scalar h = (p[i + 1].t - p[i].t) / Scalar(2);
+      F_j[0] += h * (p[i].right + p[i + 1].right);
+      F_j[1] += h * (p[i].left + p[i + 1].left);
+    }
+    if (k >= n - 1) return F_j + Vector2<Scalar>(p[n - 1].right, p[n - 1].left) * (t - p[n - 1].t);
+    const Vector2<Scalar> v = value(t);
+    const Scalar h = (t - p[k].t) / Scalar(2);
+    return F_j + h * (Vector2<Scalar>(p[k].right, p[k].left) + v);
+  }
+
   /// The first breakpoint time strictly after t, or `fallback` when there is none.
   Scalar next_breakpoint_after(Scalar t, Scalar fallback) const {
     const int k = segment(t);

@@ -16,3 +16,4 @@
 #include "ricimaf/trajectory.hpp"
 #include "ricimaf/rk.hpp"
 #include "ricimaf/motion.hpp"
+#include "ricimaf/stepper_drive.hpp"
