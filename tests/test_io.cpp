@@ -1,7 +1,9 @@
 // Tests of ricimaf::io: parameter, scenario and motion files, output times and the CSV format.
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -216,7 +218,7 @@ TEST_CASE("values of the wrong type are rejected") {
 }
 
 TEST_CASE("non-finite values are rejected") {
-  for (const std::string v : {".nan", ".NaN", ".inf", "-.inf", "+.Inf", "1e999"}) {
+  for (const std::string v : {".nan", ".NaN", ".inf", "-.inf", "+.Inf"}) {
     INFO(v);
     const std::string msg = params_error(with_line("inertia.chassis_mass", "  chassis_mass: " + v));
     CHECK(contains(msg, "inertia.chassis_mass = " + v + " is not finite"));
@@ -384,7 +386,7 @@ TEST_CASE("bad scenario files are rejected with a clear message") {
        "torque[1] t = 0.5 is not after torque[0] t = 1"},
       {"duration: 1\noutput_step: 0.1\nwheel_rates:\n  - [0, 1, 1]\n", "belongs in a motion file"},
       {"duration: 1\nduration: 2\noutput_step: 0.1\n" + tq, "duration is given twice"},
-      {"duration: 1e3\noutput_step: 1e-9\n" + tq, "more than the allowed"},
+      {"duration: 1e3\noutput_step: 1e-9\n" + tq, "the cap is at most 100000000 (10^8) rows"},
       {"duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 1, 1\n", "malformed YAML"},
   };
   for (const Case &c : cases) {
@@ -570,4 +572,191 @@ TEST_CASE("CSV row: lifted contacts write inf, indeterminate loads nan") {
   const std::string line = csv_line(row);
   CHECK(contains(line, ",nan,"));
   CHECK(line.substr(line.size() - 6) == ",inf,0");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hostile input (issue #15): files that are not files, sizes, depth, documents, number ranges,
+// long values in messages, row counts. Each case failed before its fix.
+
+namespace {
+// A scenario that loads, with `extra` lines in front.
+std::string valid_scenario(const std::string &extra = "") {
+  return extra + "duration: 1\noutput_step: 0.1\ntorque:\n  - [0, 1, 1]\n";
+}
+
+// A fresh file in the temporary directory holding `text`; removed when the object goes.
+struct TempFile {
+  std::string path;
+  TempFile(const std::string &name, const std::string &text)
+      : path((std::filesystem::temp_directory_path() / ("ricimaf_test_io_" + name)).string()) {
+    std::ofstream(path, std::ios::binary) << text;
+  }
+  ~TempFile() { std::remove(path.c_str()); }
+};
+} // namespace
+
+TEST_CASE("a directory given as an input file is an InputError naming it") {
+  const std::string dir = std::string(RICIMAF_SOURCE_DIR) + "/tests";
+  for (const std::string &msg :
+       {error_of([&] { load_params_file(dir); }), error_of([&] { load_scenario_file(dir); }),
+        error_of([&] { load_motion_file(dir); })}) {
+    INFO(msg);
+    CHECK(contains(msg, "'" + dir + "'"));
+    CHECK(contains(msg, "is a directory"));
+  }
+  CHECK(contains(error_of([&] { load_motion_file(dir); }), "motion file"));
+}
+
+TEST_CASE("an input above the size cap is refused after reading at most cap + 1 bytes") {
+  CHECK(kMaxInputBytes == 4u * 1024u * 1024u);
+  // An endless input: refused at once instead of growing memory without bound.
+  const std::string zero = error_of([] { load_scenario_file("/dev/zero"); });
+  CHECK(contains(zero, "scenario file '/dev/zero'"));
+  CHECK(contains(zero, "larger than 4 MiB (4194304 bytes)"));
+  // One byte over the cap, as a file and as text; exactly the cap loads.
+  const std::string body = valid_scenario();
+  const std::string pad(kMaxInputBytes - body.size() - 1, ' ');
+  const std::string at_cap = body + "#" + pad;
+  REQUIRE(at_cap.size() == kMaxInputBytes);
+  CHECK(parse_scenario(at_cap, "run.yaml").duration == 1.0);
+  const TempFile over("over_cap.yaml", at_cap + " ");
+  CHECK(contains(error_of([&] { load_scenario_file(over.path); }), "larger than 4 MiB"));
+  const std::string text_msg = scenario_error(at_cap + " ");
+  CHECK(contains(text_msg, "run.yaml"));
+  CHECK(contains(text_msg, "larger than 4 MiB"));
+  CHECK(contains(params_error(std::string(kMaxInputBytes + 1, '#')), "parameter file is larger than 4 MiB"));
+}
+
+TEST_CASE("a file with more than one YAML document is refused, naming where the second starts") {
+  // The second document is malformed: it used to be ignored without being read.
+  std::string msg = scenario_error(valid_scenario() + "---\n[[[ bad\n");
+  CHECK(contains(msg, "run.yaml:5:1"));
+  CHECK(contains(msg, "a second YAML document"));
+  CHECK(contains(msg, "a scenario file holds one"));
+  msg = motion_error("duration: 1\noutput_step: 0.1\nwheel_rates: [[0, 1, 1]]\n---\nduration: 2\n");
+  CHECK(contains(msg, "move.yaml:4:1"));
+  CHECK(contains(msg, "a second YAML document"));
+  CHECK(contains(params_error(kRequired + "---\n"), "a second YAML document"));
+  // An explicit start of the one document and an explicit end are fine.
+  CHECK(parse_scenario("---\n" + valid_scenario() + "...\n", "run.yaml").output_step == 0.1);
+}
+
+TEST_CASE("nesting deeper than the parser's limit is a clear error, without a stack overflow") {
+  const std::vector<std::string> deep = {
+      "duration: " + std::string(100000, '['),
+      "duration: " + std::string(600, '[') + std::string(600, ']') + "\n",
+      [] {
+        std::string s = "duration: ";
+        for (int i = 0; i < 100000; ++i)
+          s += "{a: ";
+        return s;
+      }(),
+      [] {
+        std::string s;
+        for (int i = 0; i < 1500; ++i)
+          s += std::string(std::size_t(i), ' ') + "a:\n";
+        return s;
+      }(),
+  };
+  for (const std::string &text : deep) {
+    const std::string msg = scenario_error(text);
+    INFO(msg.substr(0, 200));
+    CHECK(contains(msg, "run.yaml:"));
+    CHECK(contains(msg, "nested more than 499 levels deep"));
+    CHECK_FALSE(contains(msg, "bad file"));
+  }
+  // 498 levels inside the top-level mapping are still parsed (and then rejected for their type).
+  const std::string ok_depth = "duration: " + std::string(498, '[') + std::string(498, ']') + "\n";
+  CHECK(contains(scenario_error(ok_depth), "duration = [[["));
+}
+
+TEST_CASE("a number that underflows is the nearest double, 0; one that overflows names the key") {
+  const Scenario s =
+      parse_scenario(valid_scenario("initial: {x: 1e-400, y: -1e-400, psi: 2.5e-324}\n"), "run.yaml");
+  CHECK(s.q0[coord::X] == 0.0);
+  CHECK(s.q0[coord::Y] == 0.0);
+  CHECK(s.q0[coord::PSI] == 4.9406564584124654e-324); // the smallest subnormal, as strtod gives
+  // Zero where > 0 is required is then out of range, named with the value as written.
+  CHECK(contains(params_error(with_line("geometry.wheel_radius", "  wheel_radius: 1e-400")),
+                 "geometry.wheel_radius = 1e-400 is out of range; allowed: a finite number > 0"));
+  for (const std::string v : {"1e400", "-1e400", "1.7976931348623159e308", "0.0001e99999999999999999999"}) {
+    INFO(v);
+    const std::string msg = scenario_error(valid_scenario("initial: {sigma: " + v + "}\n"));
+    CHECK(contains(msg, "run.yaml:1:"));
+    CHECK(contains(msg, "initial.sigma = " + v + " is too large for a double (magnitude above 1.8e308)"));
+  }
+  CHECK(contains(params_error(with_line("inertia.chassis_mass", "  chassis_mass: 1e999")),
+                 "inertia.chassis_mass = 1e999 is too large for a double"));
+  // Integers in hex beyond 64 bits are numbers too.
+  CHECK(parse_scenario(valid_scenario("initial: {x: 0x10000000000000000}\n"), "run.yaml").q0[coord::X] ==
+        18446744073709551616.0);
+}
+
+TEST_CASE("a long value or key is cut in messages, with its length") {
+  const std::string big(200000, 'x');
+  std::string msg = scenario_error("duration: " + big + "\noutput_step: 0.1\ntorque: [[0, 1, 1]]\n");
+  CHECK(msg.size() < 300);
+  CHECK(contains(msg, "duration = xxxxxxxx"));
+  CHECK(contains(msg, "... (200000 bytes) is not a number"));
+  // A key longer than 1024 characters is an explicit key (? key : value) in YAML.
+  msg = scenario_error(valid_scenario("? " + big + "\n: 1\n"));
+  CHECK(msg.size() < 300);
+  CHECK(contains(msg, "unknown key xxxx"));
+  CHECK(contains(msg, "... (200000 bytes)"));
+  msg = params_error(kRequired + "motor:\n  ? " + big + "\n  : 1\n");
+  CHECK(msg.size() < 400);
+  CHECK(contains(msg, "... (200000 bytes)"));
+  msg = params_error("? " + big + "\n: {a: 1}\n");
+  CHECK(msg.size() < 300);
+  CHECK(contains(msg, "unknown section 'xxx"));
+  // A sequence of 100001 numbers as a value.
+  std::string seq = "[1";
+  for (int i = 0; i < 100000; ++i)
+    seq += ", 1";
+  msg = scenario_error("duration: " + seq + "]\noutput_step: 0.1\ntorque: [[0, 1, 1]]\n");
+  CHECK(msg.size() < 300);
+  CHECK(contains(msg, "duration = [1, 1, 1"));
+  CHECK(contains(msg, "(100001 items) is a sequence"));
+}
+
+TEST_CASE("more rows than the cap of 10^8 are refused up front with how to split the run") {
+  CHECK(kMaxOutputRows == 1e8);
+  // 2e8 rows (the old cap of 1e9 let it through).
+  std::string msg = scenario_error("duration: 2e5\noutput_step: 1e-3\ntorque: [[0, 1, 1]]\n");
+  CHECK(contains(msg, "run.yaml"));
+  CHECK(contains(msg, "duration / output_step asks for 200000001 rows"));
+  CHECK(contains(msg, "at most 100000000 (10^8)"));
+  CHECK(contains(msg, "a larger output_step"));
+  CHECK(contains(msg, "several shorter runs, each starting from the final state of the one before"));
+  msg = motion_error("duration: 1e300\noutput_step: 1e-300\nwheel_rates: [[0, 1, 1]]\n");
+  CHECK_FALSE(contains(msg, "inf")); // no overflowed count printed
+  CHECK(contains(msg, "at most 100000000 (10^8)"));
+  // Exactly 10^8 rows are allowed; one more is not.
+  CHECK_NOTHROW(parse_scenario("duration: 99999.999\noutput_step: 1e-3\ntorque: [[0, 1, 1]]\n", "run.yaml"));
+  CHECK(contains(scenario_error("duration: 100000\noutput_step: 1e-3\ntorque: [[0, 1, 1]]\n"),
+                 "asks for 100000001 rows"));
+}
+
+TEST_CASE("output times: a duration far below the step still has its t = 0 row") {
+  for (const auto &c : {std::pair<double, double>{1e-10, 1.0}, {1e-12, 0.01}, {5e-10, 1.0}}) {
+    const OutputTimes g(c.first, c.second);
+    INFO(c.first << " " << c.second);
+    REQUIRE(g.count() == 2);
+    CHECK(g.time(0) == 0.0);
+    CHECK(g.time(1) == c.first);
+  }
+}
+
+TEST_CASE("output times: strictly increasing and ending at the duration for a step near 1/m") {
+  // step is within the 1e-9 tolerance of 1/100, so t_k was k / 100, which overtook the duration
+  // just before the last row: ..., 99999.99, 100000, 99999.99996.
+  const double step = 0.01 * (1 - 0.9e-9);
+  const double duration = (1e7 + 0.005) * step;
+  const OutputTimes g(duration, step);
+  REQUIRE(g.count() > 3);
+  CHECK(g.time(0) == 0.0);
+  CHECK(g.time(g.count() - 1) == duration);
+  for (std::size_t k = g.count() - 4; k + 1 < g.count(); ++k)
+    CHECK(g.time(k) < g.time(k + 1));
+  CHECK(g.time(g.count() - 2) <= duration);
 }

@@ -70,14 +70,15 @@ inline std::string list_names(const std::vector<ParamSlot> &slots, const std::st
 /// \param yaml_text   the YAML document.
 /// \param source_name the file name to put in messages.
 /// \return the parameters; a missing motor/friction key takes its neutral value (neutral_params()).
-/// \throws InputError on malformed YAML, a missing geometry/inertia key, an unknown section or key,
-///         a key given twice, a value that is not a number (string, sequence, boolean, empty), a
+/// \throws InputError on text over kMaxInputBytes, malformed YAML (also: nested deeper than the
+///         parser's limit, more than one document), a missing geometry/inertia key, an unknown section or
+///         key, a key given twice, a value that is not a number (string, sequence, boolean, empty), a
 ///         non-finite number (.nan, .inf) or one outside its INTERFACE.md range. The message names
 ///         the file, line and column, the key ("geometry.wheel_radius"), the value and what is allowed.
 inline Params parse_params(const std::string &yaml_text, const std::string &source_name) {
   Params params = neutral_params();
   std::vector<detail::ParamSlot> slots = detail::param_slots(params);
-  const YAML::Node root = detail::load_document(yaml_text, source_name);
+  const YAML::Node root = detail::load_document(yaml_text, source_name, "parameter file");
   if (!root.IsDefined() || root.IsNull())
     throw InputError(source_name + ": the parameter file is empty; expected the sections " +
                      detail::list_names(slots, ""));
@@ -92,7 +93,7 @@ inline Params parse_params(const std::string &yaml_text, const std::string &sour
     for (const auto &s : slots)
       known = known || s.section == section;
     if (!known)
-      throw InputError(at + ": unknown section '" + section + "'; the sections are " +
+      throw InputError(at + ": unknown section '" + detail::cut(section) + "'; the sections are " +
                        detail::list_names(slots, ""));
     sections.add(section, section, at);
     const YAML::Node &body = sec.second;
@@ -108,8 +109,8 @@ inline Params parse_params(const std::string &yaml_text, const std::string &sour
       for (auto &s : slots)
         if (s.section == section && s.name == name) slot = &s;
       if (slot == nullptr)
-        throw InputError(key_at + ": unknown key " + section + "." + name + "; the keys of " + section +
-                         " are " + detail::list_names(slots, section));
+        throw InputError(key_at + ": unknown key " + section + "." + detail::cut(name) + "; the keys of " +
+                         section + " are " + detail::list_names(slots, section));
       if (slot->seen) throw InputError(key_at + ": " + slot->full + " is given twice");
       slot->seen = true;
       const double v = detail::read_finite(entry.second, source_name, slot->full, range_text(slot->range));

@@ -3,8 +3,11 @@
 ///        `inverse`), INTERFACE.md, and the output times both share. Part of `ricimaf::io`.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <iomanip>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -45,6 +48,12 @@ struct Motion {
   }
 };
 
+/// Upper bound on the number of output rows a scenario or motion file may ask for: 10^8
+/// (docs/reliability.md). At about 500 bytes of CSV a row that is already 50 GB of output, and a
+/// typo such as output_step 1e-9 would otherwise ask for an unbounded amount. A longer run can use
+/// a larger output_step or be split into shorter runs, each from the final state of the one before.
+constexpr double kMaxOutputRows = 1e8;
+
 /// The output times of INTERFACE.md: t_k = k * step for k = 0, 1, ... while t_k <= duration, plus
 /// a last row at t = duration when duration is not a multiple of step.
 ///
@@ -52,27 +61,39 @@ struct Motion {
 /// in floating point, so 6.0 / 0.01 or 0.3 / 0.1 come out a few ulps away from the integer they
 /// stand for (0.1 has no exact binary form). Without the tolerance such a scenario would get either
 /// a last row at 5.99999... plus a near-duplicate at 6, or miss its final row. When it is a
-/// multiple, the last row is placed at exactly t = duration.
+/// multiple, the last row is placed at exactly t = duration. A duration shorter than 1e-9 of the
+/// step is not a multiple: its rows are t = 0 and t = duration.
 ///
-/// When the step is 1/m for an integer m (0.01, 0.02, 0.5), t_k is computed as k / m, which is the
-/// double nearest to the decimal time, so t prints as 0.57, not 0.5700000000000001 (57 * 0.01), and
-/// a row meant to sit on a breakpoint (a decimal in the file) is exactly on it.
+/// When the step is the double nearest 1/m for an integer m (0.01, 0.02, 0.5 as a file writes
+/// them), t_k is computed as k / m, which is the double nearest to the decimal time, so t prints as
+/// 0.57, not 0.5700000000000001 (57 * 0.01), and a row meant to sit on a breakpoint (a decimal in
+/// the file) is exactly on it.
+///
+/// The times are strictly increasing from t_0 = 0 to the last, t = duration (a regular row that
+/// rounding would put at or after the duration is dropped for the last row).
 class OutputTimes {
 public:
-  /// \param duration [s], > 0; \param step [s], > 0 (the loaders check both).
+  /// \param duration [s], > 0; \param step [s], > 0; duration / step <= kMaxOutputRows (the
+  /// loaders check all three; a larger ratio is clamped to 1e15 rows).
   OutputTimes(double duration, double step) : duration_(duration), step_(step) {
-    const double ratio = duration / step;
-    const double nearest = std::round(ratio);
-    if (std::abs(duration - nearest * step) <= kRelTol * step) {
-      regular_ = std::size_t(nearest) + 1; // k = 0 .. nearest; the last is t = duration
-      extra_ = false;
-    } else {
-      regular_ = std::size_t(std::floor(ratio)) + 1;
-      extra_ = true;
-    }
     const double inv = 1.0 / step;
     const double m = std::round(inv);
-    per_second_ = (m >= 1.0 && std::abs(inv - m) <= kRelTol * inv) ? m : 0.0;
+    per_second_ = (m >= 1.0 && 1.0 / m == step) ? m : 0.0;
+    const double ratio = std::min(duration / step, 1e15);
+    const double nearest = std::round(ratio);
+    std::size_t last; // the last regular row, k = 0 .. last
+    if (nearest >= 1.0 && std::abs(duration - nearest * step) <= kRelTol * step) {
+      last = std::size_t(nearest); // its time is replaced by exactly `duration`
+      extra_ = false;
+      while (last > 1 && regular_time(last - 1) >= duration)
+        --last;
+    } else {
+      last = std::size_t(std::floor(ratio));
+      extra_ = true;
+      while (last > 0 && regular_time(last) >= duration)
+        --last;
+    }
+    regular_ = last + 1;
   }
 
   /// Number of rows.
@@ -81,22 +102,22 @@ public:
   /// The time of row k [s], 0 <= k < count().
   double time(std::size_t k) const {
     if (k + 1 == count()) return duration_;
-    return per_second_ > 0.0 ? double(k) / per_second_ : double(k) * step_;
+    return regular_time(k);
   }
 
   /// Relative tolerance (of the step) for "duration is a multiple of the step".
   static constexpr double kRelTol = 1e-9;
 
 private:
+  double regular_time(std::size_t k) const {
+    return per_second_ > 0.0 ? double(k) / per_second_ : double(k) * step_;
+  }
+
   double duration_, step_;
   std::size_t regular_ = 1;
   bool extra_ = false;
   double per_second_ = 0.0;
 };
-
-/// Upper bound on the number of output rows a file may ask for (a typo such as output_step 1e-9
-/// would otherwise ask for an unbounded amount of output).
-constexpr double kMaxOutputRows = 1e9;
 
 namespace detail {
 
@@ -153,7 +174,7 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
   const std::string initial_keys = motion ? "x, y, psi, theta_r, theta_l, sigma, theta_c"
                                           : "x, y, psi, theta_r, theta_l, sigma, theta_c, dtheta_r, dtheta_l";
 
-  const YAML::Node root = load_document(text, source);
+  const YAML::Node root = load_document(text, source, what);
   if (!root.IsDefined() || root.IsNull())
     throw InputError(source + ": the " + what + " is empty; expected the keys " + keys);
   if (!root.IsMap())
@@ -195,7 +216,7 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
                            " is not allowed in a motion file: the wheel_rates profile gives the wheel "
                            "rates (at t = 0 they are its first value); remove it");
         if (index < 0 && !rate)
-          throw InputError(iat + ": unknown key " + full + "; the keys of initial are " + initial_keys);
+          throw InputError(iat + ": unknown key " + cut(full) + "; the keys of initial are " + initial_keys);
         seen_initial.add(name, full, iat);
         const double v = read_finite(init.second, source, full, "a finite number");
         if (index >= 0)
@@ -208,7 +229,7 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
                        (motion ? "scenario file, for `simulate`" : "motion file, for `inverse`") +
                        "); the keys are " + keys);
     } else {
-      throw InputError(at + ": unknown key " + key + "; the keys of a " + what + " are " + keys);
+      throw InputError(at + ": unknown key " + cut(key) + "; the keys of a " + what + " are " + keys);
     }
   }
   std::string missing;
@@ -218,9 +239,21 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
     throw InputError(source + ": missing required key(s): " + missing +
                      " (duration and output_step: " + "a finite number > 0 in seconds; " + profile_key +
                      ": a list of at least one [t, " + right + ", " + left + "])");
-  if (in.duration / in.output_step > kMaxOutputRows)
-    throw InputError(source + ": duration / output_step = " + std::to_string(in.duration / in.output_step) +
-                     " rows is more than the allowed 1e9; use a larger output_step");
+  const double ratio = in.duration / in.output_step;
+  const double rows = ratio <= kMaxOutputRows ? double(OutputTimes(in.duration, in.output_step).count())
+                                              : std::floor(ratio) + 1.0;
+  if (rows > kMaxOutputRows) {
+    std::ostringstream count;
+    if (rows < 1e15)
+      count << std::fixed << std::setprecision(0) << rows;
+    else if (std::isfinite(rows))
+      count << "about " << std::setprecision(3) << rows;
+    else
+      count << "more than 1e308";
+    throw InputError(source + ": duration / output_step asks for " + count.str() +
+                     " rows; the cap is at most 100000000 (10^8) rows: use a larger output_step, or "
+                     "several shorter runs, each starting from the final state of the one before");
+  }
   return in;
 }
 
@@ -230,7 +263,9 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
 /// \throws InputError on malformed YAML, an unknown key, a key given twice, a value of the wrong type,
 ///         a non-finite number, a non-positive duration or output_step, a missing duration,
 ///         output_step or torque, an empty torque list, a breakpoint that is not a list of 3 numbers,
-///         or breakpoint times that are not strictly increasing. Messages name file:line:col and key.
+///         breakpoint times that are not strictly increasing, or more output rows than
+///         kMaxOutputRows. Messages name file:line:col and key. Also the errors of
+///         detail::load_document (size, depth, a second document).
 inline Scenario parse_scenario(const std::string &yaml_text, const std::string &source_name) {
   detail::TimedInput in = detail::parse_timed(yaml_text, source_name, false);
   Scenario s;

@@ -3,19 +3,25 @@
 ///        and a strict reader for YAML numbers (part of `ricimaf::io`; exceptions are allowed here).
 #pragma once
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <iterator>
 #include <charconv>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <vector>
 
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 namespace ricimaf {
@@ -28,7 +34,51 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// The largest input file the loaders read: 4 MiB (docs/reliability.md). A parameter, scenario or
+/// motion file is a few KB; 4 MiB holds about 110 000 breakpoints of `- [t, a, b]` (18 minutes at
+/// 100 Hz). yaml-cpp needs 50 to 270 bytes of memory per byte of input (the most for a flow list
+/// of short numbers), so the cap bounds a load at about 1.1 GB and a few seconds. A larger input
+/// (or an endless one, /dev/zero) is refused after reading kMaxInputBytes + 1 bytes.
+constexpr std::size_t kMaxInputBytes = std::size_t(4) * 1024 * 1024;
+
 namespace detail {
+
+/// "the X is larger than 4 MiB ..." for an input over kMaxInputBytes; `subject` names it.
+inline std::string too_large(const std::string &subject) {
+  return subject + " is larger than 4 MiB (" + std::to_string(kMaxInputBytes) +
+         " bytes), the limit for an input file; a longer profile can be split into several runs, each "
+         "starting from the final state of the one before";
+}
+
+/// Longest part of a value or key that messages echo, in bytes.
+constexpr std::size_t kShownBytes = 80;
+
+/// `text` made safe for a one-line message: control characters escaped (\n, \x1b), cut after
+/// kShownBytes bytes (at a UTF-8 character boundary) with "... (N bytes)" for the full length.
+inline std::string cut(const std::string &text) {
+  std::size_t n = text.size();
+  if (n > kShownBytes) {
+    n = kShownBytes;
+    while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80)
+      --n;
+  }
+  std::string out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c < 0x20 || c == 0x7F) {
+      static const char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += char(c);
+    }
+  }
+  if (n < text.size()) out += "... (" + std::to_string(text.size()) + " bytes)";
+  return out;
+}
 
 /// "file:line:col" of a node (yaml-cpp counts from 0; editors count from 1).
 inline std::string where(const std::string &source, const YAML::Node &node) {
@@ -37,16 +87,50 @@ inline std::string where(const std::string &source, const YAML::Node &node) {
   return source + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
 }
 
-/// The node as it would read in flow style ("0.04", "[1, 2]", "{a: 1}"), for messages.
+/// Appends `node` in flow style to `out`, stopping once `out` is longer than `limit` (so a huge
+/// value, or one that repeats an anchor many times, costs no more than the limit).
+inline void append_flow(const YAML::Node &node, std::string &out, std::size_t limit) {
+  if (out.size() > limit) return;
+  if (!node.IsDefined() || node.IsNull()) {
+    out += "~";
+  } else if (node.IsScalar()) {
+    const bool quoted = node.Tag() == "!";
+    if (quoted) out += '"';
+    out.append(node.Scalar(), 0, limit + 1 - out.size());
+    if (quoted) out += '"';
+  } else {
+    const bool seq = node.IsSequence();
+    out += seq ? '[' : '{';
+    bool first = true;
+    for (auto it = node.begin(); it != node.end() && out.size() <= limit; ++it) {
+      if (!first) out += ", ";
+      first = false;
+      if (seq) {
+        append_flow(*it, out, limit);
+      } else {
+        append_flow(it->first, out, limit);
+        out += ": ";
+        append_flow(it->second, out, limit);
+      }
+    }
+    out += seq ? ']' : '}';
+  }
+}
+
+/// The node as it would read in flow style ("0.04", "[1, 2]", "{a: 1}"), for messages: a scalar
+/// longer than kShownBytes is cut with its length, "xxx... (5000000 bytes)", a sequence or mapping
+/// with its number of items, "[1, 1, ... (1000000 items)".
 inline std::string show(const YAML::Node &node) {
   if (!node.IsDefined() || node.IsNull()) return "(nothing)";
   if (node.IsScalar()) {
-    if (node.Tag() == "!") return "\"" + node.Scalar() + "\"";
-    return node.Scalar();
+    if (node.Tag() == "!") return "\"" + cut(node.Scalar()) + "\"";
+    return cut(node.Scalar());
   }
-  YAML::Emitter e;
-  e << YAML::Flow << node;
-  return e.c_str();
+  std::string text;
+  append_flow(node, text, kShownBytes);
+  if (text.size() <= kShownBytes) return cut(text);
+  text.resize(kShownBytes);
+  return cut(text) + "... (" + std::to_string(node.size()) + " items)";
 }
 
 /// What kind of YAML value a node is, for "wrong type" messages.
@@ -58,11 +142,47 @@ inline const char *kind(const YAML::Node &node) {
   return "a scalar";
 }
 
+/// The power of ten of the leading non-zero digit of a checked decimal ("123.4e2" -> 4,
+/// "0.05" -> -2), saturated far beyond the double range; 0 for a zero mantissa.
+inline long long decimal_exponent(const std::string &body) {
+  constexpr long long kFar = 1000000000000LL;
+  std::size_t k = 0;
+  long long int_digits = 0, lead = 0;
+  bool found = false;
+  std::size_t first_nonzero = 0; // index in the integer digits
+  for (; k < body.size() && std::isdigit(static_cast<unsigned char>(body[k])); ++k, ++int_digits)
+    if (!found && body[k] != '0') found = true, first_nonzero = k;
+  if (found) lead = int_digits - 1 - (long long)first_nonzero;
+  if (k < body.size() && body[k] == '.') {
+    long long frac = 0;
+    for (++k; k < body.size() && std::isdigit(static_cast<unsigned char>(body[k])); ++k) {
+      ++frac;
+      if (!found && body[k] != '0') found = true, lead = -frac;
+    }
+  }
+  if (!found) return 0;
+  long long exp = 0;
+  bool neg = false;
+  if (k < body.size() && (body[k] == 'e' || body[k] == 'E')) {
+    ++k;
+    if (k < body.size() && (body[k] == '+' || body[k] == '-')) neg = body[k++] == '-';
+    for (; k < body.size() && std::isdigit(static_cast<unsigned char>(body[k])); ++k)
+      exp = std::min(kFar, exp * 10 + (body[k] - '0'));
+  }
+  return lead + (neg ? -exp : exp);
+}
+
 /// Parses the text of a plain YAML scalar as a number, YAML 1.2 core schema: decimal integers and
 /// floats in any notation (3e-06, 3.0E-6, .5, +1.), 0x / 0o integers, and the special values
 /// .inf, -.inf, .nan in their three spellings. Returns false when the text is not a number (then
 /// it is a string, a boolean, ...). Locale-independent (std::from_chars).
-inline bool parse_number(const std::string &text, double &out) {
+///
+/// A decimal is rounded to the nearest double, as strtod does: one too small in magnitude for a
+/// double (1e-400) is 0 (or a subnormal, 2.5e-324), since that is its nearest double and the
+/// error is below 5e-324; one too large (1e400) has no nearest finite double: `out` is then
+/// +-infinity and `*overflow` (when given) is set, so that the caller can say so.
+inline bool parse_number(const std::string &text, double &out, bool *overflow = nullptr) {
+  if (overflow != nullptr) *overflow = false;
   std::string s = text;
   bool negative = false;
   std::size_t i = 0;
@@ -84,8 +204,18 @@ inline bool parse_number(const std::string &text, double &out) {
     unsigned long long v = 0;
     const char *first = body.data() + 2, *last = body.data() + body.size();
     const auto r = std::from_chars(first, last, v, base);
-    if (r.ec != std::errc() || r.ptr != last) return false;
-    out = double(v);
+    if (r.ptr != last || (r.ec != std::errc() && r.ec != std::errc::result_out_of_range)) return false;
+    if (r.ec == std::errc()) {
+      out = double(v);
+    } else { // above 64 bits: still a number, summed in double (rounded at each digit)
+      double d = 0.0;
+      for (const char *p = first; p != last; ++p) {
+        const char c = char(std::tolower(static_cast<unsigned char>(*p)));
+        d = d * base + (c >= 'a' ? c - 'a' + 10 : c - '0');
+      }
+      out = d;
+    }
+    if (overflow != nullptr) *overflow = std::isinf(out);
     return true;
   }
   // Decimal: [digits][.digits][e[+-]digits] with at least one digit in the mantissa. Checked by
@@ -111,11 +241,17 @@ inline bool parse_number(const std::string &text, double &out) {
   double v = 0.0;
   const char *first = body.data(), *last = body.data() + body.size();
   const auto r = std::from_chars(first, last, v);
-  // Out of range (1e999) is reported as infinite, so the caller's finiteness check names it.
-  if (r.ec == std::errc::result_out_of_range)
-    v = std::numeric_limits<double>::infinity();
-  else if (r.ec != std::errc() || r.ptr != last)
-    return false;
+  if (r.ptr != last || (r.ec != std::errc() && r.ec != std::errc::result_out_of_range)) return false;
+  if (r.ec == std::errc::result_out_of_range) {
+    // from_chars says so when the nearest double is 0 (underflow) or infinite (overflow); which
+    // one is the sign of the decimal exponent of the leading non-zero digit.
+    if (decimal_exponent(body) >= 0) {
+      v = std::numeric_limits<double>::infinity();
+      if (overflow != nullptr) *overflow = true;
+    } else {
+      v = 0.0;
+    }
+  }
   out = negative ? -v : v;
   return true;
 }
@@ -136,8 +272,12 @@ inline double read_finite(const YAML::Node &node, const std::string &source, con
                      " (write numbers without quotes)");
   const bool plain = tag == "?" || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
   double v = 0.0;
-  if (!plain || !parse_number(node.Scalar(), v))
+  bool overflow = false;
+  if (!plain || !parse_number(node.Scalar(), v, &overflow))
     throw InputError(at + ": " + key + " = " + show(node) + " is not a number; expected " + allowed);
+  if (overflow)
+    throw InputError(at + ": " + key + " = " + show(node) +
+                     " is too large for a double (magnitude above 1.8e308); expected " + allowed);
   if (!std::isfinite(v))
     throw InputError(at + ": " + key + " = " + show(node) + " is not finite; expected " + allowed);
   return v;
@@ -150,25 +290,90 @@ inline std::string key_text(const YAML::Node &key, const std::string &source) {
   return key.Scalar();
 }
 
-/// Loads a whole YAML document from text, turning yaml-cpp's syntax errors into InputError.
-inline YAML::Node load_document(const std::string &text, const std::string &source) {
+/// Counts the documents of a YAML stream (the parser's events, no nodes built) and stops at the
+/// start of the second with its position.
+class DocumentCounter : public YAML::EventHandler {
+public:
+  /// Thrown at the start of a second document.
+  struct SecondDocument {
+    YAML::Mark mark;
+  };
+  void OnDocumentStart(const YAML::Mark &mark) override {
+    if (++documents_ > 1) throw SecondDocument{mark};
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark &, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark &, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark &, const std::string &, YAML::anchor_t, const std::string &) override {}
+  void OnSequenceStart(const YAML::Mark &, const std::string &, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark &, const std::string &, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+private:
+  int documents_ = 0;
+};
+
+/// ":line:col" of a yaml-cpp exception's position, or "" when it has none.
+inline std::string mark_text(const YAML::Mark &mark) {
+  return mark.line >= 0 ? ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1)
+                        : std::string();
+}
+
+/// Loads the one YAML document of a file's text; `what` names the kind of file in messages
+/// ("scenario file").
+/// \throws InputError naming `source`: for text longer than kMaxInputBytes (before parsing), a
+///         syntax error (with line and column), sequences and mappings nested deeper than
+///         yaml-cpp's limit (its DepthGuard: 499 levels counting the top-level mapping; yaml-cpp
+///         0.7 itself says only "bad file"), or a second document ("---" after the first), which
+///         YAML::Load would ignore unread.
+inline YAML::Node load_document(const std::string &text, const std::string &source,
+                                const char *what = "YAML file") {
+  if (text.size() > kMaxInputBytes) throw InputError(too_large(source + ": the " + what));
   try {
+    // First pass: events only, to find a second document before building any node.
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    DocumentCounter counter;
+    while (parser.HandleNextDocument(counter)) {
+    }
     return YAML::Load(text);
+  } catch (const DocumentCounter::SecondDocument &second) {
+    throw InputError(source + mark_text(second.mark) + ": a second YAML document starts here; a " + what +
+                     " holds one (remove the '---' line and what follows it)");
+  } catch (const YAML::DeepRecursion &e) {
+    throw InputError(
+        source + mark_text(e.mark) + ": malformed YAML: sequences and mappings nested more than " +
+        std::to_string(e.depth() - 1) + " levels deep (the parser's limit; a " + what + " needs at most 3)");
   } catch (const YAML::Exception &e) {
-    const std::string pos =
-        e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1)
-                         : std::string();
-    throw InputError(source + pos + ": malformed YAML: " + e.msg);
+    throw InputError(source + mark_text(e.mark) + ": malformed YAML: " + cut(e.msg));
   }
 }
 
-/// Reads a file into a string; `what` names it in messages ("parameter file").
-/// \throws InputError when the file cannot be opened or read.
+/// Reads a file into a string; `what` names it in messages ("parameter file"). Reads at most
+/// kMaxInputBytes + 1 bytes, so an endless input (/dev/zero) or a huge file costs no more; a pipe
+/// or /dev/stdin is read to its end like a file.
+/// \throws InputError when the file is a directory, cannot be opened or read, or is larger than
+///         kMaxInputBytes; the message names the file.
 inline std::string read_text_file(const std::string &path, const char *what) {
+  const std::string name = std::string(what) + " '" + path + "'";
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError("cannot read " + name + ": it is a directory; expected a YAML file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot open " + std::string(what) + " '" + path + "': " + std::strerror(errno));
-  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw InputError("cannot read " + std::string(what) + " '" + path + "' (is it a directory?)");
+  if (!in) throw InputError("cannot open " + name + ": " + std::strerror(errno));
+  std::string text;
+  std::vector<char> buffer(std::size_t(1) << 16);
+  // istream::read turns a read error (the streambuf's exception) into badbit.
+  while (in && text.size() <= kMaxInputBytes) {
+    const std::size_t want = std::min(buffer.size(), kMaxInputBytes + 1 - text.size());
+    in.read(buffer.data(), std::streamsize(want));
+    text.append(buffer.data(), std::size_t(in.gcount()));
+  }
+  if (in.bad()) throw InputError("cannot read " + name + ": " + std::strerror(errno));
+  if (text.size() > kMaxInputBytes) throw InputError(too_large(name));
   return text;
 }
 
