@@ -39,6 +39,9 @@ endif()
 # --- YAML loaders and CSV (ricimaf::io) -----------------------------------------------------
 if(TARGET ricimaf::io)
   ricimaf_add_test(test_io test_io.cpp LIBS ricimaf::io)
+  # The fuzz corpus and regressions replayed through the loaders (the fuzzers need clang: fuzz/).
+  ricimaf_add_test(test_fuzz_regressions test_fuzz_regressions.cpp LIBS ricimaf::io)
+  target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 endif()
 
 # --- firmware controller (examples/firmware) in float against the double core ---------------

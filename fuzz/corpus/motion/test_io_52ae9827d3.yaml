@@ -1,0 +1,4 @@
+duration: 1
+output_step: 0.1
+wheel_rates:
+  - [0, 1, .nan]

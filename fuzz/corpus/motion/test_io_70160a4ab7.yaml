@@ -1,0 +1,2 @@
+duration: 1
+output_step: 0.1

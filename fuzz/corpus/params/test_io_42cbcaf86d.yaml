@@ -1,0 +1,2 @@
+geometry:
+  wheel_radius: [0.04

@@ -1,0 +1,2 @@
+motor:
+  gear_ratio: 2

@@ -1,0 +1,3 @@
+duration: 1
+torque:
+  - [0, 1, 1]

@@ -1,0 +1,4 @@
+duration: ten
+output_step: 0.1
+torque:
+  - [0, 1, 1]

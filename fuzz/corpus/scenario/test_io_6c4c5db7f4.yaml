@@ -1,0 +1,3 @@
+duration: 1
+output_step: 0.1
+torque: []

@@ -1,0 +1,5 @@
+initial: {x: 0x10000000000000000}
+duration: 1
+output_step: 0.1
+torque:
+  - [0, 1, 1]

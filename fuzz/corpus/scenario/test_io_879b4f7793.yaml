@@ -1,0 +1,5 @@
+duration: 1
+output_step: 0.1
+torque:
+  - [0, 1, 1]
+  - [0, 2, 2]

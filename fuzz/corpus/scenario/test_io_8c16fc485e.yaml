@@ -1,0 +1,5 @@
+duration: 1
+output_step: 0.1
+initial: 3
+torque:
+  - [0, 1, 1]

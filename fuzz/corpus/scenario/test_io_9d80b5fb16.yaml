@@ -1,0 +1,3 @@
+output_step: 0.1
+torque:
+  - [0, 1, 1]

@@ -1,0 +1,4 @@
+duration: 1
+output_step: 0.1
+torque:
+  - [0, 1, 1]

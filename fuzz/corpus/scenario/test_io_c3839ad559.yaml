@@ -1,0 +1,5 @@
+initial: {sigma: 1e400}
+duration: 1
+output_step: 0.1
+torque:
+  - [0, 1, 1]

@@ -1,0 +1,3 @@
+duration: 2e5
+output_step: 1e-3
+torque: [[0, 1, 1]]

@@ -1,0 +1,110 @@
+/// \file loader_checks.hpp
+/// \brief What a loader may do with any input, checked for the fuzz targets (fuzz/fuzz_*.cpp) and
+///        the regression replay test (tests/test_fuzz_regressions.cpp): return a value that holds
+///        its documented invariants, or throw io::InputError with a one-line message that names the
+///        file and is of bounded length. Anything else escaping (another exception) is left to the
+///        caller: the fuzzer reports it as a crash, the replay test as a failure.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "ricimaf/io/params_yaml.hpp"
+#include "ricimaf/io/scenario_yaml.hpp"
+
+namespace ricimaf {
+namespace fuzz {
+
+/// The file name the checks give the loaders.
+inline const char *source_name() {
+  return "fuzz.yaml";
+}
+
+/// Longest message an InputError may have: the longest fixed text (the parameter keys listed) plus
+/// a few values cut to io::detail::kShownBytes.
+constexpr std::size_t kMaxMessageBytes = 1500;
+
+/// "" when `e`'s message starts with the file name, is one line and at most kMaxMessageBytes long.
+inline std::string check_message(const io::InputError &e) {
+  const std::string msg = e.what();
+  if (msg.rfind(source_name(), 0) != 0)
+    return "InputError not starting with the file name: " + msg.substr(0, 200);
+  if (msg.find('\n') != std::string::npos)
+    return "InputError message of more than one line: " + msg.substr(0, 200);
+  if (msg.size() > kMaxMessageBytes)
+    return "InputError message of " + std::to_string(msg.size()) + " bytes: " + msg.substr(0, 200);
+  return "";
+}
+
+/// "" when the breakpoints are non-empty, finite and strictly increasing in t.
+inline std::string check_breakpoints(const std::vector<Breakpoint> &bps) {
+  if (bps.empty()) return "no breakpoints returned";
+  for (std::size_t i = 0; i < bps.size(); ++i) {
+    if (!std::isfinite(bps[i].t) || !std::isfinite(bps[i].right) || !std::isfinite(bps[i].left))
+      return "a non-finite breakpoint returned, index " + std::to_string(i);
+    if (i > 0 && !(bps[i].t > bps[i - 1].t)) return "breakpoint times not increasing at " + std::to_string(i);
+  }
+  const PiecewiseLinear profile(bps.data(), int(bps.size()));
+  for (const double t : {bps.front().t - 1.0, bps.front().t, bps.back().t, bps.back().t + 1.0})
+    if (!profile.value(t).allFinite() || !profile.slope(t).allFinite()) return "a non-finite profile value";
+  return "";
+}
+
+/// "" when duration and output_step are finite and > 0 and the output times are within
+/// io::kMaxOutputRows, start at 0, end at the duration and increase strictly (the first and last
+/// 64 rows are checked).
+inline std::string check_times(double duration, double step) {
+  if (!(std::isfinite(duration) && duration > 0.0)) return "duration not finite and > 0";
+  if (!(std::isfinite(step) && step > 0.0)) return "output_step not finite and > 0";
+  if (!(duration / step <= io::kMaxOutputRows)) return "duration / output_step above the row cap";
+  const io::OutputTimes times(duration, step);
+  const std::size_t n = times.count();
+  if (n < 2 || double(n) > io::kMaxOutputRows) return "row count " + std::to_string(n) + " out of [2, cap]";
+  if (times.time(0) != 0.0) return "first row not at t = 0";
+  if (times.time(n - 1) != duration) return "last row not at t = duration";
+  for (std::size_t k = 1; k < n; k = (k == 64 && n > 128) ? n - 64 : k + 1)
+    if (!(times.time(k) > times.time(k - 1)))
+      return "output times not increasing at row " + std::to_string(k);
+  return "";
+}
+
+/// Runs `text` through io::parse_params and checks the outcome.
+inline std::string check_params(const std::string &text) {
+  try {
+    const Params p = io::parse_params(text, source_name());
+    const ParamCheck c = validate(p);
+    if (!c.ok) return std::string("parse_params returned parameters validate() rejects: ") + c.key;
+  } catch (const io::InputError &e) {
+    return check_message(e);
+  }
+  return "";
+}
+
+/// Runs `text` through io::parse_scenario and checks the outcome.
+inline std::string check_scenario(const std::string &text) {
+  try {
+    const io::Scenario s = io::parse_scenario(text, source_name());
+    if (!s.q0.allFinite() || !s.eta0.allFinite()) return "a non-finite initial value returned";
+    const std::string bp = check_breakpoints(s.torque);
+    return bp.empty() ? check_times(s.duration, s.output_step) : bp;
+  } catch (const io::InputError &e) {
+    return check_message(e);
+  }
+}
+
+/// Runs `text` through io::parse_motion and checks the outcome.
+inline std::string check_motion(const std::string &text) {
+  try {
+    const io::Motion m = io::parse_motion(text, source_name());
+    if (!m.q0.allFinite()) return "a non-finite initial value returned";
+    const std::string bp = check_breakpoints(m.wheel_rates);
+    return bp.empty() ? check_times(m.duration, m.output_step) : bp;
+  } catch (const io::InputError &e) {
+    return check_message(e);
+  }
+}
+
+} // namespace fuzz
+} // namespace ricimaf

@@ -1,0 +1,5 @@
+duration: 1
+output_step: 0.1
+initial: {x: 1e-400, y: -1e-400}
+torque:
+  - [0, 1, 1]
