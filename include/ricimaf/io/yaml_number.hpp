@@ -54,8 +54,9 @@ inline std::string too_large(const std::string &subject) {
 constexpr std::size_t kShownBytes = 80;
 
 /// `text` made safe for a one-line message: control characters escaped (\n, \x1b), cut after
-/// kShownBytes bytes (at a UTF-8 character boundary) with "... (N bytes)" for the full length.
-inline std::string cut(const std::string &text) {
+/// kShownBytes bytes (at a UTF-8 character boundary) with "... (N bytes)" for the full length
+/// (left out when `say_length` is false).
+inline std::string cut(const std::string &text, bool say_length = true) {
   std::size_t n = text.size();
   if (n > kShownBytes) {
     n = kShownBytes;
@@ -76,7 +77,7 @@ inline std::string cut(const std::string &text) {
       out += char(c);
     }
   }
-  if (n < text.size()) out += "... (" + std::to_string(text.size()) + " bytes)";
+  if (n < text.size() && say_length) out += "... (" + std::to_string(text.size()) + " bytes)";
   return out;
 }
 
@@ -129,8 +130,7 @@ inline std::string show(const YAML::Node &node) {
   std::string text;
   append_flow(node, text, kShownBytes);
   if (text.size() <= kShownBytes) return cut(text);
-  text.resize(kShownBytes);
-  return cut(text) + "... (" + std::to_string(node.size()) + " items)";
+  return cut(text, false) + "... (" + std::to_string(node.size()) + " items)";
 }
 
 /// What kind of YAML value a node is, for "wrong type" messages.
