@@ -4,8 +4,11 @@
 ///        `ricimaf::io`.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <iomanip>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,9 +24,11 @@ using Scenario = run::Scenario;
 using Motion = run::Motion;
 using OutputTimes = run::OutputTimes;
 
-/// Upper bound on the number of output rows a file may ask for (a typo such as output_step 1e-9
-/// would otherwise ask for an unbounded amount of output).
-constexpr double kMaxOutputRows = 1e9;
+/// Upper bound on the number of output rows a scenario or motion file may ask for: 10^8
+/// (docs/reliability.md). At about 500 bytes of CSV a row that is already 50 GB of output, and a
+/// typo such as output_step 1e-9 would otherwise ask for an unbounded amount. A longer run can use
+/// a larger output_step or be split into shorter runs, each from the final state of the one before.
+constexpr double kMaxOutputRows = 1e8;
 
 namespace detail {
 
@@ -80,7 +85,7 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
   const std::string initial_keys = motion ? "x, y, psi, theta_r, theta_l, sigma, theta_c"
                                           : "x, y, psi, theta_r, theta_l, sigma, theta_c, dtheta_r, dtheta_l";
 
-  const YAML::Node root = load_document(text, source);
+  const YAML::Node root = load_document(text, source, what);
   if (!root.IsDefined() || root.IsNull())
     throw InputError(source + ": the " + what + " is empty; expected the keys " + keys);
   if (!root.IsMap())
@@ -122,7 +127,7 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
                            " is not allowed in a motion file: the wheel_rates profile gives the wheel "
                            "rates (at t = 0 they are its first value); remove it");
         if (index < 0 && !rate)
-          throw InputError(iat + ": unknown key " + full + "; the keys of initial are " + initial_keys);
+          throw InputError(iat + ": unknown key " + cut(full) + "; the keys of initial are " + initial_keys);
         seen_initial.add(name, full, iat);
         const double v = read_finite(init.second, source, full, "a finite number");
         if (index >= 0)
@@ -135,7 +140,7 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
                        (motion ? "scenario file, for `simulate`" : "motion file, for `inverse`") +
                        "); the keys are " + keys);
     } else {
-      throw InputError(at + ": unknown key " + key + "; the keys of a " + what + " are " + keys);
+      throw InputError(at + ": unknown key " + cut(key) + "; the keys of a " + what + " are " + keys);
     }
   }
   std::string missing;
@@ -145,9 +150,21 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
     throw InputError(source + ": missing required key(s): " + missing +
                      " (duration and output_step: " + "a finite number > 0 in seconds; " + profile_key +
                      ": a list of at least one [t, " + right + ", " + left + "])");
-  if (in.duration / in.output_step > kMaxOutputRows)
-    throw InputError(source + ": duration / output_step = " + std::to_string(in.duration / in.output_step) +
-                     " rows is more than the allowed 1e9; use a larger output_step");
+  const double ratio = in.duration / in.output_step;
+  const double rows = ratio <= kMaxOutputRows ? double(OutputTimes(in.duration, in.output_step).count())
+                                              : std::floor(ratio) + 1.0;
+  if (rows > kMaxOutputRows) {
+    std::ostringstream count;
+    if (rows < 1e15)
+      count << std::fixed << std::setprecision(0) << rows;
+    else if (std::isfinite(rows))
+      count << "about " << std::setprecision(3) << rows;
+    else
+      count << "more than 1e308";
+    throw InputError(source + ": duration / output_step asks for " + count.str() +
+                     " rows; the cap is at most 100000000 (10^8) rows: use a larger output_step, or "
+                     "several shorter runs, each starting from the final state of the one before");
+  }
   return in;
 }
 
@@ -157,7 +174,9 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
 /// \throws InputError on malformed YAML, an unknown key, a key given twice, a value of the wrong type,
 ///         a non-finite number, a non-positive duration or output_step, a missing duration,
 ///         output_step or torque, an empty torque list, a breakpoint that is not a list of 3 numbers,
-///         or breakpoint times that are not strictly increasing. Messages name file:line:col and key.
+///         breakpoint times that are not strictly increasing, or more output rows than
+///         kMaxOutputRows. Messages name file:line:col and key. Also the errors of
+///         detail::load_document (size, depth, a second document).
 inline Scenario parse_scenario(const std::string &yaml_text, const std::string &source_name) {
   detail::TimedInput in = detail::parse_timed(yaml_text, source_name, false);
   Scenario s;

@@ -2,6 +2,7 @@
 /// \brief The output times of a run (INTERFACE.md, "Scenario file"): part of `ricimaf::run`.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -15,27 +16,39 @@ namespace run {
 /// in floating point, so 6.0 / 0.01 or 0.3 / 0.1 come out a few ulps away from the integer they
 /// stand for (0.1 has no exact binary form). Without the tolerance such a scenario would get either
 /// a last row at 5.99999... plus a near-duplicate at 6, or miss its final row. When it is a
-/// multiple, the last row is placed at exactly t = duration.
+/// multiple, the last row is placed at exactly t = duration. A duration shorter than 1e-9 of the
+/// step is not a multiple: its rows are t = 0 and t = duration.
 ///
-/// When the step is 1/m for an integer m (0.01, 0.02, 0.5), t_k is computed as k / m, which is the
-/// double nearest to the decimal time, so t prints as 0.57, not 0.5700000000000001 (57 * 0.01), and
-/// a row meant to sit on a breakpoint (a decimal in the file) is exactly on it.
+/// When the step is the double nearest 1/m for an integer m (0.01, 0.02, 0.5 as a file writes
+/// them), t_k is computed as k / m, which is the double nearest to the decimal time, so t prints as
+/// 0.57, not 0.5700000000000001 (57 * 0.01), and a row meant to sit on a breakpoint (a decimal in
+/// the file) is exactly on it.
+///
+/// The times are strictly increasing from t_0 = 0 to the last, t = duration (a regular row that
+/// rounding would put at or after the duration is dropped for the last row).
 class OutputTimes {
 public:
-  /// \param duration [s], > 0; \param step [s], > 0 (the loaders check both).
+  /// \param duration [s], > 0; \param step [s], > 0; duration / step <= io::kMaxOutputRows (the
+  /// loaders check all three; a larger ratio is clamped to 1e15 rows).
   OutputTimes(double duration, double step) : duration_(duration), step_(step) {
-    const double ratio = duration / step;
-    const double nearest = std::round(ratio);
-    if (std::abs(duration - nearest * step) <= kRelTol * step) {
-      regular_ = std::size_t(nearest) + 1; // k = 0 .. nearest; the last is t = duration
-      extra_ = false;
-    } else {
-      regular_ = std::size_t(std::floor(ratio)) + 1;
-      extra_ = true;
-    }
     const double inv = 1.0 / step;
     const double m = std::round(inv);
-    per_second_ = (m >= 1.0 && std::abs(inv - m) <= kRelTol * inv) ? m : 0.0;
+    per_second_ = (m >= 1.0 && 1.0 / m == step) ? m : 0.0;
+    const double ratio = std::min(duration / step, 1e15);
+    const double nearest = std::round(ratio);
+    std::size_t last; // the last regular row, k = 0 .. last
+    if (nearest >= 1.0 && std::abs(duration - nearest * step) <= kRelTol * step) {
+      last = std::size_t(nearest); // its time is replaced by exactly `duration`
+      extra_ = false;
+      while (last > 1 && regular_time(last - 1) >= duration)
+        --last;
+    } else {
+      last = std::size_t(std::floor(ratio));
+      extra_ = true;
+      while (last > 0 && regular_time(last) >= duration)
+        --last;
+    }
+    regular_ = last + 1;
   }
 
   /// Number of rows.
@@ -44,18 +57,21 @@ public:
   /// The time of row k [s], 0 <= k < count().
   double time(std::size_t k) const {
     if (k + 1 == count()) return duration_;
-    return per_second_ > 0.0 ? double(k) / per_second_ : double(k) * step_;
+    return regular_time(k);
   }
 
   /// Relative tolerance (of the step) for "duration is a multiple of the step".
   static constexpr double kRelTol = 1e-9;
 
 private:
+  double regular_time(std::size_t k) const {
+    return per_second_ > 0.0 ? double(k) / per_second_ : double(k) * step_;
+  }
+
   double duration_, step_;
   std::size_t regular_ = 1;
   bool extra_ = false;
   double per_second_ = 0.0;
 };
-
 } // namespace run
 } // namespace ricimaf
