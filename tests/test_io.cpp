@@ -399,8 +399,10 @@ TEST_CASE("stepper: non-finite values are rejected, naming the key") {
     for (const std::string v : {".nan", ".inf", "-.inf", "1e999"}) {
       INFO(k.first << ": " << v);
       const std::string msg = params_error(with_stepper_line(k.first, "  " + k.first + ": " + v));
-      // rotor_teeth is an integer: a non-finite value is not one
-      const std::string expect = k.first == "rotor_teeth" ? " is not an integer" : " is not finite";
+      // rotor_teeth is an integer: a non-finite value is not one; 1e999 overflows a double
+      const std::string expect = k.first == "rotor_teeth" ? " is not an integer"
+                                 : v == "1e999" ? " is too large for a double (magnitude above 1.8e308)"
+                                                : " is not finite";
       CHECK(contains(msg, "stepper." + k.first + " = " + v + expect + "; expected " + k.second));
     }
   }
