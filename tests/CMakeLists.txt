@@ -38,6 +38,10 @@ if(TARGET ricimaf::ida)
   target_link_libraries(test_paper_holonomic PRIVATE ricimaf::ida)
   target_compile_definitions(test_paper_holonomic PRIVATE RICIMAF_TEST_IDA=1)
   ricimaf_add_test(test_ida test_ida.cpp LIBS ricimaf::ida)
+  if(TARGET ricimaf::io)
+    # the stepper drive through the library command (ricimaf::commands): the reference cases, the physics
+    ricimaf_add_test(test_drive test_drive.cpp LIBS ricimaf::commands ricimaf::io)
+  endif()
 endif()
 
 # --- YAML loaders and CSV (ricimaf::io) -----------------------------------------------------

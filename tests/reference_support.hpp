@@ -206,9 +206,17 @@ struct Comparison {
 /// - `normal_*`: |a - e| <= 1e-6 m g, m g = normal_r + normal_l + normal_caster of the first row;
 /// - `grip_*`: where both are finite, |a - e| <= 1e-5 (max finite |e| + 1e-3) + |e| 1e-6 m g / N
 ///   (N: that contact's expected normal load); inf must meet inf, a finite value a finite one.
+/// - the stepper columns of `drive` (when `expected` has them): `theta_cmd_*` by the state rule;
+///   `load_angle_*` by the wheel angle's rule carried through delta = N_r N (theta_cmd - theta),
+///   |a - e| <= 1e-6 N_r N max(1, max |e| of theta and of theta_cmd on that side), with
+///   `electrical_per_wheel` = N_r N; `lost_steps_*` exactly (a row whose expected load angle is
+///   within the load-angle allowance of an odd multiple of pi is excused); `torque_limit_*` by the
+///   lambda rule.
 /// A NaN on one side only, or a non-finite value in a column that must be finite, is a mismatch.
 /// The times must agree to 1e-9 s and the row counts exactly.
-inline Comparison compare_to_reference(const Table &expected, const Table &actual) {
+inline Comparison
+compare_to_reference(const Table &expected, const Table &actual,
+                     double electrical_per_wheel = std::numeric_limits<double>::quiet_NaN()) {
   Comparison c;
   auto structural = [&](const std::string &p) {
     c.ok = false;
@@ -262,11 +270,44 @@ inline Comparison compare_to_reference(const Table &expected, const Table &actua
     }
   };
 
+  // the largest finite |expected| of a column (0 when it has none)
+  auto column_max = [&](int j) {
+    double m = 0.0;
+    for (const auto &row : expected.rows)
+      if (std::isfinite(row[std::size_t(j)])) m = std::fmax(m, std::fabs(row[std::size_t(j)]));
+    return m;
+  };
   for (std::size_t j = 0; j < expected.columns.size(); ++j) {
     const std::string &name = expected.columns[j];
+    const bool load_angle = starts(name, "load_angle_"), lost = starts(name, "lost_steps_");
+    if (load_angle || lost) {
+      if (!std::isfinite(electrical_per_wheel))
+        return structural("'" + name + "' needs N_r N (compare_to_reference's electrical_per_wheel)");
+      const std::string side = name.substr(name.size() - 2); // "_r" or "_l"
+      const int jth = expected.find("theta" + side), jcmd = expected.find("theta_cmd" + side),
+                jdelta = expected.find("load_angle" + side);
+      if (jth < 0 || jcmd < 0 || jdelta < 0) return structural("'" + name + "' without its angles");
+      const int ja = actual.find(name);
+      if (ja < 0) return structural("the computed rows have no column '" + name + "'");
+      const double delta_allow =
+          1e-6 * electrical_per_wheel * std::fmax(1.0, std::fmax(column_max(jth), column_max(jcmd)));
+      for (std::size_t i = 0; i < expected.rows.size(); ++i) {
+        const double e = expected.rows[i][j], a = actual.rows[i][std::size_t(ja)];
+        if (load_angle) {
+          consider(name, i, a, e, delta_allow);
+          continue;
+        }
+        const double d = expected.rows[i][std::size_t(jdelta)], pi = 3.14159265358979323846;
+        const double odd = (2.0 * std::floor(d / (2.0 * pi)) + 1.0) * pi; // the odd multiple of pi nearest d
+        if (std::fabs(d - odd) <= delta_allow) continue;                  // where the rounding may flip
+        consider(name, i, a, e, std::numeric_limits<double>::min());      // exact
+      }
+      continue;
+    }
     const bool grip = starts(name, "grip_");
+    const bool limit = starts(name, "torque_limit_"), cmd = starts(name, "theta_cmd_");
     if (!(is_state(name) || starts(name, "lambda_") || name == "kinetic_energy" || starts(name, "tau_") ||
-          starts(name, "normal_") || grip))
+          starts(name, "normal_") || grip || limit || cmd))
       continue;
     const int ja = actual.find(name);
     if (ja < 0) return structural("the computed rows have no column '" + name + "'");
@@ -281,9 +322,9 @@ inline Comparison compare_to_reference(const Table &expected, const Table &actua
     for (std::size_t i = 0; i < expected.rows.size(); ++i) {
       const double e = expected.rows[i][j], a = actual.rows[i][std::size_t(ja)];
       double allow;
-      if (is_state(name))
+      if (is_state(name) || cmd)
         allow = 1e-6 * std::fmax(1.0, emax);
-      else if (starts(name, "lambda_"))
+      else if (starts(name, "lambda_") || limit)
         allow = 1e-5 * (emax + 1e-3);
       else if (name == "kinetic_energy")
         allow = 1e-6 * emax;

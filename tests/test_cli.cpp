@@ -453,6 +453,71 @@ TEST_CASE("ricimaf-sim matches the reference trajectories at tight tolerances") 
   }
 }
 
+TEST_CASE("ricimaf-sim drive matches the stepper reference cases with both integrators") {
+  using ricimaf_test::reference_path;
+  for (const char *name : {"stepper_gentle", "stepper_stall"}) {
+    for (const char *integrator : {"ida", "rk"}) {
+      const std::string out = kTmp + "/" + name + "." + integrator + ".csv";
+      const std::string base = reference_path(name);
+      const Result r = run("drive --params '" + base + ".params.yaml' --motion '" + base +
+                           ".motion.yaml' --rtol 1e-10 --atol 1e-12 --integrator " + integrator +
+                           " --output '" + out + "'");
+      INFO(name << " " << integrator << "\n" << r.err);
+      REQUIRE(r.code == 0);
+      CHECK(contains(r.err, "ricimaf-sim drive: "));
+      CHECK(contains(r.err, "steppers: right motor"));
+      // N_r N = 50 (stepper_*.params.yaml: rotor_teeth 50, gear_ratio 1)
+      const ricimaf_test::Comparison cmp = ricimaf_test::compare_to_reference(
+          ricimaf_test::read_csv(base + ".csv"), ricimaf_test::read_csv(out), 50.0);
+      INFO(cmp.summary());
+      CHECK(cmp.ok);
+    }
+  }
+}
+
+TEST_CASE("drive and pullout need a stepper section; a bad stepper key writes nothing") {
+  using ricimaf_test::reference_path;
+  const std::string mot = write_file("drive_motion.yaml", kMotion);
+  const std::string no_stepper = reference_path("params_default.yaml");
+  Result r = run("drive --params '" + no_stepper + "' --motion '" + mot + "'");
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "no stepper: section"));
+  CHECK(contains(r.err, "params_default.yaml"));
+  r = run("pullout --params '" + no_stepper + "'");
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "no stepper: section"));
+  const std::string out = kTmp + "/drive_bad_out.csv";
+  std::remove(out.c_str());
+  const std::string bad =
+      write_file("bad_stepper.yaml", params_with("supply_voltage", "  supply_voltage: -12"));
+  r = run("drive --params '" + bad + "' --motion '" + mot + "' --output '" + out + "'");
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "stepper.supply_voltage"));
+  CHECK_FALSE(std::ifstream(out).good()); // nothing was written
+}
+
+TEST_CASE("pullout: the curve from 0 to its end, the onset of the voltage limit on the grid") {
+  const Result r = run("pullout --params '" + kParams + "'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const std::vector<std::string> lines = lines_of(r.out);
+  REQUIRE(lines.size() == 202); // the header and the default 201 rows
+  CHECK(lines[0] == "full_steps_per_s,motor_rev_per_s,wheel_rate,robot_speed,torque_motor,torque_wheel");
+  std::istringstream csv(r.out);
+  const ricimaf_test::Table t = ricimaf_test::parse_csv(csv);
+  CHECK(t.rows.front()[0] == 0.0);
+  // at standstill the pull-out torque is T_hold I_run / I_rated (data/params.yaml: 0.40 * 1.2 / 1.7)
+  CHECK(std::abs(t.rows.front()[4] - 0.40 * 1.2 / 1.7) < 1e-12);
+  CHECK(t.rows.back()[4] == 0.0);
+  for (std::size_t i = 1; i < t.rows.size(); ++i) {
+    CHECK(t.rows[i][0] > t.rows[i - 1][0]);
+    CHECK(t.rows[i][4] <= t.rows[i - 1][4]);                     // falls with speed
+    CHECK(std::abs(t.rows[i][3] - 0.04 * t.rows[i][2]) < 1e-15); // robot_speed = r x wheel rate
+  }
+  CHECK(contains(r.err, "voltage limit from"));
+  CHECK(contains(r.err, "supply 12 V"));
+}
+
 TEST_CASE("ricimaf-sim at the default tolerances: constraint_residual below 1e-9 m/s on every row") {
   // Issue #4's requirement, through the binary: the default IDA path projects v after every step
   // (docs/ida.md). --interpolate keeps it (outputs projected too); --no-projection is the plain

@@ -9,6 +9,8 @@ namespace cli {
 
 void add_simulate(CLI::App &app, int &exit_code);
 void add_inverse(CLI::App &app, int &exit_code);
+void add_drive(CLI::App &app, int &exit_code);
+void add_pullout(CLI::App &app, int &exit_code);
 
 } // namespace cli
 } // namespace ricimaf

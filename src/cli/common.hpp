@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "ricimaf/commands/options.hpp"
+#include "ricimaf/io/params_yaml.hpp"
 #include "ricimaf/run/loop.hpp"
 
 namespace ricimaf {
@@ -74,6 +75,18 @@ inline BadInput bad_option(const commands::OptionError &e) {
   return BadInput(flag_of(e.option()) + " " + e.value() + ": " + e.allowed());
 }
 
+/// Loads a parameter file that must have a stepper: section (`drive`, `pullout`).
+/// \throws io::InputError as the loader does, and BadInput naming the file when the section is missing.
+inline Params load_stepper_params(const std::string &path, const char *command) {
+  const Params p = io::load_params_file(path);
+  if (!p.has_stepper)
+    throw BadInput(
+        path + ": no stepper: section; ricimaf-sim " + command +
+        " needs one (MODEL.md section 13: rotor_teeth, holding_torque, rated_current, "
+        "phase_resistance, phase_inductance, detent_torque, damping, run_current, supply_voltage)");
+  return p;
+}
+
 /// Progress on standard error, only when it is a terminal and not --quiet; at most 10 updates/s.
 class Progress {
 public:
@@ -111,7 +124,7 @@ inline int report(const run::RunResult &result, Progress &progress, bool quiet) 
   progress.clear();
   if (!result.ok())
     std::cerr << "ricimaf-sim: error: " << result.error << "; " << result.summary.rows << " rows written\n";
-  if (!quiet) std::cerr << run::summary_text(result.summary) << '\n';
+  if (!quiet) std::cerr << run::result_text(result) << '\n';
   return result.ok() ? kOk : kSolverFailure;
 }
 

@@ -57,10 +57,12 @@ public:
   /// Opens the output (see open_output()), starts the writers and hands them the header line
   /// first (flushed as soon as it is written, before any row). \throws BadInput when the output
   /// cannot be opened.
-  void begin(const run::Recorder &columns, std::size_t) override {
+  void begin(const std::vector<run::ColumnInfo> &columns, std::size_t) override {
     open_output();
     columns_ = columns.size();
-    header_ = columns.header();
+    header_.clear();
+    for (const run::ColumnInfo &c : columns)
+      header_ += (header_.empty() ? "" : ",") + c.name;
     row_chars_ = io::csv_row_chars(columns_);
     current_.reserve(kChunkRows * columns_);
     // Two writers: one formats while the other writes, or both format while the integration

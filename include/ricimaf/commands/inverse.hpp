@@ -6,6 +6,7 @@
 #include "ricimaf/commands/options.hpp"
 #include "ricimaf/run/inputs.hpp"
 #include "ricimaf/run/loop.hpp"
+#include "ricimaf/run/stepper_report.hpp"
 
 namespace ricimaf {
 namespace commands {
@@ -17,7 +18,9 @@ struct InverseOptions {
 
 /// Integrates q along the motion (qdot = S(q) eta(t), the core's Dormand-Prince stopping at every
 /// output time and breakpoint) and writes the standard columns with the inverse dynamics' tau and
-/// lambda at each row (at a breakpoint, the slope of the segment that starts there).
+/// lambda at each row (at a breakpoint, the slope of the segment that starts there). With a
+/// stepper section (MODEL.md section 13) also torque_limit_r, torque_limit_l, and the result's
+/// torque_need report says where the motion needs more torque than the motors give.
 /// \throws OptionError for bad tolerances (before anything reaches the sink); what the sink throws.
 inline run::RunResult inverse(const Model &model, const run::Motion &motion, const InverseOptions &opt,
                               run::RowSink &sink, const run::RunHooks &hooks = {}) {

@@ -16,6 +16,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,6 +25,7 @@
 #include "ricimaf/run/inputs.hpp"
 #include "ricimaf/run/output_times.hpp"
 #include "ricimaf/run/recorder.hpp"
+#include "ricimaf/run/stepper_report.hpp"
 #include "ricimaf/run/summary.hpp"
 
 namespace ricimaf {
@@ -36,8 +38,8 @@ class RowSink {
 public:
   virtual ~RowSink() = default;
   /// The columns of every row to come and the number of rows planned.
-  virtual void begin(const Recorder &columns, std::size_t planned_rows) = 0;
-  /// One row: columns.size() values in the order of the recorder.
+  virtual void begin(const std::vector<ColumnInfo> &columns, std::size_t planned_rows) = 0;
+  /// One row: columns.size() values in the order of the columns.
   virtual void row(const double *values) = 0;
   /// Every row handed over is delivered (written, flushed).
   virtual void finish() = 0;
@@ -55,13 +57,24 @@ enum class RunStatus {
   SolverFailure, ///< the integrator failed; the rows before the failure were delivered
 };
 
-/// The outcome of a run: its status, the failure text, and the summary of the rows delivered.
+/// The outcome of a run: its status, the failure text, the summary of the rows delivered, and
+/// the reports of the commands that have one (empty otherwise).
 struct RunResult {
   RunStatus status = RunStatus::Ok;
   std::string error; ///< why the integrator failed (empty when Ok)
   RunSummary summary;
+  std::optional<StepperReport> stepper;        ///< `drive`: the motors' pole slips and margins
+  std::optional<TorqueNeedReport> torque_need; ///< `inverse` with a stepper section
   bool ok() const { return status == RunStatus::Ok; }
 };
+
+/// The one-line summary of a run with its reports (without the line end).
+inline std::string result_text(const RunResult &r) {
+  std::string s = summary_text(r.summary);
+  if (r.stepper) s += stepper_report_text(*r.stepper);
+  if (r.torque_need) s += torque_need_text(*r.torque_need);
+  return s;
+}
 
 /// Something that watches every row of a run (a command's own report: a stepper's lost steps, a
 /// tracking error), called after the row is recorded.
@@ -75,7 +88,7 @@ template <typename Runner>
 RunResult run_rows(Runner &runner, const OutputTimes &times, const Recorder &columns, RowSink &sink,
                    SummaryBuilder &summary, const RunHooks &hooks = {},
                    const std::vector<RowObserver> &observers = {}) {
-  sink.begin(columns, times.count());
+  sink.begin(columns.info(), times.count());
   std::vector<double> values(columns.size());
   RunResult result;
   const double duration = times.time(times.count() - 1);

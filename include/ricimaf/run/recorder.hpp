@@ -21,6 +21,12 @@
 namespace ricimaf {
 namespace run {
 
+/// The name and unit of a column (what a sink needs to know of a table's columns).
+struct ColumnInfo {
+  std::string name; ///< header name (INTERFACE.md), e.g. "lambda_r"
+  std::string unit; ///< SI unit, e.g. "N", "rad/s", "N m", "1" for a pure number
+};
+
 /// One column of a trajectory table.
 struct Column {
   std::string name; ///< header name (INTERFACE.md), e.g. "lambda_r"
@@ -52,6 +58,13 @@ public:
     for (std::size_t k = 0; k < columns_.size(); ++k)
       if (columns_[k].name == name) return int(k);
     return -1;
+  }
+  /// The names and units of the columns, in order.
+  std::vector<ColumnInfo> info() const {
+    std::vector<ColumnInfo> out;
+    for (const Column &c : columns_)
+      out.push_back({c.name, c.unit});
+    return out;
   }
   /// The header line: the names, comma-separated (no line end).
   std::string header() const {

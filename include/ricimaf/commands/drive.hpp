@@ -1,0 +1,109 @@
+/// \file drive.hpp
+/// \brief `drive`: the motion file's wheel rates sent to the two steppers as their step-rate
+///        command, the robot integrated with the motor torques (MODEL.md section 13,
+///        INTERFACE.md "Stepper drives"), with either integrator. The command as a library
+///        function: the CLI and the Python binding both call it.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ricimaf/commands/options.hpp"
+#include "ricimaf/commands/simulate.hpp"
+#include "ricimaf/run/inputs.hpp"
+#include "ricimaf/run/loop.hpp"
+#include "ricimaf/run/stepper_report.hpp"
+#include "ricimaf/stepper_drive.hpp"
+
+namespace ricimaf {
+namespace commands {
+
+/// The stepper drive of a motion, owning its command profile.
+using OwnedStepperDrive = StepperDriveTpl<double, std::vector<Breakpoint>>;
+
+/// The settings of `drive`.
+struct DriveOptions {
+  Tolerances tolerances;
+  IntegratorKind integrator = IntegratorKind::Ida;
+};
+
+/// \throws std::invalid_argument unless the model has a stepper section (MODEL.md section 13).
+inline void require_stepper(const Model &model, const char *command) {
+  if (!model.params().has_stepper)
+    throw std::invalid_argument(std::string(command) +
+                                " needs the stepper: section of the parameter file (MODEL.md section 13)");
+}
+
+/// The open-loop drive of `motion` for `model`'s motors: the command is the motion's wheel-rate
+/// profile, theta_cmd(0) the motion's initial wheel angles.
+inline OwnedStepperDrive stepper_drive(const Model &model, const run::Motion &motion) {
+  return OwnedStepperDrive(StepperPair(model), motion.owned_wheel_rate_profile(),
+                           Vector2<double>(motion.q0[coord::THETA_R], motion.q0[coord::THETA_L]));
+}
+
+/// Runs `motion` as the steppers' step-rate command (MODEL.md section 13): the robot starts at
+/// the motion's pose and angles with the wheel rates of the command at t = 0 (load angle 0). The
+/// standard columns, then the stepper columns (INTERFACE.md), into `sink`; the power balance is
+/// checked on every row (the motors' torques include their damping). Rows are step ends with both
+/// integrators (the kinks of the voltage limit are located: they are switching functions).
+/// \throws OptionError for bad options, std::invalid_argument without a stepper section or for
+///         inputs the integrator refuses, both before anything reaches the sink; what the sink throws.
+inline run::RunResult drive(const Model &model, const run::Motion &motion, const DriveOptions &opt,
+                            run::RowSink &sink, const run::RunHooks &hooks = {}) {
+  check(opt.tolerances);
+  require_stepper(model, "drive");
+  const run::OutputTimes times(motion.duration, motion.output_step);
+  const OwnedStepperDrive input = stepper_drive(model, motion);
+  const Vector2<double> eta0 = input.eta_cmd(0.0);
+  run::SummaryBuilder summary(model, "drive", true);
+  run::RunResult result;
+  auto go = [&](auto &runner) {
+    const OwnedStepperDrive &drv = runner.simulator().input();
+    run::Recorder columns = run::standard_columns();
+    const run::CommandAngles theta_cmd = [&drv](double t) { return drv.theta_cmd(t); };
+    const run::CommandRates eta_cmd = [&drv](double t) { return drv.eta_cmd(t); };
+    run::add_stepper_columns(columns, theta_cmd, drv.motors());
+    run::StepperMonitor monitor(theta_cmd, eta_cmd, drv.motors());
+    result = run::run_rows(runner, times, columns, sink, summary, hooks,
+                           {[&monitor](const TrajectoryRow &r) { monitor.add(r); }});
+    result.stepper = monitor.result();
+  };
+  if (opt.integrator == IntegratorKind::Rk) {
+    run::RkRunner<OwnedStepperDrive> runner(model, input, motion.q0, eta0, rk_options(opt.tolerances, false));
+    go(runner);
+  } else {
+    ida::Options ida_opt;
+    ida_opt.rtol = opt.tolerances.rtol;
+    ida_opt.atol = opt.tolerances.atol;
+    ida_opt.max_steps = opt.tolerances.max_steps;
+    IdaRunner<OwnedStepperDrive> runner(model, input, motion.q0, eta0, ida_opt);
+    go(runner);
+  }
+  return result;
+}
+
+/// `pullout`: the pull-out curve of the motor and driver (INTERFACE.md): one row per speed from 0
+/// to where the pull-out torque T_0 - b_m omega_m reaches 0, on a grid that includes the onset of
+/// the voltage limit (StepperMotorTpl, for_each_pullout_row()), `intervals` rows in all plus one.
+inline void pullout(const Model &model, run::RowSink &sink, int intervals = 200) {
+  require_stepper(model, "pullout");
+  const StepperPair motors(model);
+  sink.begin({{"full_steps_per_s", "1/s"},
+              {"motor_rev_per_s", "1/s"},
+              {"wheel_rate", "rad/s"},
+              {"robot_speed", "m/s"},
+              {"torque_motor", "N m"},
+              {"torque_wheel", "N m"}},
+             std::size_t(intervals) + 1);
+  for_each_pullout_row(motors.motor(), model.r(), intervals, [&sink](const PullOutRowTpl<double> &row) {
+    const double v[6] = {row.full_steps_per_s, row.motor_rev_per_s, row.wheel_rate,
+                         row.robot_speed,      row.torque_motor,    row.torque_wheel};
+    sink.row(v);
+  });
+  sink.finish();
+}
+
+} // namespace commands
+} // namespace ricimaf

@@ -1,0 +1,239 @@
+/// \file stepper_report.hpp
+/// \brief What a run of the stepper-driven robot adds to its table and its report (MODEL.md
+///        section 13, INTERFACE.md "Stepper drives"): the stepper columns of `drive`, the torque
+///        limit columns of `inverse`, the per-motor pole-slip report and the report of where a
+///        commanded motion needs more torque than the motors give. Part of `ricimaf::run`.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include "ricimaf/run/recorder.hpp"
+#include "ricimaf/run/summary.hpp"
+#include "ricimaf/stepper_drive.hpp"
+
+namespace ricimaf {
+namespace run {
+
+/// The commanded wheel angles theta_cmd(t) [rad] (right, left) of a run.
+using CommandAngles = std::function<Vector2<double>(double t)>;
+/// The commanded wheel rates eta_cmd(t) [rad/s] (right, left) of a run.
+using CommandRates = std::function<Vector2<double>(double t)>;
+
+/// Appends the 8 stepper columns of INTERFACE.md `drive`: theta_cmd_r, theta_cmd_l [rad],
+/// load_angle_r, load_angle_l [electrical rad, not wrapped], lost_steps_r, lost_steps_l [full
+/// steps, integers], torque_limit_r, torque_limit_l [N m: N T_0(omega_m) at the wheel].
+inline Recorder &add_stepper_columns(Recorder &rec, const CommandAngles &theta_cmd,
+                                     const StepperPair &motors) {
+  const char *side[2] = {"_r", "_l"};
+  for (int i = 0; i < 2; ++i)
+    rec.add(std::string("theta_cmd") + side[i], "rad",
+            [theta_cmd, i](const TrajectoryRow &r) { return theta_cmd(r.t)[i]; });
+  for (int i = 0; i < 2; ++i)
+    rec.add(std::string("load_angle") + side[i], "rad", [theta_cmd, motors, i](const TrajectoryRow &r) {
+      return motors.load_angle(theta_cmd(r.t), r.q)[i];
+    });
+  for (int i = 0; i < 2; ++i)
+    rec.add(std::string("lost_steps") + side[i], "1", [theta_cmd, motors, i](const TrajectoryRow &r) {
+      return double(StepperMotor::lost_steps(motors.load_angle(theta_cmd(r.t), r.q)[i]));
+    });
+  for (int i = 0; i < 2; ++i)
+    rec.add(std::string("torque_limit") + side[i], "N m",
+            [motors, i](const TrajectoryRow &r) { return motors.torque_limit(r.qdot)[i]; });
+  return rec;
+}
+
+/// Appends torque_limit_r, torque_limit_l [N m] (`inverse` with a stepper section).
+inline Recorder &add_torque_limit_columns(Recorder &rec, const StepperPair &motors) {
+  rec.add("torque_limit_r", "N m",
+          [motors](const TrajectoryRow &r) { return motors.torque_limit(r.qdot)[0]; });
+  rec.add("torque_limit_l", "N m",
+          [motors](const TrajectoryRow &r) { return motors.torque_limit(r.qdot)[1]; });
+  return rec;
+}
+
+/// One motor over a `drive` run.
+struct MotorReport {
+  const char *name = "";
+  bool slipped = false;            ///< the load angle passed pi (a pole slip)
+  double first_slip = 0.0;         ///< when |delta| first passed pi [s] (cubic Hermite between rows)
+  long long lost_steps = 0;        ///< full steps lost at the last row (signed like delta)
+  double max_abs_load_angle = 0.0; ///< largest |delta| over the rows [electrical rad]
+  double max_abs_load_angle_time = 0.0;
+  double min_torque_margin = 1.0; ///< smallest 1 - |sin delta| over the rows before the first slip
+  double min_torque_margin_time = 0.0;
+};
+
+/// The two motors over a `drive` run.
+struct StepperReport {
+  std::array<MotorReport, 2> motors; ///< right, left
+};
+
+/// The stepper part of the one-line summary (after the base summary).
+inline std::string stepper_report_text(const StepperReport &s) {
+  const auto num = summary_number;
+  std::string out = "; steppers:";
+  for (std::size_t i = 0; i < 2; ++i) {
+    const MotorReport &m = s.motors[i];
+    out +=
+        std::string(i ? "," : "") + " " + m.name + " motor " +
+        (m.slipped ? "first pole slip at t = " + num(m.first_slip) + " s, " : std::string("no pole slip, ")) +
+        std::to_string(m.lost_steps) + " steps lost, max |load angle| " + num(m.max_abs_load_angle) +
+        " rad at " + num(m.max_abs_load_angle_time) + " s, min torque margin " + num(m.min_torque_margin) +
+        " at " + num(m.min_torque_margin_time) + " s";
+  }
+  return out;
+}
+
+/// Accumulates the StepperReport of a `drive` run over its rows (a run_rows() observer). A pole
+/// slip between two rows is timed on the cubic Hermite interpolant of delta, whose rate is
+/// N_r N (eta_cmd - thetadot).
+class StepperMonitor {
+public:
+  StepperMonitor(CommandAngles theta_cmd, CommandRates eta_cmd, const StepperPair &motors)
+      : theta_cmd_(std::move(theta_cmd)), eta_cmd_(std::move(eta_cmd)), motors_(motors) {
+    r_.motors[0].name = "right";
+    r_.motors[1].name = "left";
+  }
+
+  void add(const TrajectoryRow &row) {
+    const Vector2<double> delta = motors_.load_angle(theta_cmd_(row.t), row.q);
+    const Vector2<double> eta = eta_cmd_(row.t);
+    const double k = motors_.motor().rotor_teeth() * motors_.motor().gear_ratio();
+    const Vector2<double> rate(k * (eta[0] - row.qdot[coord::THETA_R]),
+                               k * (eta[1] - row.qdot[coord::THETA_L]));
+    for (int i = 0; i < 2; ++i) {
+      MotorReport &m = r_.motors[std::size_t(i)];
+      const double d = delta[i], ad = std::abs(d);
+      if (!m.slipped && have_prev_ && ad > kPi) {
+        m.slipped = true;
+        m.first_slip = crossing(prev_t_, prev_delta_[i], prev_rate_[i], row.t, d, rate[i]);
+      } else if (!m.slipped && !have_prev_ && ad > kPi) {
+        m.slipped = true;
+        m.first_slip = row.t;
+      }
+      if (ad > m.max_abs_load_angle || !have_prev_) {
+        m.max_abs_load_angle = ad;
+        m.max_abs_load_angle_time = row.t;
+      }
+      const double margin = StepperMotor::torque_margin(d);
+      if (!m.slipped && (margin < m.min_torque_margin || !have_prev_)) {
+        m.min_torque_margin = margin;
+        m.min_torque_margin_time = row.t;
+      }
+      m.lost_steps = StepperMotor::lost_steps(d);
+    }
+    prev_t_ = row.t;
+    prev_delta_ = delta;
+    prev_rate_ = rate;
+    have_prev_ = true;
+  }
+
+  const StepperReport &result() const { return r_; }
+
+private:
+  static constexpr double kPi = 3.14159265358979323846;
+
+  /// The first time in [ta, tb] where |delta| reaches pi on the cubic Hermite of (delta, rate) at
+  /// both ends (tb when it is not bracketed: the slip happened at the row).
+  static double crossing(double ta, double da, double ra, double tb, double db, double rb) {
+    const double h = tb - ta;
+    auto value = [&](double t) {
+      const double s = (t - ta) / h, s2 = s * s, s3 = s2 * s;
+      return (2 * s3 - 3 * s2 + 1) * da + (s3 - 2 * s2 + s) * h * ra + (-2 * s3 + 3 * s2) * db +
+             (s3 - s2) * h * rb;
+    };
+    // scan for the first point past pi, then bisect
+    const int n = 64;
+    double lo = ta;
+    for (int j = 1; j <= n; ++j) {
+      const double t = ta + h * j / n;
+      if (std::abs(value(t)) > kPi) {
+        double hi = t;
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (std::abs(value(mid)) > kPi ? hi : lo) = mid;
+        }
+        return hi;
+      }
+      lo = t;
+    }
+    return tb;
+  }
+
+  CommandAngles theta_cmd_;
+  CommandRates eta_cmd_;
+  StepperPair motors_;
+  StepperReport r_;
+  bool have_prev_ = false;
+  double prev_t_ = 0.0;
+  Vector2<double> prev_delta_ = Vector2<double>::Zero(), prev_rate_ = Vector2<double>::Zero();
+};
+
+/// Where a commanded motion needs more torque than a motor gives (`inverse` with a stepper
+/// section): the steady torque margin 1 - |tau/N + b_m omega_m| / T_0(omega_m) of
+/// StepperMotorTpl::steady_torque_margin() below 0 means the motor would lose steps.
+struct TorqueNeedReport {
+  struct Motor {
+    const char *name = "";
+    long rows_over = 0;      ///< rows that need more than the motor gives
+    double first_over = 0.0; ///< the first of them [s]
+    double min_margin = 1.0; ///< smallest steady margin over the run [1]
+    double min_margin_time = 0.0;
+  };
+  std::array<Motor, 2> motors; ///< right, left
+};
+
+/// The torque-need part of the one-line summary of `inverse`.
+inline std::string torque_need_text(const TorqueNeedReport &s) {
+  const auto num = summary_number;
+  std::string over, margins;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const TorqueNeedReport::Motor &m = s.motors[i];
+    if (m.rows_over > 0)
+      over += std::string(over.empty() ? "" : ", ") + m.name + " motor from t = " + num(m.first_over) +
+              " s (" + std::to_string(m.rows_over) + " rows)";
+    margins += std::string(i ? ", " : "") + m.name + " " + num(m.min_margin) + " at " +
+               num(m.min_margin_time) + " s";
+  }
+  return "; more torque than the motors give (they would lose steps): " + (over.empty() ? "none" : over) +
+         "; min steady torque margin " + margins;
+}
+
+/// Accumulates the TorqueNeedReport over the rows of an `inverse` run (a run_rows() observer).
+class TorqueNeedMonitor {
+public:
+  explicit TorqueNeedMonitor(const StepperPair &motors) : motors_(motors) {
+    r_.motors[0].name = "right";
+    r_.motors[1].name = "left";
+  }
+  void add(const TrajectoryRow &row) {
+    const int wheel[2] = {coord::THETA_R, coord::THETA_L};
+    for (std::size_t i = 0; i < 2; ++i) {
+      TorqueNeedReport::Motor &m = r_.motors[i];
+      const double margin = motors_.motor().steady_torque_margin(row.tau[int(i)], row.qdot[wheel[i]]);
+      if (margin < 0.0) {
+        if (m.rows_over == 0) m.first_over = row.t;
+        ++m.rows_over;
+      }
+      if (first_ || margin < m.min_margin) {
+        m.min_margin = margin;
+        m.min_margin_time = row.t;
+      }
+    }
+    first_ = false;
+  }
+  const TorqueNeedReport &result() const { return r_; }
+
+private:
+  StepperPair motors_;
+  TorqueNeedReport r_;
+  bool first_ = true;
+};
+
+} // namespace run
+} // namespace ricimaf
