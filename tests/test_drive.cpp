@@ -97,3 +97,196 @@ TEST_CASE("stepper_stall: the right motor loses steps in multiples of 4 and the 
     CHECK(text.find("left motor no pole slip, 0 steps lost") != std::string::npos);
   }
 }
+
+TEST_CASE("inverse with steppers: the torque limits and the steps that would throw a rotor out", "[drive]") {
+  // The equal-area criterion from rest allows a sudden load of sin(delta) where
+  // 1 + cos(delta) = sin(delta) (pi - delta): solved here by bisection (about 0.7246 of T_0).
+  double lo = 0.1, hi = 1.5;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (1 + std::cos(mid) - std::sin(mid) * (3.14159265358979323846 - mid) > 0 ? lo : hi) = mid;
+  }
+  const double critical = std::sin(lo);
+  CHECK(std::abs(critical - 0.7246) < 1e-3);
+  CHECK(run::TorqueNeedMonitor::holds_step(0.0, std::asin(critical - 1e-6)));
+  CHECK_FALSE(run::TorqueNeedMonitor::holds_step(0.0, std::asin(critical + 1e-6)));
+  CHECK(run::TorqueNeedMonitor::holds_step(1.0, 0.2)); // unloading swings back, far from -pi
+  CHECK(run::TorqueNeedMonitor::holds_step(-0.3, -0.5));
+
+  // stepper_stall's command as a motion: the drive reference says the right motor slips at once
+  // and the left keeps synchronism; inverse's report must say the same of the torques it needs.
+  const std::string base = ricimaf_test::reference_path("stepper_stall");
+  const Model model(io::load_params_file(base + ".params.yaml"));
+  const run::Motion motion = io::load_motion_file(base + ".motion.yaml");
+  TableSink sink;
+  const run::RunResult r = commands::inverse(model, motion, commands::InverseOptions{}, sink);
+  REQUIRE(r.ok());
+  REQUIRE(r.torque_need);
+  const auto &right = r.torque_need->motors[0], &left = r.torque_need->motors[1];
+  CHECK(right.rows_sudden + right.rows_over > 0);
+  CHECK(right.first_sudden == 0.0);
+  CHECK(left.rows_sudden + left.rows_over == 0);
+  // torque_limit = N T_0(N thetadot): the standstill amplitude T_hold I_run / I_rated below the onset
+  const int jl = sink.table.column("torque_limit_r");
+  CHECK(sink.table.columns.size() == 31);
+  CHECK(std::abs(sink.table.rows[0][std::size_t(jl)] - 0.40 * 1.2 / 1.7) < 1e-15);
+}
+
+TEST_CASE("drive: the energy balance with the motor work, the detent and the damping", "[drive][power]") {
+  // d/dt (T + E_detent) = P_em - P_damp per motor, with (MODEL.md section 13, tau = N T_m):
+  //   P_em = N T_0 sin(delta) thetadot, P_damp = N^2 b_m thetadot^2 (+ c_w thetadot^2 at the axle),
+  //   E_detent = -(T_d / (4 N_r)) cos(4 N_r N theta) (the potential of -T_d sin(4 N_r theta_m)).
+  // Integrated with Simpson's rule over rows 0.1 ms apart: the fastest term of P is the detent's,
+  // at 4 N_r N thetadot <= 1500 rad/s, so h omega = 0.15 and Simpson's error (h omega)^4 / 180 =
+  // 3e-6 of a ripple that itself integrates to ~0 over a period (measured: 1.7e-9 J at h = 0.5
+  // ms, shrinking as h^4). The integration at rtol 1e-10 leaves ~1e-10 relative in T. Both
+  // bounded by 1e-8 of max T.
+  Params p = io::load_params_file(ricimaf_test::reference_path("stepper_gentle.params.yaml"));
+  p.friction.axle_viscous = 1e-4;
+  const Model model(p);
+  run::Motion motion;
+  motion.duration = 1.0;
+  motion.output_step = 1e-4;
+  motion.q0[coord::SIGMA] = 0.2;
+  motion.wheel_rates = {{0.0, 0.0, 0.0}, {0.3, 7.5, 6.0}, {0.6, 7.5, 7.5}};
+  for (const auto integrator : {commands::IntegratorKind::Rk, commands::IntegratorKind::Ida}) {
+    INFO(name_of(integrator));
+    const DriveRun r = run_drive(model, motion, integrator, 1e-10, 1e-12);
+    REQUIRE(r.result.ok());
+    const Table &t = r.table;
+    const StepperMotor motor(p.stepper, p.motor.gear_ratio);
+    const double N = p.motor.gear_ratio, Nr = p.stepper.rotor_teeth, Td = p.stepper.detent_torque;
+    const double bm = p.stepper.damping, cw = p.friction.axle_viscous;
+    auto energy = [&](std::size_t i) {
+      double e = t.rows[i][std::size_t(t.column("kinetic_energy"))];
+      for (const char *th : {"theta_r", "theta_l"})
+        e -= Td / (4 * Nr) * std::cos(4 * Nr * N * t.rows[i][std::size_t(t.column(th))]);
+      return e;
+    };
+    auto power = [&](std::size_t i) {
+      double pw = 0;
+      const char *side[2][3] = {{"dtheta_r", "load_angle_r", "theta_r"},
+                                {"dtheta_l", "load_angle_l", "theta_l"}};
+      for (auto &sd : side) {
+        const double w = t.rows[i][std::size_t(t.column(sd[0]))], d = t.rows[i][std::size_t(t.column(sd[1]))];
+        pw += N * motor.amplitude(N * w) * std::sin(d) * w - (N * N * bm + cw) * w * w;
+      }
+      return pw;
+    };
+    double work = 0, worst = 0, tmax = 0;
+    const double e0 = energy(0);
+    for (std::size_t i = 2; i < t.rows.size(); i += 2) {
+      const double h = t.rows[i][0] - t.rows[i - 2][0];
+      work += h / 6 * (power(i - 2) + 4 * power(i - 1) + power(i));
+      worst = std::max(worst, std::abs(energy(i) - e0 - work));
+      tmax = std::max(tmax, t.rows[i][std::size_t(t.column("kinetic_energy"))]);
+    }
+    INFO("worst |E - E0 - W| = " << worst << " J, max T = " << tmax << " J");
+    CHECK(worst <= 1e-8 * tmax);
+    // the summary's row-by-row dT/dt = tau . thetadot - qdot^T D qdot: exact for the rk rows (their
+    // qddot comes from the dynamics), to the accuracy of IDA's derivative estimate for the IDA rows
+    // (the BDF interpolant's: measured 1e-7 of the power at rtol 1e-10 on the reference cases)
+    const double rel = integrator == commands::IntegratorKind::Rk ? 1e-9 : 1e-6;
+    CHECK(r.result.summary.max_power_error <= rel * r.result.summary.max_power);
+  }
+}
+
+TEST_CASE("drive: the load angle rings at sqrt(N_r N^2 T_0 cos(delta) / J_eff), damped by b_m", "[drive]") {
+  // A straight run at a constant command (the command steps from rest to 5 rad/s: the rotors
+  // start at the command's rate, so only the damping torque's load angle is missing and the
+  // angle rings about delta_0 = asin(N^2 b_m thetadot / (N T_0))). For a straight symmetric run
+  // the kinetic energy is (1/2) (m r^2 + 2 J + J_c r^2 / r_c^2) thetadot^2 (J = J_w + N^2 J_m, the
+  // caster wheel rolling at u / r_c), so J_eff = m r^2 / 2 + J + J_c r^2 / (2 r_c^2) per wheel.
+  // The linearised oscillator J_eff x'' + c x' + k x = 0 with k = N_r N^2 T_0 cos(delta_0),
+  // c = N^2 b_m: damped frequency sqrt(k / J_eff - (c / (2 J_eff))^2). The detent torque is set
+  // to 0 here: it forces the load angle at 4 N_r N thetadot (1000 rad/s at 5 rad/s of the
+  // shaft), a ripple whose zero crossings would be counted instead of the free oscillation's
+  // (with it, N = 3 gave 887 rad/s for 298). Measured from the zero crossings of delta - delta_0
+  // over 1 s: within 0.5 % (crossings located to ~1e-5 s on 0.2 ms rows, over 16-47 periods).
+  Params p = io::load_params_file(ricimaf_test::reference_path("stepper_gentle.params.yaml"));
+  p.stepper.detent_torque = 0.0;
+  for (const double N : {1.0, 3.0}) {
+    p.motor.gear_ratio = N;
+    const Model model(p);
+    const StepperMotor motor(p.stepper, N);
+    run::Motion motion;
+    motion.duration = 1.0;
+    motion.output_step = 2e-4;
+    const double rate = 5.0 / N;
+    motion.wheel_rates = {{0.0, rate, rate}};
+    const DriveRun r = run_drive(model, motion, commands::IntegratorKind::Rk, 1e-10, 1e-12);
+    REQUIRE(r.result.ok());
+    const auto &in = p.inertia;
+    const double m = p.total_mass(), rr = p.geometry.wheel_radius, rc = p.geometry.caster_wheel_radius;
+    const double J = in.wheel_spin_inertia + N * N * p.motor.rotor_inertia;
+    const double Jeff = m * rr * rr / 2 + J + in.caster_wheel_spin_inertia * rr * rr / (2 * rc * rc);
+    const double T0 = motor.amplitude(N * rate), Nr = p.stepper.rotor_teeth, bm = p.stepper.damping;
+    const double d0 = std::asin(N * bm * N * rate / (N * T0));
+    const double k = Nr * N * N * T0 * std::cos(d0), c = N * N * bm;
+    const double expected = std::sqrt(k / Jeff - (c / (2 * Jeff)) * (c / (2 * Jeff)));
+    const int jd = r.table.column("load_angle_r");
+    std::vector<double> crossings;
+    for (std::size_t i = 1; i < r.table.rows.size(); ++i) {
+      const double a = r.table.rows[i - 1][std::size_t(jd)] - d0, b = r.table.rows[i][std::size_t(jd)] - d0;
+      if ((a < 0) != (b < 0)) {
+        const double ta = r.table.rows[i - 1][0], tb = r.table.rows[i][0];
+        crossings.push_back(ta + (tb - ta) * a / (a - b));
+      }
+    }
+    REQUIRE(crossings.size() > 10);
+    const double period = 2 * (crossings.back() - crossings.front()) / double(crossings.size() - 1);
+    const double measured = 2 * 3.14159265358979323846 / period;
+    INFO("N = " << N << ": measured " << measured << " rad/s, expected " << expected << " rad/s");
+    CHECK(std::abs(measured / expected - 1) < 5e-3);
+  }
+}
+
+TEST_CASE("drive: a gentle command is followed and needs the torques inverse computes", "[drive]") {
+  // stepper_gentle's command: |delta| < pi/2 and no step lost on every row; in the last cruise
+  // and the final rest, where the ringing has decayed (time constant 2 J_eff / (N^2 b_m) ~ 0.55 s),
+  // the wheel torques the motors give approach those inverse says the motion needs.
+  const std::string base = ricimaf_test::reference_path("stepper_gentle");
+  const Model model(io::load_params_file(base + ".params.yaml"));
+  const run::Motion motion = io::load_motion_file(base + ".motion.yaml");
+  const DriveRun d = run_drive(model, motion, commands::IntegratorKind::Rk, 1e-10, 1e-12);
+  REQUIRE(d.result.ok());
+  TableSink inv;
+  REQUIRE(commands::inverse(model, motion, commands::InverseOptions{{1e-10, 1e-12, 0}}, inv).ok());
+  const Table &t = d.table;
+  for (const auto &row : t.rows) {
+    CHECK(std::abs(row[std::size_t(t.column("load_angle_r"))]) < 3.14159265358979323846 / 2);
+    CHECK(std::abs(row[std::size_t(t.column("load_angle_l"))]) < 3.14159265358979323846 / 2);
+    CHECK(row[std::size_t(t.column("lost_steps_r"))] == 0.0);
+    CHECK(row[std::size_t(t.column("lost_steps_l"))] == 0.0);
+  }
+  // The wheel torque of a motor is N (T_0 sin delta - b_m omega_m) - N T_d sin(4 N_r N theta): the
+  // detent part is a ripple at 4 N_r N thetadot (~1800 rad/s in the turn) of amplitude N T_d =
+  // 0.015 N m that the robot's inertia takes (its mean over a step is 0; inverse knows nothing of
+  // it): what the motion needs is the rest. At the end of the turn's hold (2.89 s, 1 s after its
+  // ramp) the ringing has decayed by e^(-1/0.55); its torque, J_eff omega_n^2 x for the
+  // remaining x ~ 1e-4 rad of wheel angle, is below 1e-3 N m, and the ripple the detent leaves in
+  // delta (~2e-4 rad) contributes T_0 2e-4 ~ 6e-5 N m.
+  const double N = model.params().motor.gear_ratio, Nr = model.params().stepper.rotor_teeth;
+  const double Td = model.params().stepper.detent_torque;
+  const std::size_t i = std::size_t(std::lround(2.89 / motion.output_step));
+  const char *cols[2][2] = {{"tau_r", "theta_r"}, {"tau_l", "theta_l"}};
+  for (auto &c : cols) {
+    const double theta = t.rows[i][std::size_t(t.column(c[1]))];
+    const double a = t.rows[i][std::size_t(t.column(c[0]))] + N * Td * std::sin(4 * Nr * N * theta);
+    const double e = inv.table.rows[i][std::size_t(inv.table.column(c[0]))];
+    INFO(c[0] << " at 2.89 s: drive without the detent ripple " << a << ", inverse " << e);
+    CHECK(std::abs(a - e) < 1e-3);
+  }
+  // At rest (inverse: tau = 0) the detent is no ripple: it holds each rotor off the commanded
+  // angle (the README's final load angles) and the rotor rings about that equilibrium, ~1e-3 N m
+  // 1.8 s after the stop. Over the last second (at least 16 periods of the ringing) its mean is
+  // below amplitude / (2 pi f T) ~ 3e-3 / 100 = 3e-5 N m: the mean wheel torque is 0 to 1e-4.
+  for (auto &c : cols) {
+    double sum = 0;
+    int n = 0;
+    for (std::size_t k = std::size_t(std::lround(5.0 / motion.output_step)); k < t.rows.size(); ++k, ++n)
+      sum += t.rows[k][std::size_t(t.column(c[0]))];
+    INFO(c[0] << ": mean over the last second at rest " << sum / n << " N m");
+    CHECK(std::abs(sum / n) < 1e-4);
+  }
+}

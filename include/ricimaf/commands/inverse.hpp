@@ -7,6 +7,7 @@
 #include "ricimaf/run/inputs.hpp"
 #include "ricimaf/run/loop.hpp"
 #include "ricimaf/run/stepper_report.hpp"
+#include "ricimaf/run/stepper_report.hpp"
 
 namespace ricimaf {
 namespace commands {
@@ -26,11 +27,18 @@ inline run::RunResult inverse(const Model &model, const run::Motion &motion, con
                               run::RowSink &sink, const run::RunHooks &hooks = {}) {
   check(opt.tolerances);
   const run::OutputTimes times(motion.duration, motion.output_step);
-  const run::Recorder columns = run::standard_columns();
+  run::Recorder columns = run::standard_columns();
   run::SummaryBuilder summary(model, "inverse", false);
   run::InverseRunner runner(model, motion.owned_wheel_rate_profile(), motion.q0,
                             rk_options(opt.tolerances, false));
-  return run::run_rows(runner, times, columns, sink, summary, hooks);
+  if (!model.params().has_stepper) return run::run_rows(runner, times, columns, sink, summary, hooks);
+  const StepperPair motors(model);
+  run::add_torque_limit_columns(columns, motors);
+  run::TorqueNeedMonitor need(motors);
+  run::RunResult result = run::run_rows(runner, times, columns, sink, summary, hooks,
+                                        {[&need](const TrajectoryRow &r) { need.add(r); }});
+  result.torque_need = need.result();
+  return result;
 }
 
 } // namespace commands

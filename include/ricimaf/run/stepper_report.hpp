@@ -175,15 +175,27 @@ private:
 };
 
 /// Where a commanded motion needs more torque than a motor gives (`inverse` with a stepper
-/// section): the steady torque margin 1 - |tau/N + b_m omega_m| / T_0(omega_m) of
-/// StepperMotorTpl::steady_torque_margin() below 0 means the motor would lose steps.
+/// section), in two senses:
+/// - steady: the steady torque margin 1 - |tau/N + b_m omega_m| / T_0(omega_m) of
+///   StepperMotorTpl::steady_torque_margin() below 0: no load angle holds that torque;
+/// - sudden: the step from one row's torque to the next (at a breakpoint the command's slope, and
+///   so the torque, jumps) throws the rotor past its unstable equilibrium. With the steady load
+///   angles delta_a before and delta_b after (sin delta = (tau/N + b_m omega_m) / T_0) and the
+///   damping neglected, the rotor swings about delta_b and escapes unless it turns back before
+///   pi - delta_b, i.e. unless (the equal-area criterion, normalised by T_0)
+///     cos delta_a + cos delta_b - sin delta_b (pi - delta_a - delta_b) >= 0.
+///   From rest (delta_a = 0) that allows a sudden load of 72.5 % of T_0: the classic dynamic
+///   limit of a synchronous machine. The first row is a step from delta = 0 (MODEL.md section 13:
+///   the rotors start at the commanded angle). Conservative, since b_m damps the swing.
 struct TorqueNeedReport {
   struct Motor {
     const char *name = "";
-    long rows_over = 0;      ///< rows that need more than the motor gives
-    double first_over = 0.0; ///< the first of them [s]
-    double min_margin = 1.0; ///< smallest steady margin over the run [1]
-    double min_margin_time = 0.0;
+    long rows_over = 0;           ///< rows whose torque no load angle holds (steady margin < 0)
+    double first_over = 0.0;      ///< the first of them [s]
+    long rows_sudden = 0;         ///< rows whose step from the row before fails the equal-area criterion
+    double first_sudden = 0.0;    ///< the first of them [s]
+    double min_margin = 1.0;      ///< smallest steady margin over the run [1]
+    double min_margin_time = 0.0; ///< [s]
   };
   std::array<Motor, 2> motors; ///< right, left
 };
@@ -191,17 +203,21 @@ struct TorqueNeedReport {
 /// The torque-need part of the one-line summary of `inverse`.
 inline std::string torque_need_text(const TorqueNeedReport &s) {
   const auto num = summary_number;
-  std::string over, margins;
+  std::string over, sudden, margins;
   for (std::size_t i = 0; i < 2; ++i) {
     const TorqueNeedReport::Motor &m = s.motors[i];
     if (m.rows_over > 0)
       over += std::string(over.empty() ? "" : ", ") + m.name + " motor from t = " + num(m.first_over) +
               " s (" + std::to_string(m.rows_over) + " rows)";
+    if (m.rows_sudden > 0)
+      sudden += std::string(sudden.empty() ? "" : ", ") + m.name + " motor from t = " + num(m.first_sudden) +
+                " s (" + std::to_string(m.rows_sudden) + " rows)";
     margins += std::string(i ? ", " : "") + m.name + " " + num(m.min_margin) + " at " +
                num(m.min_margin_time) + " s";
   }
   return "; more torque than the motors give (they would lose steps): " + (over.empty() ? "none" : over) +
-         "; min steady torque margin " + margins;
+         "; torque steps that throw a rotor out of step (equal-area criterion): " +
+         (sudden.empty() ? "none" : sudden) + "; min steady torque margin " + margins;
 }
 
 /// Accumulates the TorqueNeedReport over the rows of an `inverse` run (a run_rows() observer).
@@ -213,25 +229,44 @@ public:
   }
   void add(const TrajectoryRow &row) {
     const int wheel[2] = {coord::THETA_R, coord::THETA_L};
+    const StepperMotor &m = motors_.motor();
     for (std::size_t i = 0; i < 2; ++i) {
-      TorqueNeedReport::Motor &m = r_.motors[i];
-      const double margin = motors_.motor().steady_torque_margin(row.tau[int(i)], row.qdot[wheel[i]]);
+      TorqueNeedReport::Motor &rep = r_.motors[i];
+      const double tau = row.tau[int(i)], rate = row.qdot[wheel[i]];
+      const double margin = m.steady_torque_margin(tau, rate);
+      // the steady load angle: sin delta = 1 - margin with the sign of the shaft torque it holds
+      const double shaft = tau / m.gear_ratio() + m.parameters().damping * m.gear_ratio() * rate;
+      const double s = margin < 0.0 ? 1.0 : 1.0 - margin;
+      const double delta = std::asin(std::fmin(1.0, s)) * (shaft < 0.0 ? -1.0 : 1.0);
       if (margin < 0.0) {
-        if (m.rows_over == 0) m.first_over = row.t;
-        ++m.rows_over;
+        if (rep.rows_over == 0) rep.first_over = row.t;
+        ++rep.rows_over;
+      } else if (!holds_step(prev_delta_[i], delta)) {
+        if (rep.rows_sudden == 0) rep.first_sudden = row.t;
+        ++rep.rows_sudden;
       }
-      if (first_ || margin < m.min_margin) {
-        m.min_margin = margin;
-        m.min_margin_time = row.t;
+      if (first_ || margin < rep.min_margin) {
+        rep.min_margin = margin;
+        rep.min_margin_time = row.t;
       }
+      prev_delta_[i] = delta;
     }
     first_ = false;
   }
   const TorqueNeedReport &result() const { return r_; }
 
+  /// The equal-area criterion (TorqueNeedReport) for a sudden step of the steady load angle from
+  /// delta_a to delta_b [electrical rad], in the direction the rotor swings.
+  static bool holds_step(double delta_a, double delta_b) {
+    if (delta_b == delta_a) return true;
+    const double dir = delta_b > delta_a ? 1.0 : -1.0, a = dir * delta_a, b = dir * delta_b;
+    return std::cos(a) + std::cos(b) - std::sin(b) * (3.14159265358979323846 - a - b) >= 0.0;
+  }
+
 private:
   StepperPair motors_;
   TorqueNeedReport r_;
+  std::array<double, 2> prev_delta_{{0.0, 0.0}};
   bool first_ = true;
 };
 
