@@ -230,8 +230,18 @@ TEST_CASE("an inverse run: header and rows; the torques it needs") {
   std::string c;
   while (std::getline(row, c, ','))
     cols.push_back(c);
-  REQUIRE(cols.size() == 29);
+  // data/params.yaml has a stepper: section, so after the 29 columns come the motors' torque
+  // limits (INTERFACE.md, "inverse with a stepper: section"), and the summary the torque report
+  REQUIRE(cols.size() == 31);
+  CHECK(lines[0].size() > 30);
+  CHECK(lines[0].substr(lines[0].size() - 30) == ",torque_limit_r,torque_limit_l");
   CHECK(std::strtod(cols[14].c_str(), nullptr) > 0.0);
+  CHECK(contains(r.err, "more torque than the motors give (they would lose steps): none"));
+  // the reference parameters have no stepper section: the 29 columns
+  const Result plain = run(inverse_args(kSrc + "/tests/reference/params_default.yaml", mot));
+  REQUIRE(plain.code == 0);
+  CHECK(fields(lines_of(plain.out)[1]) == 29);
+  CHECK_FALSE(contains(plain.err, "torque than the motors"));
 }
 
 TEST_CASE("missing files, malformed YAML and an unwritable output exit 2 with a message") {
@@ -406,7 +416,9 @@ TEST_CASE("a forced solver failure exits 1 after writing the rows computed so fa
     CHECK(lines.size() < 202);  // and not the whole run
     CHECK(lines[0].rfind("t,x,y,", 0) == 0);
     CHECK(r.out.back() == '\n'); // the last line is complete
-    CHECK(fields(lines.back()) == 29);
+    // 29 columns, and inverse's two torque limits (data/params.yaml has a stepper: section)
+    CHECK(fields(lines.back()) == fields(lines[0]));
+    CHECK(fields(lines[0]) == (args.rfind("inverse", 0) == 0 ? 31u : 29u));
   }
 }
 
