@@ -12,6 +12,7 @@ function(ricimaf_add_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
+ricimaf_add_test(test_model test_model.cpp)
 ricimaf_add_test(test_kinematics test_kinematics.cpp)
 ricimaf_add_test(test_constraints test_constraints.cpp)
 ricimaf_add_test(test_dynamics test_dynamics.cpp)
@@ -34,9 +35,13 @@ ricimaf_add_test(test_dae test_dae.cpp)
 # The holonomic invariant of paper eq. (24), and its drift along a reduced-ODE run and, when
 # ricimaf::ida is built, an IDA run (the IDA part is compiled only then).
 ricimaf_add_test(test_paper_holonomic test_paper_holonomic.cpp)
+# The wheel-torque inputs (input.hpp) through both integrators (the IDA part only when built).
+ricimaf_add_test(test_inputs test_inputs.cpp)
 if(TARGET ricimaf::ida)
   target_link_libraries(test_paper_holonomic PRIVATE ricimaf::ida)
   target_compile_definitions(test_paper_holonomic PRIVATE RICIMAF_TEST_IDA=1)
+  target_link_libraries(test_inputs PRIVATE ricimaf::ida)
+  target_compile_definitions(test_inputs PRIVATE RICIMAF_TEST_IDA=1)
   ricimaf_add_test(test_ida test_ida.cpp LIBS ricimaf::ida)
   if(TARGET ricimaf::io)
     # the stepper drive through the library command (ricimaf::commands): the reference cases, the physics
@@ -55,6 +60,9 @@ endif()
 # --- firmware controller (examples/firmware) in float against the double core ---------------
 ricimaf_add_test(test_firmware test_firmware.cpp)
 target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/examples/firmware)
+
+# --- the include graph: each layer of include/ricimaf/ includes only the layers below it ------
+add_test(NAME include_graph COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 
 # --- packaging: find_package(ricimaf CONFIG) from an install prefix, and add_subdirectory -----
 add_test(NAME packaging

@@ -178,3 +178,23 @@ TEST_CASE("caster: forward motion aligns it, backward motion flips it, spinning 
   const double spin_neg = caster_angle_after(model, 0.3, Twist{0.0, -2.0}, 10.0);
   CHECK(std::abs(spin_neg + eq) < 1e-8);
 }
+
+TEST_CASE("admissible_acceleration is S etadot + Sdot eta", "[constraints]") {
+  // The body-frame form (constraints.hpp) against the world-frame matrices of MODEL.md section 5
+  // (null_space_basis, null_space_basis_dot), which are themselves tested against finite
+  // differences above. Entries ~ rates 30 x accelerations 100: agreement to 1e-12 relative.
+  RandomStates<double> rs;
+  for (const auto &set : ricimaf_test::parameter_sets<double>()) {
+    const Model model(set.params);
+    for (int k = 0; k < 50; ++k) {
+      const Vector7<double> q = rs.q();
+      const Vector2<double> eta = rs.eta(), etadot = 100.0 * rs.eta() / 30.0;
+      const Vector7<double> expected =
+          null_space_basis(model, q) * etadot + null_space_basis_dot(model, q, eta) * eta;
+      const Vector7<double> a = admissible_acceleration(model, SinCos<double>(q[coord::SIGMA]),
+                                                        SinCos<double>(q[coord::PSI]), eta, etadot);
+      INFO(set.name);
+      CHECK((a - expected).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + expected.cwiseAbs().maxCoeff()));
+    }
+  }
+}

@@ -363,3 +363,23 @@ TEST_CASE("float and double dynamics agree", "[dynamics][float]") {
           1e-4 * std::max(1.0, max_abs(d.lambda)));
   }
 }
+
+TEST_CASE("D qdot: damping_matrix() times qdot is damping_forces()", "[dynamics]") {
+  // MODEL.md section 7: c_w on the wheel angles, c_s on sigma, zero elsewhere; and the power
+  // qdot^T D qdot is power_dissipated(). Exact: the same products (one term per row).
+  Params p;
+  p.friction.axle_viscous = 2e-3;
+  p.friction.swivel_viscous = 3e-4;
+  const Model model(p);
+  RandomStates<double> rs;
+  const Matrix7<double> D = damping_matrix(model);
+  CHECK(D.isDiagonal());
+  CHECK(D(coord::THETA_R, coord::THETA_R) == 2e-3);
+  CHECK(D(coord::SIGMA, coord::SIGMA) == 3e-4);
+  CHECK(D(coord::X, coord::X) == 0.0);
+  for (int k = 0; k < 20; ++k) {
+    const Vector7<double> qd = rs.qdot();
+    CHECK((D * qd - damping_forces(model, qd)).cwiseAbs().maxCoeff() == 0.0);
+    CHECK(qd.dot(D * qd) == Approx(power_dissipated(model, qd)).epsilon(1e-14));
+  }
+}

@@ -1,5 +1,20 @@
 // Core calls never allocate: every core function and both core integrators under
-// EIGEN_RUNTIME_NO_MALLOC with allocation disallowed (Eigen then asserts on any heap use).
+// EIGEN_RUNTIME_NO_MALLOC with allocation disallowed (Eigen then checks every heap allocation
+// with eigen_assert). Eigen's own eigen_assert is compiled out under NDEBUG, as in the README's
+// Release build, which would make this test unable to fail: here eigen_assert throws, in every
+// build type, and the last test case shows an allocation is caught.
+#include <stdexcept>
+
+namespace ricimaf_test {
+/// What a failed eigen_assert throws in this test.
+struct EigenAssertion : std::logic_error {
+  using std::logic_error::logic_error;
+};
+} // namespace ricimaf_test
+#define eigen_assert(x)                                                                                      \
+  do {                                                                                                       \
+    if (!(x)) throw ricimaf_test::EigenAssertion(#x);                                                        \
+  } while (false)
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <catch2/catch.hpp>
 
@@ -65,10 +80,18 @@ TEMPLATE_TEST_CASE("core calls run with heap allocation disallowed", "[nomalloc]
 }
 
 TEST_CASE("the no-malloc guard is active (the test can fail)", "[nomalloc]") {
-  // A dynamic-size matrix must allocate: with allocation disallowed Eigen would assert, so only
-  // check that the switch reads back as set.
+  // A dynamic-size matrix must allocate: with allocation disallowed the guard must throw, in
+  // this Release or Debug build alike.
   Eigen::internal::set_is_malloc_allowed(false);
   CHECK_FALSE(Eigen::internal::is_malloc_allowed());
+  bool caught = false;
+  try {
+    Eigen::VectorXd v(100);
+    v.setZero();
+  } catch (const ricimaf_test::EigenAssertion &) {
+    caught = true;
+  }
   Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(caught);
   CHECK(Eigen::internal::is_malloc_allowed());
 }

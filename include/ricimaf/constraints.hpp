@@ -199,20 +199,6 @@ Vector5<Scalar> body_constraint_dsigma_times(const ModelTpl<Scalar> &model, cons
   return y;
 }
 
-/// dA_b/dsigma^T lambda (7): the caster rows' derivative, transposed.
-template <typename Scalar, typename Derived>
-Vector7<Scalar> body_constraint_dsigma_transpose_times(const ModelTpl<Scalar> &model,
-                                                       const SinCos<Scalar> &sc,
-                                                       const Eigen::MatrixBase<Derived> &lambda) {
-  // rows 4, 5 of dA_b/dsigma: (-s, c, p c, 0...) and (-c, -s, -p s, 0...)
-  const Scalar l4 = lambda[CASTER_ROLL], l5 = lambda[CASTER_LATERAL];
-  Vector7<Scalar> y = Vector7<Scalar>::Zero();
-  y[body::U] = -sc.s * l4 - sc.c * l5;
-  y[body::W] = sc.c * l4 - sc.s * l5;
-  y[body::OMEGA] = model.p() * (sc.c * l4 - sc.s * l5);
-  return y;
-}
-
 /// A_b(sigma)^T lambda (7) [N, N m]: the generalised force of the floor's contact forces in the
 /// body quasi-velocity.
 template <typename Scalar, typename Derived>

@@ -293,25 +293,6 @@ Scalar kinetic_energy_rate(const ModelTpl<Scalar> &model, const Eigen::MatrixBas
          Scalar(0.5) * nu[coord::SIGMA] * nu.dot(body_mass_dsigma_times(model, sc, nu, 1));
 }
 
-/// The floor's forces on the wheel contacts [N]: the five multipliers of MODEL.md section 5 by name.
-template <typename Scalar>
-struct ContactForcesTpl {
-  Scalar lateral = Scalar(0);        ///< lambda_1: total lateral force on both driven wheels, along y_b
-  Scalar right_traction = Scalar(0); ///< lambda_2: along x_b at the right wheel
-  Scalar left_traction = Scalar(0);  ///< lambda_3: along x_b at the left wheel
-  Scalar caster_rolling = Scalar(0); ///< lambda_4: along the caster's rolling direction h
-  Scalar caster_lateral = Scalar(0); ///< lambda_5: along the caster's axle n
-  static ContactForcesTpl from_multipliers(const Vector5<Scalar> &lambda) {
-    return {lambda[0], lambda[1], lambda[2], lambda[3], lambda[4]};
-  }
-  Vector5<Scalar> multipliers() const {
-    Vector5<Scalar> v;
-    v << lateral, right_traction, left_traction, caster_rolling, caster_lateral;
-    return v;
-  }
-};
-using ContactForces = ContactForcesTpl<double>;
-
 /// Accelerations and multipliers of a forward-dynamics solve.
 template <typename Scalar>
 struct ForwardResultTpl {

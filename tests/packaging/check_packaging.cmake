@@ -13,7 +13,9 @@ run(${CMAKE_COMMAND} --install ${BUILD} --prefix ${WORK}/prefix)
 foreach(mode package subdirectory)
   run(${CMAKE_COMMAND} -S ${SOURCE}/tests/packaging/consumer -B ${WORK}/${mode}
       -DRICIMAF_CONSUME=${mode} -DRICIMAF_SOURCE=${SOURCE} -DCMAKE_PREFIX_PATH=${WORK}/prefix
-      -DRICIMAF_BUILD_CLI=OFF)
+      # as a subproject ricimaf must configure without CLI11 (its CLI, tests and install rules
+      # default to off below the top level): hide CLI11 from both modes
+      -DCMAKE_DISABLE_FIND_PACKAGE_CLI11=TRUE)
   run(${CMAKE_COMMAND} --build ${WORK}/${mode})
   run(${WORK}/${mode}/consumer)
   message(STATUS "consumer via ${mode}: ok")

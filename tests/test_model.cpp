@@ -1,0 +1,77 @@
+// ModelTpl: immutable, validating on construction with the parameter file's sentence, a status
+// (no exception) for firmware through create(), and its cached constants consistent with the
+// parameters they come from.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <string>
+#include <type_traits>
+
+#include <ricimaf/ricimaf.hpp>
+
+using namespace ricimaf;
+
+// The cache cannot be written from outside: params() and every constant are read-only.
+static_assert(!std::is_assignable<decltype((std::declval<const Model &>().params().geometry.wheel_radius)),
+                                  double>::value,
+              "ModelTpl::params() must be read-only");
+static_assert(std::is_same<decltype(std::declval<Model>().r()), double>::value, "r() returns a value");
+
+TEST_CASE("a model validates its parameters with the loader's sentence", "[model]") {
+  Params p;
+  p.geometry.caster_trail = 0.0; // d > 0: 1/d would be inf
+  try {
+    const Model m(p);
+    FAIL("no exception for caster_trail = 0");
+  } catch (const InvalidParameter &e) {
+    // io::parse_params says "geometry.caster_trail = 0 is out of range; allowed: a finite number > 0"
+    CHECK(std::string(e.what()) == "geometry.caster_trail = 0 is out of range; allowed: a finite number > 0");
+  }
+  Params nan_mass;
+  nan_mass.inertia.chassis_mass = std::nan("");
+  CHECK_THROWS_AS(Model(nan_mass), InvalidParameter);
+  CHECK_THROWS_AS(Model(nan_mass), std::invalid_argument); // what bindings map to ValueError
+  Params bad_stepper;
+  bad_stepper.stepper.supply_voltage = -12.0;
+  CHECK_THROWS_WITH(Model(bad_stepper), Catch::Contains("stepper.supply_voltage"));
+  bad_stepper.has_stepper = false; // a section that is not there is not checked
+  CHECK_NOTHROW(Model(bad_stepper));
+}
+
+TEST_CASE("create() reports a status and leaves the model unchanged on failure", "[model]") {
+  Model m; // RICIMAF values
+  Params p;
+  p.geometry.wheel_radius = -0.04;
+  const ParamCheck bad = Model::create(p, m);
+  CHECK_FALSE(bad.ok);
+  CHECK(std::strcmp(bad.key, "geometry.wheel_radius") == 0);
+  CHECK(bad.value == -0.04);
+  CHECK(m.r() == 0.04); // unchanged
+  p.geometry.wheel_radius = 0.05;
+  CHECK(Model::create(p, m).ok);
+  CHECK(m.r() == 0.05);
+  CHECK(m.params().geometry.wheel_radius == 0.05);
+}
+
+TEST_CASE("the cached constants follow the parameters (MODEL.md sections 3 and 6)", "[model]") {
+  Params p;
+  p.geometry.wheel_radius = 0.05;
+  p.geometry.track_width = 0.25;
+  p.geometry.caster_trail = 0.03;
+  p.motor.gear_ratio = 4.0;
+  p.friction.axle_viscous = 1e-3;
+  const Model m(p);
+  CHECK(m.r() == 0.05);
+  CHECK(m.half_r() == 0.025);
+  CHECK(m.r_over_l() == Approx(0.2).epsilon(1e-15));
+  CHECK(m.inv_d() == Approx(1.0 / 0.03).epsilon(1e-15));
+  CHECK(m.j_wheel() == Approx(p.inertia.wheel_spin_inertia + 16.0 * p.motor.rotor_inertia).epsilon(1e-15));
+  CHECK(m.c_w() == 1e-3);
+  CHECK(m.mass() == Approx(p.inertia.chassis_mass + 2 * p.inertia.wheel_mass + p.inertia.fork_mass +
+                           p.inertia.caster_wheel_mass)
+                        .epsilon(1e-15));
+  // the float model of the same parameters
+  const Modelf mf = m.cast<float>();
+  CHECK(mf.r() == 0.05f);
+  CHECK(mf.params().motor.gear_ratio == 4.0f);
+}
