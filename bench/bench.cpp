@@ -4,6 +4,8 @@
 //   ricimaf-bench simulate --params FILE --scenario FILE [--rtol R] [--atol A]
 //                          [--integrator ida|rk] [--repeat N] [--interpolate]
 //   ricimaf-bench work-precision --params FILE --scenario FILE [--repeat N]
+//   ricimaf-bench drive --params FILE --motion FILE [--rtol R] [--atol A] [--integrator ida|rk]
+//                       [--repeat N]
 //
 // Times are medians over N repeats of wall-clock time (std::chrono::steady_clock); percall also
 // prints the fastest batch. No I/O in the timed part; the output rows (multipliers, loads) are
@@ -18,6 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <ricimaf/commands/drive.hpp>
 #include <ricimaf/ida/simulator.hpp>
 #include <ricimaf/io/params_yaml.hpp>
 #include <ricimaf/io/scenario_yaml.hpp>
@@ -127,6 +130,19 @@ void percall(int repeat) {
                                  keep(dae_residual(model, y, init.ydot, tau));
                                },
                                repeat));
+  const StepperMotorTpl<S> motor(StepperTpl<S>{}, S(1));
+  row("stepper wheel_torque (with T_0)",
+      ns_per_call([&](int i) { keep(motor.wheel_torque(S(1.0 + jitter * i), S(0.99), S(12))); }, repeat));
+  row("stepper wheel_torque, T_0 voltage-limited",
+      ns_per_call([&](int i) { keep(motor.wheel_torque(S(1.0 + jitter * i), S(0.99), S(50))); }, repeat));
+  row("stepper wheel_torque with its partials",
+      ns_per_call(
+          [&](int i) {
+            S a, b, c;
+            keep(motor.wheel_torque(S(1.0 + jitter * i), S(0.99), S(50), &a, &b, &c));
+            keep(a + b + c);
+          },
+          repeat));
   DaeMatrix<S> J; // written in place, as into IDA's matrix
   row("dae_jacobian (19x19)", ns_per_call(
                                   [&](int i) {
@@ -198,17 +214,67 @@ RunResult run_once(const Model &model, const io::Scenario &sc, const std::string
   return r;
 }
 
-RunResult run_median(const Model &model, const io::Scenario &sc, const std::string &integrator, double rtol,
-                     double atol, int repeat, bool interpolate = false) {
+// One whole stepper drive (MODEL.md section 13): every output row computed (multipliers, loads,
+// the commanded angles and load angles of the stepper columns), nothing written.
+RunResult run_drive_once(const Model &model, const io::Motion &mo, const std::string &integrator, double rtol,
+                         double atol) {
+  const io::OutputTimes times(mo.duration, mo.output_step);
+  RunResult r;
+  double sink = 0;
+  const commands::OwnedStepperDrive drive = commands::stepper_drive(model, mo);
+  const Vector2<double> eta0 = drive.eta_cmd(0.0);
+  auto rows = [&](auto &sim, auto failure) {
+    for (std::size_t k = 0; k < times.count(); ++k) {
+      if (!sim.advance_to(times.time(k))) {
+        r.ok = false;
+        r.error = failure();
+        break;
+      }
+      const TrajectoryRow row = sim.row();
+      sink += row.loads.normal_r + sim.input().motors().load_angle(sim.input().theta_cmd(row.t), row.q)[0];
+    }
+  };
+  const auto a = Clock::now();
+  if (integrator == "ida") {
+    ida::Options opt;
+    opt.rtol = rtol;
+    opt.atol = atol;
+    ida::Simulator<commands::OwnedStepperDrive> sim(model, drive, mo.q0, eta0, 0.0, opt);
+    rows(sim, [&] { return sim.error(); });
+    r.q_final = sim.y().segment<7>(IQ);
+    r.steps = sim.stats().steps;
+    r.residual_evals = sim.stats().residual_evals;
+    r.jacobian_evals = sim.stats().jacobian_evals;
+  } else {
+    ReducedSimulatorTpl<double, commands::OwnedStepperDrive> sim(model, drive, mo.q0, eta0, 0.0,
+                                                                 RkOptionsTpl<double>{rtol, atol, 0, false});
+    rows(sim, [&] { return std::string(rk_status_text(sim.status())); });
+    r.q_final = sim.q();
+    r.steps = sim.stats().steps;
+    r.residual_evals = sim.stats().rhs_evals;
+  }
+  const auto b = Clock::now();
+  keep(sink);
+  r.ms = std::chrono::duration<double, std::milli>(b - a).count();
+  return r;
+}
+
+template <typename Run>
+RunResult median_of(int repeat, Run &&run) {
   std::vector<double> t;
   RunResult last;
   for (int i = 0; i < repeat; ++i) {
-    last = run_once(model, sc, integrator, rtol, atol, interpolate);
+    last = run();
     t.push_back(last.ms);
   }
   last.ms = median(t);
   last.fastest_ms = *std::min_element(t.begin(), t.end());
   return last;
+}
+
+RunResult run_median(const Model &model, const io::Scenario &sc, const std::string &integrator, double rtol,
+                     double atol, int repeat, bool interpolate = false) {
+  return median_of(repeat, [&] { return run_once(model, sc, integrator, rtol, atol, interpolate); });
 }
 
 double position_error(const RunResult &a, const RunResult &ref) {
@@ -221,7 +287,7 @@ int main(int argc, char **argv) {
   CLI::App app{"ricimaf-bench: per-call costs and whole-simulation timings of ricimaf"};
   app.require_subcommand(1);
   int repeat = 15;
-  std::string params_file, scenario_file, integrator = "ida";
+  std::string params_file, scenario_file, motion_file, integrator = "ida";
   double rtol = 1e-8, atol = 1e-10;
   auto *pc = app.add_subcommand("percall", "ns per call of the core functions, float and double");
   pc->add_option("--repeat", repeat, "batches (median)");
@@ -232,9 +298,20 @@ int main(int argc, char **argv) {
     s->add_option("--scenario", scenario_file, "scenario file")->required()->check(CLI::ExistingFile);
     s->add_option("--repeat", repeat, "runs (median)");
   }
-  sim->add_option("--rtol", rtol, "relative tolerance");
-  sim->add_option("--atol", atol, "absolute tolerance");
-  sim->add_option("--integrator", integrator, "ida or rk")->check(CLI::IsMember({"ida", "rk"}));
+  auto *drv =
+      app.add_subcommand("drive", "run a motion as the steppers' command N times; median time and work");
+  drv->add_option("--params", params_file, "parameter file with a stepper: section")
+      ->required()
+      ->check(CLI::ExistingFile);
+  drv->add_option("--motion", motion_file, "motion file (the step-rate command)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  drv->add_option("--repeat", repeat, "runs (median)");
+  for (auto *s : {sim, drv}) {
+    s->add_option("--rtol", rtol, "relative tolerance");
+    s->add_option("--atol", atol, "absolute tolerance");
+    s->add_option("--integrator", integrator, "ida or rk")->check(CLI::IsMember({"ida", "rk"}));
+  }
   bool interpolate = false;
   sim->add_flag(
       "--interpolate", interpolate,
@@ -247,6 +324,27 @@ int main(int argc, char **argv) {
     percall<double>(repeat);
     percall<float>(repeat);
     return 0;
+  }
+  if (drv->parsed()) {
+    try {
+      const Model model(io::load_params_file(params_file));
+      const io::Motion mo = io::load_motion_file(motion_file);
+      if (!model.params().has_stepper) throw std::invalid_argument(params_file + ": no stepper: section");
+      const RunResult best = run_drive_once(model, mo, "rk", 1e-12, 1e-14);
+      const RunResult r =
+          median_of(repeat, [&] { return run_drive_once(model, mo, integrator, rtol, atol); });
+      if (!r.ok) {
+        std::fprintf(stderr, "ricimaf-bench: solver failed: %s\n", r.error.c_str());
+        return 1;
+      }
+      std::printf("integration_ms_median: %.4f\nsteps: %ld\nresidual_evals: %ld\njacobian_evals: %ld\n"
+                  "final_position_error_m: %.3e\nintegration_ms_fastest: %.4f\n",
+                  r.ms, r.steps, r.residual_evals, r.jacobian_evals, position_error(r, best), r.fastest_ms);
+      return 0;
+    } catch (const std::exception &e) {
+      std::fprintf(stderr, "ricimaf-bench: %s\n", e.what());
+      return 2;
+    }
   }
   try {
     const Model model(io::load_params_file(params_file));
