@@ -126,6 +126,11 @@ TEST_CASE("inverse with steppers: the torque limits and the steps that would thr
   CHECK(right.rows_sudden + right.rows_over > 0);
   CHECK(right.first_sudden == 0.0);
   CHECK(left.rows_sudden + left.rows_over == 0);
+  // its steady margin stays positive (0.126): only the reserve flags the ramp's rows, the
+  // holding left motor (0.424) is never flagged
+  CHECK(right.rows_low > 0);
+  CHECK(left.rows_low == 0);
+  CHECK(std::abs(right.min_margin - 0.126) < 1e-3);
   // torque_limit = N T_0(N thetadot): the standstill amplitude T_hold I_run / I_rated below the onset
   const int jl = sink.table.column("torque_limit_r");
   CHECK(sink.table.columns.size() == 31);

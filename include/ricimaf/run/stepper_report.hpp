@@ -186,7 +186,15 @@ private:
 ///     cos delta_a + cos delta_b - sin delta_b (pi - delta_a - delta_b) >= 0.
 ///   From rest (delta_a = 0) that allows a sudden load of 72.5 % of T_0: the classic dynamic
 ///   limit of a synchronous machine. The first row is a step from delta = 0 (MODEL.md section 13:
-///   the rotors start at the commanded angle). Conservative, since b_m damps the swing.
+///   the rotors start at the commanded angle). Conservative, since b_m damps the swing;
+/// - little reserve: a steady margin in [0, kTorqueReserve). Neither check above sees the lag the
+///   load angle's ringing adds to a load that keeps growing (a fast ramp): stepper_stall's right
+///   motor slips with a steady margin of 0.126 all along, the left holds with 0.424. A motion
+///   with less than this reserve may lose steps: run `drive` to know (docs/stepper.md).
+/// The steady torque margin below which `inverse` warns that a motor may lose steps in the
+/// transient (TorqueNeedReport); the default reserve of the firmware's torque check too.
+inline constexpr double kTorqueReserve = 0.3;
+
 struct TorqueNeedReport {
   struct Motor {
     const char *name = "";
@@ -194,6 +202,8 @@ struct TorqueNeedReport {
     double first_over = 0.0;      ///< the first of them [s]
     long rows_sudden = 0;         ///< rows whose step from the row before fails the equal-area criterion
     double first_sudden = 0.0;    ///< the first of them [s]
+    long rows_low = 0;            ///< rows with a steady margin in [0, kTorqueReserve)
+    double first_low = 0.0;       ///< the first of them [s]
     double min_margin = 1.0;      ///< smallest steady margin over the run [1]
     double min_margin_time = 0.0; ///< [s]
   };
@@ -203,7 +213,7 @@ struct TorqueNeedReport {
 /// The torque-need part of the one-line summary of `inverse`.
 inline std::string torque_need_text(const TorqueNeedReport &s) {
   const auto num = summary_number;
-  std::string over, sudden, margins;
+  std::string over, sudden, low, margins;
   for (std::size_t i = 0; i < 2; ++i) {
     const TorqueNeedReport::Motor &m = s.motors[i];
     if (m.rows_over > 0)
@@ -212,12 +222,17 @@ inline std::string torque_need_text(const TorqueNeedReport &s) {
     if (m.rows_sudden > 0)
       sudden += std::string(sudden.empty() ? "" : ", ") + m.name + " motor from t = " + num(m.first_sudden) +
                 " s (" + std::to_string(m.rows_sudden) + " rows)";
+    if (m.rows_low > 0)
+      low += std::string(low.empty() ? "" : ", ") + m.name + " motor from t = " + num(m.first_low) + " s (" +
+             std::to_string(m.rows_low) + " rows)";
     margins += std::string(i ? ", " : "") + m.name + " " + num(m.min_margin) + " at " +
                num(m.min_margin_time) + " s";
   }
   return "; more torque than the motors give (they would lose steps): " + (over.empty() ? "none" : over) +
          "; torque steps that throw a rotor out of step (equal-area criterion): " +
-         (sudden.empty() ? "none" : sudden) + "; min steady torque margin " + margins;
+         (sudden.empty() ? "none" : sudden) + "; steady margin below " + num(kTorqueReserve) +
+         " (may lose steps in the transient: run drive): " + (low.empty() ? "none" : low) +
+         "; min steady torque margin " + margins;
 }
 
 /// Accumulates the TorqueNeedReport over the rows of an `inverse` run (a run_rows() observer).
@@ -241,9 +256,15 @@ public:
       if (margin < 0.0) {
         if (rep.rows_over == 0) rep.first_over = row.t;
         ++rep.rows_over;
-      } else if (!holds_step(prev_delta_[i], delta)) {
-        if (rep.rows_sudden == 0) rep.first_sudden = row.t;
-        ++rep.rows_sudden;
+      } else {
+        if (!holds_step(prev_delta_[i], delta)) {
+          if (rep.rows_sudden == 0) rep.first_sudden = row.t;
+          ++rep.rows_sudden;
+        }
+        if (margin < kTorqueReserve) {
+          if (rep.rows_low == 0) rep.first_low = row.t;
+          ++rep.rows_low;
+        }
       }
       if (first_ || margin < rep.min_margin) {
         rep.min_margin = margin;

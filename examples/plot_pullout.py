@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""Plot a `ricimaf-sim pullout` CSV (the pull-out curve, MODEL.md section 13) into a PNG.
+
+    python3 examples/plot_pullout.py pullout.csv params.yaml out.png
+
+The pull-out torque at the motor shaft against full steps per second (bottom axis) and the
+robot's speed (top axis), with the onset of the voltage limit marked; the supply voltage and the
+driver's current from the parameter file in the title. Needs python3-matplotlib and python3-yaml.
+"""
+import argparse
+import csv
+
+import matplotlib
+import yaml
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("csv")
+    ap.add_argument("params")
+    ap.add_argument("png")
+    a = ap.parse_args()
+    with open(a.csv, newline="") as f:
+        rows = list(csv.reader(f))
+    head, data = rows[0], rows[1:]
+    c = {name: [float(r[i]) for r in data] for i, name in enumerate(head)}
+    with open(a.params) as f:
+        st = yaml.safe_load(f)["stepper"]
+    current = st.get("run_current", st["rated_current"])
+    fs, torque, speed = c["full_steps_per_s"], c["torque_motor"], c["robot_speed"]
+    # the onset: where the curve leaves its straight line (T_0 flat, minus b_m omega)
+    slope0 = (torque[1] - torque[0]) / (fs[1] - fs[0])
+    onset = next((fs[i] for i in range(2, len(fs))
+                  if abs(torque[i] - (torque[0] + slope0 * fs[i])) > 1e-9 * torque[0]), None)
+    fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
+    ax.plot(fs, torque, "k-", lw=1.5, label="pull-out torque T_0 - b_m omega_m")
+    ax.fill_between(fs, 0, torque, color="tab:green", alpha=0.15, label="steady loads the motor holds")
+    if onset is not None:
+        ax.axvline(fs[fs.index(onset) - 1], color="tab:red", ls="--", lw=1, label="onset of the voltage limit")
+    ax.set_xlabel("full steps per second")
+    ax.set_ylabel("torque at the motor shaft [N m]")
+    ax.set_xlim(0, fs[-1] * 1.02)
+    ax.set_ylim(0, max(torque) * 1.1)
+    top = ax.twiny()
+    top.set_xlim(0, speed[-1] * 1.02)
+    top.set_xlabel("robot speed [m/s] (r times the wheel rate)")
+    ax.legend(loc="lower left", fontsize=8)
+    fig.suptitle(f"Pull-out curve: {st['supply_voltage']:g} V supply, {current:g} A RMS per phase, "
+                 f"{st['holding_torque']:g} N m holding torque at {st['rated_current']:g} A", fontsize=10)
+    fig.savefig(a.png, dpi=90)
+
+
+if __name__ == "__main__":
+    main()
