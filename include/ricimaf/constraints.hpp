@@ -366,22 +366,32 @@ Vector7<Scalar> coordinate_rates(const ModelTpl<Scalar> &model, const Eigen::Mat
                   admissible_body_velocity(model, SinCos<Scalar>{Scalar(q[coord::SIGMA])}, eta));
 }
 
+/// qddot (7) [m/s^2, rad/s^2] from the body velocity nu and its rate nudot: qdot = R(psi)^T nu, so
+/// qddot = R^T nudot + dR^T/dt nu, i.e. xddot = c udot - s wdot - omega (s u + c w), yddot =
+/// s udot + c wdot + omega (c u - s w); the other five are nudot's own.
+template <typename Scalar, typename D1, typename D2>
+Vector7<Scalar> body_to_world_acceleration(const SinCos<Scalar> &heading, const Eigen::MatrixBase<D1> &nu,
+                                           const Eigen::MatrixBase<D2> &nudot) {
+  const Scalar c = heading.c, s = heading.s, om = nu[body::OMEGA], u = nu[body::U], w = nu[body::W];
+  Vector7<Scalar> a = nudot;
+  a[coord::X] = c * nudot[body::U] - s * nudot[body::W] - om * (s * u + c * w);
+  a[coord::Y] = s * nudot[body::U] + c * nudot[body::W] + om * (c * u - s * w);
+  return a;
+}
+
 /// qddot (7) [m/s^2, rad/s^2] of the admissible motion with wheel rates eta [rad/s] and wheel
 /// accelerations etadot [rad/s^2]: d/dt (S(q) eta) = S etadot + Sdot eta, evaluated in body terms
-/// (nudot = S_b etadot + sigmadot dS_b/dsigma eta; w = 0 throughout, so xddot = c udot - s omega u,
-/// yddot = s udot + c omega u), with the sines and cosines of sigma and psi at hand.
+/// (nu = S_b eta, nudot = S_b etadot + sigmadot dS_b/dsigma eta; body_to_world_acceleration()),
+/// with the sines and cosines of sigma and psi at hand.
 template <typename Scalar, typename D1, typename D2>
 Vector7<Scalar> admissible_acceleration(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                         const SinCos<Scalar> &heading, const Eigen::MatrixBase<D1> &eta,
                                         const Eigen::MatrixBase<D2> &etadot) {
   const Matrix7x2<Scalar> Sb = body_null_space_basis(model, sc);
   const Vector2<Scalar> e = eta, ed = etadot;
-  const Scalar sigmadot = Sb.row(coord::SIGMA).dot(e);
-  Vector7<Scalar> a = Sb * ed + sigmadot * (body_null_space_basis_dsigma(model, sc) * e);
-  const Scalar u = Sb.row(body::U).dot(e), om = Sb.row(body::OMEGA).dot(e), udot = a[body::U];
-  a[coord::X] = heading.c * udot - heading.s * om * u;
-  a[coord::Y] = heading.s * udot + heading.c * om * u;
-  return a;
+  const Vector7<Scalar> nu = Sb * e;
+  return body_to_world_acceleration(
+      heading, nu, Sb * ed + nu[coord::SIGMA] * (body_null_space_basis_dsigma(model, sc) * e));
 }
 
 } // namespace ricimaf

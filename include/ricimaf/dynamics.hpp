@@ -430,6 +430,9 @@ template <typename Scalar>
 struct InverseResultTpl {
   Vector2<Scalar> tau;    ///< (tau_r, tau_l) [N m]
   Vector5<Scalar> lambda; ///< floor forces [N], MODEL.md section 5 order
+  /// nudot = S_b etadot + sigmadot dS_b/dsigma eta [m/s^2, rad/s^2]: the body acceleration of the
+  /// motion (body_to_world_acceleration() gives qddot), a by-product the rows reuse
+  Vector7<Scalar> nudot;
 };
 using InverseResult = InverseResultTpl<double>;
 
@@ -454,6 +457,7 @@ InverseResultTpl<Scalar> inverse_dynamics(const ModelTpl<Scalar> &model, const S
                             damping_forces(model, nu);
   InverseResultTpl<Scalar> out;
   out.tau = Sb.transpose() * f;
+  out.nudot = nudot;
   const Scalar c = sc.c, s = sc.s;
   Vector5<Scalar> &lam = out.lambda;
   lam[RIGHT_ROLL] = (out.tau[0] - f[coord::THETA_R]) * model.inv_r();

@@ -163,8 +163,9 @@ public:
     const Vector2<Scalar> e = eta(), ed = etadot();
     const InverseResultTpl<Scalar> inv = inverse_dynamics(model_, q_, e, ed);
     const SinCos<Scalar> sc{Scalar(q_[coord::SIGMA])}, heading{Scalar(q_[coord::PSI])};
-    const Vector7<Scalar> qdd = admissible_acceleration(model_, sc, heading, e, ed);
-    return make_row(model_, t_, q_, qdot(), qdd, inv.tau, inv.lambda);
+    const Vector7<Scalar> nu = admissible_body_velocity(model_, sc, e);
+    return make_row_body(model_, t_, q_, to_world(heading, nu), nu,
+                         body_to_world_acceleration(heading, nu, inv.nudot), sc, inv.tau, inv.lambda);
   }
 
 private:
@@ -240,8 +241,8 @@ public:
     const Vector2<Scalar> tau = input_.torque(t_, q(), qd);
     const Vector2<Scalar> ed = reduced_dynamics(model_, sc, e, tau);
     const InverseResultTpl<Scalar> inv = inverse_dynamics(model_, sc, e, ed);
-    const Vector7<Scalar> qdd = admissible_acceleration(model_, sc, heading, e, ed);
-    return make_row_body(model_, t_, x_.template head<7>(), qd, nu, qdd, sc, tau, inv.lambda);
+    return make_row_body(model_, t_, x_.template head<7>(), qd, nu,
+                         body_to_world_acceleration(heading, nu, inv.nudot), sc, tau, inv.lambda);
   }
 
 private:

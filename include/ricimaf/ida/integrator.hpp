@@ -125,6 +125,10 @@ public:
     if (!matrix_) throw std::runtime_error("ricimaf::ida: SUNDenseMatrix failed");
     solver_.reset(Setup::linear_solver(y_nv_.get(), matrix_.get(), ctx_.get()));
     if (!solver_) throw std::runtime_error("ricimaf::ida: creating the linear solver failed");
+    // IDA zeroes the matrix before every Jacobian call, and dae_jacobian_to() writes all 361
+    // entries itself (tested: "dae_jacobian_to writes every entry of the matrix it is given"):
+    // SUNMatZero_Dense was 4.2 M of the 75 M instructions of a bench10 IDA run (callgrind).
+    if (Setup::analytic_jacobian) matrix_->ops->zero = [](SUNMatrix) { return 0; };
     mem_.reset(IDACreate(ctx_.get()));
     if (!mem_) throw std::runtime_error("ricimaf::ida: IDACreate failed");
 
