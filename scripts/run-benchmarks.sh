@@ -61,6 +61,31 @@ PY
     echo "- \`ricimaf-sim simulate --params $P --scenario $S --integrator $integ --output FILE\`: $ms"
   done
   echo
+  echo "## Stepper drive: drive of examples/motions/drive_turn.yaml beside simulate's bench10 (same run)"
+  echo
+  echo "10 s at 0.4 m/s with a turn, the steppers of data/params.yaml, default tolerances (rtol 1e-8, atol 1e-10); every row computed (multipliers, loads, load angles), no I/O. Final position error against the rk path at rtol 1e-12."
+  echo
+  D=examples/motions/drive_turn.yaml
+  sed 's/^  detent_torque: .*/  detent_torque: 0.0/' $P > "$build/params_no_detent.yaml"
+  echo "| run | integration, median [ms] | fastest [ms] | steps | final position error [m] |"
+  echo "|---|---|---|---|---|"
+  for spec in "simulate rk $S $P" "drive rk $D $P" "drive rk $D $build/params_no_detent.yaml" \
+              "simulate ida $S $P" "drive ida $D $P" "drive ida $D $build/params_no_detent.yaml"; do
+    set -- $spec
+    flag=--scenario
+    [ "$1" = drive ] && flag=--motion
+    reps=21
+    [ "$1 $2" = "drive ida" ] && reps=11
+    "$bench" "$1" --params "$4" $flag "$3" --integrator "$2" --repeat $reps > "$build/bench-run.txt"
+    med=$(awk '/integration_ms_median/ {print $2}' "$build/bench-run.txt")
+    fast=$(awk '/integration_ms_fastest/ {print $2}' "$build/bench-run.txt")
+    steps=$(awk '/^steps:/ {print $2}' "$build/bench-run.txt")
+    err=$(awk '/final_position_error_m/ {print $2}' "$build/bench-run.txt")
+    label="$1 $2, $(basename "$3")"
+    [ "$4" != "$P" ] && label="$label, detent_torque 0"
+    echo "| \`$label\` | $med | $fast | $steps | $err |"
+  done
+  echo
   if command -v arm-none-eabi-size > /dev/null && [ -f build-fw/ricimaf-fw.elf ]; then
     echo "## Firmware (Cortex-M4F, \`arm-none-eabi-size build-fw/ricimaf-fw.elf\`)"
     echo
@@ -94,6 +119,37 @@ each run; fastest run or batch in brackets):
 | ricimaf-sim process, rk <= 5 ms | 4.1-4.9 ms (3.3-3.8) |
 | firmware text <= 16 KB | 9108 bytes |
 
+## The stepper drive's cost (issue #12)
+
+The drive takes many more steps than a torque-driven run of the same length, for a physical
+reason: the detent torque T_d sin(4 N_r N theta) forces the wheels at 4 N_r N thetadot, 2000 rad/s
+(318 Hz) at 10 rad/s, and the ripple it leaves in the wheel rates (T_d / (J_eff 4 N_r thetadot) ~
+5e-3 rad/s) is far above the tolerance on them (rtol 1e-8 of 10 rad/s): any error-controlled
+integrator must resolve it, ~1600 steps per simulated second for the rk path (the step size
+follows (h omega)^6 A ~ tol for its 5th order). Without the detent (the `detent_torque 0` rows)
+the 16 Hz ringing of the load angle, excited at every change of the command's slope and damped
+over 0.55 s, sets the step: about 4x simulate's steps. IDA's BDF, of order 5 at most, needs ~10x
+the rk path's steps on the ripple. The issue's targets (the rk drive within 3x of the rk
+simulate, the IDA drive within 3x of the IDA simulate) are therefore **not met** with the detent
+(31x and 47x in the fastest runs of 2026-12-15); without it 6.5x and 3.8x. The torque law itself is cheap: ~11 ns a call with T_0
+(target 30 ns; `percall` above). What was tried: nothing changes the step count short of changing
+the physics or the tolerance; the per-step cost of the rk drive (~110 ns a right-hand side, the
+stepper law and the commanded angle included) is 2-3x simulate's, which is what remains to win.
+
+## The redesign of issue #11, before and after
+
+The input abstraction, the owned inputs, the library run loop and recorder, measured against the
+build before it (the same machine, interleaved runs, 41 runs each, fastest figures; callgrind for
+the instruction counts): bench10 IDA 2.70-2.77 ms before and 2.71-2.78 ms after; bench10 rk
+(rtol 1e-5) 0.300-0.311 ms before, 0.309-0.311 ms after (the rows now carry qddot, taken from the
+inverse dynamics the rows compute anyway); per call unchanged (reduced RHS 34.8 / 34.6-34.8 ns,
+inverse dynamics 71.1-71.8 / 71.5-72.0 ns, DAE residual 61.8 / 54.3-54.4 ns, DAE Jacobian 122.3 /
+127.5 ns). Instructions of a bench10 IDA run: 67.6 M before, 70.5 M after, of which 1.4 M are
+yaml-cpp's second pass over the input (the one-document check of the loaders, docs/reliability.md)
+and the rest the torque profile's evaluation through the input and the rows' qddot. The
+whole ricimaf-sim output (CSV and summary) of every example scenario is byte-identical to
+before's but for the summary's new holonomic-drift figure.
+
 ## Where the whole-process time goes (bench10)
 
 `ricimaf-sim --version` alone takes 1.1-1.4 ms here (a bare `/bin/true` 0.7-0.8 ms; 0.67 M
@@ -109,7 +165,7 @@ Of the 28.6 M instructions of the rk run (callgrind), 16.0 M (56 %) are libstdc+
 (INTERFACE.md asks for full precision, at least 12 significant digits; ricimaf writes the exact
 round-trip form, ~550 instructions a number, 29 029 of them). The rows are therefore formatted and
 written by two writer threads, in order, through a bounded queue of 64-row chunks, while the
-integration goes on (src/cli/row_sink.hpp): median 8.8 ms with the formatting in the main thread,
+integration goes on (src/cli/csv_sink.hpp): median 8.8 ms with the formatting in the main thread,
 5.9-6.2 ms with one writer, 5.5-5.8 ms with two. Tried and dropped: building the plain `to_chars`
 text from the shortest scientific form (byte-identical on 14 M test values, but 87-97 ns a
 number against 65-73 ns for the plain call).
