@@ -313,6 +313,38 @@ TEST_CASE("the structured linear solver solves the iteration matrix", "[ida][sol
   check_solver(ida::detail::StructuredSolver{}, "StructuredSolver");
 }
 
+TEST_CASE("the structured linear solver with a stepper drive's wheel-angle columns", "[ida][solver]") {
+  // With the stepper drive (MODEL.md section 13) the iteration matrix gains d tau / d theta in the
+  // q columns theta_r, theta_l of the v rows (beside psi and sigma): the solver must take them.
+  // Against Eigen's full-pivoting LU as above, same bounds.
+  Params p;
+  p.motor.gear_ratio = 3.0;
+  const Model model(p);
+  const std::vector<Breakpoint> rates = {{0.0, 2.0, 1.0}, {0.4, 14.0, 9.0}};
+  const StepperDrive drive(StepperPair(model), PiecewiseLinear(rates.data(), int(rates.size())),
+                           Vector2<double>(0.1, -0.2));
+  RandomStates<double> rs;
+  ida::detail::StructuredSolver solver;
+  for (int k = 0; k < 50; ++k) {
+    const Vector7<double> q = rs.q();
+    DaeVector<double> y, ydot;
+    y << q, coordinate_rates(model, q, rs.eta()), Vector5<double>::Random();
+    ydot << rs.qdot(), rs.qdot(20.0), Vector5<double>::Zero();
+    const double cj = std::pow(10.0, rs.uniform(1.0, 8.0));
+    DaeMatrix<double> J;
+    dae_jacobian_to(model, 0.2, y, ydot, cj, 0.0, drive, J);
+    const DaeMatrix<double> plain = dae_jacobian(model, y, ydot, cj);
+    REQUIRE((J - plain).col(IQ + coord::THETA_R).cwiseAbs().maxCoeff() > 0.0); // the columns are there
+    REQUIRE(solver.factor(J.data()) == SUNLS_SUCCESS);
+    DaeVector<double> b = DaeVector<double>::Random(), x;
+    solver.solve(b.data(), x.data());
+    const DaeVector<double> expected = J.fullPivLu().solve(b);
+    INFO("cj " << cj);
+    CHECK((J * x - b).norm() <= 1e-12 * J.norm() * x.norm());
+    CHECK((x - expected).norm() <= 1e-8 * expected.norm());
+  }
+}
+
 TEST_CASE("the fixed-size linear solver and vector operations match SUNDIALS' own", "[ida][solver]") {
   // Same equations, same algorithms (LU with row pivoting; the same vector formulas).
   const Model model;
