@@ -61,67 +61,7 @@ TEMPLATE_TEST_CASE("J+ J = I and J+ is the least-squares inverse", "[kinematics]
   }
 }
 
-TEST_CASE("paper eq. (5), (6), (9) and (15) hold under the MODEL.md section 2 mapping",
-          "[kinematics][paper]") {
-  // Paper convention: (X_p, Y_p, psi_p) = (y, x, -psi); wheel i = left, d = right.
-  // Corrected eq. (5)/(6): X_p' = -v sin psi_p, Y_p' = v cos psi_p, psi_p' = w_p.
-  // Corrected eq. (11)/(12): v = r (th_i + th_d) / 2, w_p = r (th_i - th_d) / l.
-  // Corrected eq. (15): [X_p'; Y_p'; psi_p'] = [[-r/2 sin, -r/2 sin], [r/2 cos, r/2 cos], [r/l, -r/l]] [th_i;
-  // th_d].
-  const Model model;
-  CHECK(model.half_r() == Approx(0.02).epsilon(1e-15));  // r/2 = 0.02 m (erratum 4)
-  CHECK(model.r_over_l() == Approx(0.2).epsilon(1e-15)); // r/l = 0.2
-  RandomStates<double> rs;
-  for (int i = 0; i < 100; ++i) {
-    const double psi = rs.uniform(-4, 4);
-    const Vector2<double> eta = rs.eta(); // (right, left)
-    const double th_i = eta[1], th_d = eta[0];
-    const Vector3<double> rate = wheel_rate_jacobian(model, psi) * eta; // (xdot, ydot, psidot)
-    const Pose paper = to_paper_pose(Pose{0.0, 0.0, psi});
-    const double psi_p = paper.psi;
-    CHECK(psi_p == -psi);
-    // eq. (15) with the numbers of RICIMAF
-    CHECK(rate[1] == Approx(-0.02 * std::sin(psi_p) * (th_i + th_d)).margin(1e-14)); // X_p' = ydot
-    CHECK(rate[0] == Approx(0.02 * std::cos(psi_p) * (th_i + th_d)).margin(1e-14));  // Y_p' = xdot
-    CHECK(-rate[2] == Approx(0.2 * (th_i - th_d)).margin(1e-14));                    // psi_p' = -psidot
-    // eq. (5)/(6): the paper's J(psi_p) times (v, w_p)
-    const Twist tw = twist_from_wheel_rates(model, eta);
-    const double v = tw.u, w_p = -tw.omega;
-    Eigen::Matrix<double, 3, 2> Jp;
-    Jp << -std::sin(psi_p), 0, std::cos(psi_p), 0, 0, 1;
-    const Vector3<double> paper_rate(rate[1], rate[0], -rate[2]);
-    CHECK(ricimaf_test::max_abs(Vector3<double>(Jp * Vector2<double>(v, w_p) - paper_rate)) <= 1e-14);
-    CHECK(w_p == Approx(model.r() * (th_i - th_d) / model.l()).margin(1e-14)); // eq. (12)
-    // eq. (9): (v, w_p) = J(psi_p)^T (X_p', Y_p', psi_p')
-    const Vector2<double> back = Jp.transpose() * paper_rate;
-    CHECK(back[0] == Approx(v).margin(1e-14));
-    CHECK(back[1] == Approx(w_p).margin(1e-14));
-  }
-  const Pose p{1.0, 2.0, 0.3};
-  const Pose rt = from_paper_pose(to_paper_pose(p));
-  CHECK(rt.x == p.x);
-  CHECK(rt.y == p.y);
-  CHECK(rt.psi == p.psi);
-}
-
-namespace {
-// The pose after dt with a constant twist by a fine RK4 integration of xdot = u cos psi,
-// ydot = u sin psi, psidot = omega (long double, 20000 steps: error ~ (omega dt / n)^4, far below 1e-15).
-Pose integrate_pose_rk4(Pose p0, Twist tw, double dt) {
-  const int n = 20000;
-  long double x = p0.x, y = p0.y, psi = p0.psi;
-  const long double h = (long double)dt / n;
-  for (int i = 0; i < n; ++i) {
-    auto fx = [&](long double ps) { return (long double)tw.u * std::cos(ps); };
-    auto fy = [&](long double ps) { return (long double)tw.u * std::sin(ps); };
-    const long double p1 = psi, p2 = psi + h / 2 * tw.omega, p4 = psi + h * tw.omega;
-    x += h / 6 * (fx(p1) + 4 * fx(p2) + fx(p4));
-    y += h / 6 * (fy(p1) + 4 * fy(p2) + fy(p4));
-    psi = p4;
-  }
-  return {double(x), double(y), double(psi)};
-}
-} // namespace
+// Paper eq. (5), (6), (9) and (15) under the MODEL.md section 2 mapping: tests/test_paper_mapping.cpp.
 
 TEST_CASE("exact-arc odometry agrees with a fine integration of the pose equations",
           "[kinematics][odometry]") {
