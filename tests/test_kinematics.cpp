@@ -63,6 +63,25 @@ TEMPLATE_TEST_CASE("J+ J = I and J+ is the least-squares inverse", "[kinematics]
 
 // Paper eq. (5), (6), (9) and (15) under the MODEL.md section 2 mapping: tests/test_paper_mapping.cpp.
 
+namespace {
+// The pose after dt with a constant twist by a fine RK4 integration of xdot = u cos psi,
+// ydot = u sin psi, psidot = omega (long double, 20000 steps: error ~ (omega dt / n)^4, far below 1e-15).
+Pose integrate_pose_rk4(Pose p0, Twist tw, double dt) {
+  const int n = 20000;
+  long double x = p0.x, y = p0.y, psi = p0.psi;
+  const long double h = (long double)dt / n;
+  for (int i = 0; i < n; ++i) {
+    auto fx = [&](long double ps) { return (long double)tw.u * std::cos(ps); };
+    auto fy = [&](long double ps) { return (long double)tw.u * std::sin(ps); };
+    const long double p1 = psi, p2 = psi + h / 2 * tw.omega, p4 = psi + h * tw.omega;
+    x += h / 6 * (fx(p1) + 4 * fx(p2) + fx(p4));
+    y += h / 6 * (fy(p1) + 4 * fy(p2) + fy(p4));
+    psi = p4;
+  }
+  return {double(x), double(y), double(psi)};
+}
+} // namespace
+
 TEST_CASE("exact-arc odometry agrees with a fine integration of the pose equations",
           "[kinematics][odometry]") {
   RandomStates<double> rs;
