@@ -260,9 +260,12 @@ TEST_CASE("the rk integrator stops where a switching function changes sign", "[i
 TEST_CASE("both integrators locate the voltage-limit kinks of a geared stepper drive", "[input][switching]") {
   // N = 3: the onset of the voltage limit is at 11.9 rad/s of the wheel, and the command cruises
   // at 14 rad/s: every wheel crosses it. rk at rtol 1e-10 against rk at 1e-12 (the reference
-  // rule's state columns, 1e-6 of max(1, |column|)), and IDA at rtol 1e-10 against the same.
+  // rule's state columns, 1e-6 of max(1, |column|)), and IDA at rtol 1e-10 against the same. The
+  // detent torque is off: it would force the wheels at 4 N_r N thetadot ~ 8400 rad/s and make
+  // the test slow (docs/performance.md), while the kinks under test are those of T_0.
   Params p;
   p.motor.gear_ratio = 3.0;
+  p.stepper.detent_torque = 0.0;
   const Model model(p);
   const std::vector<Breakpoint> rates = {
       {0.0, 0.0, 0.0}, {0.5, 14.0, 12.5}, {2.0, 14.0, 12.5}, {2.4, 4.0, 4.0}};
