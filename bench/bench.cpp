@@ -163,6 +163,23 @@ struct RunResult {
   std::string error;
 };
 
+// Advances `sim` through every output time, computing each row (and what `extra` adds of it);
+// r.ok and r.error say whether it got through.
+template <typename Sim, typename Failure, typename Extra>
+double compute_rows(Sim &sim, const io::OutputTimes &times, RunResult &r, Failure &&failure, Extra &&extra) {
+  double sink = 0;
+  for (std::size_t k = 0; k < times.count(); ++k) {
+    if (!sim.advance_to(times.time(k))) {
+      r.ok = false;
+      r.error = failure();
+      break;
+    }
+    const TrajectoryRow row = sim.row();
+    sink += row.loads.normal_r + extra(row);
+  }
+  return sink;
+}
+
 // One whole simulation: every output row computed (multipliers and loads), nothing written.
 // interpolate: IDA's outputs interpolated instead of step ends (ida::Options::stop_at_outputs = false)
 RunResult run_once(const Model &model, const io::Scenario &sc, const std::string &integrator, double rtol,
@@ -178,15 +195,8 @@ RunResult run_once(const Model &model, const io::Scenario &sc, const std::string
     opt.atol = atol;
     opt.stop_at_outputs = !interpolate;
     ida::Simulator<> sim(model, torque, sc.q0, sc.eta0, 0.0, opt);
-    for (std::size_t k = 0; k < times.count(); ++k) {
-      if (!sim.advance_to(times.time(k))) {
-        r.ok = false;
-        r.error = sim.error();
-        break;
-      }
-      const TrajectoryRow row = sim.row();
-      sink += row.loads.normal_r;
-    }
+    sink = compute_rows(
+        sim, times, r, [&] { return sim.error(); }, [](const TrajectoryRow &) { return 0.0; });
     r.q_final = sim.y().segment<7>(IQ);
     const ida::Stats st = sim.stats();
     r.steps = st.steps;
@@ -195,15 +205,9 @@ RunResult run_once(const Model &model, const io::Scenario &sc, const std::string
   } else {
     // dense output: free steps, rows from the continuous extension (as ricimaf-sim --integrator rk)
     ReducedSimulator sim(model, torque, sc.q0, sc.eta0, 0.0, RkOptionsTpl<double>{rtol, atol, 0, true});
-    for (std::size_t k = 0; k < times.count(); ++k) {
-      if (!sim.advance_to(times.time(k))) {
-        r.ok = false;
-        r.error = rk_status_text(sim.status());
-        break;
-      }
-      const TrajectoryRow row = sim.row();
-      sink += row.loads.normal_r;
-    }
+    sink = compute_rows(
+        sim, times, r, [&] { return std::string(rk_status_text(sim.status())); },
+        [](const TrajectoryRow &) { return 0.0; });
     r.q_final = sim.q();
     r.steps = sim.stats().steps;
     r.residual_evals = sim.stats().rhs_evals;
@@ -224,15 +228,9 @@ RunResult run_drive_once(const Model &model, const io::Motion &mo, const std::st
   const commands::OwnedStepperDrive drive = commands::stepper_drive(model, mo);
   const Vector2<double> eta0 = drive.eta_cmd(0.0);
   auto rows = [&](auto &sim, auto failure) {
-    for (std::size_t k = 0; k < times.count(); ++k) {
-      if (!sim.advance_to(times.time(k))) {
-        r.ok = false;
-        r.error = failure();
-        break;
-      }
-      const TrajectoryRow row = sim.row();
-      sink += row.loads.normal_r + sim.input().motors().load_angle(sim.input().theta_cmd(row.t), row.q)[0];
-    }
+    sink = compute_rows(sim, times, r, failure, [&sim](const TrajectoryRow &row) {
+      return sim.input().motors().load_angle(sim.input().theta_cmd(row.t), row.q)[0];
+    });
   };
   const auto a = Clock::now();
   if (integrator == "ida") {
