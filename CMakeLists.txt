@@ -7,11 +7,17 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
   set(RICIMAF_TOP_LEVEL ON)
 endif()
 
-option(RICIMAF_BUILD_TESTS "Build the tests (default: only when ricimaf is the top-level project)" ${RICIMAF_TOP_LEVEL})
-option(RICIMAF_BUILD_EXAMPLES "Build the examples" ${RICIMAF_TOP_LEVEL})
-option(RICIMAF_BUILD_BENCH "Build the benchmarks" ${RICIMAF_TOP_LEVEL})
-option(RICIMAF_BUILD_CLI "Build ricimaf-sim (needs SUNDIALS, yaml-cpp, CLI11; default: only at top level)" ${RICIMAF_TOP_LEVEL})
-option(RICIMAF_INSTALL "Generate the install rules (default: only at top level)" ${RICIMAF_TOP_LEVEL})
+# What `pip install .` sets (pyproject.toml): the Python module and its install rules only.
+option(RICIMAF_PYTHON_ONLY "Build only the Python module ricimaf._core (no tests, examples, benchmarks, CLI)" OFF)
+set(RICIMAF_DEFAULT_ON ${RICIMAF_TOP_LEVEL})
+if(RICIMAF_PYTHON_ONLY)
+  set(RICIMAF_DEFAULT_ON OFF)
+endif()
+option(RICIMAF_BUILD_TESTS "Build the tests (default: only when ricimaf is the top-level project)" ${RICIMAF_DEFAULT_ON})
+option(RICIMAF_BUILD_EXAMPLES "Build the examples" ${RICIMAF_DEFAULT_ON})
+option(RICIMAF_BUILD_BENCH "Build the benchmarks" ${RICIMAF_DEFAULT_ON})
+option(RICIMAF_BUILD_CLI "Build ricimaf-sim (needs SUNDIALS, yaml-cpp, CLI11; default: only at top level)" ${RICIMAF_DEFAULT_ON})
+option(RICIMAF_INSTALL "Generate the install rules (default: only at top level)" ${RICIMAF_DEFAULT_ON})
 option(RICIMAF_WERROR "Treat warnings in the project's own code as errors" OFF)
 
 if(RICIMAF_TOP_LEVEL)
@@ -90,6 +96,36 @@ if(RICIMAF_BUILD_EXAMPLES AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.t
 endif()
 if(RICIMAF_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
+endif()
+
+# --- the Python module ricimaf._core (python/): pybind11 + Python 3 (+ NumPy to run it) -------
+# Debian's /usr/bin/python3 unless the caller names an interpreter (scikit-build-core passes its own),
+# so that the module matches the interpreter that has python3-numpy and runs the tests.
+set(RICIMAF_PYTHON_DEFAULT OFF)
+if((RICIMAF_TOP_LEVEL OR RICIMAF_PYTHON_ONLY) AND TARGET ricimaf_commands AND TARGET ricimaf_io)
+  if(NOT DEFINED Python3_EXECUTABLE AND NOT SKBUILD AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module OPTIONAL_COMPONENTS NumPy)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  # NumPy is needed to run the module, not to build it (pybind11 finds it at run time): a
+  # `pip install .` build environment does not have it.
+  if(Python3_FOUND AND pybind11_FOUND AND (Python3_NumPy_FOUND OR SKBUILD))
+    set(RICIMAF_PYTHON_DEFAULT ON)
+  endif()
+  # A sanitizer-instrumented module cannot be loaded into an uninstrumented python3.
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize" AND NOT RICIMAF_PYTHON_ONLY)
+    set(RICIMAF_PYTHON_DEFAULT OFF)
+  endif()
+endif()
+option(RICIMAF_BUILD_PYTHON "Build the Python module (default: when pybind11, Python 3 and NumPy are found)"
+       ${RICIMAF_PYTHON_DEFAULT})
+if(RICIMAF_BUILD_PYTHON)
+  add_subdirectory(python)
+else()
+  message(STATUS "ricimaf: Python module not built (RICIMAF_BUILD_PYTHON is OFF)")
 endif()
 
 set(RICIMAF_HAVE_IO 0)

@@ -1,0 +1,253 @@
+"""The commands (simulate, inverse) as Python functions, and the table sweep() reads them from.
+
+A command is three pieces: a *prepare* function that takes the parameters, the input and the
+options as Python values, checks their kinds (TypeError naming the option) and returns a
+``ricimaf._core.Job`` (the C++ side checks their values: ValueError naming the option); the
+public function, which runs the job (``_core.execute``, the GIL released) and returns a Result;
+and its entry in COMMANDS, so that sweep() runs it from a dict.
+
+Adding ``drive`` when ``include/ricimaf/commands/drive.hpp`` lands: ``prepare_drive`` in
+python/src/runs.cpp, then here ``_prepare_drive`` (as ``_prepare_inverse``, with the integrator
+option of ``_prepare_simulate``), ``drive()`` and ``COMMANDS["drive"] = Command("drive", "motion",
+as_motion, _prepare_drive)``; stubs in _core.pyi and __init__.py's exports.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import numbers
+import os
+from collections.abc import Mapping
+from typing import Any, Callable, Dict, Union
+
+import numpy as np
+
+from . import _core
+from ._core import Motion, Params, Scenario
+from ._results import Result, finish
+
+__all__ = ["simulate", "inverse", "as_params", "as_scenario", "as_motion", "COMMANDS", "Command"]
+
+PathLike = Union[str, "os.PathLike[str]"]
+ParamsLike = Union[Params, PathLike, Mapping]
+ScenarioLike = Union[Scenario, PathLike, Mapping]
+MotionLike = Union[Motion, PathLike, Mapping]
+
+
+def as_params(value: ParamsLike) -> Params:
+    """A Params from a Params, a parameter file path or a mapping (Params.from_dict)."""
+    if isinstance(value, Params):
+        return value
+    if isinstance(value, (str, os.PathLike)):
+        return Params.from_file(value)
+    if isinstance(value, Mapping):
+        return Params.from_dict(value)
+    raise TypeError(
+        f"params = {value!r:.60} is a {type(value).__name__}; expected a ricimaf.Params, "
+        "a parameter file path or a mapping"
+    )
+
+
+def as_scenario(value: ScenarioLike) -> Scenario:
+    """A Scenario from a Scenario, a scenario file path or a mapping (Scenario.from_dict)."""
+    if isinstance(value, Scenario):
+        return value
+    if isinstance(value, (str, os.PathLike)):
+        return Scenario.from_file(value)
+    if isinstance(value, Mapping):
+        return Scenario.from_dict(value)
+    raise TypeError(
+        f"scenario = {value!r:.60} is a {type(value).__name__}; expected a ricimaf.Scenario, "
+        "a scenario file path or a mapping"
+    )
+
+
+def as_motion(value: MotionLike) -> Motion:
+    """A Motion from a Motion, a motion file path or a mapping (Motion.from_dict)."""
+    if isinstance(value, Motion):
+        return value
+    if isinstance(value, (str, os.PathLike)):
+        return Motion.from_file(value)
+    if isinstance(value, Mapping):
+        return Motion.from_dict(value)
+    raise TypeError(
+        f"motion = {value!r:.60} is a {type(value).__name__}; expected a ricimaf.Motion, "
+        "a motion file path or a mapping"
+    )
+
+
+def _real(name: str, value: Any) -> float:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} = {value!r:.60} is a {type(value).__name__}; expected a number")
+    return float(value)
+
+
+def _integer(name: str, value: Any) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} = {value!r:.60} is a {type(value).__name__}; expected an integer")
+    return int(value)
+
+
+def _flag(name: str, value: Any) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} = {value!r:.60} is a {type(value).__name__}; expected True or False")
+    return bool(value)
+
+
+def _text(name: str, value: Any) -> str:
+    if not isinstance(value, str):
+        raise TypeError(f"{name} = {value!r:.60} is a {type(value).__name__}; expected a str")
+    return value
+
+
+def _prepare_simulate(
+    params: ParamsLike,
+    scenario: ScenarioLike,
+    *,
+    integrator: str = "ida",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_steps: int = 0,
+    alpha: float = 0.0,
+    interpolate: bool = False,
+    project: bool = True,
+) -> _core.Job:
+    return _core.prepare_simulate(
+        as_params(params),
+        as_scenario(scenario),
+        _text("integrator", integrator),
+        _real("rtol", rtol),
+        _real("atol", atol),
+        _integer("max_steps", max_steps),
+        _real("alpha", alpha),
+        _flag("interpolate", interpolate),
+        _flag("project", project),
+    )
+
+
+def _prepare_inverse(
+    params: ParamsLike,
+    motion: MotionLike,
+    *,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_steps: int = 0,
+) -> _core.Job:
+    return _core.prepare_inverse(
+        as_params(params),
+        as_motion(motion),
+        _real("rtol", rtol),
+        _real("atol", atol),
+        _integer("max_steps", max_steps),
+    )
+
+
+def simulate(
+    params: ParamsLike,
+    scenario: ScenarioLike,
+    *,
+    integrator: str = "ida",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_steps: int = 0,
+    alpha: float = 0.0,
+    interpolate: bool = False,
+    project: bool = True,
+) -> Result:
+    """Forward dynamics, torques in (``ricimaf-sim simulate``): the same rows as its CSV.
+
+    params: a Params, a parameter file path or a mapping; scenario: a Scenario, a scenario file
+    path or a mapping. integrator: "ida" (SUNDIALS IDA on the 19-unknown DAE, the reference
+    path) or "rk" (Dormand-Prince 5(4) on the reduced 9-state ODE, faster). rtol [1], atol [m, rad,
+    m/s, rad/s]: the tolerances; max_steps: a step cap (0: none); ida only: alpha [1/s] (Baumgarte
+    damping), interpolate (rows interpolated between free steps), project (velocity projection
+    after every step).
+
+    The integration runs with the GIL released. Raises ValueError for a bad input or option (the
+    loader's and the command's messages), TypeError for a value of the wrong kind, SolverError
+    when the integrator fails (its ``result`` keeps the rows so far).
+    """
+    return finish(
+        _core.execute(
+            _prepare_simulate(
+                params,
+                scenario,
+                integrator=integrator,
+                rtol=rtol,
+                atol=atol,
+                max_steps=max_steps,
+                alpha=alpha,
+                interpolate=interpolate,
+                project=project,
+            )
+        )
+    )
+
+
+def inverse(
+    params: ParamsLike,
+    motion: MotionLike,
+    *,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_steps: int = 0,
+) -> Result:
+    """Inverse dynamics, commanded wheel rates in (``ricimaf-sim inverse``): the torques the motion
+    needs and the floor forces, the same rows as its CSV (MODEL.md section 11).
+
+    params: a Params, a parameter file path or a mapping; motion: a Motion, a motion file path or
+    a mapping. rtol [1], atol [m, rad]: the tolerances of the coordinate integration; max_steps: a
+    step cap (0: none). Errors as simulate().
+    """
+    return finish(_core.execute(_prepare_inverse(params, motion, rtol=rtol, atol=atol, max_steps=max_steps)))
+
+
+@dataclasses.dataclass(frozen=True)
+class Command:
+    """A command as sweep() runs it: its input's key in a run and how to prepare a job."""
+
+    name: str
+    input_key: str  #: "scenario" for simulate, "motion" for inverse (and drive)
+    coerce_input: Callable[[Any], Any]
+    prepare: Callable[..., _core.Job]  #: (params, input, **options) -> Job
+
+
+COMMANDS: Dict[str, Command] = {
+    "simulate": Command("simulate", "scenario", as_scenario, _prepare_simulate),
+    "inverse": Command("inverse", "motion", as_motion, _prepare_inverse),
+}
+
+
+def job_of(run: Any, defaults: Mapping) -> _core.Job:
+    """The job of one run of a sweep: a mapping {"params": ..., "scenario": ... (or "motion": ...),
+    option: value, ...} with an optional "command" (default: the one whose input key is there),
+    or a (params, scenario) pair for simulate."""
+    if isinstance(run, tuple) and len(run) == 2:
+        run = {"params": run[0], "scenario": run[1]}
+    if not isinstance(run, Mapping):
+        raise TypeError(
+            f"a run is a mapping {{'params': ..., 'scenario': ..., option: value}} or a (params, scenario) pair, "
+            f"not {run!r:.60} ({type(run).__name__})"
+        )
+    spec = {**defaults, **run}
+    name = spec.pop("command", None)
+    if name is None:
+        found = [c.name for c in COMMANDS.values() if c.input_key in spec]
+        if len(found) != 1:
+            keys = ", ".join(sorted({c.input_key for c in COMMANDS.values()}))
+            raise ValueError(f"a run needs exactly one input ({keys}) or a 'command'; it has {sorted(spec)}")
+        name = found[0]
+    if name not in COMMANDS:
+        raise ValueError(f"command = {name!r}: the commands are {', '.join(COMMANDS)}")
+    command = COMMANDS[name]
+    if "params" not in spec:
+        raise ValueError("a run needs 'params'")
+    if command.input_key not in spec:
+        raise ValueError(f"a {name} run needs '{command.input_key}'")
+    params = spec.pop("params")
+    data = spec.pop(command.input_key)
+    # options the command does not have are a TypeError from its keyword-only signature
+    for other in COMMANDS.values():
+        if other.input_key != command.input_key and other.input_key in spec:
+            raise ValueError(f"a {name} run takes '{command.input_key}', not '{other.input_key}'")
+    return command.prepare(params, data, **spec)

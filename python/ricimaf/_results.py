@@ -1,0 +1,191 @@
+"""What a run gives back: the rows as NumPy columns, the end-of-run summary, the error."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+__all__ = ["ContactSummary", "Summary", "Result", "SolverError", "RunError"]
+
+
+@dataclasses.dataclass(frozen=True)
+class ContactSummary:
+    """Slip and lift of one contact over a run (MODEL.md section 10).
+
+    Slip is a row with N > 0 and grip > mu; lift a row with N <= 0 (grip = inf).
+    """
+
+    name: str  #: "right wheel", "left wheel" or "caster"
+    slipped: bool  #: whether any row needed more grip than mu
+    first_slip: float  #: time of the first slipping row [s] (0 when none)
+    max_grip: float  #: the largest grip of the slipping rows [1] (0 when none)
+    max_grip_time: float  #: its time [s]
+    lifted_rows: int  #: rows with N <= 0
+    lift_spans: int  #: separate stretches of lifted rows
+    first_lift: float  #: first row of the first lifted stretch [s]
+    first_lift_last: float  #: last row of the first lifted stretch [s]
+
+
+@dataclasses.dataclass(frozen=True)
+class Summary:
+    """The end-of-run report of a command (the summary line of ``ricimaf-sim``)."""
+
+    command: str  #: "simulate", "inverse", ...
+    rows: int  #: rows delivered
+    t_end: float  #: time of the last row [s]
+    steps: int  #: integrator steps
+    max_constraint_residual: float  #: largest |A(q) qdot| over the rows [m/s]
+    max_holonomic_drift: float  #: largest change of psi - (r/l)(theta_r - theta_l) [rad]
+    max_power_error: Optional[float]  #: largest |dT/dt - (P_in - P_diss)| [W] (simulate; None otherwise)
+    max_power: Optional[float]  #: largest |P_in| [W], its scale (simulate; None otherwise)
+    mu: float  #: friction.ground_mu, the slip threshold [1]
+    contacts: Tuple[ContactSummary, ContactSummary, ContactSummary]  #: right wheel, left wheel, caster
+    indeterminate_rows: int  #: rows whose contacts were collinear (loads NaN)
+    first_indeterminate: float  #: [s]
+    text: str  #: the one-line summary ricimaf-sim prints on standard error
+    #: the stepper's lost full steps (right, left) at the end of a ``drive`` run; None for the
+    #: torque-driven commands
+    lost_steps: Optional[Tuple[int, int]] = None
+
+    @property
+    def slipped(self) -> bool:
+        """Whether any contact slipped (needed grip > mu on some row)."""
+        return any(c.slipped for c in self.contacts)
+
+    @property
+    def lifted(self) -> bool:
+        """Whether any contact lifted (N <= 0 on some row)."""
+        return any(c.lifted_rows > 0 for c in self.contacts)
+
+    @property
+    def first_slip(self) -> Optional[float]:
+        """The time of the first slipping row over all contacts [s], or None."""
+        times = [c.first_slip for c in self.contacts if c.slipped]
+        return min(times) if times else None
+
+    @classmethod
+    def _from_dict(cls, d: Dict[str, Any]) -> "Summary":
+        fields = dict(d)
+        fields["contacts"] = tuple(ContactSummary(**c) for c in d["contacts"])
+        return cls(**fields)
+
+
+class Result:
+    """The rows and the summary of one run.
+
+    ``result["x"]`` (or ``result.x``) is a column of the CSV of the same run (INTERFACE.md: the 23
+    fixed columns, the 6 load columns, then the command's own), a float64 array that views the
+    binding's buffer without a copy; ``result.values`` is the (rows, columns) table. ``summary``
+    is the end-of-run report, ``error`` the exception that stopped the run (None when it
+    completed; a failed solver keeps the rows before the failure).
+    """
+
+    def __init__(
+        self,
+        command: str,
+        columns: Sequence[str],
+        units: Sequence[str],
+        values: np.ndarray,
+        summary: Optional[Summary],
+        error: Optional[BaseException] = None,
+    ) -> None:
+        self.command = command
+        self.columns: List[str] = list(columns)
+        self.units: Dict[str, str] = dict(zip(self.columns, units))
+        self.values = values
+        self.summary = summary
+        self.error = error
+        self._index = {name: j for j, name in enumerate(self.columns)}
+
+    @property
+    def ok(self) -> bool:
+        """True when the run completed (no error)."""
+        return self.error is None
+
+    def raise_error(self) -> "Result":
+        """Raises the run's error, if any; returns the result otherwise."""
+        if self.error is not None:
+            raise self.error
+        return self
+
+    def __len__(self) -> int:
+        return int(self.values.shape[0])
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._index
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            j = self._index[name]
+        except KeyError:
+            raise KeyError(f"no column {name!r}; the columns are {', '.join(self.columns)}") from None
+        return self.values[:, j]
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        index = self.__dict__.get("_index")
+        if index is not None and name in index:
+            return self.values[:, index[name]]
+        raise AttributeError(f"{type(self).__name__!s} has no attribute or column {name!r}")
+
+    def __getstate__(self) -> Dict[str, Any]:
+        return dict(self.__dict__)
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        self.__dict__.update(state)
+
+    def to_dict(self) -> Dict[str, np.ndarray]:
+        """The columns by name (views, no copies)."""
+        return {name: self.values[:, j] for j, name in enumerate(self.columns)}
+
+    def to_pandas(self):
+        """The rows as a pandas DataFrame with the CSV's columns (needs pandas)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - pandas is installed in the tests
+            raise ImportError("Result.to_pandas() needs pandas (Debian: python3-pandas)") from e
+        return pd.DataFrame(self.values, columns=self.columns, copy=False)
+
+    def __repr__(self) -> str:
+        state = "ok" if self.ok else f"error: {self.error}"
+        return f"<ricimaf.Result {self.command}: {len(self)} rows x {len(self.columns)} columns, {state}>"
+
+
+class RunError(Exception):
+    """Base of the errors a run reports after it started."""
+
+
+class SolverError(RunError, RuntimeError):
+    """The integrator failed during a run (the command line's exit status 1).
+
+    ``result`` holds the rows computed before the failure and the summary of those rows.
+    """
+
+    def __init__(self, message: str, result: Optional[Result] = None) -> None:
+        super().__init__(message)
+        self.result = result
+
+    def __reduce__(self):
+        return (type(self), (self.args[0],), {"result": self.result})
+
+
+_ERRORS = {"ValueError": ValueError, "MemoryError": MemoryError, "RuntimeError": RuntimeError}
+
+
+def finish(outcome: tuple, raise_errors: bool = True) -> Result:
+    """Turns an outcome of ricimaf._core.execute into a Result; raises the run's error unless
+    ``raise_errors`` is False (then the error is in ``result.error``)."""
+    command, names, units, values, summary, ok, error, error_kind, error_message = outcome
+    if error_kind is not None:
+        err: BaseException = _ERRORS.get(error_kind, RuntimeError)(error_message)
+        if raise_errors:
+            raise err
+        return Result(command, [], [], np.empty((0, 0)), None, err)
+    result = Result(command, names, units, values, Summary._from_dict(summary))
+    if not ok:
+        exc = SolverError(error, result)
+        result.error = exc
+        if raise_errors:
+            raise exc
+    return result

@@ -1,0 +1,63 @@
+// ricimaf._core: what the binding's translation units share. The module is thin: parameters and
+// inputs (params.cpp, inputs.cpp), the core functions on NumPy arrays (functions.cpp), and the
+// commands of ricimaf/commands/ run into a column buffer with the GIL released (runs.cpp).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <pybind11/pybind11.h>
+
+#include "ricimaf/params.hpp"
+#include "ricimaf/run/inputs.hpp"
+
+namespace ricimaf_py {
+
+namespace py = pybind11;
+
+/// ricimaf.Params: the parameters as the YAML file names them, always valid (every change is
+/// checked with the loader's rules before it is made), and the model built from them.
+struct PyParams {
+  ricimaf::Params params;
+  ricimaf::Model model;
+  PyParams() = default;
+  explicit PyParams(const ricimaf::Params &p) : params(p), model(p) {}
+  /// Replaces the parameters (validated by the ModelTpl constructor: InvalidParameter).
+  void assign(const ricimaf::Params &p) {
+    model = ricimaf::Model(p);
+    params = p;
+  }
+};
+
+/// ricimaf.Scenario and ricimaf.Motion: immutable once built, held by shared_ptr so that a
+/// prepared run keeps its input without touching Python objects while it integrates.
+struct PyScenario {
+  ricimaf::run::Scenario value;
+};
+struct PyMotion {
+  ricimaf::run::Motion value;
+};
+
+/// The loader's message without its "source:line:col: " (or "source: ") prefix: what a dict-built
+/// input reports, since it has no file position.
+std::string strip_source(const std::string &message, const std::string &source);
+
+/// How a value is shown in messages: a Python int as str(), a float as repr() (its shortest
+/// round-trip form), non-finite floats as YAML writes them (.nan, .inf, -.inf), as the loader
+/// shows the text of a file.
+std::string show_number(py::handle value);
+/// repr(value), cut to 60 characters, for wrong-kind messages.
+std::string show_any(py::handle value);
+/// The Python type name of a value ("str", "NoneType").
+std::string type_name(py::handle value);
+/// Whether a value is a real number for the parameters and inputs: an int or float (NumPy's
+/// too), not a bool.
+bool is_real_number(py::handle value);
+bool is_integral_number(py::handle value);
+
+void bind_params(py::module_ &m);
+void bind_inputs(py::module_ &m);
+void bind_functions(py::module_ &m);
+void bind_runs(py::module_ &m);
+
+} // namespace ricimaf_py

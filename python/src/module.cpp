@@ -1,0 +1,88 @@
+// ricimaf._core: the compiled part of the Python package ricimaf (python/ricimaf/__init__.py
+// re-exports it with the pure-Python parts: results, sweeps, Dask).
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <pybind11/pybind11.h>
+
+#include "ricimaf/io/yaml_number.hpp"
+#include "ricimaf/version.hpp"
+
+#include "common.hpp"
+
+namespace ricimaf_py {
+
+std::string strip_source(const std::string &message, const std::string &source) {
+  if (message.compare(0, source.size(), source) != 0) return message;
+  std::size_t k = source.size();
+  // ":line:col"
+  for (int part = 0; part < 2 && k < message.size() && message[k] == ':'; ++part) {
+    std::size_t j = k + 1;
+    while (j < message.size() && message[j] >= '0' && message[j] <= '9')
+      ++j;
+    if (j == k + 1) break;
+    k = j;
+  }
+  if (message.compare(k, 2, ": ") == 0) return message.substr(k + 2);
+  return message;
+}
+
+bool is_integral_number(py::handle value) {
+  if (PyBool_Check(value.ptr())) return false;
+  // held for the life of the process (a static py::object would be released after finalisation)
+  static PyObject *integral = py::object(py::module_::import("numbers").attr("Integral")).release().ptr();
+  return py::isinstance(value, py::handle(integral));
+}
+
+bool is_real_number(py::handle value) {
+  if (PyBool_Check(value.ptr())) return false;
+  if (PyFloat_Check(value.ptr()) || PyLong_Check(value.ptr())) return true;
+  static PyObject *real = py::object(py::module_::import("numbers").attr("Real")).release().ptr();
+  return py::isinstance(value, py::handle(real));
+}
+
+std::string show_number(py::handle value) {
+  if (is_integral_number(value)) return py::str(py::int_(py::reinterpret_borrow<py::object>(value)));
+  double v = 0.0;
+  try {
+    v = py::float_(py::reinterpret_borrow<py::object>(value));
+  } catch (const py::error_already_set &) {
+    return show_any(value);
+  }
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v < 0 ? "-.inf" : ".inf";
+  return py::repr(py::float_(v));
+}
+
+std::string show_any(py::handle value) {
+  std::string r = py::repr(value);
+  if (r.size() > 60) r = r.substr(0, 57) + "...";
+  return r;
+}
+
+std::string type_name(py::handle value) {
+  return Py_TYPE(value.ptr())->tp_name;
+}
+
+} // namespace ricimaf_py
+
+PYBIND11_MODULE(_core, m) {
+  namespace py = pybind11;
+  m.doc() = "ricimaf._core: the compiled binding of the ricimaf C++ library (use the package ricimaf)";
+  m.attr("__version__") = RICIMAF_VERSION_STRING;
+  // A problem with an input (file or dict): ValueError, as the command line's exit status 2.
+  // OptionError and InvalidParameter derive from std::invalid_argument, which pybind11 already
+  // raises as ValueError.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const ricimaf::io::InputError &e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  ricimaf_py::bind_params(m);
+  ricimaf_py::bind_inputs(m);
+  ricimaf_py::bind_functions(m);
+  ricimaf_py::bind_runs(m);
+}

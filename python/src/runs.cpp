@@ -1,0 +1,304 @@
+// The commands of ricimaf/commands/ (simulate, inverse) run from Python: a *job* is a command with
+// its model, input and options copied into C++ values (prepared while the GIL is held); executing
+// it touches no Python object, so it runs with the GIL released, alone (execute) or with others on
+// a pool of threads (execute_all). Its rows go into a ColumnSink, a column-major buffer sized at
+// begin() for the planned rows, which NumPy then views without a copy.
+//
+// Adding a command (drive, track): a prepare_<command> function below that checks the options and
+// captures the call in a Job, and its entry in ricimaf/_commands.py.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "ricimaf/commands/inverse.hpp"
+#include "ricimaf/commands/simulate.hpp"
+#include "ricimaf/run/loop.hpp"
+
+#include "common.hpp"
+
+namespace ricimaf_py {
+namespace {
+
+using ricimaf::run::Recorder;
+using ricimaf::run::RowSink;
+using ricimaf::run::RunResult;
+
+/// The rows of a run, column by column: column j is data[j * capacity .. j * capacity + rows).
+struct ColumnTable {
+  std::vector<std::string> names, units;
+  std::unique_ptr<double[]> data;
+  std::size_t capacity = 0, rows = 0;
+};
+
+/// A RowSink into a ColumnTable: the buffer is allocated once, at begin(), for the rows the run
+/// plans (not zeroed: every entry handed out is written first); a run that delivers more rows than
+/// it planned (none does) gets the buffer doubled.
+class ColumnSink : public RowSink {
+public:
+  void begin(const Recorder &columns, std::size_t planned_rows) override {
+    table_ = std::make_unique<ColumnTable>();
+    for (const auto &c : columns.columns()) {
+      table_->names.push_back(c.name);
+      table_->units.push_back(c.unit);
+    }
+    reserve(std::max<std::size_t>(planned_rows, 1));
+  }
+  void row(const double *values) override {
+    ColumnTable &t = *table_;
+    if (t.rows == t.capacity) reserve(2 * t.capacity);
+    const std::size_t n = t.names.size(), cap = t.capacity, r = t.rows;
+    double *d = t.data.get();
+    for (std::size_t j = 0; j < n; ++j)
+      d[j * cap + r] = values[j];
+    ++t.rows;
+  }
+  void finish() override {}
+  std::unique_ptr<ColumnTable> take() { return std::move(table_); }
+
+private:
+  void reserve(std::size_t capacity) {
+    ColumnTable &t = *table_;
+    const std::size_t n = t.names.size();
+    std::unique_ptr<double[]> grown(new double[std::max<std::size_t>(n, 1) * capacity]);
+    for (std::size_t j = 0; j < n; ++j)
+      std::copy(t.data.get() + j * t.capacity, t.data.get() + j * t.capacity + t.rows, grown.get() + j * capacity);
+    t.data = std::move(grown);
+    t.capacity = capacity;
+  }
+  std::unique_ptr<ColumnTable> table_;
+};
+
+/// A sink that keeps nothing (benchmarks: the command's own cost).
+class DiscardSink : public RowSink {
+public:
+  void begin(const Recorder &, std::size_t) override {}
+  void row(const double *) override {}
+  void finish() override {}
+};
+
+/// A command ready to run: everything it needs as C++ values.
+struct Job {
+  std::string command;
+  std::function<RunResult(RowSink &)> body;
+};
+
+/// What executing a job gave: the rows and the run's result, or the error that stopped it
+/// before it started (kind: the Python exception's name).
+struct Outcome {
+  std::string command;
+  std::unique_ptr<ColumnTable> table;
+  RunResult result;
+  std::string error_kind, error_message;
+};
+
+Outcome execute_job(const Job &job) noexcept {
+  Outcome o;
+  o.command = job.command;
+  try {
+    ColumnSink sink;
+    o.result = job.body(sink);
+    o.table = sink.take();
+  } catch (const std::invalid_argument &e) { // options, or inputs the integrator refuses
+    o.error_kind = "ValueError";
+    o.error_message = e.what();
+  } catch (const std::bad_alloc &) {
+    o.error_kind = "MemoryError";
+    o.error_message = "out of memory for the rows of the run";
+  } catch (const std::exception &e) {
+    o.error_kind = "RuntimeError";
+    o.error_message = e.what();
+  } catch (...) {
+    o.error_kind = "RuntimeError";
+    o.error_message = "unknown C++ exception";
+  }
+  return o;
+}
+
+py::dict contact_dict(const ricimaf::run::ContactSummary &c) {
+  py::dict d;
+  d["name"] = c.name;
+  d["slipped"] = c.slipped;
+  d["first_slip"] = c.first_slip;
+  d["max_grip"] = c.max_grip;
+  d["max_grip_time"] = c.max_grip_time;
+  d["lifted_rows"] = c.lifted_rows;
+  d["lift_spans"] = c.lift_spans;
+  d["first_lift"] = c.first_lift;
+  d["first_lift_last"] = c.first_lift_last;
+  return d;
+}
+
+py::dict summary_dict(const ricimaf::run::RunSummary &s) {
+  py::dict d;
+  d["command"] = s.command;
+  d["rows"] = s.rows;
+  d["t_end"] = s.t_end;
+  d["steps"] = s.steps;
+  d["max_constraint_residual"] = s.max_constraint_residual;
+  d["max_holonomic_drift"] = s.max_holonomic_drift;
+  d["max_power_error"] = s.has_power_balance ? py::object(py::float_(s.max_power_error)) : py::none();
+  d["max_power"] = s.has_power_balance ? py::object(py::float_(s.max_power)) : py::none();
+  d["mu"] = s.mu;
+  py::list contacts;
+  for (const auto &c : s.contacts)
+    contacts.append(contact_dict(c));
+  d["contacts"] = contacts;
+  d["indeterminate_rows"] = s.indeterminate_rows;
+  d["first_indeterminate"] = s.first_indeterminate;
+  d["text"] = ricimaf::run::summary_text(s);
+  return d;
+}
+
+/// The outcome as Python values: (command, names, units, values, summary, ok, error, error_kind,
+/// error_message). values is a (rows, columns) float64 view of the column buffer (each column
+/// contiguous), owned by a capsule: no copy. With an error_kind nothing ran.
+py::tuple to_python(Outcome &&o) {
+  if (!o.error_kind.empty())
+    return py::make_tuple(o.command, py::none(), py::none(), py::none(), py::none(), false, py::none(),
+                          o.error_kind, o.error_message);
+  ColumnTable *t = o.table.release();
+  py::capsule owner(t, [](void *p) { delete static_cast<ColumnTable *>(p); });
+  const auto cols = py::ssize_t(t->names.size());
+  const auto rows = py::ssize_t(t->rows);
+  const auto stride = py::ssize_t(sizeof(double));
+  py::array_t<double> values({rows, cols}, {stride, stride * py::ssize_t(t->capacity)}, t->data.get(), owner);
+  const bool ok = o.result.ok();
+  return py::make_tuple(o.command, py::cast(t->names), py::cast(t->units), values, summary_dict(o.result.summary), ok,
+                        ok ? py::none() : py::object(py::str(o.result.error)), py::none(), py::none());
+}
+
+ricimaf::commands::Tolerances tolerances(double rtol, double atol, long max_steps) {
+  ricimaf::commands::Tolerances t;
+  t.rtol = rtol;
+  t.atol = atol;
+  t.max_steps = max_steps;
+  return t;
+}
+
+Job prepare_simulate(const PyParams &p, std::shared_ptr<PyScenario> scenario, const std::string &integrator,
+                     double rtol, double atol, long max_steps, double alpha, bool interpolate, bool project) {
+  ricimaf::commands::SimulateOptions opt;
+  opt.tolerances = tolerances(rtol, atol, max_steps);
+  if (integrator == "ida")
+    opt.integrator = ricimaf::commands::IntegratorKind::Ida;
+  else if (integrator == "rk")
+    opt.integrator = ricimaf::commands::IntegratorKind::Rk;
+  else
+    throw ricimaf::commands::OptionError("integrator", "'" + integrator + "'", "must be 'ida' or 'rk'");
+  opt.alpha = alpha;
+  opt.interpolate = interpolate;
+  opt.project = project;
+  ricimaf::commands::check(opt); // OptionError: ValueError now, before any run
+  if (!scenario) throw py::type_error("scenario is None");
+  const ricimaf::Model model = p.model;
+  return Job{"simulate", [model, scenario, opt](RowSink &sink) {
+               return ricimaf::commands::simulate(model, scenario->value, opt, sink);
+             }};
+}
+
+Job prepare_inverse(const PyParams &p, std::shared_ptr<PyMotion> motion, double rtol, double atol, long max_steps) {
+  ricimaf::commands::InverseOptions opt;
+  opt.tolerances = tolerances(rtol, atol, max_steps);
+  ricimaf::commands::check(opt.tolerances);
+  if (!motion) throw py::type_error("motion is None");
+  const ricimaf::Model model = p.model;
+  return Job{"inverse", [model, motion, opt](RowSink &sink) {
+               return ricimaf::commands::inverse(model, motion->value, opt, sink);
+             }};
+}
+
+} // namespace
+
+void bind_runs(py::module_ &m) {
+  py::class_<Job>(m, "Job", "A command with its model, input and options, ready to run (ricimaf._core.execute).")
+      .def_property_readonly("command", [](const Job &j) { return j.command; });
+
+  m.def("prepare_simulate", &prepare_simulate, py::arg("params"), py::arg("scenario"), py::arg("integrator"),
+        py::arg("rtol"), py::arg("atol"), py::arg("max_steps"), py::arg("alpha"), py::arg("interpolate"),
+        py::arg("project"),
+        "A simulate job (the options checked now: ValueError naming the option). Use ricimaf.simulate.");
+  m.def("prepare_inverse", &prepare_inverse, py::arg("params"), py::arg("motion"), py::arg("rtol"), py::arg("atol"),
+        py::arg("max_steps"), "An inverse job (the options checked now). Use ricimaf.inverse.");
+
+  m.def(
+      "execute",
+      [](const Job &job) {
+        Outcome o;
+        {
+          py::gil_scoped_release nogil;
+          o = execute_job(job);
+        }
+        return to_python(std::move(o));
+      },
+      py::arg("job"),
+      "Runs a job with the GIL released; returns (command, names, units, values, summary, ok, error, error_kind, "
+      "error_message).");
+
+  m.def(
+      "execute_all",
+      [](const std::vector<const Job *> &jobs, int workers) {
+        if (workers < 1) throw py::value_error("workers = " + std::to_string(workers) + ": must be >= 1");
+        std::vector<Outcome> outcomes(jobs.size());
+        {
+          py::gil_scoped_release nogil;
+          std::atomic<std::size_t> next{0};
+          const auto work = [&] {
+            for (std::size_t k = next++; k < jobs.size(); k = next++)
+              outcomes[k] = execute_job(*jobs[k]);
+          };
+          const std::size_t n = std::min<std::size_t>(std::size_t(workers), jobs.size());
+          std::vector<std::thread> pool;
+          try {
+            for (std::size_t i = 1; i < n; ++i)
+              pool.emplace_back(work);
+          } catch (...) { // no more threads: the ones started and this one do the work
+          }
+          work();
+          for (std::thread &t : pool)
+            t.join();
+        }
+        py::list out;
+        for (Outcome &o : outcomes)
+          out.append(to_python(std::move(o)));
+        return out;
+      },
+      py::arg("jobs"), py::arg("workers"),
+      "Runs jobs on `workers` C++ threads with the GIL released; the outcomes in input order (as execute).");
+
+  m.def(
+      "_time_job",
+      [](const Job &job, int repeat, bool keep_rows) {
+        std::vector<double> seconds;
+        py::gil_scoped_release nogil;
+        for (int i = 0; i < repeat; ++i) {
+          const auto a = std::chrono::steady_clock::now();
+          if (keep_rows) {
+            ColumnSink sink;
+            job.body(sink);
+          } else {
+            DiscardSink sink;
+            job.body(sink);
+          }
+          seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+        }
+        return seconds;
+      },
+      py::arg("job"), py::arg("repeat"), py::arg("keep_rows"),
+      "Benchmarks: the wall time [s] of each of `repeat` runs of the job in C++ alone, the rows kept in a "
+      "column buffer or discarded.");
+}
+
+} // namespace ricimaf_py
