@@ -1,0 +1,56 @@
+"""The comparison rule of tests/reference/README.md ("Tolerance to expect"), written from that
+text for the Python suite (tests/reference_support.hpp is the C++ suite's copy of it).
+
+At every row: the states x..dtheta_c, v, omega within 1e-6 max(1, max |expected|) of the column;
+lambda_* within 1e-5 (max |expected| + 1e-3 N); kinetic_energy within 1e-6 of its largest value;
+tau_* within 1e-6 N m; normal_* within 1e-6 m g (m g: the three normal loads of a row summed);
+grip_* where both are finite within 1e-5 (max finite |expected| + 1e-3) + |expected| 1e-6 m g / N
+(N that contact's expected normal load), inf matched by inf. Row counts equal, times to 1e-9 s.
+"""
+
+import numpy as np
+
+STATES = ["x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c", "dtheta_r", "dtheta_l", "dsigma",
+          "dtheta_c", "v", "omega"]
+
+
+def compare(header, expected, actual):
+    """Compares `actual` (anything with actual[name] -> column) with the expected table.
+
+    Returns (ok, worst ratio of error to allowance, a description of the worst entry)."""
+    col = {name: expected[:, j] for j, name in enumerate(header)}
+    t_exp, t_act = col["t"], np.asarray(actual["t"])
+    if t_exp.shape != t_act.shape:
+        return False, np.inf, f"row counts differ: expected {t_exp.size}, actual {t_act.size}"
+    if not np.all(np.abs(t_exp - t_act) <= 1e-9):
+        return False, np.inf, "the row times differ"
+    mg = col["normal_r"][0] + col["normal_l"][0] + col["normal_caster"][0]
+    worst, where = 0.0, ""
+    for name, e in col.items():
+        if name in STATES:
+            allow = np.full_like(e, 1e-6 * max(1.0, np.max(np.abs(e))))
+        elif name.startswith("lambda_"):
+            allow = np.full_like(e, 1e-5 * (np.max(np.abs(e)) + 1e-3))
+        elif name == "kinetic_energy":
+            allow = np.full_like(e, 1e-6 * np.max(np.abs(e)))
+        elif name.startswith("tau_"):
+            allow = np.full_like(e, 1e-6)
+        elif name.startswith("normal_"):
+            allow = np.full_like(e, 1e-6 * mg)
+        elif name.startswith("grip_"):
+            finite = np.isfinite(e)
+            emax = np.max(np.abs(e[finite])) if finite.any() else 0.0
+            with np.errstate(divide="ignore", invalid="ignore"):
+                allow = 1e-5 * (emax + 1e-3) + np.abs(e) * 1e-6 * mg / np.abs(col["normal_" + name[5:]])
+        else:
+            continue  # t, constraint_residual: not compared
+        a = np.asarray(actual[name], dtype=float)
+        both_inf = np.isinf(e) & np.isinf(a) & (np.sign(e) == np.sign(a))
+        with np.errstate(invalid="ignore"):
+            ratio = np.where(both_inf, 0.0, np.abs(a - e) / np.where(allow > 0, allow, np.finfo(float).tiny))
+        ratio = np.where(np.isnan(ratio), np.inf, ratio)  # inf against finite, or a NaN on one side
+        k = int(np.argmax(ratio))
+        if ratio[k] > worst or not where:
+            worst = float(ratio[k])
+            where = f"{name} at t = {t_exp[k]:.6g}: actual {a[k]!r}, expected {e[k]!r}, allowance {allow[k]:.3g}"
+    return worst <= 1.0, worst, where
