@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""The Python binding's cost on bench10 (docs/performance.md, "Python: sweeps"): prints figures.
+
+- the C++ command alone, per run: ricimaf._core._time_job (commands::simulate into a sink that
+  discards the rows, and into the binding's column buffer), and `ricimaf-bench simulate` when
+  given (the project's integration figure, no command, no sink);
+- `ricimaf.sweep` of N runs, workers 1 and 2, on the thread pool and on the native pool;
+- the same N runs as separate `ricimaf-sim` processes, one after the other: CSV to a file, and
+  CSV to a file read back into NumPy (what a script without the binding does).
+
+Usage: PYTHONPATH=build/python:python python3 bench/python_sweep.py [--runs 1000] [--repeat 5]
+       [--sim build/src/cli/ricimaf-sim] [--bench build/bench/ricimaf-bench] [--rtol 1e-8 --atol 1e-10]
+"""
+
+import argparse
+import gc
+import os
+import pathlib
+import statistics
+import subprocess
+import tempfile
+import time
+
+import numpy as np
+
+import ricimaf
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def timed(f):
+    gc.collect()
+    start = time.perf_counter()
+    out = f()
+    return time.perf_counter() - start, out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=1000)
+    ap.add_argument("--repeat", type=int, default=5, help="sweeps of each kind (median)")
+    ap.add_argument("--process-runs", type=int, default=None, help="process loop runs (default: --runs)")
+    ap.add_argument("--params", default=str(ROOT / "data" / "params.yaml"))
+    ap.add_argument("--scenario", default=str(ROOT / "examples" / "scenarios" / "bench10.yaml"))
+    ap.add_argument("--sim", default=str(ROOT / "build" / "src" / "cli" / "ricimaf-sim"))
+    ap.add_argument("--bench", default=str(ROOT / "build" / "bench" / "ricimaf-bench"))
+    ap.add_argument("--rtol", type=float, default=1e-8)
+    ap.add_argument("--atol", type=float, default=1e-10)
+    a = ap.parse_args()
+    options = dict(integrator="rk", rtol=a.rtol, atol=a.atol)
+    params = ricimaf.Params.from_file(a.params)
+    scenario = ricimaf.Scenario.from_file(a.scenario)
+    n = a.runs
+    print(f"bench10 ({a.scenario}), rk, rtol {a.rtol:g}, atol {a.atol:g}; {n} runs; cpus {os.cpu_count()}")
+
+    # --- the C++ command alone ------------------------------------------------------------------
+    job = ricimaf._core.prepare_simulate(params, scenario, "rk", a.rtol, a.atol, 0, 0.0, False, True)
+    ricimaf._core._time_job(job, 20, True)  # warm up
+    discard = statistics.median(ricimaf._core._time_job(job, 301, False))
+    keep = statistics.median(ricimaf._core._time_job(job, 301, True))
+    print(f"C++ commands::simulate per run, rows discarded: {discard * 1e3:.4f} ms (median of 301)")
+    print(f"C++ commands::simulate per run, rows into the column buffer: {keep * 1e3:.4f} ms")
+    if os.path.exists(a.bench):
+        out = subprocess.run([a.bench, "simulate", "--params", a.params, "--scenario", a.scenario, "--integrator", "rk",
+                              "--rtol", str(a.rtol), "--atol", str(a.atol), "--repeat", "301"],
+                             capture_output=True, text=True, check=True).stdout
+        figures = dict(line.split(": ") for line in out.strip().splitlines())
+        print(f"ricimaf-bench integration per run: {float(figures['integration_ms_median']):.4f} ms (median of 301)")
+
+    # --- sweeps -----------------------------------------------------------------------------------
+    runs = [{"params": params, "scenario": scenario}] * n
+    expected = ricimaf.simulate(params, scenario, **options).values
+    table = {}
+    for workers, pool in [(1, "threads"), (2, "threads"), (1, "native"), (2, "native")]:
+        times = []
+        for _ in range(a.repeat):
+            t, results = timed(lambda: ricimaf.sweep(runs, workers=workers, pool=pool, **options))
+            assert all(r.ok for r in results) and np.array_equal(results[-1].values, expected)
+            del results
+            times.append(t)
+        table[(workers, pool)] = statistics.median(times)
+        per_run = table[(workers, pool)] / n
+        print(f"sweep workers={workers} pool={pool}: {table[(workers, pool)]:.3f} s for {n} runs "
+              f"(median of {a.repeat}; fastest {min(times):.3f} s), {per_run * 1e3:.4f} ms a run, "
+              f"{(per_run / discard - 1) * 100:+.1f} % over the C++ command, {(per_run / keep - 1) * 100:+.1f} % over "
+              "the C++ command with the buffer")
+    for pool in ("threads", "native"):
+        print(f"speed-up workers 2 / 1 ({pool}): {table[(1, pool)] / table[(2, pool)]:.2f}x")
+
+    # --- the process loop -------------------------------------------------------------------------
+    if os.path.exists(a.sim):
+        m = a.process_runs or n
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "run.csv")
+            cmd = [a.sim, "simulate", "--params", a.params, "--scenario", a.scenario, "--integrator", "rk", "--rtol",
+                   str(a.rtol), "--atol", str(a.atol), "--output", out, "--quiet"]
+
+            def loop(read):
+                for _ in range(m):
+                    subprocess.run(cmd, check=True)
+                    if read:
+                        np.loadtxt(out, delimiter=",", skiprows=1)
+
+            t_files, _ = timed(lambda: loop(False))
+            t_read, _ = timed(lambda: loop(True))
+        best = min(table.values()) / n
+        for label, t in (("CSV to a file", t_files), ("CSV to a file, read back with numpy.loadtxt", t_read)):
+            print(f"process loop, {label}: {t:.3f} s for {m} runs, {t / m * 1e3:.3f} ms a run; "
+                  f"sweep workers=1 threads is {t / m / (table[(1, 'threads')] / n):.1f}x faster, the fastest sweep "
+                  f"{t / m / best:.1f}x")
+
+
+if __name__ == "__main__":
+    main()
