@@ -42,11 +42,13 @@ public:
   /// Adds an argument with the trailing shape `core` ({} for one number per element).
   Batch &in(py::handle obj, const char *name, Shape core) {
     if (obj.is_none())
-      throw py::type_error(std::string(name) + " is None; expected an array of shape " + shape_text(core, true));
+      throw py::type_error(std::string(name) + " is None; expected an array of shape " +
+                           shape_text(core, true));
     py::array raw = py::array::ensure(obj);
     if (!raw) {
       PyErr_Clear();
-      throw py::type_error(std::string(name) + " = " + show_any(obj) + " cannot be read as an array of numbers");
+      throw py::type_error(std::string(name) + " = " + show_any(obj) +
+                           " cannot be read as an array of numbers");
     }
     const char kind = raw.dtype().kind();
     if (kind != 'f' && kind != 'i' && kind != 'u')
@@ -83,8 +85,8 @@ public:
         lead = &a;
         batch_ = a.batch;
       } else if (a.batch != batch_) {
-        throw py::value_error(a.name + " has the batch shape " + shape_text(a.batch, false) + " and " + lead->name +
-                              " " + shape_text(batch_, false) +
+        throw py::value_error(a.name + " has the batch shape " + shape_text(a.batch, false) + " and " +
+                              lead->name + " " + shape_text(batch_, false) +
                               "; they must be equal, or one of them a single value without a batch axis");
       }
     }
@@ -144,8 +146,9 @@ void store(double *out, const M &m) {
 
 ricimaf::StepperMotor stepper_motor(const PyParams &p) {
   if (!p.params.has_stepper)
-    throw py::value_error("these parameters have no stepper: section (MODEL.md section 13); the stepper functions "
-                          "need it");
+    throw py::value_error(
+        "these parameters have no stepper: section (MODEL.md section 13); the stepper functions "
+        "need it");
   return ricimaf::StepperMotor(p.params.stepper, p.params.motor.gear_ratio);
 }
 
@@ -192,7 +195,8 @@ void bind_functions(py::module_ &m) {
         return result(out);
       },
       py::arg("params"), py::arg("eta"),
-      doc({"Body twist (u [m/s], omega [rad/s]) of the wheel rates, shape (..., 2): u = r (eta_r + eta_l) / 2, "
+      doc({"Body twist (u [m/s], omega [rad/s]) of the wheel rates, shape (..., 2): u = r (eta_r + eta_l) / "
+           "2, "
            "omega = r (eta_r - eta_l) / l (MODEL.md section 4). ",
            kParams, kEta})
           .c_str());
@@ -240,11 +244,14 @@ void bind_functions(py::module_ &m) {
         b.in(q, "q", {7}).finish();
         auto out = b.out({5, 7});
         double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) { store<5, 7>(o + 35 * i, ricimaf::constraint_matrix(model, vec<7>(b.at(0, i)))); });
+        for_each(b, [&](py::ssize_t i) {
+          store<5, 7>(o + 35 * i, ricimaf::constraint_matrix(model, vec<7>(b.at(0, i))));
+        });
         return result(out);
       },
       py::arg("params"), py::arg("q"),
-      doc({"A(q), shape (..., 5, 7): A(q) qdot = 0 on every admissible motion (MODEL.md section 5; rows: driven "
+      doc({"A(q), shape (..., 5, 7): A(q) qdot = 0 on every admissible motion (MODEL.md section 5; rows: "
+           "driven "
            "axle lateral, right rolling, left rolling, caster rolling, caster lateral). ",
            kParams, kQ})
           .c_str());
@@ -257,7 +264,8 @@ void bind_functions(py::module_ &m) {
         auto out = b.out({5, 7});
         double *o = out.mutable_data();
         for_each(b, [&](py::ssize_t i) {
-          store<5, 7>(o + 35 * i, ricimaf::constraint_matrix_dot(model, vec<7>(b.at(0, i)), vec<7>(b.at(1, i))));
+          store<5, 7>(o + 35 * i,
+                      ricimaf::constraint_matrix_dot(model, vec<7>(b.at(0, i)), vec<7>(b.at(1, i))));
         });
         return result(out);
       },
@@ -271,7 +279,9 @@ void bind_functions(py::module_ &m) {
         b.in(q, "q", {7}).finish();
         auto out = b.out({7, 2});
         double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) { store<7, 2>(o + 14 * i, ricimaf::null_space_basis(model, vec<7>(b.at(0, i)))); });
+        for_each(b, [&](py::ssize_t i) {
+          store<7, 2>(o + 14 * i, ricimaf::null_space_basis(model, vec<7>(b.at(0, i))));
+        });
         return result(out);
       },
       py::arg("params"), py::arg("q"),
@@ -286,7 +296,8 @@ void bind_functions(py::module_ &m) {
         auto out = b.out({7, 2});
         double *o = out.mutable_data();
         for_each(b, [&](py::ssize_t i) {
-          store<7, 2>(o + 14 * i, ricimaf::null_space_basis_dot(model, vec<7>(b.at(0, i)), vec<2>(b.at(1, i))));
+          store<7, 2>(o + 14 * i,
+                      ricimaf::null_space_basis_dot(model, vec<7>(b.at(0, i)), vec<2>(b.at(1, i))));
         });
         return result(out);
       },
@@ -317,11 +328,14 @@ void bind_functions(py::module_ &m) {
         b.in(q, "q", {7}).finish();
         auto out = b.out({7, 7});
         double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) { store<7, 7>(o + 49 * i, ricimaf::mass_matrix(model, vec<7>(b.at(0, i)))); });
+        for_each(b, [&](py::ssize_t i) {
+          store<7, 7>(o + 49 * i, ricimaf::mass_matrix(model, vec<7>(b.at(0, i))));
+        });
         return result(out);
       },
       py::arg("params"), py::arg("q"),
-      doc({"M(q) = d2T/dqdot2 [kg, kg m, kg m^2], shape (..., 7, 7) (MODEL.md section 7). ", kParams, kQ}).c_str());
+      doc({"M(q) = d2T/dqdot2 [kg, kg m, kg m^2], shape (..., 7, 7) (MODEL.md section 7). ", kParams, kQ})
+          .c_str());
   m.def(
       "bias_forces",
       [](const PyParams &p, py::handle q, py::handle qdot) {
@@ -336,7 +350,8 @@ void bind_functions(py::module_ &m) {
         return result(out);
       },
       py::arg("params"), py::arg("q"), py::arg("qdot"),
-      doc({"c(q, qdot) = Mdot qdot - dT/dq [N, N m], shape (..., 7) (MODEL.md section 7). ", kParams, kQ, kQdot})
+      doc({"c(q, qdot) = Mdot qdot - dT/dq [N, N m], shape (..., 7) (MODEL.md section 7). ", kParams, kQ,
+           kQdot})
           .c_str());
   m.def(
       "kinetic_energy",
@@ -346,7 +361,9 @@ void bind_functions(py::module_ &m) {
         b.in(q, "q", {7}).in(qdot, "qdot", {7}).finish();
         auto out = b.out({});
         double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) { o[i] = ricimaf::kinetic_energy(model, vec<7>(b.at(0, i)), vec<7>(b.at(1, i))); });
+        for_each(b, [&](py::ssize_t i) {
+          o[i] = ricimaf::kinetic_energy(model, vec<7>(b.at(0, i)), vec<7>(b.at(1, i)));
+        });
         return result(out);
       },
       py::arg("params"), py::arg("q"), py::arg("qdot"),
@@ -388,7 +405,8 @@ void bind_functions(py::module_ &m) {
         return py::make_tuple(result(qdd), result(lam));
       },
       py::arg("params"), py::arg("q"), py::arg("qdot"), py::arg("tau"),
-      doc({"Forward dynamics by the KKT system (MODEL.md section 7): (qddot (..., 7) [m/s^2, rad/s^2], lambda "
+      doc({"Forward dynamics by the KKT system (MODEL.md section 7): (qddot (..., 7) [m/s^2, rad/s^2], "
+           "lambda "
            "(..., 5) [N]). qdot must satisfy A(q) qdot = 0. ",
            kParams, kQ, kQdot, "tau: (..., 2) [N m]."})
           .c_str());
@@ -409,7 +427,8 @@ void bind_functions(py::module_ &m) {
         return py::make_tuple(result(tau), result(lam));
       },
       py::arg("params"), py::arg("q"), py::arg("eta"), py::arg("etadot"),
-      doc({"Inverse dynamics (MODEL.md section 7): the torques tau (..., 2) [N m] the motion (q, eta, etadot) "
+      doc({"Inverse dynamics (MODEL.md section 7): the torques tau (..., 2) [N m] the motion (q, eta, "
+           "etadot) "
            "needs and the floor forces lambda (..., 5) [N] (lat, r, l, caster_roll, caster_lat). ",
            kParams, kQ, kEta, "etadot: (..., 2) wheel accelerations [rad/s^2]."})
           .c_str());
@@ -437,7 +456,8 @@ void bind_functions(py::module_ &m) {
       },
       py::arg("params"), py::arg("q"), py::arg("lam"),
       doc({"Normal loads (..., 3) [N] and grips (..., 3) [1] of the right wheel, left wheel and caster "
-           "(MODEL.md section 10): grip = |tangential force| / N, inf where N <= 0, NaN where the contacts are "
+           "(MODEL.md section 10): grip = |tangential force| / N, inf where N <= 0, NaN where the contacts "
+           "are "
            "collinear. ",
            kParams, kQ, "lam: (..., 5) the multipliers [N]."})
           .c_str());
@@ -445,20 +465,24 @@ void bind_functions(py::module_ &m) {
   // --- the stepper motor law (MODEL.md section 13) -------------------------------------------
   m.def(
       "stepper_wheel_torque",
-      [](const PyParams &p, py::handle theta_cmd, py::handle theta, py::handle thetadot, bool derivatives) -> py::object {
+      [](const PyParams &p, py::handle theta_cmd, py::handle theta, py::handle thetadot,
+         bool derivatives) -> py::object {
         const ricimaf::StepperMotor motor = stepper_motor(p);
         Batch b;
         b.in(theta_cmd, "theta_cmd", {}).in(theta, "theta", {}).in(thetadot, "thetadot", {}).finish();
         auto tau = b.out({}), d1 = b.out({}), d2 = b.out({}), d3 = b.out({});
-        double *o = tau.mutable_data(), *o1 = d1.mutable_data(), *o2 = d2.mutable_data(), *o3 = d3.mutable_data();
+        double *o = tau.mutable_data(), *o1 = d1.mutable_data(), *o2 = d2.mutable_data(),
+               *o3 = d3.mutable_data();
         for_each(b, [&](py::ssize_t i) {
-          o[i] = derivatives ? motor.wheel_torque(*b.at(0, i), *b.at(1, i), *b.at(2, i), o1 + i, o2 + i, o3 + i)
-                             : motor.wheel_torque(*b.at(0, i), *b.at(1, i), *b.at(2, i));
+          o[i] = derivatives
+                     ? motor.wheel_torque(*b.at(0, i), *b.at(1, i), *b.at(2, i), o1 + i, o2 + i, o3 + i)
+                     : motor.wheel_torque(*b.at(0, i), *b.at(1, i), *b.at(2, i));
         });
         if (!derivatives) return result(tau);
         return py::make_tuple(result(tau), result(d1), result(d2), result(d3));
       },
-      py::arg("params"), py::arg("theta_cmd"), py::arg("theta"), py::arg("thetadot"), py::arg("derivatives") = false,
+      py::arg("params"), py::arg("theta_cmd"), py::arg("theta"), py::arg("thetadot"),
+      py::arg("derivatives") = false,
       R"doc(The stepper's wheel-axle torque (MODEL.md section 13) [N m], shape (...):
 tau = N [T_0(N thetadot) sin(N_r N (theta_cmd - theta)) - T_d sin(4 N_r N theta) - b_m N thetadot].
 params: ricimaf.Params with a stepper section. theta_cmd: commanded wheel angle [rad]; theta:
@@ -588,13 +612,15 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       },
       py::arg("params"),
       "The motor's constants (MODEL.md section 13): torque_constant K_m [N m/A], peak_current I [A], "
-      "standstill_amplitude T_0(0) [N m], and the shaft speeds [rad/s] voltage_limit_onset, amplitude_zero_speed "
+      "standstill_amplitude T_0(0) [N m], and the shaft speeds [rad/s] voltage_limit_onset, "
+      "amplitude_zero_speed "
       "(V_s / K_m) and pullout_zero_speed.");
   m.def(
       "pullout_curve",
       [](const PyParams &p, int intervals) {
         const ricimaf::StepperMotor motor = stepper_motor(p);
-        if (intervals < 2) throw py::value_error("intervals = " + std::to_string(intervals) + ": must be >= 2");
+        if (intervals < 2)
+          throw py::value_error("intervals = " + std::to_string(intervals) + ": must be >= 2");
         const char *names[6] = {"full_steps_per_s", "motor_rev_per_s", "wheel_rate",
                                 "robot_speed",      "torque_motor",    "torque_wheel"};
         std::vector<py::array_t<double>> cols;
@@ -604,21 +630,22 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
         for (auto &c : cols)
           w.push_back(c.mutable_data());
         std::size_t i = 0;
-        ricimaf::for_each_pullout_row(motor, p.params.geometry.wheel_radius, intervals,
-                                      [&](const ricimaf::PullOutRowTpl<double> &r) {
-                                        const double v[6] = {r.full_steps_per_s, r.motor_rev_per_s, r.wheel_rate,
-                                                             r.robot_speed,      r.torque_motor,    r.torque_wheel};
-                                        for (int k = 0; k < 6; ++k)
-                                          w[std::size_t(k)][i] = v[k];
-                                        ++i;
-                                      });
+        ricimaf::for_each_pullout_row(
+            motor, p.params.geometry.wheel_radius, intervals, [&](const ricimaf::PullOutRowTpl<double> &r) {
+              const double v[6] = {r.full_steps_per_s, r.motor_rev_per_s, r.wheel_rate,
+                                   r.robot_speed,      r.torque_motor,    r.torque_wheel};
+              for (int k = 0; k < 6; ++k)
+                w[std::size_t(k)][i] = v[k];
+              ++i;
+            });
         py::dict d;
         for (int k = 0; k < 6; ++k)
           d[names[k]] = cols[std::size_t(k)];
         return d;
       },
       py::arg("params"), py::arg("intervals") = 100,
-      "The pull-out curve (INTERFACE.md `pullout`), intervals + 1 speeds from 0 to where it reaches 0: a dict of "
+      "The pull-out curve (INTERFACE.md `pullout`), intervals + 1 speeds from 0 to where it reaches 0: a "
+      "dict of "
       "arrays full_steps_per_s [1/s], motor_rev_per_s [rev/s], wheel_rate [rad/s], robot_speed [m/s], "
       "torque_motor [N m], torque_wheel [N m].");
 }

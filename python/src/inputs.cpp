@@ -22,7 +22,8 @@ namespace {
 const char *const kCoordinates[7] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
 
 bool is_mapping(py::handle v) {
-  static PyObject *mapping = py::object(py::module_::import("collections.abc").attr("Mapping")).release().ptr();
+  static PyObject *mapping =
+      py::object(py::module_::import("collections.abc").attr("Mapping")).release().ptr();
   return py::isinstance(v, py::handle(mapping));
 }
 
@@ -100,7 +101,8 @@ std::string path_text(py::handle path) {
 template <typename Loader>
 auto load_mapping(py::handle mapping, const char *what, const char *source, Loader &&load) {
   if (!is_mapping(mapping))
-    throw py::type_error(std::string("a ") + what + " must be a mapping (duration, output_step, initial, ...), not " +
+    throw py::type_error(std::string("a ") + what +
+                         " must be a mapping (duration, output_step, initial, ...), not " +
                          show_any(mapping) + " (" + type_name(mapping) + ")");
   std::string text;
   emit(text, mapping, "");
@@ -198,7 +200,8 @@ for a value that is not a number, a list or a mapping).
            return scenario_from_dict(d);
          }),
          py::arg("duration"), py::arg("output_step"), py::arg("torque"), py::arg("initial") = py::none(),
-         "duration [s], output_step [s], torque: breakpoints [[t, tau_r, tau_l], ...] [s, N m], initial: a mapping "
+         "duration [s], output_step [s], torque: breakpoints [[t, tau_r, tau_l], ...] [s, N m], initial: a "
+         "mapping "
          "of x, y, psi, theta_r, theta_l, sigma, theta_c [m, rad], dtheta_r, dtheta_l [rad/s].")
       .def_static("from_dict", scenario_from_dict, py::arg("values"),
                   "A scenario from a mapping with the file's keys (duration, output_step, initial, torque).")
@@ -218,8 +221,10 @@ for a value that is not a number, a list or a mapping).
             return s;
           },
           py::arg("text"), py::arg("name") = "<string>", "A scenario from the text of a scenario file.")
-      .def_property_readonly("duration", [](const PyScenario &s) { return s.value.duration; }, "[s]")
-      .def_property_readonly("output_step", [](const PyScenario &s) { return s.value.output_step; }, "[s]")
+      .def_property_readonly(
+          "duration", [](const PyScenario &s) { return s.value.duration; }, "[s]")
+      .def_property_readonly(
+          "output_step", [](const PyScenario &s) { return s.value.output_step; }, "[s]")
       .def_property_readonly(
           "q0", [](const PyScenario &s) { return vector_array(s.value.q0.data(), 7); },
           "q(0) = (x, y, psi, theta_r, theta_l, sigma, theta_c) [m, rad], a copy.")
@@ -232,16 +237,17 @@ for a value that is not a number, a list or a mapping).
       .def_property_readonly(
           "times", [](const PyScenario &s) { return output_times(s.value.duration, s.value.output_step); },
           "The output times [s] (INTERFACE.md: k output_step while <= duration, and duration).")
-      .def("to_dict",
-           [](const PyScenario &s) {
-             py::dict d;
-             d["duration"] = s.value.duration;
-             d["output_step"] = s.value.output_step;
-             d["initial"] = initial_dict(s.value.q0, &s.value.eta0);
-             d["torque"] = breakpoint_list(s.value.torque);
-             return d;
-           },
-           "The scenario as a mapping with the file's keys (from_dict reads it back).")
+      .def(
+          "to_dict",
+          [](const PyScenario &s) {
+            py::dict d;
+            d["duration"] = s.value.duration;
+            d["output_step"] = s.value.output_step;
+            d["initial"] = initial_dict(s.value.q0, &s.value.eta0);
+            d["torque"] = breakpoint_list(s.value.torque);
+            return d;
+          },
+          "The scenario as a mapping with the file's keys (from_dict reads it back).")
       .def("__repr__",
            [](const PyScenario &s) {
              return "ricimaf.Scenario(duration=" + std::string(py::repr(py::float_(s.value.duration))) +
@@ -261,7 +267,8 @@ for a value that is not a number, a list or a mapping).
             s->value.output_step = py::cast<double>(t[1]);
             const auto q0 = py::cast<std::vector<double>>(t[2]);
             const auto eta0 = py::cast<std::vector<double>>(t[3]);
-            if (q0.size() != 7 || eta0.size() != 2) throw py::value_error("ricimaf.Scenario: bad pickle state");
+            if (q0.size() != 7 || eta0.size() != 2)
+              throw py::value_error("ricimaf.Scenario: bad pickle state");
             for (int i = 0; i < 7; ++i)
               s->value.q0[i] = q0[std::size_t(i)];
             s->value.eta0 = {eta0[0], eta0[1]};
@@ -294,8 +301,9 @@ Built and checked as Scenario.
          py::arg("duration"), py::arg("output_step"), py::arg("wheel_rates"), py::arg("initial") = py::none(),
          "duration [s], output_step [s], wheel_rates: breakpoints [[t, dtheta_r, dtheta_l], ...] [s, rad/s], "
          "initial: a mapping of x, y, psi, theta_r, theta_l, sigma, theta_c [m, rad].")
-      .def_static("from_dict", motion_from_dict, py::arg("values"),
-                  "A motion from a mapping with the file's keys (duration, output_step, initial, wheel_rates).")
+      .def_static(
+          "from_dict", motion_from_dict, py::arg("values"),
+          "A motion from a mapping with the file's keys (duration, output_step, initial, wheel_rates).")
       .def_static(
           "from_file",
           [](py::handle path) {
@@ -312,8 +320,10 @@ Built and checked as Scenario.
             return s;
           },
           py::arg("text"), py::arg("name") = "<string>", "A motion from the text of a motion file.")
-      .def_property_readonly("duration", [](const PyMotion &s) { return s.value.duration; }, "[s]")
-      .def_property_readonly("output_step", [](const PyMotion &s) { return s.value.output_step; }, "[s]")
+      .def_property_readonly(
+          "duration", [](const PyMotion &s) { return s.value.duration; }, "[s]")
+      .def_property_readonly(
+          "output_step", [](const PyMotion &s) { return s.value.output_step; }, "[s]")
       .def_property_readonly(
           "q0", [](const PyMotion &s) { return vector_array(s.value.q0.data(), 7); },
           "q(0) = (x, y, psi, theta_r, theta_l, sigma, theta_c) [m, rad], a copy.")
@@ -323,16 +333,17 @@ Built and checked as Scenario.
       .def_property_readonly(
           "times", [](const PyMotion &s) { return output_times(s.value.duration, s.value.output_step); },
           "The output times [s].")
-      .def("to_dict",
-           [](const PyMotion &s) {
-             py::dict d;
-             d["duration"] = s.value.duration;
-             d["output_step"] = s.value.output_step;
-             d["initial"] = initial_dict(s.value.q0, nullptr);
-             d["wheel_rates"] = breakpoint_list(s.value.wheel_rates);
-             return d;
-           },
-           "The motion as a mapping with the file's keys (from_dict reads it back).")
+      .def(
+          "to_dict",
+          [](const PyMotion &s) {
+            py::dict d;
+            d["duration"] = s.value.duration;
+            d["output_step"] = s.value.output_step;
+            d["initial"] = initial_dict(s.value.q0, nullptr);
+            d["wheel_rates"] = breakpoint_list(s.value.wheel_rates);
+            return d;
+          },
+          "The motion as a mapping with the file's keys (from_dict reads it back).")
       .def("__repr__",
            [](const PyMotion &s) {
              return "ricimaf.Motion(duration=" + std::string(py::repr(py::float_(s.value.duration))) +

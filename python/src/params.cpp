@@ -41,9 +41,10 @@ struct SlotTable {
   SlotTable() : loader(iod::param_slots(probe)) {
     const char *base = reinterpret_cast<const char *>(&probe);
     for (const iod::ParamSlot &s : loader) {
-      const char *at = s.integer ? reinterpret_cast<const char *>(s.integer) : reinterpret_cast<const char *>(s.value);
-      slots.push_back({s.full, s.section, s.name, iod::allowed_text(s), at - base, s.integer != nullptr, s.range,
-                       s.required});
+      const char *at =
+          s.integer ? reinterpret_cast<const char *>(s.integer) : reinterpret_cast<const char *>(s.value);
+      slots.push_back({s.full, s.section, s.name, iod::allowed_text(s), at - base, s.integer != nullptr,
+                       s.range, s.required});
     }
     sections = iod::list_names(loader, "");
   }
@@ -92,8 +93,8 @@ std::string unknown_key_message(const std::string &full) {
   const SlotTable &t = table();
   const std::size_t dot = full.find('.');
   if (dot == std::string::npos)
-    return "unknown key '" + full + "'; a parameter is named section.key (e.g. geometry.wheel_radius), the sections are " +
-           t.sections;
+    return "unknown key '" + full +
+           "'; a parameter is named section.key (e.g. geometry.wheel_radius), the sections are " + t.sections;
   const std::string section = full.substr(0, dot);
   if (!t.has_section(section)) return "unknown section '" + section + "'; the sections are " + t.sections;
   return "unknown key " + full + "; the keys of " + section + " are " + t.keys_of(section);
@@ -120,11 +121,12 @@ void set_slot(Params &p, const Slot &s, py::handle v) {
     long long value = 0;
     int overflow = 0;
     value = PyLong_AsLongLongAndOverflow(n.ptr(), &overflow);
-    if (overflow != 0) value = overflow < 0 ? std::numeric_limits<long long>::min() : std::numeric_limits<long long>::max();
+    if (overflow != 0)
+      value = overflow < 0 ? std::numeric_limits<long long>::min() : std::numeric_limits<long long>::max();
     if (value < 1 || value > std::numeric_limits<int>::max())
-      throw py::value_error(s.full + " = " + shown + " is out of range; allowed: " + s.allowed +
-                            (value < 1 ? std::string()
-                                       : " (at most " + std::to_string(std::numeric_limits<int>::max()) + ")"));
+      throw py::value_error(
+          s.full + " = " + shown + " is out of range; allowed: " + s.allowed +
+          (value < 1 ? std::string() : " (at most " + std::to_string(std::numeric_limits<int>::max()) + ")"));
     iref(p, s) = int(value);
     return;
   }
@@ -134,14 +136,17 @@ void set_slot(Params &p, const Slot &s, py::handle v) {
   } catch (const py::error_already_set &) { // an int beyond the doubles: 10**400
     x = std::numeric_limits<double>::infinity();
   }
-  if (!std::isfinite(x)) throw py::value_error(s.full + " = " + shown + " is not finite; expected " + s.allowed);
+  if (!std::isfinite(x))
+    throw py::value_error(s.full + " = " + shown + " is not finite; expected " + s.allowed);
   if (!ricimaf::in_range(x, s.range))
-    throw py::value_error(s.full + " = " + shown + " is out of range; allowed: " + ricimaf::range_text(s.range));
+    throw py::value_error(s.full + " = " + shown +
+                          " is out of range; allowed: " + ricimaf::range_text(s.range));
   dref(p, s) = x;
 }
 
 bool is_mapping(py::handle v) {
-  static PyObject *mapping = py::object(py::module_::import("collections.abc").attr("Mapping")).release().ptr();
+  static PyObject *mapping =
+      py::object(py::module_::import("collections.abc").attr("Mapping")).release().ptr();
   return py::isinstance(v, py::handle(mapping));
 }
 
@@ -159,8 +164,10 @@ std::string key_string(py::handle key) {
 void apply_mapping(Params &p, py::handle mapping, bool fresh) {
   const SlotTable &t = table();
   if (!is_mapping(mapping))
-    throw py::type_error("parameters must be a mapping of the sections " + t.sections + " (or of keys such as "
-                         "geometry.wheel_radius), not " + show_any(mapping) + " (" + type_name(mapping) + ")");
+    throw py::type_error("parameters must be a mapping of the sections " + t.sections +
+                         " (or of keys such as "
+                         "geometry.wheel_radius), not " +
+                         show_any(mapping) + " (" + type_name(mapping) + ")");
   std::vector<bool> seen(t.slots.size(), false);
   bool stepper_given = false;
   const auto set_key = [&](const std::string &full, py::handle value) {
@@ -184,7 +191,8 @@ void apply_mapping(Params &p, py::handle mapping, bool fresh) {
       set_key(key, value);
       continue;
     }
-    if (!t.has_section(key)) throw py::value_error("unknown section '" + key + "'; the sections are " + t.sections);
+    if (!t.has_section(key))
+      throw py::value_error("unknown section '" + key + "'; the sections are " + t.sections);
     if (key == "stepper") {
       if (!fresh && !p.has_stepper) throw py::value_error(no_stepper_message(key));
       stepper_given = true;
@@ -198,7 +206,8 @@ void apply_mapping(Params &p, py::handle mapping, bool fresh) {
       const py::tuple nv = py::reinterpret_borrow<py::tuple>(entry);
       const std::string name = key_string(nv[0]);
       if (!t.find(key + "." + name))
-        throw py::value_error("unknown key " + key + "." + name + "; the keys of " + key + " are " + t.keys_of(key));
+        throw py::value_error("unknown key " + key + "." + name + "; the keys of " + key + " are " +
+                              t.keys_of(key));
       set_key(key + "." + name, nv[1]);
     }
   }
@@ -212,7 +221,8 @@ void apply_mapping(Params &p, py::handle mapping, bool fresh) {
   }
   if (!missing.empty()) throw py::value_error("missing required key(s): " + missing);
   if (p.has_stepper && !seen[std::size_t(t.find("stepper.run_current") - t.slots.data())])
-    p.stepper.run_current = p.stepper.rated_current; // MODEL.md section 13: run_current defaults to rated_current
+    p.stepper.run_current =
+        p.stepper.rated_current; // MODEL.md section 13: run_current defaults to rated_current
 }
 
 PyParams from_mapping(py::handle mapping) {
@@ -302,7 +312,8 @@ stepper section, when given, needs every key but run_current (default: rated_cur
           "from_file",
           [](py::handle path) { return PyParams(ricimaf::io::load_params_file(path_text(path))); },
           py::arg("path"),
-          "Parameters from a YAML parameter file; ValueError with the loader's message (file:line:col, key, value, "
+          "Parameters from a YAML parameter file; ValueError with the loader's message (file:line:col, key, "
+          "value, "
           "what is allowed).")
       .def_static(
           "from_yaml",
@@ -312,8 +323,12 @@ stepper section, when given, needs every key but run_current (default: rated_cur
           py::arg("text"), py::arg("name") = "<string>",
           "Parameters from the text of a parameter file (`name` is the file name in messages).")
       .def(
-          "__getitem__", [](const PyParams &self, const std::string &key) { return value_of(self.params, lookup(self.params, key)); },
-          py::arg("key"), "The value of a parameter by its file name, e.g. 'geometry.wheel_radius' [SI units].")
+          "__getitem__",
+          [](const PyParams &self, const std::string &key) {
+            return value_of(self.params, lookup(self.params, key));
+          },
+          py::arg("key"),
+          "The value of a parameter by its file name, e.g. 'geometry.wheel_radius' [SI units].")
       .def(
           "__setitem__",
           [](PyParams &self, const std::string &key, py::handle value) {
@@ -330,14 +345,16 @@ stepper section, when given, needs every key but run_current (default: rated_cur
              return s != nullptr && (!is_stepper(*s) || self.params.has_stepper);
            })
       .def("__len__", [](const PyParams &self) { return present_slots(self.params).size(); })
-      .def("keys",
-           [](const PyParams &self) {
-             py::list out;
-             for (const Slot *s : present_slots(self.params))
-               out.append(py::str(s->full));
-             return out;
-           },
-           "The parameter names in file order ('geometry.wheel_radius', ...; the stepper keys when has_stepper).")
+      .def(
+          "keys",
+          [](const PyParams &self) {
+            py::list out;
+            for (const Slot *s : present_slots(self.params))
+              out.append(py::str(s->full));
+            return out;
+          },
+          "The parameter names in file order ('geometry.wheel_radius', ...; the stepper keys when "
+          "has_stepper).")
       .def("__iter__",
            [](const PyParams &self) {
              py::list out;
@@ -345,14 +362,15 @@ stepper section, when given, needs every key but run_current (default: rated_cur
                out.append(py::str(s->full));
              return py::iter(out);
            })
-      .def("items",
-           [](const PyParams &self) {
-             py::list out;
-             for (const Slot *s : present_slots(self.params))
-               out.append(py::make_tuple(py::str(s->full), value_of(self.params, *s)));
-             return out;
-           },
-           "(name, value) pairs in file order.")
+      .def(
+          "items",
+          [](const PyParams &self) {
+            py::list out;
+            for (const Slot *s : present_slots(self.params))
+              out.append(py::make_tuple(py::str(s->full), value_of(self.params, *s)));
+            return out;
+          },
+          "(name, value) pairs in file order.")
       .def(
           "get",
           [](const PyParams &self, const std::string &key, py::object fallback) -> py::object {
@@ -378,10 +396,12 @@ stepper section, when given, needs every key but run_current (default: rated_cur
             return PyParams(p);
           },
           py::arg("values"), "A copy with the parameters of a mapping changed (flat or nested keys).")
-      .def("to_dict", [](const PyParams &self) { return to_dict(self.params); },
-           "The parameters as the file's nested mapping {section: {key: value}}.")
-      .def("to_yaml", [](const PyParams &self) { return to_yaml(self.params); },
-           "The text of a parameter file with these values (every key, full precision).")
+      .def(
+          "to_dict", [](const PyParams &self) { return to_dict(self.params); },
+          "The parameters as the file's nested mapping {section: {key: value}}.")
+      .def(
+          "to_yaml", [](const PyParams &self) { return to_yaml(self.params); },
+          "The text of a parameter file with these values (every key, full precision).")
       .def_property(
           "has_stepper", [](const PyParams &self) { return self.params.has_stepper; },
           [](PyParams &self, bool on) {
@@ -400,14 +420,16 @@ stepper section, when given, needs every key but run_current (default: rated_cur
              return equal(a.params, py::cast<const PyParams &>(b).params);
            })
       .def("__copy__", [](const PyParams &self) { return PyParams(self); })
-      .def("__deepcopy__", [](const PyParams &self, py::handle) { return PyParams(self); }, py::arg("memo"))
+      .def(
+          "__deepcopy__", [](const PyParams &self, py::handle) { return PyParams(self); }, py::arg("memo"))
       .def("copy", [](const PyParams &self) { return PyParams(self); })
       .def("__repr__",
            [](const PyParams &self) {
              std::string r = "ricimaf.Params({";
              bool first = true;
              for (const Slot *s : present_slots(self.params)) {
-               r += (first ? "'" : ", '") + s->full + "': " + std::string(py::repr(value_of(self.params, *s)));
+               r +=
+                   (first ? "'" : ", '") + s->full + "': " + std::string(py::repr(value_of(self.params, *s)));
                first = false;
              }
              return r + "})";

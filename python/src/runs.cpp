@@ -74,7 +74,8 @@ private:
     const std::size_t n = t.names.size();
     std::unique_ptr<double[]> grown(new double[std::max<std::size_t>(n, 1) * capacity]);
     for (std::size_t j = 0; j < n; ++j)
-      std::copy(t.data.get() + j * t.capacity, t.data.get() + j * t.capacity + t.rows, grown.get() + j * capacity);
+      std::copy(t.data.get() + j * t.capacity, t.data.get() + j * t.capacity + t.rows,
+                grown.get() + j * capacity);
     t.data = std::move(grown);
     t.capacity = capacity;
   }
@@ -176,7 +177,8 @@ py::tuple to_python(Outcome &&o) {
   const auto stride = py::ssize_t(sizeof(double));
   py::array_t<double> values({rows, cols}, {stride, stride * py::ssize_t(t->capacity)}, t->data.get(), owner);
   const bool ok = o.result.ok();
-  return py::make_tuple(o.command, py::cast(t->names), py::cast(t->units), values, summary_dict(o.result.summary), ok,
+  return py::make_tuple(o.command, py::cast(t->names), py::cast(t->units), values,
+                        summary_dict(o.result.summary), ok,
                         ok ? py::none() : py::object(py::str(o.result.error)), py::none(), py::none());
 }
 
@@ -209,7 +211,8 @@ Job prepare_simulate(const PyParams &p, std::shared_ptr<PyScenario> scenario, co
              }};
 }
 
-Job prepare_inverse(const PyParams &p, std::shared_ptr<PyMotion> motion, double rtol, double atol, long max_steps) {
+Job prepare_inverse(const PyParams &p, std::shared_ptr<PyMotion> motion, double rtol, double atol,
+                    long max_steps) {
   ricimaf::commands::InverseOptions opt;
   opt.tolerances = tolerances(rtol, atol, max_steps);
   ricimaf::commands::check(opt.tolerances);
@@ -223,15 +226,17 @@ Job prepare_inverse(const PyParams &p, std::shared_ptr<PyMotion> motion, double 
 } // namespace
 
 void bind_runs(py::module_ &m) {
-  py::class_<Job>(m, "Job", "A command with its model, input and options, ready to run (ricimaf._core.execute).")
+  py::class_<Job>(m, "Job",
+                  "A command with its model, input and options, ready to run (ricimaf._core.execute).")
       .def_property_readonly("command", [](const Job &j) { return j.command; });
 
   m.def("prepare_simulate", &prepare_simulate, py::arg("params"), py::arg("scenario"), py::arg("integrator"),
         py::arg("rtol"), py::arg("atol"), py::arg("max_steps"), py::arg("alpha"), py::arg("interpolate"),
         py::arg("project"),
         "A simulate job (the options checked now: ValueError naming the option). Use ricimaf.simulate.");
-  m.def("prepare_inverse", &prepare_inverse, py::arg("params"), py::arg("motion"), py::arg("rtol"), py::arg("atol"),
-        py::arg("max_steps"), "An inverse job (the options checked now). Use ricimaf.inverse.");
+  m.def("prepare_inverse", &prepare_inverse, py::arg("params"), py::arg("motion"), py::arg("rtol"),
+        py::arg("atol"), py::arg("max_steps"),
+        "An inverse job (the options checked now). Use ricimaf.inverse.");
 
   m.def(
       "execute",
@@ -244,7 +249,8 @@ void bind_runs(py::module_ &m) {
         return to_python(std::move(o));
       },
       py::arg("job"),
-      "Runs a job with the GIL released; returns (command, names, units, values, summary, ok, error, error_kind, "
+      "Runs a job with the GIL released; returns (command, names, units, values, summary, ok, error, "
+      "error_kind, "
       "error_message).");
 
   m.def(
