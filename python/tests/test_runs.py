@@ -1,5 +1,6 @@
 """simulate() and inverse(): inputs in every form, the result object, the errors."""
 
+import os
 import pickle
 import re
 import threading
@@ -169,3 +170,22 @@ def test_the_gil_is_released_while_integrating(params):
     thread.join()
     # with the GIL held throughout, this loop would not run until the run ended
     assert elapsed[0] > 0.05 and ticks > 100, (elapsed, ticks)
+
+
+def overcommit_refuses_232_gb():
+    try:
+        mode = open("/proc/sys/vm/overcommit_memory").read().strip()
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (OSError, ValueError):
+        return False
+    return mode in ("0", "2") and total < 100e9
+
+
+@pytest.mark.skipif(not overcommit_refuses_232_gb(), reason="the kernel might grant 232 GB of address space")
+def test_rows_beyond_memory_are_a_memory_error(params):
+    # 1e9 rows (the loader's cap) of 29 columns would be 232 GB: refused before the run starts
+    scenario = ricimaf.Scenario(1e7, 0.01, [[0.0, 0.0, 0.0]])
+    with pytest.raises(MemoryError):
+        ricimaf.simulate(params, scenario, integrator="rk")
+    results = ricimaf.sweep([(params, scenario), (params, TURN)], workers=2)
+    assert isinstance(results[0].error, MemoryError) and results[1].ok
