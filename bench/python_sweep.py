@@ -2,8 +2,9 @@
 """The Python binding's cost on bench10 (docs/performance.md, "Python: sweeps"): prints figures.
 
 - the C++ command alone, per run: ricimaf._core._time_job (commands::simulate into a sink that
-  discards the rows, and into the binding's column buffer), and `ricimaf-bench simulate` when
-  given (the project's integration figure, no command, no sink);
+  discards the rows; into the binding's column buffer, freed and reused; into fresh buffers, every
+  run's kept as a sweep keeps them), and `ricimaf-bench simulate` (the project's integration
+  figure: the simulator's rows, no command, no recorder, no summary);
 - `ricimaf.sweep` of N runs, workers 1 and 2, on the thread pool and on the native pool;
 - the same N runs as separate `ricimaf-sim` processes, one after the other: CSV to a file, and
   CSV to a file read back into NumPy (what a script without the binding does).
@@ -57,9 +58,13 @@ def main():
     job = ricimaf._core.prepare_simulate(params, scenario, "rk", a.rtol, a.atol, 0, 0.0, False, True)
     ricimaf._core._time_job(job, 20, True)  # warm up
     discard = statistics.median(ricimaf._core._time_job(job, 301, False))
-    keep = statistics.median(ricimaf._core._time_job(job, 301, True))
+    reuse = statistics.median(ricimaf._core._time_job(job, 301, True))
+    retained = [statistics.mean(ricimaf._core._time_job(job, n, True, True)) for _ in range(a.repeat)]
+    keep = statistics.median(retained)
     print(f"C++ commands::simulate per run, rows discarded: {discard * 1e3:.4f} ms (median of 301)")
-    print(f"C++ commands::simulate per run, rows into the column buffer: {keep * 1e3:.4f} ms")
+    print(f"C++ commands::simulate per run, rows into the column buffer, freed and reused: {reuse * 1e3:.4f} ms")
+    print(f"C++ commands::simulate per run, rows into the column buffer, every run's kept ({n} runs, as a sweep): "
+          f"{keep * 1e3:.4f} ms (median of {a.repeat} means)")
     if os.path.exists(a.bench):
         out = subprocess.run([a.bench, "simulate", "--params", a.params, "--scenario", a.scenario, "--integrator", "rk",
                               "--rtol", str(a.rtol), "--atol", str(a.atol), "--repeat", "301"],
@@ -82,8 +87,8 @@ def main():
         per_run = table[(workers, pool)] / n
         print(f"sweep workers={workers} pool={pool}: {table[(workers, pool)]:.3f} s for {n} runs "
               f"(median of {a.repeat}; fastest {min(times):.3f} s), {per_run * 1e3:.4f} ms a run, "
-              f"{(per_run / discard - 1) * 100:+.1f} % over the C++ command, {(per_run / keep - 1) * 100:+.1f} % over "
-              "the C++ command with the buffer")
+              f"{(per_run / keep - 1) * 100:+.1f} % over the C++ command keeping every run's rows, "
+              f"{(per_run / discard - 1) * 100:+.1f} % over the C++ command discarding them")
     for pool in ("threads", "native"):
         print(f"speed-up workers 2 / 1 ({pool}): {table[(1, pool)] / table[(2, pool)]:.2f}x")
 

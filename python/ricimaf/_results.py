@@ -72,6 +72,20 @@ class Summary:
         return cls(**fields)
 
 
+_INDEXES: Dict[Tuple[str, ...], Dict[str, int]] = {}
+
+
+def _index_of(columns: Sequence[str]) -> Dict[str, int]:
+    """{name: position}, shared by the results with the same columns (read-only by convention)."""
+    key = tuple(columns)
+    index = _INDEXES.get(key)
+    if index is None:
+        index = {name: j for j, name in enumerate(key)}
+        if len(_INDEXES) < 64:
+            _INDEXES[key] = index
+    return index
+
+
 class Result:
     """The rows and the summary of one run.
 
@@ -97,7 +111,7 @@ class Result:
         self.values = values
         self.summary = summary
         self.error = error
-        self._index = {name: j for j, name in enumerate(self.columns)}
+        self._index = _index_of(columns)
 
     @property
     def ok(self) -> bool:

@@ -171,13 +171,26 @@ py::tuple to_python(Outcome &&o) {
     return py::make_tuple(o.command, py::none(), py::none(), py::none(), py::none(), false, py::none(),
                           o.error_kind, o.error_message);
   ColumnTable *t = o.table.release();
+  // The column names and units as Python tuples, made once per column set (every simulate run has
+  // the same 29 columns): the result's name index is then shared too (ricimaf/_results.py).
+  static std::vector<std::pair<std::vector<std::string>, py::tuple>> *names_cache =
+      new std::vector<std::pair<std::vector<std::string>, py::tuple>>();
+  const auto tuple_of = [](const std::vector<std::string> &strings) {
+    for (const auto &entry : *names_cache)
+      if (entry.first == strings) return entry.second;
+    py::tuple tuple(strings.size());
+    for (std::size_t k = 0; k < strings.size(); ++k)
+      tuple[k] = py::str(strings[k]);
+    if (names_cache->size() < 64) names_cache->emplace_back(strings, tuple);
+    return tuple;
+  };
   py::capsule owner(t, [](void *p) { delete static_cast<ColumnTable *>(p); });
   const auto cols = py::ssize_t(t->names.size());
   const auto rows = py::ssize_t(t->rows);
   const auto stride = py::ssize_t(sizeof(double));
   py::array_t<double> values({rows, cols}, {stride, stride * py::ssize_t(t->capacity)}, t->data.get(), owner);
   const bool ok = o.result.ok();
-  return py::make_tuple(o.command, py::cast(t->names), py::cast(t->units), values,
+  return py::make_tuple(o.command, tuple_of(t->names), tuple_of(t->units), values,
                         summary_dict(o.result.summary), ok,
                         ok ? py::none() : py::object(py::str(o.result.error)), py::none(), py::none());
 }
@@ -286,14 +299,16 @@ void bind_runs(py::module_ &m) {
 
   m.def(
       "_time_job",
-      [](const Job &job, int repeat, bool keep_rows) {
+      [](const Job &job, int repeat, bool keep_rows, bool retain) {
         std::vector<double> seconds;
+        std::vector<std::unique_ptr<ColumnTable>> kept; // retain: every run's rows, as a sweep keeps them
         py::gil_scoped_release nogil;
         for (int i = 0; i < repeat; ++i) {
           const auto a = std::chrono::steady_clock::now();
           if (keep_rows) {
             ColumnSink sink;
             job.body(sink);
+            if (retain) kept.push_back(sink.take());
           } else {
             DiscardSink sink;
             job.body(sink);
@@ -302,9 +317,10 @@ void bind_runs(py::module_ &m) {
         }
         return seconds;
       },
-      py::arg("job"), py::arg("repeat"), py::arg("keep_rows"),
+      py::arg("job"), py::arg("repeat"), py::arg("keep_rows"), py::arg("retain") = false,
       "Benchmarks: the wall time [s] of each of `repeat` runs of the job in C++ alone, the rows kept in a "
-      "column buffer or discarded.");
+      "column buffer or discarded; retain: every run's buffer kept to the end (fresh memory for each run, as "
+      "in a sweep keeps its results) rather than freed and reused.");
 }
 
 } // namespace ricimaf_py
