@@ -13,6 +13,8 @@ sim=$build/src/cli/ricimaf-sim
 P=data/params.yaml
 S=examples/scenarios/bench10.yaml
 out=docs/performance.md
+# The Python section (bench/python_sweep.py, written by hand from its output) is kept as it is.
+python_section=$(sed -n '/^## Python: sweeps of bench10/,$p' "$out" 2>/dev/null || true)
 {
   echo "# Performance"
   echo
@@ -154,5 +156,9 @@ Of the rest: zeroing the 361 entries ~35 ns (measured by leaving it out), the tw
 stopping at the outputs, 0.03-0.2 ms of the run; the linear solver's factorisation (12x12 after
 eliminating the q rows, docs/ida.md) costs more.
 TEXT
+  if [ -n "$python_section" ]; then
+    echo
+    printf '%s\n' "$python_section"
+  fi
 } > "$out"
 echo "wrote $out" >&2
