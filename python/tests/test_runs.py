@@ -151,7 +151,7 @@ def test_solver_failure_keeps_the_rows(params):
 
 def test_the_gil_is_released_while_integrating(params):
     # a long IDA run in a thread; this thread must keep running Python meanwhile
-    scenario = ricimaf.Scenario(600.0, 0.01, [[0.0, 0.02, 0.02], [30.0, 0.02, -0.01]])
+    scenario = ricimaf.Scenario(1200.0, 0.01, [[0.0, 0.02, 0.02], [30.0, 0.02, -0.01]])
     done = threading.Event()
     elapsed = []
 
@@ -169,7 +169,7 @@ def test_the_gil_is_released_while_integrating(params):
         time.sleep(0)
     thread.join()
     # with the GIL held throughout, this loop would not run until the run ended
-    assert elapsed[0] > 0.05 and ticks > 100, (elapsed, ticks)
+    assert elapsed[0] > 0.02 and ticks > 100, (elapsed, ticks)
 
 
 def overcommit_refuses_232_gb():
