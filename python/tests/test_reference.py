@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import ricimaf
-from conftest import REFERENCE, SCENARIOS, DATA_PARAMS, read_csv, run_cli
+from conftest import DATA_PARAMS, REFERENCE, SCENARIOS, SOURCE, read_csv, run_cli
 from reference_rule import compare
 
 TIGHT = dict(rtol=1e-10, atol=1e-12)  # the tolerances the reference rule is meant for
@@ -62,7 +62,7 @@ CLI_RUNS = [
     ("simulate", "--scenario", SCENARIOS / "turn.yaml", DATA_PARAMS, {"interpolate": True}),
     ("simulate", "--scenario", SCENARIOS / "turn.yaml", DATA_PARAMS, {"project": False, "alpha": 5.0}),
     ("inverse", "--motion", REFERENCE / "hard_stop.motion.yaml", REFERENCE / "params_default.yaml", {}),
-    ("inverse", "--motion", SOURCE_MOTION := REFERENCE.parent.parent / "examples" / "motions" / "trapezoid_turn.yaml",
+    ("inverse", "--motion", SOURCE / "examples" / "motions" / "trapezoid_turn.yaml",
      DATA_PARAMS, {"rtol": 1e-6}),
 ]
 
