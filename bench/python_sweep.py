@@ -30,10 +30,11 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def timed(f):
+    """(wall time [s], this process's CPU time [s], f())."""
     gc.collect()
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     out = f()
-    return time.perf_counter() - start, out
+    return time.perf_counter() - start, time.process_time() - cpu, out
 
 
 def main():
@@ -52,19 +53,28 @@ def main():
     params = ricimaf.Params.from_file(a.params)
     scenario = ricimaf.Scenario.from_file(a.scenario)
     n = a.runs
-    print(f"bench10 ({a.scenario}), rk, rtol {a.rtol:g}, atol {a.atol:g}; {n} runs; cpus {os.cpu_count()}")
+    print(f"bench10 ({a.scenario}), rk, rtol {a.rtol:g}, atol {a.atol:g}; {n} runs; cpus {os.cpu_count()}; "
+          f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
     # --- the C++ command alone ------------------------------------------------------------------
     job = ricimaf._core.prepare_simulate(params, scenario, "rk", a.rtol, a.atol, 0, 0.0, False, True)
     ricimaf._core._time_job(job, 20, True)  # warm up
     discard = statistics.median(ricimaf._core._time_job(job, 301, False))
     reuse = statistics.median(ricimaf._core._time_job(job, 301, True))
-    retained = [statistics.mean(ricimaf._core._time_job(job, n, True, True)) for _ in range(a.repeat)]
+    retained, retained_cpu, discard_cpu = [], [], []
+    for _ in range(a.repeat):
+        wall, cpu, seconds = timed(lambda: ricimaf._core._time_job(job, n, True, True))
+        retained.append(statistics.mean(seconds))
+        retained_cpu.append(cpu / n)
+        discard_cpu.append(timed(lambda: ricimaf._core._time_job(job, n, False))[1] / n)
     keep = statistics.median(retained)
+    keep_cpu, discard_cpu = statistics.median(retained_cpu), statistics.median(discard_cpu)
     print(f"C++ commands::simulate per run, rows discarded: {discard * 1e3:.4f} ms (median of 301)")
     print(f"C++ commands::simulate per run, rows into the column buffer, freed and reused: {reuse * 1e3:.4f} ms")
     print(f"C++ commands::simulate per run, rows into the column buffer, every run's kept ({n} runs, as a sweep): "
           f"{keep * 1e3:.4f} ms (median of {a.repeat} means)")
+    print(f"  CPU time a run (this process, immune to waiting for a busy core): rows discarded "
+          f"{discard_cpu * 1e3:.4f} ms, every run's rows kept {keep_cpu * 1e3:.4f} ms")
     if os.path.exists(a.bench):
         out = subprocess.run([a.bench, "simulate", "--params", a.params, "--scenario", a.scenario, "--integrator", "rk",
                               "--rtol", str(a.rtol), "--atol", str(a.atol), "--repeat", "301"],
@@ -77,21 +87,26 @@ def main():
     expected = ricimaf.simulate(params, scenario, **options).values
     table = {}
     for workers, pool in [(1, "threads"), (2, "threads"), (1, "native"), (2, "native")]:
-        times = []
+        times, cpus = [], []
         for _ in range(a.repeat):
-            t, results = timed(lambda: ricimaf.sweep(runs, workers=workers, pool=pool, **options))
+            t, cpu, results = timed(lambda: ricimaf.sweep(runs, workers=workers, pool=pool, **options))
             assert all(r.ok for r in results) and np.array_equal(results[-1].values, expected)
             del results
             times.append(t)
+            cpus.append(cpu)
         table[(workers, pool)] = statistics.median(times)
         per_run = table[(workers, pool)] / n
+        cpu_run = statistics.median(cpus) / n
         print(f"sweep workers={workers} pool={pool}: {table[(workers, pool)]:.3f} s for {n} runs "
               f"(median of {a.repeat}; fastest {min(times):.3f} s), {per_run * 1e3:.4f} ms a run, "
               f"{(per_run / keep - 1) * 100:+.1f} % over the C++ command keeping every run's rows, "
-              f"{(per_run / discard - 1) * 100:+.1f} % over the C++ command discarding them")
+              f"{(per_run / discard - 1) * 100:+.1f} % over the C++ command discarding them; CPU "
+              f"{cpu_run * 1e3:.4f} ms a run, {(cpu_run / keep_cpu - 1) * 100:+.1f} % over the C++ command's CPU "
+              f"keeping the rows, {(cpu_run / discard_cpu - 1) * 100:+.1f} % discarding them")
     for pool in ("threads", "native"):
         print(f"speed-up workers 2 / 1 ({pool}): {table[(1, pool)] / table[(2, pool)]:.2f}x")
 
+    print(f"load average now {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     # --- the process loop -------------------------------------------------------------------------
     if os.path.exists(a.sim):
         m = a.process_runs or n
@@ -106,8 +121,8 @@ def main():
                     if read:
                         np.loadtxt(out, delimiter=",", skiprows=1)
 
-            t_files, _ = timed(lambda: loop(False))
-            t_read, _ = timed(lambda: loop(True))
+            t_files = timed(lambda: loop(False))[0]
+            t_read = timed(lambda: loop(True))[0]
         best = min(table.values()) / n
         for label, t in (("CSV to a file", t_files), ("CSV to a file, read back with numpy.loadtxt", t_read)):
             print(f"process loop, {label}: {t:.3f} s for {m} runs, {t / m * 1e3:.3f} ms a run; "
