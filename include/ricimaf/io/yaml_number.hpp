@@ -256,11 +256,10 @@ inline bool parse_number(const std::string &text, double &out, bool *overflow = 
   return true;
 }
 
-/// Reads a node that must hold a finite number. `key` is the dotted name used in messages
-/// ("geometry.wheel_radius", "torque[2] (tau_l)"), `allowed` what the value may be.
-/// \throws InputError naming the position, the key, the value and `allowed`.
-inline double read_finite(const YAML::Node &node, const std::string &source, const std::string &key,
-                          const std::string &allowed) {
+/// The checks every number shares: the node has a value, is a scalar and not a quoted string.
+/// \return the node's position for the caller's own messages. \throws InputError as read_finite().
+inline std::string check_number_node(const YAML::Node &node, const std::string &source,
+                                     const std::string &key, const std::string &allowed) {
   const std::string at = where(source, node);
   if (!node.IsDefined() || node.IsNull())
     throw InputError(at + ": " + key + " has no value; expected " + allowed);
@@ -270,6 +269,16 @@ inline double read_finite(const YAML::Node &node, const std::string &source, con
   if (tag == "!")
     throw InputError(at + ": " + key + " = " + show(node) + " is a quoted string; expected " + allowed +
                      " (write numbers without quotes)");
+  return at;
+}
+
+/// Reads a node that must hold a finite number. `key` is the dotted name used in messages
+/// ("geometry.wheel_radius", "torque[2] (tau_l)"), `allowed` what the value may be.
+/// \throws InputError naming the position, the key, the value and `allowed`.
+inline double read_finite(const YAML::Node &node, const std::string &source, const std::string &key,
+                          const std::string &allowed) {
+  const std::string at = check_number_node(node, source, key, allowed);
+  const std::string &tag = node.Tag();
   const bool plain = tag == "?" || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
   double v = 0.0;
   bool overflow = false;
@@ -291,15 +300,8 @@ inline double read_finite(const YAML::Node &node, const std::string &source, con
 /// \throws InputError naming the position, the key, the value and `allowed`.
 inline long long read_integer(const YAML::Node &node, const std::string &source, const std::string &key,
                               const std::string &allowed) {
-  const std::string at = where(source, node);
-  if (!node.IsDefined() || node.IsNull())
-    throw InputError(at + ": " + key + " has no value; expected " + allowed);
-  if (!node.IsScalar())
-    throw InputError(at + ": " + key + " = " + show(node) + " is " + kind(node) + "; expected " + allowed);
+  const std::string at = check_number_node(node, source, key, allowed);
   const std::string &tag = node.Tag();
-  if (tag == "!")
-    throw InputError(at + ": " + key + " = " + show(node) + " is a quoted string; expected " + allowed +
-                     " (write numbers without quotes)");
   const std::string &text = node.Scalar();
   std::size_t i = (!text.empty() && (text[0] == '+' || text[0] == '-')) ? 1 : 0;
   const bool negative = i == 1 && text[0] == '-';
