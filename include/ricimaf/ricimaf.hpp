@@ -17,3 +17,8 @@
 #include "ricimaf/rk.hpp"
 #include "ricimaf/motion.hpp"
 #include "ricimaf/stepper_drive.hpp"
+#include "ricimaf/tracking/angle.hpp"
+#include "ricimaf/tracking/reference.hpp"
+#include "ricimaf/tracking/controller.hpp"
+#include "ricimaf/tracking/sensing.hpp"
+#include "ricimaf/tracking/closed_loop.hpp"
