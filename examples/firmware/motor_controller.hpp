@@ -1,9 +1,11 @@
 /// \file motor_controller.hpp
 /// \brief What the motor controller of a RICIMAF robot runs every control period, built on
 ///        `ricimaf::core` (normally with `float`): wheel-rate set-points from a commanded twist,
-///        exact-arc odometry from encoder increments, tracking of the unmeasured caster angle, the
-///        torque feed-forward of the inverse dynamics, and the check that the stepper motors can
-///        give that torque (MODEL.md section 13), which limits the acceleration when they cannot.
+///        exact-arc odometry from encoder increments and tracking of the unmeasured caster angle
+///        (the core's ricimaf/tracking/sensing.hpp, which the simulator's closed loop runs too),
+///        the torque feed-forward of the inverse dynamics, and the check that the stepper motors
+///        can give that torque (MODEL.md section 13), which limits the acceleration when they
+///        cannot.
 ///
 /// Firmware rules: fixed sizes only, no heap, no exceptions, no I/O. Everything here is a
 /// function of the state it holds and the arguments it is given; the hardware (timers, encoder
@@ -18,6 +20,7 @@
 
 #include "ricimaf/dynamics.hpp"
 #include "ricimaf/stepper.hpp"
+#include "ricimaf/tracking/sensing.hpp"
 
 namespace ricimaf {
 namespace firmware {
@@ -64,17 +67,8 @@ struct SetpointTpl {
   bool torque_ok = true;
 };
 
-/// sigma -> sigma - 2 pi k in [-pi, pi] [rad]. 2 pi is split Cody-Waite style into 6.28125 (8
-/// significant bits, so k * 6.28125 is exact in float for |k| < 2^16) and the small rest; a single
-/// float 2 pi would add k * 1.7e-7 rad of error per call.
-template <typename Scalar>
-Scalar wrap_angle(Scalar angle) {
-  using std::floor;
-  const Scalar two_pi_hi = Scalar(6.28125);
-  const Scalar two_pi_lo = Scalar(1.9353071795864769253e-3); // 2 pi - 6.28125
-  const Scalar turns = floor(angle * Scalar(0.15915494309189533577) + Scalar(0.5));
-  return (angle - turns * two_pi_hi) - turns * two_pi_lo;
-}
+/// The core's angle wrap into [-pi, pi] (ricimaf/tracking/angle.hpp), by its firmware name.
+using ricimaf::tracking::wrap_angle;
 
 /// The per-period work of a differential-drive motor controller (MODEL.md sections 4, 5, 7, 11).
 ///
@@ -86,26 +80,21 @@ class MotorControllerTpl {
   static_assert(std::is_floating_point<Scalar>::value, "MotorControllerTpl needs a floating-point Scalar");
 
 public:
-  /// Upper bound of the RK4 substeps per period in the caster tracking.
-  enum : int { kMaxCasterSubsteps = 8 };
-  /// Largest h L of one RK4 substep, h the substep [s] and L the bound of |d sigmadot / d sigma|
-  /// [1/s] (see update()). At h L = 0.1 the RK4 local error, of order (h L)^5 / 120 = 8e-8 rad,
-  /// is at the level of float rounding.
-  static constexpr Scalar kMaxCasterStiffnessStep = Scalar(0.1);
+  /// Upper bound of the RK4 substeps per period in the caster tracking (CasterTrackerTpl).
+  enum : int { kMaxCasterSubsteps = tracking::CasterTrackerTpl<Scalar>::kMaxSubsteps };
+  /// Largest h L of one RK4 substep of the caster tracking (CasterTrackerTpl).
+  static constexpr Scalar kMaxCasterStiffnessStep = tracking::CasterTrackerTpl<Scalar>::kMaxStiffnessStep;
 
   explicit MotorControllerTpl(const ControllerConfigTpl<Scalar> &config)
-      : model_(config.params), period_(config.period),
-        rad_per_count_(Scalar(6.283185307179586477) /
-                       (Scalar(config.counts_per_rev) * config.params.motor.gear_ratio)),
-        heading_per_count_(model_.r_over_l() * rad_per_count_),
-        motor_(config.params.stepper, config.params.motor.gear_ratio),
+      : model_(config.params), period_(config.period), odometry_(model_, config.counts_per_rev),
+        caster_(config.period), motor_(config.params.stepper, config.params.motor.gear_ratio),
         has_stepper_(config.params.has_stepper), min_torque_margin_(config.min_torque_margin),
         torque_limit_fraction_(Scalar(1) - config.min_torque_margin) {}
 
   /// The robot's model (derived constants), e.g. for logging.
   const ModelTpl<Scalar> &model() const { return model_; }
   /// Wheel turn per encoder count [rad]: 2 pi / (counts_per_rev N).
-  Scalar rad_per_count() const { return rad_per_count_; }
+  Scalar rad_per_count() const { return odometry_.rad_per_count(); }
   /// The stepper motor of each wheel (MODEL.md section 13).
   const StepperMotorTpl<Scalar> &motor() const { return motor_; }
 
@@ -118,7 +107,7 @@ public:
   /// Feed-forward torques (MODEL.md section 7, inverse dynamics) for the wheel rates `rate`
   /// [rad/s] and their rates of change `accel` [rad/s^2], at the tracked caster angle.
   FeedForwardTpl<Scalar> feed_forward(const Vector2<Scalar> &rate, const Vector2<Scalar> &accel) const {
-    const InverseResultTpl<Scalar> inv = inverse_dynamics(model_, sigma_, rate, accel);
+    const InverseResultTpl<Scalar> inv = inverse_dynamics(model_, caster_.angle(), rate, accel);
     return {inv.tau, inv.tau / model_.params().motor.gear_ratio};
   }
 
@@ -184,131 +173,44 @@ public:
   }
 
   /// Advances the estimates by one period from the encoder increments (counts since the last call,
-  /// signed, positive when the wheel drives the robot forward).
-  ///
-  /// Odometry (MODEL.md section 4): the wheel totals and the heading count D = n_r - n_l are kept
-  /// as integers, so the heading psi = D (r/l) (2 pi / counts) is computed afresh each period
-  /// with one rounding instead of being summed in float period after period: its error stays at
-  /// eps |psi|, the floor set by the float parameters themselves, however many periods pass
-  /// (float(D) is exact for |D| < 2^24). The position moves by the exact arc of odometry_step()
-  /// from the previous heading, summed with Kahan compensation, so the sum adds O(eps |x|) in
-  /// total instead of O(n eps |x|) after n periods.
-  ///
-  /// Caster (MODEL.md section 5): sigma is not measured; it obeys sigmadot =
-  /// caster_swivel_rate(sigma, twist). Over a period the encoder increments give the mean twist;
-  /// taking it constant over the period (the assumption exact-arc odometry makes too), the swivel
-  /// equation is an autonomous scalar ODE, integrated by classical RK4 in n substeps. Its
-  /// Lipschitz constant is |d sigmadot / d sigma| = |u cos sigma + p omega sin sigma| / d <=
-  /// L = (|u| + |p omega|) / d, and n is the smallest count with (T/n) L <= kMaxCasterStiffnessStep
-  /// (at most kMaxCasterSubsteps): one substep at RICIMAF speeds and a 1 ms period (u = 0.5 m/s
-  /// gives T L = 0.025), more for fast turns or long periods. Errors of the estimate decay as the
-  /// caster settles in forward motion (the ODE contracts there), so they do not accumulate. The
-  /// increments are summed with Kahan compensation too: near sigma = pi (reversing) a float ulp
-  /// is 2.4e-7 rad, and an increment h sigmadot below half of it would otherwise be rounded away,
-  /// stalling the estimate up to ulp / (2 T L) (6e-6 rad at 0.37 m/s) short of the equilibrium.
+  /// signed, positive when the wheel drives the robot forward): the core's exact-arc odometry
+  /// (tracking::WheelOdometryTpl, integer heading count and Kahan-summed position) and caster
+  /// tracking (tracking::CasterTrackerTpl, RK4 substeps on the period's mean twist), MODEL.md
+  /// sections 4, 5 and 14.
   void update(std::int32_t delta_counts_r, std::int32_t delta_counts_l) {
-    const Scalar psi_before = heading();
-    // Integer bookkeeping in unsigned arithmetic: wraps instead of overflowing.
-    counts_r_ = wrap_add(counts_r_, delta_counts_r);
-    counts_l_ = wrap_add(counts_l_, delta_counts_l);
-    heading_counts_ = wrap_add(heading_counts_, wrap_sub(delta_counts_r, delta_counts_l));
-
-    const Scalar dr = Scalar(delta_counts_r) * rad_per_count_, dl = Scalar(delta_counts_l) * rad_per_count_;
-    PoseTpl<Scalar> start;
-    start.psi = psi_before;
-    const PoseTpl<Scalar> arc = odometry_step(model_, start, dr, dl); // displacement from (0, 0)
-    kahan_add(x_, x_carry_, arc.x);
-    kahan_add(y_, y_carry_, arc.y);
-
-    track_caster(twist_from_wheel_rates(model_, dr / period_, dl / period_));
+    odometry_.update_counts(delta_counts_r, delta_counts_l);
+    const Scalar k = odometry_.rad_per_count();
+    caster_.update(model_, twist_from_wheel_rates(model_, Scalar(delta_counts_r) * k / period_,
+                                                  Scalar(delta_counts_l) * k / period_));
   }
 
   /// Odometry pose: (x, y) [m] of the axle midpoint since the start, heading psi in [-pi, pi] [rad].
-  PoseTpl<Scalar> pose() const {
-    PoseTpl<Scalar> p;
-    p.x = x_;
-    p.y = y_;
-    p.psi = heading();
-    return p;
-  }
-
+  PoseTpl<Scalar> pose() const { return odometry_.pose(); }
   /// Heading psi in [-pi, pi] [rad], from the integer heading count.
-  Scalar heading() const { return wrap_angle(Scalar(heading_counts_) * heading_per_count_); }
+  Scalar heading() const { return odometry_.heading(); }
   /// Caster swivel angle estimate sigma in [-pi, pi] [rad] (MODEL.md section 2).
-  Scalar caster_angle() const { return sigma_; }
+  Scalar caster_angle() const { return caster_.angle(); }
   /// Substeps the last caster update used.
-  int last_caster_substeps() const { return last_substeps_; }
+  int last_caster_substeps() const { return caster_.last_substeps(); }
   /// Encoder totals [counts] since the start (wheel angle = total * rad_per_count()).
-  std::int32_t counts_right() const { return counts_r_; }
-  std::int32_t counts_left() const { return counts_l_; }
+  std::int32_t counts_right() const { return odometry_.counts_right(); }
+  std::int32_t counts_left() const { return odometry_.counts_left(); }
+  /// The odometry and the caster tracking themselves (the core's, as the simulator runs them).
+  const tracking::WheelOdometryTpl<Scalar> &odometry() const { return odometry_; }
+  const tracking::CasterTrackerTpl<Scalar> &caster() const { return caster_; }
 
-  /// Restarts the odometry at `pose` and the caster estimate at `sigma` [rad]. The heading is
-  /// kept as an integer count, so psi is rounded to the nearest count.
+  /// Restarts the odometry at `pose` (the heading is kept exactly, as an offset of the integer
+  /// heading count) and the caster estimate at `sigma` [rad].
   void reset(const PoseTpl<Scalar> &pose, Scalar sigma) {
-    using std::floor;
-    counts_r_ = counts_l_ = 0;
-    heading_counts_ = std::int32_t(floor(wrap_angle(pose.psi) / heading_per_count_ + Scalar(0.5)));
-    x_ = pose.x;
-    y_ = pose.y;
-    x_carry_ = y_carry_ = Scalar(0);
-    sigma_ = wrap_angle(sigma);
-    sigma_carry_ = Scalar(0);
+    odometry_.reset(pose);
+    caster_.reset(sigma);
   }
 
 private:
-  static std::int32_t wrap_add(std::int32_t a, std::int32_t b) {
-    return std::int32_t(std::uint32_t(a) + std::uint32_t(b));
-  }
-  static std::int32_t wrap_sub(std::int32_t a, std::int32_t b) {
-    return std::int32_t(std::uint32_t(a) - std::uint32_t(b));
-  }
-  /// sum += term with Kahan's compensation `carry` (the low-order part lost so far).
-  static void kahan_add(Scalar &sum, Scalar &carry, Scalar term) {
-    const Scalar y = term - carry;
-    const Scalar t = sum + y;
-    carry = (t - sum) - y;
-    sum = t;
-  }
-
-  void track_caster(const TwistTpl<Scalar> &twist) {
-    using std::abs;
-    using std::ceil;
-    using std::floor;
-    const Scalar stiffness = (abs(twist.u) + abs(model_.p() * twist.omega)) / model_.d(); // L [1/s]
-    const Scalar wanted = ceil(period_ * stiffness / kMaxCasterStiffnessStep);
-    int n = 1;
-    if (wanted > Scalar(kMaxCasterSubsteps))
-      n = kMaxCasterSubsteps;
-    else if (wanted > Scalar(1))
-      n = int(wanted);
-    const Scalar h = period_ / Scalar(n);
-    for (int i = 0; i < n; ++i) {
-      const Scalar s = sigma_;
-      const Scalar k1 = caster_swivel_rate(model_, s, twist);
-      const Scalar k2 = caster_swivel_rate(model_, s + Scalar(0.5) * h * k1, twist);
-      const Scalar k3 = caster_swivel_rate(model_, s + Scalar(0.5) * h * k2, twist);
-      const Scalar k4 = caster_swivel_rate(model_, s + h * k3, twist);
-      kahan_add(sigma_, sigma_carry_, h / Scalar(6) * (k1 + Scalar(2) * (k2 + k3) + k4));
-    }
-    // Back into [-pi, pi]: subtracting 6.28125 is exact (Sterbenz: |sigma| is within a factor 2
-    // of it), and the small rest of 2 pi goes through the compensated sum.
-    const Scalar pi = Scalar(3.14159265358979323846);
-    if (sigma_ > pi || sigma_ < -pi) {
-      const Scalar turns = floor(sigma_ * Scalar(0.15915494309189533577) + Scalar(0.5));
-      sigma_ -= turns * Scalar(6.28125);
-      kahan_add(sigma_, sigma_carry_, -turns * Scalar(1.9353071795864769253e-3));
-    }
-    last_substeps_ = n;
-  }
-
   ModelTpl<Scalar> model_;
   Scalar period_;
-  Scalar rad_per_count_;     ///< [rad/count] of wheel turn
-  Scalar heading_per_count_; ///< [rad/count] of heading per count of n_r - n_l
-  std::int32_t counts_r_ = 0, counts_l_ = 0, heading_counts_ = 0;
-  Scalar x_ = Scalar(0), y_ = Scalar(0), x_carry_ = Scalar(0), y_carry_ = Scalar(0);
-  Scalar sigma_ = Scalar(0), sigma_carry_ = Scalar(0); ///< caster angle [rad] and its Kahan carry
-  int last_substeps_ = 0;
+  tracking::WheelOdometryTpl<Scalar> odometry_;
+  tracking::CasterTrackerTpl<Scalar> caster_;
   StepperMotorTpl<Scalar> motor_; ///< the same motor on both wheels (MODEL.md section 13)
   bool has_stepper_;
   Scalar min_torque_margin_;     ///< ControllerConfigTpl::min_torque_margin [-]
