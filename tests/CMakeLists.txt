@@ -23,6 +23,9 @@ ricimaf_add_test(test_reference_core test_reference_core.cpp)
 ricimaf_add_test(test_roundtrip test_roundtrip.cpp)
 # The paper's equations under docs/paper-mapping.md's convention mappings, through library calls.
 ricimaf_add_test(test_paper_mapping test_paper_mapping.cpp)
+# Closed-loop tracking (MODEL.md section 14): the pieces, then the loop on the core's integrator.
+ricimaf_add_test(test_tracking test_tracking.cpp)
+ricimaf_add_test(test_tracking_loop test_tracking_loop.cpp)
 # The core umbrella header alone, with -fno-exceptions -fno-rtti (firmware settings).
 add_executable(core_no_exceptions core_no_exceptions.cpp)
 target_link_libraries(core_no_exceptions PRIVATE ricimaf::core ricimaf_warnings)

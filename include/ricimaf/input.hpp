@@ -29,16 +29,35 @@
 ///   kinks of tau in the state (e.g. where a motor's voltage limit begins); an integrator that
 ///   supports them stops where one changes sign and restarts there.
 ///
+/// Optional member:
+///
+///     static constexpr bool kContinuousAtEvents;   // default false
+///
+/// true promises that tau(t, q, v) is continuous in t across every event whatever sample() does
+/// there (a controller commanding a continuous step-rate profile: only the torque's derivatives
+/// change at a sample). Both integrators still stop at each event and call sample(), but keep
+/// their step history (the solution's first derivatives do not jump), instead of restarting from
+/// consistent values as they must where the torque jumps (a zero-order-hold torque).
+/// input_continuous_at_events<Input>::value reads it.
+///
 /// Simulators own their input (they hold it by value); an input may itself hold a view of
 /// caller-owned data (BreakpointView), or own it (a host-side container).
 #pragma once
 
 #include <limits>
+#include <type_traits>
 #include <utility>
 
 #include "ricimaf/profile.hpp"
 
 namespace ricimaf {
+
+/// Input::kContinuousAtEvents when the input has it, else false (see the file comment).
+template <typename Input, typename = void>
+struct input_continuous_at_events : std::false_type {};
+template <typename Input>
+struct input_continuous_at_events<Input, std::void_t<decltype(Input::kContinuousAtEvents)>>
+    : std::integral_constant<bool, bool(Input::kContinuousAtEvents)> {};
 
 /// d tau / d(q, v) (2 x 14) [N m / m, N m / rad, N m s / m, N m s / rad]: columns 0-6 the
 /// coordinates q, columns 7-13 their rates v.

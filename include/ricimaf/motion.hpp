@@ -89,11 +89,30 @@ RkStatus integrate_switching(Rk &rk, F &&f, const Events &ev, Scalar &t, State &
 /// `ev.at_event(t, x)` there), and sets (t_out, x_out) to the state at t_target: x_int itself when
 /// the steps end there, else the dense output of the covering step. On failure (t_out, x_out) is
 /// the last accepted step. With switching functions (Events::kSwitches > 0) every output time is
-/// a step end.
+/// a step end. With Events::kContinuous (the right-hand side is continuous across the events,
+/// input_continuous_at_events) the integrator keeps its step history at an event.
+///
+/// With dense output a free step may end exactly on an event beyond t_target (its limit): that
+/// event is then left pending (`*ev.pending`) and handled at the start of the next call, so the
+/// output at t_target is computed with the input as it was before the event (an input with state,
+/// a sampled controller, must not show a later sample's output at an earlier row).
 template <typename Scalar, typename Rk, typename F, typename State, typename Events>
 RkStatus advance_through_events(Rk &rk, F &&f, Events &ev, Scalar &t_int, State &x_int, Scalar t_target,
                                 Scalar &t_out, State &x_out) {
   const bool dense = rk.options().dense_output && Events::kSwitches == 0;
+  const auto on_event = [&] {
+    if constexpr (!Events::kContinuous) {
+      if (rk.options().keep_step_at_events)
+        rk.discard_derivative();
+      else
+        rk.reset();
+    }
+    ev.at_event(t_int, x_int);
+  };
+  if (*ev.pending && t_target >= t_int) { // an event reached by the last call's free step
+    *ev.pending = false;
+    on_event();
+  }
   while (t_int < t_target) {
     const Scalar tb = ev.next(t_int);
     const bool land = tb <= t_target; // land on the event and restart there
@@ -108,9 +127,13 @@ RkStatus advance_through_events(Rk &rk, F &&f, Events &ev, Scalar &t_int, State 
       x_out = x_int;
       return s;
     }
-    if (land && t_int == tb) {
-      rk.reset();
-      ev.at_event(t_int, x_int);
+    // On the event: landed there, or (dense output) a free step ended exactly at its limit tb,
+    // beyond t_target: handled by the next call.
+    if (t_int == tb) {
+      if (land)
+        on_event();
+      else
+        *ev.pending = true;
     }
   }
   t_out = t_target;
@@ -138,7 +161,7 @@ public:
     auto f = [this](Scalar tt, const Vector7<Scalar> &q, Vector7<Scalar> &qd) {
       qd = coordinate_rates(model_, q, profile_.value(tt));
     };
-    Events ev{&profile_};
+    Events ev{&profile_, &event_pending_};
     status_ = detail::advance_through_events(rk_, f, ev, t_int_, q_int_, t, t_, q_);
     return status_ == RkStatus::Ok;
   }
@@ -170,7 +193,9 @@ public:
 private:
   struct Events {
     static constexpr int kSwitches = 0;
+    static constexpr bool kContinuous = false;
     const Profile *profile;
+    bool *pending;
     Scalar next(Scalar t) const {
       return profile->next_breakpoint_after(t, std::numeric_limits<Scalar>::infinity());
     }
@@ -184,6 +209,7 @@ private:
   Scalar t_, t_int_; // reported time; the integrator's own (>= t_ with dense output)
   Vector7<Scalar> q_, q_int_;
   RkStatus status_ = RkStatus::Ok;
+  bool event_pending_ = false; ///< an event at t_int_ not yet handled (advance_through_events)
 };
 using MotionIntegrator = MotionIntegratorTpl<double>;
 
@@ -209,7 +235,7 @@ public:
 
   bool advance_to(Scalar t) {
     auto f = [this](Scalar tt, const State &x, State &xd) { xd = reduced_ode_rate(model_, tt, x, input_); };
-    Events ev{this};
+    Events ev{this, &event_pending_};
     status_ = detail::advance_through_events(rk_, f, ev, t_int_, x_int_, t, t_, x_);
     return status_ == RkStatus::Ok;
   }
@@ -248,7 +274,9 @@ private:
   /// The input's events and switching functions, on the ODE state.
   struct Events {
     static constexpr int kSwitches = Input::kSwitches;
+    static constexpr bool kContinuous = input_continuous_at_events<Input>::value;
     ReducedSimulatorTpl *sim;
+    bool *pending;
     Scalar next(Scalar t) const { return sim->input_.next_event(t); }
     void at_event(Scalar t, const State &x) const {
       const Vector7<Scalar> q = x.template head<7>();
@@ -266,6 +294,7 @@ private:
   Scalar t_, t_int_;
   State x_, x_int_;
   RkStatus status_ = RkStatus::Ok;
+  bool event_pending_ = false; ///< an event at t_int_ not yet handled (advance_through_events)
 };
 using ReducedSimulator = ReducedSimulatorTpl<double>;
 

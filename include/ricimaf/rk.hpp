@@ -42,6 +42,14 @@ struct RkOptionsTpl {
   /// true, the steps run freely (still stopping at breakpoints) and outputs come from the
   /// 4th-order dense output of the step that covers them (fewer steps at the same tolerance).
   bool dense_output = false;
+  /// Simulators built on DormandPrince (motion.hpp): at an event of the input (a profile
+  /// breakpoint, a controller sample), false restarts from scratch (reset(): a new starting step
+  /// is estimated, at the cost of one more right-hand-side evaluation and the estimate's own work);
+  /// true keeps the step size and drops only the stored derivative (discard_derivative(): the
+  /// right-hand side may jump there). For a discrete-time controller, whose samples come every
+  /// period and change the right-hand side by a bounded jump, the step size before a sample is a
+  /// good one after it (docs/tracking.md measures the difference).
+  bool keep_step_at_events = false;
 };
 
 /// Work counters (cumulative).
