@@ -257,8 +257,11 @@ DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::Matri
 }
 
 /// Consistent initial values of the DAE (MODEL.md section 8) from a configuration q and wheel
-/// rates eta: v = S(q) eta; vdot and lambda from the KKT system of forward_dynamics_kkt();
-/// qdot = v. Returns y and ydot.
+/// rates eta: v = S(q) eta; etadot from the reduced dynamics, vdot = S etadot + Sdot eta
+/// (admissible_acceleration()) and lambda from the inverse dynamics at that etadot; qdot = v.
+/// Returns y and ydot. The same values as the KKT system of forward_dynamics_kkt() (the two
+/// routes are tested against each other, test_dynamics), at a ninth of its cost (0.2 against
+/// 1.8 us): an IDA run restarts from here at every sample of a discrete-time controller.
 template <typename Scalar>
 struct DaeInitialTpl {
   DaeVector<Scalar> y, ydot;
@@ -268,12 +271,15 @@ template <typename Scalar, typename D1, typename D2>
 DaeInitialTpl<Scalar> dae_consistent_initial(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                                              const Eigen::MatrixBase<D2> &eta, const Vector2<Scalar> &tau) {
   DaeInitialTpl<Scalar> init;
-  const Vector7<Scalar> v = coordinate_rates(model, q, eta);
-  const ForwardResultTpl<Scalar> fw = forward_dynamics_kkt(model, q, v, tau);
-  init.y << q, v, fw.lambda;
+  const Vector7<Scalar> qv = q;
+  const Vector2<Scalar> e = eta;
+  const SinCos<Scalar> sc{Scalar(qv[coord::SIGMA])}, heading{Scalar(qv[coord::PSI])};
+  const Vector7<Scalar> v = coordinate_rates(model, qv, e);
+  const Vector2<Scalar> etadot = reduced_dynamics(model, sc, e, tau);
+  init.y << qv, v, inverse_dynamics(model, sc, e, etadot).lambda;
   init.ydot.setZero();
   init.ydot.template segment<7>(IQ) = v;
-  init.ydot.template segment<7>(IV) = fw.qddot;
+  init.ydot.template segment<7>(IV) = admissible_acceleration(model, sc, heading, e, etadot);
   return init;
 }
 

@@ -57,6 +57,17 @@ struct Options {
   /// |A v| is at roundoff on every row, and the reference cases come out 2-38x more accurate
   /// (docs/ida.md). false: the plain DAE of section 8 (then alpha is the only drift control).
   bool project = true;
+  /// The first step after a restart (an event of the input where its torque jumps, a sign change
+  /// of a switching function). false (default): IDA's own choice, 0.001 of the distance to the
+  /// next stop and at most 0.5 / |ydot| in its error norm: nanoseconds here (the wheel angles
+  /// move at rad/s against tolerances of 1e-10 rad), from which it doubles its way up. true: the
+  /// backward-Euler step whose local error estimate (h^2 / 2) |q''| for the coordinates, in IDA's
+  /// error weights (1 / (rtol |q_i| + atol)), is 1/16 of the tolerance (h = 0.25 sqrt(2 / |q''|),
+  /// the quarter leaving room for the velocities' error, which the estimate cannot see), capped by
+  /// the distance to the next event. A discrete-time controller with a zero-order-hold torque
+  /// restarts every period, and there IDA's own first step cost about half of the steps of a run
+  /// (docs/tracking.md). The commands that restart rarely keep the default.
+  bool estimate_restart_step = false;
 };
 
 /// Solver counters, cumulative over the run (summed across the restarts).
@@ -166,7 +177,7 @@ public:
       if (t_int_ >= tb - roundoff(tb)) {
         if (tout < tb - roundoff(tb)) return interpolate(tout);
         if (!interpolate(tb)) return false;
-        restart(true);
+        at_event();
         continue;
       }
       // An event at (or within roundoff of) tout is a stop and restart too.
@@ -176,7 +187,7 @@ public:
       const bool stop = to_event || opt_.stop_at_outputs;
       if (!integrate(target, stop ? target : tb, stop)) return false;
       if (!to_event) return true;
-      restart(true); // at an event: the input samples, then a restart from consistent values
+      at_event(); // the input samples, then (unless its torque is continuous there) a restart
     }
   }
 
@@ -366,8 +377,22 @@ private:
     ydot_ = Eigen::Map<const DaeVector<double>>(N_VGetArrayPointer(yp_nv_.get()));
   }
 
+  /// At an event (time_ is the event time): the input samples the state; then a restart from
+  /// consistent values, unless the input's torque is continuous across its events
+  /// (input_continuous_at_events): then IDA's step history stays valid and it steps on.
+  void at_event() {
+    if constexpr (input_continuous_at_events<Input>::value) {
+      t_int_ = time_;
+      const Vector7<double> q = y_.segment<NQ>(IQ);
+      const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
+      input_.sample(time_, q, coordinate_rates(model_, q, eta));
+    } else {
+      restart(true);
+    }
+  }
+
   /// Restart at time_ from consistent values: v projected onto S(q) eta, lambda and vdot from
-  /// the KKT system. At an event (`event`), the input samples the state first.
+  /// the reduced dynamics. At an event (`event`), the input samples the state first.
   void restart(bool event) {
     t_int_ = time_;
     add_counters(done_);
@@ -376,7 +401,28 @@ private:
     const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
     if (event) input_.sample(time_, q, coordinate_rates(model_, q, eta));
     load_consistent(q, eta);
+    const double h = opt_.estimate_restart_step ? restart_step() : 0.0; // 0: IDA's own choice
     check(IDAReInit(mem_.get(), time_, y_nv_.get(), yp_nv_.get()), "IDAReInit");
+    check(IDASetInitStep(mem_.get(), h), "IDASetInitStep");
+  }
+
+  /// The first step after a restart of Options::estimate_restart_step, from the consistent
+  /// values at time_ (y_, ydot_): 0.25 sqrt(2 / |q''|_w), |.|_w the weighted RMS norm of IDA's
+  /// error test over the 14 differential components (the velocities' part, whose second
+  /// derivative is not known, taken as 0), capped by the distance to the next event; 0 (IDA's
+  /// own choice) when q'' = 0.
+  double restart_step() const {
+    double sum = 0.0;
+    for (int i = 0; i < NQ; ++i) {
+      const double w = ydot_[IV + i] / (opt_.rtol * std::fabs(y_[IQ + i]) + opt_.atol);
+      sum += w * w;
+    }
+    const double norm = std::sqrt(sum / double(2 * NQ));
+    if (!(norm > 0.0) || !std::isfinite(norm)) return 0.0;
+    double h = 0.25 * std::sqrt(2.0 / norm);
+    const double room = input_.next_event(time_ + roundoff(time_)) - time_;
+    if (std::isfinite(room) && room > 0.0) h = std::fmin(h, room);
+    return h;
   }
 
   /// Adds IDA's counters since the last (re)initialisation to s (IDAReInit zeroes them).
