@@ -9,6 +9,7 @@ namespace cli {
 
 void add_simulate(CLI::App &app, int &exit_code);
 void add_inverse(CLI::App &app, int &exit_code);
+void add_track(CLI::App &app, int &exit_code);
 
 } // namespace cli
 } // namespace ricimaf

@@ -30,6 +30,7 @@ int main(int argc, char **argv) {
   int exit_code = cli::kOk;
   cli::add_simulate(app, exit_code);
   cli::add_inverse(app, exit_code);
+  cli::add_track(app, exit_code);
   try {
     app.parse(argc, argv); // runs the chosen subcommand's callback
   } catch (const CLI::ParseError &e) {

@@ -1,0 +1,244 @@
+/// \file track.hpp
+/// \brief `track`: closed-loop tracking of a reference trajectory (MODEL.md section 14,
+///        INTERFACE.md "Closed-loop tracking"), with either drive and either integrator. The
+///        command as a library function: the CLI and a binding both call it.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ricimaf/commands/options.hpp"
+#include "ricimaf/commands/simulate.hpp"
+#include "ricimaf/run/loop.hpp"
+#include "ricimaf/run/lost_steps.hpp"
+#include "ricimaf/run/tracking_input.hpp"
+#include "ricimaf/tracking/closed_loop.hpp"
+
+namespace ricimaf {
+namespace commands {
+
+/// The settings of `track`.
+struct TrackOptions {
+  Tolerances tolerances;
+  IntegratorKind integrator = IntegratorKind::Ida;
+};
+
+/// The tracking figures of a run (MODEL.md section 14, "Reported per run"), of the robot's true
+/// pose against the reference over the output rows.
+struct TrackingReport {
+  long rows = 0;
+  double rms_position_error = 0.0;                              ///< RMS over the rows of |p_d - p| [m]
+  double max_position_error = 0.0;                              ///< largest |p_d - p| [m]
+  double max_position_time = 0.0;                               ///< its row [s]
+  double rms_heading_error = 0.0;                               ///< RMS of |e_psi| [rad]
+  double max_heading_error = 0.0;                               ///< largest |e_psi| [rad]
+  double max_heading_time = 0.0;                                ///< [s]
+  double final_position_error = 0.0, final_heading_error = 0.0; ///< on the last row [m, rad]
+  long periods = 0;                                             ///< control periods (commands issued)
+  long limited_periods = 0;                                     ///< with a limit active
+  long rate_limited = 0, accel_limited = 0;
+  double torque_sq = 0.0; ///< integral of tau^T tau over the run [N^2 m^2 s]
+  bool stepper = false;   ///< whether `motors` holds the stepper drive's lost-step report
+  std::array<run::MotorSteps, 2> motors;
+};
+
+/// The outcome of `track`: the run (status, base summary) and the tracking figures.
+struct TrackResult {
+  run::RunResult run;
+  TrackingReport tracking;
+  bool ok() const { return run.ok(); }
+};
+
+/// The tracking report as the command line prints it after the base summary (no line end).
+inline std::string tracking_text(const TrackingReport &r) {
+  const auto num = run::summary_number;
+  std::string out = "ricimaf-sim track: position error RMS " + num(r.rms_position_error) + " m, max " +
+                    num(r.max_position_error) + " m at t = " + num(r.max_position_time) + " s, final " +
+                    num(r.final_position_error) + " m; heading error RMS " + num(r.rms_heading_error) +
+                    " rad, max " + num(r.max_heading_error) + " rad at t = " + num(r.max_heading_time) +
+                    " s, final " + num(r.final_heading_error) + " rad; limits active in " +
+                    std::to_string(r.limited_periods) + " of " + std::to_string(r.periods) + " periods (" +
+                    num(r.periods > 0 ? 100.0 * double(r.limited_periods) / double(r.periods) : 0.0) +
+                    " %; wheel rate " + std::to_string(r.rate_limited) + ", acceleration " +
+                    std::to_string(r.accel_limited) + "); integral of tau^T tau " + num(r.torque_sq) +
+                    " N^2 m^2 s";
+  if (r.stepper) out += "; " + run::lost_steps_text(r.motors);
+  return out;
+}
+
+/// \throws OptionError for bad tolerances.
+inline void check(const TrackOptions &opt) {
+  check(opt.tolerances);
+}
+
+namespace detail {
+
+/// The columns of `track` after the fixed and load columns: the stepper columns (a stepper drive),
+/// the tracking columns of INTERFACE.md, then the controller's estimates and whether a limit is
+/// active. `loop` is the simulator's input (it outlives the recorder's use).
+template <typename Loop>
+void add_track_columns(run::Recorder &rec, const Loop *loop) {
+  using namespace tracking;
+  if constexpr (Loop::kStepperDrive) { // the stepper drive (INTERFACE.md "drive" columns)
+    const StepperPair *m = &loop->drive().motors();
+    const auto cmd = [loop](const TrajectoryRow &r) { return loop->drive().theta_cmd(r.t); };
+    rec.add("theta_cmd_r", "rad", [cmd](const TrajectoryRow &r) { return cmd(r)[0]; });
+    rec.add("theta_cmd_l", "rad", [cmd](const TrajectoryRow &r) { return cmd(r)[1]; });
+    rec.add("load_angle_r", "rad",
+            [m, cmd](const TrajectoryRow &r) { return m->load_angle(cmd(r), r.q)[0]; });
+    rec.add("load_angle_l", "rad",
+            [m, cmd](const TrajectoryRow &r) { return m->load_angle(cmd(r), r.q)[1]; });
+    rec.add("lost_steps_r", "1", [m, cmd](const TrajectoryRow &r) {
+      return double(StepperMotor::lost_steps(m->load_angle(cmd(r), r.q)[0]));
+    });
+    rec.add("lost_steps_l", "1", [m, cmd](const TrajectoryRow &r) {
+      return double(StepperMotor::lost_steps(m->load_angle(cmd(r), r.q)[1]));
+    });
+    rec.add("torque_limit_r", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[0]; });
+    rec.add("torque_limit_l", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[1]; });
+  }
+  const Reference ref = loop->reference();
+  const auto pose = [](const TrajectoryRow &r) {
+    return Pose{r.q[coord::X], r.q[coord::Y], r.q[coord::PSI]};
+  };
+  rec.add("x_ref", "m", [ref](const TrajectoryRow &r) { return ref.at(r.t).x; });
+  rec.add("y_ref", "m", [ref](const TrajectoryRow &r) { return ref.at(r.t).y; });
+  rec.add("psi_ref", "rad", [ref](const TrajectoryRow &r) { return ref.at(r.t).psi; });
+  rec.add("e_x", "m", [ref, pose](const TrajectoryRow &r) { return tracking_error(ref.at(r.t), pose(r)).x; });
+  rec.add("e_y", "m", [ref, pose](const TrajectoryRow &r) { return tracking_error(ref.at(r.t), pose(r)).y; });
+  rec.add("e_psi", "rad",
+          [ref, pose](const TrajectoryRow &r) { return tracking_error(ref.at(r.t), pose(r)).psi; });
+  rec.add("dtheta_cmd_r", "rad/s", [loop](const TrajectoryRow &r) { return loop->eta_cmd(r.t)[0]; });
+  rec.add("dtheta_cmd_l", "rad/s", [loop](const TrajectoryRow &r) { return loop->eta_cmd(r.t)[1]; });
+  rec.add("x_est", "m", [loop](const TrajectoryRow &) { return loop->estimate().pose.x; });
+  rec.add("y_est", "m", [loop](const TrajectoryRow &) { return loop->estimate().pose.y; });
+  rec.add("psi_est", "rad", [loop](const TrajectoryRow &) { return loop->estimate().pose.psi; });
+  rec.add("sigma_est", "rad", [loop](const TrajectoryRow &) { return loop->estimate().sigma; });
+  rec.add("limit_active", "1",
+          [loop](const TrajectoryRow &) { return loop->command().rates.active() ? 1.0 : 0.0; });
+}
+
+/// Runs the loop of `runner` (whose simulator's input is the closed loop) over the rows of `tr`.
+template <typename Runner>
+TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &tr, run::RowSink &sink,
+                      const run::RunHooks &hooks) {
+  const auto &loop = runner.simulator().input();
+  using Loop = std::decay_t<decltype(loop)>;
+  const run::OutputTimes times(tr.duration, tr.output_step);
+  run::Recorder columns = run::standard_columns();
+  add_track_columns(columns, &loop);
+  run::SummaryBuilder summary(robot, "track", false);
+
+  TrackResult result;
+  TrackingReport &rep = result.tracking;
+  double sum_p2 = 0.0, sum_h2 = 0.0;
+  std::unique_ptr<run::LostStepMonitor> steps;
+  if constexpr (Loop::kStepperDrive) steps = std::make_unique<run::LostStepMonitor>(loop.drive().motors());
+  const tracking::Reference ref = loop.reference();
+  double last_t = 0.0;
+  Vector2<double> last_tau = Vector2<double>::Zero();
+  const auto observe = [&](const TrajectoryRow &row) {
+    const tracking::ReferenceState d = ref.at(row.t);
+    const double ep = std::hypot(d.x - row.q[coord::X], d.y - row.q[coord::Y]);
+    const double eh = std::fabs(tracking::wrap_to_half_open(d.psi - row.q[coord::PSI]));
+    ++rep.rows;
+    sum_p2 += ep * ep;
+    sum_h2 += eh * eh;
+    if (ep > rep.max_position_error || rep.rows == 1) {
+      rep.max_position_error = ep;
+      rep.max_position_time = row.t;
+    }
+    if (eh > rep.max_heading_error || rep.rows == 1) {
+      rep.max_heading_error = eh;
+      rep.max_heading_time = row.t;
+    }
+    rep.final_position_error = ep;
+    rep.final_heading_error = eh;
+    if constexpr (Loop::kStepperDrive) steps->add(row.t, loop.drive().theta_cmd(row.t), row.q);
+    last_t = row.t;
+    last_tau = row.tau;
+  };
+  result.run = run::run_rows(runner, times, columns, sink, summary, hooks, {observe});
+  if (rep.rows > 0) {
+    rep.rms_position_error = std::sqrt(sum_p2 / double(rep.rows));
+    rep.rms_heading_error = std::sqrt(sum_h2 / double(rep.rows));
+  }
+  const tracking::LoopTotalsTpl<double> &tot = loop.totals();
+  rep.periods = tot.commands;
+  rep.limited_periods = tot.limited_periods;
+  rep.rate_limited = tot.rate_limited;
+  rep.accel_limited = tot.accel_limited;
+  if (rep.rows > 0 && tot.commands > 0 && !(tot.last_sample < last_t)) {
+    // a sample on the last row: its command would act after the run, so it is not a period of it
+    const tracking::LimitedRatesTpl<double> &last = loop.command().rates;
+    --rep.periods;
+    rep.limited_periods -= last.active() ? 1 : 0;
+    rep.rate_limited -= last.rate_scale < 1.0 ? 1 : 0;
+    rep.accel_limited -= last.accel_scale < 1.0 ? 1 : 0;
+  }
+  // the periods sampled, and the tail from the last sample to the last row with its torque
+  rep.torque_sq =
+      tot.torque_sq + (last_t > tot.last_sample ? (last_t - tot.last_sample) * last_tau.squaredNorm() : 0.0);
+  if (steps) {
+    rep.stepper = true;
+    rep.motors = steps->motors();
+  }
+  return result;
+}
+
+/// The runner of either integrator on a closed loop.
+template <typename Loop>
+TrackResult track_with(const Model &robot, Loop loop, const run::Tracking &tr, const TrackOptions &opt,
+                       run::RowSink &sink, const run::RunHooks &hooks) {
+  if (opt.integrator == IntegratorKind::Rk) {
+    RkOptionsTpl<double> rk = rk_options(opt.tolerances, true);
+    rk.keep_step_at_events = true; // a sample every period (docs/tracking.md)
+    run::RkRunner<Loop> runner(robot, std::move(loop), tr.q0, tr.eta0, rk);
+    return run_track(runner, robot, tr, sink, hooks);
+  }
+  ida::Options ida_opt;
+  ida_opt.rtol = opt.tolerances.rtol;
+  ida_opt.atol = opt.tolerances.atol;
+  ida_opt.max_steps = opt.tolerances.max_steps;
+  ida_opt.estimate_restart_step = true; // a restart every period for a torque drive (docs/tracking.md)
+  IdaRunner<Loop> runner(robot, std::move(loop), tr.q0, tr.eta0, ida_opt);
+  return run_track(runner, robot, tr, sink, hooks);
+}
+
+} // namespace detail
+
+/// Runs a tracking experiment (MODEL.md section 14): the robot `robot` driven by the closed loop
+/// whose controller uses the model `controller` (the robot's own, or one that differs from it: the
+/// robustness question), with the drive, sensing and reference of `tr`. Writes the standard
+/// columns, the stepper columns (stepper drive), the tracking columns of INTERFACE.md and the
+/// estimates into `sink`.
+/// \throws OptionError for bad options; std::invalid_argument when the robot has no stepper
+///         parameters for a stepper drive, for PoseSensing::Steps with a torque drive, or for
+///         inputs the integrator refuses, all before anything reaches the sink; what the sink throws.
+inline TrackResult track(const Model &robot, const Model &controller, const run::Tracking &tr,
+                         const TrackOptions &opt, run::RowSink &sink, const run::RunHooks &hooks = {}) {
+  check(opt);
+  if (tr.drive == run::DriveKind::Torque && tr.sensing.pose == tracking::PoseSensing::Steps)
+    throw std::invalid_argument("pose sensing 'steps' (the commanded step counts) needs the stepper drive");
+  const tracking::Reference ref = tr.reference();
+  if (tr.drive == run::DriveKind::Stepper) {
+    if (!robot.params().has_stepper)
+      throw std::invalid_argument(
+          "the stepper drive needs the robot's stepper motors: its parameter file has no "
+          "stepper: section (MODEL.md section 13)");
+    const bool ramp = std::isfinite(tr.controller.limits.max_accel);
+    tracking::StepperLoop loop(controller, ref, tr.controller, tr.sensing,
+                               tracking::StepRateDrive(StepperPair(robot), ramp));
+    return detail::track_with(robot, std::move(loop), tr, opt, sink, hooks);
+  }
+  tracking::TorqueLoop loop(controller, ref, tr.controller, tr.sensing, tracking::ComputedTorqueDrive(tr.kv));
+  return detail::track_with(robot, std::move(loop), tr, opt, sink, hooks);
+}
+
+} // namespace commands
+} // namespace ricimaf

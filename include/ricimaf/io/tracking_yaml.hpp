@@ -1,0 +1,539 @@
+/// \file tracking_yaml.hpp
+/// \brief The tracking file of `ricimaf-sim track` (INTERFACE.md "Closed-loop tracking"), read into
+///        run::Tracking, and the CSV of a samples reference (columns t, x, y, psi, v, omega).
+///        Part of `ricimaf::io`.
+///
+/// Every key is checked as in the other loaders: an unknown key, a key given twice, a value of the
+/// wrong kind, a number out of its range, and a combination that cannot work (the commanded step
+/// counts with a torque drive, a circle's start_phase on another reference, a samples file on a
+/// circle or a lemniscate, a sampled inner loop that is unstable at its period, a samples file that
+/// does not cover the run, ...) are an InputError naming the file, line and column, the key, the
+/// value and what is allowed. drive.kv, the torque drive's gain, is checked and left unused with a
+/// stepper drive: INTERFACE.md's example tracking file writes it there.
+///
+/// Relative paths in a tracking file (reference.file, controller.params) are taken relative to the
+/// directory of the tracking file (so an experiment and its data can move together and run from
+/// any working directory); parse_tracking() resolves them against the directory it is given and
+/// reads no other file, load_tracking_file() also reads the samples CSV and checks that the
+/// controller's parameter file exists.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "ricimaf/io/scenario_yaml.hpp"
+#include "ricimaf/io/yaml_number.hpp"
+#include "ricimaf/run/summary.hpp"
+#include "ricimaf/run/tracking_input.hpp"
+
+namespace ricimaf {
+namespace io {
+
+using Tracking = run::Tracking;
+
+/// Upper bound on the control periods of a tracking run, duration / period: 10^8 (every period is
+/// an event of the integration; 10^8 of them is a day of the fastest run measured).
+constexpr double kMaxControlPeriods = 1e8;
+
+namespace detail {
+
+/// A word (an enum value) of a tracking file: a plain or quoted scalar that must be one of `words`
+/// (comma-separated in messages).
+inline std::string read_word(const YAML::Node &node, const std::string &source, const std::string &key,
+                             std::initializer_list<const char *> words) {
+  std::string allowed;
+  for (const char *w : words)
+    allowed += (allowed.empty() ? "" : " | ") + std::string(w);
+  const std::string at = where(source, node);
+  if (!node.IsDefined() || node.IsNull())
+    throw InputError(at + ": " + key + " has no value; allowed: " + allowed);
+  if (!node.IsScalar())
+    throw InputError(at + ": " + key + " = " + show(node) + " is " + kind(node) + "; allowed: " + allowed);
+  for (const char *w : words)
+    if (node.Scalar() == w) return w;
+  throw InputError(at + ": " + key + " = " + show(node) + " is not allowed; allowed: " + allowed);
+}
+
+/// A YAML boolean (true/True/TRUE, false/False/FALSE: the core schema), unquoted.
+inline bool read_bool(const YAML::Node &node, const std::string &source, const std::string &key) {
+  const std::string at = where(source, node);
+  const char *allowed = "true or false";
+  if (!node.IsDefined() || node.IsNull())
+    throw InputError(at + ": " + key + " has no value; allowed: " + allowed);
+  if (!node.IsScalar() || node.Tag() == "!")
+    throw InputError(at + ": " + key + " = " + show(node) + " is " + kind(node) + "; allowed: " + allowed);
+  const std::string &s = node.Scalar();
+  if (s == "true" || s == "True" || s == "TRUE") return true;
+  if (s == "false" || s == "False" || s == "FALSE") return false;
+  throw InputError(at + ": " + key + " = " + show(node) + " is not a boolean; allowed: " + allowed);
+}
+
+/// A finite number in a range: `positive` > 0, else any finite value (`nonzero` excludes 0).
+inline double read_number(const YAML::Node &node, const std::string &source, const std::string &key,
+                          const std::string &allowed, bool positive, bool nonzero = false) {
+  const double v = read_finite(node, source, key, allowed);
+  if ((positive && !(v > 0.0)) || (nonzero && v == 0.0))
+    throw InputError(where(source, node) + ": " + key + " = " + show(node) +
+                     " is out of range; allowed: " + allowed);
+  return v;
+}
+
+/// A text (a path): a plain or quoted non-empty scalar.
+inline std::string read_text(const YAML::Node &node, const std::string &source, const std::string &key,
+                             const std::string &allowed) {
+  const std::string at = where(source, node);
+  if (!node.IsDefined() || node.IsNull())
+    throw InputError(at + ": " + key + " has no value; expected " + allowed);
+  if (!node.IsScalar() || node.Scalar().empty())
+    throw InputError(at + ": " + key + " = " + show(node) + " is " +
+                     (node.IsScalar() ? "empty" : kind(node)) + "; expected " + allowed);
+  return node.Scalar();
+}
+
+/// The mapping of the section `name` (a mapping, or empty for a section whose keys all default).
+inline void require_map(const YAML::Node &node, const std::string &source, const std::string &name,
+                        const std::string &keys, bool may_be_empty) {
+  if (node.IsNull() && may_be_empty) return;
+  if (!node.IsMap())
+    throw InputError(where(source, node) + ": " + name + " = " + show(node) + " is " + kind(node) +
+                     "; expected a mapping of the keys " + keys);
+}
+
+/// `path` resolved against the directory `base` when it is relative (and base is not empty).
+inline std::string resolve_path(const std::string &path, const std::string &base) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || base.empty()) return path;
+  return (std::filesystem::path(base) / p).lexically_normal().string();
+}
+
+} // namespace detail
+
+/// Parses the text of a tracking file (INTERFACE.md "Closed-loop tracking").
+/// \param source   the file name to put in messages.
+/// \param base_dir the directory relative paths are resolved against (the tracking file's; empty:
+///                 the paths are kept as written).
+/// \return the experiment; a samples reference has samples_file set and no samples (the caller
+///         reads them: load_tracking_file()).
+/// \throws InputError as described in the file comment, and the errors of detail::load_document.
+inline Tracking parse_tracking(const std::string &text, const std::string &source,
+                               const std::string &base_dir = "") {
+  using detail::KeySet;
+  using detail::show;
+  using detail::where;
+  const std::string top_keys = "duration, output_step, initial, reference, controller, drive";
+  const YAML::Node root = detail::load_document(text, source, "tracking file");
+  if (!root.IsDefined() || root.IsNull())
+    throw InputError(source + ": the tracking file is empty; expected the keys " + top_keys);
+  if (!root.IsMap())
+    throw InputError(where(source, root) + ": a tracking file is a mapping of the keys " + top_keys +
+                     ", not " + detail::kind(root));
+  Tracking tr;
+  KeySet seen;
+  YAML::Node reference, controller, drive;
+  for (const auto &entry : root) {
+    const std::string key = detail::key_text(entry.first, source);
+    const std::string at = where(source, entry.first);
+    const YAML::Node &value = entry.second;
+    if (key == "duration" || key == "output_step") {
+      seen.add(key, key, at);
+      (key == "duration" ? tr.duration : tr.output_step) =
+          detail::read_number(value, source, key, "a finite number > 0 (seconds)", true);
+    } else if (key == "initial") {
+      seen.add(key, key, at);
+      static const char *const names[7] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
+      const std::string keys = "x, y, psi, theta_r, theta_l, sigma, theta_c, dtheta_r, dtheta_l";
+      detail::require_map(value, source, "initial", keys, true);
+      if (value.IsNull()) continue;
+      KeySet seen_initial;
+      for (const auto &init : value) {
+        const std::string name = detail::key_text(init.first, source);
+        const std::string full = "initial." + name;
+        int index = -1;
+        for (int c = 0; c < 7; ++c)
+          if (name == names[c]) index = c;
+        const bool rate = name == "dtheta_r" || name == "dtheta_l";
+        if (index < 0 && !rate)
+          throw InputError(where(source, init.first) + ": unknown key " + detail::cut(full) +
+                           "; the keys of initial are " + keys);
+        seen_initial.add(name, full, where(source, init.first));
+        const double v = detail::read_finite(init.second, source, full, "a finite number");
+        if (index >= 0)
+          tr.q0[index] = v;
+        else
+          tr.eta0[name == "dtheta_r" ? 0 : 1] = v;
+      }
+    } else if (key == "reference" || key == "controller" || key == "drive") {
+      seen.add(key, key, at);
+      (key == "reference" ? reference : key == "controller" ? controller : drive) = value;
+    } else {
+      throw InputError(at + ": unknown key " + detail::cut(key) + "; the keys of a tracking file are " +
+                       top_keys);
+    }
+  }
+  std::string missing;
+  for (const char *k : {"duration", "output_step", "reference", "controller", "drive"})
+    if (!seen.has(k)) missing += (missing.empty() ? "" : ", ") + std::string(k);
+  if (!missing.empty())
+    throw InputError(source + ": missing required key(s): " + missing +
+                     " (duration and output_step: a finite number > 0 in seconds; reference, controller, "
+                     "drive: mappings, see INTERFACE.md)");
+
+  // --- reference ---------------------------------------------------------------------------
+  {
+    const std::string keys = "kind, centre, size, rate, start_phase (circle), file (samples), reverse";
+    detail::require_map(reference, source, "reference", keys, false);
+    KeySet k;
+    YAML::Node kind_node, centre, size, rate, phase, file;
+    for (const auto &entry : reference) {
+      const std::string name = detail::key_text(entry.first, source);
+      const std::string full = "reference." + name;
+      const std::string at = where(source, entry.first);
+      k.add(name, full, at);
+      if (name == "kind")
+        kind_node = entry.second;
+      else if (name == "centre")
+        centre = entry.second;
+      else if (name == "size")
+        size = entry.second;
+      else if (name == "rate")
+        rate = entry.second;
+      else if (name == "start_phase")
+        phase = entry.second;
+      else if (name == "file")
+        file = entry.second;
+      else if (name == "reverse")
+        tr.reverse = detail::read_bool(entry.second, source, full);
+      else
+        throw InputError(at + ": unknown key " + detail::cut(full) + "; the keys of reference are " + keys);
+    }
+    if (!k.has("kind"))
+      throw InputError(where(source, reference) +
+                       ": reference has no kind; allowed: circle | lemniscate | samples");
+    const std::string kind =
+        detail::read_word(kind_node, source, "reference.kind", {"circle", "lemniscate", "samples"});
+    const auto refuse = [&](const YAML::Node &n, const char *name, const char *why) {
+      if (k.has(name))
+        throw InputError(where(source, n) + ": reference." + name + " = " + show(n) + " does not apply to " +
+                         "reference.kind " + kind + " (" + why + "); remove it");
+    };
+    if (kind == "samples") {
+      tr.reference_kind = tracking::ReferenceKind::Samples;
+      refuse(centre, "centre", "the samples give the path");
+      refuse(size, "size", "the samples give the path");
+      refuse(rate, "rate", "the samples give the timing");
+      refuse(phase, "start_phase", "a circle's key");
+      if (!k.has("file"))
+        throw InputError(
+            where(source, reference) +
+            ": reference.kind samples needs reference.file, a CSV with the columns t, x, y, psi, "
+            "v, omega");
+      tr.samples_file = detail::resolve_path(
+          detail::read_text(file, source, "reference.file", "the path of a CSV (t, x, y, psi, v, omega)"),
+          base_dir);
+    } else {
+      refuse(file, "file", "a samples reference's key");
+      if (kind == "lemniscate")
+        refuse(phase, "start_phase", "a circle's key; the lemniscate starts at its centre");
+      double cx = 0.0, cy = 0.0;
+      if (k.has("centre")) {
+        if (!centre.IsSequence() || centre.size() != 2)
+          throw InputError(where(source, centre) + ": reference.centre = " + show(centre) +
+                           " is not a point; expected [x, y] in metres");
+        cx = detail::read_finite(centre[0], source, "reference.centre x", "a finite number (m)");
+        cy = detail::read_finite(centre[1], source, "reference.centre y", "a finite number (m)");
+      }
+      const char *size_text =
+          kind == "circle" ? "the radius R, a finite number > 0 (m)" : "the size a, a finite number > 0 (m)";
+      if (!k.has("size"))
+        throw InputError(where(source, reference) + ": reference.kind " + kind + " needs reference.size, " +
+                         size_text);
+      if (!k.has("rate"))
+        throw InputError(where(source, reference) + ": reference.kind " + kind +
+                         " needs reference.rate, a finite number != 0 (rad/s, signed)");
+      const double a = detail::read_number(size, source, "reference.size", size_text, true);
+      const double w = detail::read_number(rate, source, "reference.rate",
+                                           "a finite number != 0 (rad/s, signed)", false, true);
+      if (kind == "circle") {
+        tr.reference_kind = tracking::ReferenceKind::Circle;
+        tr.circle = {cx, cy, a, w,
+                     k.has("start_phase") ? detail::read_finite(phase, source, "reference.start_phase",
+                                                                "a finite number (rad)")
+                                          : 0.0};
+      } else {
+        tr.reference_kind = tracking::ReferenceKind::Lemniscate;
+        tr.lemniscate = {cx, cy, a, w};
+      }
+    }
+  }
+
+  // --- controller --------------------------------------------------------------------------
+  std::string pose_at, counts_at;
+  YAML::Node max_rate_node;
+  {
+    const std::string keys = "outer, gains, period, max_wheel_rate, max_wheel_accel, pose, encoder_counts, "
+                             "caster, params";
+    detail::require_map(controller, source, "controller", keys, false);
+    KeySet k;
+    YAML::Node outer, gains;
+    for (const auto &entry : controller) {
+      const std::string name = detail::key_text(entry.first, source);
+      const std::string full = "controller." + name;
+      const std::string at = where(source, entry.first);
+      k.add(name, full, at);
+      const YAML::Node &v = entry.second;
+      if (name == "outer") {
+        outer = v;
+      } else if (name == "gains") {
+        gains = v;
+      } else if (name == "period") {
+        tr.controller.period = detail::read_number(v, source, full, "a finite number > 0 (seconds)", true);
+      } else if (name == "max_wheel_rate") {
+        tr.controller.limits.max_rate =
+            detail::read_number(v, source, full, "a finite number > 0 (rad/s)", true);
+        max_rate_node = v;
+      } else if (name == "max_wheel_accel") {
+        tr.controller.limits.max_accel =
+            detail::read_number(v, source, full, "a finite number > 0 (rad/s^2)", true);
+      } else if (name == "pose") {
+        const std::string p = detail::read_word(v, source, full, {"odometry", "steps", "true"});
+        tr.sensing.pose = p == "odometry" ? tracking::PoseSensing::Odometry
+                          : p == "steps"  ? tracking::PoseSensing::Steps
+                                          : tracking::PoseSensing::True;
+        pose_at = where(source, v);
+      } else if (name == "encoder_counts") {
+        const char *allowed = "an integer >= 0 (counts per motor revolution; 0: exact angles)";
+        const long long n = detail::read_integer(v, source, full, allowed);
+        if (n < 0 || n > std::numeric_limits<std::int32_t>::max())
+          throw InputError(where(source, v) + ": " + full + " = " + show(v) +
+                           " is out of range; allowed: " + allowed + (n < 0 ? "" : " (at most 2147483647)"));
+        tr.sensing.counts_per_rev = std::int32_t(n);
+        counts_at = where(source, v);
+      } else if (name == "caster") {
+        tr.sensing.caster = detail::read_word(v, source, full, {"tracked", "true"}) == "tracked"
+                                ? tracking::CasterSensing::Tracked
+                                : tracking::CasterSensing::True;
+      } else if (name == "params") {
+        tr.controller_params_file = detail::resolve_path(
+            detail::read_text(v, source, full, "the path of a parameter file"), base_dir);
+      } else {
+        throw InputError(at + ": unknown key " + detail::cut(full) + "; the keys of controller are " + keys);
+      }
+    }
+    if (!k.has("outer"))
+      throw InputError(where(source, controller) +
+                       ": controller has no outer loop; controller.outer allowed: "
+                       "kanayama | lookahead");
+    const bool kan =
+        detail::read_word(outer, source, "controller.outer", {"kanayama", "lookahead"}) == "kanayama";
+    tr.controller.outer = kan ? tracking::OuterLoop::Kanayama : tracking::OuterLoop::Lookahead;
+    const std::string gain_keys = kan ? "kx, ky, ktheta" : "distance, k";
+    if (k.has("gains")) {
+      detail::require_map(gains, source, "controller.gains", gain_keys, true);
+      KeySet g;
+      for (const auto &entry : gains) {
+        const std::string name = detail::key_text(entry.first, source);
+        const std::string full = "controller.gains." + name;
+        const std::string at = where(source, entry.first);
+        g.add(name, full, at);
+        const YAML::Node &v = entry.second;
+        if (kan && name == "kx")
+          tr.controller.kanayama.kx = detail::read_number(v, source, full, "a finite number > 0 (1/s)", true);
+        else if (kan && name == "ky")
+          tr.controller.kanayama.ky =
+              detail::read_number(v, source, full, "a finite number > 0 (1/m^2)", true);
+        else if (kan && name == "ktheta")
+          tr.controller.kanayama.ktheta =
+              detail::read_number(v, source, full, "a finite number > 0 (1/m)", true);
+        else if (!kan && name == "distance")
+          tr.controller.lookahead.distance = detail::read_number(
+              v, source, full, "a finite number != 0 (m; < 0: a point behind the axle)", false, true);
+        else if (!kan && name == "k")
+          tr.controller.lookahead.k = detail::read_number(v, source, full, "a finite number > 0 (1/s)", true);
+        else
+          throw InputError(at + ": unknown key " + detail::cut(full) + " for controller.outer " +
+                           (kan ? "kanayama" : "lookahead") + "; its gains are " + gain_keys);
+      }
+    }
+  }
+
+  // --- drive --------------------------------------------------------------------------------
+  {
+    const std::string keys = "kind, kv (torque)";
+    detail::require_map(drive, source, "drive", keys, false);
+    KeySet k;
+    YAML::Node kind_node, kv;
+    for (const auto &entry : drive) {
+      const std::string name = detail::key_text(entry.first, source);
+      const std::string full = "drive." + name;
+      const std::string at = where(source, entry.first);
+      k.add(name, full, at);
+      if (name == "kind")
+        kind_node = entry.second;
+      else if (name == "kv")
+        kv = entry.second;
+      else
+        throw InputError(at + ": unknown key " + detail::cut(full) + "; the keys of drive are " + keys);
+    }
+    if (!k.has("kind"))
+      throw InputError(where(source, drive) + ": drive has no kind; allowed: stepper | torque");
+    const bool stepper =
+        detail::read_word(kind_node, source, "drive.kind", {"stepper", "torque"}) == "stepper";
+    tr.drive = stepper ? run::DriveKind::Stepper : run::DriveKind::Torque;
+    // drive.kv is the torque drive's; with a stepper drive it is checked and not used (INTERFACE.md's
+    // own example writes it beside drive.kind stepper)
+    if (k.has("kv")) tr.kv = detail::read_number(kv, source, "drive.kv", "a finite number > 0 (1/s)", true);
+    if (!stepper && tr.sensing.pose == tracking::PoseSensing::Steps)
+      throw InputError(pose_at +
+                       ": controller.pose = steps (the commanded step counts) needs drive.kind stepper; "
+                       "with drive.kind torque allowed: odometry | true");
+    if (!stepper && tr.kv * tr.controller.period >= 2.0)
+      throw InputError(
+          where(source, k.has("kv") ? kv : drive) + ": drive.kv = " + run::summary_number(tr.kv) +
+          " with controller.period " + run::summary_number(tr.controller.period) +
+          " s gives kv * period = " + run::summary_number(tr.kv * tr.controller.period) +
+          ": the sampled inner loop e_{k+1} = (1 - kv T) e_k is unstable; allowed: kv * period < 2 "
+          "(<= 1 for no overshoot)");
+  }
+
+  // --- what the parts must agree on ---------------------------------------------------------
+  const double periods = tr.duration / tr.controller.period;
+  if (!(periods <= kMaxControlPeriods))
+    throw InputError(source + ": duration / controller.period = " + run::summary_number(periods) +
+                     " control periods; the cap is 100000000 (10^8): use a longer period or a shorter run");
+  const double ratio = tr.duration / tr.output_step;
+  if (!(ratio <= kMaxOutputRows))
+    throw InputError(source + ": duration / output_step asks for about " + run::summary_number(ratio) +
+                     " rows; the cap is at most 100000000 (10^8) rows: use a larger output_step");
+  const double peak = std::max(std::fabs(tr.eta0[0]), std::fabs(tr.eta0[1]));
+  if (peak > tr.controller.limits.max_rate)
+    throw InputError(
+        where(source, max_rate_node) + ": controller.max_wheel_rate = " + show(max_rate_node) +
+        " is below the initial wheel rate " + run::summary_number(peak) +
+        " rad/s (initial.dtheta_r, initial.dtheta_l); allowed: at least the initial wheel rates");
+  return tr;
+}
+
+/// Parses a samples reference CSV: a header line naming the columns, then one row of numbers per
+/// line. The columns t, x, y, psi, v, omega must be there (in any order; other columns are
+/// ignored, so a ricimaf-sim trajectory CSV is a valid reference); t strictly increasing, every
+/// number finite, psi continuous (consecutive rows differ by less than pi: write the heading
+/// unwrapped). At least one row.
+/// \throws InputError naming source:line, the column, the value and what is allowed.
+inline std::vector<tracking::ReferenceSample> parse_reference_csv(const std::string &text,
+                                                                  const std::string &source) {
+  if (text.size() > kMaxInputBytes) throw InputError(detail::too_large(source + ": the reference CSV"));
+  std::vector<std::string> header;
+  static const char *const wanted[6] = {"t", "x", "y", "psi", "v", "omega"};
+  int column[6] = {-1, -1, -1, -1, -1, -1};
+  std::vector<tracking::ReferenceSample> rows;
+  std::size_t pos = 0, line_no = 0;
+  std::vector<std::string> fields;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string at = source + ":" + std::to_string(line_no);
+    if (line.find_first_not_of(" \t") == std::string::npos) {
+      if (header.empty())
+        throw InputError(at + ": an empty line where the header (t,x,y,psi,v,omega) should be");
+      continue; // blank lines between or after the rows
+    }
+    fields.clear();
+    std::size_t a = 0;
+    for (;;) {
+      const std::size_t b = line.find(',', a);
+      std::string f = line.substr(a, b == std::string::npos ? std::string::npos : b - a);
+      const std::size_t f0 = f.find_first_not_of(" \t"), f1 = f.find_last_not_of(" \t");
+      fields.push_back(f0 == std::string::npos ? std::string() : f.substr(f0, f1 - f0 + 1));
+      if (b == std::string::npos) break;
+      a = b + 1;
+    }
+    if (header.empty()) {
+      header = fields;
+      for (std::size_t i = 0; i < header.size(); ++i)
+        for (std::size_t j = i + 1; j < header.size(); ++j)
+          if (header[i] == header[j])
+            throw InputError(at + ": the column " + detail::cut(header[i]) + " is named twice in the header");
+      std::string missing;
+      for (int c = 0; c < 6; ++c) {
+        for (std::size_t i = 0; i < header.size(); ++i)
+          if (header[i] == wanted[c]) column[c] = int(i);
+        if (column[c] < 0) missing += (missing.empty() ? "" : ", ") + std::string(wanted[c]);
+      }
+      if (!missing.empty())
+        throw InputError(at + ": the header has no column(s) " + missing +
+                         "; a reference CSV needs t, x, y, psi, v, omega (header: " + detail::cut(line) +
+                         ")");
+      continue;
+    }
+    if (fields.size() != header.size())
+      throw InputError(at + ": " + std::to_string(fields.size()) + " fields where the header has " +
+                       std::to_string(header.size()));
+    double v[6];
+    for (int c = 0; c < 6; ++c) {
+      const std::string &f = fields[std::size_t(column[c])];
+      double x = 0.0;
+      bool overflow = false;
+      if (!detail::parse_number(f, x, &overflow) || overflow || !std::isfinite(x))
+        throw InputError(at + ": column " + wanted[c] + " = '" + detail::cut(f) +
+                         "' is not a finite number; expected a finite number");
+      v[c] = x;
+    }
+    if (!rows.empty() && !(v[0] > rows.back().t))
+      throw InputError(at + ": t = " + run::summary_number(v[0]) + " is not after the previous row's t = " +
+                       run::summary_number(rows.back().t) + "; the times must be strictly increasing");
+    if (!rows.empty() && !(std::fabs(v[3] - rows.back().psi) < tracking::pi<double>()))
+      throw InputError(at + ": psi = " + run::summary_number(v[3]) + " jumps by " +
+                       run::summary_number(v[3] - rows.back().psi) +
+                       " rad from the previous row; allowed: less than pi from row to row (write the heading "
+                       "unwrapped: it is interpolated linearly)");
+    rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
+  }
+  if (header.empty())
+    throw InputError(source + ": the reference CSV is empty; expected a header t,x,y,psi,v,omega");
+  if (rows.empty()) throw InputError(source + ": the reference CSV has a header but no rows");
+  return rows;
+}
+
+/// Loads a samples reference CSV (see parse_reference_csv()); \throws InputError also when it
+/// cannot be read.
+inline std::vector<tracking::ReferenceSample> load_reference_csv(const std::string &path) {
+  return parse_reference_csv(detail::read_text_file(path, "reference CSV"), path);
+}
+
+/// Loads a tracking file (see parse_tracking()), resolving its relative paths against its own
+/// directory, reading a samples reference's CSV (which must cover [0, duration]) and checking
+/// that the controller's parameter file exists.
+/// \throws InputError for everything parse_tracking() refuses and for those files.
+inline Tracking load_tracking_file(const std::string &path) {
+  const std::string text = detail::read_text_file(path, "tracking file");
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  Tracking tr = parse_tracking(text, path, dir.empty() ? std::string(".") : dir);
+  std::error_code ec;
+  if (!tr.controller_params_file.empty() && !std::filesystem::exists(tr.controller_params_file, ec))
+    throw InputError(path + ": controller.params names '" + tr.controller_params_file +
+                     "', which does not exist (a relative path is taken from the tracking file's directory)");
+  if (tr.reference_kind == tracking::ReferenceKind::Samples) {
+    tr.samples = load_reference_csv(tr.samples_file);
+    const double first = tr.samples.front().t, last = tr.samples.back().t;
+    if (first > 0.0 || last < tr.duration)
+      throw InputError(tr.samples_file + ": the samples run from t = " + run::summary_number(first) + " to " +
+                       run::summary_number(last) + " s; the tracking run " + path +
+                       " needs them from t <= 0 to t >= " + "duration = " + run::summary_number(tr.duration) +
+                       " s");
+  }
+  return tr;
+}
+
+} // namespace io
+} // namespace ricimaf
