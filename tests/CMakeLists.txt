@@ -41,11 +41,13 @@ if(TARGET ricimaf::ida)
   target_link_libraries(test_paper_holonomic PRIVATE ricimaf::ida)
   target_compile_definitions(test_paper_holonomic PRIVATE RICIMAF_TEST_IDA=1)
   ricimaf_add_test(test_ida test_ida.cpp LIBS ricimaf::ida)
+  ricimaf_add_test(test_tracking_ida test_tracking_ida.cpp LIBS ricimaf::ida)
 endif()
 
 # --- YAML loaders and CSV (ricimaf::io) -----------------------------------------------------
 if(TARGET ricimaf::io)
   ricimaf_add_test(test_io test_io.cpp LIBS ricimaf::io)
+  ricimaf_add_test(test_tracking_io test_tracking_io.cpp LIBS ricimaf::io)
   # The fuzz corpus and regressions replayed through the loaders (the fuzzers need clang: fuzz/).
   ricimaf_add_test(test_fuzz_regressions test_fuzz_regressions.cpp LIBS ricimaf::io)
   target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -559,4 +560,126 @@ TEST_CASE("a tall robot turning fast lifts its inner wheel, and the summary says
   INFO(low.err);
   REQUIRE(low.code == 0);
   CHECK(contains(low.err, "lift (N <= 0): none"));
+}
+
+// --- track: closed-loop tracking (MODEL.md section 14, INTERFACE.md "Closed-loop tracking") ------
+
+namespace {
+
+/// A short tracking run: a circle from 2 cm off, 0.5 s, rows every 0.1 s.
+std::string tracking_file(const std::string &drive, const std::string &extra = "") {
+  return "duration: 0.5\noutput_step: 0.1\ninitial: {y: -0.02}\n"
+         "reference: {kind: circle, centre: [0.0, 1.0], size: 1.0, rate: 0.3, start_phase: "
+         "-1.5707963267948966}\n"
+         "controller:\n  outer: kanayama\n  gains: {kx: 2.0, ky: 16.0, ktheta: 8.0}\n  max_wheel_rate: 25.0\n"
+         "  max_wheel_accel: 100.0\n" +
+         extra + "drive: {kind: " + drive + "}\n";
+}
+std::string track_args(const std::string &params, const std::string &tracking) {
+  return "track --params '" + params + "' --tracking '" + tracking + "'";
+}
+
+} // namespace
+
+TEST_CASE("track: the columns of INTERFACE.md, one row per output time, the tracking summary") {
+  const std::string fixed =
+      "t,x,y,psi,theta_r,theta_l,sigma,theta_c,dtheta_r,dtheta_l,dsigma,dtheta_c,v,omega,tau_r,"
+      "tau_l,lambda_lat,lambda_r,lambda_l,lambda_caster_roll,lambda_caster_lat,kinetic_energy,"
+      "constraint_residual,normal_r,normal_l,normal_caster,grip_r,grip_l,grip_caster";
+  const std::string stepper = "theta_cmd_r,theta_cmd_l,load_angle_r,load_angle_l,lost_steps_r,lost_steps_l,"
+                              "torque_limit_r,torque_limit_l";
+  const std::string tracking = "x_ref,y_ref,psi_ref,e_x,e_y,e_psi,dtheta_cmd_r,dtheta_cmd_l";
+  const std::string extra = "x_est,y_est,psi_est,sigma_est,limit_active";
+  for (const std::string drive : {"stepper", "torque"}) {
+    for (const std::string integrator : {"ida", "rk"}) {
+      const std::string file = write_file("ok." + drive + ".tracking.yaml", tracking_file(drive));
+      const Result r = run(track_args(kParams, file) + " --integrator " + integrator);
+      INFO(drive << ", " << integrator << "\n" << r.err);
+      REQUIRE(r.code == 0);
+      const std::vector<std::string> lines = lines_of(r.out);
+      REQUIRE(lines.size() == 7); // header, t = 0, 0.1, ..., 0.5
+      const std::string want =
+          fixed + "," + (drive == "stepper" ? stepper + "," : std::string()) + tracking + "," + extra;
+      CHECK(lines[0] == want);
+      for (std::size_t i = 1; i < lines.size(); ++i)
+        CHECK(fields(lines[i]) == fields(want));
+      CHECK(contains(r.err, "ricimaf-sim track: 6 rows to t = 0.5 s"));
+      CHECK(contains(r.err, "slip (grip > mu"));
+      CHECK(contains(r.err, "position error RMS"));
+      CHECK(contains(r.err, "heading error RMS"));
+      CHECK(contains(r.err, "limits active in"));
+      CHECK(contains(r.err, "of 500 periods"));
+      CHECK(contains(r.err, "integral of tau^T tau"));
+      CHECK(contains(r.err, "right motor: no pole slip") == (drive == "stepper")); // the lost-step report
+    }
+  }
+}
+
+TEST_CASE("track: bad tracking files and impossible combinations exit 2 naming file, key and value") {
+  struct Case {
+    std::string text, message;
+  };
+  const Case cases[] = {
+      {tracking_file("torque", "  pose: steps\n"),
+       "controller.pose = steps (the commanded step counts) needs drive.kind stepper"},
+      {tracking_file("stepper", "  colour: red\n"), "unknown key controller.colour"},
+      {tracking_file("stepper", "  period: -1\n"), "controller.period = -1 is out of range"},
+      {tracking_file("wheels"), "drive.kind = wheels is not allowed; allowed: stepper | torque"},
+      {tracking_file("torque", "  params: no_such_params.yaml\n"),
+       "no_such_params.yaml', which does not exist"},
+  };
+  for (const Case &c : cases) {
+    const std::string file = write_file("bad.tracking.yaml", c.text);
+    const Result r = run(track_args(kParams, file));
+    INFO(r.err);
+    CHECK(r.code == 2);
+    CHECK(contains(r.err, file));
+    CHECK(contains(r.err, c.message));
+    CHECK(r.out.empty()); // nothing written before the inputs are accepted
+  }
+  // the stepper drive needs the robot's stepper section
+  std::string no_stepper;
+  {
+    std::istringstream in(slurp(kParams));
+    std::string l;
+    while (std::getline(in, l)) {
+      if (l.rfind("stepper:", 0) == 0) break;
+      no_stepper += l + "\n";
+    }
+  }
+  const std::string params = write_file("nostepper.params.yaml", no_stepper);
+  const Result r = run(track_args(params, write_file("s.tracking.yaml", tracking_file("stepper"))));
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "drive.kind stepper, which needs the robot's stepper: section"));
+  CHECK(run(track_args(params, write_file("t.tracking.yaml", tracking_file("torque")))).code == 0);
+}
+
+TEST_CASE("track: a forced solver failure exits 1 after writing the rows computed so far") {
+  const std::string file = write_file("fail.tracking.yaml", tracking_file("torque"));
+  for (const std::string integrator : {"ida", "rk"}) {
+    const Result r = run(track_args(kParams, file) + " --integrator " + integrator + " --max-steps 150");
+    INFO(integrator << "\n" << r.err);
+    CHECK(r.code == 1);
+    CHECK(contains(r.err, "rows written"));
+    const std::vector<std::string> lines = lines_of(r.out);
+    REQUIRE(lines.size() >= 2); // the header and the rows before the failure
+    CHECK(lines.size() < 7);
+    CHECK(r.out.back() == '\n');
+  }
+}
+
+TEST_CASE("track: the example tracking files run") {
+  const std::string dir = kSrc + "/examples/tracking/";
+  int ran = 0;
+  for (const auto &entry : std::filesystem::directory_iterator(dir)) {
+    const std::string path = entry.path().string();
+    if (entry.path().extension() != ".yaml" || contains(path, ".params.")) continue;
+    const std::string params = contains(path, "lost_steps") ? dir + "weak_motors.params.yaml" : kParams;
+    const Result r = run(track_args(params, path) + " --integrator rk --quiet");
+    INFO(path << "\n" << r.err);
+    CHECK(r.code == 0);
+    CHECK(lines_of(r.out).size() > 100);
+    ++ran;
+  }
+  CHECK(ran >= 10);
 }

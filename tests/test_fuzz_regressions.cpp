@@ -41,7 +41,10 @@ std::vector<fs::path> files_in(const std::string &dir) {
 std::string check_all(const std::string &text) {
   std::string problems;
   const std::pair<const char *, std::string (*)(const std::string &)> checks[] = {
-      {"params", fuzz::check_params}, {"scenario", fuzz::check_scenario}, {"motion", fuzz::check_motion}};
+      {"params", fuzz::check_params},
+      {"scenario", fuzz::check_scenario},
+      {"motion", fuzz::check_motion},
+      {"tracking", fuzz::check_tracking}};
   for (const auto &c : checks) {
     try {
       const std::string p = c.second(text);
@@ -77,7 +80,8 @@ bool contains(const std::string &s, const std::string &part) {
 
 TEST_CASE("every corpus and regression file: each loader returns a valid value or an InputError") {
   for (const std::string kind : {"corpus", "regressions"}) {
-    for (const std::string target : {"params", "scenario", "motion"}) {
+    for (const std::string target : {"params", "scenario", "motion", "tracking"}) {
+      if (kind == "regressions" && !fs::exists(kFuzzDir + kind + "/" + target)) continue; // no finding yet
       const std::vector<fs::path> files = files_in(kFuzzDir + kind + "/" + target);
       INFO(kind << "/" << target);
       CHECK(files.size() >= (kind == "corpus" ? 10u : 1u));
@@ -91,7 +95,7 @@ TEST_CASE("every corpus and regression file: each loader returns a valid value o
 
 TEST_CASE("the corpus's own files of each kind load without error") {
   // The examples and reference files in the seed corpus are valid inputs of their kind.
-  for (const std::string target : {"params", "scenario", "motion"}) {
+  for (const std::string target : {"params", "scenario", "motion", "tracking"}) {
     int loaded = 0;
     for (const fs::path &f : files_in(kFuzzDir + "corpus/" + target)) {
       const std::string name = f.filename().string();
@@ -102,6 +106,8 @@ TEST_CASE("the corpus's own files of each kind load without error") {
       if (target == "params") CHECK_NOTHROW(io::parse_params(text, name));
       if (target == "scenario") CHECK_NOTHROW(io::parse_scenario(text, name));
       if (target == "motion") CHECK_NOTHROW(io::parse_motion(text, name));
+      if (target == "tracking" && f.extension() == ".yaml") CHECK_NOTHROW(io::parse_tracking(text, name));
+      if (target == "tracking" && f.extension() == ".csv") CHECK_NOTHROW(io::parse_reference_csv(text, name));
       ++loaded;
     }
     CHECK(loaded >= 2);

@@ -34,8 +34,9 @@ template <typename S>
 Derivatives central(const ReferenceTpl<S> &ref, double t, double h) {
   const ReferenceStateTpl<S> a = ref.at(S(t - h)), b = ref.at(S(t + h));
   const double d = 2 * h;
-  return {(double(b.x) - double(a.x)) / d, (double(b.y) - double(a.y)) / d, (double(b.psi) - double(a.psi)) / d,
-          (double(b.v) - double(a.v)) / d, (double(b.omega) - double(a.omega)) / d};
+  return {(double(b.x) - double(a.x)) / d, (double(b.y) - double(a.y)) / d,
+          (double(b.psi) - double(a.psi)) / d, (double(b.v) - double(a.v)) / d,
+          (double(b.omega) - double(a.omega)) / d};
 }
 
 /// The checks every reference must pass at t: it moves along its heading at v_d (the
@@ -84,7 +85,8 @@ TEMPLATE_TEST_CASE("circle: on the circle, tangent heading, moving at R |W| and 
     }
   }
   // Counter-clockwise (W > 0) at start phase 0: at (c_x + R, c_y) heading +y, i.e. psi = pi/2.
-  const ReferenceStateTpl<S> r0 = ReferenceTpl<S>::circle(CircleTpl<S>{S(0), S(0), S(1), S(0.3), S(0)}).at(S(0));
+  const ReferenceStateTpl<S> r0 =
+      ReferenceTpl<S>::circle(CircleTpl<S>{S(0), S(0), S(1), S(0.3), S(0)}).at(S(0));
   CHECK(double(r0.psi) == Approx(kPi / 2));
   CHECK(double(r0.x) == Approx(1.0));
 }
@@ -103,7 +105,8 @@ TEMPLATE_TEST_CASE("lemniscate of Gerono: on the curve, consistent derivatives, 
   const double a = 1.2, cx = 0.3, cy = -0.4;
   for (const double W : {0.7, -0.7}) {
     for (const bool reverse : {false, true}) {
-      const ReferenceTpl<S> ref = ReferenceTpl<S>::lemniscate(LemniscateTpl<S>{S(cx), S(cy), S(a), S(W)}, reverse);
+      const ReferenceTpl<S> ref =
+          ReferenceTpl<S>::lemniscate(LemniscateTpl<S>{S(cx), S(cy), S(a), S(W)}, reverse);
       double psi_prev = double(ref.at(S(0)).psi);
       double v_min = 1e9;
       const double period = 2 * kPi / std::abs(W);
@@ -178,7 +181,8 @@ TEST_CASE("samples: linear between rows, the slopes as vdot and omegadot, the en
   CHECK(back.at(2.0).psi == Approx(0.35 + kPi));
 }
 
-TEMPLATE_TEST_CASE("tracking errors in the robot frame, e_psi wrapped to (-pi, pi]", "[tracking]", float, double) {
+TEMPLATE_TEST_CASE("tracking errors in the robot frame, e_psi wrapped to (-pi, pi]", "[tracking]", float,
+                   double) {
   using S = TestType;
   // The robot at (1, 1) heading +y (psi = pi/2), the reference at (2, 3): 2 m ahead, 1 m to the
   // right (e_y = -1).
@@ -226,7 +230,8 @@ TEST_CASE("Kanayama's law: values worked out by hand, forward and reversing", "[
   CHECK(back.omega == Approx(0.8660404133226791).epsilon(1e-14));
 }
 
-TEMPLATE_TEST_CASE("look-ahead law: the point P moves at pdot_Pd + k (p_Pd - p_P)", "[tracking]", float, double) {
+TEMPLATE_TEST_CASE("look-ahead law: the point P moves at pdot_Pd + k (p_Pd - p_P)", "[tracking]", float,
+                   double) {
   using S = TestType;
   // The twist the law returns, put through the point's own kinematics pdot_P = v (cos psi, sin
   // psi) + L_p omega (-sin psi, cos psi) (written out here, not the code's A(psi)), must give the
@@ -257,13 +262,15 @@ TEMPLATE_TEST_CASE("look-ahead law: the point P moves at pdot_Pd + k (p_Pd - p_P
   }
 }
 
-TEST_CASE("limits: the rate limit keeps the wheel-rate ratio, the acceleration limit the direction of the change",
-          "[tracking]") {
+TEST_CASE(
+    "limits: the rate limit keeps the wheel-rate ratio, the acceleration limit the direction of the change",
+    "[tracking]") {
   const double T = 1e-3;
   WheelLimitsTpl<double> lim;
   lim.max_rate = 25;
   // Only the rate limit binds: (30, 15) -> (25, 12.5), ratio 2 both before and after.
-  LimitedRatesTpl<double> out = limit_wheel_rates(Vector2<double>(30, 15), Vector2<double>(24.995, 12.5), T, lim);
+  LimitedRatesTpl<double> out =
+      limit_wheel_rates(Vector2<double>(30, 15), Vector2<double>(24.995, 12.5), T, lim);
   CHECK(out.eta[0] == Approx(25));
   CHECK(out.eta[1] == Approx(12.5));
   CHECK(out.eta[0] / out.eta[1] == Approx(30.0 / 15.0));
@@ -374,7 +381,8 @@ TEMPLATE_TEST_CASE("odometry with exact angles: the exact arc of a constant twis
   }
 }
 
-TEST_CASE("odometry with encoder counts: whole counts, the heading within (r/l) k of the truth", "[tracking]") {
+TEST_CASE("odometry with encoder counts: whole counts, the heading within (r/l) k of the truth",
+          "[tracking]") {
   // Random wheel-angle paths read through a 1024-count encoder: each reading is floor(theta / k)
   // counts, off the true angle by [0, k), so the heading (r/l) (n_r - n_l) k is within (r/l) k of
   // (r/l)(theta_r - theta_l) plus the start's own quantisation: the holonomic relation of MODEL.md

@@ -32,7 +32,8 @@ RkOptionsTpl<double> tight(double rtol = 1e-11) {
   o.atol = rtol * 1e-2;
   o.dense_output = true;
   o.keep_step_at_events = true;
-  o.max_steps = 2000000; // a loop broken unstable fails here instead of stepping ever smaller (runs need < 1e5)
+  o.max_steps =
+      2000000; // a loop broken unstable fails here instead of stepping ever smaller (runs need < 1e5)
   return o;
 }
 
@@ -98,8 +99,8 @@ TEST_CASE("Kanayama on a circle, perfect model, true sensing: the errors decay w
     // k_v = 500 1/s: the inner loop's lag 1/k_v = 2 ms plus the hold's T/2 shift the fastest pole
     // (6) by about 6 * 2.5 ms = 1.5 %
     const TorqueLoop loop(model, ref, cs, truth(), ComputedTorqueDrive(500.0));
-    ReducedSimulatorTpl<double, TorqueLoop> sim(model, loop, q0, wheel_rates_from_twist(model, Twist{vd, W}), 0.0,
-                                                tight());
+    ReducedSimulatorTpl<double, TorqueLoop> sim(model, loop, q0, wheel_rates_from_twist(model, Twist{vd, W}),
+                                                0.0, tight());
     std::vector<Eigen::Vector3d> e;
     for (int k = 0; k < n; ++k) {
       REQUIRE(sim.advance_to(0.06 + k * dt));
@@ -121,14 +122,16 @@ TEST_CASE("Kanayama on a circle, perfect model, true sensing: the errors decay w
   std::sort(measured.begin(), measured.end());
   // the stated poles: (s + 6)(s^2 + 4.5 s + 2.25)
   const double b = vd * g.ktheta, c = vd * vd * g.ky;
-  const std::vector<double> stated = {(b - std::sqrt(b * b - 4 * c)) / 2, (b + std::sqrt(b * b - 4 * c)) / 2, g.kx};
+  const std::vector<double> stated = {(b - std::sqrt(b * b - 4 * c)) / 2, (b + std::sqrt(b * b - 4 * c)) / 2,
+                                      g.kx};
   // the exact linearisation on a circle adds omega_d^2 (s + |v_d| k_theta) (controller.hpp): here
   // 0.0225 (s + 4.5), which moves the slow pole by 3 %
-  const std::vector<double> circle =
-      decay_rates(g.kx + b, c + g.kx * b + W * W, g.kx * c + W * W * b);
-  std::printf("[tracking] Kanayama poles (1/s): measured %.4f %.4f %.4f; (s + k_x)(s^2 + v_d k_theta s + v_d^2 "
-              "k_y): %.4f %.4f %.4f; circle linearisation: %.4f %.4f %.4f\n",
-              measured[0], measured[1], measured[2], stated[0], stated[1], stated[2], circle[0], circle[1], circle[2]);
+  const std::vector<double> circle = decay_rates(g.kx + b, c + g.kx * b + W * W, g.kx * c + W * W * b);
+  std::printf(
+      "[tracking] Kanayama poles (1/s): measured %.4f %.4f %.4f; (s + k_x)(s^2 + v_d k_theta s + v_d^2 "
+      "k_y): %.4f %.4f %.4f; circle linearisation: %.4f %.4f %.4f\n",
+      measured[0], measured[1], measured[2], stated[0], stated[1], stated[2], circle[0], circle[1],
+      circle[2]);
   for (int i = 0; i < 3; ++i) {
     INFO("pole " << i << ": measured " << measured[std::size_t(i)] << ", stated " << stated[std::size_t(i)]
                  << ", circle linearisation " << circle[std::size_t(i)]);
@@ -151,7 +154,8 @@ TEST_CASE("look-ahead on a circle: the point's error decays at rate k", "[tracki
   const ReferenceState r0 = ref.at(0);
   const TorqueLoop loop(model, ref, cs, truth(), ComputedTorqueDrive(500.0));
   ReducedSimulatorTpl<double, TorqueLoop> sim(model, loop, offset_pose(r0, 0.02, -0.01, 0.1),
-                                              wheel_rates_from_twist(model, Twist{r0.v, r0.omega}), 0.0, tight());
+                                              wheel_rates_from_twist(model, Twist{r0.v, r0.omega}), 0.0,
+                                              tight());
   double st = 0, sy = 0, stt = 0, sty = 0;
   int m = 0;
   for (double t = 0.2; t <= 2.0 + 1e-9; t += 0.05, ++m) {
@@ -171,8 +175,9 @@ TEST_CASE("look-ahead on a circle: the point's error decays at rate k", "[tracki
   CHECK(std::abs(-slope / k - 1) < 0.02);
 }
 
-TEST_CASE("Yun and Yamamoto: the look-ahead robot turns around when its path is reversed; Kanayama's does not",
-          "[tracking][loop]") {
+TEST_CASE(
+    "Yun and Yamamoto: the look-ahead robot turns around when its path is reversed; Kanayama's does not",
+    "[tracking][loop]") {
   // Circle R = 1 m at 0.3 rad/s, look-ahead distance L = 0.1 m, k = 3; Kanayama with the default
   // gains. Forward, both track (errors at rounding level after 20 s, true sensing). Reversed (the
   // same circle driven backwards), the point still converges, but the heading's internal dynamics
@@ -193,21 +198,21 @@ TEST_CASE("Yun and Yamamoto: the look-ahead robot turns around when its path is 
       Vector7<double> q0 = offset_pose(r0, 0.01, 0.01, 0.05);
       q0[coord::SIGMA] = reverse ? kPi : 0; // the caster trailing for the direction of travel
       const TorqueLoop loop(model, ref, cs, truth(), ComputedTorqueDrive(200.0));
-      ReducedSimulatorTpl<double, TorqueLoop> sim(model, loop, q0,
-                                                  wheel_rates_from_twist(model, Twist{r0.v, r0.omega}), 0.0,
-                                                  tight(1e-9));
+      ReducedSimulatorTpl<double, TorqueLoop> sim(
+          model, loop, q0, wheel_rates_from_twist(model, Twist{r0.v, r0.omega}), 0.0, tight(1e-9));
       REQUIRE(sim.advance_to(20.0));
       const Vector7<double> q = sim.q();
       const ReferenceState r = ref.at(20.0);
-      const double point = (lookahead_point(q[0], q[1], q[2], L) - lookahead_point(r.x, r.y, r.psi, L)).norm();
+      const double point =
+          (lookahead_point(q[0], q[1], q[2], L) - lookahead_point(r.x, r.y, r.psi, L)).norm();
       const double pos = std::hypot(r.x - q[0], r.y - q[1]);
       const double heading = std::abs(errors_of(ref, 20.0, q).psi);
       std::printf("[tracking] %s, %s: |e_P| %.3g m, |p_d - p| %.6g m, |e_psi| %.6g rad at t = 20 s\n",
-                  reverse ? "reverse" : "forward", outer == OuterLoop::Lookahead ? "look-ahead" : "kanayama", point,
-                  pos, heading);
-      INFO((reverse ? "reverse" : "forward") << ", " << (outer == OuterLoop::Lookahead ? "look-ahead" : "kanayama")
-                                             << ": |e_P| " << point << ", |p_d - p| " << pos << ", |e_psi| "
-                                             << heading);
+                  reverse ? "reverse" : "forward", outer == OuterLoop::Lookahead ? "look-ahead" : "kanayama",
+                  point, pos, heading);
+      INFO((reverse ? "reverse" : "forward")
+           << ", " << (outer == OuterLoop::Lookahead ? "look-ahead" : "kanayama") << ": |e_P| " << point
+           << ", |p_d - p| " << pos << ", |e_psi| " << heading);
       if (outer == OuterLoop::Lookahead) CHECK(point < 1e-9); // the point converges either way
       if (reverse && outer == OuterLoop::Lookahead) {
         CHECK(heading == Approx(kPi - 2 * std::atan(L / R)).epsilon(1e-6));
@@ -238,7 +243,7 @@ TEST_CASE("limits in the loop: never above the wheel-rate or acceleration limit,
   const TorqueLoop loop(model, ref, cs, truth(), ComputedTorqueDrive(50.0));
   ReducedSimulatorTpl<double, TorqueLoop> sim(model, loop, q0, Vector2<double>::Zero(), 0.0, tight(1e-8));
   Vector2<double> prev = sim.input().command().rates.eta; // the command of the first sample, at t = 0
-  REQUIRE(prev.cwiseAbs().maxCoeff() <= 30 * T + 1e-12);   // from rest
+  REQUIRE(prev.cwiseAbs().maxCoeff() <= 30 * T + 1e-12);  // from rest
   int rate_only = 0, accel = 0;
   for (int k = 1; k <= 20000; ++k) {
     REQUIRE(sim.advance_to(k * T));
@@ -282,8 +287,8 @@ TEST_CASE("step-count odometry: off by the load angles, exactly, so by the lost 
     Vector7<double> q0 = Vector7<double>::Zero();
     q0[coord::X] = -0.05;
     q0[coord::Y] = -0.5;
-    ReducedSimulatorTpl<double, StepperLoop> sim(model, loop, q0, wheel_rates_from_twist(model, Twist{0.025, 0.05}),
-                                                 0.0, tight(1e-10));
+    ReducedSimulatorTpl<double, StepperLoop> sim(
+        model, loop, q0, wheel_rates_from_twist(model, Twist{0.025, 0.05}), 0.0, tight(1e-10));
     const StepperPair &motors = sim.input().drive().motors();
     const double per_rad = model.params().stepper.rotor_teeth * model.params().motor.gear_ratio; // N_r N
     long long lost_r = 0, lost_l = 0, last_r = 0, last_l = 0;
@@ -303,10 +308,11 @@ TEST_CASE("step-count odometry: off by the load angles, exactly, so by the lost 
       if (last_r == 0 && last_l == 0) // no step lost: within the load angles' bound (r/l) 2 pi / (N_r N)
         REQUIRE(std::abs(err) < model.r_over_l() * 2 * kPi / per_rad);
     }
-    std::printf("[tracking] step-count odometry at %.1f A: lost steps %lld / %lld, heading error at the end %.4g "
-                "rad, |error - (r/l)(delta_r - delta_l)/(N_r N)| <= %.2g rad\n",
-                current, last_r, last_l, std::remainder(sim.input().estimate().pose.psi - sim.q()[coord::PSI], 2 * kPi),
-                worst);
+    std::printf(
+        "[tracking] step-count odometry at %.1f A: lost steps %lld / %lld, heading error at the end %.4g "
+        "rad, |error - (r/l)(delta_r - delta_l)/(N_r N)| <= %.2g rad\n",
+        current, last_r, last_l,
+        std::remainder(sim.input().estimate().pose.psi - sim.q()[coord::PSI], 2 * kPi), worst);
     INFO("run current " << current << " A: lost steps " << last_r << " / " << last_l);
     CHECK(worst < 1e-12);
     if (current > 1) {
@@ -317,7 +323,8 @@ TEST_CASE("step-count odometry: off by the load angles, exactly, so by the lost 
       CHECK(last_r != last_l);
       // and at the end the heading is off by the lost steps' angle, within the residual load angles
       const Vector2<double> delta = motors.load_angle(sim.input().drive().theta_cmd(sim.time()), sim.q());
-      const double res = std::abs(delta[0] - 2 * kPi * double(last_r) / 4) + std::abs(delta[1] - 2 * kPi * double(last_l) / 4);
+      const double res = std::abs(delta[0] - 2 * kPi * double(last_r) / 4) +
+                         std::abs(delta[1] - 2 * kPi * double(last_l) / 4);
       const double err = std::remainder(sim.input().estimate().pose.psi - sim.q()[coord::PSI], 2 * kPi);
       const double steps = model.r_over_l() * (kPi / 2) * double(last_r - last_l) / per_rad;
       CHECK(std::abs(err - steps) <= model.r_over_l() * res / per_rad + 1e-12);
@@ -344,8 +351,8 @@ TEST_CASE("encoder odometry in the loop: the estimate within the quantisation bo
   Vector7<double> q0 = Vector7<double>::Zero();
   q0[coord::PSI] = kPi / 4;
   const ReferenceState r0 = ref.at(0);
-  ReducedSimulatorTpl<double, TorqueLoop> sim(model, loop, q0, wheel_rates_from_twist(model, Twist{r0.v, r0.omega}),
-                                              0.0, tight(1e-9));
+  ReducedSimulatorTpl<double, TorqueLoop> sim(
+      model, loop, q0, wheel_rates_from_twist(model, Twist{r0.v, r0.omega}), 0.0, tight(1e-9));
   const double k = 2 * kPi / 1024, r = model.r(), rl = model.r_over_l();
   double S = 0, Psi = 0, worst_h = 0, worst_p = 0;
   Vector7<double> prev = q0;
@@ -363,9 +370,10 @@ TEST_CASE("encoder odometry in the loop: the estimate within the quantisation bo
     worst_h = std::max(worst_h, eh / (2 * rl * k));
     worst_p = std::max(worst_p, ep / (r * k * (2 + Psi) + 3 * rl * k * S + 1e-4));
   }
-  std::printf("[tracking] encoder odometry, 1024 counts, 20 s lemniscate (%.2f m): heading error up to %.2f of "
-              "2 (r/l) k, position error up to %.2f of its bound\n",
-              S, worst_h, worst_p);
+  std::printf(
+      "[tracking] encoder odometry, 1024 counts, 20 s lemniscate (%.2f m): heading error up to %.2f of "
+      "2 (r/l) k, position error up to %.2f of its bound\n",
+      S, worst_h, worst_p);
   INFO("heading error up to " << worst_h << " of its bound, position error up to " << worst_p);
   CHECK(worst_h > 0.2); // the bounds are not vacuous: the quantisation shows
   CHECK(S > 5);
@@ -388,16 +396,16 @@ TEST_CASE("discrete time: halving the period halves the converged tracking error
     const TorqueLoop loop(model, ref, cs, truth(), ComputedTorqueDrive(50.0));
     Vector7<double> q0 = Vector7<double>::Zero();
     q0[coord::PSI] = r0.psi;
-    ReducedSimulatorTpl<double, TorqueLoop> sim(model, loop, q0, wheel_rates_from_twist(model, Twist{r0.v, r0.omega}),
-                                                0.0, tight(1e-10));
+    ReducedSimulatorTpl<double, TorqueLoop> sim(
+        model, loop, q0, wheel_rates_from_twist(model, Twist{r0.v, r0.omega}), 0.0, tight(1e-10));
     for (double t = 10; t <= 20 + 1e-9; t += 0.01) {
       REQUIRE(sim.advance_to(t));
       const ReferenceState r = ref.at(t);
       err[i] = std::max(err[i], std::hypot(r.x - sim.q()[0], r.y - sim.q()[1]));
     }
   }
-  std::printf("[tracking] converged position error (10-20 s) at T = 4, 2, 1 ms: %.4g, %.4g, %.4g m\n", err[0], err[1],
-              err[2]);
+  std::printf("[tracking] converged position error (10-20 s) at T = 4, 2, 1 ms: %.4g, %.4g, %.4g m\n", err[0],
+              err[1], err[2]);
   INFO("converged error at T = 4, 2, 1 ms: " << err[0] << ", " << err[1] << ", " << err[2] << " m");
   for (int i = 0; i + 1 < 3; ++i) {
     CHECK(std::abs(err[i] - err[i + 1]) <= 0.6 * err[i]);
@@ -426,8 +434,8 @@ TEST_CASE("rows and samples are independent grids; the torque drive holds tau ov
     const TorqueLoop loop(model, ref, cs, ss, ComputedTorqueDrive(50.0));
     RkOptionsTpl<double> opt = tight(1e-10);
     opt.dense_output = step > 0.005;
-    ReducedSimulatorTpl<double, TorqueLoop> sim(model, loop, offset_pose(r0, 0.02, 0, 0), Vector2<double>::Zero(),
-                                                0.0, opt);
+    ReducedSimulatorTpl<double, TorqueLoop> sim(model, loop, offset_pose(r0, 0.02, 0, 0),
+                                                Vector2<double>::Zero(), 0.0, opt);
     Vector2<double> held = sim.torque();
     double held_since = 0;
     for (int k = 1; k * step <= 1.0 + 1e-12; ++k) {
@@ -467,8 +475,8 @@ TEST_CASE("stepper drive with ramps: theta_cmd is the exact integral of a contin
   SensingSettingsTpl<double> ss;
   ss.pose = PoseSensing::Steps;
   const StepperLoop loop(model, ref, cs, ss, StepRateDrive(StepperPair(model), true));
-  ReducedSimulatorTpl<double, StepperLoop> sim(model, loop, Vector7<double>::Zero(), Vector2<double>::Zero(), 0.0,
-                                               tight(1e-8));
+  ReducedSimulatorTpl<double, StepperLoop> sim(model, loop, Vector7<double>::Zero(), Vector2<double>::Zero(),
+                                               0.0, tight(1e-8));
   const double T = 1e-3;
   Vector2<double> theta = sim.input().drive().theta_cmd(0.0);
   for (int k = 0; k < 3000; ++k) {
