@@ -13,6 +13,7 @@
 
 #include "ricimaf/io/params_yaml.hpp"
 #include "ricimaf/io/scenario_yaml.hpp"
+#include "ricimaf/io/tracking_yaml.hpp"
 
 namespace ricimaf {
 namespace fuzz {
@@ -104,6 +105,75 @@ inline std::string check_motion(const std::string &text) {
   } catch (const io::InputError &e) {
     return check_message(e);
   }
+}
+
+/// Runs `text` through io::parse_tracking (no directory: it reads no other file) and checks the
+/// outcome: what the loader promises of a tracking run (times, period and gains in range, no
+/// commanded step counts without a stepper drive, a stable sampled inner loop, a finite reference).
+inline std::string check_tracking_file(const std::string &text) {
+  try {
+    const io::Tracking t = io::parse_tracking(text, source_name());
+    if (!t.q0.allFinite() || !t.eta0.allFinite()) return "a non-finite initial value returned";
+    const std::string times = check_times(t.duration, t.output_step);
+    if (!times.empty()) return times;
+    const tracking::ControllerSettingsTpl<double> &c = t.controller;
+    if (!(std::isfinite(c.period) && c.period > 0.0)) return "period not finite and > 0";
+    if (!(t.duration / c.period <= io::kMaxControlPeriods)) return "control periods above the cap";
+    if (!(c.limits.max_rate > 0.0) || !(c.limits.max_accel > 0.0)) return "a limit not > 0";
+    if (!(c.kanayama.kx > 0.0 && c.kanayama.ky > 0.0 && c.kanayama.ktheta > 0.0))
+      return "a Kanayama gain not > 0";
+    if (!(std::isfinite(c.lookahead.distance) && c.lookahead.distance != 0.0 && c.lookahead.k > 0.0))
+      return "a look-ahead gain out of range";
+    if (t.sensing.counts_per_rev < 0) return "negative encoder counts";
+    if (!(std::isfinite(t.kv) && t.kv > 0.0)) return "kv not finite and > 0";
+    if (t.drive == run::DriveKind::Torque) {
+      if (t.sensing.pose == tracking::PoseSensing::Steps) return "step-count sensing with a torque drive";
+      if (!(t.kv * c.period < 2.0)) return "an unstable sampled inner loop accepted";
+    }
+    if (t.reference_kind == tracking::ReferenceKind::Samples) {
+      if (t.samples_file.empty()) return "a samples reference without a file";
+    } else {
+      const tracking::Reference ref = t.reference();
+      for (const double time : {0.0, 0.5 * t.duration, t.duration}) {
+        const tracking::ReferenceState r = ref.at(time);
+        if (!(std::isfinite(r.x) && std::isfinite(r.y) && std::isfinite(r.psi) && std::isfinite(r.v) &&
+              std::isfinite(r.omega)))
+          return "a non-finite reference state";
+      }
+    }
+  } catch (const io::InputError &e) {
+    return check_message(e);
+  }
+  return "";
+}
+
+/// Runs `text` through io::parse_reference_csv and checks the outcome: at least one row, finite,
+/// strictly increasing t, psi continuous from row to row.
+inline std::string check_reference_csv(const std::string &text) {
+  try {
+    const std::vector<tracking::ReferenceSample> rows = io::parse_reference_csv(text, source_name());
+    if (rows.empty()) return "no rows returned";
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const tracking::ReferenceSample &r = rows[i];
+      if (!(std::isfinite(r.t) && std::isfinite(r.x) && std::isfinite(r.y) && std::isfinite(r.psi) &&
+            std::isfinite(r.v) && std::isfinite(r.omega)))
+        return "a non-finite row returned, index " + std::to_string(i);
+      if (i > 0 && !(r.t > rows[i - 1].t)) return "times not increasing at " + std::to_string(i);
+      if (i > 0 && !(std::abs(r.psi - rows[i - 1].psi) < 3.14159265358979323846))
+        return "a psi jump of pi or more accepted at " + std::to_string(i);
+    }
+  } catch (const io::InputError &e) {
+    return check_message(e);
+  }
+  return "";
+}
+
+/// Both tracking inputs on the same bytes: the tracking file and the samples CSV.
+inline std::string check_tracking(const std::string &text) {
+  const std::string file = check_tracking_file(text);
+  if (!file.empty()) return "tracking file: " + file;
+  const std::string csv = check_reference_csv(text);
+  return csv.empty() ? "" : "reference CSV: " + csv;
 }
 
 } // namespace fuzz

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Fuzzes each loader (parameter, scenario, motion file) for SECONDS seconds with libFuzzer under
-# AddressSanitizer (with leak detection) and UndefinedBehaviorSanitizer; docs/reliability.md.
+# Fuzzes each loader (parameter, scenario, motion, tracking file; the last with the samples CSV)
+# for SECONDS seconds with libFuzzer under AddressSanitizer (with leak detection) and
+# UndefinedBehaviorSanitizer; docs/reliability.md.
 #
-#   bash scripts/fuzz.sh SECONDS [TARGET...]      (targets: params scenario motion; default all)
+#   bash scripts/fuzz.sh SECONDS [TARGET...]      (targets: params scenario motion tracking; default all)
 #
 # Needs clang and libclang-rt-14-dev (.ci/run installs them; this script installs nothing).
 # Builds in build-fuzz/, runs each target on a fresh copy of fuzz/corpus/<target>/ in
@@ -14,13 +15,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 if [ $# -lt 1 ] || ! [[ "$1" =~ ^[0-9]+$ ]]; then
-  echo "usage: bash scripts/fuzz.sh SECONDS [params|scenario|motion...]" >&2
+  echo "usage: bash scripts/fuzz.sh SECONDS [params|scenario|motion|tracking...]" >&2
   exit 2
 fi
 seconds=$1
 shift
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(params scenario motion)
+[ ${#targets[@]} -gt 0 ] || targets=(params scenario motion tracking)
 
 for tool in clang++ cmake; do
   command -v "$tool" >/dev/null || { echo "fuzz.sh: $tool not found (apt-get install clang libclang-rt-14-dev)" >&2; exit 2; }
