@@ -493,3 +493,52 @@ TEST_CASE("stepper drive with ramps: theta_cmd is the exact integral of a contin
     REQUIRE((sim.input().eta_cmd(t1) - b).cwiseAbs().maxCoeff() <= 1e-9);
   }
 }
+
+TEST_CASE("stepper drive with pose feedback: the loop through the motors' resonance is stable below k_x = "
+          "b_m N^2 / J_eff",
+          "[tracking][loop][stepper]") {
+  // A stepper follows its commanded angle through a lightly damped spring: theta / theta_cmd =
+  // w^2 / (s^2 + 2 zeta w s + w^2), 2 zeta w = b_m N^2 / J_eff (the motor's damping over the
+  // effective inertia per wheel; J_eff = 1.375e-3 kg m^2 here, from the inverse dynamics at rest,
+  // so the bound is 3.64 1/s). Feeding the pose back, k_x on e_x makes the common mode's command
+  // theta_cmd' = ... - k_x theta: the loop gain k_x w^2 / (s (s^2 + 2 zeta w s + w^2)) has phase
+  // -180 degrees at w, magnitude k_x / (2 zeta w) there, and the resonant pole moves to
+  // Re s = (k_x - 2 zeta w) / 2 (first order in k_x). So the load angle's ringing decays or grows
+  // by exp((k_x - b_m N^2 / J_eff) / 2) per second: checked at 0.8 and 1.2 times the bound on a
+  // nearly straight path (heading gain |v_d| k_theta = 0.6 1/s, far below), within 0.05 1/s (the
+  // hold's half-period delay moves the pole along the imaginary axis, to first order).
+  const Model model;
+  const double J = inverse_dynamics(model, 0.0, Vector2<double>::Zero(), Vector2<double>(1, 1)).tau[0];
+  const double N = model.params().motor.gear_ratio;
+  const double k_crit = model.params().stepper.damping * N * N / J;
+  CHECK(k_crit == Approx(3.635).epsilon(1e-3));
+  const Reference ref = Reference::circle(CircleTpl<double>{0, 20, 20, 0.015, -kPi / 2}); // 0.3 m/s
+  for (const double f : {0.8, 1.2}) {
+    ControllerSettingsTpl<double> cs;
+    cs.kanayama = {f * k_crit, 1, 2};
+    const StepperLoop loop(model, ref, cs, truth(), StepRateDrive(StepperPair(model), false));
+    Vector7<double> q0 = Vector7<double>::Zero();
+    q0[coord::X] = -0.002; // 2 mm behind: the ringing starts
+    ReducedSimulatorTpl<double, StepperLoop> sim(
+        model, loop, q0, wheel_rates_from_twist(model, Twist{0.3, 0.015}), 0.0, tight(1e-9));
+    double amplitude[3] = {0, 0, 0}; // peak-to-peak of delta_r over the seconds [1, 2), [2, 3), [3, 4)
+    for (int w = 0; w < 4; ++w) {
+      double hi = -1e9, lo = 1e9;
+      for (int k = 1; k <= 1000; ++k) {
+        REQUIRE(sim.advance_to(w + k * 1e-3));
+        const double d =
+            sim.input().drive().motors().load_angle(sim.input().drive().theta_cmd(sim.time()), sim.q())[0];
+        hi = std::max(hi, d);
+        lo = std::min(lo, d);
+      }
+      if (w > 0) amplitude[w - 1] = hi - lo;
+    }
+    const double predicted = (f * k_crit - k_crit) / 2; // [1/s]
+    std::printf("[tracking] stepper loop at k_x = %.1f b_m N^2 / J_eff: ringing grows at %.4f and %.4f 1/s, "
+                "predicted "
+                "%.4f\n",
+                f, std::log(amplitude[1] / amplitude[0]), std::log(amplitude[2] / amplitude[1]), predicted);
+    CHECK(std::abs(std::log(amplitude[1] / amplitude[0]) - predicted) < 0.05);
+    CHECK(std::abs(std::log(amplitude[2] / amplitude[1]) - predicted) < 0.05);
+  }
+}

@@ -10,7 +10,7 @@ reference:
   reverse: false
 controller:
   outer: lookahead
-  gains: {distance: 0.05, k: 2.0}             # slow enough for the steppers' resonance (docs/tracking.md)
+  gains: {distance: 0.25, k: 1.5}             # heading gain k + v_d / L_p below the steppers' 4 1/s (docs/tracking.md)
   period: 0.001
   max_wheel_rate: 25.0
   max_wheel_accel: 100.0

@@ -1,7 +1,8 @@
 # Run with --params examples/tracking/weak_motors.params.yaml (the stepper drivers at 0.3 A): a slow
 # circle started 5 cm behind the reference with no acceleration limit, so the first command is a
 # step-rate jump the weak motors cannot follow: they lose steps, then fall back into step.
-# The same with wheel encoders (docs/tracking.md).
+# The same with wheel encoders: the controller sees the robot fall behind and asks for more, and
+# the weak motors, already slipping, stall for good (docs/tracking.md).
 duration: 10.0
 output_step: 0.01
 initial: {x: -0.05, y: -0.5, psi: 0.0, sigma: 0.0, dtheta_r: 0.75, dtheta_l: 0.5}
