@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Cross-builds the firmware example for Cortex-M4F and checks the ELF:
 #   - no heap and no exception machinery is linked (arm-none-eabi-nm -C),
-#   - text stays within the budget (arm-none-eabi-size; default 16 KiB).
+#   - text stays within the budget (arm-none-eabi-size; default 24 KiB, issue #13).
 # Usage: scripts/check-firmware.sh [build-dir]    (default: build-fw, from the repository root)
-# Environment: RICIMAF_FW_TEXT_BUDGET (bytes, default 16384), JOBS (default 1).
+# Environment: RICIMAF_FW_TEXT_BUDGET (bytes, default 24576), JOBS (default 1).
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$root/build-fw}
-budget=${RICIMAF_FW_TEXT_BUDGET:-16384}
+budget=${RICIMAF_FW_TEXT_BUDGET:-24576}
 
 cmake -S "$root/examples/firmware" -B "$build" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/arm-none-eabi.cmake"
 cmake --build "$build" -j"${JOBS:-1}"

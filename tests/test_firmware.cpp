@@ -1,7 +1,8 @@
 // The firmware controller (examples/firmware/motor_controller.hpp) in float against the double
 // core: wheel rates, odometry, caster tracking and feed-forward torques, each within a tolerance
 // derived from the float unit roundoff u = 2^-24 and the operation count of the computation; and
-// the odometry drift over 10^6 encoder periods along a circle against the exact double arc.
+// the odometry drift over 10^6 encoder periods along a circle against the exact double arc; and the
+// firmware example's tracking code (main.cpp's settings, float) in the loop of the simulated robot.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <limits>
 
 #include "motor_controller.hpp"
+#include <ricimaf/ricimaf.hpp>
 
 namespace {
 
@@ -520,4 +522,116 @@ TEST_CASE("firmware: the acceleration scale at speed leaves room for the motors'
   // the limit (~32u of 0.2 each) over d, and of d itself (64u): ~128u relative to k.
   CHECK(std::abs(double(sp.accel_scale) - k_hand) <= 128 * u * (1 + 0.4 / (k_hand * 0.14)) * k_hand);
   CHECK(std::abs(double(sp.torque_margin.minCoeff()) - m_min) <= 160 * u);
+}
+
+namespace {
+
+/// The firmware example's per-period code in the loop of a simulated robot: at every 1 ms sample
+/// the double plant's wheel angles are read as 4096-count encoder totals, the increments go into
+/// the float MotorControllerTpl (the core's odometry and caster tracking), the float tracking
+/// controller (the core's Kanayama loop and limits) turns a float lemniscate and that pose into a
+/// wheel-rate command, and the double stepper drive runs it as the coming period's step rate
+/// (ramping, as the acceleration is limited). An input of ricimaf/input.hpp, as closed_loop.hpp's.
+class FirmwareInTheLoop {
+public:
+  static constexpr bool kStateDependent = true;
+  static constexpr int kSwitches = ricimaf::StepperPair::kSwitches;
+  static constexpr bool kContinuousAtEvents = true;
+
+  FirmwareInTheLoop(const ricimaf::Model &robot, const ricimaf::tracking::ControllerSettingsTpl<float> &s)
+      : controller_(config_f()), tracker_(controller_.model(), s),
+        reference_(ricimaf::tracking::Referencef::lemniscate({0.0f, 0.0f, 1.0f, 0.3f})),
+        drive_(ricimaf::StepperPair(robot), true) {}
+
+  ricimaf::Vector2<double> torque(double t, const ricimaf::Vector7<double> &q,
+                                  const ricimaf::Vector7<double> &v,
+                                  ricimaf::InputJacobian *J = nullptr) const {
+    return drive_.torque(t, q, v, J);
+  }
+  double next_event(double t) const { return (std::floor(t / 1e-3 + 1e-9) + 1) * 1e-3; }
+  void switching(double, const ricimaf::Vector7<double> &, const ricimaf::Vector7<double> &v,
+                 double *g) const {
+    drive_.switching(v, g);
+  }
+  void sample(double t, const ricimaf::Vector7<double> &q, const ricimaf::Vector7<double> &v) {
+    const double k = 2 * pi / 4096; // wheel turn per count (N = 1)
+    const std::int32_t nr = std::int32_t(std::floor(q[ricimaf::coord::THETA_R] / k));
+    const std::int32_t nl = std::int32_t(std::floor(q[ricimaf::coord::THETA_L] / k));
+    if (!started_) {
+      started_ = true;
+      controller_.reset(ricimaf::Posef{float(q[0]), float(q[1]), float(q[2])},
+                        float(q[ricimaf::coord::SIGMA]));
+      drive_.start(t, ricimaf::Vector2<double>(q[3], q[4]), ricimaf::Vector2<double>(v[3], v[4]));
+    } else {
+      controller_.update(nr - nr_, nl - nl_);
+    }
+    nr_ = nr;
+    nl_ = nl;
+    const long periods = std::lround(t / 1e-3);
+    const auto cmd = tracker_.update(reference_, float(periods) * 1e-3f, controller_.pose());
+    drive_.command(t, cmd.rates.eta.cast<double>(), 1e-3, ricimaf::Vector2<double>::Zero(), 0, 0);
+  }
+
+private:
+  MotorControllerTpl<float> controller_;
+  ricimaf::tracking::TrackingControllerf tracker_;
+  ricimaf::tracking::Referencef reference_;
+  ricimaf::tracking::StepRateDrive drive_;
+  bool started_ = false;
+  std::int32_t nr_ = 0, nl_ = 0;
+};
+
+} // namespace
+
+TEST_CASE(
+    "firmware: the float tracking controller in the loop of the simulated robot tracks as the double one",
+    "[firmware][tracking]") {
+  // The firmware example's settings (main.cpp: the lemniscate of
+  // examples/tracking/lemniscate_kanayama_stepper.yaml, gains 2, 9, 6, limits 25 rad/s and 100 rad/s^2,
+  // 4096-count encoders, the stepper drive) with the controller in float, against the simulator's own closed
+  // loop in double (closed_loop.hpp). Both converge to what the encoder quantisation leaves (a few 1e-5 m:
+  // one count is r 2 pi / 4096 = 61 um of wheel arc); float adds its rounding of positions of size 1 m (6e-8
+  // m) and of the sample time (1e-6 s at 20 s, times 0.42 m/s), far below. So after the 10 s of convergence
+  // both errors are within 4 counts' arc (2.5e-4 m) of the reference.
+  const ricimaf::Model model;
+  ricimaf::tracking::ControllerSettingsTpl<float> sf;
+  sf.kanayama = {2.0f, 9.0f, 6.0f};
+  sf.limits.max_rate = 25.0f;
+  sf.limits.max_accel = 100.0f;
+  ricimaf::tracking::ControllerSettingsTpl<double> sd;
+  sd.kanayama = {2.0, 9.0, 6.0};
+  sd.limits.max_rate = 25.0;
+  sd.limits.max_accel = 100.0;
+  const ricimaf::tracking::Reference ref = ricimaf::tracking::Reference::lemniscate({0.0, 0.0, 1.0, 0.3});
+  ricimaf::Vector7<double> q0 = ricimaf::Vector7<double>::Zero();
+  q0[ricimaf::coord::Y] = -0.05;
+  q0[ricimaf::coord::PSI] = 0.1;
+  ricimaf::RkOptionsTpl<double> opt;
+  opt.rtol = 1e-9;
+  opt.atol = 1e-11;
+  opt.keep_step_at_events = true;
+  ricimaf::ReducedSimulatorTpl<double, FirmwareInTheLoop> fw(model, FirmwareInTheLoop(model, sf), q0,
+                                                             ricimaf::Vector2<double>::Zero(), 0.0, opt);
+  const ricimaf::tracking::StepperLoop loop(
+      model, ref, sd, ricimaf::tracking::SensingSettingsTpl<double>{},
+      ricimaf::tracking::StepRateDrive(ricimaf::StepperPair(model), true));
+  ricimaf::ReducedSimulatorTpl<double, ricimaf::tracking::StepperLoop> db(
+      model, loop, q0, ricimaf::Vector2<double>::Zero(), 0.0, opt);
+  double worst_f = 0, worst_d = 0;
+  for (int k = 1; k <= 2000; ++k) {
+    const double t = k * 0.01;
+    REQUIRE(fw.advance_to(t));
+    REQUIRE(db.advance_to(t));
+    if (t < 10) continue;
+    const ricimaf::tracking::ReferenceState r = ref.at(t);
+    worst_f = std::max(worst_f, std::hypot(r.x - fw.q()[0], r.y - fw.q()[1]));
+    worst_d = std::max(worst_d, std::hypot(r.x - db.q()[0], r.y - db.q()[1]));
+  }
+  std::printf(
+      "[firmware] tracking in the loop, 10-20 s: largest position error %.3g m with the float firmware "
+      "controller, %.3g m with the double closed loop\n",
+      worst_f, worst_d);
+  const double counts4 = 4 * 0.04 * 2 * pi / 4096;
+  CHECK(worst_f < counts4);
+  CHECK(worst_d < counts4);
 }

@@ -1,33 +1,38 @@
-// Bare-metal style main loop of a RICIMAF motor controller (Cortex-M4F, no OS).
+// Bare-metal style main loop of a RICIMAF motor controller (Cortex-M4F, no OS): closed-loop
+// tracking of a lemniscate (MODEL.md section 14) with the core's tracking controller in float.
 //
-// The hardware is stood in for by volatile variables: on a board the encoder counters, the
-// command mailbox and the torque outputs would be peripheral registers or DMA buffers, and the
-// loop would wait for the control-period timer. `volatile` keeps the compiler from folding the
-// controller away at compile time.
+// Every period: the encoder increments go into the core's exact-arc odometry and caster tracking
+// (through MotorControllerTpl), the core's Kanayama loop and limits (tracking::TrackingControllerTpl)
+// turn the reference and the pose estimate into the wheel-rate command, which the step generators
+// run as the step rate of the coming period, and the stepper torque check says whether the motors
+// can give that motion's feed-forward torque (MODEL.md section 13). The same headers run in the
+// simulator (ricimaf-sim track), so what is simulated is what runs here.
 //
-// With RICIMAF_FW_HOST_PERIODS defined (the host build) the loop runs that many periods and
+// The hardware is stood in for by volatile variables: on a board the encoder counters and the
+// step-rate outputs would be peripheral registers or DMA buffers, and the loop would wait for the
+// control-period timer. `volatile` keeps the compiler from folding the controller away at compile
+// time. With RICIMAF_FW_HOST_PERIODS defined (the host build) the loop runs that many periods and
 // returns, so the same file can be run on a PC.
 #include <cstdint>
 
 #include "motor_controller.hpp"
+#include "ricimaf/tracking/controller.hpp"
 
 namespace {
 
 // --- stand-ins for the peripherals -----------------------------------------------------------
-volatile std::int32_t encoder_right = 0;  // hardware counter of the right motor's encoder [counts]
-volatile std::int32_t encoder_left = 0;   // same, left
-volatile float command_u = 0.3f;          // target forward speed [m/s]
-volatile float command_omega = 0.5f;      // target yaw rate [rad/s]
-volatile float command_u_rate = 0.5f;     // how fast to ramp the speed towards it [m/s^2]
-volatile float command_omega_rate = 2.0f; // and the yaw rate [rad/s^2]
-volatile float out_rate[2];               // wheel-rate set-points for the step generators [rad/s]
-volatile float out_accel[2];              // their ramp over the period [rad/s^2]
-volatile float out_motor_torque[2];       // feed-forward motor torques (telemetry, or a current loop) [N m]
-volatile float out_torque_margin[2];      // the motors' torque margin at the set-point [-]
-volatile bool out_torque_fault = false;   // the motors cannot hold the commanded speed under this load
-volatile float out_pose[3];               // odometry (x, y, psi) for telemetry [m, m, rad]
-volatile float out_caster;                // caster angle estimate [rad]
-volatile std::uint32_t timer_ticks = 0;   // control-period timer (an interrupt would set it)
+volatile std::int32_t encoder_right = 0; // hardware counter of the right motor's encoder [counts]
+volatile std::int32_t encoder_left = 0;  // same, left
+volatile float out_rate[2];              // wheel-rate set-points for the step generators [rad/s]
+volatile float out_accel[2];             // their change over the period / T [rad/s^2]
+volatile float out_motor_torque[2];      // feed-forward motor torques (telemetry, or a current loop) [N m]
+volatile float out_torque_margin[2];     // the motors' torque margin at the set-point [-]
+volatile bool out_torque_fault = false;  // the motors cannot give the commanded motion under this load
+volatile bool out_limited = false;       // the wheel-rate or acceleration limit shaped the command
+volatile float out_error[3];             // tracking errors e_x, e_y [m], e_psi [rad] (telemetry)
+volatile float out_pose[3];              // odometry (x, y, psi) for telemetry [m, m, rad]
+volatile float out_caster;               // caster angle estimate [rad]
+volatile std::uint32_t timer_ticks = 0;  // control-period timer (an interrupt would set it)
 
 void wait_for_period() {
   // A board would sleep here (WFI) until the period timer fires; this stand-in simulates the
@@ -37,24 +42,26 @@ void wait_for_period() {
   timer_ticks = timer_ticks + 1;
 }
 
-/// The rate [1/s] that moves `from` to `to` within one period `period` [s], at most `max_rate`.
-float ramp_rate(float from, float to, float max_rate, float period) {
-  const float step = to - from, limit = max_rate * period;
-  if (step > limit) return max_rate;
-  if (step < -limit) return -max_rate;
-  return step / period;
-}
-
 } // namespace
 
 int main() {
-  ricimaf::firmware::ControllerConfigf config;
+  using namespace ricimaf;
+  firmware::ControllerConfigf config;
   config.counts_per_rev = 4096;
   config.period = 1e-3f;
-  ricimaf::firmware::MotorControllerf controller(config);
+  firmware::MotorControllerf controller(config);
+
+  // The reference and the outer loop (the settings of examples/tracking/lemniscate_kanayama_stepper.yaml).
+  const tracking::Referencef reference = tracking::Referencef::lemniscate({0.0f, 0.0f, 1.0f, 0.3f});
+  tracking::ControllerSettingsTpl<float> settings;
+  settings.kanayama = {2.0f, 9.0f, 6.0f};
+  settings.period = config.period;
+  settings.limits.max_rate = 25.0f;
+  settings.limits.max_accel = 100.0f;
+  tracking::TrackingControllerf tracker(controller.model(), settings);
 
   std::int32_t last_right = encoder_right, last_left = encoder_left;
-  ricimaf::Twistf twist; // what the step generators are commanded now; ramps towards the target
+  Vector2<float> previous = Vector2<float>::Zero(); // the step rate of the last period
 #ifdef RICIMAF_FW_HOST_PERIODS
   for (long k = 0; k < RICIMAF_FW_HOST_PERIODS; ++k) {
 #else
@@ -69,25 +76,30 @@ int main() {
     last_right = right;
     last_left = left;
 
-    // Ramp towards the target at the requested rates; the set-point checks that the steppers can
-    // give the torque of that ramp and scales it down when they cannot (MODEL.md section 13).
-    ricimaf::Twistf rate;
-    rate.u = ramp_rate(twist.u, command_u, command_u_rate, config.period);
-    rate.omega = ramp_rate(twist.omega, command_omega, command_omega_rate, config.period);
-    const ricimaf::firmware::SetpointTpl<float> sp = controller.setpoint(twist, rate);
-    twist.u += sp.accel_scale * rate.u * config.period;
-    twist.omega += sp.accel_scale * rate.omega * config.period;
+    // The sample time from the period counter (no float sum of periods).
+    const float t = float(timer_ticks) * config.period;
+    const tracking::TrackingCommandTpl<float> cmd = tracker.update(reference, t, controller.pose());
+    const Vector2<float> rate = cmd.rates.eta, accel = (rate - previous) / config.period;
+    previous = rate;
 
-    out_rate[0] = sp.wheel_rate[0];
-    out_rate[1] = sp.wheel_rate[1];
-    out_accel[0] = sp.wheel_accel[0];
-    out_accel[1] = sp.wheel_accel[1];
+    // The stepper torque check of the motion commanded (MODEL.md section 13).
+    const firmware::SetpointTpl<float> sp = controller.setpoint(
+        twist_from_wheel_rates(controller.model(), rate), twist_from_wheel_rates(controller.model(), accel));
+
+    out_rate[0] = rate[0];
+    out_rate[1] = rate[1];
+    out_accel[0] = accel[0];
+    out_accel[1] = accel[1];
     out_motor_torque[0] = sp.torque.motor_torque[0];
     out_motor_torque[1] = sp.torque.motor_torque[1];
     out_torque_margin[0] = sp.torque_margin[0];
     out_torque_margin[1] = sp.torque_margin[1];
-    out_torque_fault = !sp.torque_ok;
-    const ricimaf::Posef pose = controller.pose();
+    out_torque_fault = !sp.torque_ok || sp.accel_scale < 1.0f;
+    out_limited = cmd.rates.active();
+    out_error[0] = cmd.error.x;
+    out_error[1] = cmd.error.y;
+    out_error[2] = cmd.error.psi;
+    const Posef pose = controller.pose();
     out_pose[0] = pose.x;
     out_pose[1] = pose.y;
     out_pose[2] = pose.psi;
