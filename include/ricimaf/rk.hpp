@@ -48,7 +48,8 @@ struct RkOptionsTpl {
   /// true keeps the step size and drops only the stored derivative (discard_derivative(): the
   /// right-hand side may jump there). For a discrete-time controller, whose samples come every
   /// period and change the right-hand side by a bounded jump, the step size before a sample is a
-  /// good one after it (docs/tracking.md measures the difference).
+  /// good one after it: 7 right-hand sides a period instead of 8 and no starting-step estimate
+  /// (docs/tracking.md, "The integrators in the closed loop").
   bool keep_step_at_events = false;
 };
 

@@ -76,6 +76,26 @@ inline void check(const TrackOptions &opt) {
   check(opt.tolerances);
 }
 
+/// The core integrator's options for `track`: free steps with dense output, and the step size
+/// kept at the samples (RkOptionsTpl::keep_step_at_events; a sample every period, docs/tracking.md).
+inline RkOptionsTpl<double> track_rk_options(const Tolerances &tol) {
+  RkOptionsTpl<double> rk = rk_options(tol, true);
+  rk.keep_step_at_events = true;
+  return rk;
+}
+
+/// IDA's options for `track`: rows at step ends, the velocity projection, and the first step
+/// after a restart estimated (ida::Options::estimate_restart_step; a torque drive restarts every
+/// period, docs/tracking.md).
+inline ida::Options track_ida_options(const Tolerances &tol) {
+  ida::Options o;
+  o.rtol = tol.rtol;
+  o.atol = tol.atol;
+  o.max_steps = tol.max_steps;
+  o.estimate_restart_step = true;
+  return o;
+}
+
 namespace detail {
 
 /// The columns of `track` after the fixed and load columns: the stepper columns (a stepper drive),
@@ -196,21 +216,38 @@ template <typename Loop>
 TrackResult track_with(const Model &robot, Loop loop, const run::Tracking &tr, const TrackOptions &opt,
                        run::RowSink &sink, const run::RunHooks &hooks) {
   if (opt.integrator == IntegratorKind::Rk) {
-    RkOptionsTpl<double> rk = rk_options(opt.tolerances, true);
-    rk.keep_step_at_events = true; // a sample every period (docs/tracking.md)
-    run::RkRunner<Loop> runner(robot, std::move(loop), tr.q0, tr.eta0, rk);
+    run::RkRunner<Loop> runner(robot, std::move(loop), tr.q0, tr.eta0, track_rk_options(opt.tolerances));
     return run_track(runner, robot, tr, sink, hooks);
   }
-  ida::Options ida_opt;
-  ida_opt.rtol = opt.tolerances.rtol;
-  ida_opt.atol = opt.tolerances.atol;
-  ida_opt.max_steps = opt.tolerances.max_steps;
-  ida_opt.estimate_restart_step = true; // a restart every period for a torque drive (docs/tracking.md)
-  IdaRunner<Loop> runner(robot, std::move(loop), tr.q0, tr.eta0, ida_opt);
+  IdaRunner<Loop> runner(robot, std::move(loop), tr.q0, tr.eta0, track_ida_options(opt.tolerances));
   return run_track(runner, robot, tr, sink, hooks);
 }
 
 } // namespace detail
+
+/// Builds the closed loop of `tr` (MODEL.md section 14) and calls `f(loop)` with it: a
+/// tracking::StepperLoop for a stepper drive (the robot's motors, the step rate ramping when the
+/// acceleration is limited), a tracking::TorqueLoop for a torque drive. The loop's reference views
+/// tr's samples (tr must outlive what f does with it).
+/// \throws std::invalid_argument when the robot has no stepper parameters for a stepper drive, or
+///         for PoseSensing::Steps with a torque drive.
+template <typename F>
+auto with_closed_loop(const Model &robot, const Model &controller, const run::Tracking &tr, F &&f) {
+  if (tr.drive == run::DriveKind::Torque && tr.sensing.pose == tracking::PoseSensing::Steps)
+    throw std::invalid_argument("pose sensing 'steps' (the commanded step counts) needs the stepper drive");
+  const tracking::Reference ref = tr.reference();
+  if (tr.drive == run::DriveKind::Stepper) {
+    if (!robot.params().has_stepper)
+      throw std::invalid_argument(
+          "the stepper drive needs the robot's stepper motors: its parameter file has no "
+          "stepper: section (MODEL.md section 13)");
+    const bool ramp = std::isfinite(tr.controller.limits.max_accel);
+    return f(tracking::StepperLoop(controller, ref, tr.controller, tr.sensing,
+                                   tracking::StepRateDrive(StepperPair(robot), ramp)));
+  }
+  return f(
+      tracking::TorqueLoop(controller, ref, tr.controller, tr.sensing, tracking::ComputedTorqueDrive(tr.kv)));
+}
 
 /// Runs a tracking experiment (MODEL.md section 14): the robot `robot` driven by the closed loop
 /// whose controller uses the model `controller` (the robot's own, or one that differs from it: the
@@ -223,21 +260,9 @@ TrackResult track_with(const Model &robot, Loop loop, const run::Tracking &tr, c
 inline TrackResult track(const Model &robot, const Model &controller, const run::Tracking &tr,
                          const TrackOptions &opt, run::RowSink &sink, const run::RunHooks &hooks = {}) {
   check(opt);
-  if (tr.drive == run::DriveKind::Torque && tr.sensing.pose == tracking::PoseSensing::Steps)
-    throw std::invalid_argument("pose sensing 'steps' (the commanded step counts) needs the stepper drive");
-  const tracking::Reference ref = tr.reference();
-  if (tr.drive == run::DriveKind::Stepper) {
-    if (!robot.params().has_stepper)
-      throw std::invalid_argument(
-          "the stepper drive needs the robot's stepper motors: its parameter file has no "
-          "stepper: section (MODEL.md section 13)");
-    const bool ramp = std::isfinite(tr.controller.limits.max_accel);
-    tracking::StepperLoop loop(controller, ref, tr.controller, tr.sensing,
-                               tracking::StepRateDrive(StepperPair(robot), ramp));
+  return with_closed_loop(robot, controller, tr, [&](auto loop) {
     return detail::track_with(robot, std::move(loop), tr, opt, sink, hooks);
-  }
-  tracking::TorqueLoop loop(controller, ref, tr.controller, tr.sensing, tracking::ComputedTorqueDrive(tr.kv));
-  return detail::track_with(robot, std::move(loop), tr, opt, sink, hooks);
+  });
 }
 
 } // namespace commands

@@ -65,8 +65,10 @@ struct Options {
   /// error weights (1 / (rtol |q_i| + atol)), is 1/16 of the tolerance (h = 0.25 sqrt(2 / |q''|),
   /// the quarter leaving room for the velocities' error, which the estimate cannot see), capped by
   /// the distance to the next event. A discrete-time controller with a zero-order-hold torque
-  /// restarts every period, and there IDA's own first step cost about half of the steps of a run
-  /// (docs/tracking.md). The commands that restart rarely keep the default.
+  /// restarts every period: with IDA's own first step that costs 11-20 steps a period whatever the
+  /// tolerance (each far below it); with the estimate the tolerance sets the steps and the error
+  /// (docs/tracking.md has the work-precision table). The commands that restart rarely keep the
+  /// default.
   bool estimate_restart_step = false;
 };
 

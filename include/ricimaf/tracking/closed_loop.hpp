@@ -250,7 +250,8 @@ public:
     const Vector2<Scalar> wheels(q[coord::THETA_R], q[coord::THETA_L]);
     const Vector2<Scalar> rates(v[coord::THETA_R], v[coord::THETA_L]);
     const PoseTpl<Scalar> truth{Scalar(q[coord::X]), Scalar(q[coord::Y]), Scalar(q[coord::PSI])};
-    if (!started_) {
+    const bool first = !started_;
+    if (first) {
       started_ = true;
       drive_.start(t, wheels, rates);
       const Vector2<Scalar> reading = sensing_.pose == PoseSensing::Steps ? drive_theta(t) : wheels;
@@ -260,12 +261,11 @@ public:
       estimate_.sigma = Scalar(q[coord::SIGMA]);
       estimate_.eta = rates;
       controller_ = TrackingControllerTpl<Scalar>(model_, controller_.settings(), rates);
-      torque_before_ = drive_.torque(t, q, v);
     } else {
       // the period [t_prev, t] just ended: its torque integral, then the sensors
       const Scalar dt = t - last_t_;
-      const Vector2<Scalar> tau_end = drive_.torque(t, q, v);
-      totals_.torque_sq += Scalar(0.5) * dt * (torque_before_.squaredNorm() + tau_end.squaredNorm());
+      tau_end_ = drive_.torque(t, q, v);
+      totals_.torque_sq += Scalar(0.5) * dt * (torque_before_.squaredNorm() + tau_end_.squaredNorm());
       ++totals_.periods;
       const Vector2<Scalar> reading = sensing_.pose == PoseSensing::Steps ? drive_theta(t) : wheels;
       const Vector2<Scalar> delta = odometry_.update_angles(reading[0], reading[1]);
@@ -285,9 +285,12 @@ public:
     last_t_ = t;
     command_ = controller_.update(reference_, t, estimate_.pose);
     drive_.command(t, command_.rates.eta, T, command_.etadot_ff, model_, estimate_);
-    // the torque at the start of the coming period (a stepper's is continuous across the sample,
-    // a torque drive's jumps to its new value)
-    torque_before_ = drive_.torque(t, q, v);
+    // the torque at the start of the coming period: a stepper's is continuous across the sample
+    // (theta_cmd is), so the one just evaluated; a torque drive's jumps to its new value
+    if (Drive::kSteps && !first)
+      torque_before_ = tau_end_;
+    else
+      torque_before_ = drive_.torque(t, q, v);
     ++totals_.commands;
     if (command_.rates.active()) ++totals_.limited_periods;
     if (command_.rates.rate_scale < Scalar(1)) ++totals_.rate_limited;
@@ -334,7 +337,8 @@ private:
   Scalar last_t_ = Scalar(0);
   EstimateTpl<Scalar> estimate_;
   TrackingCommandTpl<Scalar> command_;
-  Vector2<Scalar> torque_before_ = Vector2<Scalar>::Zero();
+  Vector2<Scalar> torque_before_ = Vector2<Scalar>::Zero(); ///< at the start of the current period [N m]
+  Vector2<Scalar> tau_end_ = Vector2<Scalar>::Zero();       ///< at the end of the last period [N m]
   LoopTotalsTpl<Scalar> totals_;
 };
 
