@@ -4,6 +4,8 @@
 //   ricimaf-bench simulate --params FILE --scenario FILE [--rtol R] [--atol A]
 //                          [--integrator ida|rk] [--repeat N] [--interpolate]
 //   ricimaf-bench work-precision --params FILE --scenario FILE [--repeat N]
+//   ricimaf-bench track --params FILE --tracking FILE [--rtol R] [--atol A] [--integrator ida|rk]
+//                       [--repeat N] [--exact-angles] [--ida-own-restart-step]
 //
 // Times are medians over N repeats of wall-clock time (std::chrono::steady_clock); percall also
 // prints the fastest batch. No I/O in the timed part; the output rows (multipliers, loads) are
@@ -18,9 +20,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <ricimaf/commands/track.hpp>
 #include <ricimaf/ida/simulator.hpp>
 #include <ricimaf/io/params_yaml.hpp>
 #include <ricimaf/io/scenario_yaml.hpp>
+#include <ricimaf/io/tracking_yaml.hpp>
 #include <ricimaf/ricimaf.hpp>
 
 using namespace ricimaf;
@@ -215,6 +219,71 @@ double position_error(const RunResult &a, const RunResult &ref) {
   return std::hypot(a.q_final[coord::X] - ref.q_final[coord::X], a.q_final[coord::Y] - ref.q_final[coord::Y]);
 }
 
+/// One closed-loop run of a tracking file (ricimaf-sim track's loop, its integrator options):
+/// every output row computed (multipliers, loads), the tracking error over the rows, no I/O.
+struct TrackRun {
+  double ms = 0, fastest_ms = 0;
+  long steps = 0, restarts = 0, samples = 0;
+  double max_error_late = 0; ///< largest |p_d - p| over the second half of the run [m]
+  double final_error = 0;    ///< |p_d - p| on the last row [m]
+  Vector7<double> q_final = Vector7<double>::Zero();
+  bool ok = true;
+  std::string error;
+};
+
+template <typename Sim, typename Loop>
+void rows_of(Sim &sim, const Loop &loop, const io::Tracking &tr, TrackRun &r) {
+  const io::OutputTimes times(tr.duration, tr.output_step);
+  const tracking::Reference ref = loop.reference();
+  double sink = 0;
+  for (std::size_t k = 0; k < times.count(); ++k) {
+    if (!sim.advance_to(times.time(k))) {
+      r.ok = false;
+      return;
+    }
+    const TrajectoryRow row = sim.row();
+    sink += row.loads.normal_r;
+    const tracking::ReferenceState d = ref.at(row.t);
+    const double e = std::hypot(d.x - row.q[0], d.y - row.q[1]);
+    if (row.t >= tr.duration / 2) r.max_error_late = std::max(r.max_error_late, e);
+    r.final_error = e;
+    r.q_final = row.q;
+  }
+  keep(sink);
+}
+
+TrackRun track_once(const Model &robot, const Model &controller, const io::Tracking &tr,
+                    const std::string &integrator, double rtol, double atol, bool estimate_restart = true) {
+  commands::Tolerances tol;
+  tol.rtol = rtol;
+  tol.atol = atol;
+  TrackRun r;
+  const auto a = Clock::now();
+  commands::with_closed_loop(robot, controller, tr, [&](auto loop) {
+    using Loop = decltype(loop);
+    if (integrator == "ida") {
+      ida::Options opt = commands::track_ida_options(tol);
+      opt.estimate_restart_step = estimate_restart;
+      ida::Simulator<Loop> sim(robot, loop, tr.q0, tr.eta0, 0.0, opt);
+      rows_of(sim, sim.input(), tr, r);
+      if (!r.ok) r.error = sim.error();
+      r.steps = sim.stats().steps;
+      r.restarts = sim.stats().restarts;
+      r.samples = sim.input().totals().commands;
+    } else {
+      ReducedSimulatorTpl<double, Loop> sim(robot, loop, tr.q0, tr.eta0, 0.0,
+                                            commands::track_rk_options(tol));
+      rows_of(sim, sim.input(), tr, r);
+      if (!r.ok) r.error = rk_status_text(sim.status());
+      r.steps = sim.stats().steps;
+      r.samples = sim.input().totals().commands;
+    }
+    return 0;
+  });
+  r.ms = std::chrono::duration<double, std::milli>(Clock::now() - a).count();
+  return r;
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
@@ -239,6 +308,21 @@ int main(int argc, char **argv) {
   sim->add_flag(
       "--interpolate", interpolate,
       "ida: outputs interpolated from IDA's polynomial instead of step ends (as ricimaf-sim --interpolate)");
+  auto *trk = app.add_subcommand("track", "run a tracking file's closed loop N times (ricimaf-sim track's "
+                                          "integrator settings); print median time, work and tracking error");
+  std::string tracking_file;
+  trk->add_option("--params", params_file, "parameter file")->required()->check(CLI::ExistingFile);
+  trk->add_option("--tracking", tracking_file, "tracking file")->required()->check(CLI::ExistingFile);
+  trk->add_option("--repeat", repeat, "runs (median)");
+  trk->add_option("--rtol", rtol, "relative tolerance");
+  trk->add_option("--atol", atol, "absolute tolerance");
+  trk->add_option("--integrator", integrator, "ida or rk")->check(CLI::IsMember({"ida", "rk"}));
+  bool exact_angles = false, ida_own_restart = false;
+  trk->add_flag(
+      "--exact-angles", exact_angles,
+      "the odometry reads exact angles (encoder_counts 0), so that runs can be compared to their tolerance");
+  trk->add_flag("--ida-own-restart-step", ida_own_restart,
+                "ida: IDA's own first step after a restart instead of ricimaf-sim track's estimate");
   CLI11_PARSE(app, argc, argv);
   repeat = std::max(repeat, 1);
 
@@ -246,6 +330,39 @@ int main(int argc, char **argv) {
     std::printf("| function | scalar | ns/call, median | ns/call, fastest batch |\n|---|---|---|---|\n");
     percall<double>(repeat);
     percall<float>(repeat);
+    return 0;
+  }
+  if (trk->parsed()) {
+    try {
+      const Model robot(io::load_params_file(params_file));
+      io::Tracking tr = io::load_tracking_file(tracking_file);
+      if (exact_angles) tr.sensing.counts_per_rev = 0;
+      const Model controller =
+          tr.controller_params_file.empty() ? robot : Model(io::load_params_file(tr.controller_params_file));
+      // the reference run: the core's integrator at rtol 1e-11 (with encoder counts the runs depend
+      // discontinuously on the state where a count flips, so the two agree to about a count:
+      // --exact-angles for comparisons at the tolerance)
+      const TrackRun best = track_once(robot, controller, tr, "rk", 1e-11, 1e-13);
+      std::vector<double> t;
+      TrackRun r;
+      for (int i = 0; i < repeat; ++i) {
+        r = track_once(robot, controller, tr, integrator, rtol, atol, !ida_own_restart);
+        if (!r.ok) {
+          std::fprintf(stderr, "ricimaf-bench: solver failed: %s\n", r.error.c_str());
+          return 1;
+        }
+        t.push_back(r.ms);
+      }
+      std::printf("integration_ms_median: %.4f\nintegration_ms_fastest: %.4f\nsteps: %ld\nrestarts: %ld\n"
+                  "samples: %ld\nsteps_per_sample: %.2f\nmax_tracking_error_second_half_m: %.3e\n"
+                  "final_tracking_error_m: %.3e\nfinal_position_difference_to_rk_1e-11_m: %.3e\n",
+                  median(t), *std::min_element(t.begin(), t.end()), r.steps, r.restarts, r.samples,
+                  double(r.steps) / double(std::max(1L, r.samples)), r.max_error_late, r.final_error,
+                  std::hypot(r.q_final[0] - best.q_final[0], r.q_final[1] - best.q_final[1]));
+    } catch (const std::exception &e) {
+      std::fprintf(stderr, "ricimaf-bench: %s\n", e.what());
+      return 2;
+    }
     return 0;
   }
   try {
