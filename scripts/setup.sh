@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Installs what ricimaf needs on Debian 12 and is missing: the build tools, the libraries
 # (Eigen, SUNDIALS, yaml-cpp, CLI11, Catch2), the ARM cross toolchain for the firmware build,
-# and python3-matplotlib for the plot script. Runs apt-get only when something is missing.
+# and python3-matplotlib and python3-pil for the plot and animation scripts. Runs apt-get only
+# when something is missing.
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev catch2
           gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
-          python3 python3-matplotlib clang-format)
+          python3 python3-matplotlib python3-pil clang-format)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
