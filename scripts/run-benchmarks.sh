@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds the benchmark (Release) and writes docs/performance.md: machine, compiler and flags,
 # per-call costs, bench10 with both integrators, the work-precision table, the whole ricimaf-sim
-# process on bench10, and the firmware size. Usage: bash scripts/run-benchmarks.sh [build-dir]
+# process on bench10, the firmware size, and the closed-loop tracking runs (#13).
+# Usage: bash scripts/run-benchmarks.sh [build-dir]
+# With RICIMAF_BENCH_SECTION=track only the closed-loop tracking section is printed (to stdout).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$root/build}
@@ -13,6 +15,62 @@ sim=$build/src/cli/ricimaf-sim
 P=data/params.yaml
 S=examples/scenarios/bench10.yaml
 out=docs/performance.md
+
+# The closed-loop tracking section (#13): a 20 s lemniscate at 1 kHz control, each drive, both
+# integrators, then IDA's work against its error for the torque drive's restarts.
+track_section() {
+  echo "## Closed-loop tracking (\`ricimaf-bench track\`, #13)"
+  echo
+  echo "Written by \`bash scripts/run-benchmarks.sh\` (or \`RICIMAF_BENCH_SECTION=track bash scripts/run-benchmarks.sh\` for this section alone) on $(date -u +%Y-%m-%d), the machine and build above."
+  echo "A 20 s lemniscate at 1 kHz control (20 000 samples, each an event of the integration), rows every 0.01 s computed with multipliers and loads, no I/O; \`ricimaf-sim track\`'s integrator settings. The tracking error is |p_d - p| over the second half; the last line compares the final position with the rk path at rtol 1e-11."
+  echo
+  for spec in "torque rk 1e-8 1e-10 21" "stepper rk 1e-8 1e-10 21" "torque rk 1e-6 1e-8 21" "stepper rk 1e-6 1e-8 21" \
+              "torque ida 1e-8 1e-10 5" "stepper ida 1e-8 1e-10 5" "torque ida 1e-6 1e-8 5" "stepper ida 1e-6 1e-6 5"; do
+    set -- $spec
+    local T=examples/tracking/lemniscate_kanayama_$1.yaml
+    echo "\`ricimaf-bench track --params $P --tracking $T --integrator $2 --rtol $3 --atol $4 --repeat $5\`:"
+    echo
+    echo '```'
+    "$bench" track --params $P --tracking "$T" --integrator "$2" --rtol "$3" --atol "$4" --repeat "$5"
+    echo '```'
+    echo
+  done
+  echo "IDA on the torque drive (a restart at every sample), exact angles (\`--exact-angles\`: with encoder counts two runs agree only to a count's effect), one run each:"
+  echo
+  echo "| first step after a restart | rtol / atol | time [ms] | steps | final position against rk 1e-11 [m] | tracking error, second half [m] |"
+  echo "|---|---|---|---|---|---|"
+  for spec in "estimated 1e-6 1e-6" "estimated 1e-6 1e-8" "estimated 1e-8 1e-10" "IDA's 1e-4 1e-6" "IDA's 1e-8 1e-10"; do
+    set -- $spec
+    local flag=""
+    [ "$1" = "IDA's" ] && flag=--ida-own-restart-step
+    "$bench" track --params $P --tracking examples/tracking/lemniscate_kanayama_torque.yaml --integrator ida \
+      --rtol "$2" --atol "$3" --repeat 1 --exact-angles $flag |
+      awk -v m="$1" -v r="$2 / $3" '/integration_ms_median/ {t=$2} /^steps:/ {s=$2} /final_position_difference/ {d=$2} /max_tracking_error_second_half/ {e=$2}
+        END {printf "| %s | %s | %.1f | %d | %s | %s |\n", m, r, t, s, d, e}'
+  done
+  echo
+  cat <<'TEXT'
+Where the time goes (issue #13's targets: rk <= 10 ms, IDA <= 200 ms). The rk path's floor is one
+Dormand-Prince step per period: 7 right-hand sides (the derivative at the sample, then 6 stages;
+the step size is kept across the sample), 30-60 ns each, plus the controller's sample, about
+0.28 us (the caster tracking's RK4 with 4 sines and cosines 80 ns, the computed torque's inverse
+dynamics 65 ns, the lemniscate 35 ns, the odometry 35 ns), so 20 000 periods cost 10-15 ms before
+the rows; a stepper drive at rtol 1e-8 takes two steps a period (its 16 Hz ringing), at 1e-6 one.
+IDA restarts at every sample of a torque drive, and each restart begins at BDF order 1: with the
+estimated first step the steps follow the tolerance (9 a period at 1e-6 / 1e-8, 17 at the
+default 1e-8 / 1e-10), with IDA's own they are 11-20 a period whatever the tolerance (the table);
+a stepper drive does not restart, but IDA stops at every sample and the kinks of the step rate
+there keep its order low: 7-18 steps a period. At 1.3-2 us a step (these runs)
+that is 0.2-0.7 s for 20 s. docs/tracking.md discusses the choices.
+TEXT
+  echo
+}
+
+if [ "${RICIMAF_BENCH_SECTION:-}" = track ]; then
+  track_section
+  exit 0
+fi
+
 {
   echo "# Performance"
   echo
@@ -154,5 +212,7 @@ Of the rest: zeroing the 361 entries ~35 ns (measured by leaving it out), the tw
 stopping at the outputs, 0.03-0.2 ms of the run; the linear solver's factorisation (12x12 after
 eliminating the q rows, docs/ida.md) costs more.
 TEXT
+  echo
+  track_section
 } > "$out"
 echo "wrote $out" >&2
