@@ -1,5 +1,6 @@
-// Core calls never allocate: every core function and both core integrators under
-// EIGEN_RUNTIME_NO_MALLOC with allocation disallowed (Eigen then asserts on any heap use).
+// Core calls never allocate: every core function and both core integrators (also in the closed
+// loop of MODEL.md section 14) under EIGEN_RUNTIME_NO_MALLOC with allocation disallowed (Eigen then
+// asserts on any heap use).
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <catch2/catch.hpp>
 
@@ -54,6 +55,30 @@ S exercise_core() {
   PullOutRowTpl<S> rows[16];
   acc += S(pullout_curve(motor, S(0.04), rows, 16)) + rows[15].wheel_rate;
   acc += S(validate(model.params().stepper).ok);
+  // closed-loop tracking (MODEL.md section 14): both drives' loops on the core's integrator, which
+  // run the references, the outer loop, the limits, the computed torque, the odometry and the
+  // caster tracking at every sample
+  const tracking::ReferenceTpl<S> ref = tracking::ReferenceTpl<S>::lemniscate({S(0), S(0), S(1), S(0.3)});
+  tracking::ControllerSettingsTpl<S> cs;
+  cs.limits.max_rate = S(25);
+  cs.limits.max_accel = S(100);
+  const tracking::SensingSettingsTpl<S> ss;
+  ReducedSimulatorTpl<S, tracking::TorqueLoopTpl<S>> ts(
+      model, tracking::TorqueLoopTpl<S>(model, ref, cs, ss, tracking::ComputedTorqueDriveTpl<S>(S(50))), q,
+      eta, S(0));
+  ts.advance_to(S(0.05));
+  acc += ts.q()[coord::X] + ts.input().estimate().pose.x;
+  cs.outer = tracking::OuterLoop::Lookahead;
+  ReducedSimulatorTpl<S, tracking::StepperLoopTpl<S>> ss_sim(
+      model,
+      tracking::StepperLoopTpl<S>(model, ref, cs, ss,
+                                  tracking::StepRateDriveTpl<S>(StepperPairTpl<S>(model), true)),
+      q, eta, S(0));
+  ss_sim.advance_to(S(0.05));
+  acc += ss_sim.q()[coord::X] + ss_sim.input().drive().theta_cmd(S(0.05))[0];
+  const tracking::ReferenceSampleTpl<S> rows_ref[2] = {{S(0), S(0), S(0), S(0), S(0.1), S(0)},
+                                                       {S(1), S(0.1), S(0), S(0), S(0.1), S(0)}};
+  acc += tracking::ReferenceTpl<S>::samples(rows_ref, 2, true).at(S(0.5)).x;
   Eigen::internal::set_is_malloc_allowed(true);
   return acc;
 }
