@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -98,41 +99,55 @@ inline ida::Options track_ida_options(const Tolerances &tol) {
 
 namespace detail {
 
+/// What the track columns of one row share, computed once per row (the recorder asks each column in
+/// turn, in row order): the reference and the errors, the commanded angles and the load angles.
+struct TrackRowCache {
+  double t = std::numeric_limits<double>::quiet_NaN();
+  tracking::ReferenceState reference;
+  tracking::TrackingErrorTpl<double> error;
+  Vector2<double> theta_cmd = Vector2<double>::Zero(), load_angle = Vector2<double>::Zero();
+};
+
 /// The columns of `track` after the fixed and load columns: the stepper columns (a stepper drive),
 /// the tracking columns of INTERFACE.md, then the controller's estimates and whether a limit is
 /// active. `loop` is the simulator's input (it outlives the recorder's use).
 template <typename Loop>
 void add_track_columns(run::Recorder &rec, const Loop *loop) {
   using namespace tracking;
+  const Reference ref = loop->reference();
+  const auto cache = std::make_shared<TrackRowCache>();
+  // the shared values of row r (recomputed when the row changes)
+  const auto at = [loop, ref, cache](const TrajectoryRow &r) -> const TrackRowCache & {
+    if (!(cache->t == r.t)) {
+      cache->t = r.t;
+      cache->reference = ref.at(r.t);
+      cache->error = tracking_error(cache->reference, Pose{r.q[coord::X], r.q[coord::Y], r.q[coord::PSI]});
+      if constexpr (Loop::kStepperDrive) {
+        cache->theta_cmd = loop->drive().theta_cmd(r.t);
+        cache->load_angle = loop->drive().motors().load_angle(cache->theta_cmd, r.q);
+      }
+    }
+    return *cache;
+  };
   if constexpr (Loop::kStepperDrive) { // the stepper drive (INTERFACE.md "drive" columns)
     const StepperPair *m = &loop->drive().motors();
-    const auto cmd = [loop](const TrajectoryRow &r) { return loop->drive().theta_cmd(r.t); };
-    rec.add("theta_cmd_r", "rad", [cmd](const TrajectoryRow &r) { return cmd(r)[0]; });
-    rec.add("theta_cmd_l", "rad", [cmd](const TrajectoryRow &r) { return cmd(r)[1]; });
-    rec.add("load_angle_r", "rad",
-            [m, cmd](const TrajectoryRow &r) { return m->load_angle(cmd(r), r.q)[0]; });
-    rec.add("load_angle_l", "rad",
-            [m, cmd](const TrajectoryRow &r) { return m->load_angle(cmd(r), r.q)[1]; });
-    rec.add("lost_steps_r", "1", [m, cmd](const TrajectoryRow &r) {
-      return double(StepperMotor::lost_steps(m->load_angle(cmd(r), r.q)[0]));
-    });
-    rec.add("lost_steps_l", "1", [m, cmd](const TrajectoryRow &r) {
-      return double(StepperMotor::lost_steps(m->load_angle(cmd(r), r.q)[1]));
-    });
+    rec.add("theta_cmd_r", "rad", [at](const TrajectoryRow &r) { return at(r).theta_cmd[0]; });
+    rec.add("theta_cmd_l", "rad", [at](const TrajectoryRow &r) { return at(r).theta_cmd[1]; });
+    rec.add("load_angle_r", "rad", [at](const TrajectoryRow &r) { return at(r).load_angle[0]; });
+    rec.add("load_angle_l", "rad", [at](const TrajectoryRow &r) { return at(r).load_angle[1]; });
+    rec.add("lost_steps_r", "1",
+            [at](const TrajectoryRow &r) { return double(StepperMotor::lost_steps(at(r).load_angle[0])); });
+    rec.add("lost_steps_l", "1",
+            [at](const TrajectoryRow &r) { return double(StepperMotor::lost_steps(at(r).load_angle[1])); });
     rec.add("torque_limit_r", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[0]; });
     rec.add("torque_limit_l", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[1]; });
   }
-  const Reference ref = loop->reference();
-  const auto pose = [](const TrajectoryRow &r) {
-    return Pose{r.q[coord::X], r.q[coord::Y], r.q[coord::PSI]};
-  };
-  rec.add("x_ref", "m", [ref](const TrajectoryRow &r) { return ref.at(r.t).x; });
-  rec.add("y_ref", "m", [ref](const TrajectoryRow &r) { return ref.at(r.t).y; });
-  rec.add("psi_ref", "rad", [ref](const TrajectoryRow &r) { return ref.at(r.t).psi; });
-  rec.add("e_x", "m", [ref, pose](const TrajectoryRow &r) { return tracking_error(ref.at(r.t), pose(r)).x; });
-  rec.add("e_y", "m", [ref, pose](const TrajectoryRow &r) { return tracking_error(ref.at(r.t), pose(r)).y; });
-  rec.add("e_psi", "rad",
-          [ref, pose](const TrajectoryRow &r) { return tracking_error(ref.at(r.t), pose(r)).psi; });
+  rec.add("x_ref", "m", [at](const TrajectoryRow &r) { return at(r).reference.x; });
+  rec.add("y_ref", "m", [at](const TrajectoryRow &r) { return at(r).reference.y; });
+  rec.add("psi_ref", "rad", [at](const TrajectoryRow &r) { return at(r).reference.psi; });
+  rec.add("e_x", "m", [at](const TrajectoryRow &r) { return at(r).error.x; });
+  rec.add("e_y", "m", [at](const TrajectoryRow &r) { return at(r).error.y; });
+  rec.add("e_psi", "rad", [at](const TrajectoryRow &r) { return at(r).error.psi; });
   rec.add("dtheta_cmd_r", "rad/s", [loop](const TrajectoryRow &r) { return loop->eta_cmd(r.t)[0]; });
   rec.add("dtheta_cmd_l", "rad/s", [loop](const TrajectoryRow &r) { return loop->eta_cmd(r.t)[1]; });
   rec.add("x_est", "m", [loop](const TrajectoryRow &) { return loop->estimate().pose.x; });
