@@ -106,6 +106,19 @@ inline void require_map(const YAML::Node &node, const std::string &source, const
                      "; expected a mapping of the keys " + keys);
 }
 
+/// Calls f(name, full_key, position, value) for each entry of the mapping `map`, after checking that
+/// the key is a plain name given once (`seen`); `prefix` is the dotted section ("controller.").
+template <typename F>
+void for_each_entry(const YAML::Node &map, const std::string &source, const std::string &prefix, KeySet &seen,
+                    F &&f) {
+  for (const auto &entry : map) {
+    const std::string name = key_text(entry.first, source);
+    const std::string at = where(source, entry.first);
+    seen.add(name, prefix + name, at);
+    f(name, prefix + name, at, entry.second);
+  }
+}
+
 /// `path` resolved against the directory `base` when it is relative (and base is not empty).
 inline std::string resolve_path(const std::string &path, const std::string &base) {
   const std::filesystem::path p(path);
@@ -191,28 +204,26 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
     detail::require_map(reference, source, "reference", keys, false);
     KeySet k;
     YAML::Node kind_node, centre, size, rate, phase, file;
-    for (const auto &entry : reference) {
-      const std::string name = detail::key_text(entry.first, source);
-      const std::string full = "reference." + name;
-      const std::string at = where(source, entry.first);
-      k.add(name, full, at);
+    const auto read_key = [&](const std::string &name, const std::string &full, const std::string &at,
+                              const YAML::Node &value) {
       if (name == "kind")
-        kind_node = entry.second;
+        kind_node = value;
       else if (name == "centre")
-        centre = entry.second;
+        centre = value;
       else if (name == "size")
-        size = entry.second;
+        size = value;
       else if (name == "rate")
-        rate = entry.second;
+        rate = value;
       else if (name == "start_phase")
-        phase = entry.second;
+        phase = value;
       else if (name == "file")
-        file = entry.second;
+        file = value;
       else if (name == "reverse")
-        tr.reverse = detail::read_bool(entry.second, source, full);
+        tr.reverse = detail::read_bool(value, source, full);
       else
         throw InputError(at + ": unknown key " + detail::cut(full) + "; the keys of reference are " + keys);
-    }
+    };
+    detail::for_each_entry(reference, source, "reference.", k, read_key);
     if (!k.has("kind"))
       throw InputError(where(source, reference) +
                        ": reference has no kind; allowed: circle | lemniscate | samples");
@@ -282,12 +293,9 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
     detail::require_map(controller, source, "controller", keys, false);
     KeySet k;
     YAML::Node outer, gains;
-    for (const auto &entry : controller) {
-      const std::string name = detail::key_text(entry.first, source);
-      const std::string full = "controller." + name;
-      const std::string at = where(source, entry.first);
-      k.add(name, full, at);
-      const YAML::Node &v = entry.second;
+    const auto read_key = [&](const std::string &name, const std::string &full, const std::string &at,
+                              const YAML::Node &value) {
+      const YAML::Node &v = value;
       if (name == "outer") {
         outer = v;
       } else if (name == "gains") {
@@ -325,7 +333,8 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
       } else {
         throw InputError(at + ": unknown key " + detail::cut(full) + "; the keys of controller are " + keys);
       }
-    }
+    };
+    detail::for_each_entry(controller, source, "controller.", k, read_key);
     if (!k.has("outer"))
       throw InputError(where(source, controller) +
                        ": controller has no outer loop; controller.outer allowed: "
@@ -337,12 +346,9 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
     if (k.has("gains")) {
       detail::require_map(gains, source, "controller.gains", gain_keys, true);
       KeySet g;
-      for (const auto &entry : gains) {
-        const std::string name = detail::key_text(entry.first, source);
-        const std::string full = "controller.gains." + name;
-        const std::string at = where(source, entry.first);
-        g.add(name, full, at);
-        const YAML::Node &v = entry.second;
+      const auto read_key = [&](const std::string &name, const std::string &full, const std::string &at,
+                                const YAML::Node &value) {
+        const YAML::Node &v = value;
         if (kan && name == "kx")
           tr.controller.kanayama.kx = detail::read_number(v, source, full, "a finite number > 0 (1/s)", true);
         else if (kan && name == "ky")
@@ -359,7 +365,8 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
         else
           throw InputError(at + ": unknown key " + detail::cut(full) + " for controller.outer " +
                            (kan ? "kanayama" : "lookahead") + "; its gains are " + gain_keys);
-      }
+      };
+      detail::for_each_entry(gains, source, "controller.gains.", g, read_key);
     }
   }
 
@@ -369,18 +376,16 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
     detail::require_map(drive, source, "drive", keys, false);
     KeySet k;
     YAML::Node kind_node, kv;
-    for (const auto &entry : drive) {
-      const std::string name = detail::key_text(entry.first, source);
-      const std::string full = "drive." + name;
-      const std::string at = where(source, entry.first);
-      k.add(name, full, at);
+    const auto read_key = [&](const std::string &name, const std::string &full, const std::string &at,
+                              const YAML::Node &value) {
       if (name == "kind")
-        kind_node = entry.second;
+        kind_node = value;
       else if (name == "kv")
-        kv = entry.second;
+        kv = value;
       else
         throw InputError(at + ": unknown key " + detail::cut(full) + "; the keys of drive are " + keys);
-    }
+    };
+    detail::for_each_entry(drive, source, "drive.", k, read_key);
     if (!k.has("kind"))
       throw InputError(where(source, drive) + ": drive has no kind; allowed: stepper | torque");
     const bool stepper =
