@@ -24,6 +24,9 @@ ricimaf_add_test(test_reference_core test_reference_core.cpp)
 ricimaf_add_test(test_roundtrip test_roundtrip.cpp)
 # The paper's equations under docs/paper-mapping.md's convention mappings, through library calls.
 ricimaf_add_test(test_paper_mapping test_paper_mapping.cpp)
+# Closed-loop tracking (MODEL.md section 14): the pieces, then the loop on the core's integrator.
+ricimaf_add_test(test_tracking test_tracking.cpp)
+ricimaf_add_test(test_tracking_loop test_tracking_loop.cpp)
 # The core umbrella header alone, with -fno-exceptions -fno-rtti (firmware settings).
 add_executable(core_no_exceptions core_no_exceptions.cpp)
 target_link_libraries(core_no_exceptions PRIVATE ricimaf::core ricimaf_warnings)
@@ -47,11 +50,13 @@ if(TARGET ricimaf::ida)
     # the stepper drive through the library command (ricimaf::commands): the reference cases, the physics
     ricimaf_add_test(test_drive test_drive.cpp LIBS ricimaf::commands ricimaf::io)
   endif()
+  ricimaf_add_test(test_tracking_ida test_tracking_ida.cpp LIBS ricimaf::ida)
 endif()
 
 # --- YAML loaders and CSV (ricimaf::io) -----------------------------------------------------
 if(TARGET ricimaf::io)
   ricimaf_add_test(test_io test_io.cpp LIBS ricimaf::io)
+  ricimaf_add_test(test_tracking_io test_tracking_io.cpp LIBS ricimaf::io)
   # The fuzz corpus and regressions replayed through the loaders (the fuzzers need clang: fuzz/).
   ricimaf_add_test(test_fuzz_regressions test_fuzz_regressions.cpp LIBS ricimaf::io)
   target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)

@@ -32,6 +32,7 @@ int main(int argc, char **argv) {
   cli::add_inverse(app, exit_code);
   cli::add_drive(app, exit_code);
   cli::add_pullout(app, exit_code);
+  cli::add_track(app, exit_code);
   try {
     app.parse(argc, argv); // runs the chosen subcommand's callback
   } catch (const CLI::ParseError &e) {
