@@ -16,7 +16,7 @@
 #include "ricimaf/commands/options.hpp"
 #include "ricimaf/commands/simulate.hpp"
 #include "ricimaf/run/loop.hpp"
-#include "ricimaf/run/lost_steps.hpp"
+#include "ricimaf/run/stepper_report.hpp"
 #include "ricimaf/run/tracking_input.hpp"
 #include "ricimaf/tracking/closed_loop.hpp"
 
@@ -44,11 +44,10 @@ struct TrackingReport {
   long limited_periods = 0;                                     ///< with a limit active
   long rate_limited = 0, accel_limited = 0;
   double torque_sq = 0.0; ///< integral of tau^T tau over the run [N^2 m^2 s]
-  bool stepper = false;   ///< whether `motors` holds the stepper drive's lost-step report
-  std::array<run::MotorSteps, 2> motors;
 };
 
-/// The outcome of `track`: the run (status, base summary) and the tracking figures.
+/// The outcome of `track`: the run (status, base summary; with a stepper drive run.stepper, the
+/// motors' pole slips, lost steps and margins as `drive` reports them) and the tracking figures.
 struct TrackResult {
   run::RunResult run;
   TrackingReport tracking;
@@ -68,7 +67,6 @@ inline std::string tracking_text(const TrackingReport &r) {
                     " %; wheel rate " + std::to_string(r.rate_limited) + ", acceleration " +
                     std::to_string(r.accel_limited) + "); integral of tau^T tau " + num(r.torque_sq) +
                     " N^2 m^2 s";
-  if (r.stepper) out += "; " + run::lost_steps_text(r.motors);
   return out;
 }
 
@@ -172,8 +170,12 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
   TrackResult result;
   TrackingReport &rep = result.tracking;
   double sum_p2 = 0.0, sum_h2 = 0.0;
-  std::unique_ptr<run::LostStepMonitor> steps;
-  if constexpr (Loop::kStepperDrive) steps = std::make_unique<run::LostStepMonitor>(loop.drive().motors());
+  // a stepper drive: the motors' report of `drive` (pole slips timed between rows, lost steps)
+  std::unique_ptr<run::StepperMonitor> steps;
+  if constexpr (Loop::kStepperDrive)
+    steps = std::make_unique<run::StepperMonitor>([&loop](double t) { return loop.drive().theta_cmd(t); },
+                                                  [&loop](double t) { return loop.drive().eta_cmd(t); },
+                                                  loop.drive().motors());
   const tracking::Reference ref = loop.reference();
   double last_t = 0.0;
   Vector2<double> last_tau = Vector2<double>::Zero();
@@ -194,7 +196,7 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
     }
     rep.final_position_error = ep;
     rep.final_heading_error = eh;
-    if constexpr (Loop::kStepperDrive) steps->add(row.t, loop.drive().theta_cmd(row.t), row.q);
+    if constexpr (Loop::kStepperDrive) steps->add(row);
     last_t = row.t;
     last_tau = row.tau;
   };
@@ -219,10 +221,7 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
   // the periods sampled, and the tail from the last sample to the last row with its torque
   rep.torque_sq =
       tot.torque_sq + (last_t > tot.last_sample ? (last_t - tot.last_sample) * last_tau.squaredNorm() : 0.0);
-  if (steps) {
-    rep.stepper = true;
-    rep.motors = steps->motors();
-  }
+  if (steps) result.run.stepper = steps->result();
   return result;
 }
 
