@@ -1,7 +1,7 @@
 """ricimaf: dynamics of the RICIMAF differential-drive robot with a caster, from Python.
 
-The C++ library's parameters, inputs and commands (simulate, inverse, drive) with NumPy results, the
-core functions vectorised over a batch axis, and sweep() for many runs on this machine's cores
+The C++ library's parameters, inputs and commands (simulate, inverse, drive, track) with NumPy
+results, the core functions vectorised over a batch axis, and sweep() for many runs on this machine's cores
 or on a Dask cluster. SI units throughout (MODEL.md); the columns of a result are those of the
 command line's CSV (INTERFACE.md).
 
@@ -18,11 +18,12 @@ from pkgutil import extend_path
 __path__ = extend_path(__path__, __name__)
 
 from . import _core  # noqa: E402
-from ._commands import COMMANDS, drive, inverse, simulate  # noqa: E402
+from ._commands import COMMANDS, drive, inverse, simulate, track  # noqa: E402
 from ._core import (  # noqa: E402
     Motion,
     Params,
     Scenario,
+    Tracking,
     bias_forces,
     constraint_matrix,
     constraint_matrix_dot,
@@ -50,7 +51,7 @@ from ._core import (  # noqa: E402
     twist_from_wheel_rates,
     wheel_rates_from_twist,
 )
-from ._results import ContactSummary, MotorReport, MotorTorqueNeed, Result, RunError, SolverError, Summary  # noqa: E402
+from ._results import ContactSummary, MotorReport, MotorTorqueNeed, Result, RunError, SolverError, Summary, TrackingSummary  # noqa: E402
 from ._sweep import sweep  # noqa: E402
 
 __version__ = _core.__version__
@@ -59,15 +60,18 @@ __all__ = [
     "Params",
     "Scenario",
     "Motion",
+    "Tracking",
     "simulate",
     "inverse",
     "drive",
+    "track",
     "sweep",
     "Result",
     "Summary",
     "ContactSummary",
     "MotorReport",
     "MotorTorqueNeed",
+    "TrackingSummary",
     "RunError",
     "SolverError",
     "COMMANDS",

@@ -1,4 +1,4 @@
-"""The commands (simulate, inverse) as Python functions, and the table sweep() reads them from.
+"""The commands (simulate, inverse, drive, track) as Python functions, and the table sweep() reads them from.
 
 A command is three pieces: a *prepare* function that takes the parameters, the input and the
 options as Python values, checks their kinds (TypeError naming the option) and returns a
@@ -6,9 +6,9 @@ options as Python values, checks their kinds (TypeError naming the option) and r
 public function, which runs the job (``_core.execute``, the GIL released) and returns a Result;
 and its entry in COMMANDS, so that sweep() runs it from a dict.
 
-Adding a command (``track``): ``prepare_track`` in python/src/runs.cpp, then here
-``_prepare_track`` (as ``_prepare_drive``), ``track()`` and its COMMANDS entry; stubs in
-_core.pyi and __init__.py's exports.
+Adding a command: ``prepare_<command>`` in python/src/runs.cpp, then here ``_prepare_<command>``
+(as ``_prepare_drive``), the public function and its COMMANDS entry; stubs in _core.pyi and
+__init__.py's exports.
 """
 
 from __future__ import annotations
@@ -22,15 +22,16 @@ from typing import Any, Callable, Dict, Union
 import numpy as np
 
 from . import _core
-from ._core import Motion, Params, Scenario
+from ._core import Motion, Params, Scenario, Tracking
 from ._results import Result, finish
 
-__all__ = ["simulate", "inverse", "drive", "as_params", "as_scenario", "as_motion", "COMMANDS", "Command"]
+__all__ = ["simulate", "inverse", "drive", "track", "as_tracking", "as_params", "as_scenario", "as_motion", "COMMANDS", "Command"]
 
 PathLike = Union[str, "os.PathLike[str]"]
 ParamsLike = Union[Params, PathLike, Mapping]
 ScenarioLike = Union[Scenario, PathLike, Mapping]
 MotionLike = Union[Motion, PathLike, Mapping]
+TrackingLike = Union[Tracking, PathLike, Mapping]
 
 
 def as_params(value: ParamsLike) -> Params:
@@ -124,6 +125,21 @@ def _prepare_simulate(
     )
 
 
+def as_tracking(value: TrackingLike) -> Tracking:
+    """A Tracking from a Tracking, a tracking file path or a mapping (Tracking.from_dict, relative
+    paths from the working directory)."""
+    if isinstance(value, Tracking):
+        return value
+    if isinstance(value, (str, os.PathLike)):
+        return Tracking.from_file(value)
+    if isinstance(value, Mapping):
+        return Tracking.from_dict(value)
+    raise TypeError(
+        f"tracking = {value!r:.60} is a {type(value).__name__}; expected a ricimaf.Tracking, "
+        "a tracking file path or a mapping"
+    )
+
+
 def _integrator(value: Any) -> str:
     return _text("integrator", value)
 
@@ -140,6 +156,25 @@ def _prepare_drive(
     return _core.prepare_drive(
         as_params(params),
         as_motion(motion),
+        _integrator(integrator),
+        _real("rtol", rtol),
+        _real("atol", atol),
+        _integer("max_steps", max_steps),
+    )
+
+
+def _prepare_track(
+    params: ParamsLike,
+    tracking: TrackingLike,
+    *,
+    integrator: str = "ida",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_steps: int = 0,
+) -> _core.Job:
+    return _core.prepare_track(
+        as_params(params),
+        as_tracking(tracking),
         _integrator(integrator),
         _real("rtol", rtol),
         _real("atol", atol),
@@ -250,6 +285,34 @@ def drive(
     )
 
 
+def track(
+    params: ParamsLike,
+    tracking: TrackingLike,
+    *,
+    integrator: str = "ida",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_steps: int = 0,
+) -> Result:
+    """Closed-loop tracking (``ricimaf-sim track``; MODEL.md section 14): the robot of ``params``
+    driven by the controller of ``tracking`` (a Tracking, a tracking file path or a mapping) at its
+    period, every sample an event of the integration. The same rows as the CSV: the standard
+    columns, the stepper columns (stepper drive), the tracking columns (x_ref ... dtheta_cmd_l),
+    the controller's estimates and limit_active. ``summary.tracking`` has the RMS, largest and
+    final errors, the limited periods and the integral of tau^T tau; ``summary.stepper`` the
+    motors' report (stepper drive).
+
+    The controller uses ``tracking``'s own parameters (controller.params) when it names them,
+    else the robot's. integrator: "ida" or "rk"; rtol [1], atol; max_steps (0: none). A stepper
+    drive needs a stepper section in params (ValueError). Errors as simulate().
+    """
+    return finish(
+        _core.execute(
+            _prepare_track(params, tracking, integrator=integrator, rtol=rtol, atol=atol, max_steps=max_steps)
+        )
+    )
+
+
 @dataclasses.dataclass(frozen=True)
 class Command:
     """A command as sweep() runs it: its input's key in a run and how to prepare a job."""
@@ -264,10 +327,11 @@ COMMANDS: Dict[str, Command] = {
     "simulate": Command("simulate", "scenario", as_scenario, _prepare_simulate),
     "inverse": Command("inverse", "motion", as_motion, _prepare_inverse),
     "drive": Command("drive", "motion", as_motion, _prepare_drive),
+    "track": Command("track", "tracking", as_tracking, _prepare_track),
 }
 
 #: the command a run without a "command" key gets, by its input's key
-_DEFAULT_COMMAND = {"scenario": "simulate", "motion": "inverse"}
+_DEFAULT_COMMAND = {"scenario": "simulate", "motion": "inverse", "tracking": "track"}
 
 
 def job_of(run: Any, defaults: Mapping) -> _core.Job:

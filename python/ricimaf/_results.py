@@ -7,7 +7,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-__all__ = ["ContactSummary", "MotorReport", "MotorTorqueNeed", "Summary", "Result", "SolverError", "RunError"]
+__all__ = ["ContactSummary", "MotorReport", "MotorTorqueNeed", "TrackingSummary", "Summary", "Result", "SolverError", "RunError"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -59,6 +59,27 @@ class MotorTorqueNeed:
 
 
 @dataclasses.dataclass(frozen=True)
+class TrackingSummary:
+    """The tracking figures of a ``track`` run (MODEL.md section 14, "Reported per run"): the
+    robot's true pose against the reference over the output rows."""
+
+    rows: int  #: rows compared
+    rms_position_error: float  #: RMS of |p_d - p| [m]
+    max_position_error: float  #: largest |p_d - p| [m]
+    max_position_time: float  #: its row [s]
+    rms_heading_error: float  #: RMS of |e_psi| [rad]
+    max_heading_error: float  #: largest |e_psi| [rad]
+    max_heading_time: float  #: [s]
+    final_position_error: float  #: on the last row [m]
+    final_heading_error: float  #: on the last row [rad]
+    periods: int  #: control periods of the run (commands issued)
+    limited_periods: int  #: periods whose command had a limit active
+    rate_limited: int  #: periods with the wheel-rate limit active
+    accel_limited: int  #: periods with the acceleration limit active
+    torque_sq: float  #: integral of tau^T tau over the run [N^2 m^2 s]
+
+
+@dataclasses.dataclass(frozen=True)
 class Summary:
     """The end-of-run report of a command (the summary line of ``ricimaf-sim``)."""
 
@@ -74,11 +95,13 @@ class Summary:
     contacts: Tuple[ContactSummary, ContactSummary, ContactSummary]  #: right wheel, left wheel, caster
     indeterminate_rows: int  #: rows whose contacts were collinear (loads NaN)
     first_indeterminate: float  #: [s]
-    text: str  #: the one-line summary ricimaf-sim prints on standard error
+    text: str  #: the summary ricimaf-sim prints on standard error (one line; two for ``track``)
     #: the two motors (right, left) over a ``drive`` run; None for the other commands
     stepper: Optional[Tuple[MotorReport, MotorReport]] = None
     #: the two motors' torque need over an ``inverse`` run with a stepper section; None otherwise
     torque_need: Optional[Tuple[MotorTorqueNeed, MotorTorqueNeed]] = None
+    #: the tracking figures of a ``track`` run; None otherwise
+    tracking: Optional[TrackingSummary] = None
 
     @property
     def lost_steps(self) -> Optional[Tuple[int, int]]:
@@ -109,6 +132,8 @@ class Summary:
         fields["contacts"] = tuple(ContactSummary(**c) for c in d["contacts"])
         if d.get("stepper") is not None:
             fields["stepper"] = tuple(MotorReport(**m) for m in d["stepper"]["motors"])
+        if d.get("tracking") is not None:
+            fields["tracking"] = TrackingSummary(**d["tracking"])
         if d.get("torque_need") is not None:
             fields["torque_need"] = tuple(MotorTorqueNeed(**m) for m in d["torque_need"]["motors"])
         return cls(**fields)

@@ -6,10 +6,12 @@
 #include <memory>
 #include <string>
 
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include "ricimaf/params.hpp"
 #include "ricimaf/run/inputs.hpp"
+#include "ricimaf/run/tracking_input.hpp"
 
 namespace ricimaf_py {
 
@@ -38,6 +40,32 @@ struct PyMotion {
   ricimaf::run::Motion value;
 };
 
+/// ricimaf.Tracking: a `track` input (the tracking file), immutable; `controller` holds the
+/// controller's own parameters when the file names them (controller.params), loaded when built.
+struct PyTracking {
+  ricimaf::run::Tracking value;
+  std::shared_ptr<const PyParams> controller;
+  std::string text, name, base_dir; ///< the YAML it was read from, for pickling and to_dict()
+};
+
+/// Whether a Python object is a collections.abc.Mapping.
+bool is_mapping(py::handle value);
+
+/// Appends a Python value to `out` as YAML flow text, for the file loaders to read: mappings,
+/// sequences (lists, tuples, arrays), numbers (their repr: the loader then shows them as they
+/// were given), None (null), and with `text` also str (quoted) and bool. Anything else is a
+/// TypeError naming where it is (`path`, e.g. "controller.gains").
+void emit_yaml(std::string &out, py::handle value, const std::string &path, bool text, int depth = 0);
+
+/// os.fspath(path) as a std::string.
+std::string path_text(py::handle path);
+
+/// A 1-D float64 array, a copy of v[0..n).
+py::array_t<double> vector_array(const double *v, py::ssize_t n);
+
+/// The output times of a run [s] (run::OutputTimes).
+py::array_t<double> output_times(double duration, double step);
+
 /// The loader's message without its "source:line:col: " (or "source: ") prefix: what a dict-built
 /// input reports, since it has no file position.
 std::string strip_source(const std::string &message, const std::string &source);
@@ -58,6 +86,7 @@ bool is_integral_number(py::handle value);
 void bind_params(py::module_ &m);
 void bind_inputs(py::module_ &m);
 void bind_functions(py::module_ &m);
+void bind_tracking(py::module_ &m);
 void bind_runs(py::module_ &m);
 
 } // namespace ricimaf_py

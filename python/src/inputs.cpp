@@ -17,15 +17,16 @@
 #include "common.hpp"
 
 namespace ricimaf_py {
-namespace {
-
-const char *const kCoordinates[7] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
 
 bool is_mapping(py::handle v) {
   static PyObject *mapping =
       py::object(py::module_::import("collections.abc").attr("Mapping")).release().ptr();
   return py::isinstance(v, py::handle(mapping));
 }
+
+namespace {
+
+const char *const kCoordinates[7] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
 
 std::string yaml_quoted(const std::string &s) {
   std::string out = "\"";
@@ -40,13 +41,20 @@ std::string yaml_quoted(const std::string &s) {
   return out + "\"";
 }
 
-/// Writes a Python value as YAML flow text: mappings, sequences (lists, tuples, arrays), numbers
-/// (their repr: the loader then shows them as they were given), None (YAML null). Anything else
-/// is a TypeError naming where it is (`path`).
-void emit(std::string &out, py::handle v, const std::string &path, int depth = 0) {
-  if (depth > 8) throw py::type_error(path + " is nested too deeply for a scenario or motion");
+} // namespace
+
+void emit_yaml(std::string &out, py::handle v, const std::string &path, bool text, int depth) {
+  if (depth > 8) throw py::type_error(path + " is nested too deeply for an input file");
   if (v.is_none()) {
     out += "null";
+    return;
+  }
+  if (text && PyBool_Check(v.ptr())) {
+    out += v.ptr() == Py_True ? "true" : "false";
+    return;
+  }
+  if (text && py::isinstance<py::str>(v)) {
+    out += yaml_quoted(py::cast<std::string>(v));
     return;
   }
   if (is_real_number(v)) {
@@ -64,7 +72,7 @@ void emit(std::string &out, py::handle v, const std::string &path, int depth = 0
       const std::string key = py::cast<std::string>(kv[0]);
       out += (first ? "" : ", ") + yaml_quoted(key) + ": ";
       first = false;
-      emit(out, kv[1], path.empty() ? key : path + "." + key, depth + 1);
+      emit_yaml(out, kv[1], path.empty() ? key : path + "." + key, text, depth + 1);
     }
     out += "}";
     return;
@@ -75,7 +83,7 @@ void emit(std::string &out, py::handle v, const std::string &path, int depth = 0
     if (kind != 'f' && kind != 'i' && kind != 'u')
       throw py::type_error(path + " is an array of dtype " + std::string(py::str(a.dtype())) +
                            "; expected real numbers");
-    emit(out, a.attr("tolist")(), path, depth);
+    emit_yaml(out, a.attr("tolist")(), path, text, depth);
     return;
   }
   if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
@@ -83,19 +91,37 @@ void emit(std::string &out, py::handle v, const std::string &path, int depth = 0
     std::size_t i = 0;
     for (const py::handle item : v) {
       out += i == 0 ? "" : ", ";
-      emit(out, item, path + "[" + std::to_string(i) + "]", depth + 1);
+      emit_yaml(out, item, path + "[" + std::to_string(i) + "]", text, depth + 1);
       ++i;
     }
     out += "]";
     return;
   }
   throw py::type_error(path + " = " + show_any(v) + " is a " + type_name(v) +
-                       "; expected a number, a list or a mapping");
+                       (text ? "; expected a number, a str, a bool, a list or a mapping"
+                             : "; expected a number, a list or a mapping"));
 }
 
 std::string path_text(py::handle path) {
   return py::str(py::module_::import("os").attr("fspath")(path));
 }
+
+py::array_t<double> vector_array(const double *v, py::ssize_t n) {
+  py::array_t<double> a(n);
+  std::copy(v, v + n, a.mutable_data());
+  return a;
+}
+
+py::array_t<double> output_times(double duration, double step) {
+  const ricimaf::run::OutputTimes times(duration, step);
+  py::array_t<double> a(py::ssize_t(times.count()));
+  double *w = a.mutable_data();
+  for (std::size_t k = 0; k < times.count(); ++k)
+    w[k] = times.time(k);
+  return a;
+}
+
+namespace {
 
 /// Runs a loader on a dict written as YAML: its InputError as ValueError without the position.
 template <typename Loader>
@@ -105,18 +131,12 @@ auto load_mapping(py::handle mapping, const char *what, const char *source, Load
                          " must be a mapping (duration, output_step, initial, ...), not " +
                          show_any(mapping) + " (" + type_name(mapping) + ")");
   std::string text;
-  emit(text, mapping, "");
+  emit_yaml(text, mapping, "", false);
   try {
     return load(text, std::string(source));
   } catch (const ricimaf::io::InputError &e) {
     throw py::value_error(strip_source(e.what(), source));
   }
-}
-
-py::array_t<double> vector_array(const double *v, py::ssize_t n) {
-  py::array_t<double> a(n);
-  std::copy(v, v + n, a.mutable_data());
-  return a;
 }
 
 py::array_t<double> breakpoint_array(const std::vector<ricimaf::Breakpoint> &bps) {
@@ -144,15 +164,6 @@ std::vector<ricimaf::Breakpoint> breakpoints_from(py::handle list) {
     out.push_back({py::cast<double>(b[0]), py::cast<double>(b[1]), py::cast<double>(b[2])});
   }
   return out;
-}
-
-py::array_t<double> output_times(double duration, double step) {
-  const ricimaf::run::OutputTimes times(duration, step);
-  py::array_t<double> a(py::ssize_t(times.count()));
-  double *w = a.mutable_data();
-  for (std::size_t k = 0; k < times.count(); ++k)
-    w[k] = times.time(k);
-  return a;
 }
 
 py::dict initial_dict(const ricimaf::Vector7<double> &q0, const ricimaf::Vector2<double> *eta0) {

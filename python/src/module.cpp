@@ -83,6 +83,7 @@ PYBIND11_MODULE(_core, m) {
   });
   ricimaf_py::bind_params(m);
   ricimaf_py::bind_inputs(m);
+  ricimaf_py::bind_tracking(m);
   ricimaf_py::bind_functions(m);
   ricimaf_py::bind_runs(m);
 }

@@ -279,10 +279,6 @@ bool equal(const Params &a, const Params &b) {
   return true;
 }
 
-std::string path_text(py::handle path) {
-  return py::str(py::module_::import("os").attr("fspath")(path));
-}
-
 } // namespace
 
 void bind_params(py::module_ &m) {

@@ -1,10 +1,10 @@
-// The commands of ricimaf/commands/ (simulate, inverse, drive) run from Python: a *job* is a command with
-// its model, input and options copied into C++ values (prepared while the GIL is held); executing
-// it touches no Python object, so it runs with the GIL released, alone (execute) or with others on
-// a pool of threads (execute_all). Its rows go into a ColumnSink, a column-major buffer sized at
-// begin() for the planned rows, which NumPy then views without a copy.
+// The commands of ricimaf/commands/ (simulate, inverse, drive, track) run from Python: a *job* is a command
+// with its model, input and options copied into C++ values (prepared while the GIL is held); executing it
+// touches no Python object, so it runs with the GIL released, alone (execute) or with others on a pool of
+// threads (execute_all). Its rows go into a ColumnSink, a column-major buffer sized at begin() for the
+// planned rows, which NumPy then views without a copy.
 //
-// Adding a command (track): a prepare_<command> function below that checks the options and
+// Adding a command: a prepare_<command> function below that checks the options and
 // captures the call in a Job, and its entry in ricimaf/_commands.py.
 #include <algorithm>
 #include <atomic>
@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <new>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -26,6 +27,7 @@
 #include "ricimaf/commands/drive.hpp"
 #include "ricimaf/commands/inverse.hpp"
 #include "ricimaf/commands/simulate.hpp"
+#include "ricimaf/commands/track.hpp"
 #include "ricimaf/run/loop.hpp"
 
 #include "common.hpp"
@@ -91,10 +93,19 @@ public:
   void finish() override {}
 };
 
+/// What a job's run gives besides its rows: the run's result, and for `track` its tracking figures.
+struct Ran {
+  Ran() = default;
+  Ran(RunResult r) : run(std::move(r)) {} // NOLINT: every command but track gives just this
+  Ran(RunResult r, const ricimaf::commands::TrackingReport &t) : run(std::move(r)), tracking(t) {}
+  RunResult run;
+  std::optional<ricimaf::commands::TrackingReport> tracking;
+};
+
 /// A command ready to run: everything it needs as C++ values.
 struct Job {
   std::string command;
-  std::function<RunResult(RowSink &)> body;
+  std::function<Ran(RowSink &)> body;
 };
 
 /// What executing a job gave: the rows and the run's result, or the error that stopped it
@@ -102,7 +113,7 @@ struct Job {
 struct Outcome {
   std::string command;
   std::unique_ptr<ColumnTable> table;
-  RunResult result;
+  Ran result;
   std::string error_kind, error_message;
 };
 
@@ -200,11 +211,36 @@ py::dict torque_need_dict(const ricimaf::run::TorqueNeedReport &s) {
 
 /// The summary of a run with the command's own reports (stepper, torque need) and the one-line
 /// text ricimaf-sim prints (result_text).
-py::dict result_dict(const RunResult &r) {
+py::dict tracking_dict(const ricimaf::commands::TrackingReport &t) {
+  py::dict d;
+  d["rows"] = t.rows;
+  d["rms_position_error"] = t.rms_position_error;
+  d["max_position_error"] = t.max_position_error;
+  d["max_position_time"] = t.max_position_time;
+  d["rms_heading_error"] = t.rms_heading_error;
+  d["max_heading_error"] = t.max_heading_error;
+  d["max_heading_time"] = t.max_heading_time;
+  d["final_position_error"] = t.final_position_error;
+  d["final_heading_error"] = t.final_heading_error;
+  d["periods"] = t.periods;
+  d["limited_periods"] = t.limited_periods;
+  d["rate_limited"] = t.rate_limited;
+  d["accel_limited"] = t.accel_limited;
+  d["torque_sq"] = t.torque_sq;
+  return d;
+}
+
+/// The summary of a run with the command's own reports (stepper, torque need, tracking) and the
+/// text ricimaf-sim prints on standard error (result_text, then track's tracking line).
+py::dict result_dict(const Ran &ran) {
+  const RunResult &r = ran.run;
   py::dict d = summary_dict(r.summary);
   d["stepper"] = r.stepper ? py::object(stepper_dict(*r.stepper)) : py::none();
   d["torque_need"] = r.torque_need ? py::object(torque_need_dict(*r.torque_need)) : py::none();
-  d["text"] = ricimaf::run::result_text(r);
+  d["tracking"] = ran.tracking ? py::object(tracking_dict(*ran.tracking)) : py::none();
+  std::string text = ricimaf::run::result_text(r);
+  if (ran.tracking) text += "\n" + ricimaf::commands::tracking_text(*ran.tracking);
+  d["text"] = text;
   return d;
 }
 
@@ -234,10 +270,9 @@ py::tuple to_python(Outcome &&o) {
   const auto rows = py::ssize_t(t->rows);
   const auto stride = py::ssize_t(sizeof(double));
   py::array_t<double> values({rows, cols}, {stride, stride * py::ssize_t(t->capacity)}, t->data.get(), owner);
-  const bool ok = o.result.ok();
-  return py::make_tuple(o.command, tuple_of(t->names), tuple_of(t->units), values,
-                        result_dict(o.result), ok,
-                        ok ? py::none() : py::object(py::str(o.result.error)), py::none(), py::none());
+  const bool ok = o.result.run.ok();
+  return py::make_tuple(o.command, tuple_of(t->names), tuple_of(t->units), values, result_dict(o.result), ok,
+                        ok ? py::none() : py::object(py::str(o.result.run.error)), py::none(), py::none());
 }
 
 ricimaf::commands::Tolerances tolerances(double rtol, double atol, long max_steps) {
@@ -282,8 +317,8 @@ Job prepare_inverse(const PyParams &p, std::shared_ptr<PyMotion> motion, double 
              }};
 }
 
-Job prepare_drive(const PyParams &p, std::shared_ptr<PyMotion> motion, const std::string &integrator, double rtol,
-                  double atol, long max_steps) {
+Job prepare_drive(const PyParams &p, std::shared_ptr<PyMotion> motion, const std::string &integrator,
+                  double rtol, double atol, long max_steps) {
   ricimaf::commands::DriveOptions opt;
   opt.tolerances = tolerances(rtol, atol, max_steps);
   opt.integrator = integrator_kind(integrator);
@@ -293,6 +328,24 @@ Job prepare_drive(const PyParams &p, std::shared_ptr<PyMotion> motion, const std
   const ricimaf::Model model = p.model;
   return Job{"drive", [model, motion, opt](RowSink &sink) {
                return ricimaf::commands::drive(model, motion->value, opt, sink);
+             }};
+}
+
+Job prepare_track(const PyParams &p, std::shared_ptr<PyTracking> tracking, const std::string &integrator,
+                  double rtol, double atol, long max_steps) {
+  ricimaf::commands::TrackOptions opt;
+  opt.tolerances = tolerances(rtol, atol, max_steps);
+  opt.integrator = integrator_kind(integrator);
+  ricimaf::commands::check(opt);
+  if (!tracking) throw py::type_error("tracking is None");
+  if (tracking->value.drive == ricimaf::run::DriveKind::Stepper)
+    ricimaf::commands::require_stepper(p.model, "track with drive: stepper"); // ValueError now
+  const ricimaf::Model robot = p.model;
+  return Job{"track", [robot, tracking, opt](RowSink &sink) {
+               const ricimaf::Model &controller = tracking->controller ? tracking->controller->model : robot;
+               ricimaf::commands::TrackResult r =
+                   ricimaf::commands::track(robot, controller, tracking->value, opt, sink);
+               return Ran(std::move(r.run), r.tracking);
              }};
 }
 
@@ -314,6 +367,10 @@ void bind_runs(py::module_ &m) {
   m.def("prepare_drive", &prepare_drive, py::arg("params"), py::arg("motion"), py::arg("integrator"),
         py::arg("rtol"), py::arg("atol"), py::arg("max_steps"),
         "A drive job (the options and the stepper section checked now). Use ricimaf.drive.");
+
+  m.def("prepare_track", &prepare_track, py::arg("params"), py::arg("tracking"), py::arg("integrator"),
+        py::arg("rtol"), py::arg("atol"), py::arg("max_steps"),
+        "A track job (the options, and a stepper drive's stepper section, checked now). Use ricimaf.track.");
 
   m.def(
       "execute",

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import ricimaf
-from conftest import DATA_PARAMS, SCENARIOS
+from conftest import DATA_PARAMS, SCENARIOS, SOURCE
 
 distributed = pytest.importorskip("distributed")
 
@@ -46,3 +46,16 @@ def test_default_chunks_and_bad_runs(client):
     results = ricimaf.sweep(runs, client=client, integrator="rk")
     assert [r.ok for r in results] == [True] * 5 + [False]
     assert isinstance(results[5].error, ValueError) and "unknown section 'bad'" in str(results[5].error)
+
+
+def test_track_runs_on_a_cluster(client):
+    # a Tracking travels by pickle with the files it named already read (its controller's model)
+    t = ricimaf.Tracking.from_file(SOURCE / "examples" / "tracking" / "wrong_model.yaml")
+    d = t.to_dict()
+    d["duration"] = 0.5
+    short = ricimaf.Tracking.from_dict(d, base_dir=t.base_dir)
+    runs = [{"params": DATA_PARAMS, "tracking": short, "integrator": "rk"}] * 2
+    remote = ricimaf.sweep(runs, client=client)
+    local = ricimaf.track(DATA_PARAMS, short, integrator="rk")
+    assert all(r.ok and np.array_equal(r.values, local.values) for r in remote)
+    assert remote[0].summary == local.summary

@@ -6,6 +6,8 @@ import pytest
 
 import ricimaf
 from conftest import DATA_PARAMS, REFERENCE, SCENARIOS, SOURCE, read_csv, run_cli
+
+TRACKING = SOURCE / "examples" / "tracking"
 from reference_rule import compare
 
 TIGHT = dict(rtol=1e-10, atol=1e-12)  # the tolerances the reference rule is meant for
@@ -90,6 +92,9 @@ CLI_RUNS = [
     ("drive", "--motion", REFERENCE / "stepper_stall.motion.yaml", REFERENCE / "stepper_stall.params.yaml", {}),
     ("drive", "--motion", REFERENCE / "stepper_gentle.motion.yaml", REFERENCE / "stepper_gentle.params.yaml",
      {"integrator": "rk"}),
+    ("track", "--tracking", TRACKING / "circle_kanayama_torque.yaml", DATA_PARAMS, {}),
+    ("track", "--tracking", TRACKING / "lemniscate_kanayama_stepper.yaml", DATA_PARAMS, {"integrator": "rk"}),
+    ("track", "--tracking", TRACKING / "wrong_model.yaml", DATA_PARAMS, {"integrator": "rk"}),
     ("inverse", "--motion", SOURCE / "examples" / "motions" / "trapezoid_turn.yaml",
      DATA_PARAMS, {"rtol": 1e-6}),
 ]
@@ -117,8 +122,9 @@ def test_same_numbers_as_the_cli(sim, tmp_path, command, flag, inp, params, opti
     r = run(params, inp, **options)
     assert r.columns == header
     assert same_numbers(r.values, cli)
-    # and the summary line on standard error is the Result's
-    assert r.summary.text == proc.stderr.strip().splitlines()[-1]
+    # and the summary on standard error is the Result's (its last line; track's last two)
+    lines = r.summary.text.count("\n") + 1
+    assert r.summary.text == "\n".join(proc.stderr.strip().splitlines()[-lines:])
 
 
 def test_solver_failure_keeps_the_rows_the_cli_writes(sim, tmp_path):

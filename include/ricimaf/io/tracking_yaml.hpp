@@ -516,27 +516,34 @@ inline std::vector<tracking::ReferenceSample> load_reference_csv(const std::stri
   return parse_reference_csv(detail::read_text_file(path, "reference CSV"), path);
 }
 
-/// Loads a tracking file (see parse_tracking()), resolving its relative paths against its own
-/// directory, reading a samples reference's CSV (which must cover [0, duration]) and checking
-/// that the controller's parameter file exists.
-/// \throws InputError for everything parse_tracking() refuses and for those files.
-inline Tracking load_tracking_file(const std::string &path) {
-  const std::string text = detail::read_text_file(path, "tracking file");
-  const std::string dir = std::filesystem::path(path).parent_path().string();
-  Tracking tr = parse_tracking(text, path, dir.empty() ? std::string(".") : dir);
+/// What parse_tracking() leaves to the files a tracking file names (`source`: the tracking file,
+/// for messages): reads a samples reference's CSV (which must cover [0, duration]) into
+/// tr.samples and checks that the controller's parameter file exists.
+/// \throws InputError for those files.
+inline void read_tracking_files(Tracking &tr, const std::string &source) {
   std::error_code ec;
   if (!tr.controller_params_file.empty() && !std::filesystem::exists(tr.controller_params_file, ec))
-    throw InputError(path + ": controller.params names '" + tr.controller_params_file +
+    throw InputError(source + ": controller.params names '" + tr.controller_params_file +
                      "', which does not exist (a relative path is taken from the tracking file's directory)");
   if (tr.reference_kind == tracking::ReferenceKind::Samples) {
     tr.samples = load_reference_csv(tr.samples_file);
     const double first = tr.samples.front().t, last = tr.samples.back().t;
     if (first > 0.0 || last < tr.duration)
       throw InputError(tr.samples_file + ": the samples run from t = " + run::summary_number(first) + " to " +
-                       run::summary_number(last) + " s; the tracking run " + path +
+                       run::summary_number(last) + " s; the tracking run " + source +
                        " needs them from t <= 0 to t >= " + "duration = " + run::summary_number(tr.duration) +
                        " s");
   }
+}
+
+/// Loads a tracking file (see parse_tracking()), resolving its relative paths against its own
+/// directory, then read_tracking_files().
+/// \throws InputError for everything parse_tracking() and read_tracking_files() refuse.
+inline Tracking load_tracking_file(const std::string &path) {
+  const std::string text = detail::read_text_file(path, "tracking file");
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  Tracking tr = parse_tracking(text, path, dir.empty() ? std::string(".") : dir);
+  read_tracking_files(tr, path);
   return tr;
 }
 
