@@ -10,7 +10,6 @@ Needs Debian's python3-matplotlib and python3-pil (matplotlib's Pillow writer). 
 options draw the robot (data/params.yaml's values by default); the motion is the CSV's.
 """
 import argparse
-import csv
 import math
 
 import matplotlib
@@ -18,13 +17,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
+from csv_columns import read_columns  # noqa: E402
 
-
-def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    head, data = rows[0], rows[1:]
-    return {name: [float(r[i]) for r in data] for i, name in enumerate(head)}
 
 
 def to_world(x, y, psi, points):
@@ -57,7 +51,7 @@ def main():
     ap.add_argument("--size", type=float, default=6.0, help="figure width [in]")
     ap.add_argument("--dpi", type=float, default=72)
     a = ap.parse_args()
-    c = read(a.csv)
+    c = read_columns(a.csv)
     t = c["t"]
     step = t[1] - t[0]
     stride = max(1, int(round(a.every / step)))

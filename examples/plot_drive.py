@@ -8,20 +8,14 @@ pull-out angle +-pi/2 and the pole-slip angle +-pi, with each pole slip marked; 
 against the torque limit N T_0 of the motors; the lost steps. Needs python3-matplotlib.
 """
 import argparse
-import csv
 import math
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from csv_columns import read_columns  # noqa: E402
 
-
-def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    head, data = rows[0], rows[1:]
-    return {name: [float(r[i]) for r in data] for i, name in enumerate(head)}
 
 
 def first_slip(t, delta):
@@ -38,7 +32,7 @@ def main():
     ap.add_argument("png")
     ap.add_argument("--title", default=None)
     a = ap.parse_args()
-    c = read(a.csv)
+    c = read_columns(a.csv)
     for k in ("theta_cmd_r", "load_angle_r", "torque_limit_r", "lost_steps_r"):
         if k not in c:
             raise SystemExit(f"{a.csv}: no column {k}: not a `ricimaf-sim drive` CSV")

@@ -8,13 +8,13 @@ robot's speed (top axis), with the onset of the voltage limit marked; the supply
 driver's current from the parameter file in the title. Needs python3-matplotlib and python3-yaml.
 """
 import argparse
-import csv
 
 import matplotlib
 import yaml
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from csv_columns import read_columns  # noqa: E402
 
 
 def main():
@@ -23,10 +23,7 @@ def main():
     ap.add_argument("params")
     ap.add_argument("png")
     a = ap.parse_args()
-    with open(a.csv, newline="") as f:
-        rows = list(csv.reader(f))
-    head, data = rows[0], rows[1:]
-    c = {name: [float(r[i]) for r in data] for i, name in enumerate(head)}
+    c = read_columns(a.csv)
     with open(a.params) as f:
         st = yaml.safe_load(f)["stepper"]
     current = st.get("run_current", st["rated_current"])

@@ -11,20 +11,14 @@ active shaded; the commands' change between rows against +-max_wheel_accel; the 
 angles (a stepper drive) or the wheel torques (a torque drive). Needs Debian's python3-matplotlib.
 """
 import argparse
-import csv
 import math
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from csv_columns import read_columns  # noqa: E402
 
-
-def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    head, data = rows[0], rows[1:]
-    return {name: [float(r[i]) for r in data] for i, name in enumerate(head)}
 
 
 def shade_limits(ax, t, active):
@@ -46,7 +40,7 @@ def main():
     ap.add_argument("--max-accel", type=float, default=None, help="controller.max_wheel_accel [rad/s^2], drawn")
     ap.add_argument("--title", default=None)
     a = ap.parse_args()
-    c = read(a.csv)
+    c = read_columns(a.csv)
     t = c["t"]
     stepper = "load_angle_r" in c
     fig = plt.figure(figsize=(13, 11), constrained_layout=True)

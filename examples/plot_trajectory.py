@@ -7,21 +7,14 @@ Panels: the path of O with heading arrows and caster marks; the wheel rates; the
 floor's contact forces; the grip each contact needs against mu. Needs python3-matplotlib.
 """
 import argparse
-import csv
 import math
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from csv_columns import read_columns  # noqa: E402
 
-
-def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    head, data = rows[0], rows[1:]
-    cols = {name: [float(r[i]) for r in data] for i, name in enumerate(head)}
-    return cols
 
 
 def main():
@@ -32,7 +25,7 @@ def main():
     ap.add_argument("--title", default=None)
     ap.add_argument("--caster-offset", type=float, default=0.10, help="swivel axis ahead of O [m] (marks only)")
     a = ap.parse_args()
-    c = read(a.csv)
+    c = read_columns(a.csv)
     t = c["t"]
     fig = plt.figure(figsize=(12, 9), constrained_layout=True)
     gs = fig.add_gridspec(3, 2)

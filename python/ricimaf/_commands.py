@@ -34,46 +34,40 @@ MotionLike = Union[Motion, PathLike, Mapping]
 TrackingLike = Union[Tracking, PathLike, Mapping]
 
 
-def as_params(value: ParamsLike) -> Params:
-    """A Params from a Params, a parameter file path or a mapping (Params.from_dict)."""
-    if isinstance(value, Params):
+def _coerce(kind: Any, name: str, value: Any, file_kind: str) -> Any:
+    """`value` as a `kind` (Params, Scenario, Motion, Tracking): itself, read from a file path,
+    or built from a mapping; TypeError naming `name` for anything else."""
+    if isinstance(value, kind):
         return value
     if isinstance(value, (str, os.PathLike)):
-        return Params.from_file(value)
+        return kind.from_file(value)
     if isinstance(value, Mapping):
-        return Params.from_dict(value)
+        return kind.from_dict(value)
     raise TypeError(
-        f"params = {value!r:.60} is a {type(value).__name__}; expected a ricimaf.Params, "
-        "a parameter file path or a mapping"
+        f"{name} = {value!r:.60} is a {type(value).__name__}; expected a ricimaf.{kind.__name__}, "
+        f"a {file_kind} file path or a mapping"
     )
+
+
+def as_params(value: ParamsLike) -> Params:
+    """A Params from a Params, a parameter file path or a mapping (Params.from_dict)."""
+    return _coerce(Params, "params", value, "parameter")
 
 
 def as_scenario(value: ScenarioLike) -> Scenario:
     """A Scenario from a Scenario, a scenario file path or a mapping (Scenario.from_dict)."""
-    if isinstance(value, Scenario):
-        return value
-    if isinstance(value, (str, os.PathLike)):
-        return Scenario.from_file(value)
-    if isinstance(value, Mapping):
-        return Scenario.from_dict(value)
-    raise TypeError(
-        f"scenario = {value!r:.60} is a {type(value).__name__}; expected a ricimaf.Scenario, "
-        "a scenario file path or a mapping"
-    )
+    return _coerce(Scenario, "scenario", value, "scenario")
 
 
 def as_motion(value: MotionLike) -> Motion:
     """A Motion from a Motion, a motion file path or a mapping (Motion.from_dict)."""
-    if isinstance(value, Motion):
-        return value
-    if isinstance(value, (str, os.PathLike)):
-        return Motion.from_file(value)
-    if isinstance(value, Mapping):
-        return Motion.from_dict(value)
-    raise TypeError(
-        f"motion = {value!r:.60} is a {type(value).__name__}; expected a ricimaf.Motion, "
-        "a motion file path or a mapping"
-    )
+    return _coerce(Motion, "motion", value, "motion")
+
+
+def as_tracking(value: TrackingLike) -> Tracking:
+    """A Tracking from a Tracking, a tracking file path or a mapping (Tracking.from_dict, relative
+    paths from the working directory)."""
+    return _coerce(Tracking, "tracking", value, "tracking")
 
 
 def _real(name: str, value: Any) -> float:
@@ -122,21 +116,6 @@ def _prepare_simulate(
         _real("alpha", alpha),
         _flag("interpolate", interpolate),
         _flag("project", project),
-    )
-
-
-def as_tracking(value: TrackingLike) -> Tracking:
-    """A Tracking from a Tracking, a tracking file path or a mapping (Tracking.from_dict, relative
-    paths from the working directory)."""
-    if isinstance(value, Tracking):
-        return value
-    if isinstance(value, (str, os.PathLike)):
-        return Tracking.from_file(value)
-    if isinstance(value, Mapping):
-        return Tracking.from_dict(value)
-    raise TypeError(
-        f"tracking = {value!r:.60} is a {type(value).__name__}; expected a ricimaf.Tracking, "
-        "a tracking file path or a mapping"
     )
 
 

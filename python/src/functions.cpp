@@ -3,8 +3,10 @@
 // must be equal, or an argument has none (one value for every element). The loop over the batch
 // is here, in C++, with the GIL released; any real dtype is converted to float64 and any layout
 // to a C-contiguous copy first.
+#include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -161,6 +163,32 @@ void for_each(const Batch &b, F &&f) {
     f(i);
 }
 
+/// The common case of a core function: r = f(model, the element's arguments as fixed-size
+/// vectors), an R x C matrix (a vector when C = 1) stored for every element of the batch. Argument
+/// k has the trailing shape (N_k) and is named `args[k].second` in messages.
+template <int R, int C, int... N, typename F, std::size_t... K>
+void apply_at(double *o, const F &f, const Model &model, const Batch &b, py::ssize_t i,
+              std::index_sequence<K...>) {
+  store<R, C>(o, f(model, vec<N>(b.at(K, i))...));
+}
+
+template <int R, int C, int... N, typename F>
+py::object map_batch(const PyParams &p,
+                     const std::array<std::pair<py::handle, const char *>, sizeof...(N)> &args, const F &f) {
+  const Model model = p.model;
+  Batch b;
+  const py::ssize_t dims[] = {N...};
+  for (std::size_t k = 0; k < args.size(); ++k)
+    b.in(args[k].first, args[k].second, {dims[k]});
+  b.finish();
+  auto out = C == 1 ? b.out({R}) : b.out({R, C});
+  double *o = out.mutable_data();
+  for_each(b, [&](py::ssize_t i) {
+    apply_at<R, C, N...>(o + R * C * i, f, model, b, i, std::make_index_sequence<sizeof...(N)>{});
+  });
+  return result(out);
+}
+
 // Short docstring pieces.
 constexpr const char *kParams = "params: ricimaf.Params. ";
 constexpr const char *kQ = "q: (..., 7) coordinates (x, y, psi, theta_r, theta_l, sigma, theta_c) [m, rad]. ";
@@ -239,15 +267,9 @@ void bind_functions(py::module_ &m) {
   m.def(
       "constraint_matrix",
       [](const PyParams &p, py::handle q) {
-        const Model model = p.model;
-        Batch b;
-        b.in(q, "q", {7}).finish();
-        auto out = b.out({5, 7});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) {
-          store<5, 7>(o + 35 * i, ricimaf::constraint_matrix(model, vec<7>(b.at(0, i))));
+        return map_batch<5, 7, 7>(p, {{{q, "q"}}}, [](const Model &model, const auto &a0) {
+          return ricimaf::constraint_matrix(model, a0);
         });
-        return result(out);
       },
       py::arg("params"), py::arg("q"),
       doc({"A(q), shape (..., 5, 7): A(q) qdot = 0 on every admissible motion (MODEL.md section 5; rows: "
@@ -258,31 +280,19 @@ void bind_functions(py::module_ &m) {
   m.def(
       "constraint_matrix_dot",
       [](const PyParams &p, py::handle q, py::handle qdot) {
-        const Model model = p.model;
-        Batch b;
-        b.in(q, "q", {7}).in(qdot, "qdot", {7}).finish();
-        auto out = b.out({5, 7});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) {
-          store<5, 7>(o + 35 * i,
-                      ricimaf::constraint_matrix_dot(model, vec<7>(b.at(0, i)), vec<7>(b.at(1, i))));
-        });
-        return result(out);
+        return map_batch<5, 7, 7, 7>(p, {{{q, "q"}, {qdot, "qdot"}}},
+                                     [](const Model &model, const auto &a0, const auto &a1) {
+                                       return ricimaf::constraint_matrix_dot(model, a0, a1);
+                                     });
       },
       py::arg("params"), py::arg("q"), py::arg("qdot"),
       doc({"dA/dt along a motion with rate qdot, shape (..., 5, 7) [1/s]. ", kParams, kQ, kQdot}).c_str());
   m.def(
       "null_space_basis",
       [](const PyParams &p, py::handle q) {
-        const Model model = p.model;
-        Batch b;
-        b.in(q, "q", {7}).finish();
-        auto out = b.out({7, 2});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) {
-          store<7, 2>(o + 14 * i, ricimaf::null_space_basis(model, vec<7>(b.at(0, i))));
+        return map_batch<7, 2, 7>(p, {{{q, "q"}}}, [](const Model &model, const auto &a0) {
+          return ricimaf::null_space_basis(model, a0);
         });
-        return result(out);
       },
       py::arg("params"), py::arg("q"),
       doc({"S(q), shape (..., 7, 2): qdot = S(q) eta and A(q) S(q) = 0 (MODEL.md section 5). ", kParams, kQ})
@@ -290,31 +300,20 @@ void bind_functions(py::module_ &m) {
   m.def(
       "null_space_basis_dot",
       [](const PyParams &p, py::handle q, py::handle eta) {
-        const Model model = p.model;
-        Batch b;
-        b.in(q, "q", {7}).in(eta, "eta", {2}).finish();
-        auto out = b.out({7, 2});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) {
-          store<7, 2>(o + 14 * i,
-                      ricimaf::null_space_basis_dot(model, vec<7>(b.at(0, i)), vec<2>(b.at(1, i))));
-        });
-        return result(out);
+        return map_batch<7, 2, 7, 2>(p, {{{q, "q"}, {eta, "eta"}}},
+                                     [](const Model &model, const auto &a0, const auto &a1) {
+                                       return ricimaf::null_space_basis_dot(model, a0, a1);
+                                     });
       },
       py::arg("params"), py::arg("q"), py::arg("eta"),
       doc({"dS/dt along the motion qdot = S(q) eta, shape (..., 7, 2) [1/s]. ", kParams, kQ, kEta}).c_str());
   m.def(
       "coordinate_rates",
       [](const PyParams &p, py::handle q, py::handle eta) {
-        const Model model = p.model;
-        Batch b;
-        b.in(q, "q", {7}).in(eta, "eta", {2}).finish();
-        auto out = b.out({7});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) {
-          store<7, 1>(o + 7 * i, ricimaf::coordinate_rates(model, vec<7>(b.at(0, i)), vec<2>(b.at(1, i))));
-        });
-        return result(out);
+        return map_batch<7, 1, 7, 2>(p, {{{q, "q"}, {eta, "eta"}}},
+                                     [](const Model &model, const auto &a0, const auto &a1) {
+                                       return ricimaf::coordinate_rates(model, a0, a1);
+                                     });
       },
       py::arg("params"), py::arg("q"), py::arg("eta"),
       doc({"qdot = S(q) eta [m/s, rad/s], shape (..., 7). ", kParams, kQ, kEta}).c_str());
@@ -323,15 +322,9 @@ void bind_functions(py::module_ &m) {
   m.def(
       "mass_matrix",
       [](const PyParams &p, py::handle q) {
-        const Model model = p.model;
-        Batch b;
-        b.in(q, "q", {7}).finish();
-        auto out = b.out({7, 7});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) {
-          store<7, 7>(o + 49 * i, ricimaf::mass_matrix(model, vec<7>(b.at(0, i))));
+        return map_batch<7, 7, 7>(p, {{{q, "q"}}}, [](const Model &model, const auto &a0) {
+          return ricimaf::mass_matrix(model, a0);
         });
-        return result(out);
       },
       py::arg("params"), py::arg("q"),
       doc({"M(q) = d2T/dqdot2 [kg, kg m, kg m^2], shape (..., 7, 7) (MODEL.md section 7). ", kParams, kQ})
@@ -339,15 +332,10 @@ void bind_functions(py::module_ &m) {
   m.def(
       "bias_forces",
       [](const PyParams &p, py::handle q, py::handle qdot) {
-        const Model model = p.model;
-        Batch b;
-        b.in(q, "q", {7}).in(qdot, "qdot", {7}).finish();
-        auto out = b.out({7});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) {
-          store<7, 1>(o + 7 * i, ricimaf::bias_forces(model, vec<7>(b.at(0, i)), vec<7>(b.at(1, i))));
-        });
-        return result(out);
+        return map_batch<7, 1, 7, 7>(p, {{{q, "q"}, {qdot, "qdot"}}},
+                                     [](const Model &model, const auto &a0, const auto &a1) {
+                                       return ricimaf::bias_forces(model, a0, a1);
+                                     });
       },
       py::arg("params"), py::arg("q"), py::arg("qdot"),
       doc({"c(q, qdot) = Mdot qdot - dT/dq [N, N m], shape (..., 7) (MODEL.md section 7). ", kParams, kQ,
