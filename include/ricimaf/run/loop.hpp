@@ -49,22 +49,27 @@ public:
 struct RunHooks {
   /// After each row, with its time [s] and the run's duration [s] (a progress line).
   std::function<void(double t, double duration)> progress;
+  /// Asked before the sink is begun and before each row: true stops the run there, between two
+  /// rows (RunStatus::Cancelled), with the rows so far delivered (a signal handler's flag).
+  std::function<bool()> cancelled;
 };
 
 /// How a run ended.
 enum class RunStatus {
   Ok,            ///< every row computed
   SolverFailure, ///< the integrator failed; the rows before the failure were delivered
+  Cancelled,     ///< RunHooks::cancelled said stop; the rows before it were delivered
 };
 
 /// The outcome of a run: its status, the failure text, the summary of the rows delivered, and
 /// the reports of the commands that have one (empty otherwise).
 struct RunResult {
   RunStatus status = RunStatus::Ok;
-  std::string error; ///< why the integrator failed (empty when Ok)
+  std::string error; ///< why the integrator failed (empty when Ok or Cancelled)
   RunSummary summary;
   std::optional<StepperReport> stepper;        ///< `drive`: the motors' pole slips and margins
   std::optional<TorqueNeedReport> torque_need; ///< `inverse` with a stepper section
+  std::vector<std::string> notes;              ///< how the run differed from what was asked, and why
   bool ok() const { return status == RunStatus::Ok; }
 };
 
@@ -83,17 +88,27 @@ using RowObserver = std::function<void(const TrajectoryRow &)>;
 /// Runs `runner` over `times`: for each output time, advance, build the row, record it with
 /// `columns` into `sink`, add it to `summary` and show it to each observer; hooks.progress after
 /// each row. On a solver failure the rows so far are delivered (sink.finish()) and the result
-/// says why.
+/// says why. When hooks.cancelled says so, the run stops before the next row (the rows so far
+/// delivered) or, before the first, without beginning the sink.
 template <typename Runner>
 RunResult run_rows(Runner &runner, const OutputTimes &times, const Recorder &columns, RowSink &sink,
                    SummaryBuilder &summary, const RunHooks &hooks = {},
                    const std::vector<RowObserver> &observers = {}) {
+  RunResult result;
+  if (hooks.cancelled && hooks.cancelled()) {
+    result.status = RunStatus::Cancelled;
+    result.summary = summary.result(runner.steps());
+    return result;
+  }
   sink.begin(columns.info(), times.count());
   std::vector<double> values(columns.size());
-  RunResult result;
   const double duration = times.time(times.count() - 1);
   for (std::size_t k = 0; k < times.count(); ++k) {
     const double t = times.time(k);
+    if (hooks.cancelled && hooks.cancelled()) {
+      result.status = RunStatus::Cancelled;
+      break;
+    }
     if (!runner.advance_to(t)) {
       result.status = RunStatus::SolverFailure;
       result.error = runner.failure();
@@ -123,15 +138,20 @@ class RkRunner {
 public:
   RkRunner(const Model &model, Input input, const Vector7<double> &q0, const Vector2<double> &eta0,
            const RkOptionsTpl<double> &opt)
-      : sim_(model, std::move(input), q0, eta0, 0.0, opt) {}
+      : sim_(model, std::move(input), q0, eta0, 0.0, opt), max_steps_(opt.max_steps) {}
   bool advance_to(double t) { return sim_.advance_to(t); }
-  std::string failure() const { return rk_failure(sim_.time(), sim_.status()); }
+  std::string failure() const {
+    return rk_failure(sim_.time(), sim_.status()) + (max_steps_ > 0 && sim_.status() == RkStatus::MaxSteps
+                                                         ? " (max_steps " + std::to_string(max_steps_) + ")"
+                                                         : std::string());
+  }
   TrajectoryRow row() const { return sim_.row(); }
   long steps() const { return sim_.stats().steps; }
   const ReducedSimulatorTpl<double, Input> &simulator() const { return sim_; }
 
 private:
   ReducedSimulatorTpl<double, Input> sim_;
+  long max_steps_;
 };
 
 /// A runner on the motion integrator with the inverse dynamics at each row (MODEL.md section 11).
