@@ -295,7 +295,7 @@ TEST_CASE("the structured linear solver solves the iteration matrix", "[ida][sol
         ydot << rs.qdot(), rs.qdot(20.0), Vector5<double>::Zero();
         const double cj = std::pow(10.0, rs.uniform(1.0, 8.0));
         const DaeMatrix<double> J = dae_jacobian(model, y, ydot, cj);
-        REQUIRE(solver.factor(J.data()) == SUNLS_SUCCESS);
+        REQUIRE(solver.factor(J.data()) == ricimaf::ida::detail::kLinSolSuccess);
         DaeVector<double> b = DaeVector<double>::Random(), x;
         solver.solve(b.data(), x.data());
         const DaeVector<double> expected = J.fullPivLu().solve(b);

@@ -74,12 +74,11 @@ inline run::RunResult drive(const Model &model, const run::Motion &motion, const
     run::RkRunner<OwnedStepperDrive> runner(model, input, motion.q0, eta0, rk_options(opt.tolerances, false));
     go(runner);
   } else {
-    ida::Options ida_opt;
-    ida_opt.rtol = opt.tolerances.rtol;
-    ida_opt.atol = opt.tolerances.atol;
-    ida_opt.max_steps = opt.tolerances.max_steps;
+    std::vector<std::string> notes;
+    const ida::Options ida_opt = ida_options(opt.tolerances, 0.0, true, true, notes);
     IdaRunner<OwnedStepperDrive> runner(model, input, motion.q0, eta0, ida_opt);
     go(runner);
+    result.notes = notes;
   }
   return result;
 }

@@ -43,14 +43,36 @@ struct Tolerances {
   long max_steps = 0;  ///< stop with a solver failure after this many steps; 0: no cap
 };
 
-/// \throws OptionError unless rtol and atol are finite and > 0 and max_steps >= 0.
+/// The ranges check() allows (docs/reliability.md, "Bounds"). Below kMinRtol a step's relative
+/// error would have to be within ~50 ulp, which the error estimates cannot resolve: the step size
+/// collapses (rtol 1e-20 ran for ever with rk and inverse, IDA fails at t = 0 from 1e-14). Above
+/// kMaxRtol the error test no longer controls the physics (rtol 0.1 reports slips that tighter
+/// runs do not have; 1e10 gave a constraint residual of 1.2e4 m/s with exit 0). atol is in m,
+/// rad, m/s, rad/s: below kMinAtol it means nothing for any double of the state's scale and only
+/// makes values crossing zero unattainable (IDA with atol 1e-30: first step 3e-37 s, then a
+/// failure); above kMaxAtol (a millimetre, a milliradian) the end points move by centimetres
+/// (atol 0.1: bench10 ends 16 m off).
+constexpr double kMinRtol = 1e-14, kMaxRtol = 1e-2;
+constexpr double kMinAtol = 1e-20, kMaxAtol = 1e-3;
+
+/// The allowed range of "rtol" or "atol" in words, for messages and help texts.
+inline std::string tolerance_range(const std::string &which) {
+  return which == "rtol" ? "a number from 1e-14 to 0.01" : "a number from 1e-20 to 0.001";
+}
+
+/// \throws OptionError unless kMinRtol <= rtol <= kMaxRtol, kMinAtol <= atol <= kMaxAtol and
+///         max_steps >= 0.
 inline void check(const Tolerances &tol) {
-  if (!(std::isfinite(tol.rtol) && tol.rtol > 0.0))
-    throw OptionError("rtol", run::summary_number(tol.rtol),
-                      "the relative tolerance must be a finite number > 0");
-  if (!(std::isfinite(tol.atol) && tol.atol > 0.0))
+  if (!(std::isfinite(tol.rtol) && tol.rtol >= kMinRtol && tol.rtol <= kMaxRtol))
+    throw OptionError(
+        "rtol", run::summary_number(tol.rtol),
+        "the relative tolerance must be " + tolerance_range("rtol") +
+            " (tighter cannot be resolved in double precision, looser no longer controls the error)");
+  if (!(std::isfinite(tol.atol) && tol.atol >= kMinAtol && tol.atol <= kMaxAtol))
     throw OptionError("atol", run::summary_number(tol.atol),
-                      "the absolute tolerance must be a finite number > 0");
+                      "the absolute tolerance must be " + tolerance_range("atol") +
+                          " (m, rad, m/s, rad/s; below 1e-20 it only stalls the steps near zero, above 0.001 "
+                          "the error is no longer controlled)");
   if (tol.max_steps < 0)
     throw OptionError("max_steps", std::to_string(tol.max_steps), "must be >= 0 (0: no cap)");
 }

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "ricimaf/commands/options.hpp"
 #include "ricimaf/ida/simulator.hpp"
@@ -32,23 +33,61 @@ private:
   ida::Simulator<Input> sim_;
 };
 
+/// The Baumgarte damping [1/s] the IDA runs use instead of the velocity projection where this
+/// build has none (ida::kProjectionAvailable false) and the options left alpha at 0. 10 1/s damps
+/// the drift of A v without stiffening the DAE: bench10 over 200 s at the default tolerances,
+/// plain DAE: max |A v| 8.1e-7 m/s with alpha 0, 3.0e-8 with 10 (the same 21 404 steps), 7.9e-7
+/// with 100 and 6.0e-8 with 1000 (1.6x and 15x the steps); docs/reliability.md.
+constexpr double kFallbackAlpha = 10.0;
+
+/// The IDA settings of a command: the tolerances and step cap, Baumgarte damping alpha [1/s], the
+/// velocity projection when `project`, rows at step ends when `stop_at_outputs`. Where this build
+/// has no projection and `project` asks for it: the plain DAE with alpha (kFallbackAlpha when 0),
+/// and `notes` gets a line that says so and why.
+inline ida::Options ida_options(const Tolerances &tol, double alpha, bool project, bool stop_at_outputs,
+                                std::vector<std::string> &notes) {
+  ida::Options o;
+  o.rtol = tol.rtol;
+  o.atol = tol.atol;
+  o.alpha = alpha;
+  o.max_steps = tol.max_steps;
+  o.stop_at_outputs = stop_at_outputs;
+  o.project = project && ida::kProjectionAvailable;
+  if (project && !ida::kProjectionAvailable) {
+    if (o.alpha == 0.0) o.alpha = kFallbackAlpha;
+    notes.push_back("no velocity projection in this build (" + ida::projection_unavailable_reason() +
+                    "): the IDA path integrates the plain DAE of MODEL.md section 8 with Baumgarte damping "
+                    "alpha = " +
+                    run::summary_number(o.alpha) + " 1/s, so constraint_residual drifts (docs/ida.md)");
+  }
+  return o;
+}
+
 /// The settings of `simulate`.
 struct SimulateOptions {
   Tolerances tolerances;
   IntegratorKind integrator = IntegratorKind::Ida;
-  double alpha = 0.0; ///< ida: Baumgarte damping [1/s], >= 0 (MODEL.md section 8)
+  double alpha = 0.0; ///< ida: Baumgarte damping [1/s], 0 <= alpha <= kMaxAlpha (MODEL.md section 8)
   bool interpolate =
       false;           ///< ida: rows interpolated between free steps (ida::Options::stop_at_outputs false)
   bool project = true; ///< ida: velocity projection after every step (ida::Options::project)
 };
 
-/// \throws OptionError for a tolerance out of range, alpha not finite or < 0, or an IDA-only
-///         option with the rk integrator.
+/// The largest Baumgarte damping check() allows [1/s]: a constraint error decays as exp(-alpha t),
+/// so beyond the inverse of the smallest useful step (IDA's steps here are 1e-4 to 1e-2 s) alpha
+/// only stiffens the DAE: from 1e9 IDA fails on bench10, at 1e100 it ran for ever
+/// (docs/reliability.md, "Bounds").
+constexpr double kMaxAlpha = 1e6;
+
+/// \throws OptionError for a tolerance out of range, alpha not within [0, kMaxAlpha], or an
+///         IDA-only option with the rk integrator.
 inline void check(const SimulateOptions &opt) {
   check(opt.tolerances);
-  if (!(std::isfinite(opt.alpha) && opt.alpha >= 0.0))
-    throw OptionError("alpha", run::summary_number(opt.alpha),
-                      "the Baumgarte damping must be a finite number >= 0 (1/s)");
+  if (!(std::isfinite(opt.alpha) && opt.alpha >= 0.0 && opt.alpha <= kMaxAlpha))
+    throw OptionError(
+        "alpha", run::summary_number(opt.alpha),
+        "the Baumgarte damping must be a number from 0 to 1e+06 (1/s; larger only makes the DAE "
+        "stiffer)");
   if (opt.integrator == IntegratorKind::Rk) {
     if (opt.alpha != 0.0)
       throw OptionError("alpha", run::summary_number(opt.alpha),
@@ -76,16 +115,13 @@ inline run::RunResult simulate(const Model &model, const run::Scenario &scenario
                                                   rk_options(opt.tolerances, true));
     return run::run_rows(runner, times, columns, sink, summary, hooks);
   }
-  ida::Options ida_opt;
-  ida_opt.rtol = opt.tolerances.rtol;
-  ida_opt.atol = opt.tolerances.atol;
-  ida_opt.alpha = opt.alpha;
-  ida_opt.max_steps = opt.tolerances.max_steps;
-  ida_opt.stop_at_outputs = !opt.interpolate;
-  ida_opt.project = opt.project;
+  std::vector<std::string> notes;
+  const ida::Options ida_opt = ida_options(opt.tolerances, opt.alpha, opt.project, !opt.interpolate, notes);
   IdaRunner<run::OwnedTorqueProfile> runner(model, scenario.torque_input(), scenario.q0, scenario.eta0,
                                             ida_opt);
-  return run::run_rows(runner, times, columns, sink, summary, hooks);
+  run::RunResult result = run::run_rows(runner, times, columns, sink, summary, hooks);
+  result.notes = notes;
+  return result;
 }
 
 } // namespace commands

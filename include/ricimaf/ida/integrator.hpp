@@ -11,10 +11,9 @@
 /// sample() there and restarts (IDAReInit) from consistent values, so no BDF step spans a kink;
 /// where a switching function of the input changes sign (IDARootInit) it restarts as well. By
 /// default v is projected onto the admissible velocities v = S(q) eta after every step and at
-/// every interpolated output (Options::project). Measurements behind these choices: docs/ida.md.
+/// every interpolated output (Options::project; only where RICIMAF_IDA_PROJECTION, sundials.hpp).
+/// Measurements behind these choices: docs/ida.md.
 #pragma once
-
-#include <ida/ida_impl.h> // IDAMem::ida_phi, for the velocity projection (see project_history)
 
 #include <cmath>
 #include <limits>
@@ -30,10 +29,6 @@
 
 namespace ricimaf {
 namespace ida {
-
-// The velocity projection writes IDA's history array (IDAMem::ida_phi[0] = y_n after a step), a
-// layout checked against SUNDIALS 6.x (Debian 12 ships 6.4.1; ida_impl.h is installed with it).
-static_assert(SUNDIALS_VERSION_MAJOR == 6, "ricimaf::ida is written against the SUNDIALS 6.x IDA internals");
 
 /// Integrator settings.
 struct Options {
@@ -56,7 +51,8 @@ struct Options {
   /// default tolerances on the reference cases, growing without bound over long runs); with it
   /// |A v| is at roundoff on every row, and the reference cases come out 2-38x more accurate
   /// (docs/ida.md). false: the plain DAE of section 8 (then alpha is the only drift control).
-  bool project = true;
+  /// Only where kProjectionAvailable (sundials.hpp); elsewhere true is refused.
+  bool project = kProjectionAvailable;
 };
 
 /// Solver counters, cumulative over the run (summed across the restarts).
@@ -110,9 +106,13 @@ public:
     if (!std::isfinite(t0)) throw std::invalid_argument("ricimaf::ida: t0 must be finite");
     if (!q0.allFinite() || !eta0.allFinite())
       throw std::invalid_argument("ricimaf::ida: the initial coordinates and wheel rates must be finite");
+    if (opt.project && !kProjectionAvailable)
+      throw std::invalid_argument("ricimaf::ida: Options::project is not available in this build: " +
+                                  projection_unavailable_reason() +
+                                  "; set project = false (the plain DAE; alpha > 0 damps its drift)");
 
     SUNContext raw_ctx = nullptr;
-    if (SUNContext_Create(nullptr, &raw_ctx) != 0 || !raw_ctx)
+    if (create_context(&raw_ctx) != 0 || !raw_ctx)
       throw std::runtime_error("ricimaf::ida: SUNContext_Create failed");
     ctx_.reset(raw_ctx);
     y_nv_.reset(N_VNew_Serial(NY, ctx_.get()));
@@ -132,7 +132,14 @@ public:
     input_.sample(t0, q0, coordinate_rates(model_, q0, eta0));
     load_consistent(q0, eta0);
     void *mem = mem_.get();
+#if SUNDIALS_VERSION_MAJOR >= 7
+    // the context's handlers: the default one prints to stderr; ours keeps the message for error()
+    if (SUNContext_ClearErrHandlers(ctx_.get()) != 0 ||
+        SUNContext_PushErrHandler(ctx_.get(), &Integrator::error_handler, this) != 0)
+      throw std::runtime_error("ricimaf::ida: setting the SUNDIALS error handler failed");
+#else
     check(IDASetErrHandlerFn(mem, &Integrator::error_handler, this), "IDASetErrHandlerFn");
+#endif
     check(IDAInit(mem, &Integrator::residual, t0, y_nv_.get(), yp_nv_.get()), "IDAInit");
     check(IDASStolerances(mem, opt.rtol, opt.atol), "IDASStolerances");
     check(IDASetUserData(mem, this), "IDASetUserData");
@@ -180,12 +187,24 @@ public:
     }
   }
 
-  const std::string &error() const { return error_; }
-  double time() const { return time_; }
-  const DaeVector<double> &y() const { return y_; }
-  const DaeVector<double> &ydot() const { return ydot_; }
-  const Model &model() const { return model_; }
-  const Input &input() const { return input_; }
+  const std::string &error() const {
+    return error_;
+  }
+  double time() const {
+    return time_;
+  }
+  const DaeVector<double> &y() const {
+    return y_;
+  }
+  const DaeVector<double> &ydot() const {
+    return ydot_;
+  }
+  const Model &model() const {
+    return model_;
+  }
+  const Input &input() const {
+    return input_;
+  }
   /// The input's torques [N m] at time() and the state held.
   Vector2<double> torque() const {
     return input_.torque(time_, Vector7<double>(y_.segment<NQ>(IQ)), Vector7<double>(y_.segment<NQ>(IV)));
@@ -198,7 +217,9 @@ public:
   }
 
   /// IDA's memory, for measurements that change its settings (bench/ida_variants.cpp).
-  void *ida_memory() const { return mem_.get(); }
+  void *ida_memory() const {
+    return mem_.get();
+  }
 
 private:
   static double roundoff(double t) {
@@ -253,12 +274,37 @@ private:
     restart(false);
   }
 
+  /// Before the first step after IDAInit or IDAReInit: IDA's first step is at most
+  /// 0.5 / ||dy/dt||_WRMS (IDASolve). When that norm overflows (rates ~1e300, from torques out of
+  /// any physical scale) the step is 0 and IDA fails with the misleading "tstop ... is behind
+  /// current t" (IDA_ILL_INPUT); when t + step == t it could never advance. Says why instead.
+  bool check_first_step() {
+    if (!fresh_) return true;
+    fresh_ = false;
+    const double *y = N_VGetArrayPointer(y_nv_.get()), *yd = N_VGetArrayPointer(yp_nv_.get());
+    double sum = 0.0, largest = 0.0;
+    for (int i = 0; i < ILAMBDA; ++i) { // the differential unknowns (lambda is kept out, IDASetId)
+      const double w = yd[i] / (opt_.rtol * std::fabs(y[i]) + opt_.atol);
+      sum += w * w;
+      largest = std::fmax(largest, std::fabs(yd[i]));
+    }
+    const double h0 = 0.5 / std::sqrt(sum / NY);
+    if (std::isfinite(sum) && t_int_ + h0 != t_int_) return true;
+    const Vector2<double> tau = torque();
+    return fail("ricimaf::ida: cannot take a step from t = " + time_text(t_int_) +
+                " s: the rates dq/dt, dv/dt reach " + short_text(largest) +
+                ", so IDA's first step (0.5 / their weighted norm) rounds to nothing; the input is out of "
+                "any physical scale (torques " +
+                short_text(tau[0]) + ", " + short_text(tau[1]) + " N m)");
+  }
+
   /// Integrates to target with IDA's stop time at tstop (inf: none). stop: the values at target
   /// are a step end (target == tstop); otherwise they are interpolated. Sets time_ = target.
   bool integrate(double target, double tstop, bool stop) {
     void *mem = mem_.get();
     double tret = t_int_;
     if (!prepare(tstop, target)) return false;
+    if (!check_first_step()) return false;
     if (!opt_.project) {
       for (;;) {
         last_message_.clear();
@@ -327,12 +373,14 @@ private:
   /// Geometric Numerical Integration, IV.4; CVODE's CVodeSetProjFn does this for ODEs, IDA 6.4
   /// has no such hook). The higher differences phi[1..k] are left as they are.
   void project_history() {
+#if RICIMAF_IDA_PROJECTION
     IDAMem ida = static_cast<IDAMem>(mem_.get());
     double *phi0 = N_VGetArrayPointer(ida->ida_phi[0]);
     project(phi0);
     double *y = N_VGetArrayPointer(y_nv_.get());
     for (int i = IV; i < IV + NQ; ++i)
       y[i] = phi0[i];
+#endif
   }
 
   void check(int flag, const char *what) {
@@ -377,6 +425,7 @@ private:
     if (event) input_.sample(time_, q, coordinate_rates(model_, q, eta));
     load_consistent(q, eta);
     check(IDAReInit(mem_.get(), time_, y_nv_.get(), yp_nv_.get()), "IDAReInit");
+    fresh_ = true;
   }
 
   /// Adds IDA's counters since the last (re)initialisation to s (IDAReInit zeroes them).
@@ -425,11 +474,19 @@ private:
     return 0;
   }
 
+#if SUNDIALS_VERSION_MAJOR >= 7
+  static void error_handler(int, const char *function, const char *, const char *msg, SUNErrCode, void *user,
+                            SUNContext) {
+    Integrator &self = *static_cast<Integrator *>(user);
+    self.last_message_ = std::string("IDA/") + (function ? function : "?") + ": " + (msg ? msg : "");
+  }
+#else
   static void error_handler(int, const char *module, const char *function, char *msg, void *user) {
     Integrator &self = *static_cast<Integrator *>(user);
     self.last_message_ =
         std::string(module ? module : "IDA") + "/" + (function ? function : "?") + ": " + (msg ? msg : "");
   }
+#endif
 
   Model model_;
   Input input_;
@@ -445,6 +502,7 @@ private:
   DaeVector<double> y_ = DaeVector<double>::Zero(), ydot_ = DaeVector<double>::Zero();
   Stats done_; ///< counters of the segments before the last restart
   bool failed_ = false;
+  bool fresh_ = true; ///< no step since IDAInit / IDAReInit (check_first_step)
   std::string error_, last_message_;
 };
 

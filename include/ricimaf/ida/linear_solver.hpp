@@ -28,14 +28,14 @@ SUNLinearSolver make_direct_solver(SUNContext ctx) {
   };
   ls->ops->solve = [](SUNLinearSolver self, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) -> int {
     static_cast<const Solver *>(self->content)->solve(NV_DATA_S(b), NV_DATA_S(x));
-    return SUNLS_SUCCESS;
+    return kLinSolSuccess;
   };
   ls->ops->free = [](SUNLinearSolver self) -> int {
-    if (!self) return SUNLS_SUCCESS;
+    if (!self) return kLinSolSuccess;
     delete static_cast<Solver *>(self->content);
     self->content = nullptr;
     SUNLinSolFreeEmpty(self);
-    return SUNLS_SUCCESS;
+    return kLinSolSuccess;
   };
   return ls;
 }
@@ -70,7 +70,7 @@ int lu_factor(double (&lu)[N][N], int (&perm)[N], double (&inv_diag)[N]) {
         lu[j][i] -= f * lu[k][i];
     }
   }
-  return SUNLS_SUCCESS;
+  return kLinSolSuccess;
 }
 
 /// y <- A^{-1} y with the factors of lu_factor(). Works on a local copy of y: through the pointer

@@ -1,13 +1,47 @@
 /// \file sundials.hpp
 /// \brief The SUNDIALS pieces ricimaf::ida uses: the headers, the version and precision checks,
+///        what differs between SUNDIALS 6.x and 7.x, whether the velocity projection can be built,
 ///        owning handles for SUNDIALS objects, and the text of a return flag.
+///
+/// SUNDIALS 6.x (Debian 12: 6.4.1, the default) and 7.0-7.5 (7.5.0 built from source and tested,
+/// scripts/check-sundials7.sh) are supported. 7.x changed: SUNContext_Create takes a SUNComm
+/// (SUN_COMM_NULL), IDASetErrHandlerFn is gone (errors go to the context's SUNErrHandlerFn
+/// stack), SUNLS_SUCCESS became SUN_SUCCESS, and ida_impl.h is no longer installed.
 #pragma once
 
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
+#include <sundials/sundials_config.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_version.h>
 #include <sunmatrix/sunmatrix_dense.h>
+
+#if SUNDIALS_VERSION_MAJOR < 6 || SUNDIALS_VERSION_MAJOR > 7
+#error "ricimaf::ida supports SUNDIALS 6.x and 7.x"
+#endif
+
+/// RICIMAF_IDA_PROJECTION: 1 when the velocity projection (ida::Options::project) is built. It
+/// writes IDA's history array (IDAMemRec::ida_phi[0] = y_n after a step) through IDA's internal
+/// header, so it needs (a) <ida/ida_impl.h> on the include path: Debian's libsundials-dev installs
+/// it; a SUNDIALS 7 install does not, and its source tree provides it (src/ida, src/sundials:
+/// cmake/FindRicimafSundials.cmake's RICIMAF_SUNDIALS_SOURCE_DIR), and (b) a SUNDIALS whose step
+/// completion, predictor and interpolation (IDACompleteStep, IDAPredict, IDAGetSolution,
+/// IDAGetDky in ida.c) are known to keep y_n in phi[0]: 6.x (6.4.1 tested), and 7.0.0 to 7.5.0,
+/// whose functions were compared with 6.4.1's line by line (identical but for formatting and
+/// logging; docs/reliability.md) and of which 7.5.0 passes the IDA tests. Otherwise 0, and the
+/// commands fall back to the plain DAE with Baumgarte damping (commands/simulate.hpp).
+/// Define RICIMAF_IDA_PROJECTION yourself to override the check.
+#ifndef RICIMAF_IDA_PROJECTION
+#if __has_include(<ida/ida_impl.h>) &&                                                                         \
+    (SUNDIALS_VERSION_MAJOR == 6 || (SUNDIALS_VERSION_MAJOR == 7 && SUNDIALS_VERSION_MINOR <= 5))
+#define RICIMAF_IDA_PROJECTION 1
+#else
+#define RICIMAF_IDA_PROJECTION 0
+#endif
+#endif
+#if RICIMAF_IDA_PROJECTION
+#include <ida/ida_impl.h> // IDAMemRec::ida_phi, for the velocity projection (integrator.hpp)
+#endif
 
 #include <cstdio>
 #include <cstdlib>
@@ -21,7 +55,40 @@ namespace ida {
 static_assert(std::is_same<sunrealtype, double>::value,
               "ricimaf::ida needs SUNDIALS built with double precision");
 
+/// Whether this build projects the velocities (RICIMAF_IDA_PROJECTION).
+constexpr bool kProjectionAvailable = RICIMAF_IDA_PROJECTION != 0;
+
+/// Why this build has no velocity projection (empty when it has one).
+inline std::string projection_unavailable_reason() {
+  if (kProjectionAvailable) return "";
+  std::string v = std::to_string(SUNDIALS_VERSION_MAJOR) + "." + std::to_string(SUNDIALS_VERSION_MINOR);
+#if __has_include(<ida/ida_impl.h>)
+  return "SUNDIALS " + v +
+         " is newer than the versions whose IDA internals the projection was checked against (6.x, 7.0-7.5)";
+#else
+  return "SUNDIALS " + v +
+         " was installed without IDA's internal header ida/ida_impl.h (configure ricimaf with "
+         "-DRICIMAF_SUNDIALS_SOURCE_DIR=<its source tree> to use it)";
+#endif
+}
+
 namespace detail {
+
+/// A linear solver's success flag (SUNLS_SUCCESS in 6.x, SUN_SUCCESS in 7.x).
+#if SUNDIALS_VERSION_MAJOR >= 7
+constexpr int kLinSolSuccess = SUN_SUCCESS;
+#else
+constexpr int kLinSolSuccess = SUNLS_SUCCESS;
+#endif
+
+/// SUNContext_Create for a serial run (no communicator: nullptr in 6.x, SUN_COMM_NULL in 7.x).
+inline int create_context(SUNContext *ctx) {
+#if SUNDIALS_VERSION_MAJOR >= 7
+  return SUNContext_Create(SUN_COMM_NULL, ctx);
+#else
+  return SUNContext_Create(nullptr, ctx);
+#endif
+}
 
 struct ContextDeleter {
   void operator()(SUNContext ctx) const { SUNContext_Free(&ctx); }
@@ -56,6 +123,13 @@ inline std::string flag_name(int flag) {
 inline std::string time_text(double t) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", t);
+  return buf;
+}
+
+/// A number in 6 significant digits, for messages.
+inline std::string short_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
 }
 
