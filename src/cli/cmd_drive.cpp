@@ -29,6 +29,7 @@ int run_drive(const DriveArgs &a) {
   }
   const Model model(load_stepper_params(a.common.params_file, "drive"));
   const io::Motion motion = io::load_motion_file(a.common.input_file);
+  opt.tolerances = a.common.run_tolerances(motion.duration, motion.output_step);
   CsvSink sink(a.common.output_file);
   Progress progress(a.common.quiet);
   run::RunResult result;

@@ -23,6 +23,7 @@ int run_inverse(const Common &c) {
   }
   const Model model(io::load_params_file(c.params_file));
   const io::Motion motion = io::load_motion_file(c.input_file);
+  opt.tolerances = c.run_tolerances(motion.duration, motion.output_step);
   CsvSink sink(c.output_file);
   Progress progress(c.quiet);
   return report(commands::inverse(model, motion, opt, sink, progress.hooks()), progress, c.quiet);

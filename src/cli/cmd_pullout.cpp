@@ -50,8 +50,8 @@ void add_pullout(CLI::App &app, int &exit_code) {
   cmd->add_option("--params", args->params_file, "parameter file (YAML) with a stepper: section")
       ->required()
       ->type_name("FILE");
-  cmd->add_option("--output,-o", args->output_file, "write the CSV to FILE instead of standard output")
-      ->type_name("FILE");
+  add_output_option(*cmd, args->output_file);
+  detail::input_files().emplace_back("--params", &args->params_file);
   cmd->add_option("--intervals", args->intervals, "speed intervals of the grid (rows = intervals + 1)")
       ->capture_default_str()
       ->type_name("N");

@@ -33,6 +33,7 @@ int run_simulate(const SimulateArgs &a) {
   }
   const Model model(io::load_params_file(a.common.params_file));
   const io::Scenario scenario = io::load_scenario_file(a.common.input_file);
+  opt.tolerances = a.common.run_tolerances(scenario.duration, scenario.output_step);
   CsvSink sink(a.common.output_file);
   Progress progress(a.common.quiet);
   run::RunResult result;
@@ -62,7 +63,7 @@ void add_simulate(CLI::App &app, int &exit_code) {
                   "the reduced 9-state ODE (faster)")
       ->check(CLI::IsMember({"ida", "rk"}))
       ->capture_default_str();
-  cmd->add_option("--alpha", args->alpha, "Baumgarte damping of the velocity constraint [1/s] (>= 0)")
+  cmd->add_option("--alpha", args->alpha, "Baumgarte damping of the velocity constraint [1/s] (0 to 1e6)")
       ->capture_default_str()
       ->type_name("A");
   cmd->callback([args, &exit_code] { exit_code = run_simulate(*args); });

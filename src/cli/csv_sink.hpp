@@ -1,41 +1,64 @@
 // ricimaf-sim: where the CSV rows go (a run::RowSink). The rows are formatted (std::to_chars,
 // shortest round-trip: about half of a fast run's instructions) by writer threads while the
 // integration goes on, and written in order, through a bounded queue of chunks (constant memory).
+// Each chunk is whole rows, written with write(2) until all of it is out, so the output ends on a
+// row boundary whatever stops the run: the end, a solver failure, a stop signal (common.hpp), a
+// write error (the file is cut back to the last whole row). docs/reliability.md, "Output".
 #pragma once
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdio>
+#include <cstring>
 #include <deque>
-#include <fstream>
-#include <algorithm>
-#include <iostream>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 #include <thread>
 #include <utility>
 #include <vector>
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "ricimaf/io/csv.hpp"
 #include "ricimaf/run/loop.hpp"
 
+#include "common.hpp"
+
 namespace ricimaf {
 namespace cli {
 
+/// The largest CSV a run may plan [bytes]: its rows at their widest (io::csv_row_chars: every
+/// number 24 characters) and the header. 10 GB: 1.4e7 rows of the 29 standard columns, 1e4 s at
+/// the 1 ms output step of a fine run. A run that plans more is refused before anything is written.
+constexpr double kMaxOutputBytes = 1e10;
+
+/// Writing the output failed part-way (exit 1): the message names the output, the system's reason
+/// and the whole rows kept.
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The reader of standard output or of a FIFO went away (EPIPE, SIGPIPE ignored): the run ends
+/// quietly with kOutputClosed, as it would by SIGPIPE.
+struct OutputClosed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// Standard output or the --output file, opened by begin() (so nothing is opened before the run's
 /// inputs are accepted). row() hands rows to the writer threads in chunks of kChunkRows; a chunk also goes as
-/// soon as 20 ms have passed since the last one, and the writer flushes after each chunk that follows a 20 ms
-/// pause, so a reader of a pipe sees the rows as they come while a fast run pays neither a system call nor a
-/// wake-up per row. finish() (and the destructor, on every return path including a solver failure) writes and
-/// flushes everything handed over. A write error is reported by the next row() or finish() as
-/// std::runtime_error.
+/// soon as 20 ms have passed since the last one, so a reader of a pipe sees the rows as they come while a
+/// fast run pays neither a system call nor a wake-up per row. Each chunk is written whole by write(2)
+/// (no user-space buffer: what is written is flushed). finish() (and the destructor, on every return path
+/// including a solver failure) writes everything handed over. A write error is reported by the next row()
+/// or finish() as OutputError (OutputClosed for EPIPE).
 class CsvSink : public run::RowSink {
 public:
   static constexpr std::size_t kChunkRows = 64;
@@ -54,23 +77,28 @@ public:
     }
   }
 
-  /// Opens the output (see open_output()), starts the writers and hands them the header line
-  /// first (flushed as soon as it is written, before any row). \throws BadInput when the output
-  /// cannot be opened.
-  void begin(const std::vector<run::ColumnInfo> &columns, std::size_t) override {
-    open_output();
+  /// Checks the planned size, opens the output (see open_output()), starts the writers and hands
+  /// them the header line first. \throws BadInput when the run plans more than kMaxOutputBytes or
+  /// the output cannot be opened, is an input file or is locked by another process.
+  void begin(const std::vector<run::ColumnInfo> &columns, std::size_t planned_rows) override {
     columns_ = columns.size();
     header_.clear();
     for (const run::ColumnInfo &c : columns)
       header_ += (header_.empty() ? "" : ",") + c.name;
     row_chars_ = io::csv_row_chars(columns_);
+    check_planned_size(planned_rows);
+    open_output();
+    rows_in_flight(); // a stop signal now ends the run between two rows (common.hpp)
     current_.reserve(kChunkRows * columns_);
     // Two writers: one formats while the other writes, or both format while the integration
     // goes on (measured on 2 cores, the whole rk process on bench10: 5.6-5.8 ms median with two,
     // 5.9-6.2 with one, 8.8 formatting in the main thread). One where there is a single core.
     const unsigned n = std::thread::hardware_concurrency() > 1 ? 2 : 1;
-    for (unsigned i = 0; i < n; ++i)
-      workers_.emplace_back([this] { write_loop(); });
+    {
+      BlockStopSignals block; // the writers never run the signal handler
+      for (unsigned i = 0; i < n; ++i)
+        workers_.emplace_back([this] { write_loop(); });
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       queue_.push_back({queued_++, {}, true});
@@ -88,13 +116,9 @@ public:
     }
   }
 
-  /// Writes everything handed over, flushes, stops the writer thread; rethrows a write error.
+  /// Writes everything handed over, stops the writer threads, closes the file; rethrows a write
+  /// error.
   void finish() override {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      // nothing handed over, so no writer truncates: the old content goes all the same
-      if (queued_ == 0 && truncate_fd_ >= 0 && !truncate_now()) failed_ = true;
-    }
     if (workers_.empty()) {
       rethrow();
       return;
@@ -103,60 +127,138 @@ public:
     for (std::thread &w : workers_)
       w.join();
     workers_.clear();
-    os().flush();
-    if (!os()) failed_ = true;
+    if (fd_ >= 0 && fd_ != STDOUT_FILENO) {
+      const int fd = fd_;
+      fd_ = -1;
+      if (::close(fd) != 0) {
+        const int err = errno;
+        fail_with(err, "closing it failed: " + std::string(std::strerror(err)) + "; " + rows_text(rows_) +
+                           " were written before");
+      }
+    }
     rethrow();
   }
 
-private:
-  static constexpr const char *kWriteFailed = "writing the trajectory failed (disk full or output closed?)";
-
-  /// Opens path_ (nothing for standard output). \throws BadInput when it cannot be opened.
-  ///
-  /// An existing, non-empty regular file is opened without truncating it, together with a
-  /// descriptor of the same file, through which the first writer truncates it just before the
-  /// header (freeing the old file's blocks took 0.4-0.6 ms of a 5 ms run on the main thread,
-  /// docs/performance.md); finish() truncates it if no header was written. Everything else (a new
-  /// file, a FIFO, a device, a file it may not read) is opened for writing as usual: truncated at
-  /// once, and a FIFO waits for its reader in the open, as with the shell's `>`.
-  void open_output() {
-    const std::string &path = path_;
-    std::unique_ptr<std::ofstream> file;
-    int truncate_fd = -1;
-    if (!path.empty()) {
-      struct stat before {};
-      if (::stat(path.c_str(), &before) == 0 && S_ISREG(before.st_mode) && before.st_size > 0) {
-        // a regular file: opening it does not block; the descriptor must be the file stat saw
-        const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
-        struct stat st {};
-        if (fd >= 0 && ::fstat(fd, &st) == 0 && st.st_dev == before.st_dev && st.st_ino == before.st_ino) {
-          file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::in | std::ios::out);
-          if (*file) truncate_fd = fd;
-        }
-        if (truncate_fd < 0 && fd >= 0) ::close(fd);
-      }
-      if (truncate_fd < 0) {
-        file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
-        if (!*file) throw BadInput("cannot open the output file '" + path + "' for writing");
-      }
-    }
-    file_ = std::move(file);
-    truncate_fd_ = truncate_fd;
+  /// Whole rows written so far (after finish(): all of them, unless a write failed).
+  long rows_written() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return rows_;
   }
 
-  std::ostream &os() { return file_ ? *file_ : std::cout; }
+private:
+  struct Job {
+    std::size_t seq = 0;      ///< position in the output
+    std::vector<double> rows; ///< a chunk of rows (columns_ values each), or
+    bool header = false;      ///< the header line
+  };
+
+  /// "the output file 'x'" or "standard output".
+  std::string output_name() const {
+    return path_.empty() ? std::string("standard output") : "the output file '" + path_ + "'";
+  }
+
+  static std::string rows_text(long rows) {
+    return std::to_string(rows) + (rows == 1 ? " whole row" : " whole rows");
+  }
+
+  /// \throws BadInput when the header and planned_rows rows at their widest exceed kMaxOutputBytes.
+  void check_planned_size(std::size_t planned_rows) const {
+    const double bytes = double(header_.size() + 1) + double(planned_rows) * double(row_chars_);
+    if (bytes <= kMaxOutputBytes) return;
+    const double fit = std::floor((kMaxOutputBytes - double(header_.size() + 1)) / double(row_chars_));
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "the run asks for %zu rows of %zu columns, up to %.3g GB of CSV (%zu bytes a row at most); "
+                  "the cap is %.3g GB: use an output_step %.3g times as large, or split the run into runs of "
+                  "at most %.0f rows, each starting from the final state of the one before",
+                  planned_rows, columns_, bytes / 1e9, row_chars_, kMaxOutputBytes / 1e9,
+                  std::ceil(10.0 * double(planned_rows) / fit) / 10.0, fit);
+    throw BadInput(text);
+  }
+
+  /// Opens path_ (standard output when empty). \throws BadInput when it cannot be opened (with
+  /// the system's reason), is one of the run's input files (compared by device and inode, so also
+  /// through links), or is a regular file another process holds a lock on (flock; each run locks
+  /// its --output file until it ends).
+  ///
+  /// The file is opened without O_TRUNC, so a refused output keeps its content; a regular file is
+  /// truncated by the first writer just before the header (freeing the old file's blocks took
+  /// 0.4-0.6 ms of a 5 ms run on the main thread, docs/performance.md). A FIFO waits for its
+  /// reader in the open, as with the shell's `>`; a device is written as it is.
+  void open_output() {
+    int fd = STDOUT_FILENO;
+    if (!path_.empty()) {
+      fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | O_NOCTTY, 0666);
+      if (fd < 0) {
+        const int err = errno;
+        std::string why = std::strerror(err);
+        if (err == ENOENT) {
+          const std::size_t slash = path_.find_last_of('/');
+          if (slash != std::string::npos)
+            why += " (no directory '" + path_.substr(0, slash == 0 ? 1 : slash) + "')";
+        }
+        throw BadInput("cannot open " + output_name() + " for writing: " + why);
+      }
+    }
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) {
+      const int err = errno;
+      if (fd != STDOUT_FILENO) ::close(fd);
+      throw BadInput("cannot use " + output_name() + ": " + std::strerror(err));
+    }
+    regular_ = S_ISREG(st.st_mode);
+    if (regular_) {
+      for (const auto &input : input_files()) {
+        struct stat in {};
+        if (::stat(input.second.c_str(), &in) == 0 && in.st_dev == st.st_dev && in.st_ino == st.st_ino) {
+          if (fd != STDOUT_FILENO) ::close(fd);
+          throw BadInput(output_name() + " is the input file given as " + input.first + " ('" + input.second +
+                         "'); refusing to overwrite an input: write the CSV elsewhere");
+        }
+      }
+      if (fd != STDOUT_FILENO && ::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        const int err = errno;
+        ::close(fd);
+        throw BadInput(output_name() + " is in use: " +
+                       (err == EWOULDBLOCK
+                            ? std::string("another process is writing it (it holds a lock on it)")
+                            : "cannot lock it: " + std::string(std::strerror(err))));
+      }
+      if (fd == STDOUT_FILENO) {
+        const off_t at = ::lseek(fd, 0, SEEK_CUR);
+        start_ = at > 0 ? at : 0;
+      } else {
+        truncate_first_ = st.st_size > 0;
+      }
+    }
+    fd_ = fd;
+  }
 
   void rethrow() {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (failed_) throw std::runtime_error(kWriteFailed);
+    if (error_.empty()) return;
+    if (closed_) throw OutputClosed(error_);
+    throw OutputError(error_);
+  }
+
+  /// Records a failure (the first one counts). Called by the writer whose turn it is, or by
+  /// finish() after the writers are done.
+  void fail_with(int err, const std::string &what) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_.empty()) return;
+    closed_ = err == EPIPE;
+    error_ = "writing " + output_name() + " failed: " + what;
   }
 
   /// Queues the current chunk (if any) and, with last, the end marker.
   void hand_over(bool last) {
     std::unique_lock<std::mutex> lock(mutex_);
-    if (failed_) {
+    if (!error_.empty()) {
       current_.clear();
-      if (!last) throw std::runtime_error(kWriteFailed);
+      if (!last) {
+        lock.unlock();
+        rethrow();
+      }
     }
     if (!current_.empty()) {
       space_.wait(lock, [this] { return queue_.size() < kMaxChunksQueued; });
@@ -180,12 +282,28 @@ private:
     return v;
   }
 
+  /// Writes n bytes at p to fd_, as many write(2) calls as it takes. \return 0, or the errno of
+  /// the call that failed; `done` is the number of bytes written either way.
+  int write_all(const char *p, std::size_t n, std::size_t &done) const {
+    done = 0;
+    while (done < n) {
+      const ssize_t w = ::write(fd_, p + done, n - done);
+      if (w < 0) {
+        if (errno == EINTR) continue;
+        return errno;
+      }
+      if (w == 0) return EIO;
+      done += std::size_t(w);
+    }
+    return 0;
+  }
+
   /// A writer: takes the oldest job, formats it, and writes it when every older job is out. The
-  /// first job (sequence 0) truncates an existing file first (see open()); the header is flushed
-  /// at once, rows after a 20 ms pause. After a failure nothing more is written (no gaps, nothing
-  /// over old content).
+  /// first job (sequence 0, the header) truncates an existing file first (see open_output()). After
+  /// a failure nothing more is written (no gaps, nothing over old content).
   void write_loop() {
     std::vector<char> text;
+    std::vector<std::size_t> ends; // where each row of the job ends in text
     for (;;) {
       Job job;
       {
@@ -196,78 +314,121 @@ private:
         queue_.pop_front();
       }
       space_.notify_one();
-      char *p = nullptr;
+      std::size_t size = 0;
+      bool formatted = true;
       try {
+        ends.clear();
         if (job.header) {
           text.resize(header_.size() + 1);
-          p = std::copy(header_.begin(), header_.end(), text.data());
+          char *p = std::copy(header_.begin(), header_.end(), text.data());
           *p++ = '\n';
+          size = std::size_t(p - text.data());
         } else {
           const std::size_t rows = job.rows.size() / columns_;
           text.resize(rows * row_chars_);
-          p = text.data();
-          for (std::size_t k = 0; k < rows; ++k)
+          char *p = text.data();
+          for (std::size_t k = 0; k < rows; ++k) {
             p = io::put_csv_values(p, job.rows.data() + k * columns_, columns_), *p++ = '\n';
+            ends.push_back(std::size_t(p - text.data()));
+          }
+          size = std::size_t(p - text.data());
         }
-      } catch (...) { // out of memory: reported as a write failure, the job is lost
-        text.clear();
-        p = text.data();
-        std::lock_guard<std::mutex> lock(mutex_);
-        failed_ = true;
+      } catch (...) {
+        formatted = false; // out of memory
       }
       std::unique_lock<std::mutex> lock(mutex_);
       turn_.wait(lock, [this, &job] { return written_ == job.seq; });
-      bool bad = failed_;
+      const bool skip = !error_.empty();
       lock.unlock(); // only this writer writes until written_ moves on
-      if (!bad && job.seq == 0 && truncate_fd_ >= 0) bad = !truncate_now();
-      if (!bad) {
-        os().write(text.data(), std::streamsize(p - text.data()));
-        const auto now = std::chrono::steady_clock::now();
-        if (job.header || now - last_flush_ >= std::chrono::milliseconds(20)) {
-          os().flush();
-          last_flush_ = now;
-        }
-        bad = !os();
+      if (!skip) {
+        if (!formatted)
+          fail_with(ENOMEM, "out of memory formatting the rows; " + kept_text(0, job));
+        else if (job.seq == 0 && truncate_first_ && ::ftruncate(fd_, 0) != 0)
+          fail_with(errno, "cannot truncate it: " + std::string(std::strerror(errno)) + "; nothing written");
+        else
+          write_job(text.data(), size, ends, job);
       }
       lock.lock();
       ++written_;
-      if (bad) failed_ = true;
       if (!job.header && spare_.size() < kMaxChunksQueued) spare_.push_back(std::move(job.rows));
       lock.unlock();
       turn_.notify_all();
     }
   }
 
-  /// Truncates the existing file open() kept a descriptor of, and closes that descriptor.
-  bool truncate_now() {
-    const bool ok = ::ftruncate(truncate_fd_, 0) == 0;
-    ::close(truncate_fd_);
-    truncate_fd_ = -1;
-    return ok;
+  /// Writes one job's text; on an error, cuts a regular file back to the last whole row and
+  /// records what was kept.
+  void write_job(const char *text, std::size_t size, const std::vector<std::size_t> &ends, const Job &job) {
+    std::size_t done = 0;
+    const int err = write_all(text, size, done);
+    if (err == 0) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      bytes_ += size;
+      rows_ += long(ends.size());
+      if (!job.header) last_first_ = job.rows[(ends.size() - 1) * columns_];
+      header_written_ = header_written_ || job.header;
+      return;
+    }
+    if (err == EPIPE) {
+      fail_with(err, "the reader went away (EPIPE)");
+      return;
+    }
+    // whole rows of this job that are out, and where the last of them ends
+    std::size_t whole = 0, boundary = 0;
+    if (job.header) {
+      boundary = done == size ? size : 0;
+    } else {
+      while (whole < ends.size() && ends[whole] <= done)
+        boundary = ends[whole++];
+    }
+    std::string tail;
+    if (done > boundary) {
+      if (regular_ && ::ftruncate(fd_, off_t(start_ + bytes_ + boundary)) == 0)
+        tail = "; the part of a row after them was cut off";
+      else
+        tail = "; " + std::to_string(done - boundary) + " bytes of the next row follow them (" +
+               (regular_ ? "truncating failed: " + std::string(std::strerror(errno))
+                         : std::string("not a file")) +
+               ")";
+    }
+    fail_with(err, std::string(std::strerror(err)) + "; " + kept_text(whole, job) + tail);
   }
 
-  struct Job {
-    std::size_t seq = 0;      ///< position in the output
-    std::vector<double> rows; ///< a chunk of rows (columns_ values each), or
-    bool header = false;      ///< the header line
-  };
+  /// What the output holds after `whole` more rows of `job` (the rows before it were all written).
+  std::string kept_text(std::size_t whole, const Job &job) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const long rows = rows_ + long(whole);
+    if (!header_written_ && !(job.header && whole > 0)) return "nothing was written";
+    double last = last_first_;
+    if (!job.header && whole > 0) last = job.rows[(whole - 1) * columns_];
+    const std::string first = header_.substr(0, header_.find(','));
+    return "it holds the header and " + rows_text(rows) +
+           (rows > 0 ? " (the last at " + first + " = " + num(last) + ")" : std::string());
+  }
 
   std::string path_;
   std::size_t columns_ = 0, row_chars_ = 0;
   std::string header_;
-  std::unique_ptr<std::ofstream> file_;
-  int truncate_fd_ = -1;        ///< an existing file opened without truncation (-1: none)
+  int fd_ = -1;
+  bool regular_ = false;        ///< the output is a regular file (it can be truncated)
+  bool truncate_first_ = false; ///< an existing file with content, truncated before the header
+  off_t start_ = 0;             ///< where this run's output starts in it (standard output: its offset)
   std::vector<double> current_; ///< the chunk being filled (producer only)
   std::chrono::steady_clock::time_point last_handoff_ = std::chrono::steady_clock::now();
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable ready_, space_, turn_;
   std::deque<Job> queue_;                  ///< jobs to write, in sequence order
   std::vector<std::vector<double>> spare_; ///< written chunks, reused (no allocation per chunk)
   std::size_t queued_ = 0;                 ///< jobs handed over (producer, under mutex_)
   std::size_t written_ = 0;                ///< jobs written, in order (under mutex_)
-  /// the last flush (used by the writer whose turn it is)
-  std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
-  bool done_ = false, failed_ = false;
+  // what is out (under mutex_): bytes and whole rows after the header, the last row's first value
+  std::size_t bytes_ = 0;
+  long rows_ = 0;
+  double last_first_ = 0.0;
+  bool header_written_ = false;
+  bool done_ = false;
+  std::string error_;   ///< the first failure (empty: none)
+  bool closed_ = false; ///< that failure is EPIPE
   std::vector<std::thread> workers_;
 };
 
