@@ -78,4 +78,10 @@ if(TARGET ricimaf-sim)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_tmp)
   target_compile_definitions(test_cli PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>"
                                               RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")
+  # faults around a run (issue #15): signals, closed readers, output errors, bounds; each run a
+  # child process of the test
+  ricimaf_add_test(test_cli_faults test_cli_faults.cpp)
+  add_dependencies(test_cli_faults ricimaf-sim)
+  target_compile_definitions(test_cli_faults PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>"
+                                                     RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")
 endif()
