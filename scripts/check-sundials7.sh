@@ -12,9 +12,10 @@
 #
 # Only what ricimaf needs is built: IDA, the serial N_Vector, the dense matrix and dense linear
 # solver (shared libraries, double precision, no examples). Then ricimaf is configured with
-# -DSUNDIALS_DIR=<prefix>/lib/cmake/sundials (cmake/FindRicimafSundials.cmake), and test_ida,
-# test_inputs, test_paper_holonomic, test_drive and test_cli are built and run. Exit status: that
-# of the first step that fails.
+# -DSUNDIALS_DIR=<prefix>/lib/cmake/sundials and -DRICIMAF_SUNDIALS_SOURCE_DIR=SUNDIALS_SOURCE_DIR
+# (cmake/FindRicimafSundials.cmake: IDA's internal header for the velocity projection, which a
+# SUNDIALS 7 install lacks), and test_ida, test_inputs, test_paper_holonomic, test_drive, test_cli
+# and test_cli_faults are built and run. Exit status: that of the first step that fails.
 set -euo pipefail
 if [[ $# -lt 1 || ! -f "$1/CMakeLists.txt" || ! -d "$1/src/ida" ]]; then
   echo "usage: $0 SUNDIALS_SOURCE_DIR [WORK_DIR]  (a SUNDIALS 7 source tree with src/ida)" >&2
@@ -49,15 +50,14 @@ echo "== ricimaf against SUNDIALS $version" >&2
 # The static-archive link of ricimaf-sim would pick Debian's libsundials_*.a (6.4): off here.
 cmake -S "$repo" -B "$work/ricimaf-build" -DCMAKE_BUILD_TYPE=Release -DRICIMAF_WERROR=ON \
   -DRICIMAF_STATIC_SIM=OFF -DRICIMAF_BUILD_BENCH=OFF -DRICIMAF_BUILD_EXAMPLES=OFF \
-  -DSUNDIALS_DIR="$work/install/lib/cmake/sundials" >&2
-grep -q "ricimaf: SUNDIALS $version" "$work/ricimaf-build/CMakeCache.txt" 2>/dev/null ||
-  grep -q "RICIMAF_SUNDIALS_VERSION:INTERNAL=$version" "$work/ricimaf-build/CMakeCache.txt" || {
+  -DSUNDIALS_DIR="$work/install/lib/cmake/sundials" -DRICIMAF_SUNDIALS_SOURCE_DIR="$src" >&2
+grep -q "RICIMAF_SUNDIALS_VERSION:INTERNAL=$version" "$work/ricimaf-build/CMakeCache.txt" || {
   echo "$0: ricimaf did not configure against SUNDIALS $version (see the cmake output)" >&2
   exit 1
 }
-targets=(test_ida test_inputs test_paper_holonomic test_drive test_cli ricimaf-sim)
+targets=(test_ida test_inputs test_paper_holonomic test_drive test_cli test_cli_faults ricimaf-sim)
 cmake --build "$work/ricimaf-build" -j"$jobs" --target "${targets[@]}" >&2
 export LD_LIBRARY_PATH="$work/install/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 ldd "$work/ricimaf-build/src/cli/ricimaf-sim" | grep sundials >&2
-ctest --test-dir "$work/ricimaf-build" --output-on-failure -R '^(test_ida|test_inputs|test_paper_holonomic|test_drive|test_cli)$'
+ctest --test-dir "$work/ricimaf-build" --output-on-failure -R '^(test_ida|test_inputs|test_paper_holonomic|test_drive|test_cli|test_cli_faults)$'
 echo "== ricimaf's IDA tests pass against SUNDIALS $version" >&2

@@ -553,7 +553,10 @@ TEST_CASE("ricimaf-sim at the default tolerances: constraint_residual below 1e-9
       for (const auto &row : t.rows)
         worst = std::max(worst, row[std::size_t(j)]);
       INFO("max constraint_residual " << worst << " m/s");
-      CHECK((worst < 1e-9) == m.below);
+      // a build without the projection (SUNDIALS without IDA's internals) says so and drifts
+      const bool projected = !contains(r.err, "no velocity projection in this build");
+      if (!projected) WARN("no velocity projection in this build: " << r.err);
+      CHECK((worst < 1e-9) == (m.below && projected));
     }
   }
 }

@@ -92,6 +92,25 @@ struct SundialsOwnSetup : ida::DefaultSetup {
 };
 } // namespace
 
+namespace {
+/// The velocity projection is built unless SUNDIALS lacks the internals it writes (sundials.hpp,
+/// RICIMAF_IDA_PROJECTION). Without it, the tests of the projection check instead that the
+/// default is the plain DAE and that asking for the projection is refused with the reason.
+bool projection_built() {
+  if (ida::kProjectionAvailable) return true;
+  WARN("this build has no velocity projection: " << ida::projection_unavailable_reason());
+  CHECK_FALSE(ida::Options{}.project);
+  ida::Options opt;
+  opt.project = true;
+  const Model model;
+  const std::vector<Breakpoint> points = {{0.0, 0.01, 0.01}};
+  CHECK_THROWS_WITH(ida::Simulator<>(model, torque_profile(points.data(), 1), Vector7<double>::Zero(),
+                                     Vector2<double>::Zero(), 0.0, opt),
+                    Catch::Contains("Options::project is not available in this build"));
+  return false;
+}
+} // namespace
+
 TEST_CASE("simulate reference cases reproduced at rtol 1e-10, atol 1e-12", "[ida][reference]") {
   // The README's rule is what a correct BDF integration reaches at these tolerances; measured
   // here (docs/ida.md): worst 2.5e-4 (straight_then_turn) and 0.006 (reverse_flip) of the allowance.
@@ -123,6 +142,7 @@ TEST_CASE("constraint residual and power balance at the default tolerances", "[i
   // The DAE of MODEL.md section 8 enforces d/dt (A v) = 0, not A v = 0; Options::project (the
   // default) projects v onto S(q) eta after every step and at every interpolated output.
   // Requirement (issue #4): |A v| < 1e-9 m/s on every row at the default tolerances.
+  if (!projection_built()) return;
   const Model model;
   for (const Scenario &s : {straight_then_turn(), reverse_flip()}) {
     const Table expected = read_csv(reference_path(s.name + ".csv"));
@@ -216,6 +236,7 @@ TEST_CASE("a one-hour run at 10 s outputs keeps the constraints", "[ida][long]")
   // no history. Without the projection the drift of A v grows without bound (measured 2.3e-5 m/s
   // after an hour, docs/ida.md); with it (the default) every step ends on the constraint
   // manifold. Requirement (issue #4): below 1e-9 m/s at the default tolerances.
+  if (!projection_built()) return;
   Params p;
   p.friction.axle_viscous = 2e-3;
   const Model model(p);
@@ -355,6 +376,7 @@ TEST_CASE("the fixed-size linear solver and vector operations match SUNDIALS' ow
     // step-size decision flips (783 vs 793 steps). From then on the runs differ by the
     // integration error: at rtol 1e-8 the reference error on this case is 7e-8 relative
     // (test above), so 1e-6 relative and 3 % of the steps bound a correct fast path.
+    if (!projection_built()) return;
     const auto ours = run(true, true);
     compare(ours, run(false, true), 1e-6, ours.second * 3 / 100);
   }

@@ -123,7 +123,9 @@ Drift reduced_run(const Model &model, const Case &c, double rtol, double atol) {
 }
 
 #if RICIMAF_TEST_IDA
-Drift ida_run(const Model &model, const Case &c, double rtol, double atol, bool project = true) {
+// project: the velocity projection, where this build has it (ida::kProjectionAvailable)
+Drift ida_run(const Model &model, const Case &c, double rtol, double atol,
+              bool project = ida::kProjectionAvailable) {
   const PiecewiseLinear torque(c.torque.data(), int(c.torque.size()));
   ida::Options opt;
   opt.rtol = rtol;

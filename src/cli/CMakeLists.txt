@@ -8,8 +8,11 @@ target_link_libraries(ricimaf-sim PRIVATE ricimaf::commands ricimaf::io CLI11::C
 # ~5 ms run (docs/performance.md). Debian ships the static archives of all three; when they are
 # there, the executable links them (the libraries' CMake targets stay shared for other users).
 option(RICIMAF_STATIC_SIM "Link ricimaf-sim against the static yaml-cpp, SUNDIALS and libstdc++" ON)
-# Not with sanitizers: their runtimes replace operator new/delete and expect the shared libstdc++.
-if(RICIMAF_STATIC_SIM AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+# Not with sanitizers: their runtimes replace operator new/delete and expect the shared libstdc++. Not with
+# SUNDIALS 7 either: the archives found would be the system's 6.x (and 7.x has a sundials_core besides).
+if(RICIMAF_STATIC_SIM AND RICIMAF_SUNDIALS_VERSION VERSION_GREATER_EQUAL 7)
+  message(STATUS "ricimaf-sim: SUNDIALS ${RICIMAF_SUNDIALS_VERSION}, linking the shared libraries")
+elseif(RICIMAF_STATIC_SIM AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set(_ricimaf_archives "")
   foreach(_lib yaml-cpp sundials_ida sundials_sunlinsoldense sundials_sunmatrixdense sundials_nvecserial)
     find_library(RICIMAF_STATIC_${_lib} NAMES lib${_lib}.a)

@@ -55,8 +55,8 @@ inline ida::Options ida_options(const Tolerances &tol, double alpha, bool projec
   o.project = project && ida::kProjectionAvailable;
   if (project && !ida::kProjectionAvailable) {
     if (o.alpha == 0.0) o.alpha = kFallbackAlpha;
-    notes.push_back("no velocity projection in this build (" + ida::projection_unavailable_reason() +
-                    "): the IDA path integrates the plain DAE of MODEL.md section 8 with Baumgarte damping "
+    notes.push_back("no velocity projection in this build: " + ida::projection_unavailable_reason() +
+                    "; the IDA path integrates the plain DAE of MODEL.md section 8 with Baumgarte damping "
                     "alpha = " +
                     run::summary_number(o.alpha) + " 1/s, so constraint_residual drifts (docs/ida.md)");
   }

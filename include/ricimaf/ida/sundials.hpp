@@ -22,19 +22,29 @@
 
 /// RICIMAF_IDA_PROJECTION: 1 when the velocity projection (ida::Options::project) is built. It
 /// writes IDA's history array (IDAMemRec::ida_phi[0] = y_n after a step) through IDA's internal
-/// header, so it needs (a) <ida/ida_impl.h> on the include path: Debian's libsundials-dev installs
-/// it; a SUNDIALS 7 install does not, and its source tree provides it (src/ida, src/sundials:
-/// cmake/FindRicimafSundials.cmake's RICIMAF_SUNDIALS_SOURCE_DIR), and (b) a SUNDIALS whose step
-/// completion, predictor and interpolation (IDACompleteStep, IDAPredict, IDAGetSolution,
-/// IDAGetDky in ida.c) are known to keep y_n in phi[0]: 6.x (6.4.1 tested), and 7.0.0 to 7.5.0,
-/// whose functions were compared with 6.4.1's line by line (identical but for formatting and
-/// logging; docs/reliability.md) and of which 7.5.0 passes the IDA tests. Otherwise 0, and the
-/// commands fall back to the plain DAE with Baumgarte damping (commands/simulate.hpp).
-/// Define RICIMAF_IDA_PROJECTION yourself to override the check.
+/// header ida/ida_impl.h, so it needs that header of the very SUNDIALS version in use, and a
+/// version whose step completion, predictor and interpolation (IDACompleteStep, IDAPredict,
+/// IDAGetSolution, IDAGetDky in ida.c) are known to keep y_n in phi[0]:
+/// - 6.x (6.4.1 tested): Debian's libsundials-dev installs ida_impl.h beside ida.h, so it is used
+///   when it can be included, as before;
+/// - 7.0 to 7.5: those functions were compared with 6.4.1's line by line (identical but for
+///   formatting and logging; docs/reliability.md), and 7.5.0 passes the IDA tests. A 7 install has
+///   no ida_impl.h, and the one an include path may still hold (Debian's, /usr/include/ida) is 6.x's
+///   and must not be mixed in: the header is used only when the build put the matching source
+///   tree's src/ida on the path and said so with RICIMAF_SUNDIALS_IMPL_VERSION (= the version's
+///   10000 major + 100 minor + patch; cmake/FindRicimafSundials.cmake, RICIMAF_SUNDIALS_SOURCE_DIR).
+/// Otherwise 0, and the commands fall back to the plain DAE with Baumgarte damping
+/// (commands/simulate.hpp). Define RICIMAF_IDA_PROJECTION yourself to override the check.
 #ifndef RICIMAF_IDA_PROJECTION
-#if __has_include(<ida/ida_impl.h>) &&                                                                         \
-    (SUNDIALS_VERSION_MAJOR == 6 || (SUNDIALS_VERSION_MAJOR == 7 && SUNDIALS_VERSION_MINOR <= 5))
+#if SUNDIALS_VERSION_MAJOR == 6 && __has_include(<ida/ida_impl.h>)
 #define RICIMAF_IDA_PROJECTION 1
+#elif SUNDIALS_VERSION_MAJOR == 7 && SUNDIALS_VERSION_MINOR <= 5 && defined(RICIMAF_SUNDIALS_IMPL_VERSION)
+#if RICIMAF_SUNDIALS_IMPL_VERSION ==                                                                         \
+    SUNDIALS_VERSION_MAJOR * 10000 + SUNDIALS_VERSION_MINOR * 100 + SUNDIALS_VERSION_PATCH
+#define RICIMAF_IDA_PROJECTION 1
+#else
+#define RICIMAF_IDA_PROJECTION 0
+#endif
 #else
 #define RICIMAF_IDA_PROJECTION 0
 #endif
@@ -61,15 +71,14 @@ constexpr bool kProjectionAvailable = RICIMAF_IDA_PROJECTION != 0;
 /// Why this build has no velocity projection (empty when it has one).
 inline std::string projection_unavailable_reason() {
   if (kProjectionAvailable) return "";
-  std::string v = std::to_string(SUNDIALS_VERSION_MAJOR) + "." + std::to_string(SUNDIALS_VERSION_MINOR);
-#if __has_include(<ida/ida_impl.h>)
+  const std::string v = std::to_string(SUNDIALS_VERSION_MAJOR) + "." + std::to_string(SUNDIALS_VERSION_MINOR);
+  if (SUNDIALS_VERSION_MAJOR == 7 && SUNDIALS_VERSION_MINOR > 5)
+    return "SUNDIALS " + v +
+           " is newer than the versions whose IDA internals the projection was checked against (6.x, "
+           "7.0-7.5)";
   return "SUNDIALS " + v +
-         " is newer than the versions whose IDA internals the projection was checked against (6.x, 7.0-7.5)";
-#else
-  return "SUNDIALS " + v +
-         " was installed without IDA's internal header ida/ida_impl.h (configure ricimaf with "
-         "-DRICIMAF_SUNDIALS_SOURCE_DIR=<its source tree> to use it)";
-#endif
+         " comes without IDA's internal header ida/ida_impl.h; configure ricimaf with "
+         "-DRICIMAF_SUNDIALS_SOURCE_DIR=<the source tree of this SUNDIALS> to use it";
 }
 
 namespace detail {
