@@ -620,6 +620,29 @@ TEST_CASE("torques of 1e300 N m: IDA's failure says the input is out of scale, n
   CHECK(check_whole_rows(r.out) == 1); // the row at t = 0
 }
 
+TEST_CASE("a solver failure other than the step cap names no step budget") {
+  // The default budget is always set, so a failure message that named max_steps whenever it was
+  // set blamed it for every failure: inverse with wheel rates of 1e300 rad/s said "step size too
+  // small ... (max_steps 2001010); this is the default step budget of the run ...".
+  const std::string mot = write_file("faults_huge.motion.yaml", "duration: 1\noutput_step: 0.01\n"
+                                                                "wheel_rates:\n  - [0, 0, 0]\n"
+                                                                "  - [0.5, 1e300, -1e300]\n");
+  const std::string scen = write_file("faults_huge_rk.scenario.yaml", "duration: 1\noutput_step: 0.01\n"
+                                                                      "torque:\n  - [0, 1e300, 1e300]\n");
+  for (const auto &args : std::vector<std::vector<std::string>>{
+           {"inverse", "--params", kParams, "--motion", mot},
+           {"simulate", "--params", kParams, "--scenario", scen, "--integrator", "rk"}}) {
+    const Run r = run(cmd(args));
+    INFO(r.err);
+    CHECK(r.status.shell() == 1);
+    CHECK(contains(r.err, "integration failure at t = 0 s"));
+    CHECK(contains(r.err, "step size too small"));
+    CHECK_FALSE(contains(r.err, "max_steps"));
+    CHECK_FALSE(contains(r.err, "step budget"));
+    CHECK(check_whole_rows(r.out) == 1); // the row at t = 0
+  }
+}
+
 TEST_CASE("a heartbeat on standard error when it is not a terminal, none with --quiet") {
   const std::string scen = write_file("faults_hb.scenario.yaml", "duration: 200\noutput_step: 0.001\n"
                                                                  "torque:\n  - [0, 0.01, 0.01]\n");

@@ -166,7 +166,9 @@ public:
   std::string failure() const {
     return "integration failure at t = " + summary_number(mi_.time()) +
            " s while integrating to t = " + summary_number(target_) + " s: " + rk_status_text(mi_.status()) +
-           (max_steps_ > 0 ? " (max_steps " + std::to_string(max_steps_) + ")" : std::string());
+           (max_steps_ > 0 && mi_.status() == RkStatus::MaxSteps
+                ? " (max_steps " + std::to_string(max_steps_) + ")"
+                : std::string());
   }
   TrajectoryRow row() const { return mi_.row(); }
   long steps() const { return mi_.stats().steps; }
