@@ -7,9 +7,11 @@
 
 #include <fcntl.h>
 #include <grp.h>
+#include <poll.h>
 #include <pwd.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/ioctl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -50,8 +52,8 @@ bool contains(const std::string &s, const std::string &part) {
   return s.find(part) != std::string::npos;
 }
 
-// A run of 10^7 rows that takes tens of seconds with rk (about 250 000 rows/s), so that it is
-// still running when a signal or a closed reader comes; the rows come at once.
+// A run of 10^7 rows (about 5 GB) that takes more than 2 min with rk (about 75 000 rows/s, Release),
+// so that it is still running when a signal or a closed reader comes; the rows come at once.
 std::string long_scenario() {
   return write_file("faults_long.scenario.yaml", "duration: 10000\noutput_step: 0.001\n"
                                                  "torque:\n  - [0, 0.01, 0.01]\n  - [1, 0.02, 0.0]\n");
@@ -226,6 +228,27 @@ void read_to_end(int fd, std::string &into) {
   read_at_least(fd, std::string::npos, into);
 }
 
+/// Waits until the file at `path` holds more than `bytes` (the run is writing it). \return whether
+/// it did within `seconds`, a bound on a hang only: the runs here write that much in well under a
+/// second (Release), and the deadline leaves room for a sanitizer build on a loaded machine.
+bool wait_for_size(const std::string &path, long bytes, double seconds = 60.0) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  struct stat st {};
+  while (!(::stat(path.c_str(), &st) == 0 && st.st_size > bytes)) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+/// An unoptimised build (no NDEBUG: CMake's Debug, as CI's sanitizer stage) or one with
+/// AddressSanitizer runs the integrators 30 to 100 times slower than Release, test and binary alike.
+#if !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__)
+constexpr bool kSlowBuild = true;
+#else
+constexpr bool kSlowBuild = false;
+#endif
+
 } // namespace
 
 TEST_CASE("SIGINT, SIGTERM and SIGHUP on standard output: whole rows, all flushed, the process ends by the "
@@ -276,13 +299,12 @@ TEST_CASE("SIGINT and SIGTERM with --output: the file holds whole rows, as many 
     s.err = ::open(errfile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const pid_t pid = spawn(s);
     ::close(s.err);
-    struct stat st {};
-    for (int i = 0; i < 2000 && !(::stat(out.c_str(), &st) == 0 && st.st_size > 300000); ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const bool writing = wait_for_size(out, 300000);
     ::kill(pid, sig);
     const Status status = wait_for(pid);
     const std::string err = slurp(errfile);
     INFO(err);
+    REQUIRE(writing);
     CHECK(status.signal == sig);
     const long rows = check_whole_rows(slurp(out));
     CHECK(rows > 100);
@@ -300,7 +322,16 @@ TEST_CASE(
   Spawn s;
   s.args = {"simulate", "--params", kParams, "--scenario", scen, "--output", fifo};
   const pid_t pid = spawn(s);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // the signal while the child waits in the FIFO's open (Linux: its wchan is fs/pipe.c's
+  // wait_for_partner); where that cannot be seen, it comes during the loading, also before the
+  // output is open, and the expectation is the same
+  const std::string wchan = "/proc/" + std::to_string(pid) + "/wchan";
+  bool waiting = false;
+  for (int i = 0; i < 10000 && !waiting; ++i) {
+    waiting = slurp(wchan) == "wait_for_partner";
+    if (!waiting) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (!waiting) WARN("the child was not seen waiting in the open of the FIFO: the signal comes before");
   ::kill(pid, SIGINT);
   const Status st = wait_for(pid, 5.0);
   std::remove(fifo.c_str());
@@ -342,19 +373,19 @@ TEST_CASE("a closed reader ends the run promptly and quietly (141), with SIGPIPE
       if (ignore_pipe) s.ignore = {SIGPIPE};
       const std::string errfile = kTmp + "/faults_pipe.err";
       s.err = ::open(errfile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const auto start = std::chrono::steady_clock::now();
       const pid_t pid = spawn(s);
       ::close(fds[1]);
       ::close(s.err);
       std::string head;
       read_at_least(fds[0], 100, head); // `| head -c 100`
       ::close(fds[0]);
-      const Status st = wait_for(pid, 10.0);
-      const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      // No wall-clock check: 141 itself says the run stopped at the closed reader, since the
+      // whole run (10^7 rows, more than 2 min in Release) would end with 0; the deadline only
+      // catches a hang (a SIGKILLed child reports 137).
+      const Status st = wait_for(pid, 60.0);
       INFO("SIGPIPE " << (ignore_pipe ? "ignored" : "default")
                       << (via_output ? ", --output /dev/stdout" : ""));
       CHECK_FALSE(st.timed_out);
-      CHECK(took < 3.0);
       CHECK(st.shell() == 141);
       CHECK(slurp(errfile).empty());
     }
@@ -494,13 +525,12 @@ TEST_CASE("a second run writing the same --output is refused (exit 2) while the 
   Spawn first;
   first.args = {"simulate", "--params", kParams, "--scenario", scen, "--integrator", "rk", "-o", out, "-q"};
   const pid_t pid = spawn(first);
-  struct stat st {};
-  for (int i = 0; i < 2000 && !(::stat(out.c_str(), &st) == 0 && st.st_size > 1000); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const bool writing = wait_for_size(out, 1000);
   const Run second = run(cmd({"simulate", "--params", kParams, "--scenario", short_scenario(), "-o", out}));
   ::kill(pid, SIGTERM);
   const Status st1 = wait_for(pid);
   INFO(second.err);
+  REQUIRE(writing);
   CHECK(second.status.shell() == 2);
   CHECK(contains(second.err, "the output file '" + out + "' is in use"));
   CHECK(st1.signal == SIGTERM);
@@ -523,11 +553,11 @@ TEST_CASE("a run that plans more than 10 GB of CSV is refused up front with how 
                                                                  "torque:\n  - [0, 0.01, 0.01]\n");
   const std::string out = kTmp + "/faults_big.csv";
   write_file("faults_big.csv", "kept\n");
-  const auto start = std::chrono::steady_clock::now();
+  // refused up front: the output is as it was (not even opened) and nothing is on standard output;
+  // integrating 5e7 rows would take minutes, past the deadline of run()
   Run r = run(cmd({"simulate", "--params", kParams, "--scenario", big, "-o", out}));
   INFO(r.err);
   CHECK(r.status.shell() == 2);
-  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(2));
   CHECK(contains(r.err, "50000001 rows of 29 columns, up to 36.3 GB of CSV"));
   CHECK(contains(r.err, "the cap is 10 GB"));
   CHECK(contains(r.err, "split the run"));
@@ -593,16 +623,24 @@ TEST_CASE("a run stuck in tiny steps ends with the default step budget, saying s
   const std::string params = write_file("faults_trail.params.yaml", params_text);
   const std::string scen = write_file("faults_trail.scenario.yaml", "duration: 0.5\noutput_step: 0.1\n"
                                                                     "torque:\n  - [0, 0.02, 0.0]\n");
-  Run r = run(cmd({"simulate", "--params", params, "--scenario", scen, "--integrator", "rk"}), 60.0);
-  INFO(r.err);
-  CHECK_FALSE(r.status.timed_out);
-  CHECK(r.status.shell() == 1);
-  // 10^6 + 10^6 x 0.5 s + 10 x 6 rows
-  CHECK(contains(r.err, "step cap reached (max_steps 1500060); this is the default step budget of the run"));
-  CHECK(contains(r.err, "--max-steps 0 removes it"));
-  check_whole_rows(r.out);
+  if (kSlowBuild) {
+    // 1.5e6 rk steps take 0.6 s in Release and more than 60 s unoptimised under ASan (CI's
+    // sanitizer stage, which is Debug): there only the user's cap below is run; CI's Release
+    // stage (the README's test command) runs this one
+    WARN("an unoptimised or sanitized build: the default step budget (1.5e6 steps) is not run out here");
+  } else {
+    const Run r = run(cmd({"simulate", "--params", params, "--scenario", scen, "--integrator", "rk"}), 60.0);
+    INFO(r.err);
+    CHECK_FALSE(r.status.timed_out);
+    CHECK(r.status.shell() == 1);
+    // 10^6 + 10^6 x 0.5 s + 10 x 6 rows
+    CHECK(
+        contains(r.err, "step cap reached (max_steps 1500060); this is the default step budget of the run"));
+    CHECK(contains(r.err, "--max-steps 0 removes it"));
+    check_whole_rows(r.out);
+  }
   // --max-steps given: the budget is the user's, and no hint
-  r = run(
+  const Run r = run(
       cmd({"simulate", "--params", params, "--scenario", scen, "--integrator", "rk", "--max-steps", "1000"}));
   CHECK(r.status.shell() == 1);
   CHECK(contains(r.err, "(max_steps 1000)"));
@@ -644,16 +682,62 @@ TEST_CASE("a solver failure other than the step cap names no step budget") {
 }
 
 TEST_CASE("a heartbeat on standard error when it is not a terminal, none with --quiet") {
-  const std::string scen = write_file("faults_hb.scenario.yaml", "duration: 200\noutput_step: 0.001\n"
+  // The run is held up by its reader: standard output is a pipe that the test does not read until
+  // the heartbeat has come (the 5001 rows, 2 MB, are 8 times what the pipe and the sink's queue
+  // hold), so the run lasts as long as the test needs whatever the speed of the build, and the
+  // heartbeat must come while the run is stuck between two rows, as in a run stalled by its
+  // integrator.
+  const std::string scen = write_file("faults_hb.scenario.yaml", "duration: 5\noutput_step: 0.001\n"
                                                                  "torque:\n  - [0, 0.01, 0.01]\n");
-  Run r = run(cmd({"simulate", "--params", kParams, "--scenario", scen, "--integrator", "rk", "--heartbeat",
-                   "0.05", "-o", "/dev/null"}));
-  INFO(r.err);
-  CHECK(r.status.shell() == 0);
-  CHECK(contains(r.err, "ricimaf-sim: running for "));
-  CHECK(contains(r.err, " of 200 s ("));
-  r = run(cmd({"simulate", "--params", kParams, "--scenario", scen, "--integrator", "rk", "--heartbeat",
-               "0.05", "-o", "/dev/null", "-q"}));
-  CHECK(r.status.shell() == 0);
-  CHECK(r.err.empty());
+  for (const bool quiet : {false, true}) {
+    int out[2], err[2];
+    REQUIRE(::pipe(out) == 0);
+    REQUIRE(::pipe(err) == 0);
+    Spawn s;
+    s.args = {"simulate",     "--params", kParams,       "--scenario", scen,
+              "--integrator", "rk",       "--heartbeat", "0.05"};
+    if (quiet) s.args.push_back("-q");
+    s.out = out[1];
+    s.err = err[1];
+    const pid_t pid = spawn(s);
+    ::close(out[1]);
+    ::close(err[1]);
+    std::string text; // standard error
+    char buf[4096];
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60); // a hang only
+    if (!quiet) {
+      while (!contains(text, "ricimaf-sim: running for ") && std::chrono::steady_clock::now() < deadline) {
+        struct pollfd p = {err[0], POLLIN, 0};
+        if (::poll(&p, 1, 100) == 1) {
+          const ssize_t n = ::read(err[0], buf, sizeof buf);
+          if (n <= 0) break;
+          text.append(buf, std::size_t(n));
+        }
+      }
+    } else {
+      // the run is writing (the pipe half full), and then six heartbeat periods pass unread
+      int queued = 0;
+      while (queued < 32768 && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        ::ioctl(out[0], FIONREAD, &queued);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+    std::string csv;
+    read_to_end(out[0], csv);
+    ::close(out[0]);
+    read_to_end(err[0], text);
+    ::close(err[0]);
+    const Status st = wait_for(pid, 60.0);
+    INFO((quiet ? "--quiet: " : "") << text);
+    CHECK(st.shell() == 0);
+    CHECK(check_whole_rows(csv) == 5001);
+    if (quiet) {
+      CHECK(text.empty());
+    } else {
+      CHECK(contains(text, "ricimaf-sim: running for "));
+      CHECK(contains(text, " of 5 s ("));
+      CHECK(contains(text, "ricimaf-sim simulate: 5001 rows")); // the summary after it
+    }
+  }
 }
