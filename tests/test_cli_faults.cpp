@@ -554,8 +554,12 @@ TEST_CASE("a run that plans more than 10 GB of CSV is refused up front with how 
   const std::string out = kTmp + "/faults_big.csv";
   write_file("faults_big.csv", "kept\n");
   // refused up front: the output is as it was (not even opened) and nothing is on standard output;
-  // integrating 5e7 rows would take minutes, past the deadline of run()
-  Run r = run(cmd({"simulate", "--params", kParams, "--scenario", big, "-o", out}));
+  // integrating 5e7 rows would take minutes, past the deadline of run(). A file-size limit of
+  // 1 MiB keeps a binary that starts such a run anyway from filling the disk (and the test's
+  // memory: run() reads the output back) before the deadline: the old one wrote 6 GB in 20 s.
+  Spawn s = cmd({"simulate", "--params", kParams, "--scenario", big, "-o", out});
+  s.fsize_limit = 1L << 20;
+  Run r = run(s);
   INFO(r.err);
   CHECK(r.status.shell() == 2);
   CHECK(contains(r.err, "50000001 rows of 29 columns, up to 36.3 GB of CSV"));
@@ -563,9 +567,11 @@ TEST_CASE("a run that plans more than 10 GB of CSV is refused up front with how 
   CHECK(contains(r.err, "split the run"));
   CHECK(slurp(out) == "kept\n");
   // the same to standard output, and for inverse; 1.3e7 rows are within it (planned, then stopped)
-  r = run(cmd({"inverse", "--params", kParams, "--motion",
-               write_file("faults_big.motion.yaml", "duration: 50\noutput_step: 1e-6\n"
-                                                    "wheel_rates:\n  - [0, 1, 1]\n")}));
+  s = cmd({"inverse", "--params", kParams, "--motion",
+           write_file("faults_big.motion.yaml", "duration: 50\noutput_step: 1e-6\n"
+                                                "wheel_rates:\n  - [0, 1, 1]\n")});
+  s.fsize_limit = 1L << 20;
+  r = run(s);
   CHECK(r.status.shell() == 2);
   CHECK(contains(r.err, "the cap is 10 GB"));
   CHECK(r.out.empty());
