@@ -114,7 +114,7 @@ def test_breakpoint_order_and_missing_keys():
 
 
 @pytest.mark.parametrize("options,error,match", [
-    ({"rtol": 0.0}, ValueError, r"rtol = 0: the relative tolerance must be a finite number > 0"),
+    ({"rtol": 0.0}, ValueError, r"rtol = 0: the relative tolerance must be a number from 1e-14 to 0\.01"),
     ({"atol": float("nan")}, ValueError, r"atol = nan"),
     ({"max_steps": -1}, ValueError, r"max_steps = -1"),
     ({"integrator": "euler"}, ValueError, r"integrator = 'euler': must be 'ida' or 'rk'"),
