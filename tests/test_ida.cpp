@@ -275,6 +275,34 @@ TEST_CASE("a step cap makes advance_to fail with a message naming the time", "[i
   CHECK_FALSE(sim.advance_to(6.0)); // stays failed
 }
 
+TEST_CASE("a run far from t = 0 starts and restarts although IDA's own first step is below t's resolution",
+          "[ida][errors]") {
+  // Found by the soak (scripts/soak.sh): at t = 8.4e6 s a restart at a torque breakpoint with
+  // wheel rates of 16 rad/s failed. IDA's first step, 0.5 / ||dy/dt|| in its error weights
+  // (~3e-12 s at rtol 1e-8, atol 1e-10), is below the spacing of doubles there (1.9e-9 s); the
+  // integrator then starts from 16 of those spacings (backward-Euler error (h^2/2)|q''| ~ 1e-14,
+  // far inside the tolerance) instead of failing as if the input were out of scale.
+  const Model model;
+  const double t0 = 8.4e6;
+  const std::vector<Breakpoint> torque = {{t0, 0.02, 0.01}, {t0 + 0.5, 0.02, 0.01}, {t0 + 0.6, -0.01, 0.02}};
+  Vector7<double> q0 = Vector7<double>::Zero();
+  const Vector2<double> eta0(16.0, 15.0);
+  ida::Simulator<> sim(model, torque_profile(torque.data(), int(torque.size())), q0, eta0, t0, ida::Options{});
+  INFO(sim.error());
+  REQUIRE(sim.advance_to(t0 + 1.0)); // a start, then the restarts at t0 + 0.5 and t0 + 0.6
+  CHECK(sim.stats().restarts >= 2);
+  // the same motion from t = 0: the same state to the integration error
+  std::vector<Breakpoint> shifted = torque;
+  for (Breakpoint &b : shifted)
+    b.t -= t0;
+  ida::Simulator<> ref(model, torque_profile(shifted.data(), int(shifted.size())), q0, eta0, 0.0, ida::Options{});
+  REQUIRE(ref.advance_to(1.0));
+  // 1e-6 m: the default tolerances' error over 1 s (rtol 1e-8 of ~16 m travelled, and the
+  // profile's breakpoints resolved only to t's spacing of 1.9e-9 s at 16 rad/s x 0.03 m)
+  CHECK(std::abs(sim.y()[coord::X] - ref.y()[coord::X]) < 1e-6);
+  CHECK(std::abs(sim.y()[coord::PSI] - ref.y()[coord::PSI]) < 1e-6);
+}
+
 TEST_CASE("bad options and inputs are rejected", "[ida][errors]") {
   const Model model;
   const std::vector<Breakpoint> points = {{0.0, 0.01, 0.01}};

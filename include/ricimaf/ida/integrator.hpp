@@ -293,8 +293,12 @@ private:
 
   /// Before the first step after IDAInit or IDAReInit: IDA's first step is at most
   /// 0.5 / ||dy/dt||_WRMS (IDASolve). When that norm overflows (rates ~1e300, from torques out of
-  /// any physical scale) the step is 0 and IDA fails with the misleading "tstop ... is behind
-  /// current t" (IDA_ILL_INPUT); when t + step == t it could never advance. Says why instead.
+  /// any physical scale), or the step is below the spacing of doubles even near t = 1 s, the input
+  /// is out of scale and IDA would fail with the misleading "tstop ... is behind current t"
+  /// (IDA_ILL_INPUT): says why instead. When the step is ordinary but t is so large that t + step
+  /// == t (a long run: 3e-12 s at rtol 1e-8 and 16 rad/s, against a spacing of 1.9e-9 s at
+  /// t = 8.4e6 s), IDA is given the first step itself: 16 spacings of t, whose backward-Euler
+  /// error (h^2 / 2) |q''| is far inside any tolerance the bounds allow, from which it grows.
   bool check_first_step() {
     if (!fresh_) return true;
     fresh_ = false;
@@ -307,6 +311,12 @@ private:
     }
     const double h0 = 0.5 / std::sqrt(sum / NY);
     if (std::isfinite(sum) && t_int_ + h0 != t_int_) return true;
+    constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+    if (std::isfinite(sum) && h0 >= kEpsilon) {
+      const double spacing = std::nextafter(t_int_, std::numeric_limits<double>::infinity()) - t_int_;
+      check(IDASetInitStep(mem_.get(), 16.0 * spacing), "IDASetInitStep");
+      return true;
+    }
     const Vector2<double> tau = torque();
     return fail("ricimaf::ida: cannot take a step from t = " + time_text(t_int_) +
                 " s: the rates dq/dt, dv/dt reach " + short_text(largest) +
