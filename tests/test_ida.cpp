@@ -287,7 +287,8 @@ TEST_CASE("a run far from t = 0 starts and restarts although IDA's own first ste
   const std::vector<Breakpoint> torque = {{t0, 0.02, 0.01}, {t0 + 0.5, 0.02, 0.01}, {t0 + 0.6, -0.01, 0.02}};
   Vector7<double> q0 = Vector7<double>::Zero();
   const Vector2<double> eta0(16.0, 15.0);
-  ida::Simulator<> sim(model, torque_profile(torque.data(), int(torque.size())), q0, eta0, t0, ida::Options{});
+  ida::Simulator<> sim(model, torque_profile(torque.data(), int(torque.size())), q0, eta0, t0,
+                       ida::Options{});
   INFO(sim.error());
   REQUIRE(sim.advance_to(t0 + 1.0)); // a start, then the restarts at t0 + 0.5 and t0 + 0.6
   CHECK(sim.stats().restarts >= 2);
@@ -295,7 +296,8 @@ TEST_CASE("a run far from t = 0 starts and restarts although IDA's own first ste
   std::vector<Breakpoint> shifted = torque;
   for (Breakpoint &b : shifted)
     b.t -= t0;
-  ida::Simulator<> ref(model, torque_profile(shifted.data(), int(shifted.size())), q0, eta0, 0.0, ida::Options{});
+  ida::Simulator<> ref(model, torque_profile(shifted.data(), int(shifted.size())), q0, eta0, 0.0,
+                       ida::Options{});
   REQUIRE(ref.advance_to(1.0));
   // 1e-6 m: the default tolerances' error over 1 s (rtol 1e-8 of ~16 m travelled, and the
   // profile's breakpoints resolved only to t's spacing of 1.9e-9 s at 16 rad/s x 0.03 m)
