@@ -146,6 +146,10 @@ PY
     echo "| \`$label\` | $med | $fast | $steps | $err |"
   done
   echo
+  # the firmware rebuilt from this tree first (a stale build-fw/ would report old figures)
+  if command -v arm-none-eabi-g++ > /dev/null; then
+    bash scripts/check-firmware.sh build-fw > /dev/null 2>&1 || echo "run-benchmarks: the firmware check failed" >&2
+  fi
   if command -v arm-none-eabi-size > /dev/null && [ -f build-fw/ricimaf-fw.elf ]; then
     echo "## Firmware (Cortex-M4F, \`arm-none-eabi-size build-fw/ricimaf-fw.elf\`)"
     echo

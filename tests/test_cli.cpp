@@ -690,7 +690,8 @@ TEST_CASE("track: the columns of INTERFACE.md, one row per output time, the trac
       CHECK(contains(r.err, "limits active in"));
       CHECK(contains(r.err, "of 500 periods"));
       CHECK(contains(r.err, "integral of tau^T tau"));
-      CHECK(contains(r.err, "; steppers: right motor no pole slip") == (drive == "stepper")); // drive's report
+      CHECK(contains(r.err, "; steppers: right motor no pole slip") ==
+            (drive == "stepper")); // drive's report
     }
   }
 }
