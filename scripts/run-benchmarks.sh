@@ -195,7 +195,7 @@ the 16 Hz ringing of the load angle, excited at every change of the command's sl
 over 0.55 s, sets the step: about 4x simulate's steps. IDA's BDF, of order 5 at most, needs ~10x
 the rk path's steps on the ripple. The issue's targets (the rk drive within 3x of the rk
 simulate, the IDA drive within 3x of the IDA simulate) are therefore **not met** with the detent
-(31x and 47x in the fastest runs of 2026-12-15); without it 6.5x and 3.8x. The torque law itself is cheap: ~11 ns a call with T_0
+(31x and 74x in the fastest runs of 2026-12-15, 31x and 47x in a run earlier that day when IDA's simulate took 4.1 ms; without it 5.8-6.5x and 3.8-6.1x). The torque law itself is cheap: ~11 ns a call with T_0
 (target 30 ns; `percall` above). What was tried: nothing changes the step count short of changing
 the physics or the tolerance; the per-step cost of the rk drive (~110 ns a right-hand side, the
 stepper law and the commanded angle included) is 2-3x simulate's, which is what remains to win.
