@@ -119,10 +119,6 @@ def _prepare_simulate(
     )
 
 
-def _integrator(value: Any) -> str:
-    return _text("integrator", value)
-
-
 def _prepare_drive(
     params: ParamsLike,
     motion: MotionLike,
@@ -135,7 +131,7 @@ def _prepare_drive(
     return _core.prepare_drive(
         as_params(params),
         as_motion(motion),
-        _integrator(integrator),
+        _text("integrator", integrator),
         _real("rtol", rtol),
         _real("atol", atol),
         _integer("max_steps", max_steps),
@@ -154,7 +150,7 @@ def _prepare_track(
     return _core.prepare_track(
         as_params(params),
         as_tracking(tracking),
-        _integrator(integrator),
+        _text("integrator", integrator),
         _real("rtol", rtol),
         _real("atol", atol),
         _integer("max_steps", max_steps),

@@ -209,8 +209,6 @@ py::dict torque_need_dict(const ricimaf::run::TorqueNeedReport &s) {
   return py::dict(py::arg("motors") = motors);
 }
 
-/// The summary of a run with the command's own reports (stepper, torque need) and the one-line
-/// text ricimaf-sim prints (result_text).
 py::dict tracking_dict(const ricimaf::commands::TrackingReport &t) {
   py::dict d;
   d["rows"] = t.rows;
@@ -338,8 +336,6 @@ Job prepare_track(const PyParams &p, std::shared_ptr<PyTracking> tracking, const
   opt.integrator = integrator_kind(integrator);
   ricimaf::commands::check(opt);
   if (!tracking) throw py::type_error("tracking is None");
-  if (tracking->value.drive == ricimaf::run::DriveKind::Stepper)
-    ricimaf::commands::require_stepper(p.model, "track with drive: stepper"); // ValueError now
   const ricimaf::Model robot = p.model;
   return Job{"track", [robot, tracking, opt](RowSink &sink) {
                const ricimaf::Model &controller = tracking->controller ? tracking->controller->model : robot;
@@ -370,7 +366,8 @@ void bind_runs(py::module_ &m) {
 
   m.def("prepare_track", &prepare_track, py::arg("params"), py::arg("tracking"), py::arg("integrator"),
         py::arg("rtol"), py::arg("atol"), py::arg("max_steps"),
-        "A track job (the options, and a stepper drive's stepper section, checked now). Use ricimaf.track.");
+        "A track job (the options checked now; a stepper drive without a stepper section is that run's "
+        "ValueError). Use ricimaf.track.");
 
   m.def(
       "execute",

@@ -302,6 +302,8 @@ private:
   bool check_first_step() {
     if (!fresh_) return true;
     fresh_ = false;
+    // a first step set at the restart (Options::estimate_restart_step) that t can resolve is used
+    if (init_step_ > 0.0 && t_int_ + init_step_ != t_int_) return true;
     const double *y = N_VGetArrayPointer(y_nv_.get()), *yd = N_VGetArrayPointer(yp_nv_.get());
     double sum = 0.0, largest = 0.0;
     for (int i = 0; i < ILAMBDA; ++i) { // the differential unknowns (lambda is kept out, IDASetId)
@@ -468,6 +470,7 @@ private:
     const double h = opt_.estimate_restart_step ? restart_step() : 0.0; // 0: IDA's own choice
     check(IDAReInit(mem_.get(), time_, y_nv_.get(), yp_nv_.get()), "IDAReInit");
     check(IDASetInitStep(mem_.get(), h), "IDASetInitStep");
+    init_step_ = h;
     fresh_ = true;
   }
 
@@ -564,7 +567,8 @@ private:
   DaeVector<double> y_ = DaeVector<double>::Zero(), ydot_ = DaeVector<double>::Zero();
   Stats done_; ///< counters of the segments before the last restart
   bool failed_ = false;
-  bool fresh_ = true; ///< no step since IDAInit / IDAReInit (check_first_step)
+  bool fresh_ = true;      ///< no step since IDAInit / IDAReInit (check_first_step)
+  double init_step_ = 0.0; ///< the first step set at the last restart [s] (0: IDA's own choice)
   std::string error_, last_message_;
 };
 
