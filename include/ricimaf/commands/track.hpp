@@ -99,6 +99,9 @@ namespace detail {
 
 /// What the track columns of one row share, computed once per row (the recorder asks each column in
 /// turn, in row order): the reference and the errors, the commanded angles and the load angles.
+/// Measured (2026-12-15, 3 x 20 runs of `ricimaf-sim track --integrator rk -q -o /dev/null` on
+/// lemniscate_kanayama_stepper.yaml): 39-43 ms a process with it, 42-49 ms recomputing per
+/// column, so about 8 % of the whole command.
 struct TrackRowCache {
   double t = std::numeric_limits<double>::quiet_NaN();
   tracking::ReferenceState reference;
