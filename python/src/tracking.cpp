@@ -4,7 +4,6 @@
 // sentences, without the file position for a dict. The files it names (a samples CSV, the
 // controller's parameter file) are read when it is built, so a prepared run touches no file.
 #include <cerrno>
-#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -18,6 +17,7 @@
 
 #include "ricimaf/io/params_yaml.hpp"
 #include "ricimaf/io/tracking_yaml.hpp"
+#include "ricimaf/io/yaml_number.hpp"
 
 #include "common.hpp"
 
@@ -47,24 +47,21 @@ std::shared_ptr<PyTracking> build(const std::string &text, const std::string &na
   return t;
 }
 
-/// A YAML scalar as Python reads it back: quoted text as str; plain null, true/false, integers and
-/// numbers (YAML 1.2 core schema, as the loader reads them) as None, bool, int, float; else str.
+/// A YAML scalar as Python reads it back: quoted text as str; plain null, true/false as None and
+/// bool; a decimal integer as int; any other number as the loader reads it
+/// (io::detail::parse_number: .inf, .nan, hex, ...) as float; else str.
 py::object scalar_value(const YAML::Node &n) {
   const std::string s = n.Scalar();
   if (n.Tag() == "!") return py::str(s);
   if (s == "~" || s == "null" || s == "Null" || s == "NULL" || s.empty()) return py::none();
   if (s == "true" || s == "True" || s == "TRUE") return py::bool_(true);
   if (s == "false" || s == "False" || s == "FALSE") return py::bool_(false);
-  if (s == ".inf" || s == ".Inf" || s == ".INF" || s == "+.inf") return py::float_(HUGE_VAL);
-  if (s == "-.inf" || s == "-.Inf" || s == "-.INF") return py::float_(-HUGE_VAL);
-  if (s == ".nan" || s == ".NaN" || s == ".NAN") return py::float_(std::nan(""));
   char *end = nullptr;
   errno = 0;
   const long long i = std::strtoll(s.c_str(), &end, 10);
   if (end != s.c_str() && *end == '\0' && errno == 0) return py::int_(i);
-  errno = 0;
-  const double d = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() && *end == '\0') return py::float_(d);
+  double d = 0.0;
+  if (ricimaf::io::detail::parse_number(s, d)) return py::float_(d);
   return py::str(s);
 }
 
