@@ -287,7 +287,7 @@ double position_error(const RunResult &a, const RunResult &ref) {
 /// every output row computed (multipliers, loads), the tracking error over the rows, no I/O.
 struct TrackRun {
   double ms = 0, fastest_ms = 0;
-  long steps = 0, restarts = 0, samples = 0;
+  long steps = 0, restarts = 0, rebuilds = 0, samples = 0;
   double max_error_late = 0; ///< largest |p_d - p| over the second half of the run [m]
   double final_error = 0;    ///< |p_d - p| on the last row [m]
   Vector7<double> q_final = Vector7<double>::Zero();
@@ -317,7 +317,8 @@ void rows_of(Sim &sim, const Loop &loop, const io::Tracking &tr, TrackRun &r) {
 }
 
 TrackRun track_once(const Model &robot, const Model &controller, const io::Tracking &tr,
-                    const std::string &integrator, double rtol, double atol, bool estimate_restart = true) {
+                    const std::string &integrator, double rtol, double atol, bool estimate_restart = true,
+                    bool rebuild = true) {
   commands::Tolerances tol;
   tol.rtol = rtol;
   tol.atol = atol;
@@ -328,11 +329,13 @@ TrackRun track_once(const Model &robot, const Model &controller, const io::Track
     if (integrator == "ida") {
       ida::Options opt = commands::track_ida_options(tol);
       opt.estimate_restart_step = estimate_restart;
+      opt.rebuild_history_at_events = rebuild;
       ida::Simulator<Loop> sim(robot, loop, tr.q0, tr.eta0, 0.0, opt);
       rows_of(sim, sim.input(), tr, r);
       if (!r.ok) r.error = sim.error();
       r.steps = sim.stats().steps;
       r.restarts = sim.stats().restarts;
+      r.rebuilds = sim.stats().history_rebuilds;
       r.samples = sim.input().totals().commands;
     } else {
       ReducedSimulatorTpl<double, Loop> sim(robot, loop, tr.q0, tr.eta0, 0.0,
@@ -392,12 +395,15 @@ int main(int argc, char **argv) {
   trk->add_option("--rtol", rtol, "relative tolerance");
   trk->add_option("--atol", atol, "absolute tolerance");
   trk->add_option("--integrator", integrator, "ida or rk")->check(CLI::IsMember({"ida", "rk"}));
-  bool exact_angles = false, ida_own_restart = false;
+  bool exact_angles = false, ida_own_restart = false, ida_restart = false;
   trk->add_flag(
       "--exact-angles", exact_angles,
       "the odometry reads exact angles (encoder_counts 0), so that runs can be compared to their tolerance");
   trk->add_flag("--ida-own-restart-step", ida_own_restart,
                 "ida: IDA's own first step after a restart instead of ricimaf-sim track's estimate");
+  trk->add_flag("--ida-restart", ida_restart,
+                "ida: restart at every sample of a torque drive instead of rebuilding the step history "
+                "(ida::Options::rebuild_history_at_events = false)");
   CLI11_PARSE(app, argc, argv);
   repeat = std::max(repeat, 1);
 
@@ -442,7 +448,7 @@ int main(int argc, char **argv) {
       std::vector<double> t;
       TrackRun r;
       for (int i = 0; i < repeat; ++i) {
-        r = track_once(robot, controller, tr, integrator, rtol, atol, !ida_own_restart);
+        r = track_once(robot, controller, tr, integrator, rtol, atol, !ida_own_restart, !ida_restart);
         if (!r.ok) {
           std::fprintf(stderr, "ricimaf-bench: solver failed: %s\n", r.error.c_str());
           return 1;
@@ -450,11 +456,12 @@ int main(int argc, char **argv) {
         t.push_back(r.ms);
       }
       std::printf("integration_ms_median: %.4f\nintegration_ms_fastest: %.4f\nsteps: %ld\nrestarts: %ld\n"
-                  "samples: %ld\nsteps_per_sample: %.2f\nmax_tracking_error_second_half_m: %.3e\n"
+                  "history_rebuilds: %ld\nsamples: %ld\nsteps_per_sample: "
+                  "%.2f\nmax_tracking_error_second_half_m: %.3e\n"
                   "final_tracking_error_m: %.3e\nfinal_position_difference_to_rk_1e-11_m: %.3e\n",
-                  median(t), *std::min_element(t.begin(), t.end()), r.steps, r.restarts, r.samples,
-                  double(r.steps) / double(std::max(1L, r.samples)), r.max_error_late, r.final_error,
-                  std::hypot(r.q_final[0] - best.q_final[0], r.q_final[1] - best.q_final[1]));
+                  median(t), *std::min_element(t.begin(), t.end()), r.steps, r.restarts, r.rebuilds,
+                  r.samples, double(r.steps) / double(std::max(1L, r.samples)), r.max_error_late,
+                  r.final_error, std::hypot(r.q_final[0] - best.q_final[0], r.q_final[1] - best.q_final[1]));
     } catch (const std::exception &e) {
       std::fprintf(stderr, "ricimaf-bench: %s\n", e.what());
       return 2;

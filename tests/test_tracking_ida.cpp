@@ -1,8 +1,10 @@
 // The closed loop of MODEL.md section 14 with the IDA integrator (ricimaf::ida): it agrees with the
-// core's integrator for both drives, takes every sample whatever the rows, restarts at each sample
-// only where the torque jumps (the torque drive's zero-order hold) and not for the stepper drive,
-// whose torque is continuous across a sample; the restart's estimated first step saves steps and
-// changes nothing else.
+// core's integrator for both drives, takes every sample whatever the rows; where the torque jumps
+// (the torque drive's zero-order hold) it rebuilds its step history for the new torque
+// (ida::Options::rebuild_history_at_events) or, when told not to, restarts; the stepper drive's
+// torque is continuous across a sample and IDA steps on. A sample that changes nothing leaves the
+// integration as it was with the history rebuilt; the restart's estimated first step saves steps
+// and changes nothing else.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -25,11 +27,12 @@ SensingSettingsTpl<double> exact_odometry() {
   return s;
 }
 
-ida::Options ida_options(double rtol, bool estimate) {
+ida::Options ida_options(double rtol, bool estimate, bool rebuild = true) {
   ida::Options o;
   o.rtol = rtol;
   o.atol = rtol * 1e-2;
   o.estimate_restart_step = estimate;
+  o.rebuild_history_at_events = rebuild;
   return o;
 }
 
@@ -61,9 +64,10 @@ Vector7<double> start() {
 /// largest difference of the coordinates between them.
 template <typename Loop>
 double ida_against_rk(const Loop &loop, double duration, double step, double rtol,
-                      ida::Stats *stats = nullptr, long *commands = nullptr) {
+                      ida::Stats *stats = nullptr, long *commands = nullptr, bool rebuild = true) {
   const Model model;
-  ida::Simulator<Loop> ida(model, loop, start(), Vector2<double>::Zero(), 0.0, ida_options(rtol, true));
+  ida::Simulator<Loop> ida(model, loop, start(), Vector2<double>::Zero(), 0.0,
+                           ida_options(rtol, true, rebuild));
   ReducedSimulatorTpl<double, Loop> rk(model, loop, start(), Vector2<double>::Zero(), 0.0, rk_tight());
   double worst = 0;
   for (int k = 1; k * step <= duration + 1e-12; ++k) {
@@ -81,32 +85,51 @@ double ida_against_rk(const Loop &loop, double duration, double step, double rto
 
 } // namespace
 
-TEST_CASE(
-    "IDA closed loop: both drives agree with the core's integrator; restarts only where the torque jumps",
-    "[tracking][ida]") {
+TEST_CASE("IDA closed loop: both drives agree with the core's integrator; the history is rebuilt, or IDA "
+          "restarts, only where the torque jumps",
+          "[tracking][ida]") {
   // 5 s of the lemniscate from 5 cm off; the rk run (rtol 1e-11) stands for the exact solution.
-  // Torque drive: every one of the 5000 samples is a restart, and every restart begins at BDF order
-  // 1, whose local error is at the tolerance: the global error is then at most the sum of the local
-  // errors, 5000 rtol (1 + |q_i|) per coordinate, and it must converge with the tolerance, about
-  // linearly (measured: 130-300 rtol at rtol 1e-6, 1e-8, 1e-10). Stepper drive: no restarts,
-  // IDA's ordinary global error, ~10 rtol (bench10 at 1e-8: 1.3e-7 m), against 2e-6.
   const Model model;
   const Reference ref = Reference::lemniscate(LemniscateTpl<double>{0, 0, 1.0, 0.3});
   const TorqueLoop torque_loop(model, ref, limited(), exact_odometry(), ComputedTorqueDrive(50.0));
   ida::Stats st;
   long commands = 0;
   double err[2];
+  // Torque drive, history rebuilt at each of the 5000 samples (the default): every BDF step is one
+  // on a smooth solution, so the error is IDA's ordinary global error, a few rtol (1 + |q_i|) at
+  // most (measured 0.04 rtol at 1e-7, 0.7 rtol at 1e-9, where the reference's own error begins to
+  // show), against 10 rtol; one step a period (the period, 1 ms, is shorter than the steps the
+  // tolerances allow), against 1.1 a period. A restart at each sample (below) errs by 20-300 rtol.
+  for (const double rtol : {1e-7, 1e-9}) {
+    const double e = ida_against_rk(torque_loop, 5.0, 0.01, rtol, &st, &commands);
+    std::printf("[tracking] IDA vs rk, torque drive, history rebuilt, rtol %g: %.3g (relative); %ld steps, "
+                "%ld rebuilds, %ld restarts\n",
+                rtol, e, st.steps, st.history_rebuilds, st.restarts);
+    CHECK(e < 10 * rtol);
+    CHECK(commands == 5001);
+    CHECK(st.history_rebuilds == 5000); // one per sample after t = 0: the held torque jumps there
+    CHECK(st.restarts == 0);
+    CHECK(st.steps < 1.1 * 5000);
+  }
+  // Restarting instead: every restart begins at BDF order 1, whose local error is at the
+  // tolerance: the global error is then at most the sum of the local errors, 5000 rtol (1 + |q_i|)
+  // per coordinate, and it must converge with the tolerance, about linearly (measured: 130-300
+  // rtol at rtol 1e-6, 1e-8, 1e-10).
   for (int i = 0; i < 2; ++i) {
     const double rtol = i == 0 ? 1e-7 : 1e-9;
-    err[i] = ida_against_rk(torque_loop, 5.0, 0.01, rtol, &st, &commands);
-    std::printf("[tracking] IDA vs rk, torque drive, rtol %g: %.3g (relative); %ld steps, %ld restarts\n",
-                rtol, err[i], st.steps, st.restarts);
+    err[i] = ida_against_rk(torque_loop, 5.0, 0.01, rtol, &st, &commands, false);
+    std::printf(
+        "[tracking] IDA vs rk, torque drive, restarts, rtol %g: %.3g (relative); %ld steps, %ld restarts\n",
+        rtol, err[i], st.steps, st.restarts);
     CHECK(err[i] < 5000 * rtol);
     CHECK(commands == 5001);
-    CHECK(st.restarts == 5000); // one per sample after t = 0: the held torque jumps there
+    CHECK(st.restarts == 5000);
+    CHECK(st.history_rebuilds == 0);
   }
   CHECK(err[0] / err[1] > 20); // converging with the tolerance (100x for a linear dependence)
   CHECK(err[0] / err[1] < 500);
+  // Stepper drive: no restarts, IDA's ordinary global error, ~10 rtol (bench10 at 1e-8: 1.3e-7 m),
+  // against 2e-6.
   SensingSettingsTpl<double> steps = exact_odometry();
   steps.pose = PoseSensing::Steps;
   const double stepper =
@@ -146,9 +169,9 @@ TEST_CASE("IDA closed loop: samples between rows are taken, whatever the rows", 
 
 TEST_CASE("IDA restarts: the estimated first step saves steps; the error stays within the restarts' bound",
           "[tracking][ida]") {
-  // The torque drive restarts at every sample. IDA's own first step after a restart is
-  // nanoseconds (0.5 / |ydot| in its error norm) and it doubles up from there: many steps, each far
-  // below the tolerance. The estimate (ida::Options::estimate_restart_step) starts from the
+  // The torque drive told to restart at every sample (rebuild_history_at_events = false). IDA's own first
+  // step after a restart is nanoseconds (0.5 / |ydot| in its error norm) and it doubles up from there: many
+  // steps, each far below the tolerance. The estimate (ida::Options::estimate_restart_step) starts from the
   // backward-Euler step of the coordinates' curvature: fewer steps, whose local errors are at the
   // tolerance, so the global error grows to what 2000 restarts of local errors at rtol (1 + |q_i|)
   // allow (docs/tracking.md has the work-precision table: at equal error the two are close).
@@ -162,7 +185,7 @@ TEST_CASE("IDA restarts: the estimated first step saves steps; the error stays w
   const double rtol = 1e-6;
   for (int i = 0; i < 2; ++i) {
     ida::Simulator<TorqueLoop> sim(model, loop, start(), Vector2<double>::Zero(), 0.0,
-                                   ida_options(rtol, i == 1));
+                                   ida_options(rtol, i == 1, false));
     REQUIRE(sim.advance_to(2.0));
     steps[i] = sim.stats().steps;
     const Vector7<double> q = sim.y().segment<NQ>(IQ);
@@ -175,4 +198,64 @@ TEST_CASE("IDA restarts: the estimated first step saves steps; the error stays w
   CHECK(steps[1] < 0.6 * steps[0]);
   CHECK(err[1] < 2000 * rtol);
   CHECK(err[0] < 2000 * rtol);
+}
+
+namespace {
+
+/// A held input whose samples change nothing: constant torques, an event every `period` s. With
+/// kHeld true IDA rebuilds its history at each event; with kHeld false it is told the torque is
+/// continuous there and keeps its own history, which is then exact.
+template <bool kHeld>
+struct QuietSamples {
+  static constexpr bool kStateDependent = false;
+  static constexpr int kSwitches = 0;
+  static constexpr bool kHeldBetweenEvents = kHeld;
+  static constexpr bool kContinuousAtEvents = !kHeld;
+  Vector2<double> tau{0.02, 0.012};
+  double period = 1e-3;
+  long samples = 0;
+  Vector2<double> torque(double, const Vector7<double> &, const Vector7<double> &,
+                         InputJacobianTpl<double> *J = nullptr) const {
+    if (J) J->setZero();
+    return tau;
+  }
+  double next_event(double t) const { return (std::floor(t / period + 1e-9) + 1) * period; }
+  void sample(double, const Vector7<double> &, const Vector7<double> &) { ++samples; }
+  void switching(double, const Vector7<double> &, const Vector7<double> &, double *) const {}
+};
+
+} // namespace
+
+TEST_CASE("IDA history rebuild: a sample that changes nothing changes nothing", "[tracking][ida]") {
+  // The rebuilt history is the divided differences of the solution continued backwards under the
+  // (same) torque, which is the solution IDA's own history interpolates: the two runs must take
+  // the same steps to within a few (the rebuilt values differ from IDA's by its local errors,
+  // which can tip a step-size decision) and agree to IDA's global error (a few rtol (1 + |q_i|)),
+  // where a wrong history (a divided difference scaled or signed wrongly, the wrong nodes) makes
+  // the error test reject steps and the orders drop (measured with phi_2 halved: 6.7x the steps and
+  // a relative difference of 1.1e-6).
+  const Model model;
+  Vector7<double> q0 = Vector7<double>::Zero();
+  q0[coord::SIGMA] = 0.4;
+  const double rtol = 1e-8;
+  ida::Simulator<QuietSamples<true>> rebuilt(model, QuietSamples<true>{}, q0, Vector2<double>(1.0, 2.0), 0.0,
+                                             ida_options(rtol, true));
+  ida::Simulator<QuietSamples<false>> own(model, QuietSamples<false>{}, q0, Vector2<double>(1.0, 2.0), 0.0,
+                                          ida_options(rtol, true));
+  double worst = 0;
+  for (int k = 1; k <= 200; ++k) {
+    REQUIRE(rebuilt.advance_to(0.01 * k));
+    REQUIRE(own.advance_to(0.01 * k));
+    const Vector7<double> a = rebuilt.y().segment<NQ>(IQ), b = own.y().segment<NQ>(IQ);
+    worst = std::max(worst, ((a - b).cwiseAbs().array() / (1 + b.cwiseAbs().array())).maxCoeff());
+  }
+  std::printf(
+      "[tracking] IDA, quiet samples over 2 s: %ld steps with the history rebuilt (%ld rebuilds), %ld "
+      "with IDA's own; largest relative difference %.3g\n",
+      rebuilt.stats().steps, rebuilt.stats().history_rebuilds, own.stats().steps, worst);
+  CHECK(rebuilt.stats().history_rebuilds == 2000);
+  CHECK(rebuilt.stats().restarts == 0);
+  CHECK(own.stats().history_rebuilds == 0);
+  CHECK(rebuilt.stats().steps <= own.stats().steps + 20);
+  CHECK(worst < 10 * rtol);
 }

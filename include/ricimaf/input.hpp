@@ -40,6 +40,15 @@
 /// consistent values as they must where the torque jumps (a zero-order-hold torque).
 /// input_continuous_at_events<Input>::value reads it.
 ///
+///     static constexpr bool kHeldBetweenEvents;    // default false
+///
+/// true promises that the torque an event's sample() sets does not depend on t until the next
+/// event (a zero-order hold: tau(t, q, v) = tau_k(q, v) on [t_k, t_{k+1})), so that torque() may
+/// also be evaluated at times before t_k to continue the solution under the new torque backwards.
+/// IDA (ida/integrator.hpp, Options::rebuild_history_at_events) uses that to keep its order and
+/// step size across a sample instead of restarting at order 1. input_held_between_events<Input>
+/// reads it.
+///
 /// Simulators own their input (they hold it by value); an input may itself hold a view of
 /// caller-owned data (BreakpointView), or own it (a host-side container).
 #pragma once
@@ -58,6 +67,13 @@ struct input_continuous_at_events : std::false_type {};
 template <typename Input>
 struct input_continuous_at_events<Input, std::void_t<decltype(Input::kContinuousAtEvents)>>
     : std::integral_constant<bool, bool(Input::kContinuousAtEvents)> {};
+
+/// Input::kHeldBetweenEvents when the input has it, else false (see the file comment).
+template <typename Input, typename = void>
+struct input_held_between_events : std::false_type {};
+template <typename Input>
+struct input_held_between_events<Input, std::void_t<decltype(Input::kHeldBetweenEvents)>>
+    : std::integral_constant<bool, bool(Input::kHeldBetweenEvents)> {};
 
 /// d tau / d(q, v) (2 x 14) [N m / m, N m / rad, N m s / m, N m s / rad]: columns 0-6 the
 /// coordinates q, columns 7-13 their rates v.

@@ -8,13 +8,16 @@
 /// the structured linear solver of linear_solver.hpp. q and v are differential, lambda algebraic
 /// and kept out of IDA's error test (IDASetId + IDASetSuppressAlg). The integrator stops at every
 /// event of the input (IDASetStopTime: torque breakpoints, controller samples), calls the input's
-/// sample() there and restarts (IDAReInit) from consistent values, so no BDF step spans a kink;
-/// where a switching function of the input changes sign (IDARootInit) it restarts as well. By
+/// sample() there and restarts (IDAReInit) from consistent values, so no BDF step spans a kink,
+/// unless the input's torque is continuous there (it steps on) or held until the next event (its
+/// step history is rebuilt for the new torque, Options::rebuild_history_at_events); where a
+/// switching function of the input changes sign (IDARootInit) it restarts as well. By
 /// default v is projected onto the admissible velocities v = S(q) eta after every step and at
 /// every interpolated output (Options::project; only where RICIMAF_IDA_PROJECTION, sundials.hpp).
 /// Measurements behind these choices: docs/ida.md.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -26,6 +29,7 @@
 #include "ricimaf/ida/sundials.hpp"
 #include "ricimaf/ida/vector_ops.hpp"
 #include "ricimaf/input.hpp"
+#include "ricimaf/rk.hpp"
 
 namespace ricimaf {
 namespace ida {
@@ -66,6 +70,22 @@ struct Options {
   /// (docs/tracking.md has the work-precision table). The commands that restart rarely keep the
   /// default.
   bool estimate_restart_step = false;
+  /// true (default): at an event where the input's torque jumps to a value held until the next
+  /// event (input_held_between_events: a discrete-time controller's zero-order hold), IDA is not
+  /// restarted at order 1. Its step history, the modified divided differences phi_j of BDF at
+  /// the past step points t_n - psi_{j-1} (IDA's own nodes), is replaced by that of the solution
+  /// under the new torque continued backwards from the sample: the reduced ODE (MODEL.md section
+  /// 7) integrated from t_n back through those nodes by Dormand-Prince at 1/1000 of the
+  /// tolerances (the nodes from its continuous extension), each node completed to consistent
+  /// (q, v, lambda) (dae_consistent_initial). The BDF step that follows is then the one IDA would
+  /// take on a smooth solution, at its order and step size, and its error test is as valid as
+  /// anywhere else: one step a period instead of 11-20 (or the tolerance's number from the
+  /// estimated restart step), and the error of an ordinary run instead of one order-1 start's a
+  /// period (docs/tracking.md, "The integrators in the closed loop"). Where the history cannot be
+  /// rebuilt (no step yet since the last (re)initialisation, a failed backward integration, a
+  /// build without IDA's internal header, an input with switching functions), a restart as
+  /// above.
+  bool rebuild_history_at_events = true;
 };
 
 /// Solver counters, cumulative over the run (summed across the restarts).
@@ -76,6 +96,7 @@ struct Stats {
   long error_test_failures = 0;     ///< rejected steps (local error test)
   long nonlinear_conv_failures = 0; ///< Newton convergence failures
   long restarts = 0;                ///< restarts at events and sign changes of switching functions
+  long history_rebuilds = 0; ///< events passed with the history rebuilt (Options::rebuild_history_at_events)
 };
 
 /// How the integrator sets IDA up. The measurements of docs/ida.md compare other setups
@@ -453,8 +474,93 @@ private:
       const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
       input_.sample(time_, q, coordinate_rates(model_, q, eta));
     } else {
+      if constexpr (kCanRebuild) {
+        if (opt_.rebuild_history_at_events) {
+          const Vector7<double> q = y_.segment<NQ>(IQ);
+          const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
+          input_.sample(time_, q, coordinate_rates(model_, q, eta));
+          if (rebuild_history()) {
+            t_int_ = time_;
+            ++done_.history_rebuilds;
+          } else {
+            restart(false); // sampled already
+          }
+          return;
+        }
+      }
       restart(true);
     }
+  }
+
+  /// Whether Options::rebuild_history_at_events can apply: a held input without switching
+  /// functions (IDA's root search looks back at the values of the last step), and IDA's history
+  /// reachable (ida_impl.h, as for the projection).
+  static constexpr bool kCanRebuild =
+      input_held_between_events<Input>::value && Input::kSwitches == 0 && kProjectionAvailable;
+
+  /// Options::rebuild_history_at_events after the input sampled at time_ (IDA stopped there, its
+  /// t_n within roundoff of time_). With psi[j-1] = t_n - t_{n-j} (IDA's IDASetCoeffs), the nodes
+  /// are t_n - psi[j-1], j = 1..K; K = k + 1 for the order k of the next step (phi_{k+1} enters
+  /// the order-raising test), at most the maximum order and the nodes IDA still knows (k_used + 1).
+  /// phi_j = psi_0 ... psi_{j-1} y[t_n, ..., t_{n-j}] (Brenan, Campbell & Petzold, section 5.2),
+  /// the divided differences of the continued solution. \return false (nothing changed) when it
+  /// cannot: the caller restarts.
+  bool rebuild_history() {
+#if RICIMAF_IDA_PROJECTION
+    IDAMem ida = static_cast<IDAMem>(mem_.get());
+    if (ida->ida_nst < 1 || ida->ida_kused < 1) return false;
+    const int K = std::min(ida->ida_kk + 1, std::min(ida->ida_maxord, ida->ida_kused + 1));
+    constexpr int kNodes = MXORDP1; // phi[0..K]
+    if (K + 1 > kNodes) return false;
+    const double tn = ida->ida_tn;
+    double off[kNodes]; // t_{n-j} - t_n [s]
+    off[0] = 0.0;
+    for (int j = 1; j <= K; ++j)
+      off[j] = -ida->ida_psi[j - 1];
+    const Eigen::Map<const DaeVector<double>> yn(N_VGetArrayPointer(ida->ida_phi[0]));
+    Eigen::Matrix<double, 9, 1> x;
+    x << yn.segment<NQ>(IQ), yn[IV + coord::THETA_R], yn[IV + coord::THETA_L];
+    const DaeInitialTpl<double> at_n = dae_consistent_initial(model_, tn, Vector7<double>(x.head<NQ>()),
+                                                              Vector2<double>(x.tail<2>()), input_);
+    DaeVector<double> d[kNodes];
+    d[0] = at_n.y;
+    RkOptionsTpl<double> ro;
+    ro.rtol = 1e-3 * opt_.rtol;
+    ro.atol = 1e-3 * opt_.atol;
+    DormandPrince<double, 9> rk(ro);
+    // s = t_n - t: dx/ds = -f(t_n - s, x)
+    const auto backwards = [this, tn](double s, const Eigen::Matrix<double, 9, 1> &xs,
+                                      Eigen::Matrix<double, 9, 1> &dx) {
+      dx = -reduced_ode_rate(model_, tn - s, xs, input_);
+    };
+    // free steps to the farthest node, the nodes from the continuous extension of the step that
+    // covers them (one or two steps at these spacings, against one a node when stepping to each)
+    double s = 0.0;
+    for (int j = 1; j <= K;) {
+      if (rk.step(backwards, s, x, -off[K]) != RkStatus::Ok || !x.allFinite()) return false;
+      for (; j <= K && -off[j] <= s; ++j) {
+        const Eigen::Matrix<double, 9, 1> xj = j == K ? x : rk.dense_output(-off[j]);
+        d[j] = dae_consistent_initial(model_, tn + off[j], Vector7<double>(xj.head<NQ>()),
+                                      Vector2<double>(xj.tail<2>()), input_)
+                   .y;
+      }
+    }
+    for (int m = 1; m <= K; ++m)
+      for (int i = K; i >= m; --i)
+        d[i] = (d[i] - d[i - 1]) / (off[i] - off[i - m]);
+    double scale = 1.0;
+    for (int j = 0; j <= K; ++j) {
+      if (j > 0) scale *= ida->ida_psi[j - 1];
+      Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(ida->ida_phi[j])) = scale * d[j];
+    }
+    Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(y_nv_.get())) = at_n.y;
+    Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(yp_nv_.get())) = at_n.ydot;
+    y_ = at_n.y;
+    ydot_ = at_n.ydot;
+    return true;
+#else
+    return false;
+#endif
   }
 
   /// Restart at time_ from consistent values: v projected onto S(q) eta, lambda and vdot from

@@ -20,8 +20,10 @@
 #error "ricimaf::ida supports SUNDIALS 6.x and 7.x"
 #endif
 
-/// RICIMAF_IDA_PROJECTION: 1 when the velocity projection (ida::Options::project) is built. It
-/// writes IDA's history array (IDAMemRec::ida_phi[0] = y_n after a step) through IDA's internal
+/// RICIMAF_IDA_PROJECTION: 1 when the velocity projection (ida::Options::project) and the
+/// history rebuild at held-torque samples (ida::Options::rebuild_history_at_events) are built.
+/// They write IDA's history arrays (IDAMemRec::ida_phi[0] = y_n after a step; phi[j] and psi[j]
+/// as IDASetCoeffs and IDACompleteStep leave them, for the rebuild) through IDA's internal
 /// header ida/ida_impl.h, so it needs that header of the very SUNDIALS version in use, and a
 /// version whose step completion, predictor and interpolation (IDACompleteStep, IDAPredict,
 /// IDAGetSolution, IDAGetDky in ida.c) are known to keep y_n in phi[0]:

@@ -205,6 +205,9 @@ public:
   /// A stepper drive's torque is continuous across a sample (theta_cmd is), a torque drive's
   /// jumps (input.hpp): the integrators restart at each sample only for the latter.
   static constexpr bool kContinuousAtEvents = Drive::kSteps;
+  /// A torque drive holds its torque over the period whatever t (input.hpp): IDA may keep its
+  /// order across a sample by rebuilding its history for the new torque.
+  static constexpr bool kHeldBetweenEvents = !Drive::kSteps && !Drive::kStateDependent;
   /// Whether the drive is the stepper drive (commanded wheel angles exist).
   static constexpr bool kStepperDrive = Drive::kSteps;
   using DriveType = Drive;
