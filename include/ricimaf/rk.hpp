@@ -197,7 +197,10 @@ private:
         h_ = h * Scalar(0.1);
         continue;
       }
-      const Scalar fac = en > Scalar(0) ? Scalar(0.9) * pow(en, Scalar(-0.2)) : Scalar(5);
+      // 0.9 en^(-1/5) >= 5 for en <= 0.18^5 = 1.8896e-4, where the growth is capped at 5 anyway:
+      // no pow (20 ns) for the steps that an event or an output time cut far below their size
+      // (a controller sample every period: one such step a period)
+      const Scalar fac = en > Scalar(1.8e-4) ? Scalar(0.9) * pow(en, Scalar(-0.2)) : Scalar(5);
       if (en <= Scalar(1)) {
         ++stats_.steps;
         // dense output coefficients (Hairer, Norsett & Wanner, Solving ODEs I, section II.6)
