@@ -209,7 +209,7 @@ template <bool kHeld>
 struct QuietSamples {
   static constexpr bool kStateDependent = false;
   static constexpr int kSwitches = 0;
-  static constexpr bool kHeldBetweenEvents = kHeld;
+  static constexpr bool kExtendsBackwards = kHeld;
   static constexpr bool kContinuousAtEvents = !kHeld;
   Vector2<double> tau{0.02, 0.012};
   double period = 1e-3;

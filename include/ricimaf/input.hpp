@@ -40,14 +40,15 @@
 /// consistent values as they must where the torque jumps (a zero-order-hold torque).
 /// input_continuous_at_events<Input>::value reads it.
 ///
-///     static constexpr bool kHeldBetweenEvents;    // default false
+///     static constexpr bool kExtendsBackwards;     // default false
 ///
-/// true promises that the torque an event's sample() sets does not depend on t until the next
-/// event (a zero-order hold: tau(t, q, v) = tau_k(q, v) on [t_k, t_{k+1})), so that torque() may
-/// also be evaluated at times before t_k to continue the solution under the new torque backwards.
-/// IDA (ida/integrator.hpp, Options::rebuild_history_at_events) uses that to keep its order and
-/// step size across a sample instead of restarting at order 1. input_held_between_events<Input>
-/// reads it.
+/// true promises that the law an event's sample() sets for [t_k, t_{k+1}) extends smoothly to
+/// times before t_k: torque(t, q, v) for t < t_k, called after the sample, is that law's
+/// continuation (a zero-order hold: the same torques; a step-rate ramp: the same polynomial in t),
+/// so the solution under the new law can be continued backwards from t_k. IDA
+/// (ida/integrator.hpp, Options::rebuild_history_at_events) uses that to rebuild its step history
+/// at a sample and keep its order and step size there, where the torque (or one of its
+/// derivatives) jumps. input_extends_backwards<Input> reads it.
 ///
 /// Simulators own their input (they hold it by value); an input may itself hold a view of
 /// caller-owned data (BreakpointView), or own it (a host-side container).
@@ -68,12 +69,12 @@ template <typename Input>
 struct input_continuous_at_events<Input, std::void_t<decltype(Input::kContinuousAtEvents)>>
     : std::integral_constant<bool, bool(Input::kContinuousAtEvents)> {};
 
-/// Input::kHeldBetweenEvents when the input has it, else false (see the file comment).
+/// Input::kExtendsBackwards when the input has it, else false (see the file comment).
 template <typename Input, typename = void>
-struct input_held_between_events : std::false_type {};
+struct input_extends_backwards : std::false_type {};
 template <typename Input>
-struct input_held_between_events<Input, std::void_t<decltype(Input::kHeldBetweenEvents)>>
-    : std::integral_constant<bool, bool(Input::kHeldBetweenEvents)> {};
+struct input_extends_backwards<Input, std::void_t<decltype(Input::kExtendsBackwards)>>
+    : std::integral_constant<bool, bool(Input::kExtendsBackwards)> {};
 
 /// d tau / d(q, v) (2 x 14) [N m / m, N m / rad, N m s / m, N m s / rad]: columns 0-6 the
 /// coordinates q, columns 7-13 their rates v.

@@ -70,8 +70,8 @@ struct Options {
   /// (docs/tracking.md has the work-precision table). The commands that restart rarely keep the
   /// default.
   bool estimate_restart_step = false;
-  /// true (default): at an event where the input's torque jumps to a value held until the next
-  /// event (input_held_between_events: a discrete-time controller's zero-order hold), IDA is not
+  /// true (default): at an event where the input's law extends backwards (input_extends_backwards:
+  /// the zero-order hold of a discrete-time controller's torque, which jumps there), IDA is not
   /// restarted at order 1. Its step history, the modified divided differences phi_j of BDF at
   /// the past step points t_n - psi_{j-1} (IDA's own nodes), is replaced by that of the solution
   /// under the new torque continued backwards from the sample: the reduced ODE (MODEL.md section
@@ -309,7 +309,7 @@ private:
     t_int_ = time_ = tret;
     if (opt_.project) project(N_VGetArrayPointer(y_nv_.get()));
     copy_out();
-    restart(false);
+    restart();
   }
 
   /// Before the first step after IDAInit or IDAReInit: IDA's first step is at most
@@ -464,39 +464,35 @@ private:
     ydot_ = Eigen::Map<const DaeVector<double>>(N_VGetArrayPointer(yp_nv_.get()));
   }
 
-  /// At an event (time_ is the event time): the input samples the state; then a restart from
-  /// consistent values, unless the input's torque is continuous across its events
-  /// (input_continuous_at_events): then IDA's step history stays valid and it steps on.
+  /// At an event (time_ is the event time): the input samples the state; then, where its law
+  /// extends backwards (input_extends_backwards) and Options::rebuild_history_at_events, IDA's
+  /// step history is rebuilt for the new law; otherwise, where its torque is continuous across
+  /// its events (input_continuous_at_events), IDA's step history stays as it is and it steps on;
+  /// otherwise a restart from consistent values (also when the rebuild cannot be made).
   void at_event() {
-    if constexpr (input_continuous_at_events<Input>::value) {
-      t_int_ = time_;
-      const Vector7<double> q = y_.segment<NQ>(IQ);
-      const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
-      input_.sample(time_, q, coordinate_rates(model_, q, eta));
-    } else {
-      if constexpr (kCanRebuild) {
-        if (opt_.rebuild_history_at_events) {
-          const Vector7<double> q = y_.segment<NQ>(IQ);
-          const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
-          input_.sample(time_, q, coordinate_rates(model_, q, eta));
-          if (rebuild_history()) {
-            t_int_ = time_;
-            ++done_.history_rebuilds;
-          } else {
-            restart(false); // sampled already
-          }
+    t_int_ = time_;
+    const Vector7<double> q = y_.segment<NQ>(IQ);
+    const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
+    input_.sample(time_, q, coordinate_rates(model_, q, eta));
+    if constexpr (kCanRebuild) {
+      if (opt_.rebuild_history_at_events) {
+        if (rebuild_history()) {
+          ++done_.history_rebuilds;
           return;
         }
+        restart();
+        return;
       }
-      restart(true);
     }
+    if constexpr (!input_continuous_at_events<Input>::value) restart();
   }
 
-  /// Whether Options::rebuild_history_at_events can apply: a held input without switching
-  /// functions (IDA's root search looks back at the values of the last step), and IDA's history
-  /// reachable (ida_impl.h, as for the projection).
+  /// Whether Options::rebuild_history_at_events can apply: an input whose law extends backwards,
+  /// without switching functions (IDA's root search resumes from its values of the last step;
+  /// no input with both exists to test that on), and IDA's history reachable (ida_impl.h, as for
+  /// the projection).
   static constexpr bool kCanRebuild =
-      input_held_between_events<Input>::value && Input::kSwitches == 0 && kProjectionAvailable;
+      input_extends_backwards<Input>::value && Input::kSwitches == 0 && kProjectionAvailable;
 
   /// Options::rebuild_history_at_events after the input sampled at time_ (IDA stopped there, its
   /// t_n within roundoff of time_). With psi[j-1] = t_n - t_{n-j} (IDA's IDASetCoeffs), the nodes
@@ -564,14 +560,13 @@ private:
   }
 
   /// Restart at time_ from consistent values: v projected onto S(q) eta, lambda and vdot from
-  /// the reduced dynamics. At an event (`event`), the input samples the state first.
-  void restart(bool event) {
+  /// the reduced dynamics (at an event, after the input sampled the state).
+  void restart() {
     t_int_ = time_;
     add_counters(done_);
     ++done_.restarts;
     const Vector7<double> q = y_.segment<NQ>(IQ);
     const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
-    if (event) input_.sample(time_, q, coordinate_rates(model_, q, eta));
     load_consistent(q, eta);
     const double h = opt_.estimate_restart_step ? restart_step() : 0.0; // 0: IDA's own choice
     check(IDAReInit(mem_.get(), time_, y_nv_.get(), yp_nv_.get()), "IDAReInit");

@@ -90,6 +90,12 @@ public:
   static constexpr bool kStateDependent = true;
   static constexpr int kSwitches = StepperPairTpl<Scalar>::kSwitches;
   static constexpr bool kSteps = true; ///< theta_cmd exists (PoseSensing::Steps is possible)
+  /// theta_cmd(t) is a polynomial in t - t_k that would hold for t < t_k too, but IDA gains
+  /// nothing from rebuilding its history at the samples (input.hpp): its steps are set by the
+  /// drive's own dynamics, not by the kink of the step rate (the 20 s lemniscate at the default
+  /// tolerances: 18.8 steps a period rebuilt, 17.5 stepping on), so the torque being continuous
+  /// there (kContinuousAtEvents), IDA steps on.
+  static constexpr bool kExtendsBackwards = false;
 
   /// \param ramp true: the step rate ramps over each period (see the class comment).
   StepRateDriveTpl(const StepperPairTpl<Scalar> &motors, bool ramp) : motors_(motors), ramp_(ramp) {}
@@ -157,6 +163,7 @@ public:
   static constexpr bool kStateDependent = false;
   static constexpr int kSwitches = 0;
   static constexpr bool kSteps = false;
+  static constexpr bool kExtendsBackwards = true; ///< the held torque, whatever t (input.hpp)
 
   /// \param kv the inner loop's gain k_v [1/s], > 0.
   explicit ComputedTorqueDriveTpl(Scalar kv) : kv_(kv) {}
@@ -205,9 +212,9 @@ public:
   /// A stepper drive's torque is continuous across a sample (theta_cmd is), a torque drive's
   /// jumps (input.hpp): the integrators restart at each sample only for the latter.
   static constexpr bool kContinuousAtEvents = Drive::kSteps;
-  /// A torque drive holds its torque over the period whatever t (input.hpp): IDA may keep its
-  /// order across a sample by rebuilding its history for the new torque.
-  static constexpr bool kHeldBetweenEvents = !Drive::kSteps && !Drive::kStateDependent;
+  /// A torque drive's held torque extends to before the sample (input.hpp): IDA keeps its order
+  /// across a sample by rebuilding its history for the new torque.
+  static constexpr bool kExtendsBackwards = Drive::kExtendsBackwards;
   /// Whether the drive is the stepper drive (commanded wheel angles exist).
   static constexpr bool kStepperDrive = Drive::kSteps;
   using DriveType = Drive;
