@@ -37,33 +37,41 @@ track_section() {
     echo '```'
     echo
   done
-  echo "IDA on the torque drive (a restart at every sample), exact angles (\`--exact-angles\`: with encoder counts two runs agree only to a count's effect), one run each:"
+  echo "IDA on the torque drive, exact angles (\`--exact-angles\`: with encoder counts two runs agree only to a count's effect), one run each: the default (the step history rebuilt at every sample, \`ida::Options::rebuild_history_at_events\`) against a restart at every sample (\`--ida-restart\`) with the estimated first step or IDA's own (\`--ida-own-restart-step\`):"
   echo
-  echo "| first step after a restart | rtol / atol | time [ms] | steps | final position against rk 1e-11 [m] | tracking error, second half [m] |"
+  echo "| at a sample | rtol / atol | time [ms] | steps | final position against rk 1e-11 [m] | tracking error, second half [m] |"
   echo "|---|---|---|---|---|---|"
-  for spec in "estimated 1e-6 1e-6" "estimated 1e-6 1e-8" "estimated 1e-8 1e-10" "IDA's 1e-4 1e-6" "IDA's 1e-8 1e-10"; do
+  for spec in "rebuilt 1e-6 1e-8" "rebuilt 1e-8 1e-10" "rebuilt 1e-10 1e-12" "restart,estimated 1e-6 1e-8" \
+              "restart,estimated 1e-8 1e-10" "restart,IDA's 1e-4 1e-6" "restart,IDA's 1e-8 1e-10"; do
     set -- $spec
-    local flag=""
-    [ "$1" = "IDA's" ] && flag=--ida-own-restart-step
+    local flag="" label="history rebuilt"
+    [ "$1" = "restart,estimated" ] && flag=--ida-restart && label="restart, estimated first step"
+    [ "$1" = "restart,IDA's" ] && flag="--ida-restart --ida-own-restart-step" && label="restart, IDA's first step"
     "$bench" track --params $P --tracking examples/tracking/lemniscate_kanayama_torque.yaml --integrator ida \
       --rtol "$2" --atol "$3" --repeat 1 --exact-angles $flag |
-      awk -v m="$1" -v r="$2 / $3" '/integration_ms_median/ {t=$2} /^steps:/ {s=$2} /final_position_difference/ {d=$2} /max_tracking_error_second_half/ {e=$2}
+      awk -v m="$label" -v r="$2 / $3" '/integration_ms_median/ {t=$2} /^steps:/ {s=$2} /final_position_difference/ {d=$2} /max_tracking_error_second_half/ {e=$2}
         END {printf "| %s | %s | %.1f | %d | %s | %s |\n", m, r, t, s, d, e}'
   done
   echo
   cat <<'TEXT'
 Where the time goes (issue #13's targets: rk <= 10 ms, IDA <= 200 ms). The rk path's floor is one
 Dormand-Prince step per period: 7 right-hand sides (the derivative at the sample, then 6 stages;
-the step size is kept across the sample), 30-60 ns each, plus the controller's sample, about
-0.28 us (the caster tracking's RK4 with 4 sines and cosines 80 ns, the computed torque's inverse
-dynamics 65 ns, the lemniscate 35 ns, the odometry 35 ns), so 20 000 periods cost 10-15 ms before
-the rows; a stepper drive at rtol 1e-8 takes two steps a period (its 16 Hz ringing), at 1e-6 one.
-IDA restarts at every sample of a torque drive, and each restart begins at BDF order 1: with the
-estimated first step the steps follow the tolerance (9 a period at 1e-6 / 1e-8, 17 at the
-default 1e-8 / 1e-10), with IDA's own they are 11-20 a period whatever the tolerance (the table);
-a stepper drive does not restart, but IDA stops at every sample and the kinks of the step rate
-there keep its order low: 7-18 steps a period. At 1.3-2 us a step (these runs)
-that is 0.2-0.7 s for 20 s. docs/tracking.md discusses the choices.
+the step size is kept across the sample), 35 ns each on their own (the per-call table), plus the
+controller's sample, about 0.28 us (the caster tracking's RK4 with 4 sines and cosines 80 ns, the
+computed torque's inverse dynamics 65 ns, the lemniscate 35 ns, the odometry 35 ns): 0.52 us a
+period, 10.5 ms for 20 000 periods before the stages' vector arithmetic and the rows, so the
+10 ms target is below what one step of this method a period can cost; a stepper drive at rtol
+1e-8 takes two steps a period (its 16 Hz ringing), at 1e-6 one. IDA on a torque drive: the
+torque jumps at every sample, and a restart there would begin at BDF order 1 (9 steps a period
+at 1e-6 / 1e-8 and 17 at the default with the estimated first step, 11-20 with IDA's own: the
+table); the step history is rebuilt instead (the new torque's solution continued backwards over
+IDA's own nodes by Dormand-Prince: 21 right-hand sides, 3 steps over 5 nodes, a sample, measured),
+and IDA takes 1.0-1.1
+steps a period at its order, with the error of an ordinary run. A stepper drive does not restart
+at all, but IDA's steps are set by the drive's own dynamics there, 17-18 a period at the default
+tolerances (rebuilding its history at the samples was measured and does not change that:
+18.8), at 1.3-2 us a step: the 200 ms target is met by the torque drive, not by the stepper
+drive. docs/tracking.md discusses the choices.
 TEXT
   echo
 }

@@ -83,9 +83,10 @@ inline RkOptionsTpl<double> track_rk_options(const Tolerances &tol) {
   return rk;
 }
 
-/// IDA's options for `track`: rows at step ends, the velocity projection, and the first step
-/// after a restart estimated (ida::Options::estimate_restart_step; a torque drive restarts every
-/// period, docs/tracking.md).
+/// IDA's options for `track`: rows at step ends, the velocity projection, a torque drive's step
+/// history rebuilt at each sample (ida::Options::rebuild_history_at_events, the default), and
+/// the first step after a restart estimated (ida::Options::estimate_restart_step: where the
+/// rebuild cannot be made, docs/tracking.md).
 inline ida::Options track_ida_options(const Tolerances &tol) {
   ida::Options o;
   o.rtol = tol.rtol;
