@@ -14,7 +14,7 @@
 # solver (shared libraries, double precision, no examples). Then ricimaf is configured with
 # -DSUNDIALS_DIR=<prefix>/lib/cmake/sundials and -DRICIMAF_SUNDIALS_SOURCE_DIR=SUNDIALS_SOURCE_DIR
 # (cmake/FindRicimafSundials.cmake: IDA's internal header for the velocity projection, which a
-# SUNDIALS 7 install lacks), and test_ida, test_inputs, test_paper_holonomic, test_drive, test_cli
+# SUNDIALS 7 install lacks), and test_ida, test_inputs, test_paper_holonomic, test_drive, test_tracking_ida, test_cli
 # and test_cli_faults are built and run. Exit status: that of the first step that fails.
 set -euo pipefail
 if [[ $# -lt 1 || ! -f "$1/CMakeLists.txt" || ! -d "$1/src/ida" ]]; then
@@ -55,9 +55,9 @@ grep -q "RICIMAF_SUNDIALS_VERSION:INTERNAL=$version" "$work/ricimaf-build/CMakeC
   echo "$0: ricimaf did not configure against SUNDIALS $version (see the cmake output)" >&2
   exit 1
 }
-targets=(test_ida test_inputs test_paper_holonomic test_drive test_cli test_cli_faults ricimaf-sim)
+targets=(test_ida test_inputs test_paper_holonomic test_drive test_tracking_ida test_cli test_cli_faults ricimaf-sim)
 cmake --build "$work/ricimaf-build" -j"$jobs" --target "${targets[@]}" >&2
 export LD_LIBRARY_PATH="$work/install/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 ldd "$work/ricimaf-build/src/cli/ricimaf-sim" | grep sundials >&2
-ctest --test-dir "$work/ricimaf-build" --output-on-failure -R '^(test_ida|test_inputs|test_paper_holonomic|test_drive|test_cli|test_cli_faults)$'
+ctest --test-dir "$work/ricimaf-build" --output-on-failure -R '^(test_ida|test_inputs|test_paper_holonomic|test_drive|test_tracking_ida|test_cli|test_cli_faults)$'
 echo "== ricimaf's IDA tests pass against SUNDIALS $version" >&2

@@ -386,7 +386,7 @@ TEST_CASE("the structured linear solver with a stepper drive's wheel-angle colum
     dae_jacobian_to(model, 0.2, y, ydot, cj, 0.0, drive, J);
     const DaeMatrix<double> plain = dae_jacobian(model, y, ydot, cj);
     REQUIRE((J - plain).col(IQ + coord::THETA_R).cwiseAbs().maxCoeff() > 0.0); // the columns are there
-    REQUIRE(solver.factor(J.data()) == SUNLS_SUCCESS);
+    REQUIRE(solver.factor(J.data()) == ida::detail::kLinSolSuccess);
     DaeVector<double> b = DaeVector<double>::Random(), x;
     solver.solve(b.data(), x.data());
     const DaeVector<double> expected = J.fullPivLu().solve(b);

@@ -102,11 +102,16 @@ TEST_CASE("IDA closed loop: both drives agree with the core's integrator; the hi
   // tolerances allow), against 1.1 a period. A restart at each sample (below) errs by 20-300 rtol.
   for (const double rtol : {1e-7, 1e-9}) {
     const double e = ida_against_rk(torque_loop, 5.0, 0.01, rtol, &st, &commands);
-    std::printf("[tracking] IDA vs rk, torque drive, history rebuilt, rtol %g: %.3g (relative); %ld steps, "
+    std::printf("[tracking] IDA vs rk, torque drive, rebuild on, rtol %g: %.3g (relative); %ld steps, "
                 "%ld rebuilds, %ld restarts\n",
                 rtol, e, st.steps, st.history_rebuilds, st.restarts);
-    CHECK(e < 10 * rtol);
     CHECK(commands == 5001);
+    if (!ida::kProjectionAvailable) { // no access to IDA's history in this build: restarts instead
+      CHECK(st.restarts == 5000);
+      CHECK(st.history_rebuilds == 0);
+      continue;
+    }
+    CHECK(e < 10 * rtol);
     CHECK(st.history_rebuilds == 5000); // one per sample after t = 0: the held torque jumps there
     CHECK(st.restarts == 0);
     CHECK(st.steps < 1.1 * 5000);
@@ -234,6 +239,10 @@ TEST_CASE("IDA history rebuild: a sample that changes nothing changes nothing", 
   // where a wrong history (a divided difference scaled or signed wrongly, the wrong nodes) makes
   // the error test reject steps and the orders drop (measured with phi_2 halved: 6.7x the steps and
   // a relative difference of 1.1e-6).
+  if (!ida::kProjectionAvailable) {
+    WARN("this build has no access to IDA's history (RICIMAF_IDA_PROJECTION 0): no rebuild to test");
+    return;
+  }
   const Model model;
   Vector7<double> q0 = Vector7<double>::Zero();
   q0[coord::SIGMA] = 0.4;
