@@ -96,10 +96,13 @@ TEST_CASE("IDA closed loop: both drives agree with the core's integrator; the hi
   long commands = 0;
   double err[2];
   // Torque drive, history rebuilt at each of the 5000 samples (the default): every BDF step is one
-  // on a smooth solution, so the error is IDA's ordinary global error, a few rtol (1 + |q_i|) at
-  // most (measured 0.04 rtol at 1e-7, 0.7 rtol at 1e-9, where the reference's own error begins to
-  // show), against 10 rtol; one step a period (the period, 1 ms, is shorter than the steps the
-  // tolerances allow), against 1.1 a period. A restart at each sample (below) errs by 20-300 rtol.
+  // on a smooth solution at IDA's order, and the period (1 ms) sets the steps, not the tolerance
+  // (IDA's own steps on this motion at rtol 1e-7 are several ms): one step a period and local
+  // errors far below the tolerance. Bounds: at rtol 1e-7 0.3 rtol (1 + |q_i|) and 1.02 steps a
+  // period (measured 0.035 rtol, 1.006 steps; a rebuild that leaves the two highest differences
+  // stale measured 0.4 rtol and 1.026 steps); at rtol 1e-9, where the reference's own error begins
+  // to show, 3 rtol and 1.1 steps (measured 0.7, 1.034). A restart at each sample (below) errs by
+  // 20-300 rtol.
   for (const double rtol : {1e-7, 1e-9}) {
     const double e = ida_against_rk(torque_loop, 5.0, 0.01, rtol, &st, &commands);
     std::printf("[tracking] IDA vs rk, torque drive, rebuild on, rtol %g: %.3g (relative); %ld steps, "
@@ -111,10 +114,31 @@ TEST_CASE("IDA closed loop: both drives agree with the core's integrator; the hi
       CHECK(st.history_rebuilds == 0);
       continue;
     }
-    CHECK(e < 10 * rtol);
+    CHECK(e < (rtol > 1e-8 ? 0.3 : 3.0) * rtol);
     CHECK(st.history_rebuilds == 5000); // one per sample after t = 0: the held torque jumps there
     CHECK(st.restarts == 0);
-    CHECK(st.steps < 1.1 * 5000);
+    CHECK(st.steps < (rtol > 1e-8 ? 1.02 : 1.1) * 5000);
+  }
+  // A 20 ms period, longer than IDA's steps: several steps a period, whose order changes; still
+  // IDA's ordinary error (measured 0.38 rtol, 8.6 steps a period; restarted: 12 rtol, 27 steps).
+  // Not caught by any bound here: a stale phi_{k+1}, which only the order-raising decision reads
+  // (measured: 2204 steps against 2155, 0.65 rtol; the error test still holds every step).
+  {
+    const TorqueLoop slow(model, ref, limited(0.02), exact_odometry(), ComputedTorqueDrive(10.0));
+    ida::Stats rebuilt, restarted;
+    const double rtol = 1e-8;
+    const double e = ida_against_rk(slow, 5.0, 0.01, rtol, &rebuilt, &commands);
+    const double e_restart = ida_against_rk(slow, 5.0, 0.01, rtol, &restarted, &commands, false);
+    std::printf(
+        "[tracking] IDA vs rk, torque drive at a 20 ms period, rtol 1e-8: rebuild on %.3g (relative), %ld "
+        "steps, %ld rebuilds; restarts %.3g, %ld steps\n",
+        e, rebuilt.steps, rebuilt.history_rebuilds, e_restart, restarted.steps);
+    CHECK(commands == 251);
+    if (ida::kProjectionAvailable) {
+      CHECK(rebuilt.history_rebuilds == 250);
+      CHECK(e < 3 * rtol);
+      CHECK(rebuilt.steps < restarted.steps);
+    }
   }
   // Restarting instead: every restart begins at BDF order 1, whose local error is at the
   // tolerance: the global error is then at most the sum of the local errors, 5000 rtol (1 + |q_i|)

@@ -518,11 +518,13 @@ private:
     x << yn.segment<NQ>(IQ), yn[IV + coord::THETA_R], yn[IV + coord::THETA_L];
     const DaeInitialTpl<double> at_n = dae_consistent_initial(model_, tn, Vector7<double>(x.head<NQ>()),
                                                               Vector2<double>(x.tail<2>()), input_);
+    if (!at_n.y.allFinite() || !at_n.ydot.allFinite()) return false;
     DaeVector<double> d[kNodes];
     d[0] = at_n.y;
     RkOptionsTpl<double> ro;
     ro.rtol = 1e-3 * opt_.rtol;
     ro.atol = 1e-3 * opt_.atol;
+    ro.max_steps = 1000; // a few steps on any ordinary run (3 on average); stiff here: restart instead
     DormandPrince<double, 9> rk(ro);
     // s = t_n - t: dx/ds = -f(t_n - s, x)
     const auto backwards = [this, tn](double s, const Eigen::Matrix<double, 9, 1> &xs,
@@ -539,6 +541,7 @@ private:
         d[j] = dae_consistent_initial(model_, tn + off[j], Vector7<double>(xj.head<NQ>()),
                                       Vector2<double>(xj.tail<2>()), input_)
                    .y;
+        if (!d[j].allFinite()) return false;
       }
     }
     for (int m = 1; m <= K; ++m)

@@ -30,7 +30,9 @@
 /// - 6.x (6.4.1 tested): Debian's libsundials-dev installs ida_impl.h beside ida.h, so it is used
 ///   when it can be included, as before;
 /// - 7.0 to 7.5: those functions were compared with 6.4.1's line by line (identical but for
-///   formatting and logging; docs/reliability.md), and 7.5.0 passes the IDA tests. A 7 install has
+///   formatting and logging; docs/reliability.md), and so, for the history rebuild, were
+///   IDASetCoeffs (psi, ns, the beta scaling: token for token the same in 7.0-7.5) and
+///   IDATestError (7.5.0: the same but for its logging calls); 7.5.0 passes the IDA tests. A 7 install has
 ///   no ida_impl.h, and the one an include path may still hold (Debian's, /usr/include/ida) is 6.x's
 ///   and must not be mixed in: the header is used only when the build put the matching source
 ///   tree's src/ida on the path and said so with RICIMAF_SUNDIALS_IMPL_VERSION (= the version's
