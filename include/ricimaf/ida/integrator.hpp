@@ -17,7 +17,6 @@
 /// Measurements behind these choices: docs/ida.md.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -25,11 +24,11 @@
 #include <utility>
 
 #include "ricimaf/dae.hpp"
+#include "ricimaf/ida/history.hpp"
 #include "ricimaf/ida/linear_solver.hpp"
 #include "ricimaf/ida/sundials.hpp"
 #include "ricimaf/ida/vector_ops.hpp"
 #include "ricimaf/input.hpp"
-#include "ricimaf/rk.hpp"
 
 namespace ricimaf {
 namespace ida {
@@ -494,72 +493,17 @@ private:
   static constexpr bool kCanRebuild =
       input_extends_backwards<Input>::value && Input::kSwitches == 0 && kProjectionAvailable;
 
-  /// Options::rebuild_history_at_events after the input sampled at time_ (IDA stopped there, its
-  /// t_n within roundoff of time_). With psi[j-1] = t_n - t_{n-j} (IDA's IDASetCoeffs), the nodes
-  /// are t_n - psi[j-1], j = 1..K; K = k + 1 for the order k of the next step (phi_{k+1} enters
-  /// the order-raising test), at most the maximum order and the nodes IDA still knows (k_used + 1).
-  /// phi_j = psi_0 ... psi_{j-1} y[t_n, ..., t_{n-j}] (Brenan, Campbell & Petzold, section 5.2),
-  /// the divided differences of the continued solution. \return false (nothing changed) when it
-  /// cannot: the caller restarts.
+  /// Options::rebuild_history_at_events after the input sampled at time_ (IDA stopped there):
+  /// rebuild_bdf_history() (history.hpp), then the values held are the consistent ones at t_n.
+  /// \return false (nothing changed) when it cannot: the caller restarts.
   bool rebuild_history() {
-#if RICIMAF_IDA_PROJECTION
-    IDAMem ida = static_cast<IDAMem>(mem_.get());
-    if (ida->ida_nst < 1 || ida->ida_kused < 1) return false;
-    const int K = std::min(ida->ida_kk + 1, std::min(ida->ida_maxord, ida->ida_kused + 1));
-    constexpr int kNodes = MXORDP1; // phi[0..K]
-    if (K + 1 > kNodes) return false;
-    const double tn = ida->ida_tn;
-    double off[kNodes]; // t_{n-j} - t_n [s]
-    off[0] = 0.0;
-    for (int j = 1; j <= K; ++j)
-      off[j] = -ida->ida_psi[j - 1];
-    const Eigen::Map<const DaeVector<double>> yn(N_VGetArrayPointer(ida->ida_phi[0]));
-    Eigen::Matrix<double, 9, 1> x;
-    x << yn.segment<NQ>(IQ), yn[IV + coord::THETA_R], yn[IV + coord::THETA_L];
-    const DaeInitialTpl<double> at_n = dae_consistent_initial(model_, tn, Vector7<double>(x.head<NQ>()),
-                                                              Vector2<double>(x.tail<2>()), input_);
-    if (!at_n.y.allFinite() || !at_n.ydot.allFinite()) return false;
-    DaeVector<double> d[kNodes];
-    d[0] = at_n.y;
-    RkOptionsTpl<double> ro;
-    ro.rtol = 1e-3 * opt_.rtol;
-    ro.atol = 1e-3 * opt_.atol;
-    ro.max_steps = 1000; // a few steps on any ordinary run (3 on average); stiff here: restart instead
-    DormandPrince<double, 9> rk(ro);
-    // s = t_n - t: dx/ds = -f(t_n - s, x)
-    const auto backwards = [this, tn](double s, const Eigen::Matrix<double, 9, 1> &xs,
-                                      Eigen::Matrix<double, 9, 1> &dx) {
-      dx = -reduced_ode_rate(model_, tn - s, xs, input_);
-    };
-    // free steps to the farthest node, the nodes from the continuous extension of the step that
-    // covers them (one or two steps at these spacings, against one a node when stepping to each)
-    double s = 0.0;
-    for (int j = 1; j <= K;) {
-      if (rk.step(backwards, s, x, -off[K]) != RkStatus::Ok || !x.allFinite()) return false;
-      for (; j <= K && -off[j] <= s; ++j) {
-        const Eigen::Matrix<double, 9, 1> xj = j == K ? x : rk.dense_output(-off[j]);
-        d[j] = dae_consistent_initial(model_, tn + off[j], Vector7<double>(xj.head<NQ>()),
-                                      Vector2<double>(xj.tail<2>()), input_)
-                   .y;
-        if (!d[j].allFinite()) return false;
-      }
-    }
-    for (int m = 1; m <= K; ++m)
-      for (int i = K; i >= m; --i)
-        d[i] = (d[i] - d[i - 1]) / (off[i] - off[i - m]);
-    double scale = 1.0;
-    for (int j = 0; j <= K; ++j) {
-      if (j > 0) scale *= ida->ida_psi[j - 1];
-      Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(ida->ida_phi[j])) = scale * d[j];
-    }
+    DaeInitialTpl<double> at_n;
+    if (!rebuild_bdf_history(mem_.get(), model_, input_, opt_.rtol, opt_.atol, at_n)) return false;
     Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(y_nv_.get())) = at_n.y;
     Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(yp_nv_.get())) = at_n.ydot;
     y_ = at_n.y;
     ydot_ = at_n.ydot;
     return true;
-#else
-    return false;
-#endif
   }
 
   /// Restart at time_ from consistent values: v projected onto S(q) eta, lambda and vdot from
