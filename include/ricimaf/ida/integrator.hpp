@@ -64,10 +64,10 @@ struct Options {
   /// error weights (1 / (rtol |q_i| + atol)), is 1/16 of the tolerance (h = 0.25 sqrt(2 / |q''|),
   /// the quarter leaving room for the velocities' error, which the estimate cannot see), capped by
   /// the distance to the next event. A discrete-time controller with a zero-order-hold torque
-  /// restarts every period: with IDA's own first step that costs 11-20 steps a period whatever the
-  /// tolerance (each far below it); with the estimate the tolerance sets the steps and the error
-  /// (docs/tracking.md has the work-precision table). The commands that restart rarely keep the
-  /// default.
+  /// that restarts every period (rebuild_history_at_events off or unavailable): with IDA's own
+  /// first step that costs 11-20 steps a period whatever the tolerance (each far below it); with
+  /// the estimate the tolerance sets the steps and the error (docs/tracking.md has the
+  /// work-precision table). The commands that restart rarely keep the default.
   bool estimate_restart_step = false;
   /// true (default): at an event where the input's law extends backwards (input_extends_backwards:
   /// the zero-order hold of a discrete-time controller's torque, which jumps there), IDA is not
