@@ -189,6 +189,26 @@ py::object map_batch(const PyParams &p,
   return result(out);
 }
 
+/// The scalar case: r = f(the element's arguments), one double per element, each argument a
+/// scalar array broadcast by the batch rule and named `args[k].second` in messages (the stepper
+/// motor's functions).
+template <typename F, std::size_t... K>
+double call_at(const F &f, const Batch &b, py::ssize_t i, std::index_sequence<K...>) {
+  return f(*b.at(K, i)...);
+}
+
+template <std::size_t N, typename F>
+py::object map_scalar(const std::array<std::pair<py::handle, const char *>, N> &args, const F &f) {
+  Batch b;
+  for (const auto &a : args)
+    b.in(a.first, a.second, {});
+  b.finish();
+  auto out = b.out({});
+  double *o = out.mutable_data();
+  for_each(b, [&](py::ssize_t i) { o[i] = call_at(f, b, i, std::make_index_sequence<N>{}); });
+  return result(out);
+}
+
 // Short docstring pieces.
 constexpr const char *kParams = "params: ricimaf.Params. ";
 constexpr const char *kQ = "q: (..., 7) coordinates (x, y, psi, theta_r, theta_l, sigma, theta_c) [m, rad]. ";
@@ -480,12 +500,8 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       "stepper_motor_torque",
       [](const PyParams &p, py::handle delta, py::handle theta_m, py::handle omega_m) {
         const ricimaf::StepperMotor motor = stepper_motor(p);
-        Batch b;
-        b.in(delta, "delta", {}).in(theta_m, "theta_m", {}).in(omega_m, "omega_m", {}).finish();
-        auto out = b.out({});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) { o[i] = motor.motor_torque(*b.at(0, i), *b.at(1, i), *b.at(2, i)); });
-        return result(out);
+        return map_scalar<3>({{{delta, "delta"}, {theta_m, "theta_m"}, {omega_m, "omega_m"}}},
+                             [&](double d, double th, double om) { return motor.motor_torque(d, th, om); });
       },
       py::arg("params"), py::arg("delta"), py::arg("theta_m"), py::arg("omega_m"),
       "The motor shaft torque T_m = T_0(omega_m) sin(delta) - T_d sin(4 N_r theta_m) - b_m omega_m [N m] "
@@ -495,12 +511,7 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       "stepper_amplitude",
       [](const PyParams &p, py::handle omega_m) {
         const ricimaf::StepperMotor motor = stepper_motor(p);
-        Batch b;
-        b.in(omega_m, "omega_m", {}).finish();
-        auto out = b.out({});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) { o[i] = motor.amplitude(*b.at(0, i)); });
-        return result(out);
+        return map_scalar<1>({{{omega_m, "omega_m"}}}, [&](double om) { return motor.amplitude(om); });
       },
       py::arg("params"), py::arg("omega_m"),
       "The voltage-limited torque amplitude T_0(omega_m) [N m] at the shaft speed omega_m [rad/s] (MODEL.md "
@@ -509,12 +520,7 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       "stepper_pullout_torque",
       [](const PyParams &p, py::handle omega_m) {
         const ricimaf::StepperMotor motor = stepper_motor(p);
-        Batch b;
-        b.in(omega_m, "omega_m", {}).finish();
-        auto out = b.out({});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) { o[i] = motor.pullout_torque(*b.at(0, i)); });
-        return result(out);
+        return map_scalar<1>({{{omega_m, "omega_m"}}}, [&](double om) { return motor.pullout_torque(om); });
       },
       py::arg("params"), py::arg("omega_m"),
       "Pull-out torque T_0(omega_m) - b_m |omega_m| [N m] at the shaft speed omega_m [rad/s].");
@@ -522,12 +528,8 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       "stepper_wheel_torque_limit",
       [](const PyParams &p, py::handle thetadot) {
         const ricimaf::StepperMotor motor = stepper_motor(p);
-        Batch b;
-        b.in(thetadot, "thetadot", {}).finish();
-        auto out = b.out({});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) { o[i] = motor.wheel_torque_limit(*b.at(0, i)); });
-        return result(out);
+        return map_scalar<1>({{{thetadot, "thetadot"}}},
+                             [&](double w) { return motor.wheel_torque_limit(w); });
       },
       py::arg("params"), py::arg("thetadot"),
       "The torque amplitude at the wheel N T_0(N thetadot) [N m] (the torque_limit column) at the wheel rate "
@@ -536,12 +538,8 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       "stepper_load_angle",
       [](const PyParams &p, py::handle theta_cmd, py::handle theta) {
         const ricimaf::StepperMotor motor = stepper_motor(p);
-        Batch b;
-        b.in(theta_cmd, "theta_cmd", {}).in(theta, "theta", {}).finish();
-        auto out = b.out({});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) { o[i] = motor.load_angle(*b.at(0, i), *b.at(1, i)); });
-        return result(out);
+        return map_scalar<2>({{{theta_cmd, "theta_cmd"}, {theta, "theta"}}},
+                             [&](double cmd, double th) { return motor.load_angle(cmd, th); });
       },
       py::arg("params"), py::arg("theta_cmd"), py::arg("theta"),
       "Load angle delta = N_r N (theta_cmd - theta) [electrical rad], not wrapped; theta_cmd, theta [rad].");
@@ -549,12 +547,8 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       "stepper_steady_torque_margin",
       [](const PyParams &p, py::handle tau, py::handle thetadot) {
         const ricimaf::StepperMotor motor = stepper_motor(p);
-        Batch b;
-        b.in(tau, "tau", {}).in(thetadot, "thetadot", {}).finish();
-        auto out = b.out({});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) { o[i] = motor.steady_torque_margin(*b.at(0, i), *b.at(1, i)); });
-        return result(out);
+        return map_scalar<2>({{{tau, "tau"}, {thetadot, "thetadot"}}},
+                             [&](double t, double w) { return motor.steady_torque_margin(t, w); });
       },
       py::arg("params"), py::arg("tau"), py::arg("thetadot"),
       "Torque margin [1] at which the motor would give the wheel torque tau [N m] at the wheel rate thetadot "
@@ -577,12 +571,8 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
   m.def(
       "stepper_torque_margin",
       [](py::handle delta) {
-        Batch b;
-        b.in(delta, "delta", {}).finish();
-        auto out = b.out({});
-        double *o = out.mutable_data();
-        for_each(b, [&](py::ssize_t i) { o[i] = ricimaf::StepperMotor::torque_margin(*b.at(0, i)); });
-        return result(out);
+        return map_scalar<1>({{{delta, "delta"}}},
+                             [](double d) { return ricimaf::StepperMotor::torque_margin(d); });
       },
       py::arg("delta"), "Torque margin 1 - |sin delta| [1] at the load angle delta [electrical rad].");
   m.def(

@@ -388,6 +388,10 @@ void bind_runs(py::module_ &m) {
       "execute_all",
       [](const std::vector<const Job *> &jobs, int workers) {
         if (workers < 1) throw py::value_error("workers = " + std::to_string(workers) + ": must be >= 1");
+        // pybind11 passes a None item as a null pointer (the list keeps the Jobs alive meanwhile)
+        for (std::size_t k = 0; k < jobs.size(); ++k)
+          if (!jobs[k])
+            throw py::type_error("jobs[" + std::to_string(k) + "] is None: every item must be a Job");
         std::vector<Outcome> outcomes(jobs.size());
         {
           py::gil_scoped_release nogil;

@@ -67,3 +67,12 @@ def test_defaults_and_arguments():
         ricimaf.sweep([(p, BENCH)], workers=1.5)
     with pytest.raises(ValueError, match="pool"):
         ricimaf.sweep([(p, BENCH)], pool="processes")
+
+
+def test_native_pool_refuses_a_missing_job():
+    # ricimaf._core.execute_all is the native pool under sweep(); a None among its jobs is a
+    # TypeError naming the item, not a null dereference
+    from ricimaf import _core
+
+    with pytest.raises(TypeError, match=r"jobs\[0\] is None"):
+        _core.execute_all([None], 1)
