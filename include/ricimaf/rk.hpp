@@ -199,7 +199,8 @@ private:
       }
       // 0.9 en^(-1/5) >= 5 for en <= 0.18^5 = 1.8896e-4, where the growth is capped at 5 anyway:
       // no pow (20 ns) for the steps that an event or an output time cut far below their size
-      // (a controller sample every period: one such step a period)
+      // (a controller sample every period: one such step a period; pow was 3 % of the 20 s
+      // lemniscate's rk run in perf, a few per cent that the identical results make free)
       const Scalar fac = en > Scalar(1.8e-4) ? Scalar(0.9) * pow(en, Scalar(-0.2)) : Scalar(5);
       if (en <= Scalar(1)) {
         ++stats_.steps;

@@ -71,7 +71,8 @@ bool rebuild_bdf_history(void *ida_memory, const Model &model, const Input &inpu
     dx = -reduced_ode_rate(model, tn - s, xs, input);
   };
   // free steps to the farthest node, the nodes from the continuous extension of the step that
-  // covers them (against a step to each node: about half the right-hand sides)
+  // covers them (21 right-hand sides a sample against about 32 stepping to each node; the 20 s
+  // lemniscate's IDA run 167 against 208 ms, one run each beside a soak)
   double s = 0.0;
   for (int j = 1; j <= K;) {
     if (rk.step(backwards, s, x, -off[K]) != RkStatus::Ok || !x.allFinite()) return false;
