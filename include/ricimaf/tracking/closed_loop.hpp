@@ -261,6 +261,7 @@ public:
     const Vector2<Scalar> rates(v[coord::THETA_R], v[coord::THETA_L]);
     const PoseTpl<Scalar> truth{Scalar(q[coord::X]), Scalar(q[coord::Y]), Scalar(q[coord::PSI])};
     const bool first = !started_;
+    Vector2<Scalar> tau_end = Vector2<Scalar>::Zero(); // the torque at the end of the period just ended [N m]
     if (first) {
       started_ = true;
       drive_.start(t, wheels, rates);
@@ -274,8 +275,8 @@ public:
     } else {
       // the period [t_prev, t] just ended: its torque integral, then the sensors
       const Scalar dt = t - last_t_;
-      tau_end_ = drive_.torque(t, q, v);
-      totals_.torque_sq += Scalar(0.5) * dt * (torque_before_.squaredNorm() + tau_end_.squaredNorm());
+      tau_end = drive_.torque(t, q, v);
+      totals_.torque_sq += Scalar(0.5) * dt * (torque_before_.squaredNorm() + tau_end.squaredNorm());
       ++totals_.periods;
       const Vector2<Scalar> reading = sensing_.pose == PoseSensing::Steps ? drive_theta(t) : wheels;
       const Vector2<Scalar> delta = odometry_.update_angles(reading[0], reading[1]);
@@ -298,7 +299,7 @@ public:
     // the torque at the start of the coming period: a stepper's is continuous across the sample
     // (theta_cmd is), so the one just evaluated; a torque drive's jumps to its new value
     if (Drive::kSteps && !first)
-      torque_before_ = tau_end_;
+      torque_before_ = tau_end;
     else
       torque_before_ = drive_.torque(t, q, v);
     ++totals_.commands;
@@ -348,7 +349,6 @@ private:
   EstimateTpl<Scalar> estimate_;
   TrackingCommandTpl<Scalar> command_;
   Vector2<Scalar> torque_before_ = Vector2<Scalar>::Zero(); ///< at the start of the current period [N m]
-  Vector2<Scalar> tau_end_ = Vector2<Scalar>::Zero();       ///< at the end of the last period [N m]
   LoopTotalsTpl<Scalar> totals_;
 };
 

@@ -74,7 +74,7 @@ public:
 
   /// Restarts at `pose` with zero count totals (the encoder interface).
   void reset(const PoseTpl<Scalar> &pose) {
-    counts_r_ = counts_l_ = heading_counts_ = 0;
+    counts_r_ = counts_l_ = 0;
     psi0_ = pose.psi;
     x_ = pose.x;
     y_ = pose.y;
@@ -103,7 +103,6 @@ public:
     const Scalar psi_before = heading();
     counts_r_ = detail::wrap_add(counts_r_, delta_r);
     counts_l_ = detail::wrap_add(counts_l_, delta_l);
-    heading_counts_ = detail::wrap_add(heading_counts_, detail::wrap_sub(delta_r, delta_l));
     move(psi_before, Scalar(delta_r) * rad_per_count_, Scalar(delta_l) * rad_per_count_);
   }
 
@@ -136,9 +135,11 @@ public:
     p.psi = heading();
     return p;
   }
-  /// Heading psi in [-pi, pi] [rad], from the integer heading count (or the exact readings).
+  /// Heading psi in [-pi, pi] [rad], from the integer heading count counts_r - counts_l (modulo
+  /// 2^32, as the totals wrap) or the exact readings.
   Scalar heading() const {
-    const Scalar turn = counts_ > 0 ? wrap_angle(Scalar(heading_counts_) * heading_per_count_) : turn_;
+    const Scalar turn =
+        counts_ > 0 ? wrap_angle(Scalar(detail::wrap_sub(counts_r_, counts_l_)) * heading_per_count_) : turn_;
     return wrap_angle(psi0_ + turn);
   }
   /// Encoder totals [counts] since reset (the wheel angle is total * rad_per_count()).
@@ -169,7 +170,7 @@ private:
   std::int32_t counts_;
   Scalar rad_per_count_;     ///< [rad/count] of wheel turn
   Scalar heading_per_count_; ///< [rad/count] of heading per count of n_r - n_l
-  std::int32_t counts_r_ = 0, counts_l_ = 0, heading_counts_ = 0;
+  std::int32_t counts_r_ = 0, counts_l_ = 0;
   long long reading_r_ = 0, reading_l_ = 0;        ///< the last readings [counts]
   Scalar last_r_ = Scalar(0), last_l_ = Scalar(0); ///< the last exact readings [rad]
   Scalar theta_r0_ = Scalar(0), theta_l0_ = Scalar(0),
