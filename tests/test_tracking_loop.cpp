@@ -542,3 +542,33 @@ TEST_CASE("stepper drive with pose feedback: the loop through the motors' resona
     CHECK(std::abs(std::log(amplitude[2] / amplitude[1]) - predicted) < 0.05);
   }
 }
+
+TEST_CASE("Loop totals: the torque integral of a torque drive is the sum of its held torques' squares",
+          "[tracking]") {
+  // MODEL.md section 14, "Reported per run": the integral of tau^T tau over the run. A torque drive
+  // holds tau_k over [t_k, t_k + T], so the integral is sum_k T |tau_k|^2 exactly; the loop's
+  // trapezoid over each period (exact for a held torque; for a stepper drive, whose torque varies
+  // within the period, an O(T^2) approximation) must give that to rounding (50 terms of ~1e-5:
+  // 1e-12 relative).
+  const Model model;
+  const Reference ref = Reference::circle(CircleTpl<double>{0, 0, 1, 0.3, 0});
+  ControllerSettingsTpl<double> cs;
+  cs.period = 2e-3;
+  SensingSettingsTpl<double> sensing;
+  sensing.counts_per_rev = 1024; // encoder rates: the held torque changes every period
+  const TorqueLoop loop(model, ref, cs, sensing, ComputedTorqueDrive(50.0));
+  Vector7<double> q0 = Vector7<double>::Zero();
+  q0[coord::Y] = -1.02;
+  ReducedSimulatorTpl<double, TorqueLoop> sim(model, loop, q0, Vector2<double>::Zero(), 0.0, tight(1e-9));
+  Vector2<double> held = sim.input().drive().held_torque();
+  double sum = 0, spread = 0;
+  for (int k = 1; k <= 50; ++k) {
+    REQUIRE(sim.advance_to(k * cs.period));
+    sum += cs.period * held.squaredNorm();
+    spread = std::max(spread, (sim.input().drive().held_torque() - held).norm());
+    held = sim.input().drive().held_torque();
+  }
+  CHECK(spread > 0); // the torque did change between periods
+  CHECK(sim.input().totals().periods == 50);
+  CHECK(sim.input().totals().torque_sq == Approx(sum).epsilon(1e-12));
+}
