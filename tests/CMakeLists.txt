@@ -40,7 +40,11 @@ ricimaf_add_test(test_dae test_dae.cpp)
 ricimaf_add_test(test_paper_holonomic test_paper_holonomic.cpp)
 # The wheel-torque inputs (input.hpp) through both integrators (the IDA part only when built).
 ricimaf_add_test(test_inputs test_inputs.cpp)
+# Components with states of their own (component.hpp): a torque lag through both integrators.
+ricimaf_add_test(test_components test_components.cpp)
 if(TARGET ricimaf::ida)
+  target_link_libraries(test_components PRIVATE ricimaf::ida)
+  target_compile_definitions(test_components PRIVATE RICIMAF_TEST_IDA=1)
   target_link_libraries(test_paper_holonomic PRIVATE ricimaf::ida)
   target_compile_definitions(test_paper_holonomic PRIVATE RICIMAF_TEST_IDA=1)
   target_link_libraries(test_inputs PRIVATE ricimaf::ida)

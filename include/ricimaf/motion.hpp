@@ -15,6 +15,7 @@
 /// switching function of its input changes sign (input.hpp).
 #pragma once
 
+#include "ricimaf/component.hpp"
 #include "ricimaf/dynamics.hpp"
 #include "ricimaf/input.hpp"
 #include "ricimaf/profile.hpp"
@@ -215,27 +216,35 @@ private:
 using MotionIntegrator = MotionIntegratorTpl<double>;
 
 /// The reduced forward dynamics (MODEL.md section 7) under a wheel-torque input (input.hpp), as
-/// the 9-state ODE x = (q, eta): qdot = S(q) eta, etadot = reduced_dynamics(sigma, eta,
-/// tau(t, q, qdot)).
+/// the ODE x = (q, eta, z) of 9 + NZ states: qdot = S(q) eta, etadot = reduced_dynamics(sigma,
+/// eta, tau(t, q, qdot, z)), zdot = the input's state_rate() (augmented_ode_rate(),
+/// component.hpp). NZ = input_states<Input>::value is 0 for an input without states of its own
+/// (then x = (q, eta), 9 states, as before components existed).
 /// \tparam Input TorqueProfileTpl<Scalar> (a scenario's torques) by default; any type with the
-///         members input.hpp lists.
+///         members input.hpp lists (and component.hpp's, for an input with states).
 template <typename Scalar, typename Input = TorqueProfileTpl<Scalar>>
 class ReducedSimulatorTpl {
 public:
-  using State = Eigen::Matrix<Scalar, 9, 1>;
+  /// The number of the input's own states.
+  static constexpr int NZ = input_states<Input>::value;
+  using State = Eigen::Matrix<Scalar, 9 + NZ, 1>;
+  using ComponentState = ComponentStateTpl<Scalar, NZ>;
 
   /// \param input the wheel torques (held by value; its sample() is called here at t0).
-  /// \param q0 initial coordinates [m, rad]; \param eta0 initial wheel rates [rad/s].
+  /// \param q0 initial coordinates [m, rad]; \param eta0 initial wheel rates [rad/s]; the input's
+  ///        states start at its initial_state().
   ReducedSimulatorTpl(const ModelTpl<Scalar> &model, Input input, const Vector7<Scalar> &q0,
                       const Vector2<Scalar> &eta0, Scalar t0, const RkOptionsTpl<Scalar> &opt = {})
       : model_(model), input_(std::move(input)), rk_(opt), t_(t0), t_int_(t0) {
-    x_ << q0, eta0;
+    x_.template head<7>() = q0;
+    x_.template segment<2>(7) = eta0;
+    if constexpr (NZ > 0) x_.template tail<NZ>() = component::initial_state<Scalar>(input_);
     x_int_ = x_;
-    input_.sample(t0, q0, qdot());
+    component::sample(input_, t0, q0, qdot(), z());
   }
 
   bool advance_to(Scalar t) {
-    auto f = [this](Scalar tt, const State &x, State &xd) { xd = reduced_ode_rate(model_, tt, x, input_); };
+    auto f = [this](Scalar tt, const State &x, State &xd) { xd = augmented_ode_rate(model_, tt, x, input_); };
     Events ev{this, &event_pending_};
     status_ = detail::advance_through_events(rk_, f, ev, t_int_, x_int_, t, t_, x_);
     return status_ == RkStatus::Ok;
@@ -243,11 +252,13 @@ public:
 
   Scalar time() const { return t_; }
   Vector7<Scalar> q() const { return x_.template head<7>(); }
-  Vector2<Scalar> eta() const { return x_.template tail<2>(); }
+  Vector2<Scalar> eta() const { return x_.template segment<2>(7); }
+  /// The input's own states at time() (empty for NZ = 0).
+  ComponentState z() const { return x_.template tail<NZ>(); }
   const State &state() const { return x_; }
   Vector7<Scalar> qdot() const { return coordinate_rates(model_, q(), eta()); }
   /// The input's torques [N m] at time() and the current state.
-  Vector2<Scalar> torque() const { return input_.torque(t_, q(), qdot()); }
+  Vector2<Scalar> torque() const { return component::torque(input_, t_, q(), qdot(), z()); }
   /// etadot [rad/s^2] at time().
   Vector2<Scalar> etadot() const {
     return reduced_dynamics(model_, Scalar(x_[coord::SIGMA]), eta(), torque());
@@ -258,17 +269,20 @@ public:
   const Input &input() const { return input_; }
 
   /// The output row at time(): rates, accelerations, torques, the multipliers from the inverse
-  /// dynamics at the current etadot (MODEL.md section 7), the energy, the constraint residual and
-  /// the loads.
+  /// dynamics at the current etadot (MODEL.md section 7), the energy, the constraint residual,
+  /// the loads and the input's states.
   TrajectoryRowTpl<Scalar> row() const {
     const SinCos<Scalar> sc{Scalar(x_[coord::SIGMA])}, heading{Scalar(x_[coord::PSI])};
     const Vector2<Scalar> e = eta();
     const Vector7<Scalar> nu = admissible_body_velocity(model_, sc, e), qd = to_world(heading, nu);
-    const Vector2<Scalar> tau = input_.torque(t_, q(), qd);
+    const Vector2<Scalar> tau = component::torque(input_, t_, q(), qd, z());
     const Vector2<Scalar> ed = reduced_dynamics(model_, sc, e, tau);
     const InverseResultTpl<Scalar> inv = inverse_dynamics(model_, sc, e, ed);
-    return make_row_body(model_, t_, x_.template head<7>(), qd, nu,
-                         body_to_world_acceleration(heading, nu, inv.nudot), sc, tau, inv.lambda);
+    TrajectoryRowTpl<Scalar> r =
+        make_row_body(model_, t_, x_.template head<7>(), qd, nu,
+                      body_to_world_acceleration(heading, nu, inv.nudot), sc, tau, inv.lambda);
+    if constexpr (NZ > 0) r.z = z();
+    return r;
   }
 
 private:
@@ -281,17 +295,21 @@ private:
     Scalar next(Scalar t) const { return sim->input_.next_event(t); }
     void at_event(Scalar t, const State &x) const {
       const Vector7<Scalar> q = x.template head<7>();
-      sim->input_.sample(t, q, coordinate_rates(sim->model_, q, Vector2<Scalar>(x.template tail<2>())));
+      component::sample(sim->input_, t, q,
+                        coordinate_rates(sim->model_, q, Vector2<Scalar>(x.template segment<2>(7))),
+                        ComponentState(x.template tail<NZ>()));
     }
     void switching(Scalar t, const State &x, Scalar *g) const {
       const Vector7<Scalar> q = x.template head<7>();
-      sim->input_.switching(t, q, coordinate_rates(sim->model_, q, Vector2<Scalar>(x.template tail<2>())), g);
+      component::switching(sim->input_, t, q,
+                           coordinate_rates(sim->model_, q, Vector2<Scalar>(x.template segment<2>(7))),
+                           ComponentState(x.template tail<NZ>()), g);
     }
   };
 
   ModelTpl<Scalar> model_;
   Input input_;
-  DormandPrince<Scalar, 9> rk_;
+  DormandPrince<Scalar, 9 + NZ> rk_;
   Scalar t_, t_int_;
   State x_, x_int_;
   RkStatus status_ = RkStatus::Ok;

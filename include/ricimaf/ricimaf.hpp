@@ -13,6 +13,7 @@
 #include "ricimaf/loads.hpp"
 #include "ricimaf/stepper.hpp"
 #include "ricimaf/profile.hpp"
+#include "ricimaf/component.hpp"
 #include "ricimaf/trajectory.hpp"
 #include "ricimaf/rk.hpp"
 #include "ricimaf/motion.hpp"

@@ -3,6 +3,7 @@
 ///        torques and the multipliers, shared by the torque-driven and the motion-driven paths.
 #pragma once
 
+#include "ricimaf/component.hpp"
 #include "ricimaf/loads.hpp"
 
 namespace ricimaf {
@@ -21,6 +22,9 @@ struct TrajectoryRowTpl {
   Scalar kinetic_energy = Scalar(0);                ///< T [J]
   Scalar constraint_residual = Scalar(0);           ///< |A(q) qdot| [m/s]
   ContactLoadsTpl<Scalar> loads;                    ///< normal loads [N] and grips [-]
+  /// The input's own continuous states at t (component.hpp; empty for an input without states),
+  /// in the component's units. Fixed capacity kMaxComponentStates: no heap.
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxComponentStates, 1> z;
 };
 using TrajectoryRow = TrajectoryRowTpl<double>;
 

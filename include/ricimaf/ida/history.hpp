@@ -17,6 +17,7 @@
 
 #include <algorithm>
 
+#include "ricimaf/component.hpp"
 #include "ricimaf/dae.hpp"
 #include "ricimaf/ida/sundials.hpp"
 #include "ricimaf/rk.hpp"
@@ -24,6 +25,38 @@
 namespace ricimaf {
 namespace ida {
 namespace detail {
+
+/// Consistent values (y, ydot) of the DAE augmented with an input's NZ states, y = (q, v, lambda,
+/// z) (19 + NZ).
+template <int NZ>
+struct ConsistentValues {
+  Eigen::Matrix<double, NY + NZ, 1> y, ydot;
+};
+
+/// Consistent values at time t [s] from the reduced state x = (q, eta, z) (9 + NZ) under the
+/// input: the robot's part by dae_consistent_initial() (MODEL.md section 8) with the torques
+/// tau(t, q, S(q) eta, z), then z and dz/dt = f_z. For NZ = 0, dae_consistent_initial() itself.
+template <typename Input, typename Derived>
+ConsistentValues<input_states<Input>::value>
+consistent_values(const Model &model, double t, const Eigen::MatrixBase<Derived> &x, const Input &input) {
+  constexpr int NZ = input_states<Input>::value;
+  const Vector7<double> q = x.template head<NQ>();
+  const Vector2<double> eta(x[NQ], x[NQ + 1]);
+  ConsistentValues<NZ> out;
+  if constexpr (NZ == 0) {
+    const DaeInitialTpl<double> init = dae_consistent_initial(model, t, q, eta, input);
+    out.y = init.y;
+    out.ydot = init.ydot;
+  } else {
+    const ComponentStateTpl<double, NZ> z = x.template tail<NZ>();
+    const Vector7<double> v = coordinate_rates(model, q, eta);
+    const DaeInitialTpl<double> init =
+        dae_consistent_initial(model, q, eta, component::torque(input, t, q, v, z));
+    out.y << init.y, z;
+    out.ydot << init.ydot, component::state_rate(input, t, q, v, z);
+  }
+  return out;
+}
 
 /// Rebuilds IDA's history at its current point t_n (IDA stopped at an event, where the input
 /// has just sampled; the state at t_n is IDA's phi_0). The nodes are t_n - psi[j-1], j = 1..K,
@@ -33,6 +66,8 @@ namespace detail {
 /// IDA's tolerances, the nodes taken from the continuous extension of the step covering each
 /// (3 steps over 5 nodes on average, on the lemniscate at the default tolerances), each completed
 /// to consistent (q, v, lambda) by dae_consistent_initial; phi_0..phi_K are then overwritten.
+/// An input with states of its own (component.hpp) has them integrated backwards with the robot
+/// (augmented_ode_rate()) and completed likewise (consistent_values()).
 /// \param rtol, atol IDA's tolerances.
 /// \param[out] at_n the consistent values at t_n under the new law (what IDA holds there now).
 /// \return false, with IDA's memory unchanged, when it cannot be done: no step since the last
@@ -40,7 +75,10 @@ namespace detail {
 ///         more than 1000 steps, a value that is not finite.
 template <typename Input>
 bool rebuild_bdf_history(void *ida_memory, const Model &model, const Input &input, double rtol, double atol,
-                         DaeInitialTpl<double> &at_n) {
+                         ConsistentValues<input_states<Input>::value> &at_n) {
+  constexpr int NZ = input_states<Input>::value;
+  using Y = Eigen::Matrix<double, NY + NZ, 1>;
+  using X = Eigen::Matrix<double, 9 + NZ, 1>;
 #if RICIMAF_IDA_PROJECTION
   IDAMem ida = static_cast<IDAMem>(ida_memory);
   if (ida->ida_nst < 1 || ida->ida_kused < 1) return false;
@@ -52,23 +90,24 @@ bool rebuild_bdf_history(void *ida_memory, const Model &model, const Input &inpu
   off[0] = 0.0;
   for (int j = 1; j <= K; ++j)
     off[j] = -ida->ida_psi[j - 1];
-  const Eigen::Map<const DaeVector<double>> yn(N_VGetArrayPointer(ida->ida_phi[0]));
-  Eigen::Matrix<double, 9, 1> x;
-  x << yn.segment<NQ>(IQ), yn[IV + coord::THETA_R], yn[IV + coord::THETA_L];
-  at_n =
-      dae_consistent_initial(model, tn, Vector7<double>(x.head<NQ>()), Vector2<double>(x.tail<2>()), input);
+  const Eigen::Map<const Y> yn(N_VGetArrayPointer(ida->ida_phi[0]));
+  X x;
+  x.template head<NQ>() = yn.template segment<NQ>(IQ);
+  x[NQ] = yn[IV + coord::THETA_R];
+  x[NQ + 1] = yn[IV + coord::THETA_L];
+  if constexpr (NZ > 0) x.template tail<NZ>() = yn.template tail<NZ>();
+  at_n = consistent_values(model, tn, x, input);
   if (!at_n.y.allFinite() || !at_n.ydot.allFinite()) return false;
-  DaeVector<double> d[kNodes];
+  Y d[kNodes];
   d[0] = at_n.y;
   RkOptionsTpl<double> ro;
   ro.rtol = 1e-3 * rtol;
   ro.atol = 1e-3 * atol;
   ro.max_steps = 1000; // a few steps on any ordinary run; stiff here: the caller restarts instead
-  DormandPrince<double, 9> rk(ro);
+  DormandPrince<double, 9 + NZ> rk(ro);
   // s = t_n - t: dx/ds = -f(t_n - s, x)
-  const auto backwards = [&model, &input, tn](double s, const Eigen::Matrix<double, 9, 1> &xs,
-                                              Eigen::Matrix<double, 9, 1> &dx) {
-    dx = -reduced_ode_rate(model, tn - s, xs, input);
+  const auto backwards = [&model, &input, tn](double s, const X &xs, X &dx) {
+    dx = -augmented_ode_rate(model, tn - s, xs, input);
   };
   // free steps to the farthest node, the nodes from the continuous extension of the step that
   // covers them (21 right-hand sides a sample against about 32 stepping to each node; the 20 s
@@ -77,10 +116,8 @@ bool rebuild_bdf_history(void *ida_memory, const Model &model, const Input &inpu
   for (int j = 1; j <= K;) {
     if (rk.step(backwards, s, x, -off[K]) != RkStatus::Ok || !x.allFinite()) return false;
     for (; j <= K && -off[j] <= s; ++j) {
-      const Eigen::Matrix<double, 9, 1> xj = j == K ? x : rk.dense_output(-off[j]);
-      d[j] = dae_consistent_initial(model, tn + off[j], Vector7<double>(xj.head<NQ>()),
-                                    Vector2<double>(xj.tail<2>()), input)
-                 .y;
+      const X xj = j == K ? x : rk.dense_output(-off[j]);
+      d[j] = consistent_values(model, tn + off[j], xj, input).y;
       if (!d[j].allFinite()) return false;
     }
   }
@@ -91,7 +128,7 @@ bool rebuild_bdf_history(void *ida_memory, const Model &model, const Input &inpu
   double scale = 1.0;
   for (int j = 0; j <= K; ++j) {
     if (j > 0) scale *= ida->ida_psi[j - 1];
-    Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(ida->ida_phi[j])) = scale * d[j];
+    Eigen::Map<Y>(N_VGetArrayPointer(ida->ida_phi[j])) = scale * d[j];
   }
   return true;
 #else

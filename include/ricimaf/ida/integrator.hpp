@@ -3,7 +3,9 @@
 ///        wheel-torque input (input.hpp): options, counters and the integrator that owns every
 ///        SUNDIALS object. ida::Simulator (simulator.hpp) is its public face.
 ///
-/// Unknowns y = (q, v, lambda), 7 + 7 + 5 = 19, with BDF (IDA), the analytic iteration matrix of
+/// Unknowns y = (q, v, lambda), 7 + 7 + 5 = 19, and after them the input's own continuous states z
+/// when it declares NZ > 0 of them (component.hpp: F_z = zdot - f_z(t, q, v, z), differential,
+/// in the error test), with BDF (IDA), the analytic iteration matrix of
 /// dae_jacobian_to() (with the input's d tau / d(q, v) when its torques depend on the state) and
 /// the structured linear solver of linear_solver.hpp. q and v are differential, lambda algebraic
 /// and kept out of IDA's error test (IDASetId + IDASetSuppressAlg). The integrator stops at every
@@ -23,6 +25,7 @@
 #include <string>
 #include <utility>
 
+#include "ricimaf/component.hpp"
 #include "ricimaf/dae.hpp"
 #include "ricimaf/ida/history.hpp"
 #include "ricimaf/ida/linear_solver.hpp"
@@ -121,6 +124,14 @@ namespace detail {
 template <typename Input, typename Setup = DefaultSetup>
 class Integrator {
 public:
+  /// The input's own states (component.hpp) and the number of unknowns, 19 + NZ; z starts at IZ.
+  static constexpr int NZ = input_states<Input>::value;
+  static constexpr int NT = NY + NZ;
+  static constexpr int IZ = NY;
+  using YVector = Eigen::Matrix<double, NT, 1>;
+  using YMatrix = Eigen::Matrix<double, NT, NT>;
+  using ComponentState = ComponentStateTpl<double, NZ>;
+
   Integrator(const Model &model, Input input, const Vector7<double> &q0, const Vector2<double> &eta0,
              double t0, const Options &opt)
       : model_(model), input_(std::move(input)), opt_(opt) {
@@ -148,26 +159,37 @@ public:
     if (create_context(&raw_ctx) != 0 || !raw_ctx)
       throw std::runtime_error("ricimaf::ida: SUNContext_Create failed");
     ctx_.reset(raw_ctx);
-    y_nv_.reset(N_VNew_Serial(NY, ctx_.get()));
-    yp_nv_.reset(N_VNew_Serial(NY, ctx_.get()));
-    id_nv_.reset(N_VNew_Serial(NY, ctx_.get()));
+    y_nv_.reset(N_VNew_Serial(NT, ctx_.get()));
+    yp_nv_.reset(N_VNew_Serial(NT, ctx_.get()));
+    id_nv_.reset(N_VNew_Serial(NT, ctx_.get()));
     if (!y_nv_ || !yp_nv_ || !id_nv_) throw std::runtime_error("ricimaf::ida: N_VNew_Serial failed");
-    for (N_Vector v : {y_nv_.get(), yp_nv_.get(), id_nv_.get()})
-      Setup::install_vector_ops(v);
-    matrix_.reset(SUNDenseMatrix(NY, NY, ctx_.get()));
+    for (N_Vector v : {y_nv_.get(), yp_nv_.get(), id_nv_.get()}) {
+      if constexpr (NZ == 0)
+        Setup::install_vector_ops(v);
+      else
+        FastVectorOpsN<NT>::install(v); // with states: the default setup's operations, at size NT
+    }
+    matrix_.reset(SUNDenseMatrix(NT, NT, ctx_.get()));
     if (!matrix_) throw std::runtime_error("ricimaf::ida: SUNDenseMatrix failed");
-    solver_.reset(Setup::linear_solver(y_nv_.get(), matrix_.get(), ctx_.get()));
+    if constexpr (NZ == 0)
+      solver_.reset(Setup::linear_solver(y_nv_.get(), matrix_.get(), ctx_.get()));
+    else
+      solver_.reset(StructuredSolverN<NT>::create(ctx_.get()));
     if (!solver_) throw std::runtime_error("ricimaf::ida: creating the linear solver failed");
     // IDA zeroes the matrix before every Jacobian call, and dae_jacobian_to() writes all 361
-    // entries itself (tested: "dae_jacobian_to writes every entry of the matrix it is given"):
+    // entries itself (tested: "dae_jacobian_to writes every entry of the matrix it is given"; with
+    // an input's states, iteration_matrix_to() writes their rows and columns too):
     // SUNMatZero_Dense was 4.2 M of the 75 M instructions of a bench10 IDA run (callgrind).
     if (Setup::analytic_jacobian) matrix_->ops->zero = [](SUNMatrix) { return 0; };
     mem_.reset(IDACreate(ctx_.get()));
     if (!mem_) throw std::runtime_error("ricimaf::ida: IDACreate failed");
 
     time_ = t_int_ = t0;
-    input_.sample(t0, q0, coordinate_rates(model_, q0, eta0));
-    load_consistent(q0, eta0);
+    const ComponentState z0 = component::initial_state<double>(input_);
+    if (!z0.allFinite())
+      throw std::invalid_argument("ricimaf::ida: the input's initial states must be finite");
+    component::sample(input_, t0, q0, coordinate_rates(model_, q0, eta0), z0);
+    load_consistent(q0, eta0, z0);
     void *mem = mem_.get();
 #if SUNDIALS_VERSION_MAJOR >= 7
     // the context's handlers: the default one prints to stderr; ours keeps the message for error()
@@ -182,9 +204,9 @@ public:
     check(IDASetUserData(mem, this), "IDASetUserData");
     check(IDASetLinearSolver(mem, solver_.get(), matrix_.get()), "IDASetLinearSolver");
     if (Setup::analytic_jacobian) check(IDASetJacFn(mem, &Integrator::jacobian), "IDASetJacFn");
-    Eigen::Map<DaeVector<double>> id(N_VGetArrayPointer(id_nv_.get()));
+    Eigen::Map<YVector> id(N_VGetArrayPointer(id_nv_.get()));
     id.setOnes();
-    id.segment<NC>(ILAMBDA).setZero(); // lambda is algebraic
+    id.template segment<NC>(ILAMBDA).setZero(); // lambda is algebraic; q, v and z differential
     check(IDASetId(mem, id_nv_.get()), "IDASetId");
     if (Setup::suppress_lambda) check(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg");
     if (Input::kSwitches > 0)
@@ -230,11 +252,16 @@ public:
   double time() const {
     return time_;
   }
-  const DaeVector<double> &y() const {
+  /// (q, v, lambda, z) at time() (19 + NZ).
+  const YVector &y() const {
     return y_;
   }
-  const DaeVector<double> &ydot() const {
+  const YVector &ydot() const {
     return ydot_;
+  }
+  /// The input's own states at time() (empty for NZ = 0).
+  ComponentState z() const {
+    return y_.template tail<NZ>();
   }
   const Model &model() const {
     return model_;
@@ -244,7 +271,8 @@ public:
   }
   /// The input's torques [N m] at time() and the state held.
   Vector2<double> torque() const {
-    return input_.torque(time_, Vector7<double>(y_.segment<NQ>(IQ)), Vector7<double>(y_.segment<NQ>(IV)));
+    return component::torque(input_, time_, Vector7<double>(y_.template segment<NQ>(IQ)),
+                             Vector7<double>(y_.template segment<NQ>(IV)), z());
   }
 
   Stats stats() const {
@@ -256,6 +284,55 @@ public:
   /// IDA's memory, for measurements that change its settings (bench/ida_variants.cpp).
   void *ida_memory() const {
     return mem_.get();
+  }
+
+  /// The residual F(t, y, ydot) IDA integrates ((19 + NZ), rows as dae_residual() and then
+  /// F_z = zdot - f_z(t, q, v, z) in the states' units per second), into F.
+  template <typename DY, typename DYd, typename DF>
+  void residual_to(double t, const Eigen::MatrixBase<DY> &y, const Eigen::MatrixBase<DYd> &ydot,
+                   Eigen::MatrixBase<DF> &F) const {
+    if constexpr (NZ == 0) {
+      F = dae_residual(model_, t, y, ydot, input_, opt_.alpha);
+    } else {
+      // the robot's rows under the torques of (q, v, z), then F_z
+      const Vector7<double> q = y.template segment<NQ>(IQ), v = y.template segment<NQ>(IV);
+      const ComponentState z = y.template tail<NZ>();
+      const Vector2<double> tau = component::torque(input_, t, q, v, z);
+      F.template head<NY>() =
+          dae_residual(model_, y.template head<NY>(), ydot.template head<NY>(), tau, opt_.alpha);
+      F.template tail<NZ>() = ydot.template tail<NZ>() - component::state_rate(input_, t, q, v, z);
+    }
+  }
+
+  /// The iteration matrix dF/dy + cj dF/dydot ((19 + NZ) square) IDA factors, into J (every
+  /// entry written): dae_jacobian_to() with the input's d tau / d(q, v); for an input with states
+  /// also -d tau / dz in the wheel rows of F_v and the z rows -d f_z / d(q, v), cj I - d f_z / dz.
+  template <typename DY, typename DYd, typename DJ>
+  void iteration_matrix_to(double t, const Eigen::MatrixBase<DY> &y, const Eigen::MatrixBase<DYd> &ydot,
+                           double cj, Eigen::MatrixBase<DJ> &J) const {
+    if constexpr (NZ == 0) {
+      dae_jacobian_to(model_, t, y, ydot, cj, opt_.alpha, input_, J);
+    } else {
+      const Vector7<double> q = y.template segment<NQ>(IQ), v = y.template segment<NQ>(IV);
+      const ComponentState z = y.template tail<NZ>();
+      auto robot = J.template topLeftCorner<NY, NY>();
+      dae_jacobian_to(model_, Eigen::Matrix<double, NY, 1>(y.template head<NY>()),
+                      Eigen::Matrix<double, NY, 1>(ydot.template head<NY>()), cj, opt_.alpha, robot);
+      InputJacobianTpl<double> dtau;
+      Eigen::Matrix<double, 2, NZ> dtau_dz;
+      component::torque(input_, t, q, v, z, &dtau, &dtau_dz);
+      add_input_jacobian(dtau, robot);
+      J.template rightCols<NZ>().setZero();
+      J.template bottomRows<NZ>().setZero();
+      J.template block<1, NZ>(IV + coord::THETA_R, IZ) = -dtau_dz.row(0);
+      J.template block<1, NZ>(IV + coord::THETA_L, IZ) = -dtau_dz.row(1);
+      Eigen::Matrix<double, NZ, 14> dfz_dqv;
+      Eigen::Matrix<double, NZ, NZ> dfz_dz;
+      component::state_rate(input_, t, q, v, z, &dfz_dqv, &dfz_dz);
+      J.template block<NZ, NQ>(IZ, IQ) = -dfz_dqv.template leftCols<NQ>();
+      J.template block<NZ, NQ>(IZ, IV) = -dfz_dqv.template rightCols<NQ>();
+      J.template block<NZ, NZ>(IZ, IZ) = cj * Eigen::Matrix<double, NZ, NZ>::Identity() - dfz_dz;
+    }
   }
 
 private:
@@ -326,12 +403,17 @@ private:
     if (init_step_ > 0.0 && t_int_ + init_step_ != t_int_) return true;
     const double *y = N_VGetArrayPointer(y_nv_.get()), *yd = N_VGetArrayPointer(yp_nv_.get());
     double sum = 0.0, largest = 0.0;
-    for (int i = 0; i < ILAMBDA; ++i) { // the differential unknowns (lambda is kept out, IDASetId)
+    // the differential unknowns: q, v and an input's states z (lambda is kept out, IDASetId)
+    const auto add = [&](int i) {
       const double w = yd[i] / (opt_.rtol * std::fabs(y[i]) + opt_.atol);
       sum += w * w;
       largest = std::fmax(largest, std::fabs(yd[i]));
-    }
-    const double h0 = 0.5 / std::sqrt(sum / NY);
+    };
+    for (int i = 0; i < ILAMBDA; ++i)
+      add(i);
+    for (int i = IZ; i < NT; ++i)
+      add(i);
+    const double h0 = 0.5 / std::sqrt(sum / NT);
     if (std::isfinite(sum) && t_int_ + h0 != t_int_) return true;
     constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
     if (std::isfinite(sum) && h0 >= kEpsilon) {
@@ -341,7 +423,8 @@ private:
     }
     const Vector2<double> tau = torque();
     return fail("ricimaf::ida: cannot take a step from t = " + time_text(t_int_) +
-                " s: the rates dq/dt, dv/dt reach " + short_text(largest) +
+                " s: the rates dq/dt, dv/dt" + std::string(NZ > 0 ? ", dz/dt" : "") + " reach " +
+                short_text(largest) +
                 ", so IDA's first step (0.5 / their weighted norm) rounds to nothing; the input is out of "
                 "any physical scale (torques " +
                 short_text(tau[0]) + ", " + short_text(tau[1]) + " N m)");
@@ -410,7 +493,7 @@ private:
 
   /// v <- S(q) (thetadot_r, thetadot_l) in the 19 values at y (the projection of Options::project).
   void project(double *y) const {
-    Eigen::Map<DaeVector<double>> Y(y);
+    Eigen::Map<DaeVector<double>> Y(y); // the robot's 19 (an input's states follow, untouched)
     const Vector7<double> q = Y.segment<NQ>(IQ);
     Y.segment<NQ>(IV) =
         coordinate_rates(model_, q, Vector2<double>(Y[IV + coord::THETA_R], Y[IV + coord::THETA_L]));
@@ -446,21 +529,24 @@ private:
     return false;
   }
 
-  /// Consistent (y, ydot) at time_ from q and eta into the N_Vectors (dae_consistent_initial).
-  void load_consistent(const Vector7<double> &q, const Vector2<double> &eta) {
-    const DaeInitialTpl<double> init = dae_consistent_initial(model_, time_, q, eta, input_);
+  /// Consistent (y, ydot) at time_ from q, eta and the input's states z into the N_Vectors
+  /// (dae_consistent_initial, consistent_values).
+  void load_consistent(const Vector7<double> &q, const Vector2<double> &eta, const ComponentState &z) {
+    Eigen::Matrix<double, 9 + NZ, 1> x;
+    x << q, eta, z;
+    const ConsistentValues<NZ> init = consistent_values(model_, time_, x, input_);
     if (!init.y.allFinite() || !init.ydot.allFinite())
       throw std::runtime_error("ricimaf::ida: consistent initial values are not finite at t = " +
                                time_text(time_));
-    Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(y_nv_.get())) = init.y;
-    Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(yp_nv_.get())) = init.ydot;
+    Eigen::Map<YVector>(N_VGetArrayPointer(y_nv_.get())) = init.y;
+    Eigen::Map<YVector>(N_VGetArrayPointer(yp_nv_.get())) = init.ydot;
     y_ = init.y;
     ydot_ = init.ydot;
   }
 
   void copy_out() {
-    y_ = Eigen::Map<const DaeVector<double>>(N_VGetArrayPointer(y_nv_.get()));
-    ydot_ = Eigen::Map<const DaeVector<double>>(N_VGetArrayPointer(yp_nv_.get()));
+    y_ = Eigen::Map<const YVector>(N_VGetArrayPointer(y_nv_.get()));
+    ydot_ = Eigen::Map<const YVector>(N_VGetArrayPointer(yp_nv_.get()));
   }
 
   /// At an event (time_ is the event time): the input samples the state; then, where its law
@@ -470,9 +556,9 @@ private:
   /// otherwise a restart from consistent values (also when the rebuild cannot be made).
   void at_event() {
     t_int_ = time_;
-    const Vector7<double> q = y_.segment<NQ>(IQ);
+    const Vector7<double> q = y_.template segment<NQ>(IQ);
     const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
-    input_.sample(time_, q, coordinate_rates(model_, q, eta));
+    component::sample(input_, time_, q, coordinate_rates(model_, q, eta), z());
     if constexpr (kCanRebuild) {
       if (opt_.rebuild_history_at_events) {
         if (rebuild_history()) {
@@ -497,10 +583,10 @@ private:
   /// rebuild_bdf_history() (history.hpp), then the values held are the consistent ones at t_n.
   /// \return false (nothing changed) when it cannot: the caller restarts.
   bool rebuild_history() {
-    DaeInitialTpl<double> at_n;
+    ConsistentValues<NZ> at_n;
     if (!rebuild_bdf_history(mem_.get(), model_, input_, opt_.rtol, opt_.atol, at_n)) return false;
-    Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(y_nv_.get())) = at_n.y;
-    Eigen::Map<DaeVector<double>>(N_VGetArrayPointer(yp_nv_.get())) = at_n.ydot;
+    Eigen::Map<YVector>(N_VGetArrayPointer(y_nv_.get())) = at_n.y;
+    Eigen::Map<YVector>(N_VGetArrayPointer(yp_nv_.get())) = at_n.ydot;
     y_ = at_n.y;
     ydot_ = at_n.ydot;
     return true;
@@ -512,9 +598,9 @@ private:
     t_int_ = time_;
     add_counters(done_);
     ++done_.restarts;
-    const Vector7<double> q = y_.segment<NQ>(IQ);
+    const Vector7<double> q = y_.template segment<NQ>(IQ);
     const Vector2<double> eta(y_[IV + coord::THETA_R], y_[IV + coord::THETA_L]);
-    load_consistent(q, eta);
+    load_consistent(q, eta, z());
     const double h = opt_.estimate_restart_step ? restart_step() : 0.0; // 0: IDA's own choice
     check(IDAReInit(mem_.get(), time_, y_nv_.get(), yp_nv_.get()), "IDAReInit");
     check(IDASetInitStep(mem_.get(), h), "IDASetInitStep");
@@ -560,19 +646,19 @@ private:
 
   static int residual(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *user) {
     const Integrator &self = *static_cast<const Integrator *>(user);
-    const Eigen::Map<const DaeVector<double>> y(NV_DATA_S(yy)), ydot(NV_DATA_S(yp));
-    Eigen::Map<DaeVector<double>> F(NV_DATA_S(rr));
-    F = dae_residual(self.model_, double(t), y, ydot, self.input_, self.opt_.alpha);
+    const Eigen::Map<const YVector> y(NV_DATA_S(yy)), ydot(NV_DATA_S(yp));
+    Eigen::Map<YVector> F(NV_DATA_S(rr));
+    self.residual_to(double(t), y, ydot, F);
     return F.allFinite() ? 0 : 1; // 1: recoverable, IDA retries with a smaller step
   }
 
   static int jacobian(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector, SUNMatrix Jac,
                       void *user, N_Vector, N_Vector, N_Vector) {
     const Integrator &self = *static_cast<const Integrator *>(user);
-    const Eigen::Map<const DaeVector<double>> y(NV_DATA_S(yy)), ydot(NV_DATA_S(yp));
+    const Eigen::Map<const YVector> y(NV_DATA_S(yy)), ydot(NV_DATA_S(yp));
     // SUNDenseMatrix stores column-major, as Eigen does by default.
-    Eigen::Map<DaeMatrix<double>> J(SUNDenseMatrix_Data(Jac));
-    dae_jacobian_to(self.model_, double(t), y, ydot, double(cj), self.opt_.alpha, self.input_, J);
+    Eigen::Map<YMatrix> J(SUNDenseMatrix_Data(Jac));
+    self.iteration_matrix_to(double(t), y, ydot, double(cj), J);
     // Any NaN or inf entry makes the sum NaN or inf (a sum that overflows, entries ~1e306, is a
     // harmless false alarm: IDA retries with a smaller step). One vectorised reduction: the
     // entry-by-entry allFinite() cost more than the Jacobian itself (~2700 instructions).
@@ -581,9 +667,10 @@ private:
 
   static int switching(sunrealtype t, N_Vector yy, N_Vector, sunrealtype *gout, void *user) {
     const Integrator &self = *static_cast<const Integrator *>(user);
-    const Eigen::Map<const DaeVector<double>> y(NV_DATA_S(yy));
-    self.input_.switching(double(t), Vector7<double>(y.segment<NQ>(IQ)), Vector7<double>(y.segment<NQ>(IV)),
-                          gout);
+    const Eigen::Map<const YVector> y(NV_DATA_S(yy));
+    component::switching(self.input_, double(t), Vector7<double>(y.template segment<NQ>(IQ)),
+                         Vector7<double>(y.template segment<NQ>(IV)), ComponentState(y.template tail<NZ>()),
+                         gout);
     return 0;
   }
 
@@ -612,7 +699,7 @@ private:
   IdaPtr mem_;
   double time_ = 0.0;  ///< time of the values in y_, ydot_ [s]
   double t_int_ = 0.0; ///< IDA's own time [s] (ahead of time_ when interpolating)
-  DaeVector<double> y_ = DaeVector<double>::Zero(), ydot_ = DaeVector<double>::Zero();
+  YVector y_ = YVector::Zero(), ydot_ = YVector::Zero();
   Stats done_; ///< counters of the segments before the last restart
   bool failed_ = false;
   bool fresh_ = true;      ///< no step since IDAInit / IDAReInit (check_first_step)

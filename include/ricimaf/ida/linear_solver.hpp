@@ -15,7 +15,7 @@ namespace ida {
 namespace detail {
 
 /// A SUNDIALS direct linear solver whose content is a `Solver` with
-/// `int factor(const double *column_major_19x19)` (0 or SUNLS_LUFACT_FAIL) and
+/// `int factor(const double *column_major_n_by_n)` (0 or SUNLS_LUFACT_FAIL) and
 /// `void solve(const double *b, double *x) const` (x and b may alias).
 template <typename Solver>
 SUNLinearSolver make_direct_solver(SUNContext ctx) {
@@ -110,8 +110,13 @@ void lu_solve(const double (&lu)[N][N], const int (&perm)[N], const double (&inv
 /// factored by LU with row pivoting on a compile-time array. Measured in docs/ida.md: a quarter
 /// of the factorisation work of the 19x19 LU, and the same solution to rounding. Only valid for
 /// matrices with those q rows: used with the analytic Jacobian only.
-struct StructuredSolver {
-  enum : int { NR = NY - NQ }; // 12 reduced unknowns (v, lambda)
+///
+/// \tparam NT the number of unknowns: 19, or 19 + NZ with an input's own states z after lambda
+///         (component.hpp); the z rows and columns join (v, lambda) in the reduced system, whose
+///         size is then 12 + NZ.
+template <int NT>
+struct StructuredSolverN {
+  enum : int { NR = NT - NQ }; // 12 (+ NZ) reduced unknowns (v, lambda, z)
   double lu[NR][NR];           // column-major, lu[j][i] = (i, j): L below the diagonal (unit), U on and above
   double jq[NQ][NR];           // J_xq, column-major: the q columns of the (v, lambda) rows
   int q_cols[NQ];              // the nonzero columns of J_xq (psi and sigma for dae_jacobian)
@@ -120,26 +125,26 @@ struct StructuredSolver {
   int perm[NR];
   double inv_diag[NR];
 
-  static SUNLinearSolver create(SUNContext ctx) { return make_direct_solver<StructuredSolver>(ctx); }
+  static SUNLinearSolver create(SUNContext ctx) { return make_direct_solver<StructuredSolverN>(ctx); }
 
-  /// Factors the column-major 19x19 matrix `a` (SUNDenseMatrix_Data). A zero pivot (a singular
+  /// Factors the column-major NT x NT matrix `a` (SUNDenseMatrix_Data). A zero pivot (a singular
   /// iteration matrix) is a recoverable failure: IDA then cuts the step.
   int factor(const double *a) {
-    const double cj = a[IQ * NY + IQ]; // J(0, 0)
+    const double cj = a[IQ * NT + IQ]; // J(0, 0)
     if (!(cj != 0.0)) return SUNLS_LUFACT_FAIL;
     inv_cj = 1.0 / cj;
     nq_cols = 0;
     for (int j = 0; j < NQ; ++j) {
       bool nonzero = false;
       for (int i = 0; i < NR; ++i) {
-        jq[j][i] = a[(IQ + j) * NY + NQ + i];
+        jq[j][i] = a[(IQ + j) * NT + NQ + i];
         nonzero = nonzero || jq[j][i] != 0.0;
       }
       if (nonzero) q_cols[nq_cols++] = j;
     }
     for (int j = 0; j < NR; ++j)
       for (int i = 0; i < NR; ++i)
-        lu[j][i] = a[(NQ + j) * NY + NQ + i];
+        lu[j][i] = a[(NQ + j) * NT + NQ + i];
     for (int n = 0; n < nq_cols; ++n) { // + J_xq / cj in the v columns
       const int j = q_cols[n];
       for (int i = 0; i < NR; ++i)
@@ -167,6 +172,9 @@ struct StructuredSolver {
       x[IQ + j] = bq[j] + y[j] * inv_cj;
   }
 };
+
+/// The structured solver of the robot's 19 unknowns.
+using StructuredSolver = StructuredSolverN<NY>;
 
 } // namespace detail
 } // namespace ida

@@ -29,6 +29,11 @@ namespace ida {
 template <typename Input = TorqueProfile>
 class Simulator {
 public:
+  /// The input's own states (component.hpp: 0 for an input without) and the unknowns, 19 + NZ.
+  static constexpr int NZ = detail::Integrator<Input>::NZ;
+  using YVector = typename detail::Integrator<Input>::YVector;
+  using ComponentState = ComponentStateTpl<double, NZ>;
+
   /// \param model the robot (copied)
   /// \param input wheel torques tau(t, q, v) [N m] (held by value; sampled here at t0)
   /// \param q0 initial coordinates (x, y, psi, theta_r, theta_l, sigma, theta_c) [m, rad]
@@ -51,10 +56,13 @@ public:
   const std::string &error() const { return impl_->error(); }
   /// Current time [s].
   double time() const { return impl_->time(); }
-  /// (q, v, lambda) at time(): coordinates [m, rad], their rates [m/s, rad/s], floor forces [N].
-  const DaeVector<double> &y() const { return impl_->y(); }
+  /// (q, v, lambda, z) at time(): coordinates [m, rad], their rates [m/s, rad/s], floor forces [N],
+  /// then the input's own states (none for an input without, component.hpp).
+  const YVector &y() const { return impl_->y(); }
   /// d/dt of y() at time() (the lambda part is IDA's estimate and has no physical use).
-  const DaeVector<double> &ydot() const { return impl_->ydot(); }
+  const YVector &ydot() const { return impl_->ydot(); }
+  /// The input's own states at time() (empty for NZ = 0).
+  ComponentState z() const { return impl_->z(); }
   /// The input's torques (tau_r, tau_l) [N m] at time().
   Vector2<double> torque() const { return impl_->torque(); }
   /// Solver counters, cumulative over the run.
@@ -63,11 +71,14 @@ public:
   const Input &input() const { return impl_->input(); }
 
   /// The output row at time(): y's coordinates, rates and multipliers, the accelerations of ydot,
-  /// the torques, the energy, |A v| and the loads (trajectory.hpp).
+  /// the torques, the energy, |A v|, the loads and the input's states (trajectory.hpp).
   TrajectoryRow row() const {
-    const DaeVector<double> &Y = y(), &Yd = ydot();
-    return make_row(model(), time(), Y.segment<NQ>(IQ), Y.segment<NQ>(IV), Yd.segment<NQ>(IV), torque(),
-                    Vector5<double>(Y.segment<NC>(ILAMBDA)));
+    const YVector &Y = y(), &Yd = ydot();
+    TrajectoryRow r =
+        make_row(model(), time(), Y.template segment<NQ>(IQ), Y.template segment<NQ>(IV),
+                 Yd.template segment<NQ>(IV), torque(), Vector5<double>(Y.template segment<NC>(ILAMBDA)));
+    if constexpr (NZ > 0) r.z = z();
+    return r;
   }
 
 private:

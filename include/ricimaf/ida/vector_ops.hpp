@@ -1,5 +1,6 @@
 /// \file vector_ops.hpp
-/// \brief Fixed-size N_Vector operations for the 19 DAE unknowns (installed into IDA's vectors).
+/// \brief Fixed-size N_Vector operations for the DAE unknowns (installed into IDA's vectors): the
+///        robot's 19, plus an input's own states (component.hpp).
 #pragma once
 
 #include <cmath>
@@ -13,13 +14,15 @@ namespace ricimaf {
 namespace ida {
 namespace detail {
 
-/// Fixed-size (19) versions of the N_Vector operations IDA spends its time in, installed into the
-/// serial template vector before IDAInit (IDA's internal vectors are clones and share the ops).
-/// Same arithmetic as the serial N_Vector's; measured in docs/ida.md (callgrind: N_VLinearSum_Serial
-/// alone was a fifth of a run's instructions).
-struct FastVectorOps {
-  using V = Eigen::Map<DaeVector<double>>;
-  using CV = Eigen::Map<const DaeVector<double>>;
+/// Fixed-size (N: 19, or 19 + an input's states) versions of the N_Vector operations IDA spends
+/// its time in, installed into the serial template vector before IDAInit (IDA's internal vectors
+/// are clones and share the ops). Same arithmetic as the serial N_Vector's; measured in docs/ida.md
+/// (callgrind: N_VLinearSum_Serial alone was a fifth of a run's instructions).
+template <int N>
+struct FastVectorOpsN {
+  using Vec = Eigen::Matrix<double, N, 1>;
+  using V = Eigen::Map<Vec>;
+  using CV = Eigen::Map<const Vec>;
   // NV_DATA_S: the serial vector's data pointer, inline (N_VGetArrayPointer_Serial is a call into
   // the shared library: 2.8 % of a run's instructions).
   static V map(N_Vector v) { return V(NV_DATA_S(v)); }
@@ -46,28 +49,31 @@ struct FastVectorOps {
       return cmap(x).cwiseProduct(cmap(w)).squaredNorm();
     };
     o->nvwrmsnorm = [](N_Vector x, N_Vector w) -> sunrealtype {
-      return std::sqrt(cmap(x).cwiseProduct(cmap(w)).squaredNorm() / NY);
+      return std::sqrt(cmap(x).cwiseProduct(cmap(w)).squaredNorm() / N);
     };
     // mask: the components with id > 0 (the differential unknowns)
     o->nvwsqrsummasklocal = &masked_square_sum;
     o->nvwrmsnormmask = [](N_Vector x, N_Vector w, N_Vector id) -> sunrealtype {
-      return std::sqrt(masked_square_sum(x, w, id) / NY);
+      return std::sqrt(masked_square_sum(x, w, id) / N);
     };
     o->nvlinearcombination = [](int n, sunrealtype *c, N_Vector *X, N_Vector z) -> int {
-      DaeVector<double> acc = c[0] * cmap(X[0]);
+      Vec acc = c[0] * cmap(X[0]);
       for (int i = 1; i < n; ++i)
         acc += c[i] * cmap(X[i]);
       map(z) = acc;
       return 0;
     };
     o->nvscaleaddmulti = [](int n, sunrealtype *a, N_Vector x, N_Vector *Y, N_Vector *Z) -> int {
-      const DaeVector<double> xv = cmap(x);
+      const Vec xv = cmap(x);
       for (int i = 0; i < n; ++i)
         map(Z[i]) = a[i] * xv + cmap(Y[i]);
       return 0;
     };
   }
 };
+
+/// The operations for the robot's 19 unknowns.
+using FastVectorOps = FastVectorOpsN<NY>;
 
 } // namespace detail
 } // namespace ida

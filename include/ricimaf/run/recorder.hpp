@@ -117,6 +117,23 @@ inline Recorder &add_load_columns(Recorder &rec) {
   return rec;
 }
 
+/// A column that reads the input's own continuous state `index` (component.hpp; TrajectoryRow::z)
+/// under `name` [unit]. A row that holds fewer states (the column was added for another input)
+/// is an error, not a silent value: \throws std::out_of_range naming the column.
+inline Column state_column(std::string name, std::string unit, int index) {
+  if (index < 0 || index >= kMaxComponentStates)
+    throw std::invalid_argument("ricimaf::run: state column '" + name + "': index " + std::to_string(index) +
+                                " outside 0 .. " + std::to_string(kMaxComponentStates - 1));
+  std::string label = name;
+  return Column{std::move(name), std::move(unit), [index, label](const TrajectoryRow &r) {
+                  if (index >= r.z.size())
+                    throw std::out_of_range("ricimaf::run: column '" + label + "' reads the input's state " +
+                                            std::to_string(index) + ", but the row has " +
+                                            std::to_string(r.z.size()) + " states");
+                  return r.z[index];
+                }};
+}
+
 /// The 29 columns `simulate` and `inverse` write: the fixed columns, then the load columns.
 inline Recorder standard_columns() {
   Recorder rec;
