@@ -224,8 +224,8 @@ RunResult run_once(const Model &model, const io::Scenario &sc, const std::string
 
 // One whole stepper drive (MODEL.md section 13): every output row computed (multipliers, loads,
 // the commanded angles and load angles of the stepper columns), nothing written.
-RunResult run_drive_once(const Model &model, const io::Motion &mo, const std::string &integrator, double rtol,
-                         double atol) {
+RunResult run_drive_once(const DriveModel &model, const io::Motion &mo, const std::string &integrator,
+                         double rtol, double atol) {
   const io::OutputTimes times(mo.duration, mo.output_step);
   RunResult r;
   double sink = 0;
@@ -316,7 +316,7 @@ void rows_of(Sim &sim, const Loop &loop, const io::Tracking &tr, TrackRun &r) {
   keep(sink);
 }
 
-TrackRun track_once(const Model &robot, const Model &controller, const io::Tracking &tr,
+TrackRun track_once(const DriveModel &robot, const Model &controller, const io::Tracking &tr,
                     const std::string &integrator, double rtol, double atol, bool estimate_restart = true,
                     bool rebuild = true) {
   commands::Tolerances tol;
@@ -415,9 +415,9 @@ int main(int argc, char **argv) {
   }
   if (drv->parsed()) {
     try {
-      const Model model(io::load_params_file(params_file));
+      const DriveModel model(io::load_params_file(params_file));
       const io::Motion mo = io::load_motion_file(motion_file);
-      if (!model.params().has_stepper) throw std::invalid_argument(params_file + ": no stepper: section");
+      if (!model.stepper().has_value()) throw std::invalid_argument(params_file + ": no stepper: section");
       const RunResult best = run_drive_once(model, mo, "rk", 1e-12, 1e-14);
       const RunResult r =
           median_of(repeat, [&] { return run_drive_once(model, mo, integrator, rtol, atol); });
@@ -436,11 +436,12 @@ int main(int argc, char **argv) {
   }
   if (trk->parsed()) {
     try {
-      const Model robot(io::load_params_file(params_file));
+      const DriveModel robot(io::load_params_file(params_file));
       io::Tracking tr = io::load_tracking_file(tracking_file);
       if (exact_angles) tr.sensing.counts_per_rev = 0;
-      const Model controller =
-          tr.controller_params_file.empty() ? robot : Model(io::load_params_file(tr.controller_params_file));
+      const Model controller = tr.controller_params_file.empty()
+                                   ? Model(robot)
+                                   : Model(io::load_params_file(tr.controller_params_file).robot);
       // the reference run: the core's integrator at rtol 1e-11 (with encoder counts the runs depend
       // discontinuously on the state where a count flips, so the two agree to about a count:
       // --exact-angles for comparisons at the tolerance)
@@ -469,7 +470,7 @@ int main(int argc, char **argv) {
     return 0;
   }
   try {
-    const Model model(io::load_params_file(params_file));
+    const Model model(io::load_params_file(params_file).robot);
     const io::Scenario sc = io::load_scenario_file(scenario_file);
     // the most accurate run: the rk path at rtol 1e-12
     const RunResult best = run_once(model, sc, "rk", 1e-12, 1e-14);

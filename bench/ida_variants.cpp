@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 #include <sunlinsol/sunlinsol_dense.h>
 
@@ -24,8 +25,13 @@ using namespace ricimaf_test;
 namespace {
 
 double state_error(const Table &e, const Table &a) {
-  const char *cols[] = {"x",        "y",        "psi",    "theta_r",  "theta_l", "sigma", "theta_c",
-                        "dtheta_r", "dtheta_l", "dsigma", "dtheta_c", "v",       "omega"};
+  // the state columns: the coordinates and their rates (the robot's layout), the body twist
+  std::vector<const char *> cols;
+  for (const auto &q : ricimaf::layout::coordinates)
+    cols.push_back(q.name);
+  for (const auto &r : ricimaf::layout::rates)
+    cols.push_back(r.name);
+  cols.insert(cols.end(), {"v", "omega"});
   double worst = 0.0;
   for (const char *c : cols) {
     const int je = e.column(c), ja = a.column(c);

@@ -74,7 +74,7 @@ inline std::string check_times(double duration, double step) {
 /// Runs `text` through io::parse_params and checks the outcome.
 inline std::string check_params(const std::string &text) {
   try {
-    const Params p = io::parse_params(text, source_name());
+    const DriveParams p = io::parse_params(text, source_name());
     const ParamCheck c = validate(p);
     if (!c.ok) return std::string("parse_params returned parameters validate() rejects: ") + c.key;
   } catch (const io::InputError &e) {

@@ -13,6 +13,7 @@ function(ricimaf_add_test name)
 endfunction()
 
 ricimaf_add_test(test_model test_model.cpp)
+ricimaf_add_test(test_layout test_layout.cpp)
 ricimaf_add_test(test_kinematics test_kinematics.cpp)
 ricimaf_add_test(test_constraints test_constraints.cpp)
 ricimaf_add_test(test_dynamics test_dynamics.cpp)
@@ -68,6 +69,8 @@ target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/examples/
 
 # --- the include graph: each layer of include/ricimaf/ includes only the layers below it ------
 add_test(NAME include_graph COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
+add_test(NAME include_graph_refuses COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/include_graph_refuses -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes_selftest.cmake)
 
 # --- packaging: find_package(ricimaf CONFIG) from an install prefix, and add_subdirectory -----
 add_test(NAME packaging

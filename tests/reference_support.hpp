@@ -107,37 +107,28 @@ inline std::string reference_path(const std::string &file) {
   return std::string(RICIMAF_SOURCE_DIR) + "/tests/reference/" + file;
 }
 
-/// The INTERFACE.md columns: the 23 fixed ones, then the 6 load columns.
+/// The INTERFACE.md columns: the 23 fixed ones, then the 6 load columns (the names of the
+/// coordinates, rates, torques, multipliers and contacts from the robot's layout).
 inline const std::vector<std::string> &trajectory_columns() {
-  static const std::vector<std::string> cols = {"t",
-                                                "x",
-                                                "y",
-                                                "psi",
-                                                "theta_r",
-                                                "theta_l",
-                                                "sigma",
-                                                "theta_c",
-                                                "dtheta_r",
-                                                "dtheta_l",
-                                                "dsigma",
-                                                "dtheta_c",
-                                                "v",
-                                                "omega",
-                                                "tau_r",
-                                                "tau_l",
-                                                "lambda_lat",
-                                                "lambda_r",
-                                                "lambda_l",
-                                                "lambda_caster_roll",
-                                                "lambda_caster_lat",
-                                                "kinetic_energy",
-                                                "constraint_residual",
-                                                "normal_r",
-                                                "normal_l",
-                                                "normal_caster",
-                                                "grip_r",
-                                                "grip_l",
-                                                "grip_caster"};
+  static const std::vector<std::string> cols = [] {
+    namespace layout = ricimaf::layout;
+    std::vector<std::string> c = {"t"};
+    for (const auto &q : layout::coordinates)
+      c.push_back(q.name);
+    for (const auto &r : layout::rates)
+      c.push_back(r.name);
+    c.insert(c.end(), {"v", "omega"});
+    for (const auto &t : layout::torques)
+      c.push_back(t.name);
+    for (const auto &m : layout::multipliers)
+      c.push_back(m.name);
+    c.insert(c.end(), {"kinetic_energy", "constraint_residual"});
+    for (const auto &n : layout::normal_loads)
+      c.push_back(n.name);
+    for (const auto &g : layout::grips)
+      c.push_back(g.name);
+    return c;
+  }();
   return cols;
 }
 
@@ -233,12 +224,10 @@ compare_to_reference(const Table &expected, const Table &actual,
     if (!(std::fabs(expected.rows[i][std::size_t(et)] - actual.rows[i][std::size_t(at)]) <= 1e-9))
       return structural("the time of row " + std::to_string(i) + " differs");
 
-  const char *states[] = {"x",        "y",        "psi",    "theta_r",  "theta_l", "sigma", "theta_c",
-                          "dtheta_r", "dtheta_l", "dsigma", "dtheta_c", "v",       "omega"};
-  auto is_state = [&](const std::string &n) {
-    for (const char *s : states)
-      if (n == s) return true;
-    return false;
+  // the state columns: the coordinates and their rates (the robot's layout), the body twist
+  auto is_state = [](const std::string &n) {
+    return ricimaf::layout::coordinate_index(n) >= 0 ||
+           ricimaf::layout::index_of(ricimaf::layout::rates, n) >= 0 || n == "v" || n == "omega";
   };
   auto starts = [](const std::string &n, const char *p) { return n.rfind(p, 0) == 0; };
 

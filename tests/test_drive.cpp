@@ -26,7 +26,7 @@ struct DriveRun {
   Table table;
 };
 
-DriveRun run_drive(const Model &model, const run::Motion &motion, commands::IntegratorKind integrator,
+DriveRun run_drive(const DriveModel &model, const run::Motion &motion, commands::IntegratorKind integrator,
                    double rtol, double atol) {
   commands::DriveOptions opt;
   opt.tolerances.rtol = rtol;
@@ -50,10 +50,10 @@ TEST_CASE("drive reproduces the stepper reference cases with both integrators", 
   // cases at rtol 1e-10 or tighter"). N_r N for the load-angle rule from the parameter file.
   for (const char *name : {"stepper_gentle", "stepper_stall"}) {
     const std::string base = ricimaf_test::reference_path(name);
-    const Model model(io::load_params_file(base + ".params.yaml"));
+    const DriveModel model(io::load_params_file(base + ".params.yaml"));
     const run::Motion motion = io::load_motion_file(base + ".motion.yaml");
     const Table expected = ricimaf_test::read_csv(base + ".csv");
-    const double npw = model.params().stepper.rotor_teeth * model.params().motor.gear_ratio;
+    const double npw = model.stepper()->rotor_teeth * model.params().motor.gear_ratio;
     for (const auto integrator : {commands::IntegratorKind::Rk, commands::IntegratorKind::Ida}) {
       const DriveRun r = run_drive(model, motion, integrator, 1e-10, 1e-12);
       REQUIRE(r.result.ok());
@@ -69,7 +69,7 @@ TEST_CASE("stepper_stall: the right motor loses steps in multiples of 4 and the 
   // Reference README: the right motor's load angle passes pi at t = 0.04654 s and it has lost 88
   // steps by 0.5 s; the left keeps synchronism, largest |delta| 1.172 rad at 0.04 s.
   const std::string base = ricimaf_test::reference_path("stepper_stall");
-  const Model model(io::load_params_file(base + ".params.yaml"));
+  const DriveModel model(io::load_params_file(base + ".params.yaml"));
   const run::Motion motion = io::load_motion_file(base + ".motion.yaml");
   for (const auto integrator : {commands::IntegratorKind::Rk, commands::IntegratorKind::Ida}) {
     INFO(name_of(integrator));
@@ -116,7 +116,7 @@ TEST_CASE("inverse with steppers: the torque limits and the steps that would thr
   // stepper_stall's command as a motion: the drive reference says the right motor slips at once
   // and the left keeps synchronism; inverse's report must say the same of the torques it needs.
   const std::string base = ricimaf_test::reference_path("stepper_stall");
-  const Model model(io::load_params_file(base + ".params.yaml"));
+  const DriveModel model(io::load_params_file(base + ".params.yaml"));
   const run::Motion motion = io::load_motion_file(base + ".motion.yaml");
   TableSink sink;
   const run::RunResult r = commands::inverse(model, motion, commands::InverseOptions{}, sink);
@@ -146,9 +146,11 @@ TEST_CASE("drive: the energy balance with the motor work, the detent and the dam
   // 3e-6 of a ripple that itself integrates to ~0 over a period (measured: 1.7e-9 J at h = 0.5
   // ms, shrinking as h^4). The integration at rtol 1e-10 leaves ~1e-10 relative in T. Both
   // bounded by 1e-8 of max T.
-  Params p = io::load_params_file(ricimaf_test::reference_path("stepper_gentle.params.yaml"));
-  p.friction.axle_viscous = 1e-4;
-  const Model model(p);
+  DriveParams dp = io::load_params_file(ricimaf_test::reference_path("stepper_gentle.params.yaml"));
+  dp.robot.friction.axle_viscous = 1e-4;
+  const DriveModel model(dp);
+  const Params &p = dp.robot;
+  const Stepper &st = *dp.stepper;
   run::Motion motion;
   motion.duration = 1.0;
   motion.output_step = 1e-4;
@@ -159,9 +161,9 @@ TEST_CASE("drive: the energy balance with the motor work, the detent and the dam
     const DriveRun r = run_drive(model, motion, integrator, 1e-10, 1e-12);
     REQUIRE(r.result.ok());
     const Table &t = r.table;
-    const StepperMotor motor(p.stepper, p.motor.gear_ratio);
-    const double N = p.motor.gear_ratio, Nr = p.stepper.rotor_teeth, Td = p.stepper.detent_torque;
-    const double bm = p.stepper.damping, cw = p.friction.axle_viscous;
+    const StepperMotor motor(st, p.motor.gear_ratio);
+    const double N = p.motor.gear_ratio, Nr = st.rotor_teeth, Td = st.detent_torque;
+    const double bm = st.damping, cw = p.friction.axle_viscous;
     auto energy = [&](std::size_t i) {
       double e = t.rows[i][std::size_t(t.column("kinetic_energy"))];
       for (const char *th : {"theta_r", "theta_l"})
@@ -208,12 +210,14 @@ TEST_CASE("drive: the load angle rings at sqrt(N_r N^2 T_0 cos(delta) / J_eff), 
   // shaft), a ripple whose zero crossings would be counted instead of the free oscillation's
   // (with it, N = 3 gave 887 rad/s for 298). Measured from the zero crossings of delta - delta_0
   // over 1 s: within 0.5 % (crossings located to ~1e-5 s on 0.2 ms rows, over 16-47 periods).
-  Params p = io::load_params_file(ricimaf_test::reference_path("stepper_gentle.params.yaml"));
-  p.stepper.detent_torque = 0.0;
+  DriveParams dp = io::load_params_file(ricimaf_test::reference_path("stepper_gentle.params.yaml"));
+  dp.stepper->detent_torque = 0.0;
+  const Params &p = dp.robot;
+  const Stepper &st = *dp.stepper;
   for (const double N : {1.0, 3.0}) {
-    p.motor.gear_ratio = N;
-    const Model model(p);
-    const StepperMotor motor(p.stepper, N);
+    dp.robot.motor.gear_ratio = N;
+    const DriveModel model(dp);
+    const StepperMotor motor(st, N);
     run::Motion motion;
     motion.duration = 1.0;
     motion.output_step = 2e-4;
@@ -225,7 +229,7 @@ TEST_CASE("drive: the load angle rings at sqrt(N_r N^2 T_0 cos(delta) / J_eff), 
     const double m = p.total_mass(), rr = p.geometry.wheel_radius, rc = p.geometry.caster_wheel_radius;
     const double J = in.wheel_spin_inertia + N * N * p.motor.rotor_inertia;
     const double Jeff = m * rr * rr / 2 + J + in.caster_wheel_spin_inertia * rr * rr / (2 * rc * rc);
-    const double T0 = motor.amplitude(N * rate), Nr = p.stepper.rotor_teeth, bm = p.stepper.damping;
+    const double T0 = motor.amplitude(N * rate), Nr = st.rotor_teeth, bm = st.damping;
     const double d0 = std::asin(N * bm * N * rate / (N * T0));
     const double k = Nr * N * N * T0 * std::cos(d0), c = N * N * bm;
     const double expected = std::sqrt(k / Jeff - (c / (2 * Jeff)) * (c / (2 * Jeff)));
@@ -251,7 +255,7 @@ TEST_CASE("drive: a gentle command is followed and needs the torques inverse com
   // and the final rest, where the ringing has decayed (time constant 2 J_eff / (N^2 b_m) ~ 0.55 s),
   // the wheel torques the motors give approach those inverse says the motion needs.
   const std::string base = ricimaf_test::reference_path("stepper_gentle");
-  const Model model(io::load_params_file(base + ".params.yaml"));
+  const DriveModel model(io::load_params_file(base + ".params.yaml"));
   const run::Motion motion = io::load_motion_file(base + ".motion.yaml");
   const DriveRun d = run_drive(model, motion, commands::IntegratorKind::Rk, 1e-10, 1e-12);
   REQUIRE(d.result.ok());
@@ -271,8 +275,8 @@ TEST_CASE("drive: a gentle command is followed and needs the torques inverse com
   // ramp) the ringing has decayed by e^(-1/0.55); its torque, J_eff omega_n^2 x for the
   // remaining x ~ 1e-4 rad of wheel angle, is below 1e-3 N m, and the ripple the detent leaves in
   // delta (~2e-4 rad) contributes T_0 2e-4 ~ 6e-5 N m.
-  const double N = model.params().motor.gear_ratio, Nr = model.params().stepper.rotor_teeth;
-  const double Td = model.params().stepper.detent_torque;
+  const double N = model.params().motor.gear_ratio, Nr = model.stepper()->rotor_teeth;
+  const double Td = model.stepper()->detent_torque;
   const std::size_t i = std::size_t(std::lround(2.89 / motion.output_step));
   const char *cols[2][2] = {{"tau_r", "theta_r"}, {"tau_l", "theta_l"}};
   for (auto &c : cols) {

@@ -338,7 +338,7 @@ TEST_CASE("firmware: feed-forward torques match the double inverse dynamics", "[
 
 TEST_CASE("firmware: motor torque is the wheel torque over the gear ratio", "[firmware]") {
   ControllerConfigTpl<float> c = config_f();
-  c.params.motor.gear_ratio = 19.2f; // a geared motor; J_m N^2 enters the wheel inertia
+  c.params.robot.motor.gear_ratio = 19.2f; // a geared motor; J_m N^2 enters the wheel inertia
   MotorControllerTpl<float> ctl(c);
   ricimaf::Params pd;
   pd.motor.gear_ratio = double(19.2f);
@@ -391,9 +391,9 @@ TEST_CASE("firmware: the stepper torque check passes a gentle ramp and scales on
   // sigma 0.1 (the right motor slips at 0.047 s). At rest the inverse dynamics has no velocity
   // terms, tau = H(sigma) etadot, so the scale the right motor allows is, by hand,
   // k = (1 - m) T_0 N / |tau_j(1)|, the smallest over the wheels.
-  const ricimaf::Model md;
+  const ricimaf::DriveModel md;
   const ricimaf::Modelf mf;
-  const ricimaf::StepperMotor motor_d(md.params().stepper, md.params().motor.gear_ratio);
+  const ricimaf::StepperMotor motor_d(*md.stepper(), md.params().motor.gear_ratio);
   const double m_min = double(ricimaf::firmware::ControllerConfigf{}.min_torque_margin);
   CHECK(m_min == Approx(0.3));
   const double t0 = motor_d.amplitude(0.0), N = md.params().motor.gear_ratio;
@@ -482,7 +482,7 @@ TEST_CASE("firmware: a wheel rate the motors cannot hold is flagged; braking is 
 
 TEST_CASE("firmware: without stepper parameters the set-point is not limited", "[firmware][stepper]") {
   ControllerConfigTpl<float> c = config_f();
-  c.params.has_stepper = false;
+  c.params.stepper.reset();
   const MotorControllerTpl<float> ctl(c);
   const ricimaf::Modelf mf;
   const ricimaf::firmware::SetpointTpl<float> sp = ctl.setpoint(twist_of(mf, 0, 0), twist_of(mf, 500, 400));
@@ -538,7 +538,8 @@ public:
   static constexpr int kSwitches = ricimaf::StepperPair::kSwitches;
   static constexpr bool kContinuousAtEvents = true;
 
-  FirmwareInTheLoop(const ricimaf::Model &robot, const ricimaf::tracking::ControllerSettingsTpl<float> &s)
+  FirmwareInTheLoop(const ricimaf::DriveModel &robot,
+                    const ricimaf::tracking::ControllerSettingsTpl<float> &s)
       : controller_(config_f()), tracker_(controller_.model(), s),
         reference_(ricimaf::tracking::Referencef::lemniscate({0.0f, 0.0f, 1.0f, 0.3f})),
         drive_(ricimaf::StepperPair(robot), true) {}
@@ -593,7 +594,7 @@ TEST_CASE(
   // one count is r 2 pi / 4096 = 61 um of wheel arc); float adds its rounding of positions of size 1 m (6e-8
   // m) and of the sample time (1e-6 s at 20 s, times 0.42 m/s), far below. So after the 10 s of convergence
   // both errors are within 4 counts' arc (2.5e-4 m) of the reference.
-  const ricimaf::Model model;
+  const ricimaf::DriveModel model;
   ricimaf::tracking::ControllerSettingsTpl<float> sf;
   sf.kanayama = {2.0f, 9.0f, 6.0f};
   sf.limits.max_rate = 25.0f;

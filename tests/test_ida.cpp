@@ -368,9 +368,9 @@ TEST_CASE("the structured linear solver with a stepper drive's wheel-angle colum
   // With the stepper drive (MODEL.md section 13) the iteration matrix gains d tau / d theta in the
   // q columns theta_r, theta_l of the v rows (beside psi and sigma): the solver must take them.
   // Against Eigen's full-pivoting LU as above, same bounds.
-  Params p;
-  p.motor.gear_ratio = 3.0;
-  const Model model(p);
+  DriveParams p;
+  p.robot.motor.gear_ratio = 3.0;
+  const DriveModel model(p);
   const std::vector<Breakpoint> rates = {{0.0, 2.0, 1.0}, {0.4, 14.0, 9.0}};
   const StepperDrive drive(StepperPair(model), PiecewiseLinear(rates.data(), int(rates.size())),
                            Vector2<double>(0.1, -0.2));

@@ -146,9 +146,9 @@ TEST_CASE("input Jacobians against central differences", "[input][jacobian]") {
   // and rounding eps |f| / h both ~1e-10 of the entries; bound 1e-6 relative to the column.
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Params p;
-  p.motor.gear_ratio = 3.0; // the onset of the voltage limit at 11.9 rad/s of the wheel
-  const Model model(p);
+  DriveParams p;
+  p.robot.motor.gear_ratio = 3.0; // the onset of the voltage limit at 11.9 rad/s of the wheel
+  const DriveModel model(p);
   const std::vector<Breakpoint> rates = {{0.0, 2.0, 1.0}, {0.4, 14.0, 9.0}};
   const StepperDrive drive(StepperPair(model), PiecewiseLinear(rates.data(), int(rates.size())),
                            Vector2<double>(0.1, -0.2));
@@ -263,10 +263,10 @@ TEST_CASE("both integrators locate the voltage-limit kinks of a geared stepper d
   // rule's state columns, 1e-6 of max(1, |column|)), and IDA at rtol 1e-10 against the same. The
   // detent torque is off: it would force the wheels at 4 N_r N thetadot ~ 8400 rad/s and make
   // the test slow (docs/performance.md), while the kinks under test are those of T_0.
-  Params p;
-  p.motor.gear_ratio = 3.0;
-  p.stepper.detent_torque = 0.0;
-  const Model model(p);
+  DriveParams p;
+  p.robot.motor.gear_ratio = 3.0;
+  p.stepper->detent_torque = 0.0;
+  const DriveModel model(p);
   const std::vector<Breakpoint> rates = {
       {0.0, 0.0, 0.0}, {0.5, 14.0, 12.5}, {2.0, 14.0, 12.5}, {2.4, 4.0, 4.0}};
   auto drive = [&] {
@@ -281,8 +281,8 @@ TEST_CASE("both integrators locate the voltage-limit kinks of a geared stepper d
   const double rk_err = worst_difference(rk, fine, 3.0, 0.01);
   INFO("rk at 1e-10 vs 1e-12: " << rk_err);
   CHECK(rk_err < 1e-6);
-  CHECK(model.params().stepper.supply_voltage > 0.0);
-  const StepperMotor motor(p.stepper, 3.0);
+  CHECK(model.stepper()->supply_voltage > 0.0);
+  const StepperMotor motor(*p.stepper, 3.0);
   CHECK(motor.onset_wheel_rate() < 12.5); // the command crosses the onset
 #if RICIMAF_TEST_IDA
   ReducedSimulatorTpl<double, StepperDrive> fine2(model, drive(), q0, Vector2<double>::Zero(), 0.0,

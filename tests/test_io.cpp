@@ -116,7 +116,7 @@ bool file_exists(const std::string &path) {
 } // namespace
 
 TEST_CASE("a parameter file with only the required keys takes the neutral optional values") {
-  const Params p = parse_params(kRequired, "robot.yaml");
+  const Params p = parse_params(kRequired, "robot.yaml").robot;
   check_model_values(p);
   CHECK(p.motor.rotor_inertia == 0.0); // neutral, not the RICIMAF 5.4e-6 of Params{}
   CHECK(p.motor.gear_ratio == 1.0);
@@ -129,18 +129,19 @@ TEST_CASE("a parameter file with only the required keys takes the neutral option
 TEST_CASE("optional keys are read when given; empty optional sections are allowed") {
   const Params p = parse_params(kRequired + "motor:\n  gear_ratio: 19.2\n  rotor_inertia: 3e-06\n"
                                             "friction:\n  ground_mu: 0.5\n  axle_viscous: 1e-4\n",
-                                "robot.yaml");
+                                "robot.yaml")
+                       .robot;
   CHECK(p.motor.gear_ratio == 19.2);
   CHECK(p.motor.rotor_inertia == 3e-6);
   CHECK(p.friction.ground_mu == 0.5);
   CHECK(p.friction.axle_viscous == 1e-4);
   CHECK(p.friction.swivel_viscous == 0.0);
-  const Params q = parse_params(kRequired + "motor:\nfriction:\n", "robot.yaml");
+  const Params q = parse_params(kRequired + "motor:\nfriction:\n", "robot.yaml").robot;
   CHECK(q.motor.rotor_inertia == 0.0);
 }
 
 TEST_CASE("data/params.yaml holds the MODEL.md values") {
-  check_full_model_values(load_params_file(std::string(RICIMAF_SOURCE_DIR) + "/data/params.yaml"));
+  check_full_model_values(load_params_file(std::string(RICIMAF_SOURCE_DIR) + "/data/params.yaml").robot);
 }
 
 TEST_CASE("the reference cases' parameter file loads with the MODEL.md values") {
@@ -150,7 +151,7 @@ TEST_CASE("the reference cases' parameter file loads with the MODEL.md values") 
     WARN("no params_default.yaml found; skipped");
     return;
   }
-  check_full_model_values(load_params_file(path));
+  check_full_model_values(load_params_file(path).robot);
 }
 
 TEST_CASE("numbers in any YAML notation") {
@@ -160,12 +161,14 @@ TEST_CASE("numbers in any YAML notation") {
   for (const auto &f : forms) {
     INFO(f.first);
     const Params p = parse_params(with_line("inertia.wheel_spin_inertia", "  wheel_spin_inertia: " + f.first),
-                                  "robot.yaml");
+                                  "robot.yaml")
+                         .robot;
     CHECK(p.inertia.wheel_spin_inertia == f.second);
   }
   // Offsets may be negative (a rear caster).
   const Params rear =
-      parse_params(with_line("geometry.caster_pivot_offset", "  caster_pivot_offset: -0.1"), "robot.yaml");
+      parse_params(with_line("geometry.caster_pivot_offset", "  caster_pivot_offset: -0.1"), "robot.yaml")
+          .robot;
   CHECK(rear.geometry.caster_pivot_offset == -0.1);
 }
 
@@ -253,7 +256,7 @@ TEST_CASE("values out of their INTERFACE.md range are rejected") {
   CHECK(contains(params_error(kRequired + "friction:\n  swivel_viscous: -1\n"), "friction.swivel_viscous"));
   // A massless caster, as the paper assumes, is allowed.
   const Params p =
-      parse_params(with_line("inertia.caster_wheel_mass", "  caster_wheel_mass: 0"), "robot.yaml");
+      parse_params(with_line("inertia.caster_wheel_mass", "  caster_wheel_mass: 0"), "robot.yaml").robot;
   CHECK(p.inertia.caster_wheel_mass == 0.0);
 }
 
@@ -309,36 +312,38 @@ std::string with_stepper_line(const std::string &name, const std::string &line) 
   return kRequired + out;
 }
 
-void check_stepper_values(const Params &p) {
-  CHECK(p.has_stepper);
-  CHECK(p.stepper.rotor_teeth == 50);
-  CHECK(p.stepper.holding_torque == 0.40);
-  CHECK(p.stepper.rated_current == 1.7);
-  CHECK(p.stepper.phase_resistance == 1.5);
-  CHECK(p.stepper.phase_inductance == 2.8e-3);
-  CHECK(p.stepper.detent_torque == 0.015);
-  CHECK(p.stepper.damping == 5.0e-3);
-  CHECK(p.stepper.run_current == 1.2);
-  CHECK(p.stepper.supply_voltage == 12.0);
+void check_stepper_values(const DriveParams &p) {
+  REQUIRE(p.stepper.has_value());
+  const Stepper &s = *p.stepper;
+  CHECK(s.rotor_teeth == 50);
+  CHECK(s.holding_torque == 0.40);
+  CHECK(s.rated_current == 1.7);
+  CHECK(s.phase_resistance == 1.5);
+  CHECK(s.phase_inductance == 2.8e-3);
+  CHECK(s.detent_torque == 0.015);
+  CHECK(s.damping == 5.0e-3);
+  CHECK(s.run_current == 1.2);
+  CHECK(s.supply_voltage == 12.0);
 }
 
 } // namespace
 
 TEST_CASE("stepper: the section loads; without it there are no stepper drives") {
   check_stepper_values(parse_params(kRequired + kStepper, "robot.yaml"));
-  CHECK_FALSE(parse_params(kRequired, "robot.yaml").has_stepper);
+  CHECK_FALSE(parse_params(kRequired, "robot.yaml").stepper.has_value());
   // run_current may be left out: the driver then runs at the rated current
-  const Params p = parse_params(with_stepper_line("run_current", "  # none"), "robot.yaml");
-  CHECK(p.has_stepper);
-  CHECK(p.stepper.run_current == 1.7);
-  const Params q = parse_params(with_stepper_line("rated_current", "  rated_current: 2.5"), "robot.yaml");
-  CHECK(q.stepper.run_current == 1.2); // given: kept
+  const DriveParams p = parse_params(with_stepper_line("run_current", "  # none"), "robot.yaml");
+  REQUIRE(p.stepper.has_value());
+  CHECK(p.stepper->run_current == 1.7);
+  const DriveParams q =
+      parse_params(with_stepper_line("rated_current", "  rated_current: 2.5"), "robot.yaml");
+  CHECK(q.stepper->run_current == 1.2); // given: kept
   CHECK(validate(p).ok);
 }
 
 TEST_CASE("stepper: data/params.yaml holds the MODEL.md section 13 values") {
-  const Params p = load_params_file(std::string(RICIMAF_SOURCE_DIR) + "/data/params.yaml");
-  check_full_model_values(p);
+  const DriveParams p = load_params_file(std::string(RICIMAF_SOURCE_DIR) + "/data/params.yaml");
+  check_full_model_values(p.robot);
   check_stepper_values(p);
 }
 
@@ -353,8 +358,8 @@ TEST_CASE("stepper: the drive reference cases' parameter files load with the exp
     }
     ++found;
     INFO(path);
-    const Params p = load_params_file(path);
-    check_full_model_values(p);
+    const DriveParams p = load_params_file(path);
+    check_full_model_values(p.robot);
     check_stepper_values(p);
   }
   if (found == 0) WARN("no drive reference parameter file found");
@@ -423,8 +428,8 @@ TEST_CASE("stepper: values out of their MODEL.md range are rejected, naming the 
     CHECK(contains(msg, "stepper." + c.first + " = " + c.second + " is out of range; allowed: " + allowed));
   }
   // zero detent torque and damping are allowed
-  const Params p = parse_params(with_stepper_line("damping", "  damping: 0"), "robot.yaml");
-  CHECK(p.stepper.damping == 0.0);
+  const DriveParams p = parse_params(with_stepper_line("damping", "  damping: 0"), "robot.yaml");
+  CHECK(p.stepper->damping == 0.0);
 }
 
 TEST_CASE("stepper: rotor_teeth must be written as an integer") {
@@ -447,7 +452,7 @@ TEST_CASE("stepper: rotor_teeth must be written as an integer") {
            {"50", 50}, {"+50", 50}, {"0x32", 50}, {"0o62", 50}, {"!!int 50", 50}, {"1", 1}, {"200", 200}}) {
     INFO(f.first);
     CHECK(parse_params(with_stepper_line("rotor_teeth", "  rotor_teeth: " + f.first), "robot.yaml")
-              .stepper.rotor_teeth == f.second);
+              .stepper->rotor_teeth == f.second);
   }
 }
 

@@ -31,11 +31,18 @@ TEST_CASE("a model validates its parameters with the loader's sentence", "[model
   nan_mass.inertia.chassis_mass = std::nan("");
   CHECK_THROWS_AS(Model(nan_mass), InvalidParameter);
   CHECK_THROWS_AS(Model(nan_mass), std::invalid_argument); // what bindings map to ValueError
-  Params bad_stepper;
-  bad_stepper.stepper.supply_voltage = -12.0;
-  CHECK_THROWS_WITH(Model(bad_stepper), Catch::Contains("stepper.supply_voltage"));
-  bad_stepper.has_stepper = false; // a section that is not there is not checked
-  CHECK_NOTHROW(Model(bad_stepper));
+  DriveParams bad_stepper;
+  bad_stepper.stepper->supply_voltage = -12.0;
+  CHECK_THROWS_WITH(DriveModel(bad_stepper),
+                    "stepper.supply_voltage = -12 is out of range; allowed: a finite number > 0");
+  CHECK_THROWS_AS(DriveModel(bad_stepper), InvalidParameter);
+  bad_stepper.robot.geometry.caster_trail = 0.0; // the robot's keys are checked first
+  CHECK_THROWS_WITH(DriveModel(bad_stepper), Catch::Contains("geometry.caster_trail"));
+  bad_stepper.robot.geometry.caster_trail = 0.02;
+  bad_stepper.stepper.reset(); // a section that is not there is not checked
+  CHECK_NOTHROW(DriveModel(bad_stepper));
+  CHECK_FALSE(DriveModel(bad_stepper).stepper().has_value());
+  CHECK(DriveModel().stepper().has_value()); // the RICIMAF robot has its motors
 }
 
 TEST_CASE("create() reports a status and leaves the model unchanged on failure", "[model]") {
@@ -74,4 +81,34 @@ TEST_CASE("the cached constants follow the parameters (MODEL.md sections 3 and 6
   const Modelf mf = m.cast<float>();
   CHECK(mf.r() == 0.05f);
   CHECK(mf.params().motor.gear_ratio == 4.0f);
+}
+
+TEST_CASE("a drive model holds the validated stepper section beside the robot (MODEL.md section 13)",
+          "[model]") {
+  DriveModel m; // RICIMAF values, motors included
+  DriveParams p;
+  p.stepper->rotor_teeth = 0; // N_r >= 1
+  const ParamCheck bad = DriveModel::create(p, m);
+  CHECK_FALSE(bad.ok);
+  CHECK(std::strcmp(bad.key, "stepper.rotor_teeth") == 0);
+  REQUIRE(m.stepper().has_value());
+  CHECK(m.stepper()->rotor_teeth == 50); // unchanged
+  p.stepper->rotor_teeth = 200;
+  p.robot.geometry.wheel_radius = 0.05;
+  REQUIRE(DriveModel::create(p, m).ok);
+  CHECK(m.stepper()->rotor_teeth == 200);
+  CHECK(m.r() == 0.05);
+  p.stepper.reset();
+  REQUIRE(DriveModel::create(p, m).ok);
+  CHECK_FALSE(m.stepper().has_value());
+  CHECK_FALSE(m.drive_params().stepper.has_value());
+  // the float model keeps the robot and whether there are motors
+  p.stepper = Stepper{};
+  const DriveModelf mf = DriveModel(p).cast<float>();
+  CHECK(mf.r() == 0.05f);
+  REQUIRE(mf.stepper().has_value());
+  CHECK(mf.stepper()->supply_voltage == 12.0f);
+  // a DriveModel is the robot's Model to every physics function
+  const Model &robot = mf.cast<double>();
+  CHECK(robot.params().geometry.wheel_radius == Approx(0.05).epsilon(1e-7)); // a float's rounding
 }

@@ -25,7 +25,7 @@ using namespace ricimaf;
 namespace {
 template <typename S>
 S exercise_core() {
-  const ModelTpl<S> model;
+  const DriveModelTpl<S> model; // the robot with its motors (the stepper held in place, no heap)
   Vector7<S> q = Vector7<S>::Zero();
   q[coord::SIGMA] = S(0.3);
   q[coord::PSI] = S(0.2);
@@ -58,7 +58,8 @@ S exercise_core() {
   acc += make_row(model, S(0), q, qd, qd, tau, inv.lambda).kinetic_energy;
   acc += sim.row().kinetic_energy + mi.row().kinetic_energy;
   // the stepper drives (MODEL.md section 13)
-  const StepperMotorTpl<S> motor(model.params().stepper, S(2));
+  const DriveModelTpl<S> copy(model.drive_params());
+  const StepperMotorTpl<S> motor(*copy.stepper(), S(2));
   S d1 = 0, d2 = 0, d3 = 0;
   acc += motor.amplitude(S(40), &d1) + d1 + motor.pullout_torque(S(20));
   acc += motor.wheel_torque(S(0.01), S(0.005), S(19), &d1, &d2, &d3) + d1 + d2 + d3;
@@ -68,7 +69,7 @@ S exercise_core() {
          motor.wheel_torque_limit(S(3));
   PullOutRowTpl<S> rows[16];
   acc += S(pullout_curve(motor, S(0.04), rows, 16)) + rows[15].wheel_rate;
-  acc += S(validate(model.params().stepper).ok);
+  acc += S(validate(*model.stepper()).ok) + S(validate(model.drive_params()).ok);
   // closed-loop tracking (MODEL.md section 14): both drives' loops on the core's integrator, which
   // run the references, the outer loop, the limits, the computed torque, the odometry and the
   // caster tracking at every sample

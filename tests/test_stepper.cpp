@@ -652,11 +652,12 @@ TEST_CASE("stepper: parameter validation and cast", "[stepper]") {
     INFO(b.key);
     CHECK_FALSE(c.ok);
     CHECK(std::string(c.key) == b.key);
-    // through the robot's parameters too, but only when it has steppers
-    Params p;
+    // through the robot's drive parameters too, but only when it has steppers
+    DriveParams p;
     p.stepper = s;
     CHECK_FALSE(validate(p).ok);
-    p.has_stepper = false;
+    CHECK(std::string(validate(p).key) == b.key);
+    p.stepper.reset();
     CHECK(validate(p).ok);
   }
   // zero detent and damping are allowed
@@ -664,17 +665,21 @@ TEST_CASE("stepper: parameter validation and cast", "[stepper]") {
   s.detent_torque = 0;
   s.damping = 0;
   CHECK(validate(s).ok);
-  // cast keeps every value (float then back: within a float rounding), the integer exactly
-  Params p;
-  p.stepper.rotor_teeth = 200;
-  p.has_stepper = false;
-  const Paramsf pf = p.cast<float>();
-  CHECK(pf.stepper.rotor_teeth == 200);
-  CHECK_FALSE(pf.has_stepper);
-  CHECK(pf.stepper.supply_voltage == 12.0f);
-  CHECK(pf.stepper.phase_inductance == float(2.8e-3));
-  CHECK(pf.stepper.run_current == 1.2f);
+  // cast keeps every value (float then back: within a float rounding), the integer exactly, and
+  // whether there is a stepper at all
+  DriveParams p;
+  p.stepper->rotor_teeth = 200;
+  p.robot.geometry.track_width = 0.25;
+  const DriveParamsf pf = p.cast<float>();
+  REQUIRE(pf.stepper.has_value());
+  CHECK(pf.stepper->rotor_teeth == 200);
+  CHECK(pf.stepper->supply_voltage == 12.0f);
+  CHECK(pf.stepper->phase_inductance == float(2.8e-3));
+  CHECK(pf.stepper->run_current == 1.2f);
+  CHECK(pf.robot.geometry.track_width == 0.25f);
+  p.stepper.reset();
+  CHECK_FALSE(p.cast<float>().stepper.has_value());
   int count = 0;
-  for_each_stepper_parameter(p.stepper, [&](const char *, const auto &, Range) { ++count; });
+  for_each_stepper_parameter(s, [&](const char *, const auto &, Range) { ++count; });
   CHECK(count == 9);
 }

@@ -89,7 +89,7 @@ TEST_CASE("IDA closed loop: both drives agree with the core's integrator; the hi
           "restarts, only where the torque jumps",
           "[tracking][ida]") {
   // 5 s of the lemniscate from 5 cm off; the rk run (rtol 1e-11) stands for the exact solution.
-  const Model model;
+  const DriveModel model;
   const Reference ref = Reference::lemniscate(LemniscateTpl<double>{0, 0, 1.0, 0.3});
   const TorqueLoop torque_loop(model, ref, limited(), exact_odometry(), ComputedTorqueDrive(50.0));
   ida::Stats st;

@@ -274,9 +274,9 @@ TEST_CASE("step-count odometry: off by the load angles, exactly, so by the lost 
   // the start asks for a step-rate jump; at the driver's default 1.2 A the motors hold it, at
   // 0.3 A (T_0 = 0.071 N m) they slip a few steps and fall back into step.
   for (const double current : {1.2, 0.3}) {
-    Params p;
-    p.stepper.run_current = current;
-    const Model model(p);
+    DriveParams p;
+    p.stepper->run_current = current;
+    const DriveModel model(p);
     const Reference ref = Reference::circle(CircleTpl<double>{0, 0, 0.5, 0.05, -kPi / 2});
     ControllerSettingsTpl<double> cs;
     cs.kanayama = {3, 16, 8};
@@ -290,7 +290,7 @@ TEST_CASE("step-count odometry: off by the load angles, exactly, so by the lost 
     ReducedSimulatorTpl<double, StepperLoop> sim(
         model, loop, q0, wheel_rates_from_twist(model, Twist{0.025, 0.05}), 0.0, tight(1e-10));
     const StepperPair &motors = sim.input().drive().motors();
-    const double per_rad = model.params().stepper.rotor_teeth * model.params().motor.gear_ratio; // N_r N
+    const double per_rad = model.stepper()->rotor_teeth * model.params().motor.gear_ratio; // N_r N
     long long lost_r = 0, lost_l = 0, last_r = 0, last_l = 0;
     double worst = 0;
     for (int k = 1; k <= 5000; ++k) {
@@ -467,7 +467,7 @@ TEST_CASE("stepper drive with ramps: theta_cmd is the exact integral of a contin
   // command to the new one, so it is continuous, changes by at most alpha_max T per period, and
   // theta_cmd (kept by the drive) is its integral: checked against Simpson's rule on the step
   // rate over each period (exact for the linear ramp, to rounding).
-  const Model model;
+  const DriveModel model;
   const Reference ref = Reference::lemniscate(LemniscateTpl<double>{0, 0, 1.0, 0.3});
   ControllerSettingsTpl<double> cs;
   cs.limits.max_rate = 25;
@@ -507,10 +507,10 @@ TEST_CASE("stepper drive with pose feedback: the loop through the motors' resona
   // by exp((k_x - b_m N^2 / J_eff) / 2) per second: checked at 0.8 and 1.2 times the bound on a
   // nearly straight path (heading gain |v_d| k_theta = 0.6 1/s, far below), within 0.05 1/s (the
   // hold's half-period delay moves the pole along the imaginary axis, to first order).
-  const Model model;
+  const DriveModel model;
   const double J = inverse_dynamics(model, 0.0, Vector2<double>::Zero(), Vector2<double>(1, 1)).tau[0];
   const double N = model.params().motor.gear_ratio;
-  const double k_crit = model.params().stepper.damping * N * N / J;
+  const double k_crit = model.stepper()->damping * N * N / J;
   CHECK(k_crit == Approx(3.635).epsilon(1e-3));
   const Reference ref = Reference::circle(CircleTpl<double>{0, 20, 20, 0.015, -kPi / 2}); // 0.3 m/s
   for (const double f : {0.8, 1.2}) {

@@ -18,8 +18,8 @@
 #include <limits>
 #include <type_traits>
 
+#include "ricimaf/drive_params.hpp"
 #include "ricimaf/dynamics.hpp"
-#include "ricimaf/stepper.hpp"
 #include "ricimaf/tracking/sensing.hpp"
 
 namespace ricimaf {
@@ -28,11 +28,11 @@ namespace firmware {
 /// Settings of one controller: the robot, its encoders and the control period.
 template <typename Scalar>
 struct ControllerConfigTpl {
-  ParamsTpl<Scalar> params;           ///< the robot (MODEL.md section 3)
+  DriveParamsTpl<Scalar> params;      ///< the robot (MODEL.md section 3) and its motors (section 13)
   std::int32_t counts_per_rev = 4096; ///< encoder counts per revolution of the motor shaft [-]
   Scalar period = Scalar(1e-3);       ///< control period T [s]
   /// The torque margin 1 - |sin delta| [-] the stepper motors must keep at the set-point's steady
-  /// load angle (MODEL.md section 13; used when params.has_stepper). The load angle rings about
+  /// load angle (MODEL.md section 13; used when params.stepper is there). The load angle rings about
   /// that value when the acceleration changes, up to about twice it for a sudden ramp, and the
   /// detent torque (5 % of T_0 for RICIMAF) comes on top. 0.3 separates the two reference drive
   /// cases: the stepper_stall ramp needs 0.24 on the right motor (which slips) and 0.41-0.49 on
@@ -87,8 +87,10 @@ public:
 
   explicit MotorControllerTpl(const ControllerConfigTpl<Scalar> &config)
       : model_(config.params), period_(config.period), odometry_(model_, config.counts_per_rev),
-        caster_(config.period), motor_(config.params.stepper, config.params.motor.gear_ratio),
-        has_stepper_(config.params.has_stepper), min_torque_margin_(config.min_torque_margin),
+        caster_(config.period),
+        motor_(model_.stepper().has_value() ? *model_.stepper() : StepperTpl<Scalar>{},
+               model_.params().motor.gear_ratio),
+        has_stepper_(model_.stepper().has_value()), min_torque_margin_(config.min_torque_margin),
         torque_limit_fraction_(Scalar(1) - config.min_torque_margin) {}
 
   /// The robot's model (derived constants), e.g. for logging.
@@ -207,7 +209,7 @@ public:
   }
 
 private:
-  ModelTpl<Scalar> model_;
+  DriveModelTpl<Scalar> model_; ///< the robot, its stepper section validated too
   Scalar period_;
   tracking::WheelOdometryTpl<Scalar> odometry_;
   tracking::CasterTrackerTpl<Scalar> caster_;

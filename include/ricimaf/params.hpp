@@ -3,7 +3,9 @@
 ///        constants every other core header uses.
 ///
 /// Part of `ricimaf::core`: Eigen-free even, no heap; exceptions only where the compiler has them
-/// (the ModelTpl constructor's InvalidParameter), ModelTpl::create() for builds without.
+/// (the ModelTpl constructor's InvalidParameter), ModelTpl::create() for builds without. The
+/// stepper motors' parameters are not the robot's: stepper.hpp has them, drive_params.hpp holds
+/// both (what a parameter file gives).
 #pragma once
 
 #include <cmath>
@@ -13,6 +15,8 @@
 #if defined(__cpp_exceptions)
 #include <stdexcept>
 #endif
+
+#include "ricimaf/validation.hpp"
 
 namespace ricimaf {
 
@@ -59,19 +63,15 @@ struct FrictionTpl {
   Scalar ground_mu = Scalar(0.8);      ///< mu [-], floor friction coefficient (slip checks only)
 };
 
-template <typename Scalar>
-struct StepperTpl; // the stepper drives (MODEL.md section 13), ricimaf/stepper.hpp
-
 /// All parameters of the robot. Default-constructed, it holds the RICIMAF values of MODEL.md
-/// section 3. Plain values: ModelTpl validates them and derives its constants from them.
+/// section 3. Plain values: ModelTpl validates them and derives its constants from them. The
+/// stepper motors that may drive its wheels are DriveParamsTpl's (drive_params.hpp).
 template <typename Scalar>
 struct ParamsTpl {
   GeometryTpl<Scalar> geometry;
   InertiaTpl<Scalar> inertia;
   MotorTpl<Scalar> motor;
   FrictionTpl<Scalar> friction;
-  StepperTpl<Scalar> stepper; ///< the wheel motors (MODEL.md section 13), used when has_stepper
-  bool has_stepper = true;    ///< false when a parameter file has no `stepper:` section
 
   /// p = a + b [m]: the swivel axis position along x_b.
   Scalar pivot() const { return geometry.caster_pivot_offset; }
@@ -105,51 +105,12 @@ struct ParamsTpl {
                  Other(inertia.caster_wheel_yaw_inertia)};
     o.motor = {Other(motor.rotor_inertia), Other(motor.gear_ratio)};
     o.friction = {Other(friction.axle_viscous), Other(friction.swivel_viscous), Other(friction.ground_mu)};
-    o.stepper = stepper.template cast<Other>();
-    o.has_stepper = has_stepper;
     return o;
   }
 };
 
 using Params = ParamsTpl<double>;
 using Paramsf = ParamsTpl<float>;
-
-/// The physical range a parameter must lie in (INTERFACE.md, "Parameter file").
-enum class Range {
-  Positive,    ///< finite and > 0
-  NonNegative, ///< finite and >= 0
-  Finite,      ///< any finite value
-};
-
-/// Text for a Range, for error messages: "> 0", ">= 0", "finite".
-constexpr const char *range_text(Range r) {
-  return r == Range::Positive ? "a finite number > 0"
-                              : (r == Range::NonNegative ? "a finite number >= 0" : "a finite number");
-}
-
-/// Outcome of validate(): `ok` or the first parameter that is out of range.
-struct ParamCheck {
-  bool ok = true;
-  const char *key = nullptr; ///< "section.key" as in the parameter file, e.g. "geometry.wheel_radius"
-  double value = 0.0;        ///< the offending value
-  Range allowed = Range::Finite;
-};
-
-/// A fixed-size message (no heap): the sentence the parameter-file loader gives for a value out of
-/// range, without the file position, e.g. "geometry.caster_trail = 0 is out of range; allowed: a
-/// finite number > 0".
-struct ParamMessage {
-  char text[160];
-};
-
-/// The message for a failed ParamCheck (empty text when `check.ok`).
-inline ParamMessage describe(const ParamCheck &check) {
-  ParamMessage m{};
-  if (!check.ok)
-    std::snprintf(m.text, sizeof m.text, "%s = %.17g is out of range; allowed: %s", check.key, check.value,
-                  range_text(check.allowed));
-  return m;
-}
 
 /// Calls `f(key, value_ref, range)` for every parameter, in parameter-file order. The one list
 /// of keys and ranges that validate() and the YAML loader both use.
@@ -180,30 +141,13 @@ void for_each_parameter(P &p, F &&f) {
   f("friction.ground_mu", p.friction.ground_mu, Range::NonNegative);
 }
 
-/// True when `v` lies in `r`.
-template <typename Scalar>
-bool in_range(Scalar v, Range r) {
-  if (!std::isfinite(v)) return false;
-  if (r == Range::Positive) return v > Scalar(0);
-  if (r == Range::NonNegative) return v >= Scalar(0);
-  return true;
-}
-
 /// Checks every parameter against INTERFACE.md's ranges; no exceptions, usable in firmware.
 /// \return the first parameter out of range, or `ok`.
 template <typename Scalar>
 ParamCheck validate(const ParamsTpl<Scalar> &params) {
-  ParamCheck result;
-  for_each_parameter(params, [&](const char *key, const Scalar &v, Range r) {
-    if (result.ok && !in_range(v, r)) {
-      result.ok = false;
-      result.key = key;
-      result.value = double(v);
-      result.allowed = r;
-    }
-  });
-  if (result.ok && params.has_stepper) return validate(params.stepper); // ricimaf/stepper.hpp
-  return result;
+  FirstOutOfRange first;
+  for_each_parameter(params, first);
+  return first.result;
 }
 
 #if defined(__cpp_exceptions)
@@ -393,6 +337,3 @@ constexpr Scalar gravity() {
 }
 
 } // namespace ricimaf
-
-// StepperTpl, a member of ParamsTpl, is completed here: its header needs Range and ParamCheck above.
-#include "ricimaf/stepper.hpp"

@@ -4,6 +4,8 @@
 #pragma once
 
 #include "ricimaf/version.hpp"
+#include "ricimaf/layout.hpp"
+#include "ricimaf/validation.hpp"
 #include "ricimaf/params.hpp"
 #include "ricimaf/types.hpp"
 #include "ricimaf/kinematics.hpp"
@@ -12,6 +14,7 @@
 #include "ricimaf/dae.hpp"
 #include "ricimaf/loads.hpp"
 #include "ricimaf/stepper.hpp"
+#include "ricimaf/drive_params.hpp"
 #include "ricimaf/profile.hpp"
 #include "ricimaf/trajectory.hpp"
 #include "ricimaf/rk.hpp"

@@ -4,14 +4,15 @@
 ///        angle and the lost steps, the pull-out torque and its curve.
 ///
 /// Part of `ricimaf::core`: no Eigen even, no heap, no exceptions; every function is a template on
-/// the scalar (float and double). params.hpp includes this header (ParamsTpl holds a StepperTpl).
+/// the scalar (float and double). It needs nothing of the robot but the gear ratio (a number):
+/// drive_params.hpp puts a robot's parameters and its motors' together.
 #pragma once
 
 #include <cmath>
 #include <limits>
 #include <type_traits>
 
-#include "ricimaf/params.hpp"
+#include "ricimaf/validation.hpp"
 
 namespace ricimaf {
 
@@ -74,16 +75,9 @@ void for_each_stepper_parameter(S &s, F &&f) {
 /// \return the first parameter out of range, or `ok`.
 template <typename Scalar>
 ParamCheck validate(const StepperTpl<Scalar> &stepper) {
-  ParamCheck result;
-  for_each_stepper_parameter(stepper, [&](const char *key, const auto &v, Range r) {
-    if (result.ok && !in_range(v, r)) {
-      result.ok = false;
-      result.key = key;
-      result.value = double(v);
-      result.allowed = r;
-    }
-  });
-  return result;
+  FirstOutOfRange first;
+  for_each_stepper_parameter(stepper, first);
+  return first.result;
 }
 
 /// One stepper motor with its gearbox, as the wheel sees it (MODEL.md section 13): the torque

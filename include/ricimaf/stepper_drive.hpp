@@ -11,10 +11,9 @@
 #include <limits>
 #include <utility>
 
+#include "ricimaf/drive_params.hpp"
 #include "ricimaf/input.hpp"
-#include "ricimaf/params.hpp"
 #include "ricimaf/profile.hpp"
-#include "ricimaf/stepper.hpp"
 
 namespace ricimaf {
 
@@ -31,8 +30,9 @@ public:
   StepperPairTpl() : motor_(StepperTpl<Scalar>{}, Scalar(1)) {}
   StepperPairTpl(const StepperTpl<Scalar> &stepper, Scalar gear_ratio) : motor_(stepper, gear_ratio) {}
   /// The motors of a model's `stepper` and `motor.gear_ratio` parameters.
-  explicit StepperPairTpl(const ModelTpl<Scalar> &model)
-      : motor_(model.params().stepper, model.params().motor.gear_ratio) {}
+  /// Precondition (not checked: no exceptions here): model.stepper().has_value().
+  explicit StepperPairTpl(const DriveModelTpl<Scalar> &model)
+      : motor_(*model.stepper(), model.params().motor.gear_ratio) {}
 
   const StepperMotorTpl<Scalar> &motor() const { return motor_; }
 
@@ -43,7 +43,7 @@ public:
                          InputJacobianTpl<Scalar> *J = nullptr, Vector2<Scalar> *dtau_dcmd = nullptr) const {
     Vector2<Scalar> tau;
     Scalar dth[2] = {0, 0}, dthd[2] = {0, 0}, dcmd[2] = {0, 0};
-    const int wheel[2] = {coord::THETA_R, coord::THETA_L};
+    const auto &wheel = layout::wheel_coordinate;
     for (int i = 0; i < 2; ++i)
       tau[i] =
           motor_.wheel_torque(theta_cmd[i], Scalar(q[wheel[i]]), Scalar(v[wheel[i]]), J ? &dth[i] : nullptr,

@@ -1,41 +1,19 @@
 /// \file types.hpp
-/// \brief Fixed-size Eigen types and the coordinate layout (MODEL.md section 2).
+/// \brief Fixed-size Eigen types (MODEL.md section 2); the sizes and indices they are used with
+///        (NQ, coord::, body::, Constraint, ...) are those of layout.hpp, which it includes.
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
 
+#include "ricimaf/layout.hpp"
+
 namespace ricimaf {
 
-/// Sizes of the problem: 7 generalised coordinates, 5 constraints, 2 inputs (wheel torques)
-/// and 2 degrees of mobility (wheel rates).
-enum : int { NQ = 7, NC = 5, NU = 2 };
-
-/// Index of each generalised coordinate in q = (x, y, psi, theta_r, theta_l, sigma, theta_c)
-/// (MODEL.md section 2): `q[coord::PSI]`. Scoped, so `using namespace ricimaf` brings no one-letter
-/// names into a user's scope.
-namespace coord {
-enum Index : int { X = 0, Y = 1, PSI = 2, THETA_R = 3, THETA_L = 4, SIGMA = 5, THETA_C = 6 };
-} // namespace coord
-/// The body quasi-velocity nu = (u, w, omega, thetadot_r, thetadot_l, sigmadot, thetadot_c) shares
-/// the layout of q: its first three slots are the forward speed u, the lateral speed w and the yaw
-/// rate omega of O in the body frame (`nu[body::U]`); the others are the rates of the coordinates of
-/// the same slot (`nu[coord::SIGMA]` is sigmadot).
-namespace body {
-enum Index : int { U = 0, W = 1, OMEGA = 2 };
-} // namespace body
 /// The body quasi-velocity components that couple, b = (u, w, omega, sigmadot): slot i of the
 /// *_block() matrices (body_mass_block(), body_constraint_block()) is nu[COUPLED[i]]. The wheel
 /// angles' rates enter M_b and A_b only through constant diagonal entries and constant columns.
 inline constexpr int COUPLED[4] = {body::U, body::W, body::OMEGA, coord::SIGMA};
-/// Index of each constraint row / multiplier (MODEL.md section 5, INTERFACE.md column order).
-enum Constraint : int {
-  LATERAL = 0,        ///< driven axle lateral, lambda_lat
-  RIGHT_ROLL = 1,     ///< right wheel rolling, lambda_r
-  LEFT_ROLL = 2,      ///< left wheel rolling, lambda_l
-  CASTER_ROLL = 3,    ///< caster rolling, lambda_caster_roll
-  CASTER_LATERAL = 4, ///< caster lateral, lambda_caster_lat
-};
 
 template <typename S>
 using Vector2 = Eigen::Matrix<S, 2, 1>;

@@ -51,6 +51,7 @@ from ._core import (  # noqa: E402
     twist_from_wheel_rates,
     wheel_rates_from_twist,
 )
+from ._core import CONTACTS, COORDINATES, GRIPS, MULTIPLIERS, NORMAL_LOADS, RATES, TORQUES, UNITS, WHEELS  # noqa: E402
 from ._results import ContactSummary, MotorReport, MotorTorqueNeed, Result, RunError, SolverError, Summary, TrackingSummary  # noqa: E402
 from ._sweep import sweep  # noqa: E402
 
@@ -75,6 +76,15 @@ __all__ = [
     "RunError",
     "SolverError",
     "COMMANDS",
+    "COORDINATES",
+    "RATES",
+    "TORQUES",
+    "MULTIPLIERS",
+    "NORMAL_LOADS",
+    "GRIPS",
+    "WHEELS",
+    "CONTACTS",
+    "UNITS",
     "twist_from_wheel_rates",
     "wheel_rates_from_twist",
     "holonomic_invariant",

@@ -8,6 +8,17 @@ import numpy.typing as npt
 
 __version__: str
 
+# The robot's layout (include/ricimaf/layout.hpp): the names of the CSV columns, in column order.
+COORDINATES: Tuple[str, ...]  #: x, y, psi, theta_r, theta_l, sigma, theta_c
+RATES: Tuple[str, ...]  #: dtheta_r, dtheta_l, dsigma, dtheta_c
+TORQUES: Tuple[str, ...]  #: tau_r, tau_l
+MULTIPLIERS: Tuple[str, ...]  #: lambda_lat, lambda_r, lambda_l, lambda_caster_roll, lambda_caster_lat
+NORMAL_LOADS: Tuple[str, ...]  #: normal_r, normal_l, normal_caster
+GRIPS: Tuple[str, ...]  #: grip_r, grip_l, grip_caster
+WHEELS: Tuple[str, ...]  #: r, l (the suffix of the per-wheel names)
+CONTACTS: Tuple[str, ...]  #: r, l, caster (the suffix of the per-contact names)
+UNITS: Dict[str, str]  #: the SI unit of each name above but WHEELS and CONTACTS ("1": a pure number)
+
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
 _Path = Union[str, "PathLike[str]"]

@@ -9,7 +9,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include "ricimaf/params.hpp"
+#include "ricimaf/drive_params.hpp"
 #include "ricimaf/run/inputs.hpp"
 #include "ricimaf/run/tracking_input.hpp"
 
@@ -17,16 +17,40 @@ namespace ricimaf_py {
 
 namespace py = pybind11;
 
+/// The values a ricimaf.Params holds: the robot's, and the stepper section's even while the
+/// section is switched off (`has_stepper` False), so that switching it on again brings them back
+/// (the Python API's has_stepper). Default: the RICIMAF values with the stepper section.
+struct ParamValues {
+  ricimaf::Params robot;
+  ricimaf::Stepper stepper;
+  bool has_stepper = true;
+  ParamValues() = default;
+  explicit ParamValues(const ricimaf::DriveParams &p)
+      : robot(p.robot), stepper(p.stepper.has_value() ? *p.stepper : ricimaf::Stepper{}),
+        has_stepper(p.stepper.has_value()) {}
+  /// The parameters as the library takes them (the stepper only when the section is on).
+  ricimaf::DriveParams drive() const {
+    ricimaf::DriveParams p;
+    p.robot = robot;
+    if (has_stepper)
+      p.stepper = stepper;
+    else
+      p.stepper.reset();
+    return p;
+  }
+};
+
 /// ricimaf.Params: the parameters as the YAML file names them, always valid (every change is
 /// checked with the loader's rules before it is made), and the model built from them.
 struct PyParams {
-  ricimaf::Params params;
-  ricimaf::Model model;
+  ParamValues params;
+  ricimaf::DriveModel model;
   PyParams() = default;
-  explicit PyParams(const ricimaf::Params &p) : params(p), model(p) {}
-  /// Replaces the parameters (validated by the ModelTpl constructor: InvalidParameter).
-  void assign(const ricimaf::Params &p) {
-    model = ricimaf::Model(p);
+  explicit PyParams(const ParamValues &p) : params(p), model(p.drive()) {}
+  explicit PyParams(const ricimaf::DriveParams &p) : PyParams(ParamValues(p)) {}
+  /// Replaces the parameters (validated by the DriveModelTpl constructor: InvalidParameter).
+  void assign(const ParamValues &p) {
+    model = ricimaf::DriveModel(p.drive());
     params = p;
   }
 };
@@ -83,6 +107,7 @@ std::string type_name(py::handle value);
 bool is_real_number(py::handle value);
 bool is_integral_number(py::handle value);
 
+void bind_layout(py::module_ &m);
 void bind_params(py::module_ &m);
 void bind_inputs(py::module_ &m);
 void bind_functions(py::module_ &m);

@@ -151,7 +151,7 @@ ricimaf::StepperMotor stepper_motor(const PyParams &p) {
     throw py::value_error(
         "these parameters have no stepper: section (MODEL.md section 13); the stepper functions "
         "need it");
-  return ricimaf::StepperMotor(p.params.stepper, p.params.motor.gear_ratio);
+  return ricimaf::StepperMotor(p.params.stepper, p.params.robot.motor.gear_ratio);
 }
 
 /// Calls f(i, out...) for every element with the GIL released (f touches no Python object).
@@ -608,14 +608,15 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
         for (auto &c : cols)
           w.push_back(c.mutable_data());
         std::size_t i = 0;
-        ricimaf::for_each_pullout_row(
-            motor, p.params.geometry.wheel_radius, intervals, [&](const ricimaf::PullOutRowTpl<double> &r) {
-              const double v[6] = {r.full_steps_per_s, r.motor_rev_per_s, r.wheel_rate,
-                                   r.robot_speed,      r.torque_motor,    r.torque_wheel};
-              for (int k = 0; k < 6; ++k)
-                w[std::size_t(k)][i] = v[k];
-              ++i;
-            });
+        ricimaf::for_each_pullout_row(motor, p.params.robot.geometry.wheel_radius, intervals,
+                                      [&](const ricimaf::PullOutRowTpl<double> &r) {
+                                        const double v[6] = {r.full_steps_per_s, r.motor_rev_per_s,
+                                                             r.wheel_rate,       r.robot_speed,
+                                                             r.torque_motor,     r.torque_wheel};
+                                        for (int k = 0; k < 6; ++k)
+                                          w[std::size_t(k)][i] = v[k];
+                                        ++i;
+                                      });
         py::dict d;
         for (int k = 0; k < 6; ++k)
           d[names[k]] = cols[std::size_t(k)];

@@ -26,8 +26,6 @@ bool is_mapping(py::handle v) {
 
 namespace {
 
-const char *const kCoordinates[7] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
-
 std::string yaml_quoted(const std::string &s) {
   std::string out = "\"";
   for (const char c : s) {
@@ -168,8 +166,8 @@ std::vector<ricimaf::Breakpoint> breakpoints_from(py::handle list) {
 
 py::dict initial_dict(const ricimaf::Vector7<double> &q0, const ricimaf::Vector2<double> *eta0) {
   py::dict d;
-  for (int i = 0; i < 7; ++i)
-    d[kCoordinates[i]] = q0[i];
+  for (int i = 0; i < ricimaf::NQ; ++i)
+    d[ricimaf::layout::coordinates[i].name] = q0[i];
   if (eta0 != nullptr) {
     d["dtheta_r"] = (*eta0)[0];
     d["dtheta_l"] = (*eta0)[1];

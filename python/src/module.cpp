@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 
 #include "ricimaf/io/yaml_number.hpp"
+#include "ricimaf/layout.hpp"
 #include "ricimaf/version.hpp"
 
 #include "common.hpp"
@@ -65,6 +66,40 @@ std::string type_name(py::handle value) {
   return Py_TYPE(value.ptr())->tp_name;
 }
 
+namespace {
+/// The names of `list` as a tuple; each name's unit into `units`.
+template <std::size_t N>
+py::tuple layout_names(const ricimaf::layout::Quantity (&list)[N], py::dict &units) {
+  py::tuple out(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    out[i] = py::str(list[i].name);
+    units[py::str(list[i].name)] = py::str(list[i].unit);
+  }
+  return out;
+}
+template <std::size_t N>
+py::tuple layout_names(const char *const (&list)[N]) {
+  py::tuple out(N);
+  for (std::size_t i = 0; i < N; ++i)
+    out[i] = py::str(list[i]);
+  return out;
+}
+} // namespace
+
+void bind_layout(py::module_ &m) {
+  namespace layout = ricimaf::layout;
+  py::dict units;
+  m.attr("COORDINATES") = layout_names(layout::coordinates, units);
+  m.attr("RATES") = layout_names(layout::rates, units);
+  m.attr("TORQUES") = layout_names(layout::torques, units);
+  m.attr("MULTIPLIERS") = layout_names(layout::multipliers, units);
+  m.attr("NORMAL_LOADS") = layout_names(layout::normal_loads, units);
+  m.attr("GRIPS") = layout_names(layout::grips, units);
+  m.attr("WHEELS") = layout_names(layout::wheels);
+  m.attr("CONTACTS") = layout_names(layout::contacts);
+  m.attr("UNITS") = units;
+}
+
 } // namespace ricimaf_py
 
 PYBIND11_MODULE(_core, m) {
@@ -81,6 +116,7 @@ PYBIND11_MODULE(_core, m) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
+  ricimaf_py::bind_layout(m);
   ricimaf_py::bind_params(m);
   ricimaf_py::bind_inputs(m);
   ricimaf_py::bind_tracking(m);

@@ -20,11 +20,10 @@
 namespace ricimaf_py {
 namespace {
 
-using ricimaf::Params;
 namespace iod = ricimaf::io::detail;
 
-/// One parameter: the loader's slot, with its place in a Params as an offset (the slots of any
-/// Params object are at the same offsets).
+/// One parameter: the loader's slot, with its place in a ParamValues as an offset (the slots of
+/// any ParamValues object are at the same offsets).
 struct Slot {
   std::string full, section, name, allowed;
   std::ptrdiff_t offset;
@@ -34,11 +33,11 @@ struct Slot {
 };
 
 struct SlotTable {
-  Params probe;
+  ParamValues probe;
   std::vector<iod::ParamSlot> loader; ///< the loader's slots (on `probe`), for its name lists
   std::vector<Slot> slots;
   std::string sections; ///< "geometry, inertia, motor, friction, stepper"
-  SlotTable() : loader(iod::param_slots(probe)) {
+  SlotTable() : loader(iod::param_slots(probe.robot, probe.stepper)) {
     const char *base = reinterpret_cast<const char *>(&probe);
     for (const iod::ParamSlot &s : loader) {
       const char *at =
@@ -66,20 +65,20 @@ const SlotTable &table() {
   return *t;
 }
 
-double &dref(Params &p, const Slot &s) {
+double &dref(ParamValues &p, const Slot &s) {
   return *reinterpret_cast<double *>(reinterpret_cast<char *>(&p) + s.offset);
 }
-int &iref(Params &p, const Slot &s) {
+int &iref(ParamValues &p, const Slot &s) {
   return *reinterpret_cast<int *>(reinterpret_cast<char *>(&p) + s.offset);
 }
-double dval(const Params &p, const Slot &s) {
+double dval(const ParamValues &p, const Slot &s) {
   return *reinterpret_cast<const double *>(reinterpret_cast<const char *>(&p) + s.offset);
 }
-int ival(const Params &p, const Slot &s) {
+int ival(const ParamValues &p, const Slot &s) {
   return *reinterpret_cast<const int *>(reinterpret_cast<const char *>(&p) + s.offset);
 }
 
-py::object value_of(const Params &p, const Slot &s) {
+py::object value_of(const ParamValues &p, const Slot &s) {
   if (s.integer) return py::int_(ival(p, s));
   return py::float_(dval(p, s));
 }
@@ -108,7 +107,7 @@ std::string no_stepper_message(const std::string &full) {
 /// Sets one parameter from a Python value with the loader's checks and sentences: ValueError for a
 /// value out of range, not finite or (rotor_teeth) not an integer; TypeError for what is not a
 /// number at all (a str, None, a bool, a list).
-void set_slot(Params &p, const Slot &s, py::handle v) {
+void set_slot(ParamValues &p, const Slot &s, py::handle v) {
   if (!is_real_number(v))
     throw py::type_error(s.full + " = " + show_any(v) + " is a " + type_name(v) + "; expected " + s.allowed);
   const std::string shown = show_number(v);
@@ -161,7 +160,7 @@ std::string key_string(py::handle key) {
 /// parameter set (from_dict): `p` starts from the loader's neutral values, the required keys must
 /// be there, and the stepper section is there exactly when the mapping has one. Otherwise (update)
 /// the keys given change `p` and the others stay.
-void apply_mapping(Params &p, py::handle mapping, bool fresh) {
+void apply_mapping(ParamValues &p, py::handle mapping, bool fresh) {
   const SlotTable &t = table();
   if (!is_mapping(mapping))
     throw py::type_error("parameters must be a mapping of the sections " + t.sections +
@@ -226,26 +225,26 @@ void apply_mapping(Params &p, py::handle mapping, bool fresh) {
 }
 
 PyParams from_mapping(py::handle mapping) {
-  Params p = ricimaf::io::neutral_params();
+  ParamValues p(ricimaf::io::neutral_params());
   apply_mapping(p, mapping, true);
   return PyParams(p);
 }
 
-std::vector<const Slot *> present_slots(const Params &p) {
+std::vector<const Slot *> present_slots(const ParamValues &p) {
   std::vector<const Slot *> out;
   for (const Slot &s : table().slots)
     if (!is_stepper(s) || p.has_stepper) out.push_back(&s);
   return out;
 }
 
-const Slot &lookup(const Params &p, const std::string &key) {
+const Slot &lookup(const ParamValues &p, const std::string &key) {
   const Slot *s = table().find(key);
   if (s == nullptr) throw py::key_error(unknown_key_message(key));
   if (is_stepper(*s) && !p.has_stepper) throw py::key_error(no_stepper_message(key));
   return *s;
 }
 
-py::dict to_dict(const Params &p) {
+py::dict to_dict(const ParamValues &p) {
   py::dict out;
   for (const Slot *s : present_slots(p)) {
     py::str section(s->section);
@@ -256,7 +255,7 @@ py::dict to_dict(const Params &p) {
   return out;
 }
 
-std::string to_yaml(const Params &p) {
+std::string to_yaml(const ParamValues &p) {
   std::string text;
   std::string section;
   for (const Slot *s : present_slots(p)) {
@@ -270,7 +269,7 @@ std::string to_yaml(const Params &p) {
   return text;
 }
 
-bool equal(const Params &a, const Params &b) {
+bool equal(const ParamValues &a, const ParamValues &b) {
   if (a.has_stepper != b.has_stepper) return false;
   for (const Slot &s : table().slots) {
     if (is_stepper(s) && !a.has_stepper) continue;
@@ -329,7 +328,7 @@ stepper section, when given, needs every key but run_current (default: rated_cur
           "__setitem__",
           [](PyParams &self, const std::string &key, py::handle value) {
             const Slot &s = lookup(self.params, key);
-            Params p = self.params;
+            ParamValues p = self.params;
             set_slot(p, s, value);
             self.assign(p);
           },
@@ -378,7 +377,7 @@ stepper section, when given, needs every key but run_current (default: rated_cur
       .def(
           "update",
           [](PyParams &self, py::handle mapping) {
-            Params p = self.params;
+            ParamValues p = self.params;
             apply_mapping(p, mapping, false);
             self.assign(p);
           },
@@ -387,7 +386,7 @@ stepper section, when given, needs every key but run_current (default: rated_cur
       .def(
           "replace",
           [](const PyParams &self, py::handle mapping) {
-            Params p = self.params;
+            ParamValues p = self.params;
             apply_mapping(p, mapping, false);
             return PyParams(p);
           },
@@ -401,14 +400,14 @@ stepper section, when given, needs every key but run_current (default: rated_cur
       .def_property(
           "has_stepper", [](const PyParams &self) { return self.params.has_stepper; },
           [](PyParams &self, bool on) {
-            Params p = self.params;
+            ParamValues p = self.params;
             p.has_stepper = on;
             self.assign(p);
           },
           "Whether the parameters have the stepper section (MODEL.md section 13). Setting it True keeps the "
           "stepper values held (the RICIMAF motor unless changed).")
       .def_property_readonly(
-          "total_mass", [](const PyParams &self) { return self.params.total_mass(); },
+          "total_mass", [](const PyParams &self) { return self.params.robot.total_mass(); },
           "m = m_c + 2 m_w + m_f + m_cw [kg] (MODEL.md section 10).")
       .def("__eq__",
            [](const PyParams &a, py::handle b) {
@@ -439,7 +438,7 @@ stepper section, when given, needs every key but run_current (default: rated_cur
           },
           [](py::tuple state) {
             if (state.size() != 2) throw py::value_error("ricimaf.Params: bad pickle state");
-            Params p;
+            ParamValues p;
             const py::list values = state[0];
             const SlotTable &t = table();
             if (values.size() != t.slots.size()) throw py::value_error("ricimaf.Params: bad pickle state");

@@ -309,7 +309,7 @@ Job prepare_inverse(const PyParams &p, std::shared_ptr<PyMotion> motion, double 
   opt.tolerances = tolerances(rtol, atol, max_steps);
   ricimaf::commands::check(opt.tolerances);
   if (!motion) throw py::type_error("motion is None");
-  const ricimaf::Model model = p.model;
+  const ricimaf::DriveModel model = p.model;
   return Job{"inverse", [model, motion, opt](RowSink &sink) {
                return ricimaf::commands::inverse(model, motion->value, opt, sink);
              }};
@@ -323,7 +323,7 @@ Job prepare_drive(const PyParams &p, std::shared_ptr<PyMotion> motion, const std
   ricimaf::commands::check(opt.tolerances);
   ricimaf::commands::require_stepper(p.model, "drive"); // ValueError now, before any run
   if (!motion) throw py::type_error("motion is None");
-  const ricimaf::Model model = p.model;
+  const ricimaf::DriveModel model = p.model;
   return Job{"drive", [model, motion, opt](RowSink &sink) {
                return ricimaf::commands::drive(model, motion->value, opt, sink);
              }};
@@ -336,7 +336,7 @@ Job prepare_track(const PyParams &p, std::shared_ptr<PyTracking> tracking, const
   opt.integrator = integrator_kind(integrator);
   ricimaf::commands::check(opt);
   if (!tracking) throw py::type_error("tracking is None");
-  const ricimaf::Model robot = p.model;
+  const ricimaf::DriveModel robot = p.model;
   return Job{"track", [robot, tracking, opt](RowSink &sink) {
                const ricimaf::Model &controller = tracking->controller ? tracking->controller->model : robot;
                ricimaf::commands::TrackResult r =

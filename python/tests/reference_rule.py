@@ -14,8 +14,10 @@ multiple of pi excused); torque_limit_* by the lambda rule.
 
 import numpy as np
 
-STATES = ["x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c", "dtheta_r", "dtheta_l", "dsigma",
-          "dtheta_c", "v", "omega"]
+import ricimaf
+
+# the state columns: the coordinates and their rates (the robot's layout), the body twist
+STATES = [*ricimaf.COORDINATES, *ricimaf.RATES, "v", "omega"]
 
 
 def compare(header, expected, actual, electrical_per_wheel=None):

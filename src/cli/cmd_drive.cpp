@@ -27,7 +27,7 @@ int run_drive(const DriveArgs &a) {
   } catch (const commands::OptionError &e) {
     throw bad_option(e);
   }
-  const Model model(load_stepper_params(a.common.params_file, "drive"));
+  const DriveModel model(load_stepper_params(a.common.params_file, "drive"));
   const io::Motion motion = io::load_motion_file(a.common.input_file);
   opt.tolerances = a.common.run_tolerances(motion.duration, motion.output_step);
   CsvSink sink(a.common.output_file);

@@ -21,7 +21,7 @@ int run_inverse(const Common &c) {
   } catch (const commands::OptionError &e) {
     throw bad_option(e);
   }
-  const Model model(io::load_params_file(c.params_file));
+  const DriveModel model(io::load_params_file(c.params_file));
   const io::Motion motion = io::load_motion_file(c.input_file);
   opt.tolerances = c.run_tolerances(motion.duration, motion.output_step);
   CsvSink sink(c.output_file);

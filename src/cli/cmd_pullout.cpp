@@ -23,11 +23,11 @@ struct PulloutArgs {
 int run_pullout(const PulloutArgs &a) {
   if (a.intervals < 2 || a.intervals > 1000000)
     throw BadInput("--intervals " + std::to_string(a.intervals) + ": must be an integer from 2 to 1000000");
-  const Model model(load_stepper_params(a.params_file, "pullout"));
+  const DriveModel model(load_stepper_params(a.params_file, "pullout"));
   CsvSink sink(a.output_file);
   commands::pullout(model, sink, a.intervals);
   if (!a.quiet) {
-    const StepperMotor motor(model.params().stepper, model.params().motor.gear_ratio);
+    const StepperMotor motor(*model.stepper(), model.params().motor.gear_ratio);
     const double steps_per_rad = 2.0 * motor.rotor_teeth() / 3.14159265358979323846;
     const double onset = motor.voltage_limit_onset(), end = motor.pullout_zero_speed();
     std::cerr << "ricimaf-sim pullout: " << a.intervals + 1 << " rows from 0 to " << num(end * steps_per_rad)
@@ -36,7 +36,7 @@ int run_pullout(const PulloutArgs &a) {
               << num(motor.standstill_amplitude()) << " N m at the shaft; voltage limit from "
               << num(onset * steps_per_rad) << " full steps/s (" << num(onset / motor.gear_ratio())
               << " rad/s at the wheel, " << num(model.r() * onset / motor.gear_ratio()) << " m/s); supply "
-              << num(model.params().stepper.supply_voltage) << " V\n";
+              << num(model.stepper()->supply_voltage) << " V\n";
   }
   return kOk;
 }

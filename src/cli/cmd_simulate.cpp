@@ -31,7 +31,7 @@ int run_simulate(const SimulateArgs &a) {
   } catch (const commands::OptionError &e) {
     throw bad_option(e);
   }
-  const Model model(io::load_params_file(a.common.params_file));
+  const Model model(io::load_params_file(a.common.params_file).robot);
   const io::Scenario scenario = io::load_scenario_file(a.common.input_file);
   opt.tolerances = a.common.run_tolerances(scenario.duration, scenario.output_step);
   CsvSink sink(a.common.output_file);

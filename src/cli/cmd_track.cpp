@@ -27,18 +27,18 @@ int run_track(const TrackArgs &a) {
   } catch (const commands::OptionError &e) {
     throw bad_option(e);
   }
-  const Model robot(io::load_params_file(a.common.params_file));
+  const DriveModel robot(io::load_params_file(a.common.params_file));
   const io::Tracking tracking = io::load_tracking_file(a.common.input_file);
   const Model controller = tracking.controller_params_file.empty()
-                               ? robot
-                               : Model(io::load_params_file(tracking.controller_params_file));
+                               ? Model(robot)
+                               : Model(io::load_params_file(tracking.controller_params_file).robot);
   // the files the tracking file names are inputs too: --output must not be one of them
   if (!tracking.controller_params_file.empty())
     register_input_file(a.common.input_file + ": controller.params", tracking.controller_params_file);
   if (!tracking.samples_file.empty())
     register_input_file(a.common.input_file + ": reference.file", tracking.samples_file);
   opt.tolerances = a.common.run_tolerances(tracking.duration, tracking.output_step);
-  if (tracking.drive == run::DriveKind::Stepper && !robot.params().has_stepper)
+  if (tracking.drive == run::DriveKind::Stepper && !robot.stepper().has_value())
     throw BadInput(a.common.params_file + ": the tracking file " + a.common.input_file +
                    " has drive.kind stepper, which needs the robot's stepper: section (MODEL.md section 13); "
                    "this parameter file has none");

@@ -279,9 +279,9 @@ inline BadInput bad_option(const commands::OptionError &e) {
 
 /// Loads a parameter file that must have a stepper: section (`drive`, `pullout`).
 /// \throws io::InputError as the loader does, and BadInput naming the file when the section is missing.
-inline Params load_stepper_params(const std::string &path, const char *command) {
-  const Params p = io::load_params_file(path);
-  if (!p.has_stepper)
+inline DriveParams load_stepper_params(const std::string &path, const char *command) {
+  const DriveParams p = io::load_params_file(path);
+  if (!p.stepper.has_value())
     throw BadInput(
         path + ": no stepper: section; ricimaf-sim " + command +
         " needs one (MODEL.md section 13: rotor_teeth, holding_torque, rated_current, "

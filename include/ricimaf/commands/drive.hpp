@@ -30,15 +30,15 @@ struct DriveOptions {
 };
 
 /// \throws std::invalid_argument unless the model has a stepper section (MODEL.md section 13).
-inline void require_stepper(const Model &model, const char *command) {
-  if (!model.params().has_stepper)
+inline void require_stepper(const DriveModel &model, const char *command) {
+  if (!model.stepper().has_value())
     throw std::invalid_argument(std::string(command) +
                                 " needs the stepper: section of the parameter file (MODEL.md section 13)");
 }
 
 /// The open-loop drive of `motion` for `model`'s motors: the command is the motion's wheel-rate
 /// profile, theta_cmd(0) the motion's initial wheel angles.
-inline OwnedStepperDrive stepper_drive(const Model &model, const run::Motion &motion) {
+inline OwnedStepperDrive stepper_drive(const DriveModel &model, const run::Motion &motion) {
   return OwnedStepperDrive(StepperPair(model), motion.owned_wheel_rate_profile(),
                            Vector2<double>(motion.q0[coord::THETA_R], motion.q0[coord::THETA_L]));
 }
@@ -50,7 +50,7 @@ inline OwnedStepperDrive stepper_drive(const Model &model, const run::Motion &mo
 /// integrators (the kinks of the voltage limit are located: they are switching functions).
 /// \throws OptionError for bad options, std::invalid_argument without a stepper section or for
 ///         inputs the integrator refuses, both before anything reaches the sink; what the sink throws.
-inline run::RunResult drive(const Model &model, const run::Motion &motion, const DriveOptions &opt,
+inline run::RunResult drive(const DriveModel &model, const run::Motion &motion, const DriveOptions &opt,
                             run::RowSink &sink, const run::RunHooks &hooks = {}) {
   check(opt.tolerances);
   require_stepper(model, "drive");
@@ -86,7 +86,7 @@ inline run::RunResult drive(const Model &model, const run::Motion &motion, const
 /// `pullout`: the pull-out curve of the motor and driver (INTERFACE.md): one row per speed from 0
 /// to where the pull-out torque T_0 - b_m omega_m reaches 0, on a grid that includes the onset of
 /// the voltage limit (StepperMotorTpl, for_each_pullout_row()), `intervals` rows in all plus one.
-inline void pullout(const Model &model, run::RowSink &sink, int intervals = 200) {
+inline void pullout(const DriveModel &model, run::RowSink &sink, int intervals = 200) {
   require_stepper(model, "pullout");
   const StepperPair motors(model);
   sink.begin({{"full_steps_per_s", "1/s"},

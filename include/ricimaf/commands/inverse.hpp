@@ -23,7 +23,7 @@ struct InverseOptions {
 /// stepper section (MODEL.md section 13) also torque_limit_r, torque_limit_l, and the result's
 /// torque_need report says where the motion needs more torque than the motors give.
 /// \throws OptionError for bad tolerances (before anything reaches the sink); what the sink throws.
-inline run::RunResult inverse(const Model &model, const run::Motion &motion, const InverseOptions &opt,
+inline run::RunResult inverse(const DriveModel &model, const run::Motion &motion, const InverseOptions &opt,
                               run::RowSink &sink, const run::RunHooks &hooks = {}) {
   check(opt.tolerances);
   const run::OutputTimes times(motion.duration, motion.output_step);
@@ -31,7 +31,7 @@ inline run::RunResult inverse(const Model &model, const run::Motion &motion, con
   run::SummaryBuilder summary(model, "inverse", false);
   run::InverseRunner runner(model, motion.owned_wheel_rate_profile(), motion.q0,
                             rk_options(opt.tolerances, false));
-  if (!model.params().has_stepper) return run::run_rows(runner, times, columns, sink, summary, hooks);
+  if (!model.stepper().has_value()) return run::run_rows(runner, times, columns, sink, summary, hooks);
   const StepperPair motors(model);
   run::add_torque_limit_columns(columns, motors);
   run::TorqueNeedMonitor need(motors);

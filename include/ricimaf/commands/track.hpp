@@ -250,12 +250,12 @@ TrackResult track_with(const Model &robot, Loop loop, const run::Tracking &tr, c
 /// \throws std::invalid_argument when the robot has no stepper parameters for a stepper drive, or
 ///         for PoseSensing::Steps with a torque drive.
 template <typename F>
-auto with_closed_loop(const Model &robot, const Model &controller, const run::Tracking &tr, F &&f) {
+auto with_closed_loop(const DriveModel &robot, const Model &controller, const run::Tracking &tr, F &&f) {
   if (tr.drive == run::DriveKind::Torque && tr.sensing.pose == tracking::PoseSensing::Steps)
     throw std::invalid_argument("pose sensing 'steps' (the commanded step counts) needs the stepper drive");
   const tracking::Reference ref = tr.reference();
   if (tr.drive == run::DriveKind::Stepper) {
-    if (!robot.params().has_stepper)
+    if (!robot.stepper().has_value())
       throw std::invalid_argument(
           "the stepper drive needs the robot's stepper motors: its parameter file has no "
           "stepper: section (MODEL.md section 13)");
@@ -275,7 +275,7 @@ auto with_closed_loop(const Model &robot, const Model &controller, const run::Tr
 /// \throws OptionError for bad options; std::invalid_argument when the robot has no stepper
 ///         parameters for a stepper drive, for PoseSensing::Steps with a torque drive, or for
 ///         inputs the integrator refuses, all before anything reaches the sink; what the sink throws.
-inline TrackResult track(const Model &robot, const Model &controller, const run::Tracking &tr,
+inline TrackResult track(const DriveModel &robot, const Model &controller, const run::Tracking &tr,
                          const TrackOptions &opt, run::RowSink &sink, const run::RunHooks &hooks = {}) {
   check(opt);
   return with_closed_loop(robot, controller, tr, [&](auto loop) {

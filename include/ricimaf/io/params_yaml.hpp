@@ -14,25 +14,25 @@
 #include <type_traits>
 #include <vector>
 
+#include "ricimaf/drive_params.hpp"
 #include "ricimaf/io/yaml_number.hpp"
-#include "ricimaf/params.hpp"
 
 namespace ricimaf {
 namespace io {
 
 /// Parameters with the neutral values of MODEL.md section 3 for the optional keys: rotor_inertia
 /// 0 [kg m^2], gear_ratio 1, axle_viscous 0 and swivel_viscous 0 [N m s/rad], ground_mu 0.8.
-/// (Params{} holds the RICIMAF values instead, whose rotor_inertia is 5.4e-6.) The geometry and
+/// (DriveParams{} holds the RICIMAF values instead, whose rotor_inertia is 5.4e-6.) The geometry and
 /// inertia members keep the RICIMAF values; a parameter file must give every one of them. No
-/// stepper drives (has_stepper false) until a file has a `stepper:` section.
-inline Params neutral_params() {
-  Params p;
-  p.has_stepper = false;
-  p.motor.rotor_inertia = 0.0;
-  p.motor.gear_ratio = 1.0;
-  p.friction.axle_viscous = 0.0;
-  p.friction.swivel_viscous = 0.0;
-  p.friction.ground_mu = 0.8;
+/// stepper drives (`stepper` empty) until a file has a `stepper:` section.
+inline DriveParams neutral_params() {
+  DriveParams p;
+  p.stepper.reset();
+  p.robot.motor.rotor_inertia = 0.0;
+  p.robot.motor.gear_ratio = 1.0;
+  p.robot.friction.axle_viscous = 0.0;
+  p.robot.friction.swivel_viscous = 0.0;
+  p.robot.friction.ground_mu = 0.8;
   return p;
 }
 
@@ -53,7 +53,9 @@ inline std::string allowed_text(const ParamSlot &s) {
   return s.integer != nullptr ? std::string("an integer >= 1") : std::string(range_text(s.range));
 }
 
-inline std::vector<ParamSlot> param_slots(Params &p) {
+/// The slots of the robot's parameters `p` and of the stepper's `stepper` (whose section a file
+/// may leave out), in file order.
+inline std::vector<ParamSlot> param_slots(Params &p, Stepper &stepper) {
   std::vector<ParamSlot> slots;
   const auto add = [&](const char *key, double *v, int *n, Range r) {
     const char *dot = std::strchr(key, '.');
@@ -67,7 +69,7 @@ inline std::vector<ParamSlot> param_slots(Params &p) {
   for_each_parameter(p, [&](const char *key, double &v, Range r) { add(key, &v, nullptr, r); });
   // The stepper section has one integer key (rotor_teeth; Range::Positive there means >= 1,
   // which is what allowed_text() says) beside the double ones.
-  for_each_stepper_parameter(p.stepper, [&](const char *key, auto &v, Range r) {
+  for_each_stepper_parameter(stepper, [&](const char *key, auto &v, Range r) {
     if constexpr (std::is_same<std::decay_t<decltype(v)>, int>::value)
       add(key, nullptr, &v, r);
     else
@@ -95,9 +97,9 @@ inline std::string list_names(const std::vector<ParamSlot> &slots, const std::st
 /// \param yaml_text   the YAML document.
 /// \param source_name the file name to put in messages.
 /// \return the parameters; a missing motor/friction key takes its neutral value (neutral_params()).
-///         With a `stepper:` section has_stepper is true and every stepper key is required but
-///         run_current, which defaults to rated_current (MODEL.md section 13); without one
-///         has_stepper is false.
+///         With a `stepper:` section `stepper` holds the motors' and every stepper key is required
+///         but run_current, which defaults to rated_current (MODEL.md section 13); without one
+///         `stepper` is empty.
 /// 	hrows InputError on text over kMaxInputBytes, malformed YAML (also: nested deeper than the
 ///         parser's limit, more than one document), a missing geometry/inertia key (or stepper
 ///         key, when the section is there), an unknown section or key, a key given twice, a value
@@ -105,9 +107,10 @@ inline std::string list_names(const std::vector<ParamSlot> &slots, const std::st
 ///         .inf), one outside its INTERFACE.md / MODEL.md range, or a rotor_teeth that is not
 ///         written as an integer. The message names the file, line and column, the key
 ///         ("geometry.wheel_radius"), the value and what is allowed.
-inline Params parse_params(const std::string &yaml_text, const std::string &source_name) {
-  Params params = neutral_params();
-  std::vector<detail::ParamSlot> slots = detail::param_slots(params);
+inline DriveParams parse_params(const std::string &yaml_text, const std::string &source_name) {
+  DriveParams params = neutral_params();
+  Stepper stepper; // the stepper section's values, kept when the file has one
+  std::vector<detail::ParamSlot> slots = detail::param_slots(params.robot, stepper);
   const YAML::Node root = detail::load_document(yaml_text, source_name, "parameter file");
   if (!root.IsDefined() || root.IsNull())
     throw InputError(source_name + ": the parameter file is empty; expected the sections " +
@@ -162,17 +165,18 @@ inline Params parse_params(const std::string &yaml_text, const std::string &sour
       *slot->value = v;
     }
   }
-  params.has_stepper = sections.has("stepper");
+  const bool has_stepper = sections.has("stepper");
   std::string missing;
   for (const auto &s : slots)
-    if (s.required && !s.seen && (s.section != "stepper" || params.has_stepper))
+    if (s.required && !s.seen && (s.section != "stepper" || has_stepper))
       missing += (missing.empty() ? "" : ", ") + s.full + " (" + detail::allowed_text(s) + ")";
   if (!missing.empty()) throw InputError(source_name + ": missing required key(s): " + missing);
-  if (params.has_stepper) {
+  if (has_stepper) {
     bool run_current_given = false;
     for (const auto &s : slots)
       run_current_given = run_current_given || (s.full == "stepper.run_current" && s.seen);
-    if (!run_current_given) params.stepper.run_current = params.stepper.rated_current;
+    if (!run_current_given) stepper.run_current = stepper.rated_current;
+    params.stepper = stepper;
   }
   const ParamCheck check = validate(params); // the core's own check; holds by construction here
   if (!check.ok)
@@ -182,7 +186,7 @@ inline Params parse_params(const std::string &yaml_text, const std::string &sour
 
 /// Loads a parameter file (see parse_params()).
 /// \throws InputError also when the file cannot be read.
-inline Params load_params_file(const std::string &path) {
+inline DriveParams load_params_file(const std::string &path) {
   return parse_params(detail::read_text_file(path, "parameter file"), path);
 }
 

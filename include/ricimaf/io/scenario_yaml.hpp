@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ricimaf/io/yaml_number.hpp"
+#include "ricimaf/layout.hpp"
 #include "ricimaf/run/inputs.hpp"
 #include "ricimaf/run/output_times.hpp"
 
@@ -81,7 +82,6 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
   const char *right = motion ? "dtheta_r" : "tau_r";
   const char *left = motion ? "dtheta_l" : "tau_l";
   const std::string keys = std::string("duration, output_step, initial, ") + profile_key;
-  static const char *const coord_names[7] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
   const std::string initial_keys = motion ? "x, y, psi, theta_r, theta_l, sigma, theta_c"
                                           : "x, y, psi, theta_r, theta_l, sigma, theta_c, dtheta_r, dtheta_l";
 
@@ -118,9 +118,7 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
         const std::string name = key_text(init.first, source);
         const std::string iat = where(source, init.first);
         const std::string full = "initial." + name;
-        int index = -1;
-        for (int c = 0; c < 7; ++c)
-          if (name == coord_names[c]) index = c;
+        const int index = layout::coordinate_index(name);
         const bool rate = name == "dtheta_r" || name == "dtheta_l";
         if (rate && motion)
           throw InputError(iat + ": " + full +

@@ -30,6 +30,7 @@
 
 #include "ricimaf/io/scenario_yaml.hpp"
 #include "ricimaf/io/yaml_number.hpp"
+#include "ricimaf/layout.hpp"
 #include "ricimaf/run/summary.hpp"
 #include "ricimaf/run/tracking_input.hpp"
 
@@ -160,7 +161,6 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
           detail::read_number(value, source, key, "a finite number > 0 (seconds)", true);
     } else if (key == "initial") {
       seen.add(key, key, at);
-      static const char *const names[7] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
       const std::string keys = "x, y, psi, theta_r, theta_l, sigma, theta_c, dtheta_r, dtheta_l";
       detail::require_map(value, source, "initial", keys, true);
       if (value.IsNull()) continue;
@@ -168,9 +168,7 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
       for (const auto &init : value) {
         const std::string name = detail::key_text(init.first, source);
         const std::string full = "initial." + name;
-        int index = -1;
-        for (int c = 0; c < 7; ++c)
-          if (name == names[c]) index = c;
+        const int index = layout::coordinate_index(name);
         const bool rate = name == "dtheta_r" || name == "dtheta_l";
         if (index < 0 && !rate)
           throw InputError(where(source, init.first) + ": unknown key " + detail::cut(full) +

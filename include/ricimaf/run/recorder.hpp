@@ -83,37 +83,43 @@ private:
   std::vector<Column> columns_;
 };
 
-/// Appends the 23 fixed columns of INTERFACE.md ("Trajectory CSV"), in their order.
+/// Appends the 23 fixed columns of INTERFACE.md ("Trajectory CSV"), in their order; the names and
+/// units of the coordinates, rates, torques and multipliers are the robot's layout (layout.hpp).
 inline Recorder &add_trajectory_columns(Recorder &rec) {
   rec.add("t", "s", [](const TrajectoryRow &r) { return r.t; });
-  static const char *const names[NQ] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
-  static const char *const units[NQ] = {"m", "m", "rad", "rad", "rad", "rad", "rad"};
   for (int i = 0; i < NQ; ++i)
-    rec.add(names[i], units[i], [i](const TrajectoryRow &r) { return r.q[i]; });
-  static const char *const rates[4] = {"dtheta_r", "dtheta_l", "dsigma", "dtheta_c"};
-  for (int i = coord::THETA_R; i < NQ; ++i)
-    rec.add(rates[i - coord::THETA_R], "rad/s", [i](const TrajectoryRow &r) { return r.qdot[i]; });
+    rec.add(layout::coordinates[i].name, layout::coordinates[i].unit,
+            [i](const TrajectoryRow &r) { return r.q[i]; });
+  for (int k = 0; k < layout::NRATE; ++k)
+    rec.add(layout::rates[k].name, layout::rates[k].unit,
+            [i = layout::first_rate + k](const TrajectoryRow &r) { return r.qdot[i]; });
   rec.add("v", "m/s", [](const TrajectoryRow &r) { return r.u; });
   rec.add("omega", "rad/s", [](const TrajectoryRow &r) { return r.omega; });
-  rec.add("tau_r", "N m", [](const TrajectoryRow &r) { return r.tau[0]; });
-  rec.add("tau_l", "N m", [](const TrajectoryRow &r) { return r.tau[1]; });
-  static const char *const lambdas[NC] = {"lambda_lat", "lambda_r", "lambda_l", "lambda_caster_roll",
-                                          "lambda_caster_lat"};
+  for (int w = 0; w < NU; ++w)
+    rec.add(layout::torques[w].name, layout::torques[w].unit,
+            [w](const TrajectoryRow &r) { return r.tau[w]; });
   for (int i = 0; i < NC; ++i)
-    rec.add(lambdas[i], "N", [i](const TrajectoryRow &r) { return r.lambda[i]; });
+    rec.add(layout::multipliers[i].name, layout::multipliers[i].unit,
+            [i](const TrajectoryRow &r) { return r.lambda[i]; });
   rec.add("kinetic_energy", "J", [](const TrajectoryRow &r) { return r.kinetic_energy; });
   rec.add("constraint_residual", "m/s", [](const TrajectoryRow &r) { return r.constraint_residual; });
   return rec;
 }
 
-/// Appends the 6 load columns of INTERFACE.md ("Load columns"): normal loads [N] and grips [1].
+/// Appends the 6 load columns of INTERFACE.md ("Load columns"): normal loads [N] and grips [1] of
+/// the contacts of layout.hpp, in contact:: order.
 inline Recorder &add_load_columns(Recorder &rec) {
-  rec.add("normal_r", "N", [](const TrajectoryRow &r) { return r.loads.normal_r; });
-  rec.add("normal_l", "N", [](const TrajectoryRow &r) { return r.loads.normal_l; });
-  rec.add("normal_caster", "N", [](const TrajectoryRow &r) { return r.loads.normal_caster; });
-  rec.add("grip_r", "1", [](const TrajectoryRow &r) { return r.loads.grip_r; });
-  rec.add("grip_l", "1", [](const TrajectoryRow &r) { return r.loads.grip_l; });
-  rec.add("grip_caster", "1", [](const TrajectoryRow &r) { return r.loads.grip_caster; });
+  using Member = double ContactLoads::*;
+  static const Member normal[NCONTACT] = {&ContactLoads::normal_r, &ContactLoads::normal_l,
+                                          &ContactLoads::normal_caster};
+  static const Member grip[NCONTACT] = {&ContactLoads::grip_r, &ContactLoads::grip_l,
+                                        &ContactLoads::grip_caster};
+  for (int c = 0; c < NCONTACT; ++c)
+    rec.add(layout::normal_loads[c].name, layout::normal_loads[c].unit,
+            [m = normal[c]](const TrajectoryRow &r) { return r.loads.*m; });
+  for (int c = 0; c < NCONTACT; ++c)
+    rec.add(layout::grips[c].name, layout::grips[c].unit,
+            [m = grip[c]](const TrajectoryRow &r) { return r.loads.*m; });
   return rec;
 }
 

@@ -1,0 +1,76 @@
+/// \file validation.hpp
+/// \brief What the parameter checks share (INTERFACE.md "Parameter file", MODEL.md sections 3 and
+///        13): the ranges a parameter may lie in, their text for messages, the outcome of a check
+///        and its sentence.
+///
+/// Part of `ricimaf::core`, at its bottom: no Eigen, no heap, no exceptions. params.hpp (the
+/// robot) and stepper.hpp (its motors) both include it, each with its own list of keys.
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+
+namespace ricimaf {
+
+/// The physical range a parameter must lie in (INTERFACE.md, "Parameter file").
+enum class Range {
+  Positive,    ///< finite and > 0
+  NonNegative, ///< finite and >= 0
+  Finite,      ///< any finite value
+};
+
+/// Text for a Range, for error messages: "> 0", ">= 0", "finite".
+constexpr const char *range_text(Range r) {
+  return r == Range::Positive ? "a finite number > 0"
+                              : (r == Range::NonNegative ? "a finite number >= 0" : "a finite number");
+}
+
+/// Outcome of validate(): `ok` or the first parameter that is out of range.
+struct ParamCheck {
+  bool ok = true;
+  const char *key = nullptr; ///< "section.key" as in the parameter file, e.g. "geometry.wheel_radius"
+  double value = 0.0;        ///< the offending value
+  Range allowed = Range::Finite;
+};
+
+/// A fixed-size message (no heap): the sentence the parameter-file loader gives for a value out of
+/// range, without the file position, e.g. "geometry.caster_trail = 0 is out of range; allowed: a
+/// finite number > 0".
+struct ParamMessage {
+  char text[160];
+};
+
+/// The message for a failed ParamCheck (empty text when `check.ok`).
+inline ParamMessage describe(const ParamCheck &check) {
+  ParamMessage m{};
+  if (!check.ok)
+    std::snprintf(m.text, sizeof m.text, "%s = %.17g is out of range; allowed: %s", check.key, check.value,
+                  range_text(check.allowed));
+  return m;
+}
+
+/// True when `v` lies in `r`. For an integer (stepper.rotor_teeth) Range::Positive means >= 1.
+template <typename Scalar>
+bool in_range(Scalar v, Range r) {
+  if (!std::isfinite(v)) return false;
+  if (r == Range::Positive) return v > Scalar(0);
+  if (r == Range::NonNegative) return v >= Scalar(0);
+  return true;
+}
+
+/// The visitor that validate() passes to a for_each_*_parameter() list: it keeps the first key
+/// whose value is out of its range (`result`; `ok` while there is none).
+struct FirstOutOfRange {
+  ParamCheck result;
+  template <typename V>
+  void operator()(const char *key, const V &v, Range r) {
+    if (result.ok && !in_range(v, r)) {
+      result.ok = false;
+      result.key = key;
+      result.value = double(v);
+      result.allowed = r;
+    }
+  }
+};
+
+} // namespace ricimaf
