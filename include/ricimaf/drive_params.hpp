@@ -65,14 +65,7 @@ public:
       : ModelTpl<Scalar>(params.robot), stepper_(params.stepper) {
     if (!stepper_.has_value()) return;
     const ParamCheck check = validate(*stepper_);
-    if (!check.ok) {
-#if defined(__cpp_exceptions)
-      throw InvalidParameter(check);
-#else
-      invalid_parameter_handler()(check);
-      __builtin_trap(); // the handler must not return
-#endif
-    }
+    if (!check.ok) reject_parameters(check);
   }
 
   /// The firmware form of the validating constructor: no exception, no abort. On success `out`
@@ -84,13 +77,9 @@ public:
   }
 
   /// The stepper motors' parameters (MODEL.md section 13), empty when the robot has none.
-  const std::optional<StepperTpl<Scalar>> &stepper() const {
-    return stepper_;
-  }
+  const std::optional<StepperTpl<Scalar>> &stepper() const { return stepper_; }
   /// The parameters it was built from.
-  DriveParamsTpl<Scalar> drive_params() const {
-    return {this->params(), stepper_};
-  }
+  DriveParamsTpl<Scalar> drive_params() const { return {this->params(), stepper_}; }
 
   /// The same model in another scalar type.
   template <typename Other>

@@ -169,6 +169,17 @@ inline InvalidParameterHandler &invalid_parameter_handler() {
   return handler;
 }
 
+/// What a validating constructor (ModelTpl's, DriveModelTpl's) does with a failed check: throws
+/// InvalidParameter when exceptions are on; otherwise calls invalid_parameter_handler().
+[[noreturn]] inline void reject_parameters(const ParamCheck &check) {
+#if defined(__cpp_exceptions)
+  throw InvalidParameter(check);
+#else
+  invalid_parameter_handler()(check);
+  __builtin_trap(); // the handler must not return
+#endif
+}
+
 /// The robot: its parameters (MODEL.md section 3), validated, and the constants derived from them
 /// once (the products that appear in the mass matrix of MODEL.md section 6). Every physics
 /// function takes a ModelTpl, so it never recomputes them. Immutable: the accessors are read-only,
@@ -188,14 +199,7 @@ public:
   /// invalid_parameter_handler() (a trap by default). Firmware: see create().
   explicit ModelTpl(const ParamsTpl<Scalar> &prm) : params_(prm) {
     const ParamCheck check = validate(prm);
-    if (!check.ok) {
-#if defined(__cpp_exceptions)
-      throw InvalidParameter(check);
-#else
-      invalid_parameter_handler()(check);
-      __builtin_trap(); // the handler must not return
-#endif
-    }
+    if (!check.ok) reject_parameters(check);
     derive();
   }
 
@@ -216,79 +220,37 @@ public:
     return ModelTpl<Other>(params_.template cast<Other>());
   }
 
-  const ParamsTpl<Scalar> &params() const {
-    return params_;
-  }
-  Scalar r() const {
-    return r_;
-  } ///< wheel radius r [m]
-  Scalar l() const {
-    return l_;
-  } ///< track width l [m]
-  Scalar a() const {
-    return a_;
-  } ///< chassis CoM offset a [m]
-  Scalar p() const {
-    return p_;
-  } ///< swivel axis offset p = a + b [m]
-  Scalar d() const {
-    return d_;
-  } ///< caster trail d [m]
-  Scalar rc() const {
-    return rc_;
-  } ///< caster wheel radius r_c [m]
-  Scalar half_r() const {
-    return half_r_;
-  } ///< r/2 [m]: u per unit of (thetadot_r + thetadot_l) (eq. 15)
-  Scalar inv_r() const {
-    return inv_r_;
-  } ///< 1/r [1/m]
-  Scalar inv_d() const {
-    return inv_d_;
-  } ///< 1/d [1/m]
-  Scalar inv_rc() const {
-    return inv_rc_;
-  } ///< 1/r_c [1/m]
+  const ParamsTpl<Scalar> &params() const { return params_; }
+  Scalar r() const { return r_; }           ///< wheel radius r [m]
+  Scalar l() const { return l_; }           ///< track width l [m]
+  Scalar a() const { return a_; }           ///< chassis CoM offset a [m]
+  Scalar p() const { return p_; }           ///< swivel axis offset p = a + b [m]
+  Scalar d() const { return d_; }           ///< caster trail d [m]
+  Scalar rc() const { return rc_; }         ///< caster wheel radius r_c [m]
+  Scalar half_r() const { return half_r_; } ///< r/2 [m]: u per unit of (thetadot_r + thetadot_l) (eq. 15)
+  Scalar inv_r() const { return inv_r_; }   ///< 1/r [1/m]
+  Scalar inv_d() const { return inv_d_; }   ///< 1/d [1/m]
+  Scalar inv_rc() const { return inv_rc_; } ///< 1/r_c [1/m]
   Scalar r_over_l() const {
     return r_over_l_;
-  } ///< r/l [-]: omega per unit of (thetadot_r - thetadot_l) (eq. 15)
-  Scalar mass() const {
-    return mass_;
-  } ///< m [kg], total
+  }                                     ///< r/l [-]: omega per unit of (thetadot_r - thetadot_l) (eq. 15)
+  Scalar mass() const { return mass_; } ///< m [kg], total
   Scalar m_w_omega0() const {
     return m_w_omega0_;
   } ///< m_c a + (m_f + m_cw) p [kg m]: constant part of M_{w,omega}
-  Scalar m_omega_omega0() const {
-    return m_omega_omega0_;
-  } ///< constant part of M_{omega,omega} [kg m^2]
+  Scalar m_omega_omega0() const { return m_omega_omega0_; } ///< constant part of M_{omega,omega} [kg m^2]
   /// I_f + I_cd + m_cw d^2 [kg m^2]: M_{sigma,sigma}, constant part of M_{omega,sigma}
-  Scalar m_sigma_sigma() const {
-    return m_sigma_sigma_;
-  }
-  Scalar k() const {
-    return k_;
-  } ///< m_cw d [kg m]: amplitude of the sigma-dependent entries
-  Scalar kp() const {
-    return kp_;
-  } ///< m_cw d p [kg m^2]
-  Scalar j_wheel() const {
-    return j_wheel_;
-  } ///< J_w + N^2 J_m [kg m^2]
-  Scalar j_caster() const {
-    return j_caster_;
-  } ///< J_c [kg m^2]
-  Scalar c_w() const {
-    return c_w_;
-  } ///< axle viscous friction c_w [N m s/rad]
-  Scalar c_s() const {
-    return c_s_;
-  } ///< swivel viscous friction c_s [N m s/rad]
+  Scalar m_sigma_sigma() const { return m_sigma_sigma_; }
+  Scalar k() const { return k_; }               ///< m_cw d [kg m]: amplitude of the sigma-dependent entries
+  Scalar kp() const { return kp_; }             ///< m_cw d p [kg m^2]
+  Scalar j_wheel() const { return j_wheel_; }   ///< J_w + N^2 J_m [kg m^2]
+  Scalar j_caster() const { return j_caster_; } ///< J_c [kg m^2]
+  Scalar c_w() const { return c_w_; }           ///< axle viscous friction c_w [N m s/rad]
+  Scalar c_s() const { return c_s_; }           ///< swivel viscous friction c_s [N m s/rad]
   Scalar xg0() const {
     return xg0_;
-  } ///< (m_c a + (m_f + m_cw) p) / m [m]: the mass centre's x at sigma = pi/2
-  Scalar kg() const {
-    return kg_;
-  } ///< m_cw d / m [m]: the caster wheel's pull on the mass centre
+  }                                 ///< (m_c a + (m_f + m_cw) p) / m [m]: the mass centre's x at sigma = pi/2
+  Scalar kg() const { return kg_; } ///< m_cw d / m [m]: the caster wheel's pull on the mass centre
 
 private:
   void derive() {
