@@ -40,6 +40,7 @@ ricimaf_add_test(test_dae test_dae.cpp)
 ricimaf_add_test(test_paper_holonomic test_paper_holonomic.cpp)
 # The wheel-torque inputs (input.hpp) through both integrators (the IDA part only when built).
 ricimaf_add_test(test_inputs test_inputs.cpp)
+ricimaf_add_test(test_memory_sink test_memory_sink.cpp)
 if(TARGET ricimaf::ida)
   target_link_libraries(test_paper_holonomic PRIVATE ricimaf::ida)
   target_compile_definitions(test_paper_holonomic PRIVATE RICIMAF_TEST_IDA=1)

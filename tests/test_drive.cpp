@@ -9,17 +9,28 @@
 #include <vector>
 
 #include "reference_support.hpp"
-#include "table_sink.hpp"
 #include "ricimaf/commands/drive.hpp"
 #include "ricimaf/commands/inverse.hpp"
 #include "ricimaf/io/params_yaml.hpp"
 #include "ricimaf/io/scenario_yaml.hpp"
+#include "ricimaf/run/memory_sink.hpp"
 
 using namespace ricimaf;
 using ricimaf_test::Table;
-using ricimaf_test::TableSink;
 
 namespace {
+
+// The rows a MemorySink kept, as the test support's row-major Table (for compare_to_reference).
+Table table_of(const run::ColumnTable &t) {
+  Table out;
+  out.columns = t.names();
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    out.rows.emplace_back(t.width());
+    for (std::size_t j = 0; j < t.width(); ++j)
+      out.rows.back()[j] = t.at(r, j);
+  }
+  return out;
+}
 
 struct DriveRun {
   run::RunResult result;
@@ -32,10 +43,10 @@ DriveRun run_drive(const Model &model, const run::Motion &motion, commands::Inte
   opt.tolerances.rtol = rtol;
   opt.tolerances.atol = atol;
   opt.integrator = integrator;
-  TableSink sink;
+  run::MemorySink sink;
   DriveRun r;
   r.result = commands::drive(model, motion, opt, sink);
-  r.table = sink.table;
+  r.table = table_of(sink.table());
   return r;
 }
 
@@ -118,7 +129,7 @@ TEST_CASE("inverse with steppers: the torque limits and the steps that would thr
   const std::string base = ricimaf_test::reference_path("stepper_stall");
   const Model model(io::load_params_file(base + ".params.yaml"));
   const run::Motion motion = io::load_motion_file(base + ".motion.yaml");
-  TableSink sink;
+  run::MemorySink sink;
   const run::RunResult r = commands::inverse(model, motion, commands::InverseOptions{}, sink);
   REQUIRE(r.ok());
   REQUIRE(r.torque_need);
@@ -132,9 +143,8 @@ TEST_CASE("inverse with steppers: the torque limits and the steps that would thr
   CHECK(left.rows_low == 0);
   CHECK(std::abs(right.min_margin - 0.126) < 1e-3);
   // torque_limit = N T_0(N thetadot): the standstill amplitude T_hold I_run / I_rated below the onset
-  const int jl = sink.table.column("torque_limit_r");
-  CHECK(sink.table.columns.size() == 31);
-  CHECK(std::abs(sink.table.rows[0][std::size_t(jl)] - 0.40 * 1.2 / 1.7) < 1e-15);
+  CHECK(sink.table().width() == 31);
+  CHECK(std::abs(sink.table().column("torque_limit_r")[0] - 0.40 * 1.2 / 1.7) < 1e-15);
 }
 
 TEST_CASE("drive: the energy balance with the motor work, the detent and the damping", "[drive][power]") {
@@ -255,7 +265,7 @@ TEST_CASE("drive: a gentle command is followed and needs the torques inverse com
   const run::Motion motion = io::load_motion_file(base + ".motion.yaml");
   const DriveRun d = run_drive(model, motion, commands::IntegratorKind::Rk, 1e-10, 1e-12);
   REQUIRE(d.result.ok());
-  TableSink inv;
+  run::MemorySink inv;
   REQUIRE(commands::inverse(model, motion, commands::InverseOptions{{1e-10, 1e-12, 0}}, inv).ok());
   const Table &t = d.table;
   for (const auto &row : t.rows) {
@@ -278,7 +288,7 @@ TEST_CASE("drive: a gentle command is followed and needs the torques inverse com
   for (auto &c : cols) {
     const double theta = t.rows[i][std::size_t(t.column(c[1]))];
     const double a = t.rows[i][std::size_t(t.column(c[0]))] + N * Td * std::sin(4 * Nr * N * theta);
-    const double e = inv.table.rows[i][std::size_t(inv.table.column(c[0]))];
+    const double e = inv.table().column(c[0])[i];
     INFO(c[0] << " at 2.89 s: drive without the detent ripple " << a << ", inverse " << e);
     CHECK(std::abs(a - e) < 1e-3);
   }

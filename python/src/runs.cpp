@@ -1,8 +1,8 @@
 // The commands of ricimaf/commands/ (simulate, inverse, drive, track) run from Python: a *job* is a command
 // with its model, input and options copied into C++ values (prepared while the GIL is held); executing it
 // touches no Python object, so it runs with the GIL released, alone (execute) or with others on a pool of
-// threads (execute_all). Its rows go into a ColumnSink, a column-major buffer sized at begin() for the
-// planned rows, which NumPy then views without a copy.
+// threads (execute_all). Its rows go into a run::MemorySink (ricimaf/run/memory_sink.hpp), a column-major
+// buffer sized at begin() for the planned rows, which NumPy then views without a copy.
 //
 // Adding a command: a prepare_<command> function below that checks the options and
 // captures the call in a Job, and its entry in ricimaf/_commands.py.
@@ -29,6 +29,7 @@
 #include "ricimaf/commands/simulate.hpp"
 #include "ricimaf/commands/track.hpp"
 #include "ricimaf/run/loop.hpp"
+#include "ricimaf/run/memory_sink.hpp"
 
 #include "common.hpp"
 
@@ -39,51 +40,8 @@ using ricimaf::run::ColumnInfo;
 using ricimaf::run::RowSink;
 using ricimaf::run::RunResult;
 
-/// The rows of a run, column by column: column j is data[j * capacity .. j * capacity + rows).
-struct ColumnTable {
-  std::vector<std::string> names, units;
-  std::unique_ptr<double[]> data;
-  std::size_t capacity = 0, rows = 0;
-};
-
-/// A RowSink into a ColumnTable: the buffer is allocated once, at begin(), for the rows the run
-/// plans (not zeroed: every entry handed out is written first); a run that delivers more rows than
-/// it planned (none does) gets the buffer doubled.
-class ColumnSink : public RowSink {
-public:
-  void begin(const std::vector<ColumnInfo> &columns, std::size_t planned_rows) override {
-    table_ = std::make_unique<ColumnTable>();
-    for (const auto &c : columns) {
-      table_->names.push_back(c.name);
-      table_->units.push_back(c.unit);
-    }
-    reserve(std::max<std::size_t>(planned_rows, 1));
-  }
-  void row(const double *values) override {
-    ColumnTable &t = *table_;
-    if (t.rows == t.capacity) reserve(2 * t.capacity);
-    const std::size_t n = t.names.size(), cap = t.capacity, r = t.rows;
-    double *d = t.data.get();
-    for (std::size_t j = 0; j < n; ++j)
-      d[j * cap + r] = values[j];
-    ++t.rows;
-  }
-  void finish() override {}
-  std::unique_ptr<ColumnTable> take() { return std::move(table_); }
-
-private:
-  void reserve(std::size_t capacity) {
-    ColumnTable &t = *table_;
-    const std::size_t n = t.names.size();
-    std::unique_ptr<double[]> grown(new double[std::max<std::size_t>(n, 1) * capacity]);
-    for (std::size_t j = 0; j < n; ++j)
-      std::copy(t.data.get() + j * t.capacity, t.data.get() + j * t.capacity + t.rows,
-                grown.get() + j * capacity);
-    t.data = std::move(grown);
-    t.capacity = capacity;
-  }
-  std::unique_ptr<ColumnTable> table_;
-};
+using ricimaf::run::ColumnTable;
+using ricimaf::run::MemorySink;
 
 /// A sink that keeps nothing (benchmarks: the command's own cost).
 class DiscardSink : public RowSink {
@@ -121,9 +79,9 @@ Outcome execute_job(const Job &job) noexcept {
   Outcome o;
   o.command = job.command;
   try {
-    ColumnSink sink;
+    MemorySink sink;
     o.result = job.body(sink);
-    o.table = sink.take();
+    o.table = std::make_unique<ColumnTable>(sink.take());
   } catch (const std::invalid_argument &e) { // options, or inputs the integrator refuses
     o.error_kind = "ValueError";
     o.error_message = e.what();
@@ -264,13 +222,14 @@ py::tuple to_python(Outcome &&o) {
     return tuple;
   };
   py::capsule owner(t, [](void *p) { delete static_cast<ColumnTable *>(p); });
-  const auto cols = py::ssize_t(t->names.size());
-  const auto rows = py::ssize_t(t->rows);
+  const auto cols = py::ssize_t(t->width());
+  const auto rows = py::ssize_t(t->rows());
   const auto stride = py::ssize_t(sizeof(double));
-  py::array_t<double> values({rows, cols}, {stride, stride * py::ssize_t(t->capacity)}, t->data.get(), owner);
+  py::array_t<double> values({rows, cols}, {stride, stride * py::ssize_t(t->capacity())}, t->data(), owner);
   const bool ok = o.result.run.ok();
-  return py::make_tuple(o.command, tuple_of(t->names), tuple_of(t->units), values, result_dict(o.result), ok,
-                        ok ? py::none() : py::object(py::str(o.result.run.error)), py::none(), py::none());
+  return py::make_tuple(o.command, tuple_of(t->names()), tuple_of(t->units()), values, result_dict(o.result),
+                        ok, ok ? py::none() : py::object(py::str(o.result.run.error)), py::none(),
+                        py::none());
 }
 
 ricimaf::commands::Tolerances tolerances(double rtol, double atol, long max_steps) {
@@ -428,9 +387,9 @@ void bind_runs(py::module_ &m) {
         for (int i = 0; i < repeat; ++i) {
           const auto a = std::chrono::steady_clock::now();
           if (keep_rows) {
-            ColumnSink sink;
+            MemorySink sink;
             job.body(sink);
-            if (retain) kept.push_back(sink.take());
+            if (retain) kept.push_back(std::make_unique<ColumnTable>(sink.take()));
           } else {
             DiscardSink sink;
             job.body(sink);
