@@ -8,7 +8,7 @@ if(NOT TARGET ricimaf::io)
 endif()
 
 set(RICIMAF_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
-foreach(target params scenario motion tracking)
+foreach(target params scenario motion tracking log)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE ricimaf::io ricimaf_warnings)
   target_compile_options(fuzz_${target} PRIVATE ${RICIMAF_FUZZ_FLAGS})

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ricimaf/io/csv_table.hpp"
 #include "ricimaf/io/params_yaml.hpp"
 #include "ricimaf/io/scenario_yaml.hpp"
 #include "ricimaf/io/tracking_yaml.hpp"
@@ -174,6 +175,58 @@ inline std::string check_tracking(const std::string &text) {
   if (!file.empty()) return "tracking file: " + file;
   const std::string csv = check_reference_csv(text);
   return csv.empty() ? "" : "reference CSV: " + csv;
+}
+
+/// "" when `log` holds what io::parse_csv_table promises for `spec`: at least one row, a t column,
+/// only known columns (unless skipped: then the known and required ones), finite values where
+/// non-finite ones are not allowed, strictly increasing t, and a line for each row, increasing.
+inline std::string check_csv_table(const io::CsvTable &log, const io::CsvColumns &spec) {
+  const run::ColumnTable &t = log.table;
+  if (t.rows() == 0) return "no rows returned";
+  if (log.lines.size() != t.rows()) return "not one line number a row";
+  const int time = t.index("t");
+  if (time < 0) return "no t column returned";
+  for (std::size_t j = 0; j < t.width(); ++j) {
+    const std::string &name = t.columns()[j].name;
+    bool known = name == "t";
+    for (const run::ColumnInfo &c : spec.known)
+      known = known || c.name == name;
+    for (const std::string &r : spec.required)
+      known = known || r == name;
+    if (!known) return "an unknown column returned: " + name.substr(0, 80);
+    bool may_be_non_finite = false;
+    for (const std::string &n : spec.non_finite)
+      may_be_non_finite = may_be_non_finite || (n == name && name != "t");
+    for (std::size_t r = 0; r < t.rows(); ++r)
+      if (!may_be_non_finite && !std::isfinite(t.at(r, j)))
+        return "a non-finite value returned in " + name.substr(0, 80) + ", row " + std::to_string(r);
+  }
+  for (std::size_t r = 1; r < t.rows(); ++r) {
+    if (!(t.at(r, std::size_t(time)) > t.at(r - 1, std::size_t(time))))
+      return "times not increasing at " + std::to_string(r);
+    if (!(log.lines[r] > log.lines[r - 1])) return "line numbers not increasing at " + std::to_string(r);
+  }
+  return "";
+}
+
+/// Runs `text` through io::parse_csv_table as a log (io::log_columns(): an unknown column is an
+/// error, every value finite) and with another caller's rules (unknown columns skipped, x and y
+/// needed, inf, -inf and nan allowed in the grip columns), and checks the outcomes.
+inline std::string check_log(const std::string &text) {
+  io::CsvColumns lenient = io::log_columns();
+  lenient.skip_unknown = true;
+  lenient.required = {"x", "y"};
+  lenient.non_finite = {"grip_r", "grip_l", "grip_caster", "t"};
+  for (const io::CsvColumns &spec : {io::log_columns(), lenient}) {
+    try {
+      const std::string problem = check_csv_table(io::parse_csv_table(text, source_name(), spec), spec);
+      if (!problem.empty()) return (spec.skip_unknown ? "lenient: " : "log: ") + problem;
+    } catch (const io::InputError &e) {
+      const std::string problem = check_message(e);
+      if (!problem.empty()) return problem;
+    }
+  }
+  return "";
 }
 
 } // namespace fuzz

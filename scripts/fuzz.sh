@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Fuzzes each loader (parameter, scenario, motion, tracking file; the last with the samples CSV)
+# Fuzzes each loader (parameter, scenario, motion, tracking file; the last with the samples CSV;
+# the CSV of a logged run)
 # for SECONDS seconds with libFuzzer under AddressSanitizer (with leak detection) and
 # UndefinedBehaviorSanitizer; docs/reliability.md.
 #
-#   bash scripts/fuzz.sh SECONDS [TARGET...]      (targets: params scenario motion tracking; default all)
+#   bash scripts/fuzz.sh SECONDS [TARGET...]      (targets: params scenario motion tracking log; default all)
 #
 # Needs clang and libclang-rt-14-dev (.ci/run installs them; this script installs nothing).
 # Builds in build-fuzz/, runs each target on a fresh copy of fuzz/corpus/<target>/ in
@@ -15,13 +16,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 if [ $# -lt 1 ] || ! [[ "$1" =~ ^[0-9]+$ ]]; then
-  echo "usage: bash scripts/fuzz.sh SECONDS [params|scenario|motion|tracking...]" >&2
+  echo "usage: bash scripts/fuzz.sh SECONDS [params|scenario|motion|tracking|log...]" >&2
   exit 2
 fi
 seconds=$1
 shift
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(params scenario motion tracking)
+[ ${#targets[@]} -gt 0 ] || targets=(params scenario motion tracking log)
 
 for tool in clang++ cmake; do
   command -v "$tool" >/dev/null || { echo "fuzz.sh: $tool not found (apt-get install clang libclang-rt-14-dev)" >&2; exit 2; }
@@ -49,8 +50,10 @@ for t in "${targets[@]}"; do
   log="$build/run/$t.log"
   echo "fuzz.sh: $t for ${seconds} s ($seeds seeds)" >&2
   status=0
+  dict=fuzz/yaml.dict
+  [ "$t" != log ] || dict=fuzz/csv.dict
   "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
-    -dict=fuzz/yaml.dict -print_final_stats=1 -artifact_prefix="$art/" "$run" >"$log" 2>&1 || status=$?
+    -dict="$dict" -print_final_stats=1 -artifact_prefix="$art/" "$run" >"$log" 2>&1 || status=$?
   # The last status line ("#N DONE cov: ... ft: ... corp: ...") and the final stats.
   last=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
   cov=$(sed -nE 's/.* cov: ([0-9]+).*/\1/p' <<<"$last")

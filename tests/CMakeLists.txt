@@ -58,6 +58,7 @@ endif()
 if(TARGET ricimaf::io)
   ricimaf_add_test(test_io test_io.cpp LIBS ricimaf::io)
   ricimaf_add_test(test_tracking_io test_tracking_io.cpp LIBS ricimaf::io)
+  ricimaf_add_test(test_csv_table test_csv_table.cpp LIBS ricimaf::io)
   # The fuzz corpus and regressions replayed through the loaders (the fuzzers need clang: fuzz/).
   ricimaf_add_test(test_fuzz_regressions test_fuzz_regressions.cpp LIBS ricimaf::io)
   target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)

@@ -1,8 +1,8 @@
 // The fuzz corpus and the fuzzers' findings replayed through the loaders (docs/reliability.md):
-// every file of fuzz/corpus/<target>/ and fuzz/regressions/<target>/ goes through all three
-// loaders, each of which must return a value that holds its invariants or throw io::InputError
-// with a proper message (fuzz/loader_checks.hpp, the same checks the fuzz targets make). The
-// regressions then have assertions of their own.
+// every file of fuzz/corpus/<target>/ and fuzz/regressions/<target>/ goes through every loader
+// (the YAML loaders, the samples CSV, the log CSV), each of which must return a value that holds
+// its invariants or throw io::InputError with a proper message (fuzz/loader_checks.hpp, the same
+// checks the fuzz targets make). The regressions then have assertions of their own.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -44,7 +44,8 @@ std::string check_all(const std::string &text) {
       {"params", fuzz::check_params},
       {"scenario", fuzz::check_scenario},
       {"motion", fuzz::check_motion},
-      {"tracking", fuzz::check_tracking}};
+      {"tracking", fuzz::check_tracking},
+      {"log", fuzz::check_log}};
   for (const auto &c : checks) {
     try {
       const std::string p = c.second(text);
@@ -80,7 +81,7 @@ bool contains(const std::string &s, const std::string &part) {
 
 TEST_CASE("every corpus and regression file: each loader returns a valid value or an InputError") {
   for (const std::string kind : {"corpus", "regressions"}) {
-    for (const std::string target : {"params", "scenario", "motion", "tracking"}) {
+    for (const std::string target : {"params", "scenario", "motion", "tracking", "log"}) {
       if (kind == "regressions" && !fs::exists(kFuzzDir + kind + "/" + target)) continue; // no finding yet
       const std::vector<fs::path> files = files_in(kFuzzDir + kind + "/" + target);
       INFO(kind << "/" << target);
@@ -95,7 +96,7 @@ TEST_CASE("every corpus and regression file: each loader returns a valid value o
 
 TEST_CASE("the corpus's own files of each kind load without error") {
   // The examples and reference files in the seed corpus are valid inputs of their kind.
-  for (const std::string target : {"params", "scenario", "motion", "tracking"}) {
+  for (const std::string target : {"params", "scenario", "motion", "tracking", "log"}) {
     int loaded = 0;
     for (const fs::path &f : files_in(kFuzzDir + "corpus/" + target)) {
       const std::string name = f.filename().string();
@@ -108,6 +109,7 @@ TEST_CASE("the corpus's own files of each kind load without error") {
       if (target == "motion") CHECK_NOTHROW(io::parse_motion(text, name));
       if (target == "tracking" && f.extension() == ".yaml") CHECK_NOTHROW(io::parse_tracking(text, name));
       if (target == "tracking" && f.extension() == ".csv") CHECK_NOTHROW(io::parse_reference_csv(text, name));
+      if (target == "log") CHECK_NOTHROW(io::parse_csv_table(text, name, io::log_columns()));
       ++loaded;
     }
     CHECK(loaded >= 2);

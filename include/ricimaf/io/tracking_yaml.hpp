@@ -28,6 +28,7 @@
 #include <system_error>
 #include <vector>
 
+#include "ricimaf/io/csv_table.hpp"
 #include "ricimaf/io/scenario_yaml.hpp"
 #include "ricimaf/io/yaml_number.hpp"
 #include "ricimaf/run/summary.hpp"
@@ -429,91 +430,43 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
 /// line. The columns t, x, y, psi, v, omega must be there (in any order; other columns are
 /// ignored, so a ricimaf-sim trajectory CSV is a valid reference); t strictly increasing, every
 /// number finite, psi continuous (consecutive rows differ by less than pi: write the heading
-/// unwrapped). At least one row.
+/// unwrapped). At least one row; a UTF-8 byte order mark is skipped. Read by parse_csv_table()
+/// (csv_table.hpp), with the check of psi's continuity row by row.
 /// \throws InputError naming source:line, the column, the value and what is allowed.
 inline std::vector<tracking::ReferenceSample> parse_reference_csv(const std::string &text,
                                                                   const std::string &source) {
-  if (text.size() > kMaxInputBytes) throw InputError(detail::too_large(source + ": the reference CSV"));
-  std::vector<std::string> header;
-  static const char *const wanted[6] = {"t", "x", "y", "psi", "v", "omega"};
-  int column[6] = {-1, -1, -1, -1, -1, -1};
-  std::vector<tracking::ReferenceSample> rows;
-  std::size_t pos = 0, line_no = 0;
-  std::vector<std::string> fields;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string at = source + ":" + std::to_string(line_no);
-    if (line.find_first_not_of(" \t") == std::string::npos) {
-      if (header.empty())
-        throw InputError(at + ": an empty line where the header (t,x,y,psi,v,omega) should be");
-      continue; // blank lines between or after the rows
-    }
-    fields.clear();
-    std::size_t a = 0;
-    for (;;) {
-      const std::size_t b = line.find(',', a);
-      std::string f = line.substr(a, b == std::string::npos ? std::string::npos : b - a);
-      const std::size_t f0 = f.find_first_not_of(" \t"), f1 = f.find_last_not_of(" \t");
-      fields.push_back(f0 == std::string::npos ? std::string() : f.substr(f0, f1 - f0 + 1));
-      if (b == std::string::npos) break;
-      a = b + 1;
-    }
-    if (header.empty()) {
-      header = fields;
-      for (std::size_t i = 0; i < header.size(); ++i)
-        for (std::size_t j = i + 1; j < header.size(); ++j)
-          if (header[i] == header[j])
-            throw InputError(at + ": the column " + detail::cut(header[i]) + " is named twice in the header");
-      std::string missing;
-      for (int c = 0; c < 6; ++c) {
-        for (std::size_t i = 0; i < header.size(); ++i)
-          if (header[i] == wanted[c]) column[c] = int(i);
-        if (column[c] < 0) missing += (missing.empty() ? "" : ", ") + std::string(wanted[c]);
-      }
-      if (!missing.empty())
-        throw InputError(at + ": the header has no column(s) " + missing +
-                         "; a reference CSV needs t, x, y, psi, v, omega (header: " + detail::cut(line) +
-                         ")");
-      continue;
-    }
-    if (fields.size() != header.size())
-      throw InputError(at + ": " + std::to_string(fields.size()) + " fields where the header has " +
-                       std::to_string(header.size()));
-    double v[6];
-    for (int c = 0; c < 6; ++c) {
-      const std::string &f = fields[std::size_t(column[c])];
-      double x = 0.0;
-      bool overflow = false;
-      if (!detail::parse_number(f, x, &overflow) || overflow || !std::isfinite(x))
-        throw InputError(at + ": column " + wanted[c] + " = '" + detail::cut(f) +
-                         "' is not a finite number; expected a finite number");
-      v[c] = x;
-    }
-    if (!rows.empty() && !(v[0] > rows.back().t))
-      throw InputError(at + ": t = " + run::summary_number(v[0]) + " is not after the previous row's t = " +
-                       run::summary_number(rows.back().t) + "; the times must be strictly increasing");
-    if (!rows.empty() && !(std::fabs(v[3] - rows.back().psi) < tracking::pi<double>()))
-      throw InputError(at + ": psi = " + run::summary_number(v[3]) + " jumps by " +
-                       run::summary_number(v[3] - rows.back().psi) +
+  CsvColumns spec;
+  spec.what = "reference CSV";
+  spec.header = "t,x,y,psi,v,omega";
+  for (const char *name : {"t", "x", "y", "psi", "v", "omega"}) {
+    spec.known.push_back({name, ""});
+    spec.required.push_back(name);
+  }
+  spec.skip_unknown = true;
+  spec.check_row = [](const run::ColumnTable &before, const double *row, const std::string &at) {
+    const std::size_t psi = std::size_t(before.index("psi")), n = before.rows();
+    if (n > 0 && !(std::fabs(row[psi] - before.at(n - 1, psi)) < tracking::pi<double>()))
+      throw InputError(at + ": psi = " + run::summary_number(row[psi]) + " jumps by " +
+                       run::summary_number(row[psi] - before.at(n - 1, psi)) +
                        " rad from the previous row; allowed: less than pi from row to row (write the heading "
                        "unwrapped: it is interpolated linearly)");
-    rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
-  }
-  if (header.empty())
-    throw InputError(source + ": the reference CSV is empty; expected a header t,x,y,psi,v,omega");
-  if (rows.empty()) throw InputError(source + ": the reference CSV has a header but no rows");
+  };
+  const run::ColumnTable table = parse_csv_table(text, source, spec).table;
+  std::size_t c[6];
+  for (std::size_t k = 0; k < 6; ++k)
+    c[k] = std::size_t(table.index(spec.required[k]));
+  std::vector<tracking::ReferenceSample> rows;
+  rows.reserve(table.rows());
+  for (std::size_t r = 0; r < table.rows(); ++r)
+    rows.push_back({table.at(r, c[0]), table.at(r, c[1]), table.at(r, c[2]), table.at(r, c[3]),
+                    table.at(r, c[4]), table.at(r, c[5])});
   return rows;
 }
 
 /// Loads a samples reference CSV (see parse_reference_csv()); \throws InputError also when it
 /// cannot be read.
 inline std::vector<tracking::ReferenceSample> load_reference_csv(const std::string &path) {
-  return parse_reference_csv(detail::read_text_file(path, "reference CSV"), path);
+  return parse_reference_csv(detail::read_csv_file(path, "reference CSV"), path);
 }
 
 /// What parse_tracking() leaves to the files a tracking file names (`source`: the tracking file,
