@@ -1,8 +1,10 @@
 # ricimaf-bench: per-call costs and whole-simulation timings (prints figures; not a ctest test).
 if(TARGET ricimaf_io AND TARGET ricimaf_ida)
   find_package(CLI11 CONFIG REQUIRED)
-  add_executable(ricimaf-bench bench.cpp)
-  target_link_libraries(ricimaf-bench PRIVATE ricimaf::io ricimaf::ida ricimaf::commands CLI11::CLI11 ricimaf_warnings)
+  find_package(Threads REQUIRED)
+  add_executable(ricimaf-bench bench.cpp csv_bench.hpp)
+  target_link_libraries(ricimaf-bench PRIVATE ricimaf::io ricimaf::ida ricimaf::commands CLI11::CLI11 Threads::Threads
+                                              ricimaf_warnings)
   target_compile_options(ricimaf-bench PRIVATE $<$<CONFIG:Release>:-O3>)
 endif()
 

@@ -8,6 +8,8 @@
 //                       [--repeat N]
 //   ricimaf-bench track --params FILE --tracking FILE [--rtol R] [--atol A] [--integrator ida|rk]
 //                       [--repeat N] [--exact-angles] [--ida-own-restart-step]
+//   ricimaf-bench csv --params FILE (--scenario FILE | --motion FILE) [--laps N] [--integrator ida|rk]
+//                     [--repeat N] [--dir DIR]
 //
 // Times are medians over N repeats of wall-clock time (std::chrono::steady_clock); percall also
 // prints the fastest batch. No I/O in the timed part; the output rows (multipliers, loads) are
@@ -29,6 +31,8 @@
 #include <ricimaf/io/scenario_yaml.hpp>
 #include <ricimaf/io/tracking_yaml.hpp>
 #include <ricimaf/ricimaf.hpp>
+
+#include "csv_bench.hpp"
 
 using namespace ricimaf;
 using Clock = std::chrono::steady_clock;
@@ -404,8 +408,39 @@ int main(int argc, char **argv) {
   trk->add_flag("--ida-restart", ida_restart,
                 "ida: restart at every sample of a torque drive instead of rebuilding the step history "
                 "(ida::Options::rebuild_history_at_events = false)");
+  ricimaf_bench::CsvBenchArgs csv_args;
+  auto *csv =
+      app.add_subcommand("csv", "a long run writing ricimaf-sim's CSV to a file and to a pipe, with 2, 1 "
+                                "and no writer threads; median wall and CPU time");
+  csv->add_option("--params", csv_args.params_file, "parameter file")->required()->check(CLI::ExistingFile);
+  auto *csv_sc = csv->add_option("--scenario", csv_args.scenario_file, "scenario file (simulate)")
+                     ->check(CLI::ExistingFile);
+  csv->add_option("--motion", csv_args.motion_file,
+                  "motion file (drive; the parameters need a stepper: section)")
+      ->check(CLI::ExistingFile)
+      ->excludes(csv_sc);
+  csv->add_option("--laps", csv_args.laps, "the input's profile repeated N times: a run N times as long")
+      ->capture_default_str();
+  csv->add_option("--integrator", csv_args.integrator, "ida or rk")
+      ->check(CLI::IsMember({"ida", "rk"}))
+      ->capture_default_str();
+  csv->add_option("--repeat", csv_args.repeat, "runs of each mode (median)")->capture_default_str();
+  csv->add_option("--dir", csv_args.dir, "directory of the output file")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   repeat = std::max(repeat, 1);
+
+  if (csv->parsed()) {
+    if (csv_args.scenario_file.empty() == csv_args.motion_file.empty()) {
+      std::fprintf(stderr, "ricimaf-bench csv: give --scenario or --motion\n");
+      return 2;
+    }
+    try {
+      return ricimaf_bench::csv_bench(csv_args);
+    } catch (const std::exception &e) {
+      std::fprintf(stderr, "ricimaf-bench: %s\n", e.what());
+      return 2;
+    }
+  }
 
   if (pc->parsed()) {
     std::printf("| function | scalar | ns/call, median | ns/call, fastest batch |\n|---|---|---|---|\n");

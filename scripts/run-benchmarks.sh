@@ -129,6 +129,45 @@ PY
     echo "- \`ricimaf-sim simulate --params $P --scenario $S --integrator $integ --output FILE\`: $ms"
   done
   echo
+  echo "## The CSV writer threads (\`ricimaf-bench csv\`, #21)"
+  echo
+  echo "A long run through the library command into ricimaf-sim's own CSV sink (src/cli/csv_sink.hpp), to a file and to a pipe drained by another process, with the sink's two writer threads (ricimaf-sim's choice on two or more cores), one, and none (each 64-row chunk formatted and written by the integrating thread); the modes interleaved run by run. Wall and CPU time (the process's, all threads) from the sink's construction to its finish()."
+  echo
+  for spec in "--scenario $S rk 10 11" "--scenario $S ida 10 5" "--motion examples/motions/drive_turn.yaml rk 3 5"; do
+    set -- $spec
+    echo "\`ricimaf-bench csv --params $P $1 $2 --integrator $3 --laps $4 --repeat $5\`:"
+    echo
+    "$bench" csv --params $P "$1" "$2" --integrator "$3" --laps "$4" --repeat "$5"
+    echo
+  done
+  cat <<'TEXT'
+What this says, and the decision (the threads are **kept**; figures of the run of 2026-12-22, load average 12):
+
+- The formatting is the cost: 10 001 rows x 29 numbers (and their writes) take 19-28 ms of CPU
+  (65-95 ns a number, `std::to_chars`' shortest round trip) against 30 ms for the rk integration
+  itself. The threads do not reduce that work (they add 0-12 % of the process's CPU, one IDA run
+  33 %: hand-offs and wake-ups); they take it off the integrating thread, whose CPU time drops by 40 % on the rk run (55.6 ->
+  32.5 ms, within 3 ms of the run without any CSV), 27 % on IDA, 10 % on the stepper drive (its
+  integration is 90 % of the run).
+- With a core free, the run's thread is the critical path: the run cannot end before it, and the
+  writers keep up (one formats the rk run's rows in 19-28 ms, less than the 30 ms of the
+  integration that makes them). That is the case of a user
+  running one ricimaf-sim on a workstation, and it is what the whole-process figures of issue #6
+  measured on this VM when it was quiet (bench10 rk, the process: 8.8 ms with the formatting in
+  the main thread, 5.5-5.8 ms with two writers; the target is 5 ms, met at 4.1-4.9 ms only with
+  them). Taking the writers out would put that 1.6-1.7x back into every long rk run's wall time.
+- With no core free (this run: load 12 on 2 cores), the threads gain nothing in wall time: the
+  single-threaded writer's median is 4-28 % lower in 9 of the 10 comparisons above (6 % higher in
+  one), since every thread of the process competes for the same third of a core. A sweep that keeps every core busy (Python's
+  `sweep`, which keeps the rows in memory and never uses this sink, or several ricimaf-sim in
+  parallel) is in that case.
+
+The gain is therefore real where a core is free and absent (a few per cent of CPU lost) where none
+is. `CsvSink`'s writer count is now a constructor argument (0: the single-threaded writer of whole
+64-row chunks, with the same fault handling, used by this benchmark); ricimaf-sim keeps two writers
+on two or more cores.
+TEXT
+  echo
   echo "## Stepper drive: drive of examples/motions/drive_turn.yaml beside simulate's bench10 (same run)"
   echo
   echo "10 s at 0.4 m/s with a turn, the steppers of data/params.yaml, default tolerances (rtol 1e-8, atol 1e-10); every row computed (multipliers, loads, load angles), no I/O. Final position error against the rk path at rtol 1e-12."
@@ -238,7 +277,8 @@ Of the 28.6 M instructions of the rk run (callgrind), 16.0 M (56 %) are libstdc+
 round-trip form, ~550 instructions a number, 29 029 of them). The rows are therefore formatted and
 written by two writer threads, in order, through a bounded queue of 64-row chunks, while the
 integration goes on (src/cli/csv_sink.hpp): median 8.8 ms with the formatting in the main thread,
-5.9-6.2 ms with one writer, 5.5-5.8 ms with two. Tried and dropped: building the plain `to_chars`
+5.9-6.2 ms with one writer, 5.5-5.8 ms with two (`ricimaf-bench csv` above measures them on long
+runs, to a file and to a pipe, under load). Tried and dropped: building the plain `to_chars`
 text from the shortest scientific form (byte-identical on 14 M test values, but 87-97 ns a
 number against 65-73 ns for the plain call).
 

@@ -4,6 +4,9 @@
 // Each chunk is whole rows, written with write(2) until all of it is out, so the output ends on a
 // row boundary whatever stops the run: the end, a solver failure, a stop signal (common.hpp), a
 // write error (the file is cut back to the last whole row). docs/reliability.md, "Output".
+// CsvSink(path, 0) has no writer thread: the thread calling row() formats and writes each chunk,
+// with the same fault handling; ricimaf-bench csv compares the two (docs/performance.md, "The CSV
+// writer threads": they shorten a long run's critical path by 40 % where a core is free).
 #pragma once
 
 #include <algorithm>
@@ -65,7 +68,10 @@ public:
   static constexpr std::size_t kMaxChunksQueued = 4; ///< the producer waits beyond this
 
   /// Writes to `path`, or to standard output when it is empty; nothing is opened until begin().
-  explicit CsvSink(std::string path) : path_(std::move(path)) {}
+  /// `writers`: the writer threads; -1 (the default) two where there is more than one core, else
+  /// one; 0 formats and writes each chunk in the thread that calls row() (ricimaf-bench csv
+  /// compares them, docs/performance.md).
+  explicit CsvSink(std::string path, int writers = -1) : path_(std::move(path)), writers_(writers) {}
 
   CsvSink(const CsvSink &) = delete;
   CsvSink &operator=(const CsvSink &) = delete;
@@ -93,7 +99,13 @@ public:
     // Two writers: one formats while the other writes, or both format while the integration
     // goes on (measured on 2 cores, the whole rk process on bench10: 5.6-5.8 ms median with two,
     // 5.9-6.2 with one, 8.8 formatting in the main thread). One where there is a single core.
-    const unsigned n = std::thread::hardware_concurrency() > 1 ? 2 : 1;
+    const unsigned n = writers_ >= 0 ? unsigned(writers_) : std::thread::hardware_concurrency() > 1 ? 2 : 1;
+    running_ = true;
+    if (n == 0) {
+      Job header{queued_++, {}, true};
+      write_job(header);
+      return;
+    }
     {
       BlockStopSignals block; // the writers never run the signal handler
       for (unsigned i = 0; i < n; ++i)
@@ -119,7 +131,7 @@ public:
   /// Writes everything handed over, stops the writer threads, closes the file; rethrows a write
   /// error.
   void finish() override {
-    if (workers_.empty()) {
+    if (!running_) {
       rethrow();
       return;
     }
@@ -127,6 +139,7 @@ public:
     for (std::thread &w : workers_)
       w.join();
     workers_.clear();
+    running_ = false;
     if (fd_ >= 0 && fd_ != STDOUT_FILENO) {
       const int fd = fd_;
       fd_ = -1;
@@ -260,7 +273,14 @@ private:
         rethrow();
       }
     }
-    if (!current_.empty()) {
+    if (!current_.empty() && workers_.empty()) { // no writer threads: this thread writes the chunk
+      Job job{queued_++, std::move(current_), false};
+      lock.unlock();
+      write_job(job);
+      lock.lock();
+      current_ = take_spare();
+      current_.reserve(kChunkRows * columns_);
+    } else if (!current_.empty()) {
       space_.wait(lock, [this] { return queue_.size() < kMaxChunksQueued; });
       queue_.push_back({queued_++, std::move(current_), false});
       current_ = take_spare();
@@ -302,8 +322,6 @@ private:
   /// first job (sequence 0, the header) truncates an existing file first (see open_output()). After
   /// a failure nothing more is written (no gaps, nothing over old content).
   void write_loop() {
-    std::vector<char> text;
-    std::vector<std::size_t> ends; // where each row of the job ends in text
     for (;;) {
       Job job;
       {
@@ -314,51 +332,59 @@ private:
         queue_.pop_front();
       }
       space_.notify_one();
-      std::size_t size = 0;
-      bool formatted = true;
-      try {
-        ends.clear();
-        if (job.header) {
-          text.resize(header_.size() + 1);
-          char *p = std::copy(header_.begin(), header_.end(), text.data());
-          *p++ = '\n';
-          size = std::size_t(p - text.data());
-        } else {
-          const std::size_t rows = job.rows.size() / columns_;
-          text.resize(rows * row_chars_);
-          char *p = text.data();
-          for (std::size_t k = 0; k < rows; ++k) {
-            p = io::put_csv_values(p, job.rows.data() + k * columns_, columns_), *p++ = '\n';
-            ends.push_back(std::size_t(p - text.data()));
-          }
-          size = std::size_t(p - text.data());
-        }
-      } catch (...) {
-        formatted = false; // out of memory
-      }
-      std::unique_lock<std::mutex> lock(mutex_);
-      turn_.wait(lock, [this, &job] { return written_ == job.seq; });
-      const bool skip = !error_.empty();
-      lock.unlock(); // only this writer writes until written_ moves on
-      if (!skip) {
-        if (!formatted)
-          fail_with(ENOMEM, "out of memory formatting the rows; " + kept_text(0, job));
-        else if (job.seq == 0 && truncate_first_ && ::ftruncate(fd_, 0) != 0)
-          fail_with(errno, "cannot truncate it: " + std::string(std::strerror(errno)) + "; nothing written");
-        else
-          write_job(text.data(), size, ends, job);
-      }
-      lock.lock();
-      ++written_;
-      if (!job.header && spare_.size() < kMaxChunksQueued) spare_.push_back(std::move(job.rows));
-      lock.unlock();
-      turn_.notify_all();
+      write_job(job);
     }
+  }
+
+  /// Formats `job` and writes it when every older job is out (by a writer thread, or by the
+  /// thread calling row() when there is none).
+  void write_job(Job &job) {
+    thread_local std::vector<char> text;
+    thread_local std::vector<std::size_t> ends; // where each row of the job ends in text
+    std::size_t size = 0;
+    bool formatted = true;
+    try {
+      ends.clear();
+      if (job.header) {
+        text.resize(header_.size() + 1);
+        char *p = std::copy(header_.begin(), header_.end(), text.data());
+        *p++ = '\n';
+        size = std::size_t(p - text.data());
+      } else {
+        const std::size_t rows = job.rows.size() / columns_;
+        text.resize(rows * row_chars_);
+        char *p = text.data();
+        for (std::size_t k = 0; k < rows; ++k) {
+          p = io::put_csv_values(p, job.rows.data() + k * columns_, columns_), *p++ = '\n';
+          ends.push_back(std::size_t(p - text.data()));
+        }
+        size = std::size_t(p - text.data());
+      }
+    } catch (...) {
+      formatted = false; // out of memory
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    turn_.wait(lock, [this, &job] { return written_ == job.seq; });
+    const bool skip = !error_.empty();
+    lock.unlock(); // only this writer writes until written_ moves on
+    if (!skip) {
+      if (!formatted)
+        fail_with(ENOMEM, "out of memory formatting the rows; " + kept_text(0, job));
+      else if (job.seq == 0 && truncate_first_ && ::ftruncate(fd_, 0) != 0)
+        fail_with(errno, "cannot truncate it: " + std::string(std::strerror(errno)) + "; nothing written");
+      else
+        write_text(text.data(), size, ends, job);
+    }
+    lock.lock();
+    ++written_;
+    if (!job.header && spare_.size() < kMaxChunksQueued) spare_.push_back(std::move(job.rows));
+    lock.unlock();
+    turn_.notify_all();
   }
 
   /// Writes one job's text; on an error, cuts a regular file back to the last whole row and
   /// records what was kept.
-  void write_job(const char *text, std::size_t size, const std::vector<std::size_t> &ends, const Job &job) {
+  void write_text(const char *text, std::size_t size, const std::vector<std::size_t> &ends, const Job &job) {
     std::size_t done = 0;
     const int err = write_all(text, size, done);
     if (err == 0) {
@@ -430,6 +456,8 @@ private:
   std::string error_;   ///< the first failure (empty: none)
   bool closed_ = false; ///< that failure is EPIPE
   std::vector<std::thread> workers_;
+  int writers_ = -1;     ///< the writer threads asked for (see the constructor)
+  bool running_ = false; ///< begun and not finished
 };
 
 } // namespace cli
