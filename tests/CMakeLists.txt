@@ -91,4 +91,6 @@ if(TARGET ricimaf-sim)
   add_dependencies(test_cli_faults ricimaf-sim)
   target_compile_definitions(test_cli_faults PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>"
                                                      RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")
+  # the CLI's CSV sink in-process, with and without its writer threads
+  ricimaf_add_test(test_csv_sink test_csv_sink.cpp LIBS ricimaf::commands ricimaf::io CLI11::CLI11 Threads::Threads)
 endif()
