@@ -226,6 +226,12 @@ TEST_CASE("a log file: a directory, a missing file, the size cap", "[io][csv]") 
   CHECK(t.rows() > 300000);
   CHECK(t.column("x")[t.rows() - 1] == 0.25);
   CHECK(contains(error_of(at_cap + "\n"), "run.csv: the log is larger than 4 MiB (4194304 bytes)"));
+  // the table is sized once from the text: a row of 2 numbers needs at least 4 bytes, so 4 MiB of
+  // blank lines after a header reserve at most 2^20 rows (16 MiB), not a row a line (64 MiB)
+  const std::string blank = "t,x\n0,0\n" + std::string(kMaxInputBytes - 8, '\n');
+  const run::ColumnTable b = parse_csv_table(blank, "run.csv", log_columns()).table;
+  CHECK(b.rows() == 1);
+  CHECK(b.capacity() <= kMaxInputBytes / 4 + 1);
 }
 
 TEST_CASE("a header of many names is checked in a time proportional to its size", "[io][csv]") {

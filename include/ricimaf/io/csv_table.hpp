@@ -200,13 +200,14 @@ inline CsvTable parse_csv_table(const std::string &text, const std::string &sour
         finite_only.push_back(name == "t" || std::find(spec.non_finite.begin(), spec.non_finite.end(),
                                                        name) == spec.non_finite.end());
       }
-      // Room for every row at once: a row is a line, and a line of header_fields numbers has at
-      // least 2 header_fields bytes (a digit and a comma or the line end each), so the table takes
-      // at most 4 bytes a byte of text (16 MiB at the size cap), however many blank lines follow.
-      const std::size_t rest = text.size() - std::min(pos, text.size());
+      // Room for every row at once: a row is a line of header_fields - 1 commas, a digit at least
+      // for each of the w kept columns (a skipped field may be empty) and a line end, so at least
+      // header_fields + w >= 2 w bytes; the table (8 w bytes a row) takes at most 4 bytes a byte of
+      // text (16 MiB at the size cap), however many blank lines follow.
+      const std::size_t rest = text.size() - std::min(pos, text.size()), w = columns.size();
       const std::size_t most_rows = std::min<std::size_t>(
           std::size_t(std::count(text.begin() + std::ptrdiff_t(text.size() - rest), text.end(), '\n')) + 1,
-          rest / (2 * header_fields) + 1);
+          rest / (header_fields + w) + 1);
       out.table = run::ColumnTable(std::move(columns), most_rows);
       out.lines.reserve(most_rows);
       row.resize(out.table.width());
