@@ -43,6 +43,7 @@ ricimaf_add_test(test_paper_holonomic test_paper_holonomic.cpp)
 ricimaf_add_test(test_inputs test_inputs.cpp)
 # Components with states of their own (component.hpp): a torque lag through both integrators.
 ricimaf_add_test(test_components test_components.cpp)
+ricimaf_add_test(test_memory_sink test_memory_sink.cpp)
 if(TARGET ricimaf::ida)
   target_link_libraries(test_components PRIVATE ricimaf::ida)
   target_compile_definitions(test_components PRIVATE RICIMAF_TEST_IDA=1)
@@ -62,6 +63,7 @@ endif()
 if(TARGET ricimaf::io)
   ricimaf_add_test(test_io test_io.cpp LIBS ricimaf::io)
   ricimaf_add_test(test_tracking_io test_tracking_io.cpp LIBS ricimaf::io)
+  ricimaf_add_test(test_csv_table test_csv_table.cpp LIBS ricimaf::io)
   # The fuzz corpus and regressions replayed through the loaders (the fuzzers need clang: fuzz/).
   ricimaf_add_test(test_fuzz_regressions test_fuzz_regressions.cpp LIBS ricimaf::io)
   target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
@@ -96,4 +98,6 @@ if(TARGET ricimaf-sim)
   add_dependencies(test_cli_faults ricimaf-sim)
   target_compile_definitions(test_cli_faults PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>"
                                                      RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")
+  # the CLI's CSV sink in-process, with and without its writer threads
+  ricimaf_add_test(test_csv_sink test_csv_sink.cpp LIBS ricimaf::commands ricimaf::io CLI11::CLI11 Threads::Threads)
 endif()
