@@ -6,37 +6,21 @@
 #include "ricimaf/io/params_yaml.hpp"
 #include "ricimaf/io/scenario_yaml.hpp"
 
-#include "common.hpp"
-#include "csv_sink.hpp"
+#include "command_line.hpp"
 
 namespace ricimaf {
 namespace cli {
-namespace {
-
-int run_inverse(const Common &c) {
-  commands::InverseOptions opt;
-  opt.tolerances = c.tolerances;
-  try {
-    commands::check(opt.tolerances);
-  } catch (const commands::OptionError &e) {
-    throw bad_option(e);
-  }
-  const Model model(io::load_params_file(c.params_file));
-  const io::Motion motion = io::load_motion_file(c.input_file);
-  opt.tolerances = c.run_tolerances(motion.duration, motion.output_step);
-  CsvSink sink(c.output_file);
-  Progress progress(c.quiet);
-  return report(commands::inverse(model, motion, opt, sink, progress.hooks()), progress, c.quiet);
-}
-
-} // namespace
 
 void add_inverse(CLI::App &app, int &exit_code) {
-  auto args = std::make_shared<Common>();
-  CLI::App *cmd =
-      app.add_subcommand("inverse", "inverse dynamics: commanded wheel rates in (motion file), torques out");
-  add_common(*cmd, *args, "--motion", "motion file (YAML: duration, output_step, initial, wheel_rates)");
-  cmd->callback([args, &exit_code] { exit_code = run_inverse(*args); });
+  add_command(app, commands::inverse_command(), exit_code, [](const Invocation &a) {
+    commands::InverseOptions opt = checked_options([&] { return commands::inverse_options(a.values()); });
+    const Model model(io::load_params_file(a.file("params")));
+    const io::Motion motion = io::load_motion_file(a.input_file());
+    opt.tolerances = a.run_tolerances(motion.duration, motion.output_step);
+    return run_to_csv(a, nullptr, [&](run::RowSink &sink, const run::RunHooks &hooks) {
+      return commands::inverse(model, motion, opt, sink, hooks);
+    });
+  });
 }
 
 } // namespace cli

@@ -1,5 +1,6 @@
-// ricimaf-sim: what the subcommands share: exit codes, the bad-input error, the common options,
-// the signals that stop a run, the progress line and heartbeat, and the end-of-run report. Files,
+// ricimaf-sim: what the subcommands share: exit codes, the bad-input error, the step budget,
+// the signals that stop a run, the progress line and heartbeat, and the end-of-run report (the
+// options from the commands' descriptions and the run sequence: command_line.hpp). Files,
 // terminals, signals and exit codes live only in src/cli/; the commands themselves are library
 // functions (ricimaf/commands/). The bounds and behaviours here are those of docs/reliability.md.
 #pragma once
@@ -157,7 +158,7 @@ private:
 };
 
 /// Names an input file of the run (`what`: the option, "--params", or where a file named it) that
-/// the output must not be. The command-line options of add_common() and pullout are registered
+/// the output must not be. The input-file options of the descriptions are registered
 /// already; a command whose input file names further files registers those.
 inline void register_input_file(std::string what, std::string path) {
   detail::extra_input_files().emplace_back(std::move(what), std::move(path));
@@ -190,29 +191,6 @@ inline long default_step_budget(double duration, std::size_t rows) {
   return std::isfinite(b) && b < kStepBudgetMax ? long(b) : long(kStepBudgetMax);
 }
 
-/// Options every subcommand has.
-struct Common {
-  std::string params_file;
-  std::string input_file; // scenario or motion
-  std::string output_file;
-  commands::Tolerances tolerances;
-  bool quiet = false;
-  const CLI::Option *max_steps_option = nullptr; ///< to tell "--max-steps not given"
-
-  /// The tolerances of a run of `duration` [s] with rows every `output_step` [s]: as given, and
-  /// the default step budget (default_step_budget()) when --max-steps was not given.
-  commands::Tolerances run_tolerances(double duration, double output_step) const {
-    commands::Tolerances tol = tolerances;
-    if (max_steps_option && max_steps_option->count() > 0) {
-      detail::g_default_step_budget = 0;
-      return tol;
-    }
-    tol.max_steps = default_step_budget(duration, run::OutputTimes(duration, output_step).count());
-    detail::g_default_step_budget = tol.max_steps;
-    return tol;
-  }
-};
-
 /// Adds --output (-o) to `cmd`: a file name, never empty (standard output when it is not given).
 inline CLI::Option *add_output_option(CLI::App &cmd, std::string &path) {
   return cmd.add_option("--output,-o", path, "write the CSV to FILE instead of standard output")
@@ -224,44 +202,6 @@ inline CLI::Option *add_output_option(CLI::App &cmd, std::string &path) {
                        : std::string();
           },
           "", "nonempty"));
-}
-
-/// Adds --params, the input option, --rtol, --atol, --output, --max-steps, --heartbeat and
-/// --quiet to `cmd`, and registers the two input files (register_input_file()).
-inline void add_common(CLI::App &cmd, Common &c, const char *input_flag, const char *input_help) {
-  cmd.add_option("--params", c.params_file, "parameter file (YAML, MODEL.md section 3 keys)")
-      ->required()
-      ->type_name("FILE");
-  cmd.add_option(input_flag, c.input_file, input_help)->required()->type_name("FILE");
-  detail::input_files().emplace_back("--params", &c.params_file);
-  detail::input_files().emplace_back(input_flag, &c.input_file);
-  cmd.add_option("--rtol", c.tolerances.rtol,
-                 "relative tolerance of the integrator (" + commands::tolerance_range("rtol") + ")")
-      ->capture_default_str()
-      ->type_name("R");
-  cmd.add_option("--atol", c.tolerances.atol,
-                 "absolute tolerance of the integrator (" + commands::tolerance_range("atol") + ")")
-      ->capture_default_str()
-      ->type_name("A");
-  add_output_option(cmd, c.output_file);
-  c.max_steps_option =
-      cmd.add_option("--max-steps", c.tolerances.max_steps,
-                     "stop with a solver failure after N integrator steps (0: no cap; default: 10^6 + "
-                     "10^6 per simulated second + 10 per row)")
-          ->type_name("N");
-  cmd.add_option("--heartbeat", detail::g_heartbeat_seconds,
-                 "when standard error is not a terminal, a progress line there every S seconds (0: none)")
-      ->capture_default_str()
-      ->type_name("S")
-      ->check(CLI::Validator(
-          [](std::string &s) {
-            double v = 0.0;
-            return CLI::detail::lexical_cast(s, v) && std::isfinite(v) && v >= 0.0
-                       ? std::string()
-                       : std::string("must be a number of seconds >= 0 (0: no heartbeat)");
-          },
-          "", "seconds"));
-  cmd.add_flag("--quiet,-q", c.quiet, "no progress, heartbeat or summary on standard error");
 }
 
 /// The command-line spelling of a library option name: "max_steps" -> "--max-steps".

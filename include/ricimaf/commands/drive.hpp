@@ -10,8 +10,9 @@
 #include <utility>
 #include <vector>
 
+#include "ricimaf/commands/command.hpp"
 #include "ricimaf/commands/options.hpp"
-#include "ricimaf/commands/simulate.hpp"
+#include "ricimaf/commands/runner.hpp"
 #include "ricimaf/run/inputs.hpp"
 #include "ricimaf/run/loop.hpp"
 #include "ricimaf/run/stepper_report.hpp"
@@ -28,6 +29,62 @@ struct DriveOptions {
   Tolerances tolerances;
   IntegratorKind integrator = IntegratorKind::Ida;
 };
+
+/// The description of `drive` (command.hpp): the options of every run command and the
+/// integrator; the stepper report.
+inline const CommandInfo &drive_command() {
+  static const CommandInfo info = [] {
+    CommandInfo c;
+    c.name = "drive";
+    c.help = "stepper drives: the motion's wheel rates as step-rate command (motion file), motion out";
+    c.input = "motion";
+    c.options = run_options("motion", "motion file (YAML: duration, output_step, initial, wheel_rates): the "
+                                      "step-rate command");
+    c.options.push_back(integrator_option(
+        "ida: SUNDIALS IDA on the 19-unknown DAE; rk: Dormand-Prince 5(4) on the reduced ODE"));
+    c.reports = {Report::Stepper};
+    return c;
+  }();
+  return info;
+}
+
+/// The options of `drive` given in `v` (unchecked: check()).
+/// \throws OptionError for an integrator other than ida and rk.
+inline DriveOptions drive_options(const OptionValues &v) {
+  DriveOptions opt;
+  opt.tolerances = tolerances_of(v);
+  opt.integrator = integrator_of(v);
+  return opt;
+}
+
+/// \throws OptionError for bad tolerances.
+inline void check(const DriveOptions &opt) {
+  check(opt.tolerances);
+}
+
+/// The fewest and the most speed intervals of the pull-out grid (`pullout`): at least the two
+/// segments of the curve (constant current, then the voltage limit); at most 10^6 rows.
+constexpr int kMinPulloutIntervals = 2, kMaxPulloutIntervals = 1000000;
+
+/// The description of `pullout` (command.hpp): the command line's only (Python has
+/// ricimaf.pullout_curve()).
+inline const CommandInfo &pullout_command() {
+  static const CommandInfo info = [] {
+    CommandInfo c;
+    c.name = "pullout";
+    c.help = "stepper drives: the pull-out curve of the motors and driver";
+    c.python = false;
+    c.options.push_back(params_option("parameter file (YAML) with a stepper: section"));
+    c.options.push_back(output_option());
+    OptionInfo intervals = real_option("intervals", "N", "1", 200, kMinPulloutIntervals, kMaxPulloutIntervals,
+                                       "speed intervals of the grid (rows = intervals + 1)");
+    intervals.kind = OptionKind::Count;
+    c.options.push_back(intervals);
+    c.options.push_back(quiet_option("no summary on standard error"));
+    return c;
+  }();
+  return info;
+}
 
 /// \throws std::invalid_argument unless the model has a stepper section (MODEL.md section 13).
 inline void require_stepper(const Model &model, const char *command) {
@@ -52,34 +109,27 @@ inline OwnedStepperDrive stepper_drive(const Model &model, const run::Motion &mo
 ///         inputs the integrator refuses, both before anything reaches the sink; what the sink throws.
 inline run::RunResult drive(const Model &model, const run::Motion &motion, const DriveOptions &opt,
                             run::RowSink &sink, const run::RunHooks &hooks = {}) {
-  check(opt.tolerances);
+  check(opt);
   require_stepper(model, "drive");
   const run::OutputTimes times(motion.duration, motion.output_step);
   const OwnedStepperDrive input = stepper_drive(model, motion);
   const Vector2<double> eta0 = input.eta_cmd(0.0);
   run::SummaryBuilder summary(model, "drive", true);
-  run::RunResult result;
-  auto go = [&](auto &runner) {
+  const Integration how =
+      integration(opt.integrator, rk_options(opt.tolerances, false), opt.tolerances, 0.0, true, true);
+  run::RunResult result = with_runner(model, input, motion.q0, eta0, how, [&](auto &runner) {
     const OwnedStepperDrive &drv = runner.simulator().input();
     run::Recorder columns = run::standard_columns();
     const run::CommandAngles theta_cmd = [&drv](double t) { return drv.theta_cmd(t); };
     const run::CommandRates eta_cmd = [&drv](double t) { return drv.eta_cmd(t); };
     run::add_stepper_columns(columns, theta_cmd, drv.motors());
     run::StepperMonitor monitor(theta_cmd, eta_cmd, drv.motors());
-    result = run::run_rows(runner, times, columns, sink, summary, hooks,
-                           {[&monitor](const TrajectoryRow &r) { monitor.add(r); }});
-    result.stepper = monitor.result();
-  };
-  if (opt.integrator == IntegratorKind::Rk) {
-    run::RkRunner<OwnedStepperDrive> runner(model, input, motion.q0, eta0, rk_options(opt.tolerances, false));
-    go(runner);
-  } else {
-    std::vector<std::string> notes;
-    const ida::Options ida_opt = ida_options(opt.tolerances, 0.0, true, true, notes);
-    IdaRunner<OwnedStepperDrive> runner(model, input, motion.q0, eta0, ida_opt);
-    go(runner);
-    result.notes = notes;
-  }
+    run::RunResult r = run::run_rows(runner, times, columns, sink, summary, hooks,
+                                     {[&monitor](const TrajectoryRow &row) { monitor.add(row); }});
+    r.stepper = monitor.result();
+    return r;
+  });
+  result.notes = how.notes;
   return result;
 }
 

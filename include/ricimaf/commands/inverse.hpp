@@ -3,10 +3,10 @@
 ///        floor forces out (MODEL.md section 11, INTERFACE.md). The command as a library function.
 #pragma once
 
+#include "ricimaf/commands/command.hpp"
 #include "ricimaf/commands/options.hpp"
 #include "ricimaf/run/inputs.hpp"
 #include "ricimaf/run/loop.hpp"
-#include "ricimaf/run/stepper_report.hpp"
 #include "ricimaf/run/stepper_report.hpp"
 
 namespace ricimaf {
@@ -17,6 +17,33 @@ struct InverseOptions {
   Tolerances tolerances;
 };
 
+/// The description of `inverse` (command.hpp): the options of every run command; with a stepper
+/// section the torque-need report.
+inline const CommandInfo &inverse_command() {
+  static const CommandInfo info = [] {
+    CommandInfo c;
+    c.name = "inverse";
+    c.help = "inverse dynamics: commanded wheel rates in (motion file), torques out";
+    c.input = "motion";
+    c.options = run_options("motion", "motion file (YAML: duration, output_step, initial, wheel_rates)");
+    c.reports = {Report::TorqueNeed};
+    return c;
+  }();
+  return info;
+}
+
+/// The options of `inverse` given in `v` (unchecked: check()).
+inline InverseOptions inverse_options(const OptionValues &v) {
+  InverseOptions opt;
+  opt.tolerances = tolerances_of(v);
+  return opt;
+}
+
+/// \throws OptionError for bad tolerances.
+inline void check(const InverseOptions &opt) {
+  check(opt.tolerances);
+}
+
 /// Integrates q along the motion (qdot = S(q) eta(t), the core's Dormand-Prince stopping at every
 /// output time and breakpoint) and writes the standard columns with the inverse dynamics' tau and
 /// lambda at each row (at a breakpoint, the slope of the segment that starts there). With a
@@ -25,7 +52,7 @@ struct InverseOptions {
 /// \throws OptionError for bad tolerances (before anything reaches the sink); what the sink throws.
 inline run::RunResult inverse(const Model &model, const run::Motion &motion, const InverseOptions &opt,
                               run::RowSink &sink, const run::RunHooks &hooks = {}) {
-  check(opt.tolerances);
+  check(opt);
   const run::OutputTimes times(motion.duration, motion.output_step);
   run::Recorder columns = run::standard_columns();
   run::SummaryBuilder summary(model, "inverse", false);

@@ -8,60 +8,14 @@
 #include <utility>
 #include <vector>
 
+#include "ricimaf/commands/command.hpp"
 #include "ricimaf/commands/options.hpp"
-#include "ricimaf/ida/simulator.hpp"
+#include "ricimaf/commands/runner.hpp"
 #include "ricimaf/run/inputs.hpp"
 #include "ricimaf/run/loop.hpp"
 
 namespace ricimaf {
 namespace commands {
-
-/// A runner (run/loop.hpp) on the IDA simulator.
-template <typename Input>
-class IdaRunner {
-public:
-  IdaRunner(const Model &model, Input input, const Vector7<double> &q0, const Vector2<double> &eta0,
-            const ida::Options &opt)
-      : sim_(model, std::move(input), q0, eta0, 0.0, opt) {}
-  bool advance_to(double t) { return sim_.advance_to(t); }
-  std::string failure() const { return "solver failure: " + sim_.error(); }
-  TrajectoryRow row() const { return sim_.row(); }
-  long steps() const { return sim_.stats().steps; }
-  const ida::Simulator<Input> &simulator() const { return sim_; }
-
-private:
-  ida::Simulator<Input> sim_;
-};
-
-/// The Baumgarte damping [1/s] the IDA runs use instead of the velocity projection where this
-/// build has none (ida::kProjectionAvailable false) and the options left alpha at 0. 10 1/s damps
-/// the drift of A v without stiffening the DAE: bench10 over 200 s at the default tolerances,
-/// plain DAE: max |A v| 8.1e-7 m/s with alpha 0, 3.0e-8 with 10 (the same 21 404 steps), 7.9e-7
-/// with 100 and 6.0e-8 with 1000 (1.6x and 15x the steps); docs/reliability.md.
-constexpr double kFallbackAlpha = 10.0;
-
-/// The IDA settings of a command: the tolerances and step cap, Baumgarte damping alpha [1/s], the
-/// velocity projection when `project`, rows at step ends when `stop_at_outputs`. Where this build
-/// has no projection and `project` asks for it: the plain DAE with alpha (kFallbackAlpha when 0),
-/// and `notes` gets a line that says so and why.
-inline ida::Options ida_options(const Tolerances &tol, double alpha, bool project, bool stop_at_outputs,
-                                std::vector<std::string> &notes) {
-  ida::Options o;
-  o.rtol = tol.rtol;
-  o.atol = tol.atol;
-  o.alpha = alpha;
-  o.max_steps = tol.max_steps;
-  o.stop_at_outputs = stop_at_outputs;
-  o.project = project && ida::kProjectionAvailable;
-  if (project && !ida::kProjectionAvailable) {
-    if (o.alpha == 0.0) o.alpha = kFallbackAlpha;
-    notes.push_back("no velocity projection in this build: " + ida::projection_unavailable_reason() +
-                    "; the IDA path integrates the plain DAE of MODEL.md section 8 with Baumgarte damping "
-                    "alpha = " +
-                    run::summary_number(o.alpha) + " 1/s, so constraint_residual drifts (docs/ida.md)");
-  }
-  return o;
-}
 
 /// The settings of `simulate`.
 struct SimulateOptions {
@@ -99,6 +53,44 @@ inline void check(const SimulateOptions &opt) {
   }
 }
 
+/// The description of `simulate` (command.hpp): the options of every run command, then the IDA
+/// path's own (interpolate, project, alpha) and the integrator.
+inline const CommandInfo &simulate_command() {
+  static const CommandInfo info = [] {
+    CommandInfo c;
+    c.name = "simulate";
+    c.help = "forward dynamics: torques in (scenario file), motion out";
+    c.input = "scenario";
+    c.options = run_options("scenario", "scenario file (YAML: duration, output_step, initial, torque)");
+    c.options.push_back(
+        flag_option("interpolate", "--interpolate",
+                    "ida: interpolate the rows between free steps instead of ending a step at every "
+                    "output time (about 2x faster; rows less consistent, docs/ida.md)"));
+    c.options.push_back(
+        flag_option("project", "--no-projection",
+                    "ida: integrate the plain index-1 DAE, without projecting the velocities onto the "
+                    "constraints after each step (A v then drifts; docs/ida.md)",
+                    true));
+    c.options.push_back(integrator_option(kIntegratorHelp));
+    c.options.push_back(real_option("alpha", "A", "1/s", 0.0, 0.0, kMaxAlpha,
+                                    "Baumgarte damping of the velocity constraint [1/s] (0 to 1e6)"));
+    return c;
+  }();
+  return info;
+}
+
+/// The options of `simulate` given in `v` (unchecked: check()).
+/// \throws OptionError for an integrator other than ida and rk.
+inline SimulateOptions simulate_options(const OptionValues &v) {
+  SimulateOptions opt;
+  opt.tolerances = tolerances_of(v);
+  opt.integrator = integrator_of(v);
+  opt.alpha = v.real("alpha");
+  opt.interpolate = v.flag("interpolate");
+  opt.project = v.flag("project");
+  return opt;
+}
+
 /// Runs a scenario with the torques as the input (MODEL.md sections 7-8): the standard columns
 /// (INTERFACE.md: the fixed and the load columns) into `sink`, the power balance checked on
 /// every row. \throws OptionError for bad options and std::invalid_argument for inputs the
@@ -109,18 +101,13 @@ inline run::RunResult simulate(const Model &model, const run::Scenario &scenario
   const run::OutputTimes times(scenario.duration, scenario.output_step);
   const run::Recorder columns = run::standard_columns();
   run::SummaryBuilder summary(model, "simulate", true);
-  if (opt.integrator == IntegratorKind::Rk) {
-    // free steps, rows from the 4th-order continuous extension
-    run::RkRunner<run::OwnedTorqueProfile> runner(model, scenario.torque_input(), scenario.q0, scenario.eta0,
-                                                  rk_options(opt.tolerances, true));
-    return run::run_rows(runner, times, columns, sink, summary, hooks);
-  }
-  std::vector<std::string> notes;
-  const ida::Options ida_opt = ida_options(opt.tolerances, opt.alpha, opt.project, !opt.interpolate, notes);
-  IdaRunner<run::OwnedTorqueProfile> runner(model, scenario.torque_input(), scenario.q0, scenario.eta0,
-                                            ida_opt);
-  run::RunResult result = run::run_rows(runner, times, columns, sink, summary, hooks);
-  result.notes = notes;
+  // rk: free steps, rows from the 4th-order continuous extension
+  const Integration how = integration(opt.integrator, rk_options(opt.tolerances, true), opt.tolerances,
+                                      opt.alpha, opt.project, !opt.interpolate);
+  run::RunResult result =
+      with_runner(model, scenario.torque_input(), scenario.q0, scenario.eta0, how,
+                  [&](auto &runner) { return run::run_rows(runner, times, columns, sink, summary, hooks); });
+  result.notes = how.notes;
   return result;
 }
 

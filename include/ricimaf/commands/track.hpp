@@ -13,8 +13,9 @@
 #include <utility>
 #include <vector>
 
+#include "ricimaf/commands/command.hpp"
 #include "ricimaf/commands/options.hpp"
-#include "ricimaf/commands/simulate.hpp"
+#include "ricimaf/commands/runner.hpp"
 #include "ricimaf/run/loop.hpp"
 #include "ricimaf/run/stepper_report.hpp"
 #include "ricimaf/run/tracking_input.hpp"
@@ -68,6 +69,32 @@ inline std::string tracking_text(const TrackingReport &r) {
                     std::to_string(r.accel_limited) + "); integral of tau^T tau " + num(r.torque_sq) +
                     " N^2 m^2 s";
   return out;
+}
+
+/// The description of `track` (command.hpp): the options of every run command and the
+/// integrator; the tracking report, and with a stepper drive the stepper report.
+inline const CommandInfo &track_command() {
+  static const CommandInfo info = [] {
+    CommandInfo c;
+    c.name = "track";
+    c.help = "closed-loop tracking: a controller follows a reference (tracking file), motion and errors out";
+    c.input = "tracking";
+    c.options = run_options(
+        "tracking", "tracking file (YAML: duration, output_step, initial, reference, controller, drive)");
+    c.options.push_back(integrator_option(kIntegratorHelp));
+    c.reports = {Report::Tracking, Report::Stepper};
+    return c;
+  }();
+  return info;
+}
+
+/// The options of `track` given in `v` (unchecked: check()).
+/// \throws OptionError for an integrator other than ida and rk.
+inline TrackOptions track_options(const OptionValues &v) {
+  TrackOptions opt;
+  opt.tolerances = tolerances_of(v);
+  opt.integrator = integrator_of(v);
+  return opt;
 }
 
 /// \throws OptionError for bad tolerances.
@@ -233,12 +260,12 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
 template <typename Loop>
 TrackResult track_with(const Model &robot, Loop loop, const run::Tracking &tr, const TrackOptions &opt,
                        run::RowSink &sink, const run::RunHooks &hooks) {
-  if (opt.integrator == IntegratorKind::Rk) {
-    run::RkRunner<Loop> runner(robot, std::move(loop), tr.q0, tr.eta0, track_rk_options(opt.tolerances));
-    return run_track(runner, robot, tr, sink, hooks);
-  }
-  IdaRunner<Loop> runner(robot, std::move(loop), tr.q0, tr.eta0, track_ida_options(opt.tolerances));
-  return run_track(runner, robot, tr, sink, hooks);
+  Integration how;
+  how.integrator = opt.integrator;
+  how.rk = track_rk_options(opt.tolerances);
+  how.ida = track_ida_options(opt.tolerances);
+  return with_runner(robot, std::move(loop), tr.q0, tr.eta0, how,
+                     [&](auto &runner) { return run_track(runner, robot, tr, sink, hooks); });
 }
 
 } // namespace detail

@@ -38,7 +38,7 @@
 ///   tree's src/ida on the path and said so with RICIMAF_SUNDIALS_IMPL_VERSION (= the version's
 ///   10000 major + 100 minor + patch; cmake/FindRicimafSundials.cmake, RICIMAF_SUNDIALS_SOURCE_DIR).
 /// Otherwise 0, and the commands fall back to the plain DAE with Baumgarte damping
-/// (commands/simulate.hpp). Define RICIMAF_IDA_PROJECTION yourself to override the check.
+/// (commands/runner.hpp). Define RICIMAF_IDA_PROJECTION yourself to override the check.
 #ifndef RICIMAF_IDA_PROJECTION
 #if SUNDIALS_VERSION_MAJOR == 6 && __has_include(<ida/ida_impl.h>)
 #define RICIMAF_IDA_PROJECTION 1
