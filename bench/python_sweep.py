@@ -57,7 +57,7 @@ def main():
           f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
     # --- the C++ command alone ------------------------------------------------------------------
-    job = ricimaf._core.prepare_simulate(params, scenario, "rk", a.rtol, a.atol, 0, 0.0, False, True)
+    job = ricimaf._core.prepare("simulate", params, scenario, options)
     ricimaf._core._time_job(job, 20, True)  # warm up
     discard = statistics.median(ricimaf._core._time_job(job, 301, False))
     reuse = statistics.median(ricimaf._core._time_job(job, 301, True))

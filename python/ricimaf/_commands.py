@@ -1,14 +1,15 @@
 """The commands (simulate, inverse, drive, track) as Python functions, and the table sweep() reads them from.
 
-A command is three pieces: a *prepare* function that takes the parameters, the input and the
-options as Python values, checks their kinds (TypeError naming the option) and returns a
+Each command is described once, in C++ (ricimaf/commands/command.hpp, exported as
+``_core.commands()``): its options with their kind, default, bounds, unit and help. _prepare()
+checks the options' kinds against that description (TypeError naming the option) and makes a
 ``ricimaf._core.Job`` (the C++ side checks their values: ValueError naming the option); the
-public function, which runs the job (``_core.execute``, the GIL released) and returns a Result;
-and its entry in COMMANDS, so that sweep() runs it from a dict.
+public function, whose signature python/tests/test_commands.py checks against the description,
+runs the job (``_core.execute``, the GIL released) and returns a Result; its entry in COMMANDS
+lets sweep() run it from a dict.
 
-Adding a command: ``prepare_<command>`` in python/src/runs.cpp, then here ``_prepare_<command>``
-(as ``_prepare_drive``), the public function and its COMMANDS entry; stubs in _core.pyi and
-__init__.py's exports.
+Adding a command: its ``prepare_<command>`` and line in python/src/runs.cpp, here the public
+function and its COMMANDS entry, the name in __init__.py's exports (docs/extending.md).
 """
 
 from __future__ import annotations
@@ -94,84 +95,43 @@ def _text(name: str, value: Any) -> str:
     return value
 
 
-def _prepare_simulate(
-    params: ParamsLike,
-    scenario: ScenarioLike,
-    *,
-    integrator: str = "ida",
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    max_steps: int = 0,
-    alpha: float = 0.0,
-    interpolate: bool = False,
-    project: bool = True,
-) -> _core.Job:
-    return _core.prepare_simulate(
-        as_params(params),
-        as_scenario(scenario),
-        _text("integrator", integrator),
-        _real("rtol", rtol),
-        _real("atol", atol),
-        _integer("max_steps", max_steps),
-        _real("alpha", alpha),
-        _flag("interpolate", interpolate),
-        _flag("project", project),
-    )
+#: the kind checks of the options by their kind in the descriptions
+_KIND_CHECKS: Dict[str, Callable[[str, Any], Any]] = {
+    "real": _real,
+    "integer": _integer,
+    "count": _integer,
+    "flag": _flag,
+    "choice": _text,
+}
+
+#: each command's options as Python has them: {command: {option: kind}} (keyword arguments)
+_OPTIONS: Dict[str, Dict[str, str]] = {
+    name: {o["name"]: o["kind"] for o in info["options"] if o["scope"] == "everywhere" and o["kind"] in _KIND_CHECKS}
+    for name, info in _core.commands().items()
+    if info["python"]
+}
 
 
-def _prepare_drive(
-    params: ParamsLike,
-    motion: MotionLike,
-    *,
-    integrator: str = "ida",
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    max_steps: int = 0,
-) -> _core.Job:
-    return _core.prepare_drive(
-        as_params(params),
-        as_motion(motion),
-        _text("integrator", integrator),
-        _real("rtol", rtol),
-        _real("atol", atol),
-        _integer("max_steps", max_steps),
-    )
+def _prepare(name: str, params: Any, data: Any, options: Mapping[str, Any]) -> _core.Job:
+    """The job of command `name` with `options` by name: an option the command does not have is a
+    TypeError, as for a call; then the parameters and the input as their classes, the options'
+    kinds (TypeError naming the option), and their values on the C++ side (ValueError)."""
+    kinds = _OPTIONS[name]
+    for key in options:
+        if key not in kinds:
+            raise TypeError(f"{name}() got an unexpected keyword argument {key!r}")
+    p = as_params(params)
+    value = COMMANDS[name].coerce_input(data)
+    checked = {key: _KIND_CHECKS[kinds[key]](key, option) for key, option in options.items()}
+    return _core.prepare(name, p, value, checked)
 
 
-def _prepare_track(
-    params: ParamsLike,
-    tracking: TrackingLike,
-    *,
-    integrator: str = "ida",
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    max_steps: int = 0,
-) -> _core.Job:
-    return _core.prepare_track(
-        as_params(params),
-        as_tracking(tracking),
-        _text("integrator", integrator),
-        _real("rtol", rtol),
-        _real("atol", atol),
-        _integer("max_steps", max_steps),
-    )
-
-
-def _prepare_inverse(
-    params: ParamsLike,
-    motion: MotionLike,
-    *,
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    max_steps: int = 0,
-) -> _core.Job:
-    return _core.prepare_inverse(
-        as_params(params),
-        as_motion(motion),
-        _real("rtol", rtol),
-        _real("atol", atol),
-        _integer("max_steps", max_steps),
-    )
+def _run(name: str, arguments: Dict[str, Any]) -> Result:
+    """Runs command `name` with the arguments of its public function (its locals())."""
+    options = dict(arguments)
+    params = options.pop("params")
+    data = options.pop(COMMANDS[name].input_key)
+    return finish(_core.execute(_prepare(name, params, data, options)))
 
 
 def simulate(
@@ -199,31 +159,10 @@ def simulate(
     loader's and the command's messages), TypeError for a value of the wrong kind, SolverError
     when the integrator fails (its ``result`` keeps the rows so far).
     """
-    return finish(
-        _core.execute(
-            _prepare_simulate(
-                params,
-                scenario,
-                integrator=integrator,
-                rtol=rtol,
-                atol=atol,
-                max_steps=max_steps,
-                alpha=alpha,
-                interpolate=interpolate,
-                project=project,
-            )
-        )
-    )
+    return _run("simulate", locals())
 
 
-def inverse(
-    params: ParamsLike,
-    motion: MotionLike,
-    *,
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    max_steps: int = 0,
-) -> Result:
+def inverse(params: ParamsLike, motion: MotionLike, *, rtol: float = 1e-8, atol: float = 1e-10, max_steps: int = 0) -> Result:
     """Inverse dynamics, commanded wheel rates in (``ricimaf-sim inverse``): the torques the motion
     needs and the floor forces, the same rows as its CSV (MODEL.md section 11).
 
@@ -231,17 +170,11 @@ def inverse(
     a mapping. rtol [1], atol [m, rad]: the tolerances of the coordinate integration; max_steps: a
     step cap (0: none). Errors as simulate().
     """
-    return finish(_core.execute(_prepare_inverse(params, motion, rtol=rtol, atol=atol, max_steps=max_steps)))
+    return _run("inverse", locals())
 
 
 def drive(
-    params: ParamsLike,
-    motion: MotionLike,
-    *,
-    integrator: str = "ida",
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    max_steps: int = 0,
+    params: ParamsLike, motion: MotionLike, *, integrator: str = "ida", rtol: float = 1e-8, atol: float = 1e-10, max_steps: int = 0
 ) -> Result:
     """The motion's wheel rates sent to the two steppers as their step-rate command, the robot
     integrated under the motors' torques (``ricimaf-sim drive``; MODEL.md section 13): the same
@@ -253,21 +186,11 @@ def drive(
     or a mapping. integrator: "ida" or "rk"; rtol [1], atol [m, rad, m/s, rad/s]; max_steps: a
     step cap (0: none). Errors as simulate().
     """
-    return finish(
-        _core.execute(
-            _prepare_drive(params, motion, integrator=integrator, rtol=rtol, atol=atol, max_steps=max_steps)
-        )
-    )
+    return _run("drive", locals())
 
 
 def track(
-    params: ParamsLike,
-    tracking: TrackingLike,
-    *,
-    integrator: str = "ida",
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    max_steps: int = 0,
+    params: ParamsLike, tracking: TrackingLike, *, integrator: str = "ida", rtol: float = 1e-8, atol: float = 1e-10, max_steps: int = 0
 ) -> Result:
     """Closed-loop tracking (``ricimaf-sim track``; MODEL.md section 14): the robot of ``params``
     driven by the controller of ``tracking`` (a Tracking, a tracking file path or a mapping) at its
@@ -281,11 +204,7 @@ def track(
     else the robot's. integrator: "ida" or "rk"; rtol [1], atol; max_steps (0: none). A stepper
     drive needs a stepper section in params (ValueError). Errors as simulate().
     """
-    return finish(
-        _core.execute(
-            _prepare_track(params, tracking, integrator=integrator, rtol=rtol, atol=atol, max_steps=max_steps)
-        )
-    )
+    return _run("track", locals())
 
 
 @dataclasses.dataclass(frozen=True)
@@ -295,14 +214,18 @@ class Command:
     name: str
     input_key: str  #: "scenario" for simulate, "motion" for inverse (and drive)
     coerce_input: Callable[[Any], Any]
-    prepare: Callable[..., _core.Job]  #: (params, input, **options) -> Job
+
+    def prepare(self, params: Any, data: Any, **options: Any) -> _core.Job:
+        """The job of this command: (params, input, **options) -> Job."""
+        return _prepare(self.name, params, data, options)
 
 
+#: how each input key's value becomes its class
+_COERCE: Dict[str, Callable[[Any], Any]] = {"scenario": as_scenario, "motion": as_motion, "tracking": as_tracking}
+
+#: the commands Python runs, from their descriptions (the order of ``_core.commands()``)
 COMMANDS: Dict[str, Command] = {
-    "simulate": Command("simulate", "scenario", as_scenario, _prepare_simulate),
-    "inverse": Command("inverse", "motion", as_motion, _prepare_inverse),
-    "drive": Command("drive", "motion", as_motion, _prepare_drive),
-    "track": Command("track", "tracking", as_tracking, _prepare_track),
+    name: Command(name, info["input"], _COERCE[info["input"]]) for name, info in _core.commands().items() if info["python"]
 }
 
 #: the command a run without a "command" key gets, by its input's key
@@ -340,7 +263,7 @@ def job_of(run: Any, defaults: Mapping) -> _core.Job:
         raise ValueError(f"a {name} run needs '{command.input_key}'")
     params = spec.pop("params")
     data = spec.pop(command.input_key)
-    # options the command does not have are a TypeError from its keyword-only signature
+    # options the command does not have are a TypeError (_prepare)
     for other in COMMANDS.values():
         if other.input_key != command.input_key and other.input_key in spec:
             raise ValueError(f"a {name} run takes '{command.input_key}', not '{other.input_key}'")

@@ -4,8 +4,9 @@
 // threads (execute_all). Its rows go into a ColumnSink, a column-major buffer sized at begin() for the
 // planned rows, which NumPy then views without a copy.
 //
-// Adding a command: a prepare_<command> function below that checks the options and
-// captures the call in a Job, and its entry in ricimaf/_commands.py.
+// Adding a command: a prepare_<command> function below that turns the options' values (its
+// description, ricimaf/commands/command.hpp) into its options, checks them and captures the call in
+// a Job; its line in python_commands(); its public function in ricimaf/_commands.py.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -13,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <new>
+#include <array>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -26,6 +28,7 @@
 
 #include "ricimaf/commands/drive.hpp"
 #include "ricimaf/commands/inverse.hpp"
+#include "ricimaf/commands/report.hpp"
 #include "ricimaf/commands/simulate.hpp"
 #include "ricimaf/commands/track.hpp"
 #include "ricimaf/run/loop.hpp"
@@ -140,102 +143,80 @@ Outcome execute_job(const Job &job) noexcept {
   return o;
 }
 
-py::dict contact_dict(const ricimaf::run::ContactSummary &c) {
-  py::dict d;
-  d["name"] = c.name;
-  d["slipped"] = c.slipped;
-  d["first_slip"] = c.first_slip;
-  d["max_grip"] = c.max_grip;
-  d["max_grip_time"] = c.max_grip_time;
-  d["lifted_rows"] = c.lifted_rows;
-  d["lift_spans"] = c.lift_spans;
-  d["first_lift"] = c.first_lift;
-  d["first_lift_last"] = c.first_lift_last;
-  return d;
-}
+// --- the reports as Python values, field by field (ricimaf/commands/report.hpp) ---------------
 
-py::dict summary_dict(const ricimaf::run::RunSummary &s) {
-  py::dict d;
-  d["command"] = s.command;
-  d["rows"] = s.rows;
-  d["t_end"] = s.t_end;
-  d["steps"] = s.steps;
-  d["max_constraint_residual"] = s.max_constraint_residual;
-  d["max_holonomic_drift"] = s.max_holonomic_drift;
-  d["max_power_error"] = s.has_power_balance ? py::object(py::float_(s.max_power_error)) : py::none();
-  d["max_power"] = s.has_power_balance ? py::object(py::float_(s.max_power)) : py::none();
-  d["mu"] = s.mu;
-  py::list contacts;
-  for (const auto &c : s.contacts)
-    contacts.append(contact_dict(c));
-  d["contacts"] = contacts;
-  d["indeterminate_rows"] = s.indeterminate_rows;
-  d["first_indeterminate"] = s.first_indeterminate;
-  return d;
-}
-
-py::dict stepper_dict(const ricimaf::run::StepperReport &s) {
-  py::list motors;
-  for (const auto &m : s.motors) {
-    py::dict d;
-    d["name"] = m.name;
-    d["slipped"] = m.slipped;
-    d["first_slip"] = m.first_slip;
-    d["lost_steps"] = m.lost_steps;
-    d["max_abs_load_angle"] = m.max_abs_load_angle;
-    d["max_abs_load_angle_time"] = m.max_abs_load_angle_time;
-    d["min_torque_margin"] = m.min_torque_margin;
-    d["min_torque_margin_time"] = m.min_torque_margin_time;
-    motors.append(d);
+/// The kind of a report field's value, for the descriptions Python reads (report_fields()).
+struct FieldKind {
+  static const char *of(bool) { return "bool"; }
+  static const char *of(int) { return "int"; }
+  static const char *of(long) { return "int"; }
+  static const char *of(long long) { return "int"; }
+  static const char *of(double) { return "float"; }
+  static const char *of(const char *) { return "str"; }
+  static const char *of(const std::optional<double> &) { return "Optional[float]"; }
+  template <typename T, std::size_t N>
+  static const char *of(const std::array<T, N> &) {
+    return "tuple";
   }
-  return py::dict(py::arg("motors") = motors);
-}
+};
 
-py::dict torque_need_dict(const ricimaf::run::TorqueNeedReport &s) {
-  py::list motors;
-  for (const auto &m : s.motors) {
-    py::dict d;
-    d["name"] = m.name;
-    d["rows_over"] = m.rows_over;
-    d["first_over"] = m.first_over;
-    d["rows_sudden"] = m.rows_sudden;
-    d["first_sudden"] = m.first_sudden;
-    d["rows_low"] = m.rows_low;
-    d["first_low"] = m.first_low;
-    d["min_margin"] = m.min_margin;
-    d["min_margin_time"] = m.min_margin_time;
-    motors.append(d);
-  }
-  return py::dict(py::arg("motors") = motors);
+py::object to_py(bool v) {
+  return py::bool_(v);
 }
-
-py::dict tracking_dict(const ricimaf::commands::TrackingReport &t) {
+py::object to_py(int v) {
+  return py::int_(v);
+}
+py::object to_py(long v) {
+  return py::int_(v);
+}
+py::object to_py(long long v) {
+  return py::int_(v);
+}
+py::object to_py(double v) {
+  return py::float_(v);
+}
+py::object to_py(const char *v) {
+  return py::str(v);
+}
+py::object to_py(const std::optional<double> &v) {
+  return v ? py::object(py::float_(*v)) : py::none();
+}
+template <typename Report>
+py::dict to_py(const Report &report);
+template <typename T, std::size_t N>
+py::list to_py(const std::array<T, N> &items) {
+  py::list list;
+  for (const T &item : items)
+    list.append(to_py(item));
+  return list;
+}
+/// A report as a dict of its fields (for_each_field()).
+template <typename Report>
+py::dict to_py(const Report &report) {
   py::dict d;
-  d["rows"] = t.rows;
-  d["rms_position_error"] = t.rms_position_error;
-  d["max_position_error"] = t.max_position_error;
-  d["max_position_time"] = t.max_position_time;
-  d["rms_heading_error"] = t.rms_heading_error;
-  d["max_heading_error"] = t.max_heading_error;
-  d["max_heading_time"] = t.max_heading_time;
-  d["final_position_error"] = t.final_position_error;
-  d["final_heading_error"] = t.final_heading_error;
-  d["periods"] = t.periods;
-  d["limited_periods"] = t.limited_periods;
-  d["rate_limited"] = t.rate_limited;
-  d["accel_limited"] = t.accel_limited;
-  d["torque_sq"] = t.torque_sq;
+  ricimaf::commands::for_each_field(
+      report, [&d](const char *name, const char *, const auto &value) { d[name] = to_py(value); });
   return d;
+}
+
+/// The fields of a report as (name, unit, kind) tuples.
+template <typename Report>
+py::list fields_of(const Report &report = Report()) {
+  py::list fields;
+  ricimaf::commands::for_each_field(report, [&fields](const char *name, const char *unit, const auto &value) {
+    fields.append(py::make_tuple(name, unit, FieldKind::of(value)));
+  });
+  return fields;
 }
 
 /// The summary of a run with the command's own reports (stepper, torque need, tracking) and the
 /// text ricimaf-sim prints on standard error (result_text, then track's tracking line).
 py::dict result_dict(const Ran &ran) {
   const RunResult &r = ran.run;
-  py::dict d = summary_dict(r.summary);
-  d["stepper"] = r.stepper ? py::object(stepper_dict(*r.stepper)) : py::none();
-  d["torque_need"] = r.torque_need ? py::object(torque_need_dict(*r.torque_need)) : py::none();
-  d["tracking"] = ran.tracking ? py::object(tracking_dict(*ran.tracking)) : py::none();
+  py::dict d = to_py(r.summary);
+  d["stepper"] = r.stepper ? py::object(to_py(*r.stepper)) : py::none();
+  d["torque_need"] = r.torque_need ? py::object(to_py(*r.torque_need)) : py::none();
+  d["tracking"] = ran.tracking ? py::object(to_py(*ran.tracking)) : py::none();
   std::string text = ricimaf::run::result_text(r);
   if (ran.tracking) text += "\n" + ricimaf::commands::tracking_text(*ran.tracking);
   d["text"] = text;
@@ -273,76 +254,192 @@ py::tuple to_python(Outcome &&o) {
                         ok ? py::none() : py::object(py::str(o.result.run.error)), py::none(), py::none());
 }
 
-ricimaf::commands::Tolerances tolerances(double rtol, double atol, long max_steps) {
-  ricimaf::commands::Tolerances t;
-  t.rtol = rtol;
-  t.atol = atol;
-  t.max_steps = max_steps;
-  return t;
+// --- the commands' descriptions and their jobs -------------------------------------------------
+
+namespace cmd = ricimaf::commands;
+
+/// A command's job from its parameters, its input (a Python object of the input's class) and its
+/// options' values (command.hpp): the options checked, then the input.
+using Prepare = Job (*)(const PyParams &, py::handle, const cmd::OptionValues &);
+
+/// `input` as the input class T (a TypeError naming the input when it is None).
+template <typename T>
+std::shared_ptr<T> input_as(py::handle input, const std::string &name) {
+  if (input.is_none()) throw py::type_error(name + " is None");
+  return py::cast<std::shared_ptr<T>>(input);
 }
 
-ricimaf::commands::IntegratorKind integrator_kind(const std::string &integrator) {
-  if (integrator == "ida") return ricimaf::commands::IntegratorKind::Ida;
-  if (integrator == "rk") return ricimaf::commands::IntegratorKind::Rk;
-  throw ricimaf::commands::OptionError("integrator", "'" + integrator + "'", "must be 'ida' or 'rk'");
-}
-
-Job prepare_simulate(const PyParams &p, std::shared_ptr<PyScenario> scenario, const std::string &integrator,
-                     double rtol, double atol, long max_steps, double alpha, bool interpolate, bool project) {
-  ricimaf::commands::SimulateOptions opt;
-  opt.tolerances = tolerances(rtol, atol, max_steps);
-  opt.integrator = integrator_kind(integrator);
-  opt.alpha = alpha;
-  opt.interpolate = interpolate;
-  opt.project = project;
-  ricimaf::commands::check(opt); // OptionError: ValueError now, before any run
-  if (!scenario) throw py::type_error("scenario is None");
+Job prepare_simulate(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
+  const cmd::SimulateOptions opt = cmd::simulate_options(v);
+  cmd::check(opt); // OptionError: ValueError now, before any run
+  const auto scenario = input_as<PyScenario>(input, "scenario");
   const ricimaf::Model model = p.model;
   return Job{"simulate", [model, scenario, opt](RowSink &sink) {
-               return ricimaf::commands::simulate(model, scenario->value, opt, sink);
+               return cmd::simulate(model, scenario->value, opt, sink);
              }};
 }
 
-Job prepare_inverse(const PyParams &p, std::shared_ptr<PyMotion> motion, double rtol, double atol,
-                    long max_steps) {
-  ricimaf::commands::InverseOptions opt;
-  opt.tolerances = tolerances(rtol, atol, max_steps);
-  ricimaf::commands::check(opt.tolerances);
-  if (!motion) throw py::type_error("motion is None");
+Job prepare_inverse(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
+  const cmd::InverseOptions opt = cmd::inverse_options(v);
+  cmd::check(opt);
+  const auto motion = input_as<PyMotion>(input, "motion");
   const ricimaf::Model model = p.model;
-  return Job{"inverse", [model, motion, opt](RowSink &sink) {
-               return ricimaf::commands::inverse(model, motion->value, opt, sink);
-             }};
+  return Job{"inverse",
+             [model, motion, opt](RowSink &sink) { return cmd::inverse(model, motion->value, opt, sink); }};
 }
 
-Job prepare_drive(const PyParams &p, std::shared_ptr<PyMotion> motion, const std::string &integrator,
-                  double rtol, double atol, long max_steps) {
-  ricimaf::commands::DriveOptions opt;
-  opt.tolerances = tolerances(rtol, atol, max_steps);
-  opt.integrator = integrator_kind(integrator);
-  ricimaf::commands::check(opt.tolerances);
-  ricimaf::commands::require_stepper(p.model, "drive"); // ValueError now, before any run
-  if (!motion) throw py::type_error("motion is None");
+Job prepare_drive(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
+  const cmd::DriveOptions opt = cmd::drive_options(v);
+  cmd::check(opt);
+  cmd::require_stepper(p.model, "drive"); // ValueError now, before any run
+  const auto motion = input_as<PyMotion>(input, "motion");
   const ricimaf::Model model = p.model;
-  return Job{"drive", [model, motion, opt](RowSink &sink) {
-               return ricimaf::commands::drive(model, motion->value, opt, sink);
-             }};
+  return Job{"drive",
+             [model, motion, opt](RowSink &sink) { return cmd::drive(model, motion->value, opt, sink); }};
 }
 
-Job prepare_track(const PyParams &p, std::shared_ptr<PyTracking> tracking, const std::string &integrator,
-                  double rtol, double atol, long max_steps) {
-  ricimaf::commands::TrackOptions opt;
-  opt.tolerances = tolerances(rtol, atol, max_steps);
-  opt.integrator = integrator_kind(integrator);
-  ricimaf::commands::check(opt);
-  if (!tracking) throw py::type_error("tracking is None");
+Job prepare_track(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
+  const cmd::TrackOptions opt = cmd::track_options(v);
+  cmd::check(opt);
+  const auto tracking = input_as<PyTracking>(input, "tracking");
   const ricimaf::Model robot = p.model;
   return Job{"track", [robot, tracking, opt](RowSink &sink) {
                const ricimaf::Model &controller = tracking->controller ? tracking->controller->model : robot;
-               ricimaf::commands::TrackResult r =
-                   ricimaf::commands::track(robot, controller, tracking->value, opt, sink);
+               cmd::TrackResult r = cmd::track(robot, controller, tracking->value, opt, sink);
                return Ran(std::move(r.run), r.tracking);
              }};
+}
+
+/// The commands Python runs: each one's description and job (adding a command: a line here).
+struct PythonCommand {
+  const cmd::CommandInfo &info;
+  Prepare prepare;
+};
+const std::vector<PythonCommand> &python_commands() {
+  static const std::vector<PythonCommand> commands{{cmd::simulate_command(), prepare_simulate},
+                                                   {cmd::inverse_command(), prepare_inverse},
+                                                   {cmd::drive_command(), prepare_drive},
+                                                   {cmd::track_command(), prepare_track}};
+  return commands;
+}
+
+/// The descriptions of all the commands (ricimaf/commands/), pullout too: the command line's
+/// options too (scope "cli"), so that docs and tests see one list.
+const std::vector<const cmd::CommandInfo *> &all_commands() {
+  static const std::vector<const cmd::CommandInfo *> all{&cmd::simulate_command(), &cmd::inverse_command(),
+                                                         &cmd::drive_command(), &cmd::pullout_command(),
+                                                         &cmd::track_command()};
+  return all;
+}
+
+const char *kind_name(cmd::OptionKind k) {
+  switch (k) {
+  case cmd::OptionKind::InputFile:
+    return "input_file";
+  case cmd::OptionKind::OutputFile:
+    return "output_file";
+  case cmd::OptionKind::Choice:
+    return "choice";
+  case cmd::OptionKind::Real:
+    return "real";
+  case cmd::OptionKind::Integer:
+    return "integer";
+  case cmd::OptionKind::Count:
+    return "count";
+  case cmd::OptionKind::Flag:
+    return "flag";
+  }
+  return "";
+}
+
+/// An option's default as a Python value of its kind (files: None).
+py::object default_of(const cmd::OptionInfo &o) {
+  switch (o.kind) {
+  case cmd::OptionKind::Real:
+    return py::float_(o.default_value);
+  case cmd::OptionKind::Integer:
+  case cmd::OptionKind::Count:
+    return py::int_(long(o.default_value));
+  case cmd::OptionKind::Flag:
+    return py::bool_(o.default_value != 0.0);
+  case cmd::OptionKind::Choice:
+    return py::str(o.default_text);
+  default:
+    return py::none();
+  }
+}
+
+py::dict describe(const cmd::CommandInfo &info) {
+  py::list options;
+  for (const cmd::OptionInfo &o : info.options) {
+    py::dict d;
+    d["name"] = o.name;
+    d["kind"] = kind_name(o.kind);
+    d["scope"] = o.scope == cmd::OptionScope::Cli ? "cli" : "everywhere";
+    d["flags"] = o.flags;
+    d["unit"] = o.unit;
+    d["help"] = o.help;
+    d["default"] = default_of(o);
+    d["min"] = o.min;
+    d["max"] = o.max;
+    d["choices"] = o.choices;
+    d["negated"] = o.negated;
+    d["show_default"] = o.show_default;
+    options.append(d);
+  }
+  py::list reports;
+  for (cmd::Report r : info.reports)
+    reports.append(cmd::report_name(r));
+  py::dict d;
+  d["name"] = info.name;
+  d["help"] = info.help;
+  d["input"] = info.input;
+  d["python"] = info.python;
+  d["options"] = options;
+  d["reports"] = reports;
+  return d;
+}
+
+/// The job of `command` (ricimaf._core.prepare): the options by name (their kinds checked by
+/// ricimaf/_commands.py) set over the description's defaults.
+Job prepare(const std::string &command, const PyParams &p, py::handle input, const py::dict &options) {
+  for (const PythonCommand &c : python_commands()) {
+    if (c.info.name != command) continue;
+    cmd::OptionValues v(c.info);
+    for (const auto &item : options) {
+      const std::string name = py::str(item.first);
+      const cmd::OptionInfo *o = nullptr;
+      for (const cmd::OptionInfo &candidate : c.info.options)
+        if (candidate.name == name && candidate.scope == cmd::OptionScope::Everywhere &&
+            candidate.kind != cmd::OptionKind::InputFile)
+          o = &candidate;
+      if (!o) throw py::type_error(command + "() got an unexpected keyword argument '" + name + "'");
+      cmd::OptionValue &value = v.at(name);
+      value.given = true;
+      switch (o->kind) {
+      case cmd::OptionKind::Real:
+        value.real = py::cast<double>(item.second);
+        break;
+      case cmd::OptionKind::Integer:
+        value.integer = py::cast<long>(item.second);
+        break;
+      case cmd::OptionKind::Count:
+        value.count = py::cast<int>(item.second);
+        break;
+      case cmd::OptionKind::Flag:
+        value.flag = py::cast<bool>(item.second);
+        break;
+      default:
+        value.text = py::cast<std::string>(item.second);
+        break;
+      }
+    }
+    return c.prepare(p, input, v);
+  }
+  std::string names;
+  for (const PythonCommand &c : python_commands())
+    names += (names.empty() ? "" : ", ") + c.info.name;
+  throw py::value_error("command = '" + command + "': the commands are " + names);
 }
 
 } // namespace
@@ -352,22 +449,33 @@ void bind_runs(py::module_ &m) {
                   "A command with its model, input and options, ready to run (ricimaf._core.execute).")
       .def_property_readonly("command", [](const Job &j) { return j.command; });
 
-  m.def("prepare_simulate", &prepare_simulate, py::arg("params"), py::arg("scenario"), py::arg("integrator"),
-        py::arg("rtol"), py::arg("atol"), py::arg("max_steps"), py::arg("alpha"), py::arg("interpolate"),
-        py::arg("project"),
-        "A simulate job (the options checked now: ValueError naming the option). Use ricimaf.simulate.");
-  m.def("prepare_inverse", &prepare_inverse, py::arg("params"), py::arg("motion"), py::arg("rtol"),
-        py::arg("atol"), py::arg("max_steps"),
-        "An inverse job (the options checked now). Use ricimaf.inverse.");
-
-  m.def("prepare_drive", &prepare_drive, py::arg("params"), py::arg("motion"), py::arg("integrator"),
-        py::arg("rtol"), py::arg("atol"), py::arg("max_steps"),
-        "A drive job (the options and the stepper section checked now). Use ricimaf.drive.");
-
-  m.def("prepare_track", &prepare_track, py::arg("params"), py::arg("tracking"), py::arg("integrator"),
-        py::arg("rtol"), py::arg("atol"), py::arg("max_steps"),
-        "A track job (the options checked now; a stepper drive without a stepper section is that run's "
-        "ValueError). Use ricimaf.track.");
+  m.def("prepare", &prepare, py::arg("command"), py::arg("params"), py::arg("input"), py::arg("options"),
+        "A job of `command` with its options by name (checked now: ValueError naming the option, TypeError "
+        "for one the command does not have). Use ricimaf.simulate, ricimaf.inverse, ...");
+  m.def(
+      "commands",
+      [] {
+        py::dict d;
+        for (const cmd::CommandInfo *info : all_commands())
+          d[py::str(info->name)] = describe(*info);
+        return d;
+      },
+      "The descriptions of the commands (ricimaf/commands/command.hpp): options with kind, default, bounds, "
+      "unit, help and scope; the reports besides the base summary.");
+  m.def(
+      "report_fields",
+      [] {
+        py::dict d;
+        d["summary"] = fields_of<ricimaf::run::RunSummary>();
+        d["contact"] = fields_of<ricimaf::run::ContactSummary>();
+        d["stepper"] = fields_of<ricimaf::run::StepperReport>();
+        d["motor"] = fields_of<ricimaf::run::MotorReport>();
+        d["torque_need"] = fields_of<ricimaf::run::TorqueNeedReport>();
+        d["torque_need_motor"] = fields_of<ricimaf::run::TorqueNeedReport::Motor>();
+        d["tracking"] = fields_of<cmd::TrackingReport>();
+        return d;
+      },
+      "The fields (name, unit, kind) of each report of a run's summary (ricimaf/commands/report.hpp).");
 
   m.def(
       "execute",

@@ -15,6 +15,7 @@
 
 #include "ricimaf/commands/command.hpp"
 #include "ricimaf/commands/options.hpp"
+#include "ricimaf/commands/report.hpp"
 #include "ricimaf/commands/runner.hpp"
 #include "ricimaf/run/loop.hpp"
 #include "ricimaf/run/stepper_report.hpp"
@@ -46,6 +47,25 @@ struct TrackingReport {
   long rate_limited = 0, accel_limited = 0;
   double torque_sq = 0.0; ///< integral of tau^T tau over the run [N^2 m^2 s]
 };
+
+/// The fields of the tracking report (report.hpp), in the order of TrackingReport.
+template <typename F>
+void for_each_field(const TrackingReport &r, F &&f) {
+  f("rows", "1", r.rows);
+  f("rms_position_error", "m", r.rms_position_error);
+  f("max_position_error", "m", r.max_position_error);
+  f("max_position_time", "s", r.max_position_time);
+  f("rms_heading_error", "rad", r.rms_heading_error);
+  f("max_heading_error", "rad", r.max_heading_error);
+  f("max_heading_time", "s", r.max_heading_time);
+  f("final_position_error", "m", r.final_position_error);
+  f("final_heading_error", "rad", r.final_heading_error);
+  f("periods", "1", r.periods);
+  f("limited_periods", "1", r.limited_periods);
+  f("rate_limited", "1", r.rate_limited);
+  f("accel_limited", "1", r.accel_limited);
+  f("torque_sq", "N^2 m^2 s", r.torque_sq);
+}
 
 /// The outcome of `track`: the run (status, base summary; with a stepper drive run.stepper, the
 /// motors' pole slips, lost steps and margins as `drive` reports them) and the tracking figures.
