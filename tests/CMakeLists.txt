@@ -89,4 +89,9 @@ if(TARGET ricimaf-sim)
   add_dependencies(test_cli_faults ricimaf-sim)
   target_compile_definitions(test_cli_faults PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>"
                                                      RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")
+  # --help against the commands' descriptions (ricimaf/commands/command.hpp)
+  ricimaf_add_test(test_cli_help test_cli_help.cpp LIBS ricimaf::commands)
+  add_dependencies(test_cli_help ricimaf-sim)
+  target_compile_definitions(test_cli_help PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>"
+                                                   RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")
 endif()

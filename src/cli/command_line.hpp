@@ -52,12 +52,11 @@ public:
     return tol;
   }
 
-  /// Adds the options of the description that the command line has to `cmd`, bound to the
-  /// values, in the description's order; registers the input files (register_input_file()).
+  /// Adds the options of the description to `cmd` (every option is the command line's), bound to
+  /// the values, in the description's order; registers the input files (register_input_file()).
   void add_options(CLI::App &cmd) {
     using commands::OptionKind;
     for (const commands::OptionInfo &o : info_.options) {
-      if (o.scope != commands::OptionScope::Everywhere && o.scope != commands::OptionScope::Cli) continue;
       commands::OptionValue &v = values_.at(o.name);
       CLI::Option *opt = nullptr;
       switch (o.kind) {

@@ -31,7 +31,7 @@ enum class OptionKind {
   Flag,       ///< true or false
 };
 
-/// Where an option exists.
+/// Where an option exists (every option is the command line's).
 enum class OptionScope {
   Everywhere, ///< the command line and Python (a keyword argument; files: a positional one)
   Cli,        ///< the command line only (output, progress and the like)
@@ -241,6 +241,21 @@ inline std::vector<OptionInfo> run_options(const std::string &input, std::string
   return o;
 }
 
+/// The description of a command that integrates an input file over time: run_options(input,
+/// input_help), then the command's own options `own`; the reports beyond the base summary.
+inline CommandInfo run_command(std::string name, std::string help, const std::string &input,
+                               std::string input_help, const std::vector<OptionInfo> &own,
+                               std::vector<Report> reports) {
+  CommandInfo c;
+  c.name = std::move(name);
+  c.help = std::move(help);
+  c.input = input;
+  c.options = run_options(input, std::move(input_help));
+  c.options.insert(c.options.end(), own.begin(), own.end());
+  c.reports = std::move(reports);
+  return c;
+}
+
 /// The tolerances given in `v` (rtol, atol, max_steps).
 inline Tolerances tolerances_of(const OptionValues &v) {
   Tolerances t;
@@ -256,6 +271,16 @@ inline IntegratorKind integrator_of(const OptionValues &v) {
   if (word == "ida") return IntegratorKind::Ida;
   if (word == "rk") return IntegratorKind::Rk;
   throw OptionError("integrator", "'" + word + "'", "must be 'ida' or 'rk'");
+}
+
+/// Options of type O (a struct with `tolerances` and `integrator`) with those given in `v`, its
+/// other members at their defaults. \throws OptionError for an integrator other than ida and rk.
+template <typename O>
+O integrated_options(const OptionValues &v) {
+  O opt;
+  opt.tolerances = tolerances_of(v);
+  opt.integrator = integrator_of(v);
+  return opt;
 }
 
 } // namespace commands

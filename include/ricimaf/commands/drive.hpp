@@ -33,28 +33,19 @@ struct DriveOptions {
 /// The description of `drive` (command.hpp): the options of every run command and the
 /// integrator; the stepper report.
 inline const CommandInfo &drive_command() {
-  static const CommandInfo info = [] {
-    CommandInfo c;
-    c.name = "drive";
-    c.help = "stepper drives: the motion's wheel rates as step-rate command (motion file), motion out";
-    c.input = "motion";
-    c.options = run_options("motion", "motion file (YAML: duration, output_step, initial, wheel_rates): the "
-                                      "step-rate command");
-    c.options.push_back(integrator_option(
-        "ida: SUNDIALS IDA on the 19-unknown DAE; rk: Dormand-Prince 5(4) on the reduced ODE"));
-    c.reports = {Report::Stepper};
-    return c;
-  }();
+  static const CommandInfo info = run_command(
+      "drive", "stepper drives: the motion's wheel rates as step-rate command (motion file), motion out",
+      "motion", "motion file (YAML: duration, output_step, initial, wheel_rates): the step-rate command",
+      {integrator_option(
+          "ida: SUNDIALS IDA on the 19-unknown DAE; rk: Dormand-Prince 5(4) on the reduced ODE")},
+      {Report::Stepper});
   return info;
 }
 
 /// The options of `drive` given in `v` (unchecked: check()).
 /// \throws OptionError for an integrator other than ida and rk.
 inline DriveOptions drive_options(const OptionValues &v) {
-  DriveOptions opt;
-  opt.tolerances = tolerances_of(v);
-  opt.integrator = integrator_of(v);
-  return opt;
+  return integrated_options<DriveOptions>(v);
 }
 
 /// \throws OptionError for bad tolerances.

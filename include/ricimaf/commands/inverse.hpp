@@ -20,15 +20,9 @@ struct InverseOptions {
 /// The description of `inverse` (command.hpp): the options of every run command; with a stepper
 /// section the torque-need report.
 inline const CommandInfo &inverse_command() {
-  static const CommandInfo info = [] {
-    CommandInfo c;
-    c.name = "inverse";
-    c.help = "inverse dynamics: commanded wheel rates in (motion file), torques out";
-    c.input = "motion";
-    c.options = run_options("motion", "motion file (YAML: duration, output_step, initial, wheel_rates)");
-    c.reports = {Report::TorqueNeed};
-    return c;
-  }();
+  static const CommandInfo info = run_command(
+      "inverse", "inverse dynamics: commanded wheel rates in (motion file), torques out", "motion",
+      "motion file (YAML: duration, output_step, initial, wheel_rates)", {}, {Report::TorqueNeed});
   return info;
 }
 

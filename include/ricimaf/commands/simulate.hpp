@@ -56,35 +56,27 @@ inline void check(const SimulateOptions &opt) {
 /// The description of `simulate` (command.hpp): the options of every run command, then the IDA
 /// path's own (interpolate, project, alpha) and the integrator.
 inline const CommandInfo &simulate_command() {
-  static const CommandInfo info = [] {
-    CommandInfo c;
-    c.name = "simulate";
-    c.help = "forward dynamics: torques in (scenario file), motion out";
-    c.input = "scenario";
-    c.options = run_options("scenario", "scenario file (YAML: duration, output_step, initial, torque)");
-    c.options.push_back(
-        flag_option("interpolate", "--interpolate",
-                    "ida: interpolate the rows between free steps instead of ending a step at every "
-                    "output time (about 2x faster; rows less consistent, docs/ida.md)"));
-    c.options.push_back(
-        flag_option("project", "--no-projection",
-                    "ida: integrate the plain index-1 DAE, without projecting the velocities onto the "
-                    "constraints after each step (A v then drifts; docs/ida.md)",
-                    true));
-    c.options.push_back(integrator_option(kIntegratorHelp));
-    c.options.push_back(real_option("alpha", "A", "1/s", 0.0, 0.0, kMaxAlpha,
-                                    "Baumgarte damping of the velocity constraint [1/s] (0 to 1e6)"));
-    return c;
-  }();
+  static const CommandInfo info = run_command(
+      "simulate", "forward dynamics: torques in (scenario file), motion out", "scenario",
+      "scenario file (YAML: duration, output_step, initial, torque)",
+      {flag_option("interpolate", "--interpolate",
+                   "ida: interpolate the rows between free steps instead of ending a step at every "
+                   "output time (about 2x faster; rows less consistent, docs/ida.md)"),
+       flag_option("project", "--no-projection",
+                   "ida: integrate the plain index-1 DAE, without projecting the velocities onto the "
+                   "constraints after each step (A v then drifts; docs/ida.md)",
+                   true),
+       integrator_option(kIntegratorHelp),
+       real_option("alpha", "A", "1/s", 0.0, 0.0, kMaxAlpha,
+                   "Baumgarte damping of the velocity constraint [1/s] (0 to 1e6)")},
+      {});
   return info;
 }
 
 /// The options of `simulate` given in `v` (unchecked: check()).
 /// \throws OptionError for an integrator other than ida and rk.
 inline SimulateOptions simulate_options(const OptionValues &v) {
-  SimulateOptions opt;
-  opt.tolerances = tolerances_of(v);
-  opt.integrator = integrator_of(v);
+  SimulateOptions opt = integrated_options<SimulateOptions>(v);
   opt.alpha = v.real("alpha");
   opt.interpolate = v.flag("interpolate");
   opt.project = v.flag("project");

@@ -94,27 +94,18 @@ inline std::string tracking_text(const TrackingReport &r) {
 /// The description of `track` (command.hpp): the options of every run command and the
 /// integrator; the tracking report, and with a stepper drive the stepper report.
 inline const CommandInfo &track_command() {
-  static const CommandInfo info = [] {
-    CommandInfo c;
-    c.name = "track";
-    c.help = "closed-loop tracking: a controller follows a reference (tracking file), motion and errors out";
-    c.input = "tracking";
-    c.options = run_options(
-        "tracking", "tracking file (YAML: duration, output_step, initial, reference, controller, drive)");
-    c.options.push_back(integrator_option(kIntegratorHelp));
-    c.reports = {Report::Tracking, Report::Stepper};
-    return c;
-  }();
+  static const CommandInfo info = run_command(
+      "track",
+      "closed-loop tracking: a controller follows a reference (tracking file), motion and errors out",
+      "tracking", "tracking file (YAML: duration, output_step, initial, reference, controller, drive)",
+      {integrator_option(kIntegratorHelp)}, {Report::Tracking, Report::Stepper});
   return info;
 }
 
 /// The options of `track` given in `v` (unchecked: check()).
 /// \throws OptionError for an integrator other than ida and rk.
 inline TrackOptions track_options(const OptionValues &v) {
-  TrackOptions opt;
-  opt.tolerances = tolerances_of(v);
-  opt.integrator = integrator_of(v);
-  return opt;
+  return integrated_options<TrackOptions>(v);
 }
 
 /// \throws OptionError for bad tolerances.
