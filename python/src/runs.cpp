@@ -8,17 +8,18 @@
 // description, ricimaf/commands/command.hpp) into its options, checks them and captures the call in
 // a Job; its line in python_commands(); its public function in ricimaf/_commands.py.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <functional>
 #include <memory>
 #include <new>
-#include <array>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -145,44 +146,44 @@ Outcome execute_job(const Job &job) noexcept {
 
 // --- the reports as Python values, field by field (ricimaf/commands/report.hpp) ---------------
 
-/// The kind of a report field's value, for the descriptions Python reads (report_fields()).
-struct FieldKind {
-  static const char *of(bool) { return "bool"; }
-  static const char *of(int) { return "int"; }
-  static const char *of(long) { return "int"; }
-  static const char *of(long long) { return "int"; }
-  static const char *of(double) { return "float"; }
-  static const char *of(const char *) { return "str"; }
-  static const char *of(const std::optional<double> &) { return "Optional[float]"; }
-  template <typename T, std::size_t N>
-  static const char *of(const std::array<T, N> &) {
-    return "tuple";
-  }
+/// The kind of a report field's value, as the Python dataclasses annotate it (report_fields()).
+template <typename T>
+const char *kind_of(const T &) {
+  return std::is_same<T, bool>::value           ? "bool"
+         : std::is_integral<T>::value           ? "int"
+         : std::is_floating_point<T>::value     ? "float"
+         : std::is_same<T, const char *>::value ? "str"
+                                                : "?";
+}
+const char *kind_of(const std::optional<double> &) {
+  return "Optional[float]";
+}
+template <typename T, std::size_t N>
+const char *kind_of(const std::array<T, N> &) {
+  return "tuple";
+}
+
+/// Any field, to tell a report (a type with for_each_field()) from a value.
+struct AnyField {
+  template <typename V>
+  void operator()(const char *, const char *, const V &) const {}
 };
 
-py::object to_py(bool v) {
-  return py::bool_(v);
+/// A field's value as Python has it: bool, int, float, str.
+template <typename T,
+          typename = std::enable_if_t<std::is_arithmetic<T>::value || std::is_same<T, const char *>::value>>
+py::object to_py(const T &v) {
+  return py::cast(v);
 }
-py::object to_py(int v) {
-  return py::int_(v);
-}
-py::object to_py(long v) {
-  return py::int_(v);
-}
-py::object to_py(long long v) {
-  return py::int_(v);
-}
-py::object to_py(double v) {
-  return py::float_(v);
-}
-py::object to_py(const char *v) {
-  return py::str(v);
-}
+/// An empty optional as None.
 py::object to_py(const std::optional<double> &v) {
   return v ? py::object(py::float_(*v)) : py::none();
 }
+/// A report as a dict of its fields (for_each_field()).
 template <typename Report>
-py::dict to_py(const Report &report);
+auto to_py(const Report &report)
+    -> decltype(ricimaf::commands::for_each_field(report, AnyField()), py::dict());
+/// The two or three reports of an array (contacts, motors) as a list.
 template <typename T, std::size_t N>
 py::list to_py(const std::array<T, N> &items) {
   py::list list;
@@ -190,9 +191,9 @@ py::list to_py(const std::array<T, N> &items) {
     list.append(to_py(item));
   return list;
 }
-/// A report as a dict of its fields (for_each_field()).
 template <typename Report>
-py::dict to_py(const Report &report) {
+auto to_py(const Report &report)
+    -> decltype(ricimaf::commands::for_each_field(report, AnyField()), py::dict()) {
   py::dict d;
   ricimaf::commands::for_each_field(
       report, [&d](const char *name, const char *, const auto &value) { d[name] = to_py(value); });
@@ -204,7 +205,7 @@ template <typename Report>
 py::list fields_of(const Report &report = Report()) {
   py::list fields;
   ricimaf::commands::for_each_field(report, [&fields](const char *name, const char *unit, const auto &value) {
-    fields.append(py::make_tuple(name, unit, FieldKind::of(value)));
+    fields.append(py::make_tuple(name, unit, kind_of(value)));
   });
   return fields;
 }
@@ -269,45 +270,51 @@ std::shared_ptr<T> input_as(py::handle input, const std::string &name) {
   return py::cast<std::shared_ptr<T>>(input);
 }
 
+/// The job of the command `info` that runs `command(model, input, opt, sink)` on the input as its
+/// class Input (the options checked by the caller).
+template <typename Input, typename Options, typename Command>
+Job make_job(const cmd::CommandInfo &info, const ricimaf::Model &model, py::handle input, const Options &opt,
+             Command command) {
+  const std::shared_ptr<Input> in = input_as<Input>(input, info.input);
+  return Job{info.name,
+             [model, in, opt, command](RowSink &sink) { return Ran(command(model, *in, opt, sink)); }};
+}
+
 Job prepare_simulate(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
   const cmd::SimulateOptions opt = cmd::simulate_options(v);
   cmd::check(opt); // OptionError: ValueError now, before any run
-  const auto scenario = input_as<PyScenario>(input, "scenario");
-  const ricimaf::Model model = p.model;
-  return Job{"simulate", [model, scenario, opt](RowSink &sink) {
-               return cmd::simulate(model, scenario->value, opt, sink);
-             }};
+  return make_job<PyScenario>(cmd::simulate_command(), p.model, input, opt,
+                              [](const ricimaf::Model &m, const PyScenario &s, const cmd::SimulateOptions &o,
+                                 RowSink &sink) { return cmd::simulate(m, s.value, o, sink); });
 }
 
 Job prepare_inverse(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
   const cmd::InverseOptions opt = cmd::inverse_options(v);
   cmd::check(opt);
-  const auto motion = input_as<PyMotion>(input, "motion");
-  const ricimaf::Model model = p.model;
-  return Job{"inverse",
-             [model, motion, opt](RowSink &sink) { return cmd::inverse(model, motion->value, opt, sink); }};
+  return make_job<PyMotion>(cmd::inverse_command(), p.model, input, opt,
+                            [](const ricimaf::Model &m, const PyMotion &mo, const cmd::InverseOptions &o,
+                               RowSink &sink) { return cmd::inverse(m, mo.value, o, sink); });
 }
 
 Job prepare_drive(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
   const cmd::DriveOptions opt = cmd::drive_options(v);
   cmd::check(opt);
   cmd::require_stepper(p.model, "drive"); // ValueError now, before any run
-  const auto motion = input_as<PyMotion>(input, "motion");
-  const ricimaf::Model model = p.model;
-  return Job{"drive",
-             [model, motion, opt](RowSink &sink) { return cmd::drive(model, motion->value, opt, sink); }};
+  return make_job<PyMotion>(cmd::drive_command(), p.model, input, opt,
+                            [](const ricimaf::Model &m, const PyMotion &mo, const cmd::DriveOptions &o,
+                               RowSink &sink) { return cmd::drive(m, mo.value, o, sink); });
 }
 
 Job prepare_track(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
   const cmd::TrackOptions opt = cmd::track_options(v);
   cmd::check(opt);
-  const auto tracking = input_as<PyTracking>(input, "tracking");
-  const ricimaf::Model robot = p.model;
-  return Job{"track", [robot, tracking, opt](RowSink &sink) {
-               const ricimaf::Model &controller = tracking->controller ? tracking->controller->model : robot;
-               cmd::TrackResult r = cmd::track(robot, controller, tracking->value, opt, sink);
-               return Ran(std::move(r.run), r.tracking);
-             }};
+  return make_job<PyTracking>(
+      cmd::track_command(), p.model, input, opt,
+      [](const ricimaf::Model &robot, const PyTracking &t, const cmd::TrackOptions &o, RowSink &sink) {
+        const ricimaf::Model &controller = t.controller ? t.controller->model : robot;
+        cmd::TrackResult r = cmd::track(robot, controller, t.value, o, sink);
+        return Ran(std::move(r.run), r.tracking);
+      });
 }
 
 /// The commands Python runs: each one's description and job (adding a command: a line here).
@@ -332,24 +339,11 @@ const std::vector<const cmd::CommandInfo *> &all_commands() {
   return all;
 }
 
+/// The name of an option kind in the descriptions Python reads (in the order of cmd::OptionKind).
 const char *kind_name(cmd::OptionKind k) {
-  switch (k) {
-  case cmd::OptionKind::InputFile:
-    return "input_file";
-  case cmd::OptionKind::OutputFile:
-    return "output_file";
-  case cmd::OptionKind::Choice:
-    return "choice";
-  case cmd::OptionKind::Real:
-    return "real";
-  case cmd::OptionKind::Integer:
-    return "integer";
-  case cmd::OptionKind::Count:
-    return "count";
-  case cmd::OptionKind::Flag:
-    return "flag";
-  }
-  return "";
+  static const char *const names[] = {"input_file", "output_file", "choice", "real",
+                                      "integer",    "count",       "flag"};
+  return names[int(k)];
 }
 
 /// An option's default as a Python value of its kind (files: None).
