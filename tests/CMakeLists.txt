@@ -100,4 +100,9 @@ if(TARGET ricimaf-sim)
                                                      RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")
   # the CLI's CSV sink in-process, with and without its writer threads
   ricimaf_add_test(test_csv_sink test_csv_sink.cpp LIBS ricimaf::commands ricimaf::io CLI11::CLI11 Threads::Threads)
+  # --help against the commands' descriptions (ricimaf/commands/command.hpp)
+  ricimaf_add_test(test_cli_help test_cli_help.cpp LIBS ricimaf::commands)
+  add_dependencies(test_cli_help ricimaf-sim)
+  target_compile_definitions(test_cli_help PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>"
+                                                   RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")
 endif()

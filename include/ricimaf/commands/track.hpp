@@ -13,8 +13,10 @@
 #include <utility>
 #include <vector>
 
+#include "ricimaf/commands/command.hpp"
 #include "ricimaf/commands/options.hpp"
-#include "ricimaf/commands/simulate.hpp"
+#include "ricimaf/commands/report.hpp"
+#include "ricimaf/commands/runner.hpp"
 #include "ricimaf/run/loop.hpp"
 #include "ricimaf/run/stepper_report.hpp"
 #include "ricimaf/run/tracking_input.hpp"
@@ -46,6 +48,25 @@ struct TrackingReport {
   double torque_sq = 0.0; ///< integral of tau^T tau over the run [N^2 m^2 s]
 };
 
+/// The fields of the tracking report (report.hpp), in the order of TrackingReport.
+template <typename F>
+void for_each_field(const TrackingReport &r, F &&f) {
+  f("rows", "1", r.rows);
+  f("rms_position_error", "m", r.rms_position_error);
+  f("max_position_error", "m", r.max_position_error);
+  f("max_position_time", "s", r.max_position_time);
+  f("rms_heading_error", "rad", r.rms_heading_error);
+  f("max_heading_error", "rad", r.max_heading_error);
+  f("max_heading_time", "s", r.max_heading_time);
+  f("final_position_error", "m", r.final_position_error);
+  f("final_heading_error", "rad", r.final_heading_error);
+  f("periods", "1", r.periods);
+  f("limited_periods", "1", r.limited_periods);
+  f("rate_limited", "1", r.rate_limited);
+  f("accel_limited", "1", r.accel_limited);
+  f("torque_sq", "N^2 m^2 s", r.torque_sq);
+}
+
 /// The outcome of `track`: the run (status, base summary; with a stepper drive run.stepper, the
 /// motors' pole slips, lost steps and margins as `drive` reports them) and the tracking figures.
 struct TrackResult {
@@ -68,6 +89,23 @@ inline std::string tracking_text(const TrackingReport &r) {
                     std::to_string(r.accel_limited) + "); integral of tau^T tau " + num(r.torque_sq) +
                     " N^2 m^2 s";
   return out;
+}
+
+/// The description of `track` (command.hpp): the options of every run command and the
+/// integrator; the tracking report, and with a stepper drive the stepper report.
+inline const CommandInfo &track_command() {
+  static const CommandInfo info = run_command(
+      "track",
+      "closed-loop tracking: a controller follows a reference (tracking file), motion and errors out",
+      "tracking", "tracking file (YAML: duration, output_step, initial, reference, controller, drive)",
+      {integrator_option(kIntegratorHelp)}, {Report::Tracking, Report::Stepper});
+  return info;
+}
+
+/// The options of `track` given in `v` (unchecked: check()).
+/// \throws OptionError for an integrator other than ida and rk.
+inline TrackOptions track_options(const OptionValues &v) {
+  return integrated_options<TrackOptions>(v);
 }
 
 /// \throws OptionError for bad tolerances.
@@ -233,12 +271,12 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
 template <typename Loop>
 TrackResult track_with(const Model &robot, Loop loop, const run::Tracking &tr, const TrackOptions &opt,
                        run::RowSink &sink, const run::RunHooks &hooks) {
-  if (opt.integrator == IntegratorKind::Rk) {
-    run::RkRunner<Loop> runner(robot, std::move(loop), tr.q0, tr.eta0, track_rk_options(opt.tolerances));
-    return run_track(runner, robot, tr, sink, hooks);
-  }
-  IdaRunner<Loop> runner(robot, std::move(loop), tr.q0, tr.eta0, track_ida_options(opt.tolerances));
-  return run_track(runner, robot, tr, sink, hooks);
+  Integration how;
+  how.integrator = opt.integrator;
+  how.rk = track_rk_options(opt.tolerances);
+  how.ida = track_ida_options(opt.tolerances);
+  return with_runner(robot, std::move(loop), tr.q0, tr.eta0, how,
+                     [&](auto &runner) { return run_track(runner, robot, tr, sink, hooks); });
 }
 
 } // namespace detail
