@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "ricimaf/io/params_yaml.hpp"
@@ -120,16 +121,13 @@ inline std::string check_tracking_file(const std::string &text) {
     if (!(std::isfinite(c.period) && c.period > 0.0)) return "period not finite and > 0";
     if (!(t.duration / c.period <= io::kMaxControlPeriods)) return "control periods above the cap";
     if (!(c.limits.max_rate > 0.0) || !(c.limits.max_accel > 0.0)) return "a limit not > 0";
-    if (!(c.kanayama.kx > 0.0 && c.kanayama.ky > 0.0 && c.kanayama.ktheta > 0.0))
-      return "a Kanayama gain not > 0";
-    if (!(std::isfinite(c.lookahead.distance) && c.lookahead.distance != 0.0 && c.lookahead.k > 0.0))
-      return "a look-ahead gain out of range";
+    if (!tracking::settings_in_range(c.outer)) return "an outer-loop gain out of its range";
     if (t.sensing.counts_per_rev < 0) return "negative encoder counts";
-    if (!(std::isfinite(t.kv) && t.kv > 0.0)) return "kv not finite and > 0";
-    if (t.drive == run::DriveKind::Torque) {
-      if (t.sensing.pose == tracking::PoseSensing::Steps) return "step-count sensing with a torque drive";
-      if (!(t.kv * c.period < 2.0)) return "an unstable sampled inner loop accepted";
-    }
+    if (!tracking::settings_in_range(t.drive)) return "a drive setting out of its range";
+    if (!tracking::steps_commanded(t.drive) && t.sensing.pose == tracking::PoseSensing::Steps)
+      return "step-count sensing with a torque drive";
+    if (const auto *torque = std::get_if<tracking::TorqueDriveSettingsTpl<double>>(&t.drive))
+      if (!(torque->kv * c.period < 2.0)) return "an unstable sampled inner loop accepted";
     if (t.reference_kind == tracking::ReferenceKind::Samples) {
       if (t.samples_file.empty()) return "a samples reference without a file";
     } else {

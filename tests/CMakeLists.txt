@@ -60,6 +60,10 @@ if(TARGET ricimaf::io)
   # The fuzz corpus and regressions replayed through the loaders (the fuzzers need clang: fuzz/).
   ricimaf_add_test(test_fuzz_regressions test_fuzz_regressions.cpp LIBS ricimaf::io)
   target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+  # Pure pursuit (docs/extending.md's worked example): the law, the loop on a circle, the file's keys.
+  ricimaf_add_test(test_pure_pursuit test_pure_pursuit.cpp LIBS ricimaf::io)
+  # docs/files.md (every key of the scenario, motion and tracking files) against the loaders.
+  ricimaf_add_test(test_files_doc test_files_doc.cpp LIBS ricimaf::io)
 endif()
 
 # --- firmware controller (examples/firmware) in float against the double core ---------------

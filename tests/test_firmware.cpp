@@ -595,11 +595,11 @@ TEST_CASE(
   // both errors are within 4 counts' arc (2.5e-4 m) of the reference.
   const ricimaf::Model model;
   ricimaf::tracking::ControllerSettingsTpl<float> sf;
-  sf.kanayama = {2.0f, 9.0f, 6.0f};
+  sf.outer = ricimaf::tracking::KanayamaGainsTpl<float>{2.0f, 9.0f, 6.0f};
   sf.limits.max_rate = 25.0f;
   sf.limits.max_accel = 100.0f;
   ricimaf::tracking::ControllerSettingsTpl<double> sd;
-  sd.kanayama = {2.0, 9.0, 6.0};
+  sd.outer = ricimaf::tracking::KanayamaGainsTpl<double>{2.0, 9.0, 6.0};
   sd.limits.max_rate = 25.0;
   sd.limits.max_accel = 100.0;
   const ricimaf::tracking::Reference ref = ricimaf::tracking::Reference::lemniscate({0.0, 0.0, 1.0, 0.3});

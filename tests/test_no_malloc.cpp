@@ -82,7 +82,7 @@ S exercise_core() {
       eta, S(0));
   ts.advance_to(S(0.05));
   acc += ts.q()[coord::X] + ts.input().estimate().pose.x;
-  cs.outer = tracking::OuterLoop::Lookahead;
+  cs.outer = tracking::LookaheadGainsTpl<S>{};
   ReducedSimulatorTpl<S, tracking::StepperLoopTpl<S>> ss_sim(
       model,
       tracking::StepperLoopTpl<S>(model, ref, cs, ss,

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <variant>
 
 #include "ricimaf/io/tracking_yaml.hpp"
 
@@ -98,10 +99,10 @@ TEST_CASE("INTERFACE.md's example reads back with its values", "[tracking][io]")
   CHECK(t.lemniscate.size == 1.0);
   CHECK(t.lemniscate.rate == 0.3);
   CHECK_FALSE(t.reverse);
-  CHECK(t.controller.outer == tracking::OuterLoop::Kanayama);
-  CHECK(t.controller.kanayama.kx == 10.0);
-  CHECK(t.controller.kanayama.ky == 64.0);
-  CHECK(t.controller.kanayama.ktheta == 16.0);
+  REQUIRE(std::holds_alternative<tracking::KanayamaGainsTpl<double>>(t.controller.outer));
+  CHECK(std::get<tracking::KanayamaGainsTpl<double>>(t.controller.outer).kx == 10.0);
+  CHECK(std::get<tracking::KanayamaGainsTpl<double>>(t.controller.outer).ky == 64.0);
+  CHECK(std::get<tracking::KanayamaGainsTpl<double>>(t.controller.outer).ktheta == 16.0);
   CHECK(t.controller.period == 0.001);
   CHECK(t.controller.limits.max_rate == 25.0);
   CHECK(t.controller.limits.max_accel == 100.0);
@@ -109,12 +110,12 @@ TEST_CASE("INTERFACE.md's example reads back with its values", "[tracking][io]")
   CHECK(t.sensing.counts_per_rev == 4096);
   CHECK(t.sensing.caster == tracking::CasterSensing::Tracked);
   CHECK(t.controller_params_file == "/base/data/params.yaml"); // relative to the tracking file's directory
-  CHECK(t.drive == run::DriveKind::Stepper);
-  CHECK(t.kv == 50.0); // checked, not used by a stepper drive
+  CHECK(std::holds_alternative<tracking::StepperDriveSettingsTpl<double>>(
+      t.drive)); // its kv: checked, not used
   CHECK(contains(error_of(with("kv:", "  kv: -50.0")), "exp.yaml:24:7: drive.kv = -50.0 is out of range"));
   const Tracking q = parse_tracking(torque_example(), "exp.yaml", "/base");
-  CHECK(q.drive == run::DriveKind::Torque);
-  CHECK(q.kv == 50.0);
+  REQUIRE(std::holds_alternative<tracking::TorqueDriveSettingsTpl<double>>(q.drive));
+  CHECK(std::get<tracking::TorqueDriveSettingsTpl<double>>(q.drive).kv == 50.0);
 }
 
 TEST_CASE("omitted keys take their defaults", "[tracking][io]") {
@@ -127,9 +128,9 @@ TEST_CASE("omitted keys take their defaults", "[tracking][io]") {
   CHECK(t.circle.cx == 0.0);
   CHECK(t.circle.start_phase == 0.0);
   CHECK(t.circle.rate == -0.2);
-  CHECK(t.controller.outer == tracking::OuterLoop::Lookahead);
-  CHECK(t.controller.lookahead.distance == 0.05);
-  CHECK(t.controller.lookahead.k == 5.0);
+  REQUIRE(std::holds_alternative<tracking::LookaheadGainsTpl<double>>(t.controller.outer));
+  CHECK(std::get<tracking::LookaheadGainsTpl<double>>(t.controller.outer).distance == 0.05);
+  CHECK(std::get<tracking::LookaheadGainsTpl<double>>(t.controller.outer).k == 5.0);
   CHECK(t.controller.period == 1e-3);
   CHECK(std::isinf(t.controller.limits.max_rate)); // no limit
   CHECK(std::isinf(t.controller.limits.max_accel));
@@ -137,7 +138,8 @@ TEST_CASE("omitted keys take their defaults", "[tracking][io]") {
   CHECK(t.sensing.counts_per_rev == 4096);
   CHECK(t.sensing.caster == tracking::CasterSensing::Tracked);
   CHECK(t.controller_params_file.empty());
-  CHECK(t.kv == 50.0);
+  REQUIRE(std::holds_alternative<tracking::TorqueDriveSettingsTpl<double>>(t.drive));
+  CHECK(std::get<tracking::TorqueDriveSettingsTpl<double>>(t.drive).kv == 50.0);
 }
 
 TEST_CASE("unknown keys are refused, naming the keys allowed there", "[tracking][io]") {
@@ -222,7 +224,7 @@ TEST_CASE("numbers out of their range are refused", "[tracking][io]") {
       contains(error_of(la), "controller.gains.distance = 0 is out of range; allowed: a finite number != 0"));
   const Tracking t = parse_tracking(
       with("gains:", "  gains: {distance: -0.05}", with("outer:", "  outer: lookahead", ex)), "exp.yaml");
-  CHECK(t.controller.lookahead.distance == -0.05);
+  CHECK(std::get<tracking::LookaheadGainsTpl<double>>(t.controller.outer).distance == -0.05);
 }
 
 TEST_CASE("combinations that cannot work are refused, naming both sides", "[tracking][io]") {

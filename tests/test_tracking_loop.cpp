@@ -18,6 +18,8 @@
 
 #include <ricimaf/ricimaf.hpp>
 
+#include "tracking_support.hpp"
+
 using namespace ricimaf;
 using namespace ricimaf::tracking;
 
@@ -25,26 +27,8 @@ namespace {
 
 const double kPi = 3.14159265358979323846;
 
-/// The rk integrator as `track --integrator rk` sets it up, at tight tolerances.
-RkOptionsTpl<double> tight(double rtol = 1e-11) {
-  RkOptionsTpl<double> o;
-  o.rtol = rtol;
-  o.atol = rtol * 1e-2;
-  o.dense_output = true;
-  o.keep_step_at_events = true;
-  o.max_steps =
-      2000000; // a loop broken unstable fails here instead of stepping ever smaller (runs need < 1e5)
-  return o;
-}
-
-/// True sensing, exact angles.
-SensingSettingsTpl<double> truth() {
-  SensingSettingsTpl<double> s;
-  s.pose = PoseSensing::True;
-  s.caster = CasterSensing::True;
-  s.counts_per_rev = 0;
-  return s;
-}
+using ricimaf_test::tight;
+using ricimaf_test::truth;
 
 /// The coordinates of a robot whose errors against `r` are e = (e_x, e_y, e_psi) (MODEL.md
 /// section 14 inverted: p = p_d - R(psi) (e_x, e_y), psi = psi_d - e_psi).
@@ -89,7 +73,7 @@ TEST_CASE("Kanayama on a circle, perfect model, true sensing: the errors decay w
   const KanayamaGainsTpl<double> g{6, 25, 15};
   const Reference ref = Reference::circle(CircleTpl<double>{0.1, -0.2, R, W, 0.4});
   ControllerSettingsTpl<double> cs;
-  cs.kanayama = g;
+  cs.outer = g;
   const int n = 100;
   Eigen::Matrix<double, 3, Eigen::Dynamic> X(3, 3 * (n - 1)), Y(3, 3 * (n - 1));
   int col = 0;
@@ -149,8 +133,7 @@ TEST_CASE("look-ahead on a circle: the point's error decays at rate k", "[tracki
   const double L = 0.1, k = 3;
   const Reference ref = Reference::circle(CircleTpl<double>{0, 0, 1, 0.3, 0});
   ControllerSettingsTpl<double> cs;
-  cs.outer = OuterLoop::Lookahead;
-  cs.lookahead = {L, k};
+  cs.outer = LookaheadGainsTpl<double>{L, k};
   const ReferenceState r0 = ref.at(0);
   const TorqueLoop loop(model, ref, cs, truth(), ComputedTorqueDrive(500.0));
   ReducedSimulatorTpl<double, TorqueLoop> sim(model, loop, offset_pose(r0, 0.02, -0.01, 0.1),
@@ -189,11 +172,10 @@ TEST_CASE(
   const Model model;
   const double R = 1, L = 0.1;
   for (const bool reverse : {false, true}) {
-    for (const OuterLoop outer : {OuterLoop::Lookahead, OuterLoop::Kanayama}) {
+    for (const bool look : {true, false}) {
       const Reference ref = Reference::circle(CircleTpl<double>{0, 0, R, 0.3, 0}, reverse);
       ControllerSettingsTpl<double> cs;
-      cs.outer = outer;
-      cs.lookahead = {L, 3};
+      if (look) cs.outer = LookaheadGainsTpl<double>{L, 3};
       const ReferenceState r0 = ref.at(0);
       Vector7<double> q0 = offset_pose(r0, 0.01, 0.01, 0.05);
       q0[coord::SIGMA] = reverse ? kPi : 0; // the caster trailing for the direction of travel
@@ -208,13 +190,11 @@ TEST_CASE(
       const double pos = std::hypot(r.x - q[0], r.y - q[1]);
       const double heading = std::abs(errors_of(ref, 20.0, q).psi);
       std::printf("[tracking] %s, %s: |e_P| %.3g m, |p_d - p| %.6g m, |e_psi| %.6g rad at t = 20 s\n",
-                  reverse ? "reverse" : "forward", outer == OuterLoop::Lookahead ? "look-ahead" : "kanayama",
-                  point, pos, heading);
-      INFO((reverse ? "reverse" : "forward")
-           << ", " << (outer == OuterLoop::Lookahead ? "look-ahead" : "kanayama") << ": |e_P| " << point
-           << ", |p_d - p| " << pos << ", |e_psi| " << heading);
-      if (outer == OuterLoop::Lookahead) CHECK(point < 1e-9); // the point converges either way
-      if (reverse && outer == OuterLoop::Lookahead) {
+                  reverse ? "reverse" : "forward", look ? "look-ahead" : "kanayama", point, pos, heading);
+      INFO((reverse ? "reverse" : "forward") << ", " << (look ? "look-ahead" : "kanayama") << ": |e_P| "
+                                             << point << ", |p_d - p| " << pos << ", |e_psi| " << heading);
+      if (look) CHECK(point < 1e-9); // the point converges either way
+      if (reverse && look) {
         CHECK(heading == Approx(kPi - 2 * std::atan(L / R)).epsilon(1e-6));
         CHECK(pos == Approx(2 * R * std::sin(std::atan(L / R))).epsilon(1e-6));
       } else {
@@ -279,7 +259,7 @@ TEST_CASE("step-count odometry: off by the load angles, exactly, so by the lost 
     const Model model(p);
     const Reference ref = Reference::circle(CircleTpl<double>{0, 0, 0.5, 0.05, -kPi / 2});
     ControllerSettingsTpl<double> cs;
-    cs.kanayama = {3, 16, 8};
+    cs.outer = KanayamaGainsTpl<double>{3, 16, 8};
     SensingSettingsTpl<double> ss;
     ss.pose = PoseSensing::Steps;
     ss.counts_per_rev = 0;
@@ -515,7 +495,7 @@ TEST_CASE("stepper drive with pose feedback: the loop through the motors' resona
   const Reference ref = Reference::circle(CircleTpl<double>{0, 20, 20, 0.015, -kPi / 2}); // 0.3 m/s
   for (const double f : {0.8, 1.2}) {
     ControllerSettingsTpl<double> cs;
-    cs.kanayama = {f * k_crit, 1, 2};
+    cs.outer = KanayamaGainsTpl<double>{f * k_crit, 1, 2};
     const StepperLoop loop(model, ref, cs, truth(), StepRateDrive(StepperPair(model), false));
     Vector7<double> q0 = Vector7<double>::Zero();
     q0[coord::X] = -0.002; // 2 mm behind: the ringing starts

@@ -14,6 +14,7 @@
 // time. With RICIMAF_FW_HOST_PERIODS defined (the host build) the loop runs that many periods and
 // returns, so the same file can be run on a PC.
 #include <cstdint>
+#include <variant>
 
 #include "motor_controller.hpp"
 #include "ricimaf/tracking/controller.hpp"
@@ -53,12 +54,15 @@ int main() {
 
   // The reference and the outer loop (the settings of examples/tracking/lemniscate_kanayama_stepper.yaml).
   const tracking::Referencef reference = tracking::Referencef::lemniscate({0.0f, 0.0f, 1.0f, 0.3f});
-  tracking::ControllerSettingsTpl<float> settings;
-  settings.kanayama = {2.0f, 9.0f, 6.0f};
+  // Only the outer loop this firmware runs is linked: a choice of one (the simulator's controller
+  // holds the registry's, tracking/outer_loops.hpp; the law and the limits are the same code).
+  using Outer = std::variant<tracking::KanayamaGainsTpl<float>>;
+  tracking::ControllerSettingsTpl<float, Outer> settings;
+  settings.outer = tracking::KanayamaGainsTpl<float>{2.0f, 9.0f, 6.0f};
   settings.period = config.period;
   settings.limits.max_rate = 25.0f;
   settings.limits.max_accel = 100.0f;
-  tracking::TrackingControllerf tracker(controller.model(), settings);
+  tracking::TrackingControllerTpl<float, Outer> tracker(controller.model(), settings);
 
   std::int32_t last_right = encoder_right, last_left = encoder_left;
   Vector2<float> previous = Vector2<float>::Zero(); // the step rate of the last period

@@ -16,6 +16,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "ricimaf/io/params_yaml.hpp"
+#include "ricimaf/io/schema.hpp"
 #include "ricimaf/io/tracking_yaml.hpp"
 #include "ricimaf/io/yaml_number.hpp"
 
@@ -82,8 +83,8 @@ py::object node_value(const YAML::Node &n) {
   return py::none();
 }
 
-const char *drive_name(ricimaf::run::DriveKind k) {
-  return k == ricimaf::run::DriveKind::Torque ? "torque" : "stepper";
+const char *drive_name(const ricimaf::tracking::DriveSettingsTpl<double> &d) {
+  return ricimaf::tracking::choice_name(d);
 }
 
 const char *reference_name(ricimaf::tracking::ReferenceKind k) {
@@ -97,9 +98,43 @@ const char *reference_name(ricimaf::tracking::ReferenceKind k) {
   }
 }
 
+/// {gain: value} of the outer loop a tracking input holds (the names of its registry entry).
+py::dict outer_gains(const ricimaf::tracking::OuterLoopSettingsTpl<double> &outer) {
+  py::dict d;
+  ricimaf::tracking::visit_choice(outer, [&](const auto &loop) {
+    std::decay_t<decltype(loop)>::for_each_setting(
+        loop, [&](const ricimaf::tracking::Setting &s, double value) { d[py::str(s.name)] = value; });
+  });
+  return d;
+}
+
+/// {outer loop: {gain: {"unit", "range", "default"}}}, from the registry (tracking/outer_loops.hpp).
+py::dict outer_loops() {
+  using Loops = ricimaf::tracking::OuterLoopSettingsTpl<double>;
+  py::dict out;
+  ricimaf::tracking::for_each_alternative<Loops>([&](auto tag) {
+    using A = typename decltype(tag)::type;
+    const A defaults{};
+    py::dict gains;
+    A::for_each_setting(defaults, [&](const ricimaf::tracking::Setting &s, double value) {
+      py::dict g;
+      g["unit"] = s.unit;
+      g["range"] = ricimaf::tracking::bound_text(s.bound);
+      g["default"] = value;
+      gains[py::str(s.name)] = g;
+    });
+    out[py::str(A::kName)] = gains;
+  });
+  return out;
+}
+
 } // namespace
 
 void bind_tracking(py::module_ &m) {
+  m.def("outer_loops", &outer_loops,
+        "The outer loops a tracking input may name (controller.outer), each with its gains: "
+        "{name: {gain: {\"unit\", \"range\", \"default\"}}}, from the C++ registry "
+        "(tracking/outer_loops.hpp).");
   py::class_<PyTracking, std::shared_ptr<PyTracking>> cls(m, "Tracking", R"doc(
 A `track` input (INTERFACE.md "Closed-loop tracking"; MODEL.md section 14): the reference, the
 controller (outer loop, gains, period, limits, sensing) and the drive. Immutable.
@@ -167,6 +202,13 @@ change one (``Tracking.from_dict(d, base_dir=t.base_dir)``).
           "\"circle\", \"lemniscate\" or \"samples\".")
       .def_property_readonly(
           "period", [](const PyTracking &t) { return t.value.controller.period; }, "The control period [s].")
+      .def_property_readonly(
+          "outer",
+          [](const PyTracking &t) { return ricimaf::tracking::choice_name(t.value.controller.outer); },
+          "The outer loop (controller.outer): one of the keys of ricimaf.outer_loops().")
+      .def_property_readonly(
+          "gains", [](const PyTracking &t) { return outer_gains(t.value.controller.outer); },
+          "The outer loop's gains {name: value}, the defaults filled in (ricimaf.outer_loops()).")
       .def_property_readonly(
           "controller_params",
           [](const PyTracking &t) -> py::object {

@@ -136,3 +136,27 @@ def test_a_gain_sweep_keeps_each_runs_error():
     # a faster longitudinal gain closes the initial 5 cm gap sooner
     rms = [r.summary.tracking.rms_position_error for r in results[:3]]
     assert rms[0] > rms[2]
+
+
+def test_the_outer_loops_and_their_gains_come_from_the_registry():
+    loops = ricimaf.outer_loops()
+    assert list(loops) == ["kanayama", "lookahead", "pure_pursuit"]
+    assert loops["kanayama"]["ky"] == {"unit": "1/m^2", "range": "a finite number > 0", "default": 64.0}
+    assert loops["pure_pursuit"] == {"distance": {"unit": "m", "range": "a finite number > 0", "default": 0.2}}
+    # a partial map takes the other gains' defaults (docs/files.md lists them)
+    t = ricimaf.Tracking.from_dict(short(CIRCLE, gains={"kx": 3.0}))
+    assert (t.outer, t.gains) == ("kanayama", {"kx": 3.0, "ky": 64.0, "ktheta": 16.0})
+
+
+def test_pure_pursuit_from_python_follows_the_circle():
+    # examples/tracking/circle_pure_pursuit_torque.yaml's circle (centre (0, 1), R 1 m) with
+    # L_d = 0.25 m: after 20 s the robot is on the circle to the encoder quantisation (one count is
+    # 61 um of wheel arc; the odometry's error is a few counts), far inside the 5 cm it started off
+    t = ricimaf.Tracking.from_dict(short(CIRCLE, 20.0, outer="pure_pursuit", gains={"distance": 0.25}))
+    assert (t.outer, t.gains) == ("pure_pursuit", {"distance": 0.25})
+    r = ricimaf.track(DATA_PARAMS, t, integrator="rk")
+    radial = np.hypot(r["x"], r["y"] - 1.0) - 1.0
+    assert abs(radial[0]) > 0.04 and abs(radial[-1]) < 5e-4
+    with pytest.raises(ValueError, match="unknown key controller.gains.k for controller.outer pure_pursuit; "
+                                         "its gains are distance"):
+        ricimaf.Tracking.from_dict(short(CIRCLE, outer="pure_pursuit", gains={"k": 1.0}))

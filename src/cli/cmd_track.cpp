@@ -38,7 +38,7 @@ int run_track(const TrackArgs &a) {
   if (!tracking.samples_file.empty())
     register_input_file(a.common.input_file + ": reference.file", tracking.samples_file);
   opt.tolerances = a.common.run_tolerances(tracking.duration, tracking.output_step);
-  if (tracking.drive == run::DriveKind::Stepper && !robot.params().has_stepper)
+  if (tracking::steps_commanded(tracking.drive) && !robot.params().has_stepper)
     throw BadInput(a.common.params_file + ": the tracking file " + a.common.input_file +
                    " has drive.kind stepper, which needs the robot's stepper: section (MODEL.md section 13); "
                    "this parameter file has none");

@@ -251,20 +251,23 @@ TrackResult track_with(const Model &robot, Loop loop, const run::Tracking &tr, c
 ///         for PoseSensing::Steps with a torque drive.
 template <typename F>
 auto with_closed_loop(const Model &robot, const Model &controller, const run::Tracking &tr, F &&f) {
-  if (tr.drive == run::DriveKind::Torque && tr.sensing.pose == tracking::PoseSensing::Steps)
-    throw std::invalid_argument("pose sensing 'steps' (the commanded step counts) needs the stepper drive");
   const tracking::Reference ref = tr.reference();
-  if (tr.drive == run::DriveKind::Stepper) {
-    if (!robot.params().has_stepper)
-      throw std::invalid_argument(
-          "the stepper drive needs the robot's stepper motors: its parameter file has no "
-          "stepper: section (MODEL.md section 13)");
-    const bool ramp = std::isfinite(tr.controller.limits.max_accel);
-    return f(tracking::StepperLoop(controller, ref, tr.controller, tr.sensing,
-                                   tracking::StepRateDrive(StepperPair(robot), ramp)));
-  }
-  return f(
-      tracking::TorqueLoop(controller, ref, tr.controller, tr.sensing, tracking::ComputedTorqueDrive(tr.kv)));
+  // the drive of the registry (tracking/drives.hpp) builds its loop
+  return tracking::visit_choice(tr.drive, [&](const auto &drive) {
+    using Drive = typename std::decay_t<decltype(drive)>::Drive;
+    if constexpr (Drive::kSteps) {
+      if (!robot.params().has_stepper)
+        throw std::invalid_argument(
+            "the stepper drive needs the robot's stepper motors: its parameter file has no "
+            "stepper: section (MODEL.md section 13)");
+    } else {
+      if (tr.sensing.pose == tracking::PoseSensing::Steps)
+        throw std::invalid_argument(
+            "pose sensing 'steps' (the commanded step counts) needs the stepper drive");
+    }
+    return f(tracking::ClosedLoopTpl<double, Drive>(controller, ref, tr.controller, tr.sensing,
+                                                    drive.make(robot, tr.controller)));
+  });
 }
 
 /// Runs a tracking experiment (MODEL.md section 14): the robot `robot` driven by the closed loop

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ricimaf/io/schema.hpp"
 #include "ricimaf/io/yaml_number.hpp"
 #include "ricimaf/run/inputs.hpp"
 #include "ricimaf/run/output_times.hpp"
@@ -73,6 +74,44 @@ inline std::vector<Breakpoint> read_breakpoints(const YAML::Node &node, const st
   return out;
 }
 
+/// The `initial:` block of a scenario, motion or tracking file, read once for all three: a mapping
+/// of the coordinates x, y, psi, theta_r, theta_l, sigma, theta_c [m, rad] and, unless `motion`,
+/// the wheel rates dtheta_r, dtheta_l [rad/s], each a finite number, each 0 when left out (also
+/// for an empty `initial:`). Sets q0 and eta0. \throws InputError for a value that is not a
+/// mapping, an unknown key, a key given twice, a value that is not a finite number, and (motion
+/// files) a wheel rate, which the profile gives.
+inline void read_initial(const YAML::Node &value, const std::string &source, bool motion, Vector7<double> &q0,
+                         Vector2<double> &eta0) {
+  static const char *const coord_names[7] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
+  const std::string initial_keys = motion ? "x, y, psi, theta_r, theta_l, sigma, theta_c"
+                                          : "x, y, psi, theta_r, theta_l, sigma, theta_c, dtheta_r, dtheta_l";
+  if (value.IsNull()) return; // "initial:" with nothing: all zero
+  if (!value.IsMap())
+    throw InputError(where(source, value) + ": initial = " + show(value) + " is " + kind(value) +
+                     "; expected a mapping of the keys " + initial_keys);
+  KeySet seen_initial;
+  for (const auto &init : value) {
+    const std::string name = key_text(init.first, source);
+    const std::string iat = where(source, init.first);
+    const std::string full = "initial." + name;
+    int index = -1;
+    for (int c = 0; c < 7; ++c)
+      if (name == coord_names[c]) index = c;
+    const bool rate = name == "dtheta_r" || name == "dtheta_l";
+    if (rate && motion)
+      throw InputError(iat + ": " + full +
+                       " is not allowed in a motion file: the wheel_rates profile gives the wheel "
+                       "rates (at t = 0 they are its first value); remove it");
+    if (index < 0 && !rate) throw unknown_key(iat, full, "initial", initial_keys);
+    seen_initial.add(name, full, iat);
+    const double v = read_finite(init.second, source, full, "a finite number");
+    if (index >= 0)
+      q0[index] = v;
+    else
+      eta0[name == "dtheta_r" ? 0 : 1] = v;
+  }
+}
+
 /// Reads a scenario (`motion` false) or a motion (`motion` true) file.
 inline TimedInput parse_timed(const std::string &text, const std::string &source, bool motion) {
   const char *what = motion ? "motion file" : "scenario file";
@@ -81,9 +120,6 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
   const char *right = motion ? "dtheta_r" : "tau_r";
   const char *left = motion ? "dtheta_l" : "tau_l";
   const std::string keys = std::string("duration, output_step, initial, ") + profile_key;
-  static const char *const coord_names[7] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
-  const std::string initial_keys = motion ? "x, y, psi, theta_r, theta_l, sigma, theta_c"
-                                          : "x, y, psi, theta_r, theta_l, sigma, theta_c, dtheta_r, dtheta_l";
 
   const YAML::Node root = load_document(text, source, what);
   if (!root.IsDefined() || root.IsNull())
@@ -109,43 +145,16 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
       in.profile = read_breakpoints(value, source, key, right, left);
     } else if (key == "initial") {
       seen.add(key, key, at);
-      if (value.IsNull()) continue; // "initial:" with nothing: all zero
-      if (!value.IsMap())
-        throw InputError(where(source, value) + ": initial = " + show(value) + " is " + kind(value) +
-                         "; expected a mapping of the keys " + initial_keys);
-      KeySet seen_initial;
-      for (const auto &init : value) {
-        const std::string name = key_text(init.first, source);
-        const std::string iat = where(source, init.first);
-        const std::string full = "initial." + name;
-        int index = -1;
-        for (int c = 0; c < 7; ++c)
-          if (name == coord_names[c]) index = c;
-        const bool rate = name == "dtheta_r" || name == "dtheta_l";
-        if (rate && motion)
-          throw InputError(iat + ": " + full +
-                           " is not allowed in a motion file: the wheel_rates profile gives the wheel "
-                           "rates (at t = 0 they are its first value); remove it");
-        if (index < 0 && !rate)
-          throw InputError(iat + ": unknown key " + cut(full) + "; the keys of initial are " + initial_keys);
-        seen_initial.add(name, full, iat);
-        const double v = read_finite(init.second, source, full, "a finite number");
-        if (index >= 0)
-          in.q0[index] = v;
-        else
-          in.eta0[name == "dtheta_r" ? 0 : 1] = v;
-      }
+      read_initial(value, source, motion, in.q0, in.eta0);
     } else if (key == other_key) {
       throw InputError(at + ": unknown key " + key + " in a " + what + " (" + key + " belongs in a " +
                        (motion ? "scenario file, for `simulate`" : "motion file, for `inverse`") +
                        "); the keys are " + keys);
     } else {
-      throw InputError(at + ": unknown key " + cut(key) + "; the keys of a " + what + " are " + keys);
+      throw unknown_key(at, key, std::string("a ") + what, keys);
     }
   }
-  std::string missing;
-  for (const char *k : {"duration", "output_step", profile_key})
-    if (!seen.has(k)) missing += (missing.empty() ? "" : ", ") + std::string(k);
+  const std::string missing = missing_keys(seen, {"duration", "output_step", profile_key});
   if (!missing.empty())
     throw InputError(source + ": missing required key(s): " + missing +
                      " (duration and output_step: " + "a finite number > 0 in seconds; " + profile_key +

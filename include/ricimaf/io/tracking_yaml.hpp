@@ -26,9 +26,11 @@
 #include <limits>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "ricimaf/io/scenario_yaml.hpp"
+#include "ricimaf/io/schema.hpp"
 #include "ricimaf/io/yaml_number.hpp"
 #include "ricimaf/run/summary.hpp"
 #include "ricimaf/run/tracking_input.hpp"
@@ -47,18 +49,22 @@ namespace detail {
 /// A word (an enum value) of a tracking file: a plain or quoted scalar that must be one of `words`
 /// (comma-separated in messages).
 inline std::string read_word(const YAML::Node &node, const std::string &source, const std::string &key,
-                             std::initializer_list<const char *> words) {
-  std::string allowed;
-  for (const char *w : words)
-    allowed += (allowed.empty() ? "" : " | ") + std::string(w);
+                             const std::vector<std::string> &words) {
+  const std::string allowed = join_words(words);
   const std::string at = where(source, node);
   if (!node.IsDefined() || node.IsNull())
     throw InputError(at + ": " + key + " has no value; allowed: " + allowed);
   if (!node.IsScalar())
     throw InputError(at + ": " + key + " = " + show(node) + " is " + kind(node) + "; allowed: " + allowed);
-  for (const char *w : words)
+  for (const std::string &w : words)
     if (node.Scalar() == w) return w;
   throw InputError(at + ": " + key + " = " + show(node) + " is not allowed; allowed: " + allowed);
+}
+
+/// The word of a choice of the core (tracking/choice.hpp), one of its alternatives' names.
+template <typename Variant>
+std::string read_choice_word(const YAML::Node &node, const std::string &source, const std::string &key) {
+  return read_word(node, source, key, choice_words<Variant>());
 }
 
 /// A YAML boolean (true/True/TRUE, false/False/FALSE: the core schema), unquoted.
@@ -160,39 +166,16 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
           detail::read_number(value, source, key, "a finite number > 0 (seconds)", true);
     } else if (key == "initial") {
       seen.add(key, key, at);
-      static const char *const names[7] = {"x", "y", "psi", "theta_r", "theta_l", "sigma", "theta_c"};
-      const std::string keys = "x, y, psi, theta_r, theta_l, sigma, theta_c, dtheta_r, dtheta_l";
-      detail::require_map(value, source, "initial", keys, true);
-      if (value.IsNull()) continue;
-      KeySet seen_initial;
-      for (const auto &init : value) {
-        const std::string name = detail::key_text(init.first, source);
-        const std::string full = "initial." + name;
-        int index = -1;
-        for (int c = 0; c < 7; ++c)
-          if (name == names[c]) index = c;
-        const bool rate = name == "dtheta_r" || name == "dtheta_l";
-        if (index < 0 && !rate)
-          throw InputError(where(source, init.first) + ": unknown key " + detail::cut(full) +
-                           "; the keys of initial are " + keys);
-        seen_initial.add(name, full, where(source, init.first));
-        const double v = detail::read_finite(init.second, source, full, "a finite number");
-        if (index >= 0)
-          tr.q0[index] = v;
-        else
-          tr.eta0[name == "dtheta_r" ? 0 : 1] = v;
-      }
+      detail::read_initial(value, source, false, tr.q0, tr.eta0);
     } else if (key == "reference" || key == "controller" || key == "drive") {
       seen.add(key, key, at);
       (key == "reference" ? reference : key == "controller" ? controller : drive) = value;
     } else {
-      throw InputError(at + ": unknown key " + detail::cut(key) + "; the keys of a tracking file are " +
-                       top_keys);
+      throw detail::unknown_key(at, key, "a tracking file", top_keys);
     }
   }
-  std::string missing;
-  for (const char *k : {"duration", "output_step", "reference", "controller", "drive"})
-    if (!seen.has(k)) missing += (missing.empty() ? "" : ", ") + std::string(k);
+  const std::string missing =
+      detail::missing_keys(seen, {"duration", "output_step", "reference", "controller", "drive"});
   if (!missing.empty())
     throw InputError(source + ": missing required key(s): " + missing +
                      " (duration and output_step: a finite number > 0 in seconds; reference, controller, "
@@ -221,7 +204,7 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
       else if (name == "reverse")
         tr.reverse = detail::read_bool(value, source, full);
       else
-        throw InputError(at + ": unknown key " + detail::cut(full) + "; the keys of reference are " + keys);
+        throw detail::unknown_key(at, full, "reference", keys);
     };
     detail::for_each_entry(reference, source, "reference.", k, read_key);
     if (!k.has("kind"))
@@ -331,40 +314,28 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
         tr.controller_params_file = detail::resolve_path(
             detail::read_text(v, source, full, "the path of a parameter file"), base_dir);
       } else {
-        throw InputError(at + ": unknown key " + detail::cut(full) + "; the keys of controller are " + keys);
+        throw detail::unknown_key(at, full, "controller", keys);
       }
     };
     detail::for_each_entry(controller, source, "controller.", k, read_key);
+    using OuterLoops = tracking::OuterLoopSettingsTpl<double>;
     if (!k.has("outer"))
       throw InputError(where(source, controller) +
-                       ": controller has no outer loop; controller.outer allowed: "
-                       "kanayama | lookahead");
-    const bool kan =
-        detail::read_word(outer, source, "controller.outer", {"kanayama", "lookahead"}) == "kanayama";
-    tr.controller.outer = kan ? tracking::OuterLoop::Kanayama : tracking::OuterLoop::Lookahead;
-    const std::string gain_keys = kan ? "kx, ky, ktheta" : "distance, k";
+                       ": controller has no outer loop; controller.outer allowed: " +
+                       detail::join_words(detail::choice_words<OuterLoops>()));
+    // the outer loop (a name of the registry, tracking/outer_loops.hpp) with its default gains,
+    // then the gains given
+    const std::string word = detail::read_choice_word<OuterLoops>(outer, source, "controller.outer");
+    tracking::select_choice(tr.controller.outer, word.c_str());
+    const std::string gain_keys = detail::setting_names(tr.controller.outer);
     if (k.has("gains")) {
       detail::require_map(gains, source, "controller.gains", gain_keys, true);
       KeySet g;
       const auto read_key = [&](const std::string &name, const std::string &full, const std::string &at,
                                 const YAML::Node &value) {
-        const YAML::Node &v = value;
-        if (kan && name == "kx")
-          tr.controller.kanayama.kx = detail::read_number(v, source, full, "a finite number > 0 (1/s)", true);
-        else if (kan && name == "ky")
-          tr.controller.kanayama.ky =
-              detail::read_number(v, source, full, "a finite number > 0 (1/m^2)", true);
-        else if (kan && name == "ktheta")
-          tr.controller.kanayama.ktheta =
-              detail::read_number(v, source, full, "a finite number > 0 (1/m)", true);
-        else if (!kan && name == "distance")
-          tr.controller.lookahead.distance = detail::read_number(
-              v, source, full, "a finite number != 0 (m; < 0: a point behind the axle)", false, true);
-        else if (!kan && name == "k")
-          tr.controller.lookahead.k = detail::read_number(v, source, full, "a finite number > 0 (1/s)", true);
-        else
-          throw InputError(at + ": unknown key " + detail::cut(full) + " for controller.outer " +
-                           (kan ? "kanayama" : "lookahead") + "; its gains are " + gain_keys);
+        if (!detail::read_choice_setting(tr.controller.outer, name, value, source, full))
+          throw InputError(at + ": unknown key " + detail::cut(full) + " for controller.outer " + word +
+                           "; its gains are " + gain_keys);
       };
       detail::for_each_entry(gains, source, "controller.gains.", g, read_key);
     }
@@ -372,39 +343,51 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
 
   // --- drive --------------------------------------------------------------------------------
   {
-    const std::string keys = "kind, kv (torque)";
+    using Drives = tracking::DriveSettingsTpl<double>;
+    const std::string keys = "kind, " + detail::all_setting_keys<Drives>();
     detail::require_map(drive, source, "drive", keys, false);
     KeySet k;
-    YAML::Node kind_node, kv;
+    YAML::Node kind_node;
+    std::vector<std::pair<std::string, YAML::Node>> settings; // in file order
     const auto read_key = [&](const std::string &name, const std::string &full, const std::string &at,
                               const YAML::Node &value) {
       if (name == "kind")
         kind_node = value;
-      else if (name == "kv")
-        kv = value;
+      else if (detail::any_has_setting<Drives>(name))
+        settings.emplace_back(name, value);
       else
-        throw InputError(at + ": unknown key " + detail::cut(full) + "; the keys of drive are " + keys);
+        throw detail::unknown_key(at, full, "drive", keys);
     };
     detail::for_each_entry(drive, source, "drive.", k, read_key);
     if (!k.has("kind"))
-      throw InputError(where(source, drive) + ": drive has no kind; allowed: stepper | torque");
-    const bool stepper =
-        detail::read_word(kind_node, source, "drive.kind", {"stepper", "torque"}) == "stepper";
-    tr.drive = stepper ? run::DriveKind::Stepper : run::DriveKind::Torque;
-    // drive.kv is the torque drive's; with a stepper drive it is checked and not used (INTERFACE.md's
-    // own example writes it beside drive.kind stepper)
-    if (k.has("kv")) tr.kv = detail::read_number(kv, source, "drive.kv", "a finite number > 0 (1/s)", true);
-    if (!stepper && tr.sensing.pose == tracking::PoseSensing::Steps)
+      throw InputError(where(source, drive) +
+                       ": drive has no kind; allowed: " + detail::join_words(detail::choice_words<Drives>()));
+    const std::string word = detail::read_choice_word<Drives>(kind_node, source, "drive.kind");
+    tracking::select_choice(tr.drive, word.c_str());
+    // A setting of another drive is checked and not used: INTERFACE.md's own example writes
+    // drive.kv, the torque drive's gain, beside drive.kind stepper.
+    for (const auto &s : settings)
+      if (!detail::read_choice_setting(tr.drive, s.first, s.second, source, "drive." + s.first))
+        detail::check_any_setting<Drives>(s.first, s.second, source, "drive." + s.first);
+    if (!tracking::steps_commanded(tr.drive) && tr.sensing.pose == tracking::PoseSensing::Steps)
       throw InputError(pose_at +
                        ": controller.pose = steps (the commanded step counts) needs drive.kind stepper; "
-                       "with drive.kind torque allowed: odometry | true");
-    if (!stepper && tr.kv * tr.controller.period >= 2.0)
-      throw InputError(
-          where(source, k.has("kv") ? kv : drive) + ": drive.kv = " + run::summary_number(tr.kv) +
-          " with controller.period " + run::summary_number(tr.controller.period) +
-          " s gives kv * period = " + run::summary_number(tr.kv * tr.controller.period) +
-          ": the sampled inner loop e_{k+1} = (1 - kv T) e_k is unstable; allowed: kv * period < 2 "
-          "(<= 1 for no overshoot)");
+                       "with drive.kind " +
+                       word + " allowed: odometry | true");
+    if (const auto *torque = std::get_if<tracking::TorqueDriveSettingsTpl<double>>(&tr.drive)) {
+      const double kv = torque->kv;
+      if (kv * tr.controller.period >= 2.0) {
+        YAML::Node kv_node = drive;
+        for (const auto &s : settings)
+          if (s.first == "kv") kv_node = s.second;
+        throw InputError(
+            where(source, kv_node) + ": drive.kv = " + run::summary_number(kv) + " with controller.period " +
+            run::summary_number(tr.controller.period) +
+            " s gives kv * period = " + run::summary_number(kv * tr.controller.period) +
+            ": the sampled inner loop e_{k+1} = (1 - kv T) e_k is unstable; allowed: kv * period < 2 "
+            "(<= 1 for no overshoot)");
+      }
+    }
   }
 
   // --- what the parts must agree on ---------------------------------------------------------

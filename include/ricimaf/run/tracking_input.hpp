@@ -8,17 +8,12 @@
 #include <vector>
 
 #include "ricimaf/tracking/closed_loop.hpp"
+#include "ricimaf/tracking/drives.hpp"
 #include "ricimaf/tracking/reference.hpp"
 #include "ricimaf/types.hpp"
 
 namespace ricimaf {
 namespace run {
-
-/// The drive of a tracking run (MODEL.md section 14, "Drives").
-enum class DriveKind {
-  Stepper, ///< the controller's wheel rates are the stepper motors' step rate
-  Torque,  ///< a computed-torque inner loop gives the wheel torques
-};
 
 /// A tracking experiment (INTERFACE.md "Closed-loop tracking").
 struct Tracking {
@@ -38,8 +33,8 @@ struct Tracking {
 
   tracking::ControllerSettingsTpl<double> controller;
   tracking::SensingSettingsTpl<double> sensing;
-  DriveKind drive = DriveKind::Stepper;
-  double kv = 50.0; ///< torque drive: the inner loop's k_v [1/s]
+  /// The drive (MODEL.md section 14, "Drives"; tracking/drives.hpp): stepper, or torque with its k_v.
+  tracking::DriveSettingsTpl<double> drive;
   /// The controller's parameter file as resolved (empty: the controller uses the robot's model).
   std::string controller_params_file;
 

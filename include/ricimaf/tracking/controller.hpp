@@ -1,6 +1,6 @@
 /// \file controller.hpp
-/// \brief The tracking controller of MODEL.md section 14: tracking errors in the robot frame, the
-///        two outer loops (Kanayama; the look-ahead point's input-output linearisation), the
+/// \brief The tracking controller of MODEL.md section 14: the outer loop of the choice
+///        OuterLoopSettingsTpl (outer_loops.hpp: Kanayama, the look-ahead point, pure pursuit), the
 ///        wheel-rate and wheel-acceleration limits with one common scale, the computed-torque
 ///        inner loop on the reduced dynamics, and TrackingControllerTpl, which runs them once per
 ///        control period.
@@ -16,91 +16,11 @@
 #include "ricimaf/dynamics.hpp"
 #include "ricimaf/kinematics.hpp"
 #include "ricimaf/tracking/angle.hpp"
+#include "ricimaf/tracking/outer_loops.hpp"
 #include "ricimaf/tracking/reference.hpp"
 
 namespace ricimaf {
 namespace tracking {
-
-/// Tracking errors (MODEL.md section 14) of a pose against the reference, in the robot frame.
-template <typename Scalar>
-struct TrackingErrorTpl {
-  Scalar x = Scalar(0);   ///< e_x = cos psi (x_d - x) + sin psi (y_d - y) [m], ahead of the robot
-  Scalar y = Scalar(0);   ///< e_y = -sin psi (x_d - x) + cos psi (y_d - y) [m], to its left
-  Scalar psi = Scalar(0); ///< e_psi = psi_d - psi wrapped to (-pi, pi] [rad]
-};
-
-/// The errors of `pose` against the reference state `ref` (MODEL.md section 14).
-template <typename Scalar>
-TrackingErrorTpl<Scalar> tracking_error(const ReferenceStateTpl<Scalar> &ref, const PoseTpl<Scalar> &pose) {
-  using std::cos;
-  using std::sin;
-  const Scalar c = cos(pose.psi), s = sin(pose.psi);
-  const Scalar dx = ref.x - pose.x, dy = ref.y - pose.y;
-  return {c * dx + s * dy, -s * dx + c * dy, wrap_to_half_open(ref.psi - pose.psi)};
-}
-
-/// Gains of the Kanayama loop (MODEL.md section 14; Kanayama et al. 1990).
-template <typename Scalar>
-struct KanayamaGainsTpl {
-  Scalar kx = Scalar(10);     ///< k_x [1/s]: e_x decays at k_x (the pole s = -k_x)
-  Scalar ky = Scalar(64);     ///< k_y [1/m^2]: omega gets v_d k_y e_y [rad/s]
-  Scalar ktheta = Scalar(16); ///< k_theta [1/m]: omega gets |v_d| k_theta sin e_psi [rad/s]
-};
-
-/// Kanayama's law (MODEL.md section 14): v_c = v_d cos e_psi + k_x e_x, omega_c = omega_d +
-/// v_d k_y e_y + |v_d| k_theta sin e_psi. Linearised about e = 0 on a straight reference the
-/// errors obey e_x' = -k_x e_x and (e_y, e_psi)' = [[0, v_d], [-v_d k_y, -|v_d| k_theta]] (e_y,
-/// e_psi): the poles of (s + k_x)(s^2 + |v_d| k_theta s + v_d^2 k_y), stable for either sign of v_d
-/// (the |v_d| is what keeps a reversing robot stable) and critically damped at k_theta = 2
-/// sqrt(k_y). On a curve omega_d couples e_x and e_y, adding omega_d^2 (s + |v_d| k_theta) to that
-/// polynomial.
-/// \return the commanded twist (v_c [m/s], omega_c [rad/s]).
-template <typename Scalar>
-TwistTpl<Scalar> kanayama(const ReferenceStateTpl<Scalar> &ref, const TrackingErrorTpl<Scalar> &e,
-                          const KanayamaGainsTpl<Scalar> &g) {
-  using std::abs;
-  using std::cos;
-  using std::sin;
-  return {ref.v * cos(e.psi) + g.kx * e.x,
-          ref.omega + ref.v * g.ky * e.y + abs(ref.v) * g.ktheta * sin(e.psi)};
-}
-
-/// Gains of the look-ahead loop (MODEL.md section 14; Yun & Yamamoto 1993).
-template <typename Scalar>
-struct LookaheadGainsTpl {
-  Scalar distance = Scalar(0.05); ///< L_p [m], != 0: the point P = O + L_p (cos psi, sin psi)
-  Scalar k = Scalar(5);           ///< k [1/s], > 0: the point's error decays at k
-};
-
-/// The look-ahead point P = O + L_p (cos psi, sin psi) of a pose [m].
-template <typename Scalar>
-Vector2<Scalar> lookahead_point(Scalar x, Scalar y, Scalar psi, Scalar distance) {
-  using std::cos;
-  using std::sin;
-  return {x + distance * cos(psi), y + distance * sin(psi)};
-}
-
-/// The look-ahead law (MODEL.md section 14): (v_c, omega_c) = A(psi)^-1 (pdot_Pd + k (p_Pd - p_P)),
-/// A = [cos psi, -L_p sin psi; sin psi, L_p cos psi] (det A = L_p), p_Pd = p_d + L_p (cos psi_d,
-/// sin psi_d) and pdot_Pd = v_d (cos psi_d, sin psi_d) + L_p omega_d (-sin psi_d, cos psi_d). With
-/// the commanded twist realised, p_P' = pdot_Pd + k (p_Pd - p_P): the point's error decays as
-/// e^{-k t} exactly, while the heading is internal dynamics, stable for v_d / L_p > 0 and unstable
-/// for v_d / L_p < 0 (a robot reversing with the point ahead of it turns around).
-template <typename Scalar>
-TwistTpl<Scalar> lookahead(const ReferenceStateTpl<Scalar> &ref, const PoseTpl<Scalar> &pose,
-                           const LookaheadGainsTpl<Scalar> &g) {
-  using std::cos;
-  using std::sin;
-  const Scalar L = g.distance;
-  const Scalar cd = cos(ref.psi), sd = sin(ref.psi);
-  const Vector2<Scalar> pd(ref.x + L * cd, ref.y + L * sd);
-  const Vector2<Scalar> pd_rate(ref.v * cd - L * ref.omega * sd, ref.v * sd + L * ref.omega * cd);
-  const Scalar c = cos(pose.psi), s = sin(pose.psi);
-  const Vector2<Scalar> p(pose.x + L * c, pose.y + L * s);
-  const Vector2<Scalar> w = pd_rate + g.k * (pd - p);
-  // A^-1 = [cos psi, sin psi; -sin psi / L_p, cos psi / L_p]
-  return {c * w[0] + s * w[1], (-s * w[0] + c * w[1]) / L};
-}
 
 /// The wheel-rate and wheel-acceleration limits (MODEL.md section 14, "Limits"), the same for both
 /// wheels. An infinite value is no limit.
@@ -171,15 +91,14 @@ Vector2<Scalar> computed_torque(const ModelTpl<Scalar> &model, Scalar sigma_hat,
   return inverse_dynamics(model, sigma_hat, eta_hat, etadot).tau;
 }
 
-/// Which outer loop (MODEL.md section 14).
-enum class OuterLoop : int { Kanayama = 0, Lookahead = 1 };
-
 /// Settings of a TrackingControllerTpl.
-template <typename Scalar>
+/// \tparam Outer the choice of outer loops: the registry's (outer_loops.hpp), or a variant of fewer
+///         of them, so that a firmware links only the loops it can run (examples/firmware).
+template <typename Scalar, typename Outer = OuterLoopSettingsTpl<Scalar>>
 struct ControllerSettingsTpl {
-  OuterLoop outer = OuterLoop::Kanayama;
-  KanayamaGainsTpl<Scalar> kanayama;
-  LookaheadGainsTpl<Scalar> lookahead;
+  /// The outer loop and its gains (default: the choice's first alternative, Kanayama, with its
+  /// default gains).
+  Outer outer;
   Scalar period = Scalar(1e-3); ///< T [s], > 0
   WheelLimitsTpl<Scalar> limits;
 };
@@ -195,24 +114,27 @@ struct TrackingCommandTpl {
   Vector2<Scalar> etadot_ff = Vector2<Scalar>::Zero();
 };
 
-/// The outer loop and the limits of MODEL.md section 14, once per control period, with its one
-/// piece of state: the previous period's wheel-rate command (for the acceleration limit).
+/// The outer loop and the limits of MODEL.md section 14, once per control period, with its state:
+/// the previous period's wheel-rate command (for the acceleration limit) and the outer loop's own
+/// (pure pursuit's closest point).
 ///
 /// Usage per sample t_k: `const auto cmd = ctl.update(reference, t_k, pose_hat);` then send
 /// cmd.rates.eta as the step rate, or to computed_torque() with the same model.
-template <typename Scalar>
+template <typename Scalar, typename Outer = OuterLoopSettingsTpl<Scalar>>
 class TrackingControllerTpl {
 public:
   /// \param model the controller's model (its wheel radius and track width turn twists into
   ///        wheel rates; a torque drive's computed torque uses the same model).
   /// \param initial_rates the wheel rates [rad/s] the robot starts with (the previous command of
   ///        the first period).
-  TrackingControllerTpl(const ModelTpl<Scalar> &model, const ControllerSettingsTpl<Scalar> &settings,
+  TrackingControllerTpl(const ModelTpl<Scalar> &model, const ControllerSettingsTpl<Scalar, Outer> &settings,
                         const Vector2<Scalar> &initial_rates = Vector2<Scalar>::Zero())
-      : model_(model), settings_(settings), previous_(initial_rates) {}
+      : model_(model), settings_(settings), outer_(settings.outer), previous_(initial_rates) {
+    visit_choice(outer_, [](auto &loop) { loop.start(); });
+  }
 
   const ModelTpl<Scalar> &model() const { return model_; }
-  const ControllerSettingsTpl<Scalar> &settings() const { return settings_; }
+  const ControllerSettingsTpl<Scalar, Outer> &settings() const { return settings_; }
   /// The last command sent [rad/s].
   const Vector2<Scalar> &previous_rates() const { return previous_; }
 
@@ -223,8 +145,8 @@ public:
     TrackingCommandTpl<Scalar> c;
     c.reference = reference.at(t);
     c.error = tracking_error(c.reference, pose);
-    c.twist = settings_.outer == OuterLoop::Kanayama ? kanayama(c.reference, c.error, settings_.kanayama)
-                                                     : lookahead(c.reference, pose, settings_.lookahead);
+    const OuterLoopInputTpl<Scalar> in{reference, t, c.reference, c.error, pose};
+    c.twist = visit_choice(outer_, [&](auto &loop) { return loop.twist(in); });
     c.rates = limit_wheel_rates(wheel_rates_from_twist(model_, c.twist), previous_, settings_.period,
                                 settings_.limits);
     c.etadot_ff = wheel_rates_from_twist(model_, TwistTpl<Scalar>{c.reference.vdot, c.reference.omegadot});
@@ -234,7 +156,8 @@ public:
 
 private:
   ModelTpl<Scalar> model_;
-  ControllerSettingsTpl<Scalar> settings_;
+  ControllerSettingsTpl<Scalar, Outer> settings_;
+  Outer outer_; ///< the outer loop at work (its own state, if any)
   Vector2<Scalar> previous_;
 };
 using TrackingController = TrackingControllerTpl<double>;
