@@ -26,7 +26,7 @@ void add_track(CLI::App &app, int &exit_code) {
     if (!tracking.samples_file.empty())
       register_input_file(tracking_file + ": reference.file", tracking.samples_file);
     opt.tolerances = a.run_tolerances(tracking.duration, tracking.output_step);
-    if (tracking.drive == run::DriveKind::Stepper && !robot.stepper().has_value())
+    if (tracking::steps_commanded(tracking.drive) && !robot.stepper().has_value())
       throw BadInput(
           params_file + ": the tracking file " + tracking_file +
           " has drive.kind stepper, which needs the robot's stepper: section (MODEL.md section 13); "
