@@ -768,3 +768,19 @@ TEST_CASE("a heartbeat on standard error when it is not a terminal, none with --
     }
   }
 }
+
+TEST_CASE("a heartbeat period beyond the clock's range is no heartbeat, not a flood of lines") {
+  // Issue 22 item 3: --heartbeat 1e10 (any period above ~9.2e9 s) overflowed the period in the
+  // clock's int64 nanoseconds; the deadline wrapped into the past and the heartbeat thread wrote a
+  // line at every turn of its loop, thousands in a short run. A run of well under a second can
+  // have no line of a heartbeat of 1e9 s or more.
+  const std::string scen = short_scenario();
+  for (const char *period : {"1e9", "9.3e9", "1e10", "1e300"}) {
+    const Run r = run(cmd(
+        {"simulate", "--params", kParams, "--scenario", scen, "--integrator", "rk", "--heartbeat", period}));
+    INFO("--heartbeat " << period << ": " << r.err.substr(0, 400));
+    CHECK(r.status.shell() == 0);
+    CHECK_FALSE(contains(r.err, "ricimaf-sim: running for"));
+    CHECK(contains(r.err, "ricimaf-sim simulate: 101 rows"));
+  }
+}

@@ -291,6 +291,9 @@ inline Params load_stepper_params(const std::string &path, const char *command) 
 
 // --- progress ------------------------------------------------------------------------------
 
+/// The longest heartbeat period kept as one [s] (about 31.7 years): longer ones never come.
+constexpr double kHeartbeatHorizon = 1e9;
+
 /// Progress on standard error unless --quiet: on a terminal a line redrawn at most 10 times a
 /// second; otherwise (a log file, a pipe) a heartbeat line every --heartbeat seconds (60 by
 /// default) from a thread of its own, so that a run that is slow between two rows still shows its
@@ -345,10 +348,17 @@ public:
 private:
   void heartbeat_loop() {
     const auto start = std::chrono::steady_clock::now();
-    const auto every = std::chrono::duration<double>(detail::g_heartbeat_seconds);
     std::unique_lock<std::mutex> lock(mutex_);
-    for (auto next = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(every);;
-         next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(every)) {
+    // The period in the clock's integer ticks (nanoseconds, int64: 9.2e9 s at most) would overflow
+    // from ~9.2e9 s on and wrap to a deadline in the past, a line at every turn of the loop. A
+    // period beyond kHeartbeatHorizon is no heartbeat within any run: wait for the end only.
+    if (detail::g_heartbeat_seconds > kHeartbeatHorizon) {
+      wake_.wait(lock, [this] { return stop_; });
+      return;
+    }
+    const auto every = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(detail::g_heartbeat_seconds));
+    for (auto next = start + every;; next += every) {
       if (wake_.wait_until(lock, next, [this] { return stop_; })) return;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const long rows = rows_.load(std::memory_order_relaxed);
