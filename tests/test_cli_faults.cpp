@@ -784,3 +784,29 @@ TEST_CASE("a heartbeat period beyond the clock's range is no heartbeat, not a fl
     CHECK(contains(r.err, "ricimaf-sim simulate: 101 rows"));
   }
 }
+
+TEST_CASE("track: the default step budget counts the control samples, each a stop of the integrator") {
+  // Issue 22 item 7: a period of 1e-8 s is a valid controller.period, but every sample is an event
+  // where the integrator stops (one step a period at least: measured 1 at 2e-8 and 1e-6 s), and the
+  // budget of 10^6 + 10^6 per second + 10 per row did not count them: 1.2e6 samples in 12 ms ran
+  // out of it with exit 1 ("too stiff"). Now 10 steps a sample are in the budget.
+  if (kSlowBuild) {
+    WARN("an unoptimised or sanitized build: 1.2e6 integrator steps are not run here");
+    return;
+  }
+  std::istringstream in(slurp(kSrc + "/examples/tracking/circle_kanayama_torque.yaml"));
+  std::string text, l;
+  while (std::getline(in, l)) {
+    if (l.rfind("duration:", 0) == 0) l = "duration: 0.012";
+    if (l.rfind("output_step:", 0) == 0) l = "output_step: 0.001";
+    if (l.rfind("  period:", 0) == 0) l = "  period: 1e-8";
+    text += l + "\n";
+  }
+  const std::string tr = write_file("faults_fast_period.tracking.yaml", text);
+  const Run r = run(cmd({"track", "--params", kParams, "--tracking", tr, "--integrator", "rk"}), 120.0);
+  INFO(r.err);
+  CHECK_FALSE(r.status.timed_out);
+  CHECK(r.status.shell() == 0);
+  CHECK(check_whole_rows(r.out) == 13);
+  CHECK(rows_in(r.err, "limits active in ") >= 1199999); // 0.012 / 1e-8 periods, to rounding
+}

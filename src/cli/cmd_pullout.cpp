@@ -21,8 +21,11 @@ struct PulloutArgs {
 };
 
 int run_pullout(const PulloutArgs &a) {
-  if (a.intervals < 2 || a.intervals > 1000000)
-    throw BadInput("--intervals " + std::to_string(a.intervals) + ": must be an integer from 2 to 1000000");
+  try {
+    commands::check_pullout_intervals(a.intervals); // the Python binding's bound too
+  } catch (const commands::OptionError &e) {
+    throw bad_option(e);
+  }
   const Model model(load_stepper_params(a.params_file, "pullout"));
   CsvSink sink(a.output_file);
   commands::pullout(model, sink, a.intervals);

@@ -37,7 +37,9 @@ int run_track(const TrackArgs &a) {
     register_input_file(a.common.input_file + ": controller.params", tracking.controller_params_file);
   if (!tracking.samples_file.empty())
     register_input_file(a.common.input_file + ": reference.file", tracking.samples_file);
-  opt.tolerances = a.common.run_tolerances(tracking.duration, tracking.output_step);
+  // every control sample is a stop of the integrator: the default budget counts them
+  opt.tolerances =
+      a.common.run_tolerances(tracking.duration, tracking.output_step, tracking.controller.period);
   if (tracking.drive == run::DriveKind::Stepper && !robot.params().has_stepper)
     throw BadInput(a.common.params_file + ": the tracking file " + a.common.input_file +
                    " has drive.kind stepper, which needs the robot's stepper: section (MODEL.md section 13); "

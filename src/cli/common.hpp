@@ -26,6 +26,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ricimaf/commands/bounds.hpp"
 #include "ricimaf/commands/options.hpp"
 #include "ricimaf/io/params_yaml.hpp"
 #include "ricimaf/run/loop.hpp"
@@ -82,8 +83,10 @@ inline std::vector<std::pair<std::string, std::string>> &extra_input_files() {
   return files;
 }
 
-/// The default step budget in force for this run (0: --max-steps was given, or none yet).
+/// The default step budget in force for this run (0: --max-steps was given, or none yet), and the
+/// run's duration [s] and control period [s] (0: not `track`) for the message of a run that uses it up.
 inline long g_default_step_budget = 0;
+inline double g_budget_duration = 0.0, g_budget_period = 0.0;
 /// Seconds between heartbeat lines on standard error when it is not a terminal (0: none).
 inline double g_heartbeat_seconds = 60.0;
 } // namespace detail
@@ -175,21 +178,6 @@ inline std::vector<std::pair<std::string, std::string>> input_files() {
 
 // --- options -------------------------------------------------------------------------------
 
-/// The default step budget of a run (--max-steps not given): kStepBudgetBase +
-/// kStepBudgetPerSecond per simulated second + kStepBudgetPerRow per output row. Generous: the
-/// stiffest example (examples/motions/drive_turn.yaml with `drive`, IDA, rtol 1e-12) takes 7.6e4
-/// steps per simulated second; a row costs at least one step (IDA stops at every output time); a run
-/// that needs more than this is stuck (docs/reliability.md).
-constexpr double kStepBudgetBase = 1e6, kStepBudgetPerSecond = 1e6, kStepBudgetPerRow = 10;
-/// A budget this large or larger is no cap at all.
-constexpr double kStepBudgetMax = 1e15;
-
-/// The default step budget of a run of `duration` [s] with `rows` output rows.
-inline long default_step_budget(double duration, std::size_t rows) {
-  const double b = kStepBudgetBase + kStepBudgetPerSecond * duration + kStepBudgetPerRow * double(rows);
-  return std::isfinite(b) && b < kStepBudgetMax ? long(b) : long(kStepBudgetMax);
-}
-
 /// Options every subcommand has.
 struct Common {
   std::string params_file;
@@ -199,16 +187,21 @@ struct Common {
   bool quiet = false;
   const CLI::Option *max_steps_option = nullptr; ///< to tell "--max-steps not given"
 
-  /// The tolerances of a run of `duration` [s] with rows every `output_step` [s]: as given, and
-  /// the default step budget (default_step_budget()) when --max-steps was not given.
-  commands::Tolerances run_tolerances(double duration, double output_step) const {
+  /// The tolerances of a run of `duration` [s] with rows every `output_step` [s] and a control
+  /// period `period` [s] (`track`; 0: none): as given, and the default step budget
+  /// (commands::default_step_budget(), the Python binding's too) when --max-steps was not given.
+  commands::Tolerances run_tolerances(double duration, double output_step, double period = 0.0) const {
     commands::Tolerances tol = tolerances;
     if (max_steps_option && max_steps_option->count() > 0) {
       detail::g_default_step_budget = 0;
       return tol;
     }
-    tol.max_steps = default_step_budget(duration, run::OutputTimes(duration, output_step).count());
+    const double samples = period > 0.0 ? std::floor(duration / period) : 0.0;
+    tol.max_steps =
+        commands::default_step_budget(duration, run::OutputTimes(duration, output_step).count(), samples);
     detail::g_default_step_budget = tol.max_steps;
+    detail::g_budget_duration = duration;
+    detail::g_budget_period = period;
     return tol;
   }
 };
@@ -246,8 +239,8 @@ inline void add_common(CLI::App &cmd, Common &c, const char *input_flag, const c
   add_output_option(cmd, c.output_file);
   c.max_steps_option =
       cmd.add_option("--max-steps", c.tolerances.max_steps,
-                     "stop with a solver failure after N integrator steps (0: no cap; default: 10^6 + "
-                     "10^6 per simulated second + 10 per row)")
+                     "stop with a solver failure after N integrator steps (0: no cap; default: " +
+                         commands::step_budget_rule() + ", track: + 10 per control period)")
           ->type_name("N");
   cmd.add_option("--heartbeat", detail::g_heartbeat_seconds,
                  "when standard error is not a terminal, a progress line there every S seconds (0: none)")
@@ -397,12 +390,9 @@ inline int report(const run::RunResult &result, Progress &progress, bool quiet) 
   const std::string count = std::to_string(rows) + " rows"; // as the summary counts them
   const std::string span = rows > 0 ? " (to t = " + num(result.summary.t_end) + " s)" : std::string();
   if (result.status == run::RunStatus::SolverFailure) {
-    std::string hint;
-    if (detail::g_default_step_budget > 0 && result.error.find("max_steps") != std::string::npos)
-      hint = "; this is the default step budget of the run (" +
-             std::to_string(detail::g_default_step_budget) +
-             " steps: 10^6 + 10^6 per simulated second + 10 per row), so the inputs are too stiff for the "
-             "integrator or out of scale; --max-steps N raises it, --max-steps 0 removes it";
+    const std::string hint = commands::step_budget_hint(result.error, detail::g_default_step_budget,
+                                                        detail::g_budget_duration, detail::g_budget_period,
+                                                        "--max-steps N raises it, --max-steps 0 removes it");
     std::cerr << "ricimaf-sim: error: " << result.error << hint << "; " << count << " written" << span
               << "\n";
   }

@@ -35,11 +35,6 @@
 namespace ricimaf {
 namespace cli {
 
-/// The largest CSV a run may plan [bytes]: its rows at their widest (io::csv_row_chars: every
-/// number 24 characters) and the header. 10 GB: 1.4e7 rows of the 29 standard columns, 1e4 s at
-/// the 1 ms output step of a fine run. A run that plans more is refused before anything is written.
-constexpr double kMaxOutputBytes = 1e10;
-
 /// Writing the output failed part-way (exit 1): the message names the output, the system's reason
 /// and the whole rows kept.
 struct OutputError : std::runtime_error {
@@ -78,7 +73,7 @@ public:
   }
 
   /// Checks the planned size, opens the output (see open_output()), starts the writers and hands
-  /// them the header line first. \throws BadInput when the run plans more than kMaxOutputBytes or
+  /// them the header line first. \throws BadInput when the run plans more than commands::kMaxOutputBytes or
   /// the output cannot be opened, is an input file or is locked by another process.
   void begin(const std::vector<run::ColumnInfo> &columns, std::size_t planned_rows) override {
     columns_ = columns.size();
@@ -161,19 +156,12 @@ private:
     return std::to_string(rows) + (rows == 1 ? " whole row" : " whole rows");
   }
 
-  /// \throws BadInput when the header and planned_rows rows at their widest exceed kMaxOutputBytes.
+  /// \throws BadInput when the header and planned_rows rows at their widest exceed
+  /// commands::kMaxOutputBytes (the bound the Python binding applies too).
   void check_planned_size(std::size_t planned_rows) const {
-    const double bytes = double(header_.size() + 1) + double(planned_rows) * double(row_chars_);
-    if (bytes <= kMaxOutputBytes) return;
-    const double fit = std::floor((kMaxOutputBytes - double(header_.size() + 1)) / double(row_chars_));
-    char text[400];
-    std::snprintf(text, sizeof text,
-                  "the run asks for %zu rows of %zu columns, up to %.3g GB of CSV (%zu bytes a row at most); "
-                  "the cap is %.3g GB: use an output_step %.3g times as large, or split the run into runs of "
-                  "at most %.0f rows, each starting from the final state of the one before",
-                  planned_rows, columns_, bytes / 1e9, row_chars_, kMaxOutputBytes / 1e9,
-                  std::ceil(10.0 * double(planned_rows) / fit) / 10.0, fit);
-    throw BadInput(text);
+    const std::string excess =
+        commands::planned_output_excess(header_.size(), columns_, row_chars_, planned_rows);
+    if (!excess.empty()) throw BadInput(excess);
   }
 
   /// Opens path_ (standard output when empty). \throws BadInput when it cannot be opened (with
