@@ -295,6 +295,40 @@ TEST_CASE("samples reference CSV: columns by name, every row checked", "[trackin
   CHECK(contains(error("t,x,y,psi,v,omega\n"), "has a header but no rows"));
 }
 
+TEST_CASE("samples reference CSV: a BOM, a directory and an endless file get messages that fit them",
+          "[tracking][io]") {
+  // Issue 22 item 9: a UTF-8 byte order mark before the header was refused as "no column(s) t"
+  // (the BOM invisible in the message), a directory was "expected a YAML file", /dev/zero got a
+  // hint about splitting a profile into several runs.
+  const std::string bom = "\xEF\xBB\xBF";
+  const auto rows = parse_reference_csv(bom + "t,x,y,psi,v,omega\n0,0,0,0,0.1,0\n1,0.1,0,0,0.1,0\n", "b.csv");
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[1].x == 0.1);
+  // a BOM anywhere else is not taken for one: the first column's name is not t
+  try {
+    parse_reference_csv("x,\xEF\xBB\xBFt,y,psi,v,omega\n", "b.csv");
+    FAIL("no InputError");
+  } catch (const InputError &e) {
+    CHECK(contains(e.what(), "the header has no column(s) t"));
+  }
+  const auto load_error = [](const std::string &path) {
+    try {
+      load_reference_csv(path);
+    } catch (const InputError &e) {
+      return std::string(e.what());
+    }
+    FAIL("no InputError");
+    return std::string();
+  };
+  const std::string dir = load_error(std::filesystem::temp_directory_path().string());
+  CHECK(contains(dir, "it is a directory; expected a reference CSV"));
+  CHECK_FALSE(contains(dir, "YAML"));
+  const std::string zero = load_error("/dev/zero");
+  CHECK(contains(zero, "reference CSV '/dev/zero' is larger than 4 MiB"));
+  CHECK_FALSE(contains(zero, "profile"));
+  CHECK(contains(zero, "interpolated linearly"));
+}
+
 TEST_CASE("load_tracking_file: paths from the file's directory, the samples cover the run, the params exist",
           "[tracking][io]") {
   namespace fs = std::filesystem;

@@ -425,20 +425,27 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
   return tr;
 }
 
+/// What a reference CSV over the input cap can do instead.
+inline constexpr const char *kReferenceTooLargeHint =
+    "a reference is interpolated linearly between its samples, so a coarser sampling of it (about "
+    "60 000 rows of 70 bytes fit) or a shorter run is the way";
+
 /// Parses a samples reference CSV: a header line naming the columns, then one row of numbers per
 /// line. The columns t, x, y, psi, v, omega must be there (in any order; other columns are
 /// ignored, so a ricimaf-sim trajectory CSV is a valid reference); t strictly increasing, every
 /// number finite, psi continuous (consecutive rows differ by less than pi: write the heading
-/// unwrapped). At least one row.
+/// unwrapped). At least one row. A UTF-8 byte order mark before the header (as some spreadsheets
+/// write it) is skipped.
 /// \throws InputError naming source:line, the column, the value and what is allowed.
 inline std::vector<tracking::ReferenceSample> parse_reference_csv(const std::string &text,
                                                                   const std::string &source) {
-  if (text.size() > kMaxInputBytes) throw InputError(detail::too_large(source + ": the reference CSV"));
+  if (text.size() > kMaxInputBytes)
+    throw InputError(detail::too_large(source + ": the reference CSV", kReferenceTooLargeHint));
   std::vector<std::string> header;
   static const char *const wanted[6] = {"t", "x", "y", "psi", "v", "omega"};
   int column[6] = {-1, -1, -1, -1, -1, -1};
   std::vector<tracking::ReferenceSample> rows;
-  std::size_t pos = 0, line_no = 0;
+  std::size_t pos = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0, line_no = 0; // a BOM: skipped
   std::vector<std::string> fields;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
@@ -513,7 +520,7 @@ inline std::vector<tracking::ReferenceSample> parse_reference_csv(const std::str
 /// Loads a samples reference CSV (see parse_reference_csv()); \throws InputError also when it
 /// cannot be read.
 inline std::vector<tracking::ReferenceSample> load_reference_csv(const std::string &path) {
-  return parse_reference_csv(detail::read_text_file(path, "reference CSV"), path);
+  return parse_reference_csv(detail::read_text_file(path, "reference CSV", kReferenceTooLargeHint), path);
 }
 
 /// What parse_tracking() leaves to the files a tracking file names (`source`: the tracking file,

@@ -43,11 +43,15 @@ constexpr std::size_t kMaxInputBytes = std::size_t(4) * 1024 * 1024;
 
 namespace detail {
 
-/// "the X is larger than 4 MiB ..." for an input over kMaxInputBytes; `subject` names it.
-inline std::string too_large(const std::string &subject) {
+/// What a YAML input over kMaxInputBytes can do instead (too_large()).
+inline constexpr const char *kSplitProfileHint =
+    "a longer profile can be split into several runs, each starting from the final state of the one before";
+
+/// "the X is larger than 4 MiB ..." for an input over kMaxInputBytes; `subject` names it, `hint`
+/// says what to do instead.
+inline std::string too_large(const std::string &subject, const char *hint = kSplitProfileHint) {
   return subject + " is larger than 4 MiB (" + std::to_string(kMaxInputBytes) +
-         " bytes), the limit for an input file; a longer profile can be split into several runs, each "
-         "starting from the final state of the one before";
+         " bytes), the limit for an input file; " + hint;
 }
 
 /// Longest part of a value or key that messages echo, in bytes.
@@ -399,14 +403,16 @@ inline YAML::Node load_document(const std::string &text, const std::string &sour
 
 /// Reads a file into a string; `what` names it in messages ("parameter file"). Reads at most
 /// kMaxInputBytes + 1 bytes, so an endless input (/dev/zero) or a huge file costs no more; a pipe
-/// or /dev/stdin is read to its end like a file.
+/// or /dev/stdin is read to its end like a file. `too_large_hint`: what the message of a file over
+/// the cap suggests (too_large()).
 /// \throws InputError when the file is a directory, cannot be opened or read, or is larger than
 ///         kMaxInputBytes; the message names the file.
-inline std::string read_text_file(const std::string &path, const char *what) {
+inline std::string read_text_file(const std::string &path, const char *what,
+                                  const char *too_large_hint = kSplitProfileHint) {
   const std::string name = std::string(what) + " '" + path + "'";
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
-    throw InputError("cannot read " + name + ": it is a directory; expected a YAML file");
+    throw InputError("cannot read " + name + ": it is a directory; expected a " + what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open " + name + ": " + std::strerror(errno));
   std::string text;
@@ -418,7 +424,7 @@ inline std::string read_text_file(const std::string &path, const char *what) {
     text.append(buffer.data(), std::size_t(in.gcount()));
   }
   if (in.bad()) throw InputError("cannot read " + name + ": " + std::strerror(errno));
-  if (text.size() > kMaxInputBytes) throw InputError(too_large(name));
+  if (text.size() > kMaxInputBytes) throw InputError(too_large(name, too_large_hint));
   return text;
 }
 
