@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -394,9 +395,26 @@ TEMPLATE_TEST_CASE("stepper: lost steps are whole multiples of 4 with the sign o
   CHECK(StepperMotorTpl<S>::lost_steps(S(pi - 1e-5)) == 0);
   CHECK(StepperMotorTpl<S>::lost_steps(S(0.5) * S(6.283185307179586)) ==
         -StepperMotorTpl<S>::lost_steps(S(-0.5) * S(6.283185307179586))); // symmetric
-  // no meaningful count
-  CHECK(StepperMotorTpl<S>::lost_steps(std::numeric_limits<S>::quiet_NaN()) == 0);
-  CHECK(StepperMotorTpl<S>::lost_steps(std::numeric_limits<S>::infinity()) == 0);
+  // Issue 22 item 8: beyond the range of the count (NaN, inf, 1e20) the count was 0, and between
+  // 2 pi 2.3e18 and 2 pi 4.6e18 rad (4 round(delta / 2 pi) past 2^63) it wrapped to a negative
+  // number. Now: a count as large as it goes, with the sign of delta, from kMaxLostSteps / 4
+  // electrical periods on; NaN has no count and throws.
+  using M = StepperMotorTpl<S>;
+  const S inf = std::numeric_limits<S>::infinity();
+  CHECK(M::kMaxLostSteps == 8000000000000000000LL);
+  CHECK(M::lost_steps(inf) == M::kMaxLostSteps);
+  CHECK(M::lost_steps(-inf) == -M::kMaxLostSteps);
+  for (const double big : {1.6e19, 2e19, 2.9e19, 1e20, 1e30}) { // 2.5e18 to 1.6e29 periods
+    INFO("delta = " << big);
+    CHECK(M::lost_steps(S(big)) == M::kMaxLostSteps);
+    CHECK(M::lost_steps(S(-big)) == -M::kMaxLostSteps);
+  }
+  // below the saturation the count is exact to the rounding of S: 1e18 rad is 1.59e17 periods
+  const long long n_big = M::lost_steps(S(1e18));
+  CHECK(n_big % 4 == 0);
+  CHECK(std::abs(double(n_big) / 4 - double(S(1e18)) / (2 * pi)) <= 1e-6 * double(n_big) / 4);
+  CHECK_THROWS_AS(M::lost_steps(std::numeric_limits<S>::quiet_NaN()), std::domain_error);
+  CHECK_THROWS_WITH(M::lost_steps(std::numeric_limits<S>::quiet_NaN()), Catch::Contains("load angle is NaN"));
   // the torque margin 1 - |sin delta|
   CHECK(StepperMotorTpl<S>::torque_margin(S(0)) == S(1));
   CHECK(std::abs(double(StepperMotorTpl<S>::torque_margin(S(pi / 2)))) <= 2 * unit_roundoff<S>());

@@ -3,13 +3,17 @@
 ///        parameters, the voltage-limited torque amplitude T_0(omega_m), the torque law, the load
 ///        angle and the lost steps, the pull-out torque and its curve.
 ///
-/// Part of `ricimaf::core`: no Eigen even, no heap, no exceptions; every function is a template on
+/// Part of `ricimaf::core`: no Eigen even, no heap, no exceptions (but lost_steps() of a NaN where the
+/// compiler has them); every function is a template on
 /// the scalar (float and double). params.hpp includes this header (ParamsTpl holds a StepperTpl).
 #pragma once
 
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#if defined(__cpp_exceptions)
+#include <stdexcept>
+#endif
 
 #include "ricimaf/params.hpp"
 
@@ -306,16 +310,29 @@ public:
     return electrical_per_wheel_ * (theta_cmd - theta);
   }
 
+  /// The largest count of lost_steps() [full steps]: 4 x 2e18, within the range of long long
+  /// (9.22e18) with the factor 4 applied.
+  static constexpr long long kMaxLostSteps = 8000000000000000000LL;
+
   /// Full steps lost at the load angle `delta` [electrical rad]: 4 round(delta / (2 pi)) (MODEL.md
   /// section 13), signed like delta (> 0 when the rotor is behind the command). One electrical
   /// period is 4 full steps. An odd multiple of pi, where the rotor sits on the unstable
   /// equilibrium between two stable positions, rounds away from zero (std::llround), the same
-  /// for either sign: delta = pi counts 4, delta = -pi counts -4. For a non-finite delta, or
-  /// |delta| beyond 2 pi 2^62, there is no meaningful count and the result is 0.
+  /// for either sign: delta = pi counts 4, delta = -pi counts -4. From |delta| = 2 pi 2e18 on
+  /// (and for +-inf) the count saturates at +-kMaxLostSteps (it used to be 0 there, and to wrap to
+  /// the other sign from 2 pi 2.3e18 on). A NaN load angle has no count: std::domain_error where
+  /// exceptions are on; with -fno-exceptions the result is 0 (test std::isnan first).
   static long long lost_steps(Scalar delta) {
     using std::abs;
     const Scalar periods = delta * Scalar(0.15915494309189533577); // delta / (2 pi)
-    if (!(abs(periods) < Scalar(4.6e18))) return 0;
+    if (periods != periods) {
+#if defined(__cpp_exceptions)
+      throw std::domain_error("lost_steps: the load angle is NaN; a count of lost steps needs a number");
+#else
+      return 0;
+#endif
+    }
+    if (!(abs(periods) < Scalar(2e18))) return periods > Scalar(0) ? kMaxLostSteps : -kMaxLostSteps;
     return 4 * std::llround(periods);
   }
 

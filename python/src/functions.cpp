@@ -567,7 +567,8 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       },
       py::arg("delta"),
       "Full steps lost at the load angle delta [electrical rad]: 4 round(delta / (2 pi)), signed like delta "
-      "(int64); 0 for a non-finite delta.");
+      "(int64); +-8e18 (the largest count, StepperMotor::kMaxLostSteps) from |delta| = 2 pi 2e18 on and for "
+      "+-inf; ValueError for NaN.");
   m.def(
       "stepper_torque_margin",
       [](py::handle delta) {

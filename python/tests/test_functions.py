@@ -202,11 +202,12 @@ def test_stepper_torque_law(p):
 
 
 def test_stepper_steps_margins_and_curve(p):
-    delta = np.array([0.0, 3.0, np.pi, -np.pi, 2 * np.pi + 0.1, -7.0, np.nan])
+    delta = np.array([0.0, 3.0, np.pi, -np.pi, 2 * np.pi + 0.1, -7.0])
     steps = ricimaf.stepper_lost_steps(delta)
     assert steps.dtype == np.int64
-    assert steps.tolist() == [0, 0, 4, -4, 4, -4, 0]  # 4 round(delta / 2 pi), half away from zero
-    np.testing.assert_allclose(ricimaf.stepper_torque_margin(delta[:-1]), 1 - np.abs(np.sin(delta[:-1])), atol=1e-15)
+    assert steps.tolist() == [0, 0, 4, -4, 4, -4]  # 4 round(delta / 2 pi), half away from zero
+    np.testing.assert_allclose(ricimaf.stepper_torque_margin(delta), 1 - np.abs(np.sin(delta)), atol=1e-15)
+    # a NaN load angle has no count (ValueError; it was 0): test_hardening.py
     const = ricimaf.stepper_constants(p)
     assert math.isclose(const["voltage_limit_onset"], 35.708, rel_tol=1e-4)  # MODEL.md / the reference README
     curve = ricimaf.pullout_curve(p, 40)

@@ -137,10 +137,11 @@ void add_track_columns(run::Recorder &rec, const Loop *loop) {
     rec.add("theta_cmd_l", "rad", [at](const TrajectoryRow &r) { return at(r).theta_cmd[1]; });
     rec.add("load_angle_r", "rad", [at](const TrajectoryRow &r) { return at(r).load_angle[0]; });
     rec.add("load_angle_l", "rad", [at](const TrajectoryRow &r) { return at(r).load_angle[1]; });
-    rec.add("lost_steps_r", "1",
-            [at](const TrajectoryRow &r) { return double(StepperMotor::lost_steps(at(r).load_angle[0])); });
-    rec.add("lost_steps_l", "1",
-            [at](const TrajectoryRow &r) { return double(StepperMotor::lost_steps(at(r).load_angle[1])); });
+    for (int i = 0; i < 2; ++i)
+      rec.add(i == 0 ? "lost_steps_r" : "lost_steps_l", "1", [at, i](const TrajectoryRow &r) {
+        const double delta = at(r).load_angle[i];
+        return std::isnan(delta) ? delta : double(StepperMotor::lost_steps(delta));
+      });
     rec.add("torque_limit_r", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[0]; });
     rec.add("torque_limit_l", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[1]; });
   }

@@ -39,7 +39,8 @@ inline Recorder &add_stepper_columns(Recorder &rec, const CommandAngles &theta_c
     });
   for (int i = 0; i < 2; ++i)
     rec.add(std::string("lost_steps") + side[i], "1", [theta_cmd, motors, i](const TrajectoryRow &r) {
-      return double(StepperMotor::lost_steps(motors.load_angle(theta_cmd(r.t), r.q)[i]));
+      const double delta = motors.load_angle(theta_cmd(r.t), r.q)[i];
+      return std::isnan(delta) ? delta : double(StepperMotor::lost_steps(delta));
     });
   for (int i = 0; i < 2; ++i)
     rec.add(std::string("torque_limit") + side[i], "N m",
