@@ -28,8 +28,17 @@ using ricimaf::io::InputError;
 
 /// Parses `text` as a tracking file named `name` (relative paths from `base_dir`) and reads the
 /// files it names. `from_mapping`: the messages lose the (meaningless) position in the YAML text.
+/// base_dir is made absolute first (from the working directory now), and with it the samples
+/// file and controller.params: a Tracking means the same files after a chdir, on a Dask worker
+/// that starts elsewhere, and in Tracking.from_dict(t.to_dict(), base_dir=t.base_dir).
 std::shared_ptr<PyTracking> build(const std::string &text, const std::string &name,
-                                  const std::string &base_dir, bool from_mapping) {
+                                  const std::string &relative_base_dir, bool from_mapping) {
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(relative_base_dir, ec);
+  if (ec)
+    throw py::value_error("base_dir = '" + relative_base_dir + "': cannot be made absolute: " + ec.message());
+  std::string base_dir = absolute.lexically_normal().string();
+  if (base_dir.size() > 1 && base_dir.back() == '/') base_dir.pop_back(); // "/run/." normalises to "/run/"
   auto t = std::make_shared<PyTracking>();
   try {
     t->value = ricimaf::io::parse_tracking(text, name, base_dir);
@@ -123,7 +132,7 @@ change one (``Tracking.from_dict(d, base_dir=t.base_dir)``).
   cls.def_static(
          "from_dict", from_dict, py::arg("values"), py::arg("base_dir") = py::none(),
          "A tracking input from a mapping with the file's keys; relative paths from base_dir (default: "
-         "the working directory).")
+         "the working directory), which is made absolute.")
       .def_static(
           "from_file",
           [](py::handle path) {
@@ -177,7 +186,8 @@ change one (``Tracking.from_dict(d, base_dir=t.base_dir)``).
           "robot's.")
       .def_property_readonly(
           "base_dir", [](const PyTracking &t) { return t.base_dir; },
-          "The directory relative paths in it are taken from.")
+          "The directory relative paths in it are taken from, absolute (made so from the working "
+          "directory when the Tracking was built).")
       .def(
           "to_dict",
           [](const PyTracking &t) {
