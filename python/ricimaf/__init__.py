@@ -51,7 +51,17 @@ from ._core import (  # noqa: E402
     twist_from_wheel_rates,
     wheel_rates_from_twist,
 )
-from ._results import ContactSummary, MotorReport, MotorTorqueNeed, Result, RunError, SolverError, Summary, TrackingSummary  # noqa: E402
+from ._results import (  # noqa: E402
+    ContactSummary,
+    Interrupted,
+    MotorReport,
+    MotorTorqueNeed,
+    Result,
+    RunError,
+    SolverError,
+    Summary,
+    TrackingSummary,
+)
 from ._sweep import sweep  # noqa: E402
 
 __version__ = _core.__version__
@@ -74,6 +84,7 @@ __all__ = [
     "TrackingSummary",
     "RunError",
     "SolverError",
+    "Interrupted",
     "COMMANDS",
     "twist_from_wheel_rates",
     "wheel_rates_from_twist",

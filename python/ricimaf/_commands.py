@@ -17,7 +17,8 @@ import dataclasses
 import numbers
 import os
 from collections.abc import Mapping
-from typing import Any, Callable, Dict, Union
+import inspect
+from typing import Any, Callable, Dict, Optional, Union
 
 import numpy as np
 
@@ -82,6 +83,12 @@ def _integer(name: str, value: Any) -> int:
     return int(value)
 
 
+def _step_cap(value: Any) -> Optional[int]:
+    """max_steps: None (the default step budget of ricimaf-sim, from the run's duration, rows and
+    control periods: commands/bounds.hpp), 0 (no cap) or a cap."""
+    return None if value is None else _integer("max_steps", value)
+
+
 def _flag(name: str, value: Any) -> bool:
     if not isinstance(value, (bool, np.bool_)):
         raise TypeError(f"{name} = {value!r:.60} is a {type(value).__name__}; expected True or False")
@@ -101,7 +108,7 @@ def _prepare_simulate(
     integrator: str = "ida",
     rtol: float = 1e-8,
     atol: float = 1e-10,
-    max_steps: int = 0,
+    max_steps: Optional[int] = None,
     alpha: float = 0.0,
     interpolate: bool = False,
     project: bool = True,
@@ -112,7 +119,7 @@ def _prepare_simulate(
         _text("integrator", integrator),
         _real("rtol", rtol),
         _real("atol", atol),
-        _integer("max_steps", max_steps),
+        _step_cap(max_steps),
         _real("alpha", alpha),
         _flag("interpolate", interpolate),
         _flag("project", project),
@@ -126,7 +133,7 @@ def _prepare_drive(
     integrator: str = "ida",
     rtol: float = 1e-8,
     atol: float = 1e-10,
-    max_steps: int = 0,
+    max_steps: Optional[int] = None,
 ) -> _core.Job:
     return _core.prepare_drive(
         as_params(params),
@@ -134,7 +141,7 @@ def _prepare_drive(
         _text("integrator", integrator),
         _real("rtol", rtol),
         _real("atol", atol),
-        _integer("max_steps", max_steps),
+        _step_cap(max_steps),
     )
 
 
@@ -145,7 +152,7 @@ def _prepare_track(
     integrator: str = "ida",
     rtol: float = 1e-8,
     atol: float = 1e-10,
-    max_steps: int = 0,
+    max_steps: Optional[int] = None,
 ) -> _core.Job:
     return _core.prepare_track(
         as_params(params),
@@ -153,7 +160,7 @@ def _prepare_track(
         _text("integrator", integrator),
         _real("rtol", rtol),
         _real("atol", atol),
-        _integer("max_steps", max_steps),
+        _step_cap(max_steps),
     )
 
 
@@ -163,14 +170,14 @@ def _prepare_inverse(
     *,
     rtol: float = 1e-8,
     atol: float = 1e-10,
-    max_steps: int = 0,
+    max_steps: Optional[int] = None,
 ) -> _core.Job:
     return _core.prepare_inverse(
         as_params(params),
         as_motion(motion),
         _real("rtol", rtol),
         _real("atol", atol),
-        _integer("max_steps", max_steps),
+        _step_cap(max_steps),
     )
 
 
@@ -181,7 +188,7 @@ def simulate(
     integrator: str = "ida",
     rtol: float = 1e-8,
     atol: float = 1e-10,
-    max_steps: int = 0,
+    max_steps: Optional[int] = None,
     alpha: float = 0.0,
     interpolate: bool = False,
     project: bool = True,
@@ -191,27 +198,27 @@ def simulate(
     params: a Params, a parameter file path or a mapping; scenario: a Scenario, a scenario file
     path or a mapping. integrator: "ida" (SUNDIALS IDA on the 19-unknown DAE, the reference
     path) or "rk" (Dormand-Prince 5(4) on the reduced 9-state ODE, faster). rtol [1], atol [m, rad,
-    m/s, rad/s]: the tolerances; max_steps: a step cap (0: none); ida only: alpha [1/s] (Baumgarte
-    damping), interpolate (rows interpolated between free steps), project (velocity projection
-    after every step).
+    m/s, rad/s]: the tolerances; max_steps: a step cap (None, the default: the default step budget
+    of ricimaf-sim, 10^6 + 10^6 per simulated second + 10 per row + 10 per control period; 0: no
+    cap); ida only: alpha [1/s] (Baumgarte damping), interpolate (rows interpolated between free
+    steps), project (velocity projection after every step).
 
     The integration runs with the GIL released. Raises ValueError for a bad input or option (the
     loader's and the command's messages), TypeError for a value of the wrong kind, SolverError
-    when the integrator fails (its ``result`` keeps the rows so far).
+    when the integrator fails (its ``result`` keeps the rows so far), Interrupted (a
+    KeyboardInterrupt) on Ctrl-C, between two rows, its ``result`` with the rows so far.
     """
-    return finish(
-        _core.execute(
-            _prepare_simulate(
-                params,
-                scenario,
-                integrator=integrator,
-                rtol=rtol,
-                atol=atol,
-                max_steps=max_steps,
-                alpha=alpha,
-                interpolate=interpolate,
-                project=project,
-            )
+    return _run(
+        _prepare_simulate(
+            params,
+            scenario,
+            integrator=integrator,
+            rtol=rtol,
+            atol=atol,
+            max_steps=max_steps,
+            alpha=alpha,
+            interpolate=interpolate,
+            project=project,
         )
     )
 
@@ -222,16 +229,16 @@ def inverse(
     *,
     rtol: float = 1e-8,
     atol: float = 1e-10,
-    max_steps: int = 0,
+    max_steps: Optional[int] = None,
 ) -> Result:
     """Inverse dynamics, commanded wheel rates in (``ricimaf-sim inverse``): the torques the motion
     needs and the floor forces, the same rows as its CSV (MODEL.md section 11).
 
     params: a Params, a parameter file path or a mapping; motion: a Motion, a motion file path or
     a mapping. rtol [1], atol [m, rad]: the tolerances of the coordinate integration; max_steps: a
-    step cap (0: none). Errors as simulate().
+    step cap (None: the default budget; 0: none). Errors as simulate().
     """
-    return finish(_core.execute(_prepare_inverse(params, motion, rtol=rtol, atol=atol, max_steps=max_steps)))
+    return _run(_prepare_inverse(params, motion, rtol=rtol, atol=atol, max_steps=max_steps))
 
 
 def drive(
@@ -241,7 +248,7 @@ def drive(
     integrator: str = "ida",
     rtol: float = 1e-8,
     atol: float = 1e-10,
-    max_steps: int = 0,
+    max_steps: Optional[int] = None,
 ) -> Result:
     """The motion's wheel rates sent to the two steppers as their step-rate command, the robot
     integrated under the motors' torques (``ricimaf-sim drive``; MODEL.md section 13): the same
@@ -251,13 +258,9 @@ def drive(
 
     params needs a stepper section (ValueError otherwise); motion: a Motion, a motion file path
     or a mapping. integrator: "ida" or "rk"; rtol [1], atol [m, rad, m/s, rad/s]; max_steps: a
-    step cap (0: none). Errors as simulate().
+    step cap (None: the default budget; 0: none). Errors as simulate().
     """
-    return finish(
-        _core.execute(
-            _prepare_drive(params, motion, integrator=integrator, rtol=rtol, atol=atol, max_steps=max_steps)
-        )
-    )
+    return _run(_prepare_drive(params, motion, integrator=integrator, rtol=rtol, atol=atol, max_steps=max_steps))
 
 
 def track(
@@ -267,7 +270,7 @@ def track(
     integrator: str = "ida",
     rtol: float = 1e-8,
     atol: float = 1e-10,
-    max_steps: int = 0,
+    max_steps: Optional[int] = None,
 ) -> Result:
     """Closed-loop tracking (``ricimaf-sim track``; MODEL.md section 14): the robot of ``params``
     driven by the controller of ``tracking`` (a Tracking, a tracking file path or a mapping) at its
@@ -278,14 +281,17 @@ def track(
     motors' report (stepper drive).
 
     The controller uses ``tracking``'s own parameters (controller.params) when it names them,
-    else the robot's. integrator: "ida" or "rk"; rtol [1], atol; max_steps (0: none). A stepper
-    drive needs a stepper section in params (ValueError). Errors as simulate().
+    else the robot's. integrator: "ida" or "rk"; rtol [1], atol; max_steps (None: the default
+    budget; 0: none). A stepper drive needs a stepper section in params (ValueError). Errors as simulate().
     """
-    return finish(
-        _core.execute(
-            _prepare_track(params, tracking, integrator=integrator, rtol=rtol, atol=atol, max_steps=max_steps)
-        )
-    )
+    return _run(_prepare_track(params, tracking, integrator=integrator, rtol=rtol, atol=atol, max_steps=max_steps))
+
+
+def _run(job: _core.Job) -> Result:
+    """Runs one job on this thread (the GIL released) and turns its outcome into a Result. Ctrl-C
+    (SIGINT) is seen between two rows: the run stops there and Interrupted carries the rows so far."""
+    _core._clear_stop()
+    return finish(_core.execute(job))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -344,4 +350,17 @@ def job_of(run: Any, defaults: Mapping) -> _core.Job:
     for other in COMMANDS.values():
         if other.input_key != command.input_key and other.input_key in spec:
             raise ValueError(f"a {name} run takes '{command.input_key}', not '{other.input_key}'")
+    unknown = sorted(set(spec) - set(_options_of(command)))
+    if unknown:
+        raise TypeError(
+            f"a {name} run has no option {', '.join(repr(k) for k in unknown)}; its options are "
+            f"{', '.join(_options_of(command))}"
+        )
     return command.prepare(params, data, **spec)
+
+
+def _options_of(command: Command) -> list:
+    """The options of a command: the keyword-only parameters of its prepare function, in order."""
+    return [
+        p.name for p in inspect.signature(command.prepare).parameters.values() if p.kind is inspect.Parameter.KEYWORD_ONLY
+    ]

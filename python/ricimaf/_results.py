@@ -7,7 +7,8 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-__all__ = ["ContactSummary", "MotorReport", "MotorTorqueNeed", "TrackingSummary", "Summary", "Result", "SolverError", "RunError"]
+__all__ = ["ContactSummary", "MotorReport", "MotorTorqueNeed", "TrackingSummary", "Summary", "Result", "SolverError", "RunError",
+           "Interrupted"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -34,11 +35,11 @@ class MotorReport:
 
     name: str  #: "right" or "left"
     slipped: bool  #: whether the load angle passed pi (a pole slip)
-    first_slip: float  #: when |delta| first passed pi [s] (0 when never)
+    first_slip: Optional[float]  #: when |delta| first passed pi [s] (None when never)
     lost_steps: int  #: full steps lost at the last row (signed like delta)
-    max_abs_load_angle: float  #: largest |delta| over the rows [electrical rad]
+    max_abs_load_angle: float  #: largest |delta| over the integrator's steps [electrical rad]
     max_abs_load_angle_time: float  #: [s]
-    min_torque_margin: float  #: smallest 1 - |sin delta| before the first slip [1]
+    min_torque_margin: float  #: smallest 1 - |sin delta| before the first slip, over the steps [1]
     min_torque_margin_time: float  #: [s]
 
 
@@ -129,6 +130,7 @@ class Summary:
     @classmethod
     def _from_dict(cls, d: Dict[str, Any]) -> "Summary":
         fields = dict(d)
+        fields.pop("interrupted", None)
         fields["contacts"] = tuple(ContactSummary(**c) for c in d["contacts"])
         if d.get("stepper") is not None:
             fields["stepper"] = tuple(MotorReport(**m) for m in d["stepper"]["motors"])
@@ -251,6 +253,20 @@ class SolverError(RunError, RuntimeError):
         return (type(self), (self.args[0],), {"result": self.result})
 
 
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C (SIGINT) stopped a run or a sweep between two rows; a KeyboardInterrupt.
+
+    ``result`` is the interrupted run's Result with the rows so far (simulate, inverse, drive,
+    track), ``results`` the sweep's results in input order: the runs that completed, the ones
+    stopped with their rows so far (their ``error`` is this exception), None for those not started.
+    """
+
+    def __init__(self, message: str, result: Optional["Result"] = None, results: Optional[list] = None) -> None:
+        super().__init__(message)
+        self.result = result
+        self.results = results
+
+
 _ERRORS = {"ValueError": ValueError, "MemoryError": MemoryError, "RuntimeError": RuntimeError}
 
 
@@ -264,6 +280,13 @@ def finish(outcome: tuple, raise_errors: bool = True) -> Result:
             raise err
         return Result(command, [], [], np.empty((0, 0)), None, err)
     result = Result(command, names, units, values, Summary._from_dict(summary))
+    if summary.get("interrupted"):
+        stop = Interrupted(f"interrupted by SIGINT: {command} stopped after {len(result)} rows"
+                           + (f" (to t = {result.summary.t_end:.6g} s)" if len(result) else ""), result)
+        result.error = stop
+        if raise_errors:
+            raise stop
+        return result
     if not ok:
         exc = SolverError(error, result)
         result.error = exc

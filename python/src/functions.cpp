@@ -13,6 +13,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include "ricimaf/commands/bounds.hpp"
 #include "ricimaf/constraints.hpp"
 #include "ricimaf/dynamics.hpp"
 #include "ricimaf/kinematics.hpp"
@@ -596,10 +597,10 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       "(V_s / K_m) and pullout_zero_speed.");
   m.def(
       "pullout_curve",
-      [](const PyParams &p, int intervals) {
+      [](const PyParams &p, long long intervals) {
         const ricimaf::StepperMotor motor = stepper_motor(p);
-        if (intervals < 2)
-          throw py::value_error("intervals = " + std::to_string(intervals) + ": must be >= 2");
+        // the bound of ricimaf-sim pullout --intervals (10^9 asked for six 7.45 GiB columns)
+        ricimaf::commands::check_pullout_intervals(intervals); // OptionError: a ValueError
         const char *names[6] = {"full_steps_per_s", "motor_rev_per_s", "wheel_rate",
                                 "robot_speed",      "torque_motor",    "torque_wheel"};
         std::vector<py::array_t<double>> cols;
@@ -609,22 +610,23 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
         for (auto &c : cols)
           w.push_back(c.mutable_data());
         std::size_t i = 0;
-        ricimaf::for_each_pullout_row(
-            motor, p.params.geometry.wheel_radius, intervals, [&](const ricimaf::PullOutRowTpl<double> &r) {
-              const double v[6] = {r.full_steps_per_s, r.motor_rev_per_s, r.wheel_rate,
-                                   r.robot_speed,      r.torque_motor,    r.torque_wheel};
-              for (int k = 0; k < 6; ++k)
-                w[std::size_t(k)][i] = v[k];
-              ++i;
-            });
+        ricimaf::for_each_pullout_row(motor, p.params.geometry.wheel_radius, int(intervals),
+                                      [&](const ricimaf::PullOutRowTpl<double> &r) {
+                                        const double v[6] = {r.full_steps_per_s, r.motor_rev_per_s,
+                                                             r.wheel_rate,       r.robot_speed,
+                                                             r.torque_motor,     r.torque_wheel};
+                                        for (int k = 0; k < 6; ++k)
+                                          w[std::size_t(k)][i] = v[k];
+                                        ++i;
+                                      });
         py::dict d;
         for (int k = 0; k < 6; ++k)
           d[names[k]] = cols[std::size_t(k)];
         return d;
       },
       py::arg("params"), py::arg("intervals") = 100,
-      "The pull-out curve (INTERFACE.md `pullout`), intervals + 1 speeds from 0 to where it reaches 0: a "
-      "dict of "
+      "The pull-out curve (INTERFACE.md `pullout`), intervals + 1 speeds from 0 to where it reaches 0 "
+      "(intervals from 2 to 10^6, as ricimaf-sim pullout's): a dict of "
       "arrays full_steps_per_s [1/s], motor_rev_per_s [rev/s], wheel_rate [rad/s], robot_speed [m/s], "
       "torque_motor [N m], torque_wheel [N m].");
 }

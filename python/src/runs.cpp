@@ -24,10 +24,12 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "ricimaf/commands/bounds.hpp"
 #include "ricimaf/commands/drive.hpp"
 #include "ricimaf/commands/inverse.hpp"
 #include "ricimaf/commands/simulate.hpp"
 #include "ricimaf/commands/track.hpp"
+#include "ricimaf/io/csv.hpp"
 #include "ricimaf/run/loop.hpp"
 
 #include "common.hpp"
@@ -37,7 +39,40 @@ namespace {
 
 using ricimaf::run::ColumnInfo;
 using ricimaf::run::RowSink;
+using ricimaf::run::RunHooks;
 using ricimaf::run::RunResult;
+
+// --- Ctrl-C --------------------------------------------------------------------------------------
+// Python's SIGINT handler only sets a flag that the interpreter checks between bytecodes, and a run
+// holds no bytecode: it checks itself, between two rows, at most every kSignalCheck, on the main
+// thread (the only one Python runs signal handlers on), with the GIL taken for the check. A signal
+// seen there stops every run of the process (g_stop: the native pool's other workers and the
+// threads pool's), between two rows; Python then raises ricimaf.Interrupted with the rows so far.
+
+/// Set by a signal seen in a run, or by _stop_runs(); cleared by _clear_stop() when a call starts.
+std::atomic<bool> g_stop{false};
+/// The thread that imported the module: Python's main thread.
+std::thread::id g_main_thread;
+/// How often the main thread's run looks for a signal: 20 GIL round trips a second at most.
+constexpr std::chrono::milliseconds kSignalCheck{50};
+
+/// The hooks of a run from Python: stop on g_stop, and on the main thread look for a signal.
+RunHooks interrupt_hooks() {
+  RunHooks h;
+  h.cancelled = [last = std::chrono::steady_clock::time_point()]() mutable {
+    if (g_stop.load(std::memory_order_relaxed)) return true;
+    if (std::this_thread::get_id() != g_main_thread) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < kSignalCheck) return false;
+    last = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return false;
+    PyErr_Clear(); // the handler's KeyboardInterrupt: raised as ricimaf.Interrupted, with the rows
+    g_stop.store(true);
+    return true;
+  };
+  return h;
+}
 
 /// The rows of a run, column by column: column j is data[j * capacity .. j * capacity + rows).
 struct ColumnTable {
@@ -48,10 +83,17 @@ struct ColumnTable {
 
 /// A RowSink into a ColumnTable: the buffer is allocated once, at begin(), for the rows the run
 /// plans (not zeroed: every entry handed out is written first); a run that delivers more rows than
-/// it planned (none does) gets the buffer doubled.
+/// it planned (none does) gets the buffer doubled. A run that plans more output than ricimaf-sim
+/// allows (commands::kMaxOutputBytes of CSV) is refused there, as the command line refuses it.
 class ColumnSink : public RowSink {
 public:
   void begin(const std::vector<ColumnInfo> &columns, std::size_t planned_rows) override {
+    std::size_t header = 0;
+    for (const auto &c : columns)
+      header += c.name.size() + (header > 0 ? 1 : 0);
+    const std::string excess = ricimaf::commands::planned_output_excess(
+        header, columns.size(), ricimaf::io::csv_row_chars(columns.size()), planned_rows);
+    if (!excess.empty()) throw std::invalid_argument(excess);
     table_ = std::make_unique<ColumnTable>();
     for (const auto &c : columns) {
       table_->names.push_back(c.name);
@@ -102,15 +144,20 @@ struct Ran {
   std::optional<ricimaf::commands::TrackingReport> tracking;
 };
 
-/// A command ready to run: everything it needs as C++ values.
+/// A command ready to run: everything it needs as C++ values, and the default step budget in
+/// force (0: max_steps was given) with the run's duration and control period, for the message of a
+/// run that uses it up.
 struct Job {
   std::string command;
-  std::function<Ran(RowSink &)> body;
+  std::function<Ran(RowSink &, const RunHooks &)> body;
+  long default_budget = 0;
+  double duration = 0.0, period = 0.0;
 };
 
 /// What executing a job gave: the rows and the run's result, or the error that stopped it
 /// before it started (kind: the Python exception's name).
 struct Outcome {
+  bool started = false; ///< false: the pool stopped (Ctrl-C) before this job began
   std::string command;
   std::unique_ptr<ColumnTable> table;
   Ran result;
@@ -119,11 +166,15 @@ struct Outcome {
 
 Outcome execute_job(const Job &job) noexcept {
   Outcome o;
+  o.started = true;
   o.command = job.command;
   try {
     ColumnSink sink;
-    o.result = job.body(sink);
+    o.result = job.body(sink, interrupt_hooks());
     o.table = sink.take();
+    o.result.run.error +=
+        ricimaf::commands::step_budget_hint(o.result.run.error, job.default_budget, job.duration, job.period,
+                                            "max_steps=N raises it, max_steps=0 removes it");
   } catch (const std::invalid_argument &e) { // options, or inputs the integrator refuses
     o.error_kind = "ValueError";
     o.error_message = e.what();
@@ -180,7 +231,7 @@ py::dict stepper_dict(const ricimaf::run::StepperReport &s) {
     py::dict d;
     d["name"] = m.name;
     d["slipped"] = m.slipped;
-    d["first_slip"] = m.first_slip;
+    d["first_slip"] = m.slipped ? py::object(py::float_(m.first_slip)) : py::none();
     d["lost_steps"] = m.lost_steps;
     d["max_abs_load_angle"] = m.max_abs_load_angle;
     d["max_abs_load_angle_time"] = m.max_abs_load_angle_time;
@@ -239,13 +290,16 @@ py::dict result_dict(const Ran &ran) {
   std::string text = ricimaf::run::result_text(r);
   if (ran.tracking) text += "\n" + ricimaf::commands::tracking_text(*ran.tracking);
   d["text"] = text;
+  d["interrupted"] = r.status == ricimaf::run::RunStatus::Cancelled;
   return d;
 }
 
 /// The outcome as Python values: (command, names, units, values, summary, ok, error, error_kind,
 /// error_message). values is a (rows, columns) float64 view of the column buffer (each column
-/// contiguous), owned by a capsule: no copy. With an error_kind nothing ran.
-py::tuple to_python(Outcome &&o) {
+/// contiguous), owned by a capsule: no copy. With an error_kind nothing ran; None for a job the
+/// pool never started (stopped by Ctrl-C first).
+py::object to_python(Outcome &&o) {
+  if (!o.started) return py::none();
   if (!o.error_kind.empty())
     return py::make_tuple(o.command, py::none(), py::none(), py::none(), py::none(), false, py::none(),
                           o.error_kind, o.error_message);
@@ -273,11 +327,23 @@ py::tuple to_python(Outcome &&o) {
                         ok ? py::none() : py::object(py::str(o.result.run.error)), py::none(), py::none());
 }
 
-ricimaf::commands::Tolerances tolerances(double rtol, double atol, long max_steps) {
+/// The tolerances of a run of `duration` [s] with rows every `output_step` [s] and `samples`
+/// control periods: max_steps as given, or (None) the default step budget of ricimaf-sim
+/// (commands::default_step_budget), which `job` records for the message of a run that uses it up.
+ricimaf::commands::Tolerances tolerances(double rtol, double atol, std::optional<long> max_steps, Job &job,
+                                         double duration, double output_step, double period = 0.0) {
   ricimaf::commands::Tolerances t;
   t.rtol = rtol;
   t.atol = atol;
-  t.max_steps = max_steps;
+  t.max_steps = max_steps ? *max_steps : 0;
+  if (!max_steps) {
+    const double samples = period > 0.0 ? std::floor(duration / period) : 0.0;
+    t.max_steps = ricimaf::commands::default_step_budget(
+        duration, ricimaf::run::OutputTimes(duration, output_step).count(), samples);
+    job.default_budget = t.max_steps;
+    job.duration = duration;
+    job.period = period;
+  }
   return t;
 }
 
@@ -288,61 +354,72 @@ ricimaf::commands::IntegratorKind integrator_kind(const std::string &integrator)
 }
 
 Job prepare_simulate(const PyParams &p, std::shared_ptr<PyScenario> scenario, const std::string &integrator,
-                     double rtol, double atol, long max_steps, double alpha, bool interpolate, bool project) {
+                     double rtol, double atol, std::optional<long> max_steps, double alpha, bool interpolate,
+                     bool project) {
+  if (!scenario) throw py::type_error("scenario is None");
+  Job job{"simulate", {}};
   ricimaf::commands::SimulateOptions opt;
-  opt.tolerances = tolerances(rtol, atol, max_steps);
+  opt.tolerances =
+      tolerances(rtol, atol, max_steps, job, scenario->value.duration, scenario->value.output_step);
   opt.integrator = integrator_kind(integrator);
   opt.alpha = alpha;
   opt.interpolate = interpolate;
   opt.project = project;
   ricimaf::commands::check(opt); // OptionError: ValueError now, before any run
-  if (!scenario) throw py::type_error("scenario is None");
   const ricimaf::Model model = p.model;
-  return Job{"simulate", [model, scenario, opt](RowSink &sink) {
-               return ricimaf::commands::simulate(model, scenario->value, opt, sink);
-             }};
+  job.body = [model, scenario, opt](RowSink &sink, const RunHooks &hooks) {
+    return ricimaf::commands::simulate(model, scenario->value, opt, sink, hooks);
+  };
+  return job;
 }
 
 Job prepare_inverse(const PyParams &p, std::shared_ptr<PyMotion> motion, double rtol, double atol,
-                    long max_steps) {
-  ricimaf::commands::InverseOptions opt;
-  opt.tolerances = tolerances(rtol, atol, max_steps);
-  ricimaf::commands::check(opt.tolerances);
+                    std::optional<long> max_steps) {
   if (!motion) throw py::type_error("motion is None");
+  Job job{"inverse", {}};
+  ricimaf::commands::InverseOptions opt;
+  opt.tolerances = tolerances(rtol, atol, max_steps, job, motion->value.duration, motion->value.output_step);
+  ricimaf::commands::check(opt.tolerances);
   const ricimaf::Model model = p.model;
-  return Job{"inverse", [model, motion, opt](RowSink &sink) {
-               return ricimaf::commands::inverse(model, motion->value, opt, sink);
-             }};
+  job.body = [model, motion, opt](RowSink &sink, const RunHooks &hooks) {
+    return ricimaf::commands::inverse(model, motion->value, opt, sink, hooks);
+  };
+  return job;
 }
 
 Job prepare_drive(const PyParams &p, std::shared_ptr<PyMotion> motion, const std::string &integrator,
-                  double rtol, double atol, long max_steps) {
+                  double rtol, double atol, std::optional<long> max_steps) {
+  if (!motion) throw py::type_error("motion is None");
+  Job job{"drive", {}};
   ricimaf::commands::DriveOptions opt;
-  opt.tolerances = tolerances(rtol, atol, max_steps);
+  opt.tolerances = tolerances(rtol, atol, max_steps, job, motion->value.duration, motion->value.output_step);
   opt.integrator = integrator_kind(integrator);
   ricimaf::commands::check(opt.tolerances);
   ricimaf::commands::require_stepper(p.model, "drive"); // ValueError now, before any run
-  if (!motion) throw py::type_error("motion is None");
   const ricimaf::Model model = p.model;
-  return Job{"drive", [model, motion, opt](RowSink &sink) {
-               return ricimaf::commands::drive(model, motion->value, opt, sink);
-             }};
+  job.body = [model, motion, opt](RowSink &sink, const RunHooks &hooks) {
+    return ricimaf::commands::drive(model, motion->value, opt, sink, hooks);
+  };
+  return job;
 }
 
 Job prepare_track(const PyParams &p, std::shared_ptr<PyTracking> tracking, const std::string &integrator,
-                  double rtol, double atol, long max_steps) {
+                  double rtol, double atol, std::optional<long> max_steps) {
+  if (!tracking) throw py::type_error("tracking is None");
+  Job job{"track", {}};
   ricimaf::commands::TrackOptions opt;
-  opt.tolerances = tolerances(rtol, atol, max_steps);
+  const ricimaf::run::Tracking &tr = tracking->value;
+  opt.tolerances = tolerances(rtol, atol, max_steps, job, tr.duration, tr.output_step, tr.controller.period);
   opt.integrator = integrator_kind(integrator);
   ricimaf::commands::check(opt);
-  if (!tracking) throw py::type_error("tracking is None");
   const ricimaf::Model robot = p.model;
-  return Job{"track", [robot, tracking, opt](RowSink &sink) {
-               const ricimaf::Model &controller = tracking->controller ? tracking->controller->model : robot;
-               ricimaf::commands::TrackResult r =
-                   ricimaf::commands::track(robot, controller, tracking->value, opt, sink);
-               return Ran(std::move(r.run), r.tracking);
-             }};
+  job.body = [robot, tracking, opt](RowSink &sink, const RunHooks &hooks) {
+    const ricimaf::Model &controller = tracking->controller ? tracking->controller->model : robot;
+    ricimaf::commands::TrackResult r =
+        ricimaf::commands::track(robot, controller, tracking->value, opt, sink, hooks);
+    return Ran(std::move(r.run), r.tracking);
+  };
+  return job;
 }
 
 } // namespace
@@ -386,7 +463,7 @@ void bind_runs(py::module_ &m) {
 
   m.def(
       "execute_all",
-      [](const std::vector<const Job *> &jobs, int workers) {
+      [](const std::vector<const Job *> &jobs, long long workers) {
         if (workers < 1) throw py::value_error("workers = " + std::to_string(workers) + ": must be >= 1");
         // pybind11 passes a None item as a null pointer (the list keeps the Jobs alive meanwhile)
         for (std::size_t k = 0; k < jobs.size(); ++k)
@@ -396,8 +473,9 @@ void bind_runs(py::module_ &m) {
         {
           py::gil_scoped_release nogil;
           std::atomic<std::size_t> next{0};
+          // after a stop (Ctrl-C) no job starts; the ones running stop between two rows
           const auto work = [&] {
-            for (std::size_t k = next++; k < jobs.size(); k = next++)
+            for (std::size_t k = next++; k < jobs.size() && !g_stop.load(); k = next++)
               outcomes[k] = execute_job(*jobs[k]);
           };
           const std::size_t n = std::min<std::size_t>(std::size_t(workers), jobs.size());
@@ -417,7 +495,18 @@ void bind_runs(py::module_ &m) {
         return out;
       },
       py::arg("jobs"), py::arg("workers"),
-      "Runs jobs on `workers` C++ threads with the GIL released; the outcomes in input order (as execute).");
+      "Runs jobs on `workers` C++ threads (at most one a job) with the GIL released; the outcomes in input "
+      "order (as execute), None for a job not started because Ctrl-C stopped the pool.");
+
+  g_main_thread = std::this_thread::get_id();
+  m.def(
+      "_clear_stop", [] { g_stop.store(false); },
+      "Forgets an earlier stop (Ctrl-C): called when a run or a sweep starts.");
+  m.def(
+      "_stop_runs", [] { g_stop.store(true); },
+      "Stops every run in progress between two rows (the threads pool after Ctrl-C).");
+  m.def(
+      "_stopped", [] { return g_stop.load(); }, "Whether a stop (Ctrl-C) happened since _clear_stop().");
 
   m.def(
       "_time_job",
@@ -429,11 +518,11 @@ void bind_runs(py::module_ &m) {
           const auto a = std::chrono::steady_clock::now();
           if (keep_rows) {
             ColumnSink sink;
-            job.body(sink);
+            job.body(sink, {});
             if (retain) kept.push_back(sink.take());
           } else {
             DiscardSink sink;
-            job.body(sink);
+            job.body(sink, {});
           }
           seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
         }
