@@ -84,8 +84,13 @@ TEST_CASE("stepper_stall: the right motor loses steps in multiples of 4 and the 
     CHECK(right.lost_steps == 88);
     CHECK_FALSE(left.slipped);
     CHECK(left.lost_steps == 0);
-    CHECK(std::abs(left.max_abs_load_angle - 1.172) < 1e-3);
-    CHECK(std::abs(left.max_abs_load_angle_time - 0.04) < 1e-12);
+    // The reference README's "largest |delta| 1.172 rad at 0.04 s" is its largest row (rows every
+    // 0.01 s); the swing peaks between the 0.03 and 0.04 s rows, which the report now sees on the
+    // integrator's steps (1.2043 rad at 0.03596 s; the largest row was the report before issue 22).
+    CHECK(left.max_abs_load_angle > 1.172 + 1e-3);
+    CHECK(left.max_abs_load_angle < 1.25);
+    CHECK(left.max_abs_load_angle_time > 0.03);
+    CHECK(left.max_abs_load_angle_time < 0.04);
     const int jr = r.table.column("lost_steps_r"), jl = r.table.column("lost_steps_l");
     for (const auto &row : r.table.rows) {
       CHECK(std::fmod(row[std::size_t(jr)], 4.0) == 0.0);
@@ -293,5 +298,79 @@ TEST_CASE("drive: a gentle command is followed and needs the torques inverse com
       sum += t.rows[k][std::size_t(t.column(c[0]))];
     INFO(c[0] << ": mean over the last second at rest " << sum / n << " N m");
     CHECK(std::abs(sum / n) < 1e-4);
+  }
+}
+
+TEST_CASE("the motors' report comes from the integrator's steps: coarse rows give the same figures",
+          "[drive]") {
+  // Issue 22 item 4: stepper_lost_steps with output_step 0.1 reported the right motor's first
+  // pole slip at 0.05462 s against 0.05595 s at 0.001 (1.3 ms early: a cubic through rows 0.1 s
+  // apart), "min torque margin 1 at 0 s" for a motor that lost 228 steps (its rows missed the
+  // swing; 0.009 at 0.005, 2.5e-5 at 0.001), and the left motor's largest |delta| 0.347 rad
+  // against 0.988. Now the report follows the integrator's steps, whatever the rows.
+  const Model model(io::load_params_file(ricimaf_test::reference_path("stepper_stall") + ".params.yaml"));
+  run::Motion motion =
+      io::load_motion_file(std::string(RICIMAF_SOURCE_DIR) + "/examples/motions/stepper_lost_steps.yaml");
+  for (const auto integrator : {commands::IntegratorKind::Rk, commands::IntegratorKind::Ida}) {
+    INFO(name_of(integrator));
+    std::vector<run::StepperReport> reports;
+    for (const double step : {0.1, 0.005, 0.001}) {
+      motion.output_step = step;
+      const DriveRun r = run_drive(model, motion, integrator, 1e-8, 1e-10);
+      REQUIRE(r.result.ok());
+      REQUIRE(r.result.stepper);
+      reports.push_back(*r.result.stepper);
+    }
+    const run::MotorReport &right = reports[0].motors[0], &left = reports[0].motors[1];
+    // the slipping motor: |delta| passed pi/2 before pi, so no margin was left before the slip
+    CHECK(right.slipped);
+    CHECK(right.lost_steps == 228);
+    CHECK(right.min_torque_margin == 0.0);
+    CHECK(right.min_torque_margin_time < right.first_slip);
+    CHECK_FALSE(left.slipped);
+    for (std::size_t k = 1; k < reports.size(); ++k) {
+      const run::MotorReport &r = reports[k].motors[0], &l = reports[k].motors[1];
+      INFO("rows every " << (k == 1 ? 0.005 : 0.001) << " s against 0.1 s");
+      // Both runs integrate the same ODE at rtol 1e-8 on different step sequences (rk and IDA
+      // stop at every row), so their states differ by ~1e-8 relative: ~1e-6 electrical rad of
+      // delta near the slip, where delta moves at ~200 rad/s: ~1e-8 s. The cubic between steps of
+      // ~1e-4 s there errs by h^4 |delta''''| / 384 < 1e-7 rad. 1e-6 s is 100 times that, and the
+      // row-based slip time was 1.3e-3 s off.
+      CHECK(std::abs(r.first_slip - right.first_slip) < 1e-6);
+      CHECK(std::abs(r.min_torque_margin_time - right.min_torque_margin_time) < 1e-6);
+      CHECK(r.min_torque_margin == 0.0);
+      // the left motor's extremes: its largest |delta| (0.988 rad) is a maximum of the ringing, where
+      // delta' = 0 and a time error dt changes it by |delta''| dt^2 / 2; the value to 1e-6 rad, the
+      // time to the resolution the flat top allows (sqrt(2e-6 / |delta''| ~ 4e4 rad/s^2) ~ 1e-5 s)
+      CHECK(std::abs(l.max_abs_load_angle - left.max_abs_load_angle) < 1e-6);
+      CHECK(std::abs(l.max_abs_load_angle_time - left.max_abs_load_angle_time) < 2e-5);
+      CHECK(std::abs(l.min_torque_margin - left.min_torque_margin) < 1e-6);
+      CHECK(r.max_abs_load_angle == Approx(right.max_abs_load_angle).epsilon(1e-6));
+    }
+    // Against rows 1e-5 s apart, independent of the steps (the rows' own load angles): the largest
+    // |delta_l| of the rows is below the report's by at most |delta''| (dt / 2)^2 / 2 with
+    // |delta''| < 4e4 rad/s^2 (the 16 Hz ringing of ~1 rad: (2 pi 16)^2 = 1e4), < 5e-7 rad; the
+    // first row past pi on the right is within 1e-5 s after the reported slip.
+    motion.output_step = 1e-5;
+    const DriveRun fine = run_drive(model, motion, integrator, 1e-8, 1e-10);
+    REQUIRE(fine.result.ok());
+    const int jr = fine.table.column("load_angle_r"), jl = fine.table.column("load_angle_l"),
+              jt = fine.table.column("t");
+    double rows_max_l = 0.0, first_row_past_pi = -1.0;
+    for (const auto &row : fine.table.rows) {
+      rows_max_l = std::max(rows_max_l, std::abs(row[std::size_t(jl)]));
+      if (first_row_past_pi < 0.0 && std::abs(row[std::size_t(jr)]) > 3.14159265358979323846)
+        first_row_past_pi = row[std::size_t(jt)];
+    }
+    // the fine run's rows are its step ends, so its report is at least their largest; the coarse
+    // run's report differs from the fine run's by their integration errors, as above
+    REQUIRE(fine.result.stepper);
+    const run::MotorReport &fr = fine.result.stepper->motors[0], &fl = fine.result.stepper->motors[1];
+    CHECK(fl.max_abs_load_angle >= rows_max_l);
+    CHECK(fl.max_abs_load_angle - rows_max_l < 5e-7);
+    CHECK(std::abs(fl.max_abs_load_angle - left.max_abs_load_angle) < 1e-6);
+    CHECK(first_row_past_pi >= fr.first_slip);
+    CHECK(first_row_past_pi - fr.first_slip <= 1e-5 + 1e-9);
+    CHECK(std::abs(fr.first_slip - right.first_slip) < 1e-6);
   }
 }

@@ -257,6 +257,13 @@ public:
   const ModelTpl<Scalar> &model() const { return model_; }
   const Input &input() const { return input_; }
 
+  /// Reports every accepted step of the integrator to `observer` (DormandPrince::observe_steps:
+  /// its start and end times and the state x = (q, eta) at its end), e.g. a report that must not
+  /// depend on the output rows (run/stepper_report.hpp). nullptr: none.
+  void observe_steps(typename DormandPrince<Scalar, 9>::StepObserver observer, void *context) {
+    rk_.observe_steps(observer, context);
+  }
+
   /// The output row at time(): rates, accelerations, torques, the multipliers from the inverse
   /// dynamics at the current etadot (MODEL.md section 7), the energy, the constraint residual and
   /// the loads.

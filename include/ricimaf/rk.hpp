@@ -69,6 +69,18 @@ public:
 
   explicit DormandPrince(const RkOptionsTpl<Scalar> &opt = {}) : opt_(opt) {}
 
+  /// Called after every accepted step with its start and end times and the state at its end;
+  /// dense_output() covers the step during the call. A step that a caller then redoes shorter
+  /// (motion.hpp's switching functions) is reported again from its start. A plain function and a
+  /// context, no heap (firmware).
+  using StepObserver = void (*)(void *context, Scalar t_start, Scalar t_end, const State &x_end);
+
+  /// Reports every accepted step from now on to `observer` (nullptr: none, the default).
+  void observe_steps(StepObserver observer, void *context) {
+    observer_ = observer;
+    observer_context_ = context;
+  }
+
   /// Forget the step-size history and the stored derivative (call at a kink of f in time, e.g.
   /// a profile breakpoint, or after the state was changed from outside).
   void reset() {
@@ -160,6 +172,7 @@ private:
         r5_.setZero();
         r3_.setZero();
         t = t_end;
+        if (observer_) observer_(observer_context_, t_prev_, t, x);
         return RkStatus::Ok;
       }
       Scalar h = h_;
@@ -219,6 +232,7 @@ private:
         // keep h_ from growing off a forced short last step
         const Scalar grown = h * min(Scalar(5), max(Scalar(0.2), fac));
         h_ = last ? max(h_, grown) : grown;
+        if (observer_) observer_(observer_context_, t_prev_, t, x);
         return RkStatus::Ok;
       } else {
         ++stats_.rejected;
@@ -287,6 +301,8 @@ private:
   Scalar t_prev_ = Scalar(0), h_last_ = Scalar(0);
   State r1_ = State::Zero(), r2_ = State::Zero(), r3_ = State::Zero(), r4_ = State::Zero(),
         r5_ = State::Zero();
+  StepObserver observer_ = nullptr;
+  void *observer_context_ = nullptr;
 };
 
 } // namespace ricimaf

@@ -47,7 +47,9 @@ inline OwnedStepperDrive stepper_drive(const Model &model, const run::Motion &mo
 /// the motion's pose and angles with the wheel rates of the command at t = 0 (load angle 0). The
 /// standard columns, then the stepper columns (INTERFACE.md), into `sink`; the power balance is
 /// checked on every row (the motors' torques include their damping). Rows are step ends with both
-/// integrators (the kinks of the voltage limit are located: they are switching functions).
+/// integrators (the kinks of the voltage limit are located: they are switching functions). The
+/// motors' report (result.stepper) follows the integrator's steps (run::StepperMonitor), so it does
+/// not depend on the motion's output_step.
 /// \throws OptionError for bad options, std::invalid_argument without a stepper section or for
 ///         inputs the integrator refuses, both before anything reaches the sink; what the sink throws.
 inline run::RunResult drive(const Model &model, const run::Motion &motion, const DriveOptions &opt,
@@ -66,6 +68,9 @@ inline run::RunResult drive(const Model &model, const run::Motion &motion, const
     const run::CommandRates eta_cmd = [&drv](double t) { return drv.eta_cmd(t); };
     run::add_stepper_columns(columns, theta_cmd, drv.motors());
     run::StepperMonitor monitor(theta_cmd, eta_cmd, drv.motors());
+    // the pole slips, the largest |delta| and the margins on the integrator's steps, not the rows
+    runner.observe_steps([&monitor](double ta, double tb, const Vector7<double> &q,
+                                    const Vector2<double> &w) { monitor.add_step(ta, tb, q, w); });
     result = run::run_rows(runner, times, columns, sink, summary, hooks,
                            {[&monitor](const TrajectoryRow &r) { monitor.add(r); }});
     result.stepper = monitor.result();

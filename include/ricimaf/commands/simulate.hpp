@@ -24,6 +24,13 @@ public:
             const ida::Options &opt)
       : sim_(model, std::move(input), q0, eta0, 0.0, opt) {}
   bool advance_to(double t) { return sim_.advance_to(t); }
+  /// Reports every accepted IDA step (and a step ended at a sign change of a switching function).
+  void observe_steps(run::StepObserver observer) {
+    sim_.observe_steps([observer](double t_start, double t_end, const DaeVector<double> &y) {
+      observer(t_start, t_end, y.segment<NQ>(IQ),
+               Vector2<double>(y[IV + coord::THETA_R], y[IV + coord::THETA_L]));
+    });
+  }
   std::string failure() const { return "solver failure: " + sim_.error(); }
   TrajectoryRow row() const { return sim_.row(); }
   long steps() const { return sim_.stats().steps; }

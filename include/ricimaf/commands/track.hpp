@@ -175,12 +175,17 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
   TrackResult result;
   TrackingReport &rep = result.tracking;
   double sum_p2 = 0.0, sum_h2 = 0.0;
-  // a stepper drive: the motors' report of `drive` (pole slips timed between rows, lost steps)
+  // a stepper drive: the motors' report of `drive` (on the integrator's steps; lost steps at the rows)
   std::unique_ptr<run::StepperMonitor> steps;
-  if constexpr (Loop::kStepperDrive)
+  if constexpr (Loop::kStepperDrive) {
     steps = std::make_unique<run::StepperMonitor>([&loop](double t) { return loop.drive().theta_cmd(t); },
                                                   [&loop](double t) { return loop.drive().eta_cmd(t); },
                                                   loop.drive().motors());
+    run::StepperMonitor *monitor = steps.get();
+    runner.observe_steps([monitor](double ta, double tb, const Vector7<double> &q, const Vector2<double> &w) {
+      monitor->add_step(ta, tb, q, w);
+    });
+  }
   const tracking::Reference ref = loop.reference();
   double last_t = 0.0;
   Vector2<double> last_tau = Vector2<double>::Zero();

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -253,6 +254,15 @@ public:
     return s;
   }
 
+  /// Called after every accepted step with its start and end times [s] and the values (q, v,
+  /// lambda) at its end, projected as the step leaves them; a sign change of a switching function
+  /// ends a step at the root. With an observer the steps are taken one at a time also without the
+  /// projection (the same steps: IDA_NORMAL takes them so too). Empty: none.
+  using StepObserver = std::function<void(double t_start, double t_end, const DaeVector<double> &y_end)>;
+  void observe_steps(StepObserver observer) {
+    observer_ = std::move(observer);
+  }
+
   /// IDA's memory, for measurements that change its settings (bench/ida_variants.cpp).
   void *ida_memory() const {
     return mem_.get();
@@ -305,9 +315,11 @@ private:
   /// A switching function changed sign at tret (IDA_ROOT_RETURN; y and ydot hold the values
   /// interpolated there): restart from there.
   void at_root(double tret) {
+    const double t_start = t_int_;
     t_int_ = time_ = tret;
     if (opt_.project) project(N_VGetArrayPointer(y_nv_.get()));
     copy_out();
+    if (observer_) observer_(t_start, tret, y_);
     restart();
   }
 
@@ -354,7 +366,7 @@ private:
     double tret = t_int_;
     if (!prepare(tstop, target)) return false;
     if (!check_first_step()) return false;
-    if (!opt_.project) {
+    if (!opt_.project && !observer_) {
       for (;;) {
         last_message_.clear();
         const int flag = IDASolve(mem, target, &tret, y_nv_.get(), yp_nv_.get(), IDA_NORMAL);
@@ -384,8 +396,13 @@ private:
         if (!prepare(tstop, target)) return false;
         continue;
       }
-      project_history();
+      if (opt_.project) project_history();
+      const double t_start = t_int_;
       IDAGetCurrentTime(mem, &t_int_);
+      if (observer_) {
+        const Eigen::Map<const DaeVector<double>> y_end(N_VGetArrayPointer(y_nv_.get()));
+        observer_(t_start, flag == IDA_TSTOP_RETURN && stop ? target : t_int_, y_end);
+      }
       if (flag == IDA_TSTOP_RETURN && stop) {
         t_int_ = time_ = target;
         copy_out();
@@ -618,6 +635,7 @@ private:
   bool fresh_ = true;      ///< no step since IDAInit / IDAReInit (check_first_step)
   double init_step_ = 0.0; ///< the first step set at the last restart [s] (0: IDA's own choice)
   std::string error_, last_message_;
+  StepObserver observer_;
 };
 
 } // namespace detail

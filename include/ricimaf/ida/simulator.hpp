@@ -61,6 +61,11 @@ public:
   Stats stats() const { return impl_->stats(); }
   const Model &model() const { return impl_->model(); }
   const Input &input() const { return impl_->input(); }
+  /// Reports every accepted step: its start and end times [s] and (q, v, lambda) at its end
+  /// (detail::Integrator::observe_steps), e.g. a report that must not depend on the output rows.
+  void observe_steps(typename detail::Integrator<Input>::StepObserver observer) {
+    impl_->observe_steps(std::move(observer));
+  }
 
   /// The output row at time(): y's coordinates, rates and multipliers, the accelerations of ydot,
   /// the torques, the energy, |A v| and the loads (trajectory.hpp).

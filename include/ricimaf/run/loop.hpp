@@ -10,6 +10,8 @@
 ///     TrajectoryRow row() const;        // the physics at the time reached
 ///     long steps() const;               // integrator steps so far
 ///
+/// and, for a report that must not depend on the rows, `void observe_steps(StepObserver)` (the
+/// integrator's accepted steps: RkRunner here, the IDA runner of commands/)
 /// (RkRunner and InverseRunner below; commands/ adds the IDA runner). A *sink* is where the rows
 /// go: the CLI's CSV writer, a binding's arrays.
 #pragma once
@@ -127,6 +129,12 @@ RunResult run_rows(Runner &runner, const OutputTimes &times, const Recorder &col
   return result;
 }
 
+/// What a runner reports of each accepted step of its integrator: the step's start and end times
+/// [s], and at its end the coordinates q [m, rad] and the wheel rates (thetadot_r, thetadot_l)
+/// [rad/s] (run/stepper_report.hpp's StepperMonitor times the pole slips on them).
+using StepObserver = std::function<void(double t_start, double t_end, const Vector7<double> &q,
+                                        const Vector2<double> &wheel_rates)>;
+
 /// The text of a failed core integration at time t [s].
 inline std::string rk_failure(double t, RkStatus status) {
   return "integration failure at t = " + summary_number(t) + " s: " + rk_status_text(status);
@@ -139,7 +147,15 @@ public:
   RkRunner(const Model &model, Input input, const Vector7<double> &q0, const Vector2<double> &eta0,
            const RkOptionsTpl<double> &opt)
       : sim_(model, std::move(input), q0, eta0, 0.0, opt), max_steps_(opt.max_steps) {}
+  RkRunner(const RkRunner &) = delete; // observe_steps() hands the integrator `this`
+  RkRunner &operator=(const RkRunner &) = delete;
   bool advance_to(double t) { return sim_.advance_to(t); }
+  /// Reports every accepted step of the Dormand-Prince integrator (a step redone shorter at a sign
+  /// change of a switching function is reported again from its start).
+  void observe_steps(StepObserver observer) {
+    observer_ = std::move(observer);
+    sim_.observe_steps(observer_ ? &RkRunner::on_step : nullptr, this);
+  }
   std::string failure() const {
     return rk_failure(sim_.time(), sim_.status()) + (max_steps_ > 0 && sim_.status() == RkStatus::MaxSteps
                                                          ? " (max_steps " + std::to_string(max_steps_) + ")"
@@ -150,8 +166,14 @@ public:
   const ReducedSimulatorTpl<double, Input> &simulator() const { return sim_; }
 
 private:
+  static void on_step(void *self, double t_start, double t_end,
+                      const typename ReducedSimulatorTpl<double, Input>::State &x) {
+    static_cast<RkRunner *>(self)->observer_(t_start, t_end, x.template head<7>(), x.template tail<2>());
+  }
+
   ReducedSimulatorTpl<double, Input> sim_;
   long max_steps_;
+  StepObserver observer_;
 };
 
 /// A runner on the motion integrator with the inverse dynamics at each row (MODEL.md section 11).

@@ -57,15 +57,18 @@ inline Recorder &add_torque_limit_columns(Recorder &rec, const StepperPair &moto
   return rec;
 }
 
-/// One motor over a `drive` run.
+/// One motor over a `drive` run. The pole slip, the largest |delta| and the smallest margin are
+/// those of the integrator's accepted steps (StepperMonitor), not of the output rows, so they do
+/// not depend on output_step.
 struct MotorReport {
   const char *name = "";
   bool slipped = false;            ///< the load angle passed pi (a pole slip)
-  double first_slip = 0.0;         ///< when |delta| first passed pi [s] (cubic Hermite between rows)
+  double first_slip = 0.0;         ///< when |delta| first passed pi [s] (0 when it did not)
   long long lost_steps = 0;        ///< full steps lost at the last row (signed like delta)
-  double max_abs_load_angle = 0.0; ///< largest |delta| over the rows [electrical rad]
+  double max_abs_load_angle = 0.0; ///< largest |delta| over the run [electrical rad]
   double max_abs_load_angle_time = 0.0;
-  double min_torque_margin = 1.0; ///< smallest 1 - |sin delta| over the rows before the first slip
+  /// smallest 1 - |sin delta| before the first slip [1]: 0 where |delta| passed pi/2
+  double min_torque_margin = 1.0;
   double min_torque_margin_time = 0.0;
 };
 
@@ -90,89 +93,251 @@ inline std::string stepper_report_text(const StepperReport &s) {
   return out;
 }
 
-/// Accumulates the StepperReport of a `drive` run over its rows (a run_rows() observer). A pole
-/// slip between two rows is timed on the cubic Hermite interpolant of delta, whose rate is
-/// N_r N (eta_cmd - thetadot).
+/// Accumulates the StepperReport of a stepper-driven run over the integrator's accepted steps
+/// (add_step(), from a runner's observe_steps()) and its rows (add(), a run_rows() observer). On
+/// each step delta follows the cubic Hermite through its values and rates N_r N (eta_cmd -
+/// thetadot) at the step's ends: the first slip is where |delta| first reaches pi on it, the largest
+/// |delta| includes the cubic's extrema inside the step, and the margin 1 - |sin delta| before the
+/// slip is 0 at the first point where |delta| reaches pi/2 (the pull-out load angle), else its
+/// smallest value at the step's ends and extrema. The steps are far shorter than the rows (and the
+/// load angle's ringing), so the figures no longer depend on output_step: at rows of 0.1 s a cubic
+/// through the rows put stepper_lost_steps' first slip 1.3 ms early and its margin at 1 at t = 0.
+///
+/// A step is taken into the figures once the next one starts at its end (a step that the
+/// integrator redoes shorter, at a sign change of a switching function, is replaced), or at a row
+/// at or after its end; result() gives the figures up to the last row. A run whose runner reports
+/// no steps is followed through its rows alone.
 class StepperMonitor {
 public:
   StepperMonitor(CommandAngles theta_cmd, CommandRates eta_cmd, const StepperPair &motors)
       : theta_cmd_(std::move(theta_cmd)), eta_cmd_(std::move(eta_cmd)), motors_(motors) {
-    r_.motors[0].name = "right";
-    r_.motors[1].name = "left";
+    current_.motors[0].name = shown_.motors[0].name = "right";
+    current_.motors[1].name = shown_.motors[1].name = "left";
   }
 
-  void add(const TrajectoryRow &row) {
-    const Vector2<double> delta = motors_.load_angle(theta_cmd_(row.t), row.q);
-    const Vector2<double> eta = eta_cmd_(row.t);
-    const double k = motors_.motor().rotor_teeth() * motors_.motor().gear_ratio();
-    const Vector2<double> rate(k * (eta[0] - row.qdot[coord::THETA_R]),
-                               k * (eta[1] - row.qdot[coord::THETA_L]));
-    for (int i = 0; i < 2; ++i) {
-      MotorReport &m = r_.motors[std::size_t(i)];
-      const double d = delta[i], ad = std::abs(d);
-      if (!m.slipped && have_prev_ && ad > kPi) {
-        m.slipped = true;
-        m.first_slip = crossing(prev_t_, prev_delta_[i], prev_rate_[i], row.t, d, rate[i]);
-      } else if (!m.slipped && !have_prev_ && ad > kPi) {
-        m.slipped = true;
-        m.first_slip = row.t;
-      }
-      if (ad > m.max_abs_load_angle || !have_prev_) {
-        m.max_abs_load_angle = ad;
-        m.max_abs_load_angle_time = row.t;
-      }
-      const double margin = StepperMotor::torque_margin(d);
-      if (!m.slipped && (margin < m.min_torque_margin || !have_prev_)) {
-        m.min_torque_margin = margin;
-        m.min_torque_margin_time = row.t;
-      }
-      m.lost_steps = StepperMotor::lost_steps(d);
+  /// An accepted step of the integrator over [t_start, t_end] [s], with the wheel angles (in q)
+  /// and rates [rad, rad/s] at its end (the signature of run::StepObserver).
+  void add_step(double t_start, double t_end, const Vector7<double> &q, const Vector2<double> &wheel_rates) {
+    if (!have_end_) return; // the run's first row (t = 0) comes before any step
+    if (have_pending_) {
+      if (t_start >= pending_.tb) { // the next step: the pending one is final
+        take(current_, pending_, pending_.tb);
+        end_ = pending_end_;
+      } // else the integrator redoes the pending step shorter: it is dropped
+      have_pending_ = false;
     }
-    prev_t_ = row.t;
-    prev_delta_ = delta;
-    prev_rate_ = rate;
-    have_prev_ = true;
+    pending_end_ = State{t_end, Vector2<double>(q[coord::THETA_R], q[coord::THETA_L]), wheel_rates};
+    pending_ = segment(end_, pending_end_);
+    have_pending_ = true;
   }
 
-  const StepperReport &result() const { return r_; }
+  /// A row of the run: the start of the run (its first row), the lost steps at the last row, and
+  /// the figures as of this row.
+  void add(const TrajectoryRow &row) {
+    const State at_row{row.t, Vector2<double>(row.q[coord::THETA_R], row.q[coord::THETA_L]),
+                       Vector2<double>(row.qdot[coord::THETA_R], row.qdot[coord::THETA_L])};
+    if (!have_end_) {
+      start(current_, at_row);
+      end_ = at_row;
+      have_end_ = true;
+    } else {
+      if (have_pending_ && pending_.tb <= row.t) {
+        take(current_, pending_, pending_.tb);
+        end_ = pending_end_;
+        have_pending_ = false;
+      }
+      if (!have_pending_ && row.t > end_.t) { // no step reported up to this row: the row is the sample
+        take(current_, segment(end_, at_row), row.t);
+        end_ = at_row;
+      }
+    }
+    shown_ = current_;
+    if (have_pending_ && pending_.ta < row.t) take(shown_, pending_, row.t); // a step beyond the row
+    const Vector2<double> delta = motors_.load_angle(theta_cmd_(row.t), row.q);
+    for (int i = 0; i < 2; ++i)
+      shown_.motors[std::size_t(i)].lost_steps =
+          std::isnan(delta[i]) ? 0 : StepperMotor::lost_steps(delta[i]);
+  }
+
+  /// The figures up to the last row added.
+  const StepperReport &result() const { return shown_; }
 
 private:
   static constexpr double kPi = 3.14159265358979323846;
 
-  /// The first time in [ta, tb] where |delta| reaches pi on the cubic Hermite of (delta, rate) at
-  /// both ends (tb when it is not bracketed: the slip happened at the row).
-  static double crossing(double ta, double da, double ra, double tb, double db, double rb) {
-    const double h = tb - ta;
-    auto value = [&](double t) {
+  /// The wheels at one time: angles [rad] and rates [rad/s].
+  struct State {
+    double t = 0.0;
+    Vector2<double> theta = Vector2<double>::Zero(), rate = Vector2<double>::Zero();
+  };
+
+  /// delta over one step: the cubic Hermite through its values and rates at both ends.
+  struct Segment {
+    double ta = 0.0, tb = 0.0;
+    Vector2<double> da = Vector2<double>::Zero(), ra = Vector2<double>::Zero(), db = Vector2<double>::Zero(),
+                    rb = Vector2<double>::Zero();
+    double value(int i, double t) const {
+      const double h = tb - ta;
+      if (!(h > 0.0)) return db[i];
       const double s = (t - ta) / h, s2 = s * s, s3 = s2 * s;
-      return (2 * s3 - 3 * s2 + 1) * da + (s3 - 2 * s2 + s) * h * ra + (-2 * s3 + 3 * s2) * db +
-             (s3 - s2) * h * rb;
-    };
-    // scan for the first point past pi, then bisect
+      return (2 * s3 - 3 * s2 + 1) * da[i] + (s3 - 2 * s2 + s) * h * ra[i] + (-2 * s3 + 3 * s2) * db[i] +
+             (s3 - s2) * h * rb[i];
+    }
+  };
+
+  /// delta and its rate at a state, with the command as it is now (at a step's start: after a
+  /// controller's sample there; at its end: before the next).
+  void delta_and_rate(const State &x, Vector2<double> &delta, Vector2<double> &rate) const {
+    const Vector2<double> cmd = theta_cmd_(x.t), eta = eta_cmd_(x.t);
+    const StepperMotor &m = motors_.motor();
+    const double k = m.rotor_teeth() * m.gear_ratio(); // electrical rad per wheel rad
+    for (int i = 0; i < 2; ++i) {
+      delta[i] = m.load_angle(cmd[i], x.theta[i]);
+      rate[i] = k * (eta[i] - x.rate[i]);
+    }
+  }
+
+  Segment segment(const State &a, const State &b) const {
+    Segment g;
+    g.ta = a.t;
+    g.tb = b.t;
+    delta_and_rate(a, g.da, g.ra);
+    delta_and_rate(b, g.db, g.rb);
+    return g;
+  }
+
+  /// The figures at the run's first state.
+  void start(StepperReport &r, const State &x) const {
+    Vector2<double> delta, rate;
+    delta_and_rate(x, delta, rate);
+    for (int i = 0; i < 2; ++i) {
+      MotorReport &m = r.motors[std::size_t(i)];
+      const double ad = std::abs(delta[i]);
+      m.max_abs_load_angle = ad;
+      m.max_abs_load_angle_time = x.t;
+      m.min_torque_margin = StepperMotor::torque_margin(delta[i]);
+      m.min_torque_margin_time = x.t;
+      if (ad > kPi) {
+        m.slipped = true;
+        m.first_slip = x.t;
+      }
+    }
+  }
+
+  /// The first time in (g.ta, t_hi] where |delta_i| - level changes sign from its sign at ta (or
+  /// is 0): scanned in 64 parts, then bisected to the resolution of t. NaN when it does not.
+  static double first_cross(const Segment &g, int i, double level, double t_hi) {
+    const auto side = [&](double t) { return std::abs(g.value(i, t)) - level; };
+    const bool below = side(g.ta) < 0.0;
+    const auto crossed = [&](double t) { return below ? side(t) >= 0.0 : side(t) <= 0.0; };
     const int n = 64;
-    double lo = ta;
+    double lo = g.ta;
     for (int j = 1; j <= n; ++j) {
-      const double t = ta + h * j / n;
-      if (std::abs(value(t)) > kPi) {
+      const double t = j == n ? t_hi : g.ta + (t_hi - g.ta) * j / n;
+      if (crossed(t)) {
         double hi = t;
-        for (int it = 0; it < 60; ++it) {
+        for (int it = 0; it < 100; ++it) {
           const double mid = 0.5 * (lo + hi);
-          (std::abs(value(mid)) > kPi ? hi : lo) = mid;
+          if (mid <= lo || mid >= hi) break;
+          (crossed(mid) ? hi : lo) = mid;
         }
         return hi;
       }
       lo = t;
     }
-    return tb;
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+
+  /// The times in (ta, t_hi) where the cubic of motor i has an extremum (its derivative's roots).
+  static int extrema(const Segment &g, int i, double t_hi, double out[2]) {
+    const double h = g.tb - g.ta;
+    if (!(h > 0.0)) return 0;
+    // d/ds of the Hermite form, s = (t - ta) / h: A s^2 + B s + C
+    const double dd = g.da[i] - g.db[i], hra = h * g.ra[i], hrb = h * g.rb[i];
+    const double A = 6 * dd + 3 * hra + 3 * hrb, B = -6 * dd - 4 * hra - 2 * hrb, C = hra;
+    double s[2];
+    int n = 0;
+    const double scale = std::abs(A) + std::abs(B) + std::abs(C);
+    if (!(scale > 0.0)) return 0;
+    if (std::abs(A) <= 1e-12 * scale) {
+      if (B != 0.0) s[n++] = -C / B;
+    } else {
+      const double disc = B * B - 4 * A * C;
+      if (disc >= 0.0) {
+        const double q = -0.5 * (B + (B >= 0.0 ? 1.0 : -1.0) * std::sqrt(disc));
+        s[n++] = q / A;
+        if (q != 0.0) s[n++] = C / q;
+      }
+    }
+    const double s_hi = (t_hi - g.ta) / h;
+    int k = 0;
+    for (int j = 0; j < n; ++j)
+      if (s[j] > 0.0 && s[j] < s_hi) out[k++] = g.ta + s[j] * h;
+    return k;
+  }
+
+  /// Takes the part [g.ta, t_hi] of a step into the figures of r.
+  static void take(StepperReport &r, const Segment &g, double t_hi) {
+    for (int i = 0; i < 2; ++i) {
+      MotorReport &m = r.motors[std::size_t(i)];
+      double ts[3]; // the extrema inside, then the end
+      int n = extrema(g, i, t_hi, ts);
+      ts[n++] = t_hi;
+      double peak = 0.0;
+      for (int j = 0; j < n; ++j) {
+        const double ad = std::abs(g.value(i, ts[j]));
+        peak = std::fmax(peak, ad);
+        if (ad > m.max_abs_load_angle) {
+          m.max_abs_load_angle = ad;
+          m.max_abs_load_angle_time = ts[j];
+        }
+      }
+      if (m.slipped) continue; // the margin counts before the first slip only
+      double t_end = t_hi;
+      if (peak > kPi) {
+        const double tc = first_cross(g, i, kPi, t_hi);
+        m.slipped = true;
+        m.first_slip = std::isnan(tc) ? t_hi : tc;
+        t_end = m.first_slip;
+      }
+      if (!(m.min_torque_margin > 0.0)) continue;
+      // delta's range over [ta, t_end]: its ends and the extrema inside
+      double lo = g.value(i, g.ta), hi = lo;
+      const double d_end = g.value(i, t_end);
+      lo = std::fmin(lo, d_end);
+      hi = std::fmax(hi, d_end);
+      for (int j = 0; j + 1 < n; ++j)
+        if (ts[j] < t_end) {
+          lo = std::fmin(lo, g.value(i, ts[j]));
+          hi = std::fmax(hi, g.value(i, ts[j]));
+        }
+      const double half = 0.5 * kPi;
+      if ((lo <= half && hi >= half) || (lo <= -half && hi >= -half)) {
+        // |delta| reached the pull-out load angle pi/2 in the step: no margin left there
+        const double tm = first_cross(g, i, half, t_end);
+        m.min_torque_margin = 0.0;
+        m.min_torque_margin_time = std::isnan(tm) ? t_end : tm;
+        continue;
+      }
+      for (int j = 0; j < n; ++j) {
+        const double t = j + 1 < n ? ts[j] : t_end;
+        if (t > t_end) continue;
+        const double margin = StepperMotor::torque_margin(g.value(i, t));
+        if (margin < m.min_torque_margin) {
+          m.min_torque_margin = margin;
+          m.min_torque_margin_time = t;
+        }
+      }
+    }
   }
 
   CommandAngles theta_cmd_;
   CommandRates eta_cmd_;
   StepperPair motors_;
-  StepperReport r_;
-  bool have_prev_ = false;
-  double prev_t_ = 0.0;
-  Vector2<double> prev_delta_ = Vector2<double>::Zero(), prev_rate_ = Vector2<double>::Zero();
+  StepperReport current_, shown_; ///< over the steps taken; as of the last row
+  bool have_end_ = false, have_pending_ = false;
+  State end_, pending_end_; ///< where the steps taken end; the pending step's end
+  Segment pending_;
 };
 
 /// Where a commanded motion needs more torque than a motor gives (`inverse` with a stepper
