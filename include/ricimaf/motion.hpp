@@ -260,7 +260,8 @@ public:
   /// Reports every accepted step of the integrator to `observer` (DormandPrince::observe_steps:
   /// its start and end times and the state x = (q, eta) at its end), e.g. a report that must not
   /// depend on the output rows (run/stepper_report.hpp). nullptr: none.
-  void observe_steps(typename DormandPrince<Scalar, 9>::StepObserver observer, void *context) {
+  void observe_steps(typename DormandPrince<Scalar, int(State::RowsAtCompileTime)>::StepObserver observer,
+                     void *context) {
     rk_.observe_steps(observer, context);
   }
 

@@ -26,8 +26,8 @@ public:
   bool advance_to(double t) { return sim_.advance_to(t); }
   /// Reports every accepted IDA step (and a step ended at a sign change of a switching function).
   void observe_steps(run::StepObserver observer) {
-    sim_.observe_steps([observer](double t_start, double t_end, const DaeVector<double> &y) {
-      observer(t_start, t_end, y.segment<NQ>(IQ),
+    sim_.observe_steps([observer](double t_start, double t_end, const double *y) {
+      observer(t_start, t_end, Eigen::Map<const Vector7<double>>(y + IQ),
                Vector2<double>(y[IV + coord::THETA_R], y[IV + coord::THETA_L]));
     });
   }

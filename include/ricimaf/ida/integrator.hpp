@@ -254,11 +254,11 @@ public:
     return s;
   }
 
-  /// Called after every accepted step with its start and end times [s] and the values (q, v,
-  /// lambda) at its end, projected as the step leaves them; a sign change of a switching function
-  /// ends a step at the root. With an observer the steps are taken one at a time also without the
-  /// projection (the same steps: IDA_NORMAL takes them so too). Empty: none.
-  using StepObserver = std::function<void(double t_start, double t_end, const DaeVector<double> &y_end)>;
+  /// Called after every accepted step with its start and end times [s] and the values at its end
+  /// (y_end[IQ..], y_end[IV..]: q and v, projected as the step leaves them); a sign change of a
+  /// switching function ends a step at the root. With an observer the steps are taken one at a
+  /// time also without the projection (the same steps: IDA_NORMAL takes them so too). Empty: none.
+  using StepObserver = std::function<void(double t_start, double t_end, const double *y_end)>;
   void observe_steps(StepObserver observer) {
     observer_ = std::move(observer);
   }
@@ -319,7 +319,7 @@ private:
     t_int_ = time_ = tret;
     if (opt_.project) project(N_VGetArrayPointer(y_nv_.get()));
     copy_out();
-    if (observer_) observer_(t_start, tret, y_);
+    if (observer_) observer_(t_start, tret, y_.data());
     restart();
   }
 
@@ -399,10 +399,9 @@ private:
       if (opt_.project) project_history();
       const double t_start = t_int_;
       IDAGetCurrentTime(mem, &t_int_);
-      if (observer_) {
-        const Eigen::Map<const DaeVector<double>> y_end(N_VGetArrayPointer(y_nv_.get()));
-        observer_(t_start, flag == IDA_TSTOP_RETURN && stop ? target : t_int_, y_end);
-      }
+      if (observer_)
+        observer_(t_start, flag == IDA_TSTOP_RETURN && stop ? target : t_int_,
+                  N_VGetArrayPointer(y_nv_.get()));
       if (flag == IDA_TSTOP_RETURN && stop) {
         t_int_ = time_ = target;
         copy_out();

@@ -168,7 +168,8 @@ public:
 private:
   static void on_step(void *self, double t_start, double t_end,
                       const typename ReducedSimulatorTpl<double, Input>::State &x) {
-    static_cast<RkRunner *>(self)->observer_(t_start, t_end, x.template head<7>(), x.template tail<2>());
+    // x = (q, eta, ...): the wheel rates are eta, after the 7 coordinates
+    static_cast<RkRunner *>(self)->observer_(t_start, t_end, x.template head<7>(), x.template segment<2>(7));
   }
 
   ReducedSimulatorTpl<double, Input> sim_;
