@@ -18,7 +18,8 @@ import dataclasses
 import numbers
 import os
 from collections.abc import Mapping
-from typing import Any, Callable, Dict, Union
+import inspect
+from typing import Any, Callable, Dict, Optional, Union
 
 import numpy as np
 
@@ -111,6 +112,15 @@ _OPTIONS: Dict[str, Dict[str, str]] = {
     if info["python"]
 }
 
+#: each command's options whose default None is the run's own (max_steps: the default step budget
+#: of ricimaf-sim from the run's duration, rows and control periods, commands/bounds.hpp)
+_RUN_DEFAULTS: Dict[str, frozenset] = {
+    name: frozenset(o["name"] for o in info["options"] if o["scope"] == "everywhere" and o["default"] is None
+                    and o["kind"] in _KIND_CHECKS)
+    for name, info in _core.commands().items()
+    if info["python"]
+}
+
 
 def _prepare(name: str, params: Any, data: Any, options: Mapping[str, Any]) -> _core.Job:
     """The job of command `name` with `options` by name: an option the command does not have is a
@@ -122,16 +132,24 @@ def _prepare(name: str, params: Any, data: Any, options: Mapping[str, Any]) -> _
             raise TypeError(f"{name}() got an unexpected keyword argument {key!r}")
     p = as_params(params)
     value = COMMANDS[name].coerce_input(data)
-    checked = {key: _KIND_CHECKS[kinds[key]](key, option) for key, option in options.items()}
+    checked = {
+        key: _KIND_CHECKS[kinds[key]](key, option)
+        for key, option in options.items()
+        if not (option is None and key in _RUN_DEFAULTS[name])  # None: not given, the run's own
+    }
     return _core.prepare(name, p, value, checked)
 
 
 def _run(name: str, arguments: Dict[str, Any]) -> Result:
-    """Runs command `name` with the arguments of its public function (its locals())."""
+    """Runs command `name` with the arguments of its public function (its locals()) on this thread
+    (the GIL released) and turns its outcome into a Result. Ctrl-C (SIGINT) is seen between two
+    rows: the run stops there and Interrupted carries the rows so far."""
     options = dict(arguments)
     params = options.pop("params")
     data = options.pop(COMMANDS[name].input_key)
-    return finish(_core.execute(_prepare(name, params, data, options)))
+    job = _prepare(name, params, data, options)
+    _core._clear_stop()
+    return finish(_core.execute(job))
 
 
 def simulate(
@@ -141,7 +159,7 @@ def simulate(
     integrator: str = "ida",
     rtol: float = 1e-8,
     atol: float = 1e-10,
-    max_steps: int = 0,
+    max_steps: Optional[int] = None,
     alpha: float = 0.0,
     interpolate: bool = False,
     project: bool = True,
@@ -151,30 +169,45 @@ def simulate(
     params: a Params, a parameter file path or a mapping; scenario: a Scenario, a scenario file
     path or a mapping. integrator: "ida" (SUNDIALS IDA on the 19-unknown DAE, the reference
     path) or "rk" (Dormand-Prince 5(4) on the reduced 9-state ODE, faster). rtol [1], atol [m, rad,
-    m/s, rad/s]: the tolerances; max_steps: a step cap (0: none); ida only: alpha [1/s] (Baumgarte
-    damping), interpolate (rows interpolated between free steps), project (velocity projection
-    after every step).
+    m/s, rad/s]: the tolerances; max_steps: a step cap (None, the default: the default step budget
+    of ricimaf-sim, 10^6 + 10^6 per simulated second + 10 per row + 10 per control period; 0: no
+    cap); ida only: alpha [1/s] (Baumgarte damping), interpolate (rows interpolated between free
+    steps), project (velocity projection after every step).
 
     The integration runs with the GIL released. Raises ValueError for a bad input or option (the
     loader's and the command's messages), TypeError for a value of the wrong kind, SolverError
-    when the integrator fails (its ``result`` keeps the rows so far).
+    when the integrator fails (its ``result`` keeps the rows so far), Interrupted (a
+    KeyboardInterrupt) on Ctrl-C, between two rows, its ``result`` with the rows so far.
     """
     return _run("simulate", locals())
 
 
-def inverse(params: ParamsLike, motion: MotionLike, *, rtol: float = 1e-8, atol: float = 1e-10, max_steps: int = 0) -> Result:
+def inverse(
+    params: ParamsLike,
+    motion: MotionLike,
+    *,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_steps: Optional[int] = None,
+) -> Result:
     """Inverse dynamics, commanded wheel rates in (``ricimaf-sim inverse``): the torques the motion
     needs and the floor forces, the same rows as its CSV (MODEL.md section 11).
 
     params: a Params, a parameter file path or a mapping; motion: a Motion, a motion file path or
     a mapping. rtol [1], atol [m, rad]: the tolerances of the coordinate integration; max_steps: a
-    step cap (0: none). Errors as simulate().
+    step cap (None: the default budget; 0: none). Errors as simulate().
     """
     return _run("inverse", locals())
 
 
 def drive(
-    params: ParamsLike, motion: MotionLike, *, integrator: str = "ida", rtol: float = 1e-8, atol: float = 1e-10, max_steps: int = 0
+    params: ParamsLike,
+    motion: MotionLike,
+    *,
+    integrator: str = "ida",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_steps: Optional[int] = None,
 ) -> Result:
     """The motion's wheel rates sent to the two steppers as their step-rate command, the robot
     integrated under the motors' torques (``ricimaf-sim drive``; MODEL.md section 13): the same
@@ -184,13 +217,19 @@ def drive(
 
     params needs a stepper section (ValueError otherwise); motion: a Motion, a motion file path
     or a mapping. integrator: "ida" or "rk"; rtol [1], atol [m, rad, m/s, rad/s]; max_steps: a
-    step cap (0: none). Errors as simulate().
+    step cap (None: the default budget; 0: none). Errors as simulate().
     """
     return _run("drive", locals())
 
 
 def track(
-    params: ParamsLike, tracking: TrackingLike, *, integrator: str = "ida", rtol: float = 1e-8, atol: float = 1e-10, max_steps: int = 0
+    params: ParamsLike,
+    tracking: TrackingLike,
+    *,
+    integrator: str = "ida",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_steps: Optional[int] = None,
 ) -> Result:
     """Closed-loop tracking (``ricimaf-sim track``; MODEL.md section 14): the robot of ``params``
     driven by the controller of ``tracking`` (a Tracking, a tracking file path or a mapping) at its
@@ -201,8 +240,8 @@ def track(
     motors' report (stepper drive).
 
     The controller uses ``tracking``'s own parameters (controller.params) when it names them,
-    else the robot's. integrator: "ida" or "rk"; rtol [1], atol; max_steps (0: none). A stepper
-    drive needs a stepper section in params (ValueError). Errors as simulate().
+    else the robot's. integrator: "ida" or "rk"; rtol [1], atol; max_steps (None: the default
+    budget; 0: none). A stepper drive needs a stepper section in params (ValueError). Errors as simulate().
     """
     return _run("track", locals())
 
@@ -267,4 +306,20 @@ def job_of(run: Any, defaults: Mapping) -> _core.Job:
     for other in COMMANDS.values():
         if other.input_key != command.input_key and other.input_key in spec:
             raise ValueError(f"a {name} run takes '{command.input_key}', not '{other.input_key}'")
+    unknown = sorted(set(spec) - set(_options_of(command)))
+    if unknown:
+        raise TypeError(
+            f"a {name} run has no option {', '.join(repr(k) for k in unknown)}; its options are "
+            f"{', '.join(_options_of(command))}"
+        )
     return command.prepare(params, data, **spec)
+
+
+def _options_of(command: Command) -> list:
+    """The options of a command in the order of its public function's keyword-only parameters
+    (help(ricimaf.track)); python/tests/test_commands.py checks that they are its description's."""
+    return [
+        p.name
+        for p in inspect.signature(globals()[command.name]).parameters.values()
+        if p.kind is inspect.Parameter.KEYWORD_ONLY
+    ]

@@ -11,6 +11,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -27,11 +28,13 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "ricimaf/commands/bounds.hpp"
 #include "ricimaf/commands/drive.hpp"
 #include "ricimaf/commands/inverse.hpp"
 #include "ricimaf/commands/report.hpp"
 #include "ricimaf/commands/simulate.hpp"
 #include "ricimaf/commands/track.hpp"
+#include "ricimaf/io/csv.hpp"
 #include "ricimaf/run/loop.hpp"
 
 #include "common.hpp"
@@ -41,7 +44,40 @@ namespace {
 
 using ricimaf::run::ColumnInfo;
 using ricimaf::run::RowSink;
+using ricimaf::run::RunHooks;
 using ricimaf::run::RunResult;
+
+// --- Ctrl-C --------------------------------------------------------------------------------------
+// Python's SIGINT handler only sets a flag that the interpreter checks between bytecodes, and a run
+// holds no bytecode: it checks itself, between two rows, at most every kSignalCheck, on the main
+// thread (the only one Python runs signal handlers on), with the GIL taken for the check. A signal
+// seen there stops every run of the process (g_stop: the native pool's other workers and the
+// threads pool's), between two rows; Python then raises ricimaf.Interrupted with the rows so far.
+
+/// Set by a signal seen in a run, or by _stop_runs(); cleared by _clear_stop() when a call starts.
+std::atomic<bool> g_stop{false};
+/// The thread that imported the module: Python's main thread.
+std::thread::id g_main_thread;
+/// How often the main thread's run looks for a signal: 20 GIL round trips a second at most.
+constexpr std::chrono::milliseconds kSignalCheck{50};
+
+/// The hooks of a run from Python: stop on g_stop, and on the main thread look for a signal.
+RunHooks interrupt_hooks() {
+  RunHooks h;
+  h.cancelled = [last = std::chrono::steady_clock::time_point()]() mutable {
+    if (g_stop.load(std::memory_order_relaxed)) return true;
+    if (std::this_thread::get_id() != g_main_thread) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < kSignalCheck) return false;
+    last = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return false;
+    PyErr_Clear(); // the handler's KeyboardInterrupt: raised as ricimaf.Interrupted, with the rows
+    g_stop.store(true);
+    return true;
+  };
+  return h;
+}
 
 /// The rows of a run, column by column: column j is data[j * capacity .. j * capacity + rows).
 struct ColumnTable {
@@ -52,10 +88,17 @@ struct ColumnTable {
 
 /// A RowSink into a ColumnTable: the buffer is allocated once, at begin(), for the rows the run
 /// plans (not zeroed: every entry handed out is written first); a run that delivers more rows than
-/// it planned (none does) gets the buffer doubled.
+/// it planned (none does) gets the buffer doubled. A run that plans more output than ricimaf-sim
+/// allows (commands::kMaxOutputBytes of CSV) is refused there, as the command line refuses it.
 class ColumnSink : public RowSink {
 public:
   void begin(const std::vector<ColumnInfo> &columns, std::size_t planned_rows) override {
+    std::size_t header = 0;
+    for (const auto &c : columns)
+      header += c.name.size() + (header > 0 ? 1 : 0);
+    const std::string excess = ricimaf::commands::planned_output_excess(
+        header, columns.size(), ricimaf::io::csv_row_chars(columns.size()), planned_rows);
+    if (!excess.empty()) throw std::invalid_argument(excess);
     table_ = std::make_unique<ColumnTable>();
     for (const auto &c : columns) {
       table_->names.push_back(c.name);
@@ -106,15 +149,20 @@ struct Ran {
   std::optional<ricimaf::commands::TrackingReport> tracking;
 };
 
-/// A command ready to run: everything it needs as C++ values.
+/// A command ready to run: everything it needs as C++ values, and the default step budget in
+/// force (0: max_steps was given) with the run's duration and control period, for the message of a
+/// run that uses it up.
 struct Job {
   std::string command;
-  std::function<Ran(RowSink &)> body;
+  std::function<Ran(RowSink &, const RunHooks &)> body;
+  long default_budget = 0;
+  double duration = 0.0, period = 0.0;
 };
 
 /// What executing a job gave: the rows and the run's result, or the error that stopped it
 /// before it started (kind: the Python exception's name).
 struct Outcome {
+  bool started = false; ///< false: the pool stopped (Ctrl-C) before this job began
   std::string command;
   std::unique_ptr<ColumnTable> table;
   Ran result;
@@ -123,11 +171,15 @@ struct Outcome {
 
 Outcome execute_job(const Job &job) noexcept {
   Outcome o;
+  o.started = true;
   o.command = job.command;
   try {
     ColumnSink sink;
-    o.result = job.body(sink);
+    o.result = job.body(sink, interrupt_hooks());
     o.table = sink.take();
+    o.result.run.error +=
+        ricimaf::commands::step_budget_hint(o.result.run.error, job.default_budget, job.duration, job.period,
+                                            "max_steps=N raises it, max_steps=0 removes it");
   } catch (const std::invalid_argument &e) { // options, or inputs the integrator refuses
     o.error_kind = "ValueError";
     o.error_message = e.what();
@@ -221,13 +273,16 @@ py::dict result_dict(const Ran &ran) {
   std::string text = ricimaf::run::result_text(r);
   if (ran.tracking) text += "\n" + ricimaf::commands::tracking_text(*ran.tracking);
   d["text"] = text;
+  d["interrupted"] = r.status == ricimaf::run::RunStatus::Cancelled;
   return d;
 }
 
 /// The outcome as Python values: (command, names, units, values, summary, ok, error, error_kind,
 /// error_message). values is a (rows, columns) float64 view of the column buffer (each column
-/// contiguous), owned by a capsule: no copy. With an error_kind nothing ran.
-py::tuple to_python(Outcome &&o) {
+/// contiguous), owned by a capsule: no copy. With an error_kind nothing ran; None for a job the
+/// pool never started (stopped by Ctrl-C first).
+py::object to_python(Outcome &&o) {
+  if (!o.started) return py::none();
   if (!o.error_kind.empty())
     return py::make_tuple(o.command, py::none(), py::none(), py::none(), py::none(), false, py::none(),
                           o.error_kind, o.error_message);
@@ -270,51 +325,83 @@ std::shared_ptr<T> input_as(py::handle input, const std::string &name) {
   return py::cast<std::shared_ptr<T>>(input);
 }
 
-/// The job of the command `info` that runs `command(model, input, opt, sink)` on the input as its
-/// class Input (the options checked by the caller).
+/// What the default step budget of a run counts (commands::default_step_budget()): its duration
+/// [s], its rows every output_step [s] and, for `track`, the control period [s] (0: none).
+struct Span {
+  double duration = 0.0, output_step = 0.0, period = 0.0;
+};
+Span span_of(const PyScenario &s) {
+  return {s.value.duration, s.value.output_step, 0.0};
+}
+Span span_of(const PyMotion &m) {
+  return {m.value.duration, m.value.output_step, 0.0};
+}
+Span span_of(const PyTracking &t) {
+  return {t.value.duration, t.value.output_step, t.value.controller.period};
+}
+
+/// The job of the command `info` that runs `command(model, input, opt, sink, hooks)` on the input
+/// as its class Input (the options checked by the caller). max_steps not given (Python's None):
+/// the default step budget of ricimaf-sim for this input (commands/bounds.hpp), which the job
+/// keeps for the message of a run that uses it up.
 template <typename Input, typename Options, typename Command>
-Job make_job(const cmd::CommandInfo &info, const ricimaf::DriveModel &model, py::handle input, const Options &opt,
-             Command command) {
+Job make_job(const cmd::CommandInfo &info, const ricimaf::DriveModel &model, py::handle input,
+             const cmd::OptionValues &v, Options opt, Command command) {
   const std::shared_ptr<Input> in = input_as<Input>(input, info.input);
-  return Job{info.name,
-             [model, in, opt, command](RowSink &sink) { return Ran(command(model, *in, opt, sink)); }};
+  Job job{info.name, {}};
+  if (!v.given("max_steps")) {
+    const Span span = span_of(*in);
+    const double samples = span.period > 0.0 ? std::floor(span.duration / span.period) : 0.0;
+    opt.tolerances.max_steps = cmd::default_step_budget(
+        span.duration, ricimaf::run::OutputTimes(span.duration, span.output_step).count(), samples);
+    job.default_budget = opt.tolerances.max_steps;
+    job.duration = span.duration;
+    job.period = span.period;
+  }
+  job.body = [model, in, opt, command](RowSink &sink, const RunHooks &hooks) {
+    return Ran(command(model, *in, opt, sink, hooks));
+  };
+  return job;
 }
 
 Job prepare_simulate(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
   const cmd::SimulateOptions opt = cmd::simulate_options(v);
   cmd::check(opt); // OptionError: ValueError now, before any run
-  return make_job<PyScenario>(cmd::simulate_command(), p.model, input, opt,
-                              [](const ricimaf::DriveModel &m, const PyScenario &s, const cmd::SimulateOptions &o,
-                                 RowSink &sink) { return cmd::simulate(m, s.value, o, sink); });
+  return make_job<PyScenario>(
+      cmd::simulate_command(), p.model, input, v, opt,
+      [](const ricimaf::DriveModel &m, const PyScenario &s, const cmd::SimulateOptions &o, RowSink &sink,
+         const RunHooks &hooks) { return cmd::simulate(m, s.value, o, sink, hooks); });
 }
 
 Job prepare_inverse(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
   const cmd::InverseOptions opt = cmd::inverse_options(v);
   cmd::check(opt);
-  return make_job<PyMotion>(cmd::inverse_command(), p.model, input, opt,
+  return make_job<PyMotion>(cmd::inverse_command(), p.model, input, v, opt,
                             [](const ricimaf::DriveModel &m, const PyMotion &mo, const cmd::InverseOptions &o,
-                               RowSink &sink) { return cmd::inverse(m, mo.value, o, sink); });
+                               RowSink &sink,
+                               const RunHooks &hooks) { return cmd::inverse(m, mo.value, o, sink, hooks); });
 }
 
 Job prepare_drive(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
   const cmd::DriveOptions opt = cmd::drive_options(v);
   cmd::check(opt);
   cmd::require_stepper(p.model, "drive"); // ValueError now, before any run
-  return make_job<PyMotion>(cmd::drive_command(), p.model, input, opt,
+  return make_job<PyMotion>(cmd::drive_command(), p.model, input, v, opt,
                             [](const ricimaf::DriveModel &m, const PyMotion &mo, const cmd::DriveOptions &o,
-                               RowSink &sink) { return cmd::drive(m, mo.value, o, sink); });
+                               RowSink &sink,
+                               const RunHooks &hooks) { return cmd::drive(m, mo.value, o, sink, hooks); });
 }
 
 Job prepare_track(const PyParams &p, py::handle input, const cmd::OptionValues &v) {
   const cmd::TrackOptions opt = cmd::track_options(v);
   cmd::check(opt);
-  return make_job<PyTracking>(
-      cmd::track_command(), p.model, input, opt,
-      [](const ricimaf::DriveModel &robot, const PyTracking &t, const cmd::TrackOptions &o, RowSink &sink) {
-        const ricimaf::Model &controller = t.controller ? t.controller->model : robot;
-        cmd::TrackResult r = cmd::track(robot, controller, t.value, o, sink);
-        return Ran(std::move(r.run), r.tracking);
-      });
+  return make_job<PyTracking>(cmd::track_command(), p.model, input, v, opt,
+                              [](const ricimaf::DriveModel &robot, const PyTracking &t,
+                                 const cmd::TrackOptions &o, RowSink &sink, const RunHooks &hooks) {
+                                const ricimaf::Model &controller = t.controller ? t.controller->model : robot;
+                                cmd::TrackResult r = cmd::track(robot, controller, t.value, o, sink, hooks);
+                                return Ran(std::move(r.run), r.tracking);
+                              });
 }
 
 /// The commands Python runs: each one's description and job (adding a command: a line here).
@@ -346,8 +433,10 @@ const char *kind_name(cmd::OptionKind k) {
   return names[int(k)];
 }
 
-/// An option's default as a Python value of its kind (files: None).
+/// An option's default as a Python value of its kind (files, and an option whose default the run
+/// computes: None).
 py::object default_of(const cmd::OptionInfo &o) {
+  if (o.run_default) return py::none();
   switch (o.kind) {
   case cmd::OptionKind::Real:
     return py::float_(o.default_value);
@@ -395,7 +484,8 @@ py::dict describe(const cmd::CommandInfo &info) {
 }
 
 /// The job of `command` (ricimaf._core.prepare): the options by name (their kinds checked by
-/// ricimaf/_commands.py) set over the description's defaults.
+/// ricimaf/_commands.py) set over the description's defaults; None for an option whose default
+/// the run computes (max_steps) is as good as not given.
 Job prepare(const std::string &command, const PyParams &p, py::handle input, const py::dict &options) {
   for (const PythonCommand &c : python_commands()) {
     if (c.info.name != command) continue;
@@ -408,6 +498,7 @@ Job prepare(const std::string &command, const PyParams &p, py::handle input, con
             candidate.kind != cmd::OptionKind::InputFile)
           o = &candidate;
       if (!o) throw py::type_error(command + "() got an unexpected keyword argument '" + name + "'");
+      if (o->run_default && item.second.is_none()) continue; // None: the run's own (the step budget)
       cmd::OptionValue &value = v.at(name);
       value.given = true;
       switch (o->kind) {
@@ -488,7 +579,7 @@ void bind_runs(py::module_ &m) {
 
   m.def(
       "execute_all",
-      [](const std::vector<const Job *> &jobs, int workers) {
+      [](const std::vector<const Job *> &jobs, long long workers) {
         if (workers < 1) throw py::value_error("workers = " + std::to_string(workers) + ": must be >= 1");
         // pybind11 passes a None item as a null pointer (the list keeps the Jobs alive meanwhile)
         for (std::size_t k = 0; k < jobs.size(); ++k)
@@ -498,8 +589,9 @@ void bind_runs(py::module_ &m) {
         {
           py::gil_scoped_release nogil;
           std::atomic<std::size_t> next{0};
+          // after a stop (Ctrl-C) no job starts; the ones running stop between two rows
           const auto work = [&] {
-            for (std::size_t k = next++; k < jobs.size(); k = next++)
+            for (std::size_t k = next++; k < jobs.size() && !g_stop.load(); k = next++)
               outcomes[k] = execute_job(*jobs[k]);
           };
           const std::size_t n = std::min<std::size_t>(std::size_t(workers), jobs.size());
@@ -519,7 +611,18 @@ void bind_runs(py::module_ &m) {
         return out;
       },
       py::arg("jobs"), py::arg("workers"),
-      "Runs jobs on `workers` C++ threads with the GIL released; the outcomes in input order (as execute).");
+      "Runs jobs on `workers` C++ threads (at most one a job) with the GIL released; the outcomes in input "
+      "order (as execute), None for a job not started because Ctrl-C stopped the pool.");
+
+  g_main_thread = std::this_thread::get_id();
+  m.def(
+      "_clear_stop", [] { g_stop.store(false); },
+      "Forgets an earlier stop (Ctrl-C): called when a run or a sweep starts.");
+  m.def(
+      "_stop_runs", [] { g_stop.store(true); },
+      "Stops every run in progress between two rows (the threads pool after Ctrl-C).");
+  m.def(
+      "_stopped", [] { return g_stop.load(); }, "Whether a stop (Ctrl-C) happened since _clear_stop().");
 
   m.def(
       "_time_job",
@@ -531,11 +634,11 @@ void bind_runs(py::module_ &m) {
           const auto a = std::chrono::steady_clock::now();
           if (keep_rows) {
             ColumnSink sink;
-            job.body(sink);
+            job.body(sink, {});
             if (retain) kept.push_back(sink.take());
           } else {
             DiscardSink sink;
-            job.body(sink);
+            job.body(sink, {});
           }
           seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
         }

@@ -34,7 +34,7 @@ def test_every_command_is_described_once():
         assert len(set(names)) == len(names), name
         for o in info["options"]:
             assert o["help"], (name, o["name"])
-            if o["kind"] in ("real", "integer", "count"):
+            if o["kind"] in ("real", "integer", "count") and o["default"] is not None:  # None: the run's own
                 assert o["min"] <= o["default"] <= o["max"], (name, o["name"])
             if o["kind"] == "choice":
                 assert o["default"] in o["choices"], (name, o["name"])
@@ -54,7 +54,9 @@ def test_signature_is_the_description(name):
     assert sorted(p.name for p in keywords) == sorted(options)
     for p in keywords:
         o = options[p.name]
-        assert p.annotation == ANNOTATION[o["kind"]], (name, p.name)
+        # an option whose default the run computes (max_steps: the default step budget) is None there
+        expected = ANNOTATION[o["kind"]] if o["default"] is not None else f"Optional[{ANNOTATION[o['kind']]}]"
+        assert p.annotation == expected, (name, p.name)
         assert type(p.default) is type(o["default"]) and p.default == o["default"], (name, p.name, p.default)
 
 

@@ -25,7 +25,8 @@ void add_track(CLI::App &app, int &exit_code) {
       register_input_file(tracking_file + ": controller.params", tracking.controller_params_file);
     if (!tracking.samples_file.empty())
       register_input_file(tracking_file + ": reference.file", tracking.samples_file);
-    opt.tolerances = a.run_tolerances(tracking.duration, tracking.output_step);
+    // every control sample is a stop of the integrator: the default budget counts them
+    opt.tolerances = a.run_tolerances(tracking.duration, tracking.output_step, tracking.controller.period);
     if (tracking::steps_commanded(tracking.drive) && !robot.stepper().has_value())
       throw BadInput(
           params_file + ": the tracking file " + tracking_file +

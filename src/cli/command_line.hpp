@@ -39,16 +39,21 @@ public:
   const std::string &input_file() const { return values_.text(info_.input); }
   bool quiet() const { return values_.flag("quiet"); }
 
-  /// The tolerances of a run of `duration` [s] with rows every `output_step` [s]: as given, and
-  /// the default step budget (default_step_budget()) when --max-steps was not given.
-  commands::Tolerances run_tolerances(double duration, double output_step) const {
+  /// The tolerances of a run of `duration` [s] with rows every `output_step` [s] and a control
+  /// period `period` [s] (`track`; 0: none): as given, and the default step budget
+  /// (commands::default_step_budget(), the Python binding's too) when --max-steps was not given.
+  commands::Tolerances run_tolerances(double duration, double output_step, double period = 0.0) const {
     commands::Tolerances tol = commands::tolerances_of(values_);
     if (values_.given("max_steps")) {
       detail::g_default_step_budget = 0;
       return tol;
     }
-    tol.max_steps = default_step_budget(duration, run::OutputTimes(duration, output_step).count());
+    const double samples = period > 0.0 ? std::floor(duration / period) : 0.0;
+    tol.max_steps =
+        commands::default_step_budget(duration, run::OutputTimes(duration, output_step).count(), samples);
     detail::g_default_step_budget = tol.max_steps;
+    detail::g_budget_duration = duration;
+    detail::g_budget_period = period;
     return tol;
   }
 

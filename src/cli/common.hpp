@@ -27,6 +27,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ricimaf/commands/bounds.hpp"
 #include "ricimaf/commands/options.hpp"
 #include "ricimaf/io/params_yaml.hpp"
 #include "ricimaf/run/loop.hpp"
@@ -83,8 +84,10 @@ inline std::vector<std::pair<std::string, std::string>> &extra_input_files() {
   return files;
 }
 
-/// The default step budget in force for this run (0: --max-steps was given, or none yet).
+/// The default step budget in force for this run (0: --max-steps was given, or none yet), and the
+/// run's duration [s] and control period [s] (0: not `track`) for the message of a run that uses it up.
 inline long g_default_step_budget = 0;
+inline double g_budget_duration = 0.0, g_budget_period = 0.0;
 /// Seconds between heartbeat lines on standard error when it is not a terminal (0: none).
 inline double g_heartbeat_seconds = 60.0;
 } // namespace detail
@@ -176,21 +179,6 @@ inline std::vector<std::pair<std::string, std::string>> input_files() {
 
 // --- options -------------------------------------------------------------------------------
 
-/// The default step budget of a run (--max-steps not given): kStepBudgetBase +
-/// kStepBudgetPerSecond per simulated second + kStepBudgetPerRow per output row. Generous: the
-/// stiffest example (examples/motions/drive_turn.yaml with `drive`, IDA, rtol 1e-12) takes 7.6e4
-/// steps per simulated second; a row costs at least one step (IDA stops at every output time); a run
-/// that needs more than this is stuck (docs/reliability.md).
-constexpr double kStepBudgetBase = 1e6, kStepBudgetPerSecond = 1e6, kStepBudgetPerRow = 10;
-/// A budget this large or larger is no cap at all.
-constexpr double kStepBudgetMax = 1e15;
-
-/// The default step budget of a run of `duration` [s] with `rows` output rows.
-inline long default_step_budget(double duration, std::size_t rows) {
-  const double b = kStepBudgetBase + kStepBudgetPerSecond * duration + kStepBudgetPerRow * double(rows);
-  return std::isfinite(b) && b < kStepBudgetMax ? long(b) : long(kStepBudgetMax);
-}
-
 /// Adds --output (-o) to `cmd`: a file name, never empty (standard output when it is not given).
 inline CLI::Option *add_output_option(CLI::App &cmd, std::string &path) {
   return cmd.add_option("--output,-o", path, "write the CSV to FILE instead of standard output")
@@ -230,6 +218,9 @@ inline DriveParams load_stepper_params(const std::string &path, const char *comm
 }
 
 // --- progress ------------------------------------------------------------------------------
+
+/// The longest heartbeat period kept as one [s] (about 31.7 years): longer ones never come.
+constexpr double kHeartbeatHorizon = 1e9;
 
 /// Progress on standard error unless --quiet: on a terminal a line redrawn at most 10 times a
 /// second; otherwise (a log file, a pipe) a heartbeat line every --heartbeat seconds (60 by
@@ -285,10 +276,17 @@ public:
 private:
   void heartbeat_loop() {
     const auto start = std::chrono::steady_clock::now();
-    const auto every = std::chrono::duration<double>(detail::g_heartbeat_seconds);
     std::unique_lock<std::mutex> lock(mutex_);
-    for (auto next = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(every);;
-         next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(every)) {
+    // The period in the clock's integer ticks (nanoseconds, int64: 9.2e9 s at most) would overflow
+    // from ~9.2e9 s on and wrap to a deadline in the past, a line at every turn of the loop. A
+    // period beyond kHeartbeatHorizon is no heartbeat within any run: wait for the end only.
+    if (detail::g_heartbeat_seconds > kHeartbeatHorizon) {
+      wake_.wait(lock, [this] { return stop_; });
+      return;
+    }
+    const auto every = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(detail::g_heartbeat_seconds));
+    for (auto next = start + every;; next += every) {
       if (wake_.wait_until(lock, next, [this] { return stop_; })) return;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const long rows = rows_.load(std::memory_order_relaxed);
@@ -327,12 +325,9 @@ inline int report(const run::RunResult &result, Progress &progress, bool quiet) 
   const std::string count = std::to_string(rows) + " rows"; // as the summary counts them
   const std::string span = rows > 0 ? " (to t = " + num(result.summary.t_end) + " s)" : std::string();
   if (result.status == run::RunStatus::SolverFailure) {
-    std::string hint;
-    if (detail::g_default_step_budget > 0 && result.error.find("max_steps") != std::string::npos)
-      hint = "; this is the default step budget of the run (" +
-             std::to_string(detail::g_default_step_budget) +
-             " steps: 10^6 + 10^6 per simulated second + 10 per row), so the inputs are too stiff for the "
-             "integrator or out of scale; --max-steps N raises it, --max-steps 0 removes it";
+    const std::string hint = commands::step_budget_hint(result.error, detail::g_default_step_budget,
+                                                        detail::g_budget_duration, detail::g_budget_period,
+                                                        "--max-steps N raises it, --max-steps 0 removes it");
     std::cerr << "ricimaf-sim: error: " << result.error << hint << "; " << count << " written" << span
               << "\n";
   }
