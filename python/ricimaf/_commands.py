@@ -183,12 +183,7 @@ def simulate(
 
 
 def inverse(
-    params: ParamsLike,
-    motion: MotionLike,
-    *,
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    max_steps: Optional[int] = None,
+    params: ParamsLike, motion: MotionLike, *, rtol: float = 1e-8, atol: float = 1e-10, max_steps: Optional[int] = None
 ) -> Result:
     """Inverse dynamics, commanded wheel rates in (``ricimaf-sim inverse``): the torques the motion
     needs and the floor forces, the same rows as its CSV (MODEL.md section 11).
@@ -201,13 +196,8 @@ def inverse(
 
 
 def drive(
-    params: ParamsLike,
-    motion: MotionLike,
-    *,
-    integrator: str = "ida",
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    max_steps: Optional[int] = None,
+    params: ParamsLike, motion: MotionLike, *, integrator: str = "ida", rtol: float = 1e-8, atol: float = 1e-10,
+    max_steps: Optional[int] = None
 ) -> Result:
     """The motion's wheel rates sent to the two steppers as their step-rate command, the robot
     integrated under the motors' torques (``ricimaf-sim drive``; MODEL.md section 13): the same
@@ -223,13 +213,8 @@ def drive(
 
 
 def track(
-    params: ParamsLike,
-    tracking: TrackingLike,
-    *,
-    integrator: str = "ida",
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    max_steps: Optional[int] = None,
+    params: ParamsLike, tracking: TrackingLike, *, integrator: str = "ida", rtol: float = 1e-8, atol: float = 1e-10,
+    max_steps: Optional[int] = None
 ) -> Result:
     """Closed-loop tracking (``ricimaf-sim track``; MODEL.md section 14): the robot of ``params``
     driven by the controller of ``tracking`` (a Tracking, a tracking file path or a mapping) at its
