@@ -322,7 +322,8 @@ TEST_CASE("the motors' report comes from the integrator's steps: coarse rows giv
   // apart), "min torque margin 1 at 0 s" for a motor that lost 228 steps (its rows missed the
   // swing; 0.009 at 0.005, 2.5e-5 at 0.001), and the left motor's largest |delta| 0.347 rad
   // against 0.988. Now the report follows the integrator's steps, whatever the rows.
-  const Model model(io::load_params_file(ricimaf_test::reference_path("stepper_stall") + ".params.yaml"));
+  const DriveModel model(
+      io::load_params_file(ricimaf_test::reference_path("stepper_stall") + ".params.yaml"));
   run::Motion motion =
       io::load_motion_file(std::string(RICIMAF_SOURCE_DIR) + "/examples/motions/stepper_lost_steps.yaml");
   for (const auto integrator : {commands::IntegratorKind::Rk, commands::IntegratorKind::Ida}) {
