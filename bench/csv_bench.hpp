@@ -115,7 +115,7 @@ inline double median_ms(std::vector<double> v) {
 inline int csv_bench(const CsvBenchArgs &a) {
   using namespace ricimaf;
   std::signal(SIGPIPE, SIG_IGN); // as ricimaf-sim: a closed reader is EPIPE
-  const Model model(io::load_params_file(a.params_file));
+  const DriveModel model(io::load_params_file(a.params_file));
   const int laps = std::max(a.laps, 1);
   commands::IntegratorKind kind =
       a.integrator == "ida" ? commands::IntegratorKind::Ida : commands::IntegratorKind::Rk;
