@@ -53,7 +53,17 @@ from ._core import (  # noqa: E402
     wheel_rates_from_twist,
 )
 from ._core import CONTACTS, COORDINATES, GRIPS, MULTIPLIERS, NORMAL_LOADS, RATES, TORQUES, UNITS, WHEELS  # noqa: E402
-from ._results import ContactSummary, MotorReport, MotorTorqueNeed, Result, RunError, SolverError, Summary, TrackingSummary  # noqa: E402
+from ._results import (  # noqa: E402
+    ContactSummary,
+    Interrupted,
+    MotorReport,
+    MotorTorqueNeed,
+    Result,
+    RunError,
+    SolverError,
+    Summary,
+    TrackingSummary,
+)
 from ._sweep import sweep  # noqa: E402
 
 __version__ = _core.__version__
@@ -76,6 +86,7 @@ __all__ = [
     "TrackingSummary",
     "RunError",
     "SolverError",
+    "Interrupted",
     "COMMANDS",
     "COORDINATES",
     "RATES",

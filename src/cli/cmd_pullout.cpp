@@ -15,10 +15,11 @@ namespace cli {
 void add_pullout(CLI::App &app, int &exit_code) {
   add_command(app, commands::pullout_command(), exit_code, [](const Invocation &a) {
     const int intervals = a.values().count("intervals");
-    const commands::OptionInfo &range = a.info().option("intervals");
-    if (intervals < range.min || intervals > range.max)
-      throw BadInput("--intervals " + std::to_string(intervals) + ": must be an integer from " +
-                     std::to_string(int(range.min)) + " to " + std::to_string(int(range.max)));
+    try {
+      commands::check_pullout_intervals(intervals); // the Python binding's bound too
+    } catch (const commands::OptionError &e) {
+      throw bad_option(e);
+    }
     const DriveModel model(load_stepper_params(a.file("params"), "pullout"));
     CsvSink sink(a.file("output"));
     commands::pullout(model, sink, intervals);

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "ricimaf/commands/bounds.hpp"
 #include "ricimaf/commands/options.hpp"
 
 namespace ricimaf {
@@ -55,7 +56,11 @@ struct OptionInfo {
   /// its error says after the option's name; empty: checked by the command (check()) or not at all
   std::string allowed;
   bool show_default = true; ///< --help shows the default
-  bool required = false;    ///< files: the command line needs it
+  /// Integer: when the option is not given, the run computes its value (max_steps: the default
+  /// step budget of the run, default_step_budget()) rather than taking default_value; Python's
+  /// default is then None
+  bool run_default = false;
+  bool required = false; ///< files: the command line needs it
   /// Flag: the command-line flag sets the option to false (--no-projection for project = false)
   bool negated = false;
 };
@@ -226,10 +231,11 @@ inline std::vector<OptionInfo> run_options(const std::string &input, std::string
   o.push_back(output_option());
   OptionInfo steps = real_option(
       "max_steps", "N", "1", double(defaults.max_steps), 0.0, double(std::numeric_limits<long>::max()),
-      "stop with a solver failure after N integrator steps (0: no cap; default: 10^6 + "
-      "10^6 per simulated second + 10 per row)");
+      "stop with a solver failure after N integrator steps (0: no cap; default: " + step_budget_rule() +
+          ", track: + 10 per control period)");
   steps.kind = OptionKind::Integer;
-  steps.show_default = false; // the command line's default is a budget (src/cli/common.hpp)
+  steps.show_default = false; // the default is a budget (bounds.hpp), the run's own
+  steps.run_default = true;
   o.push_back(steps);
   OptionInfo heartbeat =
       real_option("heartbeat", "S", "s", 60.0, 0.0, std::numeric_limits<double>::infinity(),

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "ricimaf/commands/bounds.hpp"
 #include "ricimaf/commands/command.hpp"
 #include "ricimaf/commands/options.hpp"
 #include "ricimaf/commands/runner.hpp"
@@ -53,10 +54,6 @@ inline void check(const DriveOptions &opt) {
   check(opt.tolerances);
 }
 
-/// The fewest and the most speed intervals of the pull-out grid (`pullout`): at least the two
-/// segments of the curve (constant current, then the voltage limit); at most 10^6 rows.
-constexpr int kMinPulloutIntervals = 2, kMaxPulloutIntervals = 1000000;
-
 /// The description of `pullout` (command.hpp): the command line's only (Python has
 /// ricimaf.pullout_curve()).
 inline const CommandInfo &pullout_command() {
@@ -67,8 +64,9 @@ inline const CommandInfo &pullout_command() {
     c.python = false;
     c.options.push_back(params_option("parameter file (YAML) with a stepper: section"));
     c.options.push_back(output_option());
-    OptionInfo intervals = real_option("intervals", "N", "1", 200, kMinPulloutIntervals, kMaxPulloutIntervals,
-                                       "speed intervals of the grid (rows = intervals + 1)");
+    OptionInfo intervals =
+        real_option("intervals", "N", "1", 200, double(kMinPulloutIntervals), double(kMaxPulloutIntervals),
+                    "speed intervals of the grid (rows = intervals + 1)");
     intervals.kind = OptionKind::Count;
     c.options.push_back(intervals);
     c.options.push_back(quiet_option("no summary on standard error"));
@@ -95,7 +93,9 @@ inline OwnedStepperDrive stepper_drive(const DriveModel &model, const run::Motio
 /// the motion's pose and angles with the wheel rates of the command at t = 0 (load angle 0). The
 /// standard columns, then the stepper columns (INTERFACE.md), into `sink`; the power balance is
 /// checked on every row (the motors' torques include their damping). Rows are step ends with both
-/// integrators (the kinks of the voltage limit are located: they are switching functions).
+/// integrators (the kinks of the voltage limit are located: they are switching functions). The
+/// motors' report (result.stepper) follows the integrator's steps (run::StepperMonitor), so it does
+/// not depend on the motion's output_step.
 /// \throws OptionError for bad options, std::invalid_argument without a stepper section or for
 ///         inputs the integrator refuses, both before anything reaches the sink; what the sink throws.
 inline run::RunResult drive(const DriveModel &model, const run::Motion &motion, const DriveOptions &opt,
@@ -115,6 +115,9 @@ inline run::RunResult drive(const DriveModel &model, const run::Motion &motion, 
     const run::CommandRates eta_cmd = [&drv](double t) { return drv.eta_cmd(t); };
     run::add_stepper_columns(columns, theta_cmd, drv.motors());
     run::StepperMonitor monitor(theta_cmd, eta_cmd, drv.motors());
+    // the pole slips, the largest |delta| and the margins on the integrator's steps, not the rows
+    runner.observe_steps([&monitor](double ta, double tb, const Vector7<double> &q,
+                                    const Vector2<double> &w) { monitor.add_step(ta, tb, q, w); });
     run::RunResult r = run::run_rows(runner, times, columns, sink, summary, hooks,
                                      {[&monitor](const TrajectoryRow &row) { monitor.add(row); }});
     r.stepper = monitor.result();

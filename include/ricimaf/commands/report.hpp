@@ -49,12 +49,14 @@ void for_each_field(const run::RunSummary &s, F &&f) {
   f("first_indeterminate", "s", s.first_indeterminate);
 }
 
-/// The fields of one stepper's report over a run (MODEL.md section 13).
+/// The fields of one stepper's report over a run (MODEL.md section 13); first_slip empty
+/// (std::nullopt) when the motor did not slip.
 template <typename F>
 void for_each_field(const run::MotorReport &m, F &&f) {
   f("name", "", m.name);
   f("slipped", "", m.slipped);
-  f("first_slip", "s", m.first_slip);
+  // empty (Python's None) for a motor that did not slip: run::MotorReport keeps 0 there
+  f("first_slip", "s", m.slipped ? std::optional<double>(m.first_slip) : std::nullopt);
   f("lost_steps", "1", m.lost_steps);
   f("max_abs_load_angle", "rad", m.max_abs_load_angle);
   f("max_abs_load_angle_time", "s", m.max_abs_load_angle_time);

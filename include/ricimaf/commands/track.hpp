@@ -175,10 +175,11 @@ void add_track_columns(run::Recorder &rec, const Loop *loop) {
     rec.add("theta_cmd_l", "rad", [at](const TrajectoryRow &r) { return at(r).theta_cmd[1]; });
     rec.add("load_angle_r", "rad", [at](const TrajectoryRow &r) { return at(r).load_angle[0]; });
     rec.add("load_angle_l", "rad", [at](const TrajectoryRow &r) { return at(r).load_angle[1]; });
-    rec.add("lost_steps_r", "1",
-            [at](const TrajectoryRow &r) { return double(StepperMotor::lost_steps(at(r).load_angle[0])); });
-    rec.add("lost_steps_l", "1",
-            [at](const TrajectoryRow &r) { return double(StepperMotor::lost_steps(at(r).load_angle[1])); });
+    for (int i = 0; i < 2; ++i)
+      rec.add(i == 0 ? "lost_steps_r" : "lost_steps_l", "1", [at, i](const TrajectoryRow &r) {
+        const double delta = at(r).load_angle[i];
+        return std::isnan(delta) ? delta : double(StepperMotor::lost_steps(delta));
+      });
     rec.add("torque_limit_r", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[0]; });
     rec.add("torque_limit_l", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[1]; });
   }
@@ -212,12 +213,17 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
   TrackResult result;
   TrackingReport &rep = result.tracking;
   double sum_p2 = 0.0, sum_h2 = 0.0;
-  // a stepper drive: the motors' report of `drive` (pole slips timed between rows, lost steps)
+  // a stepper drive: the motors' report of `drive` (on the integrator's steps; lost steps at the rows)
   std::unique_ptr<run::StepperMonitor> steps;
-  if constexpr (Loop::kStepperDrive)
+  if constexpr (Loop::kStepperDrive) {
     steps = std::make_unique<run::StepperMonitor>([&loop](double t) { return loop.drive().theta_cmd(t); },
                                                   [&loop](double t) { return loop.drive().eta_cmd(t); },
                                                   loop.drive().motors());
+    run::StepperMonitor *monitor = steps.get();
+    runner.observe_steps([monitor](double ta, double tb, const Vector7<double> &q, const Vector2<double> &w) {
+      monitor->add_step(ta, tb, q, w);
+    });
+  }
   const tracking::Reference ref = loop.reference();
   double last_t = 0.0;
   Vector2<double> last_tau = Vector2<double>::Zero();

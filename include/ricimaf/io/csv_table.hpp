@@ -60,6 +60,8 @@ struct CsvColumns {
   /// and "file:line" for a message; it throws InputError to refuse the row (a samples
   /// reference's heading continuity).
   std::function<void(const run::ColumnTable &before, const double *row, const std::string &at)> check_row;
+  /// What the message of a text over the input cap suggests (detail::too_large()).
+  const char *too_large_hint = detail::kSplitProfileHint;
 };
 
 /// A CSV read by parse_csv_table(): the columns kept (in the header's order, unknown ones
@@ -88,11 +90,12 @@ inline bool parse_csv_number(const std::string &text, double &out, bool &overflo
 
 /// The text of the CSV file `path` (read_text_file(), but a directory is "expected a CSV file");
 /// `what` names it in messages ("log").
-inline std::string read_csv_file(const std::string &path, const std::string &what) {
+inline std::string read_csv_file(const std::string &path, const std::string &what,
+                                 const char *too_large_hint = kSplitProfileHint) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError("cannot read " + what + " '" + path + "': it is a directory; expected a CSV file");
-  return read_text_file(path, what.c_str());
+  return read_text_file(path, what.c_str(), too_large_hint);
 }
 
 /// `names` joined by `sep`.
@@ -110,7 +113,8 @@ inline std::string joined(const std::vector<std::string> &names, const char *sep
 /// \throws InputError naming source:line, the column, the value and what is allowed.
 inline CsvTable parse_csv_table(const std::string &text, const std::string &source, const CsvColumns &spec) {
   const std::string &what = spec.what;
-  if (text.size() > kMaxInputBytes) throw InputError(detail::too_large(source + ": the " + what));
+  if (text.size() > kMaxInputBytes)
+    throw InputError(detail::too_large(source + ": the " + what, spec.too_large_hint));
   std::vector<std::string> required = spec.required;
   if (std::find(required.begin(), required.end(), "t") == required.end())
     required.insert(required.begin(), "t");

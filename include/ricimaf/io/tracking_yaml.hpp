@@ -410,6 +410,11 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
   return tr;
 }
 
+/// What a reference CSV over the input cap can do instead.
+inline constexpr const char *kReferenceTooLargeHint =
+    "a reference is interpolated linearly between its samples, so a coarser sampling of it (about "
+    "60 000 rows of 70 bytes fit) or a shorter run is the way";
+
 /// Parses a samples reference CSV: a header line naming the columns, then one row of numbers per
 /// line. The columns t, x, y, psi, v, omega must be there (in any order; other columns are
 /// ignored, so a ricimaf-sim trajectory CSV is a valid reference); t strictly increasing, every
@@ -427,6 +432,7 @@ inline std::vector<tracking::ReferenceSample> parse_reference_csv(const std::str
     spec.required.push_back(name);
   }
   spec.skip_unknown = true;
+  spec.too_large_hint = kReferenceTooLargeHint;
   spec.check_row = [](const run::ColumnTable &before, const double *row, const std::string &at) {
     const std::size_t psi = std::size_t(before.index("psi")), n = before.rows();
     if (n > 0 && !(std::fabs(row[psi] - before.at(n - 1, psi)) < tracking::pi<double>()))
@@ -450,7 +456,7 @@ inline std::vector<tracking::ReferenceSample> parse_reference_csv(const std::str
 /// Loads a samples reference CSV (see parse_reference_csv()); \throws InputError also when it
 /// cannot be read.
 inline std::vector<tracking::ReferenceSample> load_reference_csv(const std::string &path) {
-  return parse_reference_csv(detail::read_csv_file(path, "reference CSV"), path);
+  return parse_reference_csv(detail::read_csv_file(path, "reference CSV", kReferenceTooLargeHint), path);
 }
 
 /// What parse_tracking() leaves to the files a tracking file names (`source`: the tracking file,
