@@ -1,8 +1,8 @@
 // The commands of ricimaf/commands/ (simulate, inverse, drive, track) run from Python: a *job* is a command
 // with its model, input and options copied into C++ values (prepared while the GIL is held); executing it
 // touches no Python object, so it runs with the GIL released, alone (execute) or with others on a pool of
-// threads (execute_all). Its rows go into a ColumnSink, a column-major buffer sized at begin() for the
-// planned rows, which NumPy then views without a copy.
+// threads (execute_all). Its rows go into a ColumnSink (a run::MemorySink), a column-major buffer sized at
+// begin() for the planned rows, which NumPy then views without a copy.
 //
 // Adding a command: a prepare_<command> function below that turns the options' values (its
 // description, ricimaf/commands/command.hpp) into its options, checks them and captures the call in
@@ -36,6 +36,7 @@
 #include "ricimaf/commands/track.hpp"
 #include "ricimaf/io/csv.hpp"
 #include "ricimaf/run/loop.hpp"
+#include "ricimaf/run/memory_sink.hpp"
 
 #include "common.hpp"
 
@@ -79,18 +80,13 @@ RunHooks interrupt_hooks() {
   return h;
 }
 
-/// The rows of a run, column by column: column j is data[j * capacity .. j * capacity + rows).
-struct ColumnTable {
-  std::vector<std::string> names, units;
-  std::unique_ptr<double[]> data;
-  std::size_t capacity = 0, rows = 0;
-};
+using ricimaf::run::ColumnTable;
 
-/// A RowSink into a ColumnTable: the buffer is allocated once, at begin(), for the rows the run
-/// plans (not zeroed: every entry handed out is written first); a run that delivers more rows than
-/// it planned (none does) gets the buffer doubled. A run that plans more output than ricimaf-sim
-/// allows (commands::kMaxOutputBytes of CSV) is refused there, as the command line refuses it.
-class ColumnSink : public RowSink {
+/// The run::MemorySink (ricimaf/run/memory_sink.hpp) of a Python run: a column-major buffer
+/// allocated once, at begin(), for the rows the run plans, which NumPy then views without a copy.
+/// A run that plans more output than ricimaf-sim allows (commands::kMaxOutputBytes of CSV) is
+/// refused there, as the command line refuses it.
+class ColumnSink : public ricimaf::run::MemorySink {
 public:
   void begin(const std::vector<ColumnInfo> &columns, std::size_t planned_rows) override {
     std::size_t header = 0;
@@ -99,37 +95,10 @@ public:
     const std::string excess = ricimaf::commands::planned_output_excess(
         header, columns.size(), ricimaf::io::csv_row_chars(columns.size()), planned_rows);
     if (!excess.empty()) throw std::invalid_argument(excess);
-    table_ = std::make_unique<ColumnTable>();
-    for (const auto &c : columns) {
-      table_->names.push_back(c.name);
-      table_->units.push_back(c.unit);
-    }
-    reserve(std::max<std::size_t>(planned_rows, 1));
+    MemorySink::begin(columns, planned_rows);
   }
-  void row(const double *values) override {
-    ColumnTable &t = *table_;
-    if (t.rows == t.capacity) reserve(2 * t.capacity);
-    const std::size_t n = t.names.size(), cap = t.capacity, r = t.rows;
-    double *d = t.data.get();
-    for (std::size_t j = 0; j < n; ++j)
-      d[j * cap + r] = values[j];
-    ++t.rows;
-  }
-  void finish() override {}
-  std::unique_ptr<ColumnTable> take() { return std::move(table_); }
-
-private:
-  void reserve(std::size_t capacity) {
-    ColumnTable &t = *table_;
-    const std::size_t n = t.names.size();
-    std::unique_ptr<double[]> grown(new double[std::max<std::size_t>(n, 1) * capacity]);
-    for (std::size_t j = 0; j < n; ++j)
-      std::copy(t.data.get() + j * t.capacity, t.data.get() + j * t.capacity + t.rows,
-                grown.get() + j * capacity);
-    t.data = std::move(grown);
-    t.capacity = capacity;
-  }
-  std::unique_ptr<ColumnTable> table_;
+  /// The rows, moved out to the heap (a NumPy capsule owns them).
+  std::unique_ptr<ColumnTable> take_table() { return std::make_unique<ColumnTable>(take()); }
 };
 
 /// A sink that keeps nothing (benchmarks: the command's own cost).
@@ -176,7 +145,7 @@ Outcome execute_job(const Job &job) noexcept {
   try {
     ColumnSink sink;
     o.result = job.body(sink, interrupt_hooks());
-    o.table = sink.take();
+    o.table = sink.take_table();
     o.result.run.error +=
         ricimaf::commands::step_budget_hint(o.result.run.error, job.default_budget, job.duration, job.period,
                                             "max_steps=N raises it, max_steps=0 removes it");
@@ -301,13 +270,14 @@ py::object to_python(Outcome &&o) {
     return tuple;
   };
   py::capsule owner(t, [](void *p) { delete static_cast<ColumnTable *>(p); });
-  const auto cols = py::ssize_t(t->names.size());
-  const auto rows = py::ssize_t(t->rows);
+  const auto cols = py::ssize_t(t->width());
+  const auto rows = py::ssize_t(t->rows());
   const auto stride = py::ssize_t(sizeof(double));
-  py::array_t<double> values({rows, cols}, {stride, stride * py::ssize_t(t->capacity)}, t->data.get(), owner);
+  py::array_t<double> values({rows, cols}, {stride, stride * py::ssize_t(t->capacity())}, t->data(), owner);
   const bool ok = o.result.run.ok();
-  return py::make_tuple(o.command, tuple_of(t->names), tuple_of(t->units), values, result_dict(o.result), ok,
-                        ok ? py::none() : py::object(py::str(o.result.run.error)), py::none(), py::none());
+  return py::make_tuple(o.command, tuple_of(t->names()), tuple_of(t->units()), values, result_dict(o.result),
+                        ok, ok ? py::none() : py::object(py::str(o.result.run.error)), py::none(),
+                        py::none());
 }
 
 // --- the commands' descriptions and their jobs -------------------------------------------------
@@ -635,7 +605,7 @@ void bind_runs(py::module_ &m) {
           if (keep_rows) {
             ColumnSink sink;
             job.body(sink, {});
-            if (retain) kept.push_back(sink.take());
+            if (retain) kept.push_back(sink.take_table());
           } else {
             DiscardSink sink;
             job.body(sink, {});
