@@ -261,6 +261,22 @@ and the rest the torque profile's evaluation through the input and the rows' qdd
 whole ricimaf-sim output (CSV and summary) of every example scenario is byte-identical to
 before's but for the summary's new holonomic-drift figure.
 
+## Components, choices, descriptions and layout (2026-12-22), before and after
+
+The redesign that made room for inputs with states of their own (component.hpp), the outer loops
+and drives as registries, one description per command, the robot's layout in one place, the CSV
+reader and the motors' report from the integrator's steps, measured against the build before it
+(fd4328d) on the same 2-core machine (AMD EPYC, load average below 1), the two binaries alternated,
+four rounds of `ricimaf-bench simulate` (fastest of 61 IDA, 201 rk runs) and two of `ricimaf-bench
+track` (fastest of 11 rk, 3 IDA runs): bench10 IDA rtol 1e-8 4.28-4.37 ms before, 4.29-4.42 ms after
+(2528 steps both); bench10 rk rtol 1e-5 0.464-0.493 ms before, 0.467-0.478 ms after (439 steps);
+the 20 s lemniscate at 1 kHz, torque drive, rk 19.1-21.7 ms before, 19.4-21.3 ms after; IDA
+116-137 ms before, 117-132 ms after (21 981 steps both). Per call unchanged (the DAE Jacobian 207
+/ 207 ns, the inverse dynamics 84.5 / 84.2 ns, the reduced right-hand side 54.2 / 53.8 ns). Every
+example's CSV through every command and integrator is byte-identical to before's; the summaries
+too, but for the motors' report (first pole slip, largest |load angle|, smallest margin), which now
+comes from the integrator's steps instead of the rows.
+
 ## Where the whole-process time goes (bench10)
 
 `ricimaf-sim --version` alone takes 1.1-1.4 ms here (a bare `/bin/true` 0.7-0.8 ms; 0.67 M
