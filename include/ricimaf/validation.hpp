@@ -17,12 +17,15 @@ enum class Range {
   Positive,    ///< finite and > 0
   NonNegative, ///< finite and >= 0
   Finite,      ///< any finite value
+  NonZero,     ///< finite and != 0 (a signed setting, e.g. a tracking gain whose sign is a direction)
 };
 
-/// Text for a Range, for error messages: "> 0", ">= 0", "finite".
+/// Text for a Range, for error messages: "> 0", ">= 0", "!= 0", "finite".
 constexpr const char *range_text(Range r) {
-  return r == Range::Positive ? "a finite number > 0"
-                              : (r == Range::NonNegative ? "a finite number >= 0" : "a finite number");
+  return r == Range::Positive      ? "a finite number > 0"
+         : r == Range::NonNegative ? "a finite number >= 0"
+         : r == Range::NonZero     ? "a finite number != 0"
+                                   : "a finite number";
 }
 
 /// Outcome of validate(): `ok` or the first parameter that is out of range.
@@ -55,6 +58,7 @@ bool in_range(Scalar v, Range r) {
   if (!std::isfinite(v)) return false;
   if (r == Range::Positive) return v > Scalar(0);
   if (r == Range::NonNegative) return v >= Scalar(0);
+  if (r == Range::NonZero) return v != Scalar(0);
   return true;
 }
 

@@ -24,40 +24,24 @@
 #include <utility>
 #include <variant>
 
+#include "ricimaf/validation.hpp"
+
 namespace ricimaf {
 namespace tracking {
 
-/// The range a setting must lie in.
-enum class Bound : int {
-  Positive,    ///< finite and > 0
-  NonNegative, ///< finite and >= 0
-  Finite,      ///< any finite value
-  NonZero,     ///< finite and != 0
-};
+/// The range a setting must lie in: the parameters' Range (validation.hpp), with its texts
+/// (range_text()) and its test (in_range()).
+using Bound = Range;
 
-/// "a finite number > 0" and so on, for messages and the docs.
+/// "a finite number > 0" and so on, for messages and the docs (range_text()).
 constexpr const char *bound_text(Bound b) {
-  return b == Bound::Positive      ? "a finite number > 0"
-         : b == Bound::NonNegative ? "a finite number >= 0"
-         : b == Bound::NonZero     ? "a finite number != 0"
-                                   : "a finite number";
+  return range_text(b);
 }
 
-/// True when `v` lies in `b`.
+/// True when `v` lies in `b` (in_range()).
 template <typename Scalar>
 bool in_bound(Scalar v, Bound b) {
-  using std::isfinite;
-  if (!isfinite(v)) return false;
-  switch (b) {
-  case Bound::Positive:
-    return v > Scalar(0);
-  case Bound::NonNegative:
-    return v >= Scalar(0);
-  case Bound::NonZero:
-    return v != Scalar(0);
-  default:
-    return true;
-  }
+  return in_range(v, b);
 }
 
 /// One numeric setting of an alternative: what the loader reads and the docs list.
