@@ -55,6 +55,8 @@ if(TARGET ricimaf::ida)
   if(TARGET ricimaf::io)
     # the stepper drive through the library command (ricimaf::commands): the reference cases, the physics
     ricimaf_add_test(test_drive test_drive.cpp LIBS ricimaf::commands ricimaf::io)
+    # the phase currents as states (MODEL.md section 15): the electrical case, the physics, the dynamometer
+    ricimaf_add_test(test_electrical test_electrical.cpp LIBS ricimaf::commands ricimaf::io)
   endif()
   ricimaf_add_test(test_tracking_ida test_tracking_ida.cpp LIBS ricimaf::ida)
 endif()

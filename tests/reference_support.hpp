@@ -203,6 +203,8 @@ struct Comparison {
 ///   `electrical_per_wheel` = N_r N; `lost_steps_*` exactly (a row whose expected load angle is
 ///   within the load-angle allowance of an odd multiple of pi is excused); `torque_limit_*` by the
 ///   lambda rule.
+/// - the electrical columns (MODEL.md section 15) `current_*`, `voltage_*`: |a - e| <= 1e-5 max(1,
+///   max_rows |e|) (shared/reference/README.md, electrical cases).
 /// A NaN on one side only, or a non-finite value in a column that must be finite, is a mismatch.
 /// The times must agree to 1e-9 s and the row counts exactly.
 inline Comparison
@@ -295,8 +297,9 @@ compare_to_reference(const Table &expected, const Table &actual,
     }
     const bool grip = starts(name, "grip_");
     const bool limit = starts(name, "torque_limit_"), cmd = starts(name, "theta_cmd_");
+    const bool phase = starts(name, "current_") || starts(name, "voltage_"); // MODEL.md section 15
     if (!(is_state(name) || starts(name, "lambda_") || name == "kinetic_energy" || starts(name, "tau_") ||
-          starts(name, "normal_") || grip || limit || cmd))
+          starts(name, "normal_") || grip || limit || cmd || phase))
       continue;
     const int ja = actual.find(name);
     if (ja < 0) return structural("the computed rows have no column '" + name + "'");
@@ -313,6 +316,8 @@ compare_to_reference(const Table &expected, const Table &actual,
       double allow;
       if (is_state(name) || cmd)
         allow = 1e-6 * std::fmax(1.0, emax);
+      else if (phase) // the electrical cases' rule: 1e-5 of the column's largest |value| (at least 1)
+        allow = 1e-5 * std::fmax(1.0, emax);
       else if (starts(name, "lambda_") || limit)
         allow = 1e-5 * (emax + 1e-3);
       else if (name == "kinetic_energy")

@@ -699,5 +699,5 @@ TEST_CASE("stepper: parameter validation and cast", "[stepper]") {
   CHECK_FALSE(p.cast<float>().stepper.has_value());
   int count = 0;
   for_each_stepper_parameter(s, [&](const char *, const auto &, Range) { ++count; });
-  CHECK(count == 9);
+  CHECK(count == 13); // MODEL.md section 13 (9 keys) and section 15 (4)
 }

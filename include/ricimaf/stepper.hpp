@@ -20,6 +20,30 @@
 
 namespace ricimaf {
 
+/// The driver model of the phase currents (MODEL.md section 15; `stepper.driver`).
+enum class StepperDriver : int {
+  Ideal = 0,   ///< the currents are what the driver sets (section 13, quasi-static): no electrical states
+  Current = 1, ///< a cycle-averaged chopper: per-phase current loop of bandwidth f_c, clamped to +-V_s
+  Voltage = 2, ///< voltage-mode PWM (as StealthChop): V_a (cos, sin) of the table angle, no current loop
+};
+
+/// The names of the drivers in the parameter file, in the enum's order.
+constexpr const char *kStepperDriverNames[3] = {"ideal", "current", "voltage"};
+
+/// The name of a driver ("ideal", "current", "voltage"), or "?" for a value out of the enum.
+constexpr const char *driver_name(StepperDriver d) {
+  return int(d) >= 0 && int(d) < 3 ? kStepperDriverNames[int(d)] : "?";
+}
+
+/// Whether `d` is one of the three drivers (a value cast from an integer may not be); the
+/// Range::Choice check of validate() (validation.hpp, FirstOutOfRange).
+constexpr bool valid_choice(StepperDriver d) {
+  return int(d) >= 0 && int(d) < 3;
+}
+
+/// The largest microstep count of `stepper.microsteps` (MODEL.md section 15).
+constexpr int kMaxMicrosteps = 256;
+
 /// The stepper motor and its driver (MODEL.md section 13, table "Parameters"; the `stepper:`
 /// section of a parameter file). Default-constructed it holds the RICIMAF values: a
 /// 17HS4401-class NEMA-17 motor on a 12 V sine-cosine microstepping driver set to 1.2 A.
@@ -37,19 +61,32 @@ struct StepperTpl {
   Scalar damping = Scalar(5.0e-3);          ///< b_m [N m s/rad], shaft viscous damping (estimate)
   Scalar run_current = Scalar(1.2);         ///< I_run [A RMS], the driver's setting (default: rated_current)
   Scalar supply_voltage = Scalar(12.0);     ///< V_s [V], the driver's supply
+  // --- MODEL.md section 15: the phase currents and the driver ---------------------------------
+  StepperDriver driver = StepperDriver::Ideal; ///< the driver model (ideal: section 13 exactly)
+  Scalar current_bandwidth = Scalar(3000);     ///< f_c [Hz], the `current` driver's loop bandwidth
+  /// g [V s/rad at the shaft], the `voltage` driver's back-EMF feed-forward; default K_m =
+  /// T_hold / (sqrt 2 I_rated) (a file without the key gets K_m of its own motor).
+  Scalar voltage_gradient = holding_torque / (Scalar(1.41421356237309504880) * rated_current);
+  int microsteps = 0; ///< mu, microsteps per full step of the driver's table, 0..256 (0: continuous)
 
   /// The same parameters in another scalar type.
   template <typename Other>
   StepperTpl<Other> cast() const {
-    return {rotor_teeth,
-            Other(holding_torque),
-            Other(rated_current),
-            Other(phase_resistance),
-            Other(phase_inductance),
-            Other(detent_torque),
-            Other(damping),
-            Other(run_current),
-            Other(supply_voltage)};
+    StepperTpl<Other> o;
+    o.rotor_teeth = rotor_teeth;
+    o.holding_torque = Other(holding_torque);
+    o.rated_current = Other(rated_current);
+    o.phase_resistance = Other(phase_resistance);
+    o.phase_inductance = Other(phase_inductance);
+    o.detent_torque = Other(detent_torque);
+    o.damping = Other(damping);
+    o.run_current = Other(run_current);
+    o.supply_voltage = Other(supply_voltage);
+    o.driver = driver;
+    o.current_bandwidth = Other(current_bandwidth);
+    o.voltage_gradient = Other(voltage_gradient);
+    o.microsteps = microsteps;
+    return o;
   }
 };
 
@@ -59,8 +96,10 @@ using Stepperf = StepperTpl<float>;
 /// Calls `f(key, value_ref, range)` for every stepper parameter, in parameter-file order (MODEL.md
 /// section 13): the one list of keys and ranges that validate() and the YAML loader use.
 /// `stepper.rotor_teeth` is passed as an `int` reference with Range::Positive, which for an
-/// integer means >= 1; every other parameter as a `Scalar` reference. `f` must therefore accept
-/// both (a generic lambda). `S` is `StepperTpl<Scalar>` or `const StepperTpl<Scalar>`.
+/// integer means >= 1, `stepper.microsteps` as an `int` with Range::Microsteps (0..256),
+/// `stepper.driver` as a `StepperDriver` reference with Range::Choice; every other parameter as a
+/// `Scalar` reference. `f` must therefore accept all three (a generic lambda). `S` is
+/// `StepperTpl<Scalar>` or `const StepperTpl<Scalar>`. The keys of section 15 come last.
 template <typename S, typename F>
 void for_each_stepper_parameter(S &s, F &&f) {
   f("stepper.rotor_teeth", s.rotor_teeth, Range::Positive);
@@ -72,6 +111,18 @@ void for_each_stepper_parameter(S &s, F &&f) {
   f("stepper.damping", s.damping, Range::NonNegative);
   f("stepper.run_current", s.run_current, Range::Positive);
   f("stepper.supply_voltage", s.supply_voltage, Range::Positive);
+  f("stepper.driver", s.driver, Range::Choice);
+  f("stepper.current_bandwidth", s.current_bandwidth, Range::Positive);
+  f("stepper.voltage_gradient", s.voltage_gradient, Range::NonNegative);
+  f("stepper.microsteps", s.microsteps, Range::Microsteps);
+}
+
+/// The default of `stepper.voltage_gradient` for these parameters: K_m = T_hold / (sqrt 2 I_rated)
+/// [V s/rad] (MODEL.md section 15's table), the back-EMF constant, so V_a = R I_pk + K_m |omega_cmd|
+/// feeds the back-EMF of the commanded speed forward.
+template <typename Scalar>
+Scalar default_voltage_gradient(const StepperTpl<Scalar> &s) {
+  return s.holding_torque / (Scalar(1.41421356237309504880) * s.rated_current);
 }
 
 /// Checks every stepper parameter against MODEL.md section 13's ranges (rotor_teeth >= 1, the

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
 
 namespace ricimaf {
 
@@ -18,6 +19,8 @@ enum class Range {
   NonNegative, ///< finite and >= 0
   Finite,      ///< any finite value
   NonZero,     ///< finite and != 0 (a signed setting, e.g. a tracking gain whose sign is a direction)
+  Microsteps,  ///< an integer from 0 to 256 (`stepper.microsteps`, MODEL.md section 15)
+  Choice,      ///< one of a list of names (an enumeration, e.g. `stepper.driver`; in_range(): >= 0)
 };
 
 /// Text for a Range, for error messages: "> 0", ">= 0", "!= 0", "finite".
@@ -25,6 +28,8 @@ constexpr const char *range_text(Range r) {
   return r == Range::Positive      ? "a finite number > 0"
          : r == Range::NonNegative ? "a finite number >= 0"
          : r == Range::NonZero     ? "a finite number != 0"
+         : r == Range::Microsteps  ? "an integer from 0 to 256"
+         : r == Range::Choice      ? "one of the listed names"
                                    : "a finite number";
 }
 
@@ -59,6 +64,8 @@ bool in_range(Scalar v, Range r) {
   if (r == Range::Positive) return v > Scalar(0);
   if (r == Range::NonNegative) return v >= Scalar(0);
   if (r == Range::NonZero) return v != Scalar(0);
+  if (r == Range::Microsteps) return v >= Scalar(0) && v <= Scalar(256) && v == Scalar(int(v));
+  if (r == Range::Choice) return v >= Scalar(0) && v == Scalar(int(v));
   return true;
 }
 
@@ -66,12 +73,22 @@ bool in_range(Scalar v, Range r) {
 /// whose value is out of its range (`result`; `ok` while there is none).
 struct FirstOutOfRange {
   ParamCheck result;
+  /// An enumeration (Range::Choice) is checked by the valid_choice() found next to its type.
   template <typename V>
   void operator()(const char *key, const V &v, Range r) {
-    if (result.ok && !in_range(v, r)) {
+    bool ok = false;
+    double value = 0.0;
+    if constexpr (std::is_enum<V>::value) {
+      ok = valid_choice(v);
+      value = double(static_cast<int>(v));
+    } else {
+      ok = in_range(v, r);
+      value = double(v);
+    }
+    if (result.ok && !ok) {
       result.ok = false;
       result.key = key;
-      result.value = double(v);
+      result.value = value;
       result.allowed = r;
     }
   }

@@ -30,6 +30,7 @@ struct Slot {
   bool integer;
   ricimaf::Range range;
   bool required;
+  bool driver = false; ///< stepper.driver: a word (ricimaf::kStepperDriverNames)
 };
 
 struct SlotTable {
@@ -40,10 +41,11 @@ struct SlotTable {
   SlotTable() : loader(iod::param_slots(probe.robot, probe.stepper)) {
     const char *base = reinterpret_cast<const char *>(&probe);
     for (const iod::ParamSlot &s : loader) {
-      const char *at =
-          s.integer ? reinterpret_cast<const char *>(s.integer) : reinterpret_cast<const char *>(s.value);
+      const char *at = s.driver    ? reinterpret_cast<const char *>(s.driver)
+                       : s.integer ? reinterpret_cast<const char *>(s.integer)
+                                   : reinterpret_cast<const char *>(s.value);
       slots.push_back({s.full, s.section, s.name, iod::allowed_text(s), at - base, s.integer != nullptr,
-                       s.range, s.required});
+                       s.range, s.required, s.driver != nullptr});
     }
     sections = iod::list_names(loader, "");
   }
@@ -78,7 +80,15 @@ int ival(const ParamValues &p, const Slot &s) {
   return *reinterpret_cast<const int *>(reinterpret_cast<const char *>(&p) + s.offset);
 }
 
+ricimaf::StepperDriver &drref(ParamValues &p, const Slot &s) {
+  return *reinterpret_cast<ricimaf::StepperDriver *>(reinterpret_cast<char *>(&p) + s.offset);
+}
+ricimaf::StepperDriver drval(const ParamValues &p, const Slot &s) {
+  return *reinterpret_cast<const ricimaf::StepperDriver *>(reinterpret_cast<const char *>(&p) + s.offset);
+}
+
 py::object value_of(const ParamValues &p, const Slot &s) {
+  if (s.driver) return py::str(ricimaf::driver_name(drval(p, s)));
   if (s.integer) return py::int_(ival(p, s));
   return py::float_(dval(p, s));
 }
@@ -108,6 +118,18 @@ std::string no_stepper_message(const std::string &full) {
 /// value out of range, not finite or (rotor_teeth) not an integer; TypeError for what is not a
 /// number at all (a str, None, a bool, a list).
 void set_slot(ParamValues &p, const Slot &s, py::handle v) {
+  if (s.driver) {
+    if (!py::isinstance<py::str>(v))
+      throw py::type_error(s.full + " = " + show_any(v) + " is a " + type_name(v) + "; expected " +
+                           s.allowed);
+    const std::string word = py::cast<std::string>(v);
+    for (int k = 0; k < 3; ++k)
+      if (word == ricimaf::kStepperDriverNames[k]) {
+        drref(p, s) = ricimaf::StepperDriver(k);
+        return;
+      }
+    throw py::value_error(s.full + " = " + show_any(v) + " is not allowed; allowed: " + s.allowed);
+  }
   if (!is_real_number(v))
     throw py::type_error(s.full + " = " + show_any(v) + " is a " + type_name(v) + "; expected " + s.allowed);
   const std::string shown = show_number(v);
@@ -122,10 +144,14 @@ void set_slot(ParamValues &p, const Slot &s, py::handle v) {
     value = PyLong_AsLongLongAndOverflow(n.ptr(), &overflow);
     if (overflow != 0)
       value = overflow < 0 ? std::numeric_limits<long long>::min() : std::numeric_limits<long long>::max();
-    if (value < 1 || value > std::numeric_limits<int>::max())
-      throw py::value_error(
-          s.full + " = " + shown + " is out of range; allowed: " + s.allowed +
-          (value < 1 ? std::string() : " (at most " + std::to_string(std::numeric_limits<int>::max()) + ")"));
+    const bool micro = s.range == ricimaf::Range::Microsteps;
+    const long long lo = micro ? 0 : 1,
+                    hi = micro ? ricimaf::kMaxMicrosteps : std::numeric_limits<int>::max();
+    if (value < lo || value > hi)
+      throw py::value_error(s.full + " = " + shown + " is out of range; allowed: " + s.allowed +
+                            (value < lo || micro
+                                 ? std::string()
+                                 : " (at most " + std::to_string(std::numeric_limits<int>::max()) + ")"));
     iref(p, s) = int(value);
     return;
   }
@@ -222,6 +248,8 @@ void apply_mapping(ParamValues &p, py::handle mapping, bool fresh) {
   if (p.has_stepper && !seen[std::size_t(t.find("stepper.run_current") - t.slots.data())])
     p.stepper.run_current =
         p.stepper.rated_current; // MODEL.md section 13: run_current defaults to rated_current
+  if (p.has_stepper && !seen[std::size_t(t.find("stepper.voltage_gradient") - t.slots.data())])
+    p.stepper.voltage_gradient = ricimaf::default_voltage_gradient(p.stepper); // MODEL.md 15: K_m
 }
 
 PyParams from_mapping(py::handle mapping) {
@@ -264,7 +292,10 @@ std::string to_yaml(const ParamValues &p) {
       text += section + ":\n";
     }
     text += "  " + s->name + ": " +
-            (s->integer ? std::to_string(ival(p, *s)) : ricimaf::io::format_number(dval(p, *s))) + "\n";
+            (s->driver    ? std::string(ricimaf::driver_name(drval(p, *s)))
+             : s->integer ? std::to_string(ival(p, *s))
+                          : ricimaf::io::format_number(dval(p, *s))) +
+            "\n";
   }
   return text;
 }
@@ -273,7 +304,10 @@ bool equal(const ParamValues &a, const ParamValues &b) {
   if (a.has_stepper != b.has_stepper) return false;
   for (const Slot &s : table().slots) {
     if (is_stepper(s) && !a.has_stepper) continue;
-    if (s.integer ? ival(a, s) != ival(b, s) : dval(a, s) != dval(b, s)) return false;
+    if (s.driver    ? drval(a, s) != drval(b, s)
+        : s.integer ? ival(a, s) != ival(b, s)
+                    : dval(a, s) != dval(b, s))
+      return false;
   }
   return true;
 }
@@ -443,7 +477,9 @@ stepper section, when given, needs every key but run_current (default: rated_cur
             const SlotTable &t = table();
             if (values.size() != t.slots.size()) throw py::value_error("ricimaf.Params: bad pickle state");
             for (std::size_t k = 0; k < t.slots.size(); ++k) {
-              if (t.slots[k].integer)
+              if (t.slots[k].driver)
+                set_slot(p, t.slots[k], values[k]);
+              else if (t.slots[k].integer)
                 iref(p, t.slots[k]) = py::cast<int>(values[k]);
               else
                 dref(p, t.slots[k]) = py::cast<double>(values[k]);

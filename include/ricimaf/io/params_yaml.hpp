@@ -38,7 +38,7 @@ inline DriveParams neutral_params() {
 
 namespace detail {
 /// One parameter of for_each_parameter() or for_each_stepper_parameter(), split into section
-/// and name. Exactly one of `value` and `integer` is set.
+/// and name. Exactly one of `value`, `integer` and `driver` is set.
 struct ParamSlot {
   std::string section, name, full;
   double *value;
@@ -46,34 +46,65 @@ struct ParamSlot {
   Range range;
   bool required; ///< required whenever its section is (geometry, inertia: always; stepper: when present)
   bool seen = false;
+  StepperDriver *driver = nullptr; ///< `stepper.driver`, a word of kStepperDriverNames
 };
+
+/// "ideal, current, voltage": the words of `stepper.driver`.
+inline std::string driver_words() {
+  std::string out;
+  for (const char *w : kStepperDriverNames)
+    out += (out.empty() ? "" : ", ") + std::string(w);
+  return out;
+}
 
 /// What a slot's value may be, for messages: "a finite number > 0", "an integer >= 1".
 inline std::string allowed_text(const ParamSlot &s) {
-  return s.integer != nullptr ? std::string("an integer >= 1") : std::string(range_text(s.range));
+  if (s.driver != nullptr) return "one of " + driver_words();
+  if (s.integer != nullptr)
+    return s.range == Range::Microsteps ? std::string(range_text(s.range)) : std::string("an integer >= 1");
+  return std::string(range_text(s.range));
+}
+
+/// The smallest and largest value of an integer slot.
+inline long long integer_min(const ParamSlot &s) {
+  return s.range == Range::Microsteps ? 0 : 1;
+}
+inline long long integer_max(const ParamSlot &s) {
+  return s.range == Range::Microsteps ? kMaxMicrosteps : std::numeric_limits<int>::max();
+}
+
+/// Whether a parameter of the stepper section has a default (the others are required when the
+/// section is there): run_current (rated_current) and MODEL.md section 15's keys.
+inline bool stepper_key_optional(const std::string &name) {
+  return name == "run_current" || name == "driver" || name == "current_bandwidth" ||
+         name == "voltage_gradient" || name == "microsteps";
 }
 
 /// The slots of the robot's parameters `p` and of the stepper's `stepper` (whose section a file
 /// may leave out), in file order.
 inline std::vector<ParamSlot> param_slots(Params &p, Stepper &stepper) {
   std::vector<ParamSlot> slots;
-  const auto add = [&](const char *key, double *v, int *n, Range r) {
+  const auto add = [&](const char *key, double *v, int *n, Range r, StepperDriver *d) {
     const char *dot = std::strchr(key, '.');
     std::string section(key, std::size_t(dot - key));
     const std::string name(dot + 1);
-    // stepper.run_current defaults to stepper.rated_current (MODEL.md section 13).
-    const bool required =
-        section == "geometry" || section == "inertia" || (section == "stepper" && name != "run_current");
-    slots.push_back({section, name, std::string(key), v, n, r, required});
+    // stepper.run_current defaults to stepper.rated_current (MODEL.md section 13), the section 15
+    // keys to their table's defaults.
+    const bool required = section == "geometry" || section == "inertia" ||
+                          (section == "stepper" && !stepper_key_optional(name));
+    slots.push_back({section, name, std::string(key), v, n, r, required, false, d});
   };
-  for_each_parameter(p, [&](const char *key, double &v, Range r) { add(key, &v, nullptr, r); });
-  // The stepper section has one integer key (rotor_teeth; Range::Positive there means >= 1,
-  // which is what allowed_text() says) beside the double ones.
+  for_each_parameter(p, [&](const char *key, double &v, Range r) { add(key, &v, nullptr, r, nullptr); });
+  // The stepper section has two integer keys (rotor_teeth, Range::Positive: >= 1; microsteps,
+  // Range::Microsteps: 0..256) and one word (driver) beside the double ones.
   for_each_stepper_parameter(stepper, [&](const char *key, auto &v, Range r) {
-    if constexpr (std::is_same<std::decay_t<decltype(v)>, int>::value)
-      add(key, nullptr, &v, r);
+    using V = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same<V, int>::value)
+      add(key, nullptr, &v, r, nullptr);
+    else if constexpr (std::is_same<V, StepperDriver>::value)
+      add(key, nullptr, nullptr, r, &v);
     else
-      add(key, &v, nullptr, r);
+      add(key, &v, nullptr, r, nullptr);
   });
   return slots;
 }
@@ -146,14 +177,35 @@ inline DriveParams parse_params(const std::string &yaml_text, const std::string 
                          section + " are " + detail::list_names(slots, section));
       if (slot->seen) throw InputError(key_at + ": " + slot->full + " is given twice");
       slot->seen = true;
+      if (slot->driver != nullptr) {
+        const YAML::Node &w = entry.second;
+        const std::string allowed = detail::allowed_text(*slot);
+        const std::string w_at = detail::where(source_name, w);
+        if (!w.IsScalar() || w.Scalar().empty())
+          throw InputError(w_at + ": " + slot->full + " = " + detail::show(w) + " is " + detail::kind(w) +
+                           "; allowed: " + allowed);
+        bool found = false;
+        for (int k = 0; k < 3; ++k)
+          if (w.Scalar() == kStepperDriverNames[k]) {
+            *slot->driver = StepperDriver(k);
+            found = true;
+          }
+        if (!found)
+          throw InputError(w_at + ": " + slot->full + " = " + detail::show(w) +
+                           " is not allowed; allowed: " + allowed);
+        continue;
+      }
       if (slot->integer != nullptr) {
         const long long n =
             detail::read_integer(entry.second, source_name, slot->full, detail::allowed_text(*slot));
-        if (n < 1 || n > std::numeric_limits<int>::max())
-          throw InputError(
-              detail::where(source_name, entry.second) + ": " + slot->full + " = " +
-              detail::show(entry.second) + " is out of range; allowed: " + detail::allowed_text(*slot) +
-              (n < 1 ? std::string() : " (at most " + std::to_string(std::numeric_limits<int>::max()) + ")"));
+        const long long lo = detail::integer_min(*slot), hi = detail::integer_max(*slot);
+        if (n < lo || n > hi)
+          throw InputError(detail::where(source_name, entry.second) + ": " + slot->full + " = " +
+                           detail::show(entry.second) +
+                           " is out of range; allowed: " + detail::allowed_text(*slot) +
+                           (n < lo || slot->range == Range::Microsteps
+                                ? std::string()
+                                : " (at most " + std::to_string(std::numeric_limits<int>::max()) + ")"));
         *slot->integer = int(n);
         continue;
       }
@@ -176,6 +228,11 @@ inline DriveParams parse_params(const std::string &yaml_text, const std::string 
     for (const auto &s : slots)
       run_current_given = run_current_given || (s.full == "stepper.run_current" && s.seen);
     if (!run_current_given) stepper.run_current = stepper.rated_current;
+    // stepper.voltage_gradient defaults to this motor's K_m = T_hold / (sqrt 2 I_rated) (MODEL.md 15)
+    bool gradient_given = false;
+    for (const auto &s : slots)
+      gradient_given = gradient_given || (s.full == "stepper.voltage_gradient" && s.seen);
+    if (!gradient_given) stepper.voltage_gradient = default_voltage_gradient(stepper);
     params.stepper = stepper;
   }
   const ParamCheck check = validate(params); // the core's own check; holds by construction here

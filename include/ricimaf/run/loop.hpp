@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "ricimaf/motion.hpp"
+#include "ricimaf/run/electrical_report.hpp"
 #include "ricimaf/run/inputs.hpp"
 #include "ricimaf/run/output_times.hpp"
 #include "ricimaf/run/recorder.hpp"
@@ -71,6 +72,7 @@ struct RunResult {
   RunSummary summary;
   std::optional<StepperReport> stepper;        ///< `drive`: the motors' pole slips and margins
   std::optional<TorqueNeedReport> torque_need; ///< `inverse` with a stepper section
+  std::optional<ElectricalReport> electrical;  ///< `drive`, `track` with the currents as states (MODEL.md 15)
   std::vector<std::string> notes;              ///< how the run differed from what was asked, and why
   bool ok() const { return status == RunStatus::Ok; }
 };
@@ -79,6 +81,7 @@ struct RunResult {
 inline std::string result_text(const RunResult &r) {
   std::string s = summary_text(r.summary);
   if (r.stepper) s += stepper_report_text(*r.stepper);
+  if (r.electrical) s += electrical_report_text(*r.electrical);
   if (r.torque_need) s += torque_need_text(*r.torque_need);
   return s;
 }

@@ -26,9 +26,12 @@ using CommandRates = std::function<Vector2<double>(double t)>;
 
 /// Appends the 8 stepper columns of INTERFACE.md `drive`: theta_cmd_r, theta_cmd_l [rad],
 /// load_angle_r, load_angle_l [electrical rad, not wrapped], lost_steps_r, lost_steps_l [full
-/// steps, integers], torque_limit_r, torque_limit_l [N m: N T_0(omega_m) at the wheel].
-inline Recorder &add_stepper_columns(Recorder &rec, const CommandAngles &theta_cmd,
-                                     const StepperPair &motors) {
+/// steps, integers], torque_limit_r, torque_limit_l [N m: N T_0(omega_m) at the wheel, or, when
+/// `torque_limit` is given, what it says of the row: with the phase currents as states (MODEL.md
+/// section 15) N K_m |i|, the torque the present current amplitude can give].
+inline Recorder &
+add_stepper_columns(Recorder &rec, const CommandAngles &theta_cmd, const StepperPair &motors,
+                    std::function<Vector2<double>(const TrajectoryRow &)> torque_limit = {}) {
   const char *side[2] = {"_r", "_l"};
   for (int i = 0; i < 2; ++i)
     rec.add(std::string("theta_cmd") + side[i], "rad",
@@ -42,9 +45,14 @@ inline Recorder &add_stepper_columns(Recorder &rec, const CommandAngles &theta_c
       const double delta = motors.load_angle(theta_cmd(r.t), r.q)[i];
       return std::isnan(delta) ? delta : double(StepperMotor::lost_steps(delta));
     });
-  for (int i = 0; i < 2; ++i)
-    rec.add(std::string("torque_limit") + side[i], "N m",
-            [motors, i](const TrajectoryRow &r) { return motors.torque_limit(r.qdot)[i]; });
+  for (int i = 0; i < 2; ++i) {
+    if (torque_limit)
+      rec.add(std::string("torque_limit") + side[i], "N m",
+              [torque_limit, i](const TrajectoryRow &r) { return torque_limit(r)[i]; });
+    else
+      rec.add(std::string("torque_limit") + side[i], "N m",
+              [motors, i](const TrajectoryRow &r) { return motors.torque_limit(r.qdot)[i]; });
+  }
   return rec;
 }
 

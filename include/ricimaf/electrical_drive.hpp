@@ -1,0 +1,232 @@
+/// \file electrical_drive.hpp
+/// \brief The open-loop stepper drive with the phase currents as states (MODEL.md section 15): a
+///        component (component.hpp) whose states are the two motors' phase currents and the
+///        three energy integrals of each motor, driven by the step-rate command of a motion file
+///        (`ricimaf-sim drive` with `stepper.driver: current` or `voltage`).
+///
+/// Core: Eigen only, no heap, no exceptions, float and double.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "ricimaf/component.hpp"
+#include "ricimaf/stepper_drive.hpp"
+#include "ricimaf/stepper_electrical.hpp"
+
+namespace ricimaf {
+
+/// Where each state of ElectricalStepperDriveTpl lives in z (right motor r, left motor l).
+namespace electrical_state {
+enum : int {
+  CURRENT_A_R = 0, ///< i_A of the right motor [A]
+  CURRENT_B_R = 1, ///< i_B of the right motor [A]
+  CURRENT_A_L = 2, ///< i_A of the left motor [A]
+  CURRENT_B_L = 3, ///< i_B of the left motor [A]
+  SUPPLY_R = 4,    ///< integral of v.i [J], right motor: the energy taken from the supply
+  SUPPLY_L = 5,    ///< same, left motor
+  COPPER_R = 6,    ///< integral of R |i|^2 [J], right: the copper loss
+  COPPER_L = 7,    ///< same, left
+  WORK_R = 8,      ///< integral of T_em omega_m [J], right: the electromagnetic work on the rotor
+  WORK_L = 9,      ///< same, left
+  COUNT = 10,
+};
+} // namespace electrical_state
+
+/// The stepper drive of StepperDriveTpl (the same command: theta_cmd(t) = theta(0) + integral of
+/// eta_cmd) with the currents of MODEL.md section 15 as states instead of section 13's
+/// quasi-static amplitude. Per motor i (theta_e = N_r N theta_i, omega_m = N thetadot_i):
+///
+///     tau_i = N [K_m (-i_A sin theta_e + i_B cos theta_e) - T_d sin(4 theta_e) - b_m omega_m]
+///     L di/dt = v(driver) - R i - e(theta_e, omega_m)                         (PhaseElectricsTpl)
+///
+/// and, as quadratures (states that nothing depends on; they close the energy balance exactly to
+/// the integrator's tolerance): the supply energy, the copper loss and the electromagnetic work.
+///
+/// Events: the command's breakpoints and, with a microstepped table, every microstep boundary of
+/// either motor (the table angle is a staircase in t: the times are roots of the piecewise
+/// quadratic command angle, known in advance); sample() holds the table level of the interval
+/// that starts at the event. Switching functions: the driver law's corners (PhaseElectricsTpl::
+/// switching(), two per motor): the clamp of the `current` bridge, or where the `voltage` drive's
+/// amplitude meets the supply.
+template <typename Scalar, typename Storage = BreakpointView<Scalar>>
+class ElectricalStepperDriveTpl {
+public:
+  static constexpr bool kStateDependent = true;
+  static constexpr int kStates = electrical_state::COUNT;
+  static constexpr int kSwitches = 4;
+  using Command = StepperDriveTpl<Scalar, Storage>;
+  using Profile = typename Command::Profile;
+  using Z = ComponentStateTpl<Scalar, kStates>;
+
+  /// \param motors  the motors (for the load angle and the section 13 helpers of the report).
+  /// \param stepper the parameters (driver, table, electrical constants), the motors' own.
+  /// \param command the step-rate command as wheel rates [rad/s] against t [s].
+  /// \param theta0  the wheel angles at t = 0 [rad]: the rotors sit at the commanded angle.
+  ElectricalStepperDriveTpl(const StepperPairTpl<Scalar> &motors, const StepperTpl<Scalar> &stepper,
+                            Profile command, const Vector2<Scalar> &theta0)
+      : cmd_(motors, std::move(command), theta0), el_(stepper, motors.motor().gear_ratio()),
+        per_wheel_(el_.rotor_teeth() * el_.gear_ratio()) {
+    for (int m = 0; m < 2; ++m)
+      level_[m] = el_.table_level(per_wheel_ * theta0[m]);
+  }
+
+  const Command &command() const { return cmd_; }
+  const StepperPairTpl<Scalar> &motors() const { return cmd_.motors(); }
+  const PhaseElectricsTpl<Scalar> &electrics() const { return el_; }
+  Vector2<Scalar> theta_cmd(Scalar t) const { return cmd_.theta_cmd(t); }
+  Vector2<Scalar> eta_cmd(Scalar t) const { return cmd_.eta_cmd(t); }
+
+  /// The table angles phi_q [electrical rad] of both motors at t (the held levels with a
+  /// microstepped table: valid between sample() at an event and the next event).
+  Vector2<Scalar> table_angles(Scalar t) const {
+    const Vector2<Scalar> phi = per_wheel_ * cmd_.theta_cmd(t);
+    return {el_.table_angle(phi[0], level_[0]), el_.table_angle(phi[1], level_[1])};
+  }
+
+  /// The phase voltages [V] (v_A, v_B) of motor m (0 right, 1 left) at (t, z).
+  PhasePairTpl<Scalar> voltages(Scalar t, int m, const Z &z) const {
+    return el_.voltages(table_angles(t)[m], el_.gear_ratio() * cmd_.eta_cmd(t)[m], currents(z, m));
+  }
+  /// The phase currents [A] of motor m in z.
+  static PhasePairTpl<Scalar> currents(const Z &z, int m) { return {z[2 * m], z[2 * m + 1]}; }
+
+  Z initial_state() const {
+    Z z = Z::Zero();
+    const Vector2<Scalar> phi_q = table_angles(Scalar(0));
+    for (int m = 0; m < 2; ++m) {
+      const PhasePairTpl<Scalar> i = el_.reference_currents(phi_q[m]);
+      z[2 * m] = i.a;
+      z[2 * m + 1] = i.b;
+    }
+    return z;
+  }
+
+  Vector2<Scalar> torque(Scalar, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
+                         InputJacobianTpl<Scalar> *J = nullptr,
+                         Eigen::Matrix<Scalar, 2, kStates> *Jz = nullptr) const {
+    using std::cos;
+    using std::sin;
+    const auto &wheel = layout::wheel_coordinate;
+    const Scalar n = el_.gear_ratio(), km = el_.torque_constant(), td = el_.detent_torque();
+    if (J) J->setZero();
+    if (Jz) Jz->setZero();
+    Vector2<Scalar> tau;
+    for (int m = 0; m < 2; ++m) {
+      const Scalar th = per_wheel_ * Scalar(q[wheel[m]]);
+      const Scalar s = sin(th), c = cos(th), s4 = sin(Scalar(4) * th);
+      const Scalar ia = z[2 * m], ib = z[2 * m + 1];
+      tau[m] = n * (km * (-ia * s + ib * c) - td * s4 - el_.damping() * n * Scalar(v[wheel[m]]));
+      if (J) {
+        (*J)(m, wheel[m]) = n * per_wheel_ * (km * (-ia * c - ib * s) - Scalar(4) * td * cos(Scalar(4) * th));
+        (*J)(m, NQ + wheel[m]) = -n * n * el_.damping();
+      }
+      if (Jz) {
+        (*Jz)(m, 2 * m) = -n * km * s;
+        (*Jz)(m, 2 * m + 1) = n * km * c;
+      }
+    }
+    return tau;
+  }
+
+  Z state_rate(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
+               Eigen::Matrix<Scalar, kStates, 14> *Jqv = nullptr,
+               Eigen::Matrix<Scalar, kStates, kStates> *Jz = nullptr) const {
+    using std::cos;
+    using std::sin;
+    namespace es = electrical_state;
+    const auto &wheel = layout::wheel_coordinate;
+    const Scalar n = el_.gear_ratio(), km = el_.torque_constant(), r = el_.resistance(), l = el_.inductance();
+    const Vector2<Scalar> phi_q = table_angles(t);
+    const Vector2<Scalar> eta = cmd_.eta_cmd(t);
+    Z zd = Z::Zero();
+    if (Jqv) Jqv->setZero();
+    if (Jz) Jz->setZero();
+    for (int m = 0; m < 2; ++m) {
+      const int ia_k = 2 * m, ib_k = 2 * m + 1;
+      const Scalar th = per_wheel_ * Scalar(q[wheel[m]]);
+      const Scalar w = n * Scalar(v[wheel[m]]); // omega_m
+      const Scalar s = sin(th), c = cos(th);
+      const PhasePairTpl<Scalar> i = currents(z, m);
+      PhasePairTpl<Scalar> dv;
+      const PhasePairTpl<Scalar> u = el_.voltages(phi_q[m], n * eta[m], i, Jqv || Jz ? &dv : nullptr);
+      const PhasePairTpl<Scalar> di = el_.current_rate(th, w, i, u);
+      const Scalar t_em = km * (-i.a * s + i.b * c);
+      zd[ia_k] = di.a;
+      zd[ib_k] = di.b;
+      zd[es::SUPPLY_R + m] = u.a * i.a + u.b * i.b;
+      zd[es::COPPER_R + m] = r * (i.a * i.a + i.b * i.b);
+      zd[es::WORK_R + m] = t_em * w;
+      if (Jqv) {
+        const int cq = wheel[m], cv = NQ + wheel[m];
+        // e_A = -K_m w sin th, e_B = K_m w cos th; di/dt = (v - R i - e) / L
+        (*Jqv)(ia_k, cq) = km * w * c * per_wheel_ / l;
+        (*Jqv)(ib_k, cq) = km * w * s * per_wheel_ / l;
+        (*Jqv)(ia_k, cv) = km * n * s / l;
+        (*Jqv)(ib_k, cv) = -km * n * c / l;
+        (*Jqv)(es::WORK_R + m, cq) = km * (-i.a * c - i.b * s) * per_wheel_ * w;
+        (*Jqv)(es::WORK_R + m, cv) = t_em * n;
+      }
+      if (Jz) {
+        (*Jz)(ia_k, ia_k) = (dv.a - r) / l;
+        (*Jz)(ib_k, ib_k) = (dv.b - r) / l;
+        (*Jz)(es::SUPPLY_R + m, ia_k) = u.a + i.a * dv.a;
+        (*Jz)(es::SUPPLY_R + m, ib_k) = u.b + i.b * dv.b;
+        (*Jz)(es::COPPER_R + m, ia_k) = Scalar(2) * r * i.a;
+        (*Jz)(es::COPPER_R + m, ib_k) = Scalar(2) * r * i.b;
+        (*Jz)(es::WORK_R + m, ia_k) = -km * s * w;
+        (*Jz)(es::WORK_R + m, ib_k) = km * c * w;
+      }
+    }
+    return zd;
+  }
+
+  /// The first event after t: the command's next breakpoint or, with a microstepped table, the
+  /// first microstep boundary of either motor's command angle before it.
+  Scalar next_event(Scalar t) const {
+    const Scalar inf = std::numeric_limits<Scalar>::infinity();
+    const Scalar bp = cmd_.command().next_breakpoint_after(t, inf);
+    if (el_.microsteps() == 0) return bp;
+    // the command angle within t's segment: phi(t + tau) = phi + w tau + a tau^2 / 2 (exact)
+    const Scalar end = bp < inf ? bp : t + Scalar(1e9);
+    const Vector2<Scalar> phi = per_wheel_ * cmd_.theta_cmd(t);
+    const Vector2<Scalar> w = per_wheel_ * cmd_.eta_cmd(t);
+    const Vector2<Scalar> a = per_wheel_ * cmd_.command().slope(t);
+    Scalar best = bp;
+    for (int m = 0; m < 2; ++m) {
+      const Scalar b = next_table_boundary(t, end, phi[m], w[m], a[m], el_.microstep_angle());
+      if (b < best) best = b;
+    }
+    return best;
+  }
+
+  /// At the start and at every event: the table levels of the interval that starts at t (taken
+  /// at its midpoint, so a boundary at t itself counts on the side it leads to).
+  void sample(Scalar t, const Vector7<Scalar> &, const Vector7<Scalar> &, const Z &) {
+    if (el_.microsteps() == 0) return;
+    const Scalar next = next_event(t);
+    const Scalar mid =
+        next < std::numeric_limits<Scalar>::infinity() ? Scalar(0.5) * (t + next) : t + Scalar(1);
+    const Vector2<Scalar> phi = per_wheel_ * cmd_.theta_cmd(mid);
+    for (int m = 0; m < 2; ++m)
+      level_[m] = el_.table_level(phi[m]);
+  }
+
+  void switching(Scalar t, const Vector7<Scalar> &, const Vector7<Scalar> &, const Z &z, Scalar *g) const {
+    const Vector2<Scalar> phi_q = table_angles(t);
+    const Vector2<Scalar> eta = cmd_.eta_cmd(t);
+    for (int m = 0; m < 2; ++m)
+      el_.switching(phi_q[m], el_.gear_ratio() * eta[m], currents(z, m), g + 2 * m);
+  }
+
+private:
+  Command cmd_;
+  PhaseElectricsTpl<Scalar> el_;
+  Scalar per_wheel_; ///< N_r N [electrical rad per wheel rad]
+  Scalar level_[2] = {Scalar(0), Scalar(0)};
+};
+
+using ElectricalStepperDrive = ElectricalStepperDriveTpl<double>;
+
+} // namespace ricimaf
