@@ -28,6 +28,8 @@ ricimaf_add_test(test_paper_mapping test_paper_mapping.cpp)
 # Closed-loop tracking (MODEL.md section 14): the pieces, then the loop on the core's integrator.
 ricimaf_add_test(test_tracking test_tracking.cpp)
 ricimaf_add_test(test_tracking_loop test_tracking_loop.cpp)
+# The heading mode's stability bound with the stepper drive (b_m N^2 / (H11 - H12), shifted by the yaw coupling).
+ricimaf_add_test(test_heading_bound test_heading_bound.cpp)
 # The core umbrella header alone, with -fno-exceptions -fno-rtti (firmware settings).
 add_executable(core_no_exceptions core_no_exceptions.cpp)
 target_link_libraries(core_no_exceptions PRIVATE ricimaf::core ricimaf_warnings)
