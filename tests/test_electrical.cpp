@@ -7,13 +7,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <vector>
 
 #include "reference_support.hpp"
 #include "ricimaf/commands/drive.hpp"
+#include "ricimaf/commands/track.hpp"
 #include "ricimaf/electrical_drive.hpp"
 #include "ricimaf/io/params_yaml.hpp"
 #include "ricimaf/io/scenario_yaml.hpp"
+#include "ricimaf/io/tracking_yaml.hpp"
 #include "ricimaf/run/memory_sink.hpp"
 
 using namespace ricimaf;
@@ -306,4 +310,189 @@ TEST_CASE("pullout dynamometer: epullout_voltage by the reference rule", "[elect
               matched, worst);
   CHECK(matched == expected.rows.size());
   CHECK(actual.rows.back()[un] == 1.0);
+}
+
+TEST_CASE("electrical drive: a microstepped table is a staircase in the voltages, and both integrators agree",
+          "[electrical][microsteps]") {
+  // MODEL.md section 15: with mu microsteps the table angle is phi_q = D floor(phi_cmd / D + 1/2),
+  // D = pi / (2 mu), phi_cmd = N_r N theta_cmd. The voltage driver applies V_a (cos phi_q, sin
+  // phi_q): at every row (none falls on a boundary here: checked) the voltage columns must be that
+  // staircase of the row's theta_cmd column, to rounding (1e-12 V; a smoothed table would differ
+  // by up to V_a D / 2 = 0.2 V at mu = 4). The boundaries are events, so rk and IDA meet the same
+  // jumps and agree within the reference rule (1e-5 of the column's largest value) at rtol 1e-10;
+  // and the staircase changes the currents measurably against the continuous table.
+  DriveParams p;
+  p.stepper->driver = StepperDriver::Voltage;
+  p.stepper->microsteps = 4;
+  const DriveModel model(p);
+  const run::Motion motion = ramp_motion(3.0, 2.0, 0.2, 0.5, 0.0037);
+  const double per_wheel = model.stepper()->rotor_teeth * model.params().motor.gear_ratio;
+  const double D = 3.14159265358979323846 / (2.0 * 4);
+  const PhaseElectrics el(*model.stepper(), model.params().motor.gear_ratio);
+  DriveRun runs[2];
+  for (int k = 0; k < 2; ++k) {
+    runs[k] = run_drive(model, motion, kBoth[k], 1e-10, 1e-12);
+    REQUIRE(runs[k].result.ok());
+  }
+  const Table &t = runs[0].table;
+  double worst = 0.0;
+  int levels_seen = 0;
+  double last_level = -1e300;
+  for (const auto &row : t.rows) {
+    const double time = row[std::size_t(t.find("t"))];
+    const double phi = per_wheel * row[std::size_t(t.find("theta_cmd_r"))];
+    const double x = phi / D + 0.5;
+    REQUIRE(std::fabs(x - std::round(x)) > 1e-6); // not on a boundary
+    const double level = std::floor(x);
+    if (level != last_level) ++levels_seen, last_level = level;
+    const double eta_cmd = time < 0.2 ? 3.0 * time / 0.2 : 3.0; // the motion's right wheel rate [rad/s]
+    const double va = el.voltage_amplitude(model.params().motor.gear_ratio * eta_cmd);
+    worst = std::max(worst, std::fabs(row[std::size_t(t.find("voltage_a_r"))] - va * std::cos(D * level)));
+    worst = std::max(worst, std::fabs(row[std::size_t(t.find("voltage_b_r"))] - va * std::sin(D * level)));
+  }
+  std::printf("[electrical] microsteps 4: %d table levels on the rows, voltage staircase error %.3g V\n",
+              levels_seen, worst);
+  CHECK(worst < 1e-12);
+  CHECK(levels_seen > 20);
+  for (const char *c : {"current_a_r", "current_b_r", "current_a_l", "current_b_l", "theta_r", "theta_l"}) {
+    double emax = 0.0;
+    const int j = t.find(c);
+    for (const auto &row : t.rows)
+      emax = std::max(emax, std::fabs(row[std::size_t(j)]));
+    const double d = column_max_abs_diff(runs[0].table, runs[1].table, c);
+    INFO(c << ": rk - ida " << d);
+    CHECK(d <= 1e-5 * std::max(1.0, emax));
+  }
+  DriveParams pc = p;
+  pc.stepper->microsteps = 0;
+  const DriveRun smooth = run_drive(DriveModel(pc), motion, commands::IntegratorKind::Rk, 1e-10, 1e-12);
+  REQUIRE(smooth.result.ok());
+  CHECK(column_max_abs_diff(smooth.table, runs[0].table, "current_a_r") > 1e-2);
+}
+
+TEST_CASE("electrical drive: the current bridge clamps at +-V_s and its corners are located",
+          "[electrical][clamp]") {
+  // A command up to 40 rad/s at the shaft (above the section 13 onset, 35.7 rad/s) drives the
+  // chopper's command u = R i* + omega_c L (i* - i) past V_s: the bridge saturates. Where a row's
+  // u (recomputed from its currents and table angle) is beyond +-V_s the voltage column must be
+  // exactly +-V_s, elsewhere u. The corners are switching functions: rk and IDA, which locate them
+  // independently, agree within the reference rule at rtol 1e-10, and the energy balance holds.
+  DriveParams p;
+  p.stepper->driver = StepperDriver::Current;
+  const DriveModel model(p);
+  const run::Motion motion = ramp_motion(40.0, 38.0, 0.5, 0.8, 0.001);
+  DriveRun runs[2];
+  for (int k = 0; k < 2; ++k) {
+    runs[k] = run_drive(model, motion, kBoth[k], 1e-10, 1e-12);
+    REQUIRE(runs[k].result.ok());
+    for (const auto &m : runs[k].result.electrical->motors)
+      CHECK(std::fabs(m.balance_error) < 1e-8 * m.supply_energy);
+  }
+  const Table &t = runs[0].table;
+  const PhaseElectrics el(*model.stepper(), model.params().motor.gear_ratio);
+  const double per_wheel = model.stepper()->rotor_teeth * model.params().motor.gear_ratio;
+  int clamped = 0;
+  double worst = 0.0;
+  for (const auto &row : t.rows) {
+    const double phi = per_wheel * row[std::size_t(t.find("theta_cmd_r"))];
+    const PhasePairTpl<double> u = el.chopper_command(
+        phi, {row[std::size_t(t.find("current_a_r"))], row[std::size_t(t.find("current_b_r"))]});
+    const double va = row[std::size_t(t.find("voltage_a_r"))];
+    const double expect = std::max(-el.supply_voltage(), std::min(el.supply_voltage(), u.a));
+    if (std::fabs(u.a) > el.supply_voltage()) ++clamped;
+    worst = std::max(worst, std::fabs(va - expect));
+  }
+  std::printf("[electrical] current clamp: phase A of the right motor clamped on %d of %zu rows; |v - "
+              "clamp(u)| <= %.3g V\n",
+              clamped, t.rows.size(), worst);
+  CHECK(clamped > 10);
+  CHECK(worst < 1e-9);
+  for (const char *c : {"current_a_r", "current_b_r", "voltage_a_r", "theta_r", "theta_l"}) {
+    double emax = 0.0;
+    const int j = t.find(c);
+    for (const auto &row : t.rows)
+      emax = std::max(emax, std::fabs(row[std::size_t(j)]));
+    const double d = column_max_abs_diff(runs[0].table, runs[1].table, c);
+    INFO(c << ": rk - ida " << d);
+    CHECK(d <= 1e-5 * std::max(1.0, emax));
+  }
+}
+
+TEST_CASE("electrical drive: bad stepper keys are refused with the loader's sentences", "[electrical][io]") {
+  // the reference case's file (its stepper: section is the last) with the keys appended to it
+  std::string good;
+  {
+    std::ifstream in(ricimaf_test::reference_path("stepper_gentle.params.yaml"));
+    good.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    REQUIRE(good.size() > 100);
+  }
+  const auto parse = [&](const std::string &extra) { return io::parse_params(good + extra, "p.yaml"); };
+  const DriveParams ok = parse("");
+  REQUIRE(ok.stepper.has_value());
+  CHECK(ok.stepper->driver == StepperDriver::Ideal);
+  CHECK(ok.stepper->microsteps == 0);
+  CHECK(ok.stepper->current_bandwidth == 3000.0);
+  CHECK(ok.stepper->voltage_gradient == Approx(0.4 / (std::sqrt(2.0) * 1.7)).epsilon(1e-15)); // K_m
+  CHECK(parse("\n  driver: voltage\n  microsteps: 256\n  voltage_gradient: 0\n").stepper->microsteps == 256);
+  const auto refused = [&](const std::string &extra, const std::string &words) {
+    INFO(extra);
+    CHECK_THROWS_WITH(parse(extra), Catch::Contains(words));
+  };
+  refused("\n  driver: chopper\n",
+          "stepper.driver = chopper is not allowed; allowed: one of ideal, current, voltage");
+  refused("\n  driver: [current]\n", "stepper.driver");
+  refused("\n  microsteps: 257\n",
+          "stepper.microsteps = 257 is out of range; allowed: an integer from 0 to 256");
+  refused("\n  microsteps: -1\n", "stepper.microsteps = -1 is out of range");
+  refused("\n  microsteps: 4.5\n", "stepper.microsteps = 4.5 is not an integer");
+  refused("\n  current_bandwidth: 0\n",
+          "stepper.current_bandwidth = 0 is out of range; allowed: a finite number > 0");
+  refused("\n  current_bandwidth: .inf\n", "stepper.current_bandwidth");
+  refused("\n  voltage_gradient: -0.1\n",
+          "stepper.voltage_gradient = -0.1 is out of range; allowed: a finite number >= 0");
+}
+
+TEST_CASE("track with the currents as states: the electrical columns, and a fast current loop is the ideal "
+          "drive",
+          "[electrical][track]") {
+  // The stepper drive of `track` on a robot whose driver is `current` (MODEL.md sections 14, 15):
+  // the closed loop forwards the drive's states. At f_c = 3e5 Hz and V_s = 1000 V the currents
+  // follow their references within 1/omega_c, so the pose follows the ideal drive's: the position
+  // error of the two runs differs by less than 1e-4 m over 1 s of the circle example (the
+  // deviation falls as 1/f_c: 6.8e-6 rad of wheel angle at 3e5 Hz in the open-loop test above,
+  // times r = 0.04 m, is 3e-7 m; the loop's odometry quantisation is the same in both). Both
+  // integrators, and the electrical report's balance.
+  run::Tracking tr = io::load_tracking_file(std::string(RICIMAF_SOURCE_DIR) +
+                                            "/examples/tracking/circle_kanayama_stepper.yaml");
+  tr.duration = 1.0;
+  DriveParams p;
+  p.stepper->supply_voltage = 1000.0;
+  const DriveModel ideal(p);
+  DriveParams pe = p;
+  pe.stepper->driver = StepperDriver::Current;
+  pe.stepper->current_bandwidth = 3e5;
+  const DriveModel electrical(pe);
+  for (const auto integrator : kBoth) {
+    commands::TrackOptions opt;
+    opt.integrator = integrator;
+    opt.tolerances.rtol = 1e-9;
+    opt.tolerances.atol = 1e-11;
+    run::MemorySink a, b;
+    const commands::TrackResult ra = commands::track(ideal, ideal, tr, opt, a);
+    const commands::TrackResult rb = commands::track(electrical, electrical, tr, opt, b);
+    REQUIRE(ra.ok());
+    REQUIRE(rb.ok());
+    const Table ta = table_of(a.table()), tb = table_of(b.table());
+    CHECK(tb.find("current_a_r") == ta.find("torque_limit_l") + 1); // after the stepper columns
+    CHECK(tb.find("voltage_b_l") == tb.find("current_a_r") + 7);
+    CHECK(tb.find("x_ref") == tb.find("voltage_b_l") + 1);
+    const double dx = std::max(column_max_abs_diff(ta, tb, "x"), column_max_abs_diff(ta, tb, "y"));
+    std::printf(
+        "[electrical] track, %s: current driver at 3e5 Hz against the ideal drive: max |dx|, |dy| = %.3e m\n",
+        name_of(integrator), dx);
+    CHECK(dx < 1e-4);
+    REQUIRE(rb.run.electrical.has_value());
+    for (const auto &m : rb.run.electrical->motors)
+      CHECK(std::fabs(m.balance_error) < 1e-7 * m.supply_energy);
+  }
 }

@@ -34,67 +34,37 @@ enum : int {
 };
 } // namespace electrical_state
 
-/// The stepper drive of StepperDriveTpl (the same command: theta_cmd(t) = theta(0) + integral of
-/// eta_cmd) with the currents of MODEL.md section 15 as states instead of section 13's
-/// quasi-static amplitude. Per motor i (theta_e = N_r N theta_i, omega_m = N thetadot_i):
+/// The two motors' electrical side as the robot's wheels see it (MODEL.md section 15): the
+/// torques of the phase currents z, the rates of the currents and of the energy quadratures, the
+/// driver law's switching functions, with their Jacobians. The table angles phi_q [electrical rad]
+/// and the commanded shaft rates omega_cmd [rad/s] of both motors are arguments: the command is
+/// the drive's (an open-loop profile, a controller's step rate). Per motor m (theta_e = N_r N
+/// theta_m, omega_m = N thetadot_m):
 ///
-///     tau_i = N [K_m (-i_A sin theta_e + i_B cos theta_e) - T_d sin(4 theta_e) - b_m omega_m]
+///     tau_m = N [K_m (-i_A sin theta_e + i_B cos theta_e) - T_d sin(4 theta_e) - b_m omega_m]
 ///     L di/dt = v(driver) - R i - e(theta_e, omega_m)                         (PhaseElectricsTpl)
 ///
 /// and, as quadratures (states that nothing depends on; they close the energy balance exactly to
 /// the integrator's tolerance): the supply energy, the copper loss and the electromagnetic work.
-///
-/// Events: the command's breakpoints and, with a microstepped table, every microstep boundary of
-/// either motor (the table angle is a staircase in t: the times are roots of the piecewise
-/// quadratic command angle, known in advance); sample() holds the table level of the interval
-/// that starts at the event. Switching functions: the driver law's corners (PhaseElectricsTpl::
-/// switching(), two per motor): the clamp of the `current` bridge, or where the `voltage` drive's
-/// amplitude meets the supply.
-template <typename Scalar, typename Storage = BreakpointView<Scalar>>
-class ElectricalStepperDriveTpl {
+template <typename Scalar>
+class ElectricalPairTpl {
 public:
-  static constexpr bool kStateDependent = true;
   static constexpr int kStates = electrical_state::COUNT;
-  static constexpr int kSwitches = 4;
-  using Command = StepperDriveTpl<Scalar, Storage>;
-  using Profile = typename Command::Profile;
   using Z = ComponentStateTpl<Scalar, kStates>;
 
-  /// \param motors  the motors (for the load angle and the section 13 helpers of the report).
-  /// \param stepper the parameters (driver, table, electrical constants), the motors' own.
-  /// \param command the step-rate command as wheel rates [rad/s] against t [s].
-  /// \param theta0  the wheel angles at t = 0 [rad]: the rotors sit at the commanded angle.
-  ElectricalStepperDriveTpl(const StepperPairTpl<Scalar> &motors, const StepperTpl<Scalar> &stepper,
-                            Profile command, const Vector2<Scalar> &theta0)
-      : cmd_(motors, std::move(command), theta0), el_(stepper, motors.motor().gear_ratio()),
-        per_wheel_(el_.rotor_teeth() * el_.gear_ratio()) {
-    for (int m = 0; m < 2; ++m)
-      level_[m] = el_.table_level(per_wheel_ * theta0[m]);
-  }
+  ElectricalPairTpl() = default;
+  ElectricalPairTpl(const StepperTpl<Scalar> &stepper, Scalar gear_ratio)
+      : el_(stepper, gear_ratio), per_wheel_(el_.rotor_teeth() * gear_ratio) {}
 
-  const Command &command() const { return cmd_; }
-  const StepperPairTpl<Scalar> &motors() const { return cmd_.motors(); }
   const PhaseElectricsTpl<Scalar> &electrics() const { return el_; }
-  Vector2<Scalar> theta_cmd(Scalar t) const { return cmd_.theta_cmd(t); }
-  Vector2<Scalar> eta_cmd(Scalar t) const { return cmd_.eta_cmd(t); }
-
-  /// The table angles phi_q [electrical rad] of both motors at t (the held levels with a
-  /// microstepped table: valid between sample() at an event and the next event).
-  Vector2<Scalar> table_angles(Scalar t) const {
-    const Vector2<Scalar> phi = per_wheel_ * cmd_.theta_cmd(t);
-    return {el_.table_angle(phi[0], level_[0]), el_.table_angle(phi[1], level_[1])};
-  }
-
-  /// The phase voltages [V] (v_A, v_B) of motor m (0 right, 1 left) at (t, z).
-  PhasePairTpl<Scalar> voltages(Scalar t, int m, const Z &z) const {
-    return el_.voltages(table_angles(t)[m], el_.gear_ratio() * cmd_.eta_cmd(t)[m], currents(z, m));
-  }
-  /// The phase currents [A] of motor m in z.
+  /// N_r N [electrical rad per wheel rad].
+  Scalar per_wheel() const { return per_wheel_; }
+  /// The phase currents [A] of motor m (0 right, 1 left) in z.
   static PhasePairTpl<Scalar> currents(const Z &z, int m) { return {z[2 * m], z[2 * m + 1]}; }
 
-  Z initial_state() const {
+  /// z at the start: the currents at their references i*(phi_q) (MODEL.md section 15), energies 0.
+  Z initial_state(const Vector2<Scalar> &phi_q) const {
     Z z = Z::Zero();
-    const Vector2<Scalar> phi_q = table_angles(Scalar(0));
     for (int m = 0; m < 2; ++m) {
       const PhasePairTpl<Scalar> i = el_.reference_currents(phi_q[m]);
       z[2 * m] = i.a;
@@ -103,7 +73,8 @@ public:
     return z;
   }
 
-  Vector2<Scalar> torque(Scalar, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
+  /// The wheel torques [N m]; J: d tau / d(q, v), Jz: d tau / dz.
+  Vector2<Scalar> torque(const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
                          InputJacobianTpl<Scalar> *J = nullptr,
                          Eigen::Matrix<Scalar, 2, kStates> *Jz = nullptr) const {
     using std::cos;
@@ -130,16 +101,16 @@ public:
     return tau;
   }
 
-  Z state_rate(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
-               Eigen::Matrix<Scalar, kStates, 14> *Jqv = nullptr,
+  /// dz/dt at the table angles phi_q and commanded shaft rates omega_cmd; Jqv: d f_z / d(q, v),
+  /// Jz: d f_z / dz.
+  Z state_rate(const Vector2<Scalar> &phi_q, const Vector2<Scalar> &omega_cmd, const Vector7<Scalar> &q,
+               const Vector7<Scalar> &v, const Z &z, Eigen::Matrix<Scalar, kStates, 14> *Jqv = nullptr,
                Eigen::Matrix<Scalar, kStates, kStates> *Jz = nullptr) const {
     using std::cos;
     using std::sin;
     namespace es = electrical_state;
     const auto &wheel = layout::wheel_coordinate;
     const Scalar n = el_.gear_ratio(), km = el_.torque_constant(), r = el_.resistance(), l = el_.inductance();
-    const Vector2<Scalar> phi_q = table_angles(t);
-    const Vector2<Scalar> eta = cmd_.eta_cmd(t);
     Z zd = Z::Zero();
     if (Jqv) Jqv->setZero();
     if (Jz) Jz->setZero();
@@ -150,7 +121,7 @@ public:
       const Scalar s = sin(th), c = cos(th);
       const PhasePairTpl<Scalar> i = currents(z, m);
       PhasePairTpl<Scalar> dv;
-      const PhasePairTpl<Scalar> u = el_.voltages(phi_q[m], n * eta[m], i, Jqv || Jz ? &dv : nullptr);
+      const PhasePairTpl<Scalar> u = el_.voltages(phi_q[m], omega_cmd[m], i, Jqv || Jz ? &dv : nullptr);
       const PhasePairTpl<Scalar> di = el_.current_rate(th, w, i, u);
       const Scalar t_em = km * (-i.a * s + i.b * c);
       zd[ia_k] = di.a;
@@ -182,48 +153,131 @@ public:
     return zd;
   }
 
-  /// The first event after t: the command's next breakpoint or, with a microstepped table, the
-  /// first microstep boundary of either motor's command angle before it.
-  Scalar next_event(Scalar t) const {
-    const Scalar inf = std::numeric_limits<Scalar>::infinity();
-    const Scalar bp = cmd_.command().next_breakpoint_after(t, inf);
-    if (el_.microsteps() == 0) return bp;
-    // the command angle within t's segment: phi(t + tau) = phi + w tau + a tau^2 / 2 (exact)
-    const Scalar end = bp < inf ? bp : t + Scalar(1e9);
-    const Vector2<Scalar> phi = per_wheel_ * cmd_.theta_cmd(t);
-    const Vector2<Scalar> w = per_wheel_ * cmd_.eta_cmd(t);
-    const Vector2<Scalar> a = per_wheel_ * cmd_.command().slope(t);
-    Scalar best = bp;
+  /// The driver law's switching functions, two per motor (PhaseElectricsTpl::switching()).
+  void switching(const Vector2<Scalar> &phi_q, const Vector2<Scalar> &omega_cmd, const Z &z,
+                 Scalar *g) const {
+    for (int m = 0; m < 2; ++m)
+      el_.switching(phi_q[m], omega_cmd[m], currents(z, m), g + 2 * m);
+  }
+
+  /// The first microstep boundary of either motor in (t, end] for the command angles theta_cmd
+  /// [rad], their rates eta [rad/s] and accelerations a [rad/s^2] at t (quadratic to `end`);
+  /// +infinity with the continuous table or when there is none.
+  Scalar next_boundary(Scalar t, Scalar end, const Vector2<Scalar> &theta_cmd, const Vector2<Scalar> &eta,
+                       const Vector2<Scalar> &a) const {
+    Scalar best = std::numeric_limits<Scalar>::infinity();
+    if (el_.microsteps() == 0) return best;
     for (int m = 0; m < 2; ++m) {
-      const Scalar b = next_table_boundary(t, end, phi[m], w[m], a[m], el_.microstep_angle());
+      const Scalar b = next_table_boundary(t, end, per_wheel_ * theta_cmd[m], per_wheel_ * eta[m],
+                                           per_wheel_ * a[m], el_.microstep_angle());
       if (b < best) best = b;
     }
     return best;
   }
 
+private:
+  PhaseElectricsTpl<Scalar> el_;
+  Scalar per_wheel_ = Scalar(50);
+};
+
+/// The stepper drive of StepperDriveTpl (the same command: theta_cmd(t) = theta(0) + integral of
+/// eta_cmd) with the currents of MODEL.md section 15 as states instead of section 13's
+/// quasi-static amplitude (ElectricalPairTpl).
+///
+/// Events: the command's breakpoints and, with a microstepped table, every microstep boundary of
+/// either motor (the table angle is a staircase in t: the times are roots of the piecewise
+/// quadratic command angle, known in advance); sample() holds the table level of the interval
+/// that starts at the event. Switching functions: the driver law's corners (PhaseElectricsTpl::
+/// switching(), two per motor): the clamp of the `current` bridge, or where the `voltage` drive's
+/// amplitude meets the supply.
+template <typename Scalar, typename Storage = BreakpointView<Scalar>>
+class ElectricalStepperDriveTpl {
+public:
+  static constexpr bool kStateDependent = true;
+  static constexpr int kStates = electrical_state::COUNT;
+  static constexpr int kSwitches = 4;
+  using Command = StepperDriveTpl<Scalar, Storage>;
+  using Profile = typename Command::Profile;
+  using Z = ComponentStateTpl<Scalar, kStates>;
+
+  /// \param motors  the motors (for the load angle and the section 13 helpers of the report).
+  /// \param stepper the parameters (driver, table, electrical constants), the motors' own.
+  /// \param command the step-rate command as wheel rates [rad/s] against t [s].
+  /// \param theta0  the wheel angles at t = 0 [rad]: the rotors sit at the commanded angle.
+  ElectricalStepperDriveTpl(const StepperPairTpl<Scalar> &motors, const StepperTpl<Scalar> &stepper,
+                            Profile command, const Vector2<Scalar> &theta0)
+      : cmd_(motors, std::move(command), theta0), pair_(stepper, motors.motor().gear_ratio()) {
+    for (int m = 0; m < 2; ++m)
+      level_[m] = electrics().table_level(pair_.per_wheel() * theta0[m]);
+  }
+
+  const Command &command() const { return cmd_; }
+  const StepperPairTpl<Scalar> &motors() const { return cmd_.motors(); }
+  const PhaseElectricsTpl<Scalar> &electrics() const { return pair_.electrics(); }
+  const ElectricalPairTpl<Scalar> &pair() const { return pair_; }
+  Vector2<Scalar> theta_cmd(Scalar t) const { return cmd_.theta_cmd(t); }
+  Vector2<Scalar> eta_cmd(Scalar t) const { return cmd_.eta_cmd(t); }
+
+  /// The table angles phi_q [electrical rad] of both motors at t (the held levels with a
+  /// microstepped table: valid between sample() at an event and the next event).
+  Vector2<Scalar> table_angles(Scalar t) const {
+    const Vector2<Scalar> phi = pair_.per_wheel() * cmd_.theta_cmd(t);
+    return {electrics().table_angle(phi[0], level_[0]), electrics().table_angle(phi[1], level_[1])};
+  }
+  /// The commanded shaft rates N eta_cmd(t) [rad/s].
+  Vector2<Scalar> omega_cmd(Scalar t) const { return electrics().gear_ratio() * cmd_.eta_cmd(t); }
+
+  /// The phase voltages [V] (v_A, v_B) of motor m (0 right, 1 left) at (t, z).
+  PhasePairTpl<Scalar> voltages(Scalar t, int m, const Z &z) const {
+    return electrics().voltages(table_angles(t)[m], omega_cmd(t)[m],
+                                ElectricalPairTpl<Scalar>::currents(z, m));
+  }
+
+  Z initial_state() const { return pair_.initial_state(table_angles(Scalar(0))); }
+
+  Vector2<Scalar> torque(Scalar, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
+                         InputJacobianTpl<Scalar> *J = nullptr,
+                         Eigen::Matrix<Scalar, 2, kStates> *Jz = nullptr) const {
+    return pair_.torque(q, v, z, J, Jz);
+  }
+
+  Z state_rate(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
+               Eigen::Matrix<Scalar, kStates, 14> *Jqv = nullptr,
+               Eigen::Matrix<Scalar, kStates, kStates> *Jz = nullptr) const {
+    return pair_.state_rate(table_angles(t), omega_cmd(t), q, v, z, Jqv, Jz);
+  }
+
+  /// The first event after t: the command's next breakpoint or, with a microstepped table, the
+  /// first microstep boundary of either motor's command angle before it.
+  Scalar next_event(Scalar t) const {
+    const Scalar inf = std::numeric_limits<Scalar>::infinity();
+    const Scalar bp = cmd_.command().next_breakpoint_after(t, inf);
+    if (electrics().microsteps() == 0) return bp;
+    // the command angle within t's segment: phi(t + tau) = phi + w tau + a tau^2 / 2 (exact)
+    const Scalar end = bp < inf ? bp : t + Scalar(1e9);
+    const Scalar b = pair_.next_boundary(t, end, cmd_.theta_cmd(t), cmd_.eta_cmd(t), cmd_.command().slope(t));
+    return b < bp ? b : bp;
+  }
+
   /// At the start and at every event: the table levels of the interval that starts at t (taken
   /// at its midpoint, so a boundary at t itself counts on the side it leads to).
   void sample(Scalar t, const Vector7<Scalar> &, const Vector7<Scalar> &, const Z &) {
-    if (el_.microsteps() == 0) return;
+    if (electrics().microsteps() == 0) return;
     const Scalar next = next_event(t);
     const Scalar mid =
         next < std::numeric_limits<Scalar>::infinity() ? Scalar(0.5) * (t + next) : t + Scalar(1);
-    const Vector2<Scalar> phi = per_wheel_ * cmd_.theta_cmd(mid);
+    const Vector2<Scalar> phi = pair_.per_wheel() * cmd_.theta_cmd(mid);
     for (int m = 0; m < 2; ++m)
-      level_[m] = el_.table_level(phi[m]);
+      level_[m] = electrics().table_level(phi[m]);
   }
 
   void switching(Scalar t, const Vector7<Scalar> &, const Vector7<Scalar> &, const Z &z, Scalar *g) const {
-    const Vector2<Scalar> phi_q = table_angles(t);
-    const Vector2<Scalar> eta = cmd_.eta_cmd(t);
-    for (int m = 0; m < 2; ++m)
-      el_.switching(phi_q[m], el_.gear_ratio() * eta[m], currents(z, m), g + 2 * m);
+    pair_.switching(table_angles(t), omega_cmd(t), z, g);
   }
 
 private:
   Command cmd_;
-  PhaseElectricsTpl<Scalar> el_;
-  Scalar per_wheel_; ///< N_r N [electrical rad per wheel rad]
+  ElectricalPairTpl<Scalar> pair_;
   Scalar level_[2] = {Scalar(0), Scalar(0)};
 };
 

@@ -310,6 +310,16 @@ Span span_of(const PyTracking &t) {
   return {t.value.duration, t.value.output_step, t.value.controller.period};
 }
 
+/// The other stops of the integrator that the budget counts as control periods: a motion's
+/// microstep boundaries (commands::microstep_events(), as ricimaf-sim drive counts them).
+double extra_events(const ricimaf::DriveModel &model, const PyMotion &m) {
+  return cmd::microstep_events(model, m.value);
+}
+template <typename Input>
+double extra_events(const ricimaf::DriveModel &, const Input &) {
+  return 0.0;
+}
+
 /// The job of the command `info` that runs `command(model, input, opt, sink, hooks)` on the input
 /// as its class Input (the options checked by the caller). max_steps not given (Python's None):
 /// the default step budget of ricimaf-sim for this input (commands/bounds.hpp), which the job
@@ -321,7 +331,8 @@ Job make_job(const cmd::CommandInfo &info, const ricimaf::DriveModel &model, py:
   Job job{info.name, {}};
   if (!v.given("max_steps")) {
     const Span span = span_of(*in);
-    const double samples = span.period > 0.0 ? std::floor(span.duration / span.period) : 0.0;
+    const double samples =
+        (span.period > 0.0 ? std::floor(span.duration / span.period) : 0.0) + extra_events(model, *in);
     opt.tolerances.max_steps = cmd::default_step_budget(
         span.duration, ricimaf::run::OutputTimes(span.duration, span.output_step).count(), samples);
     job.default_budget = opt.tolerances.max_steps;

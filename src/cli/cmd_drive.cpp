@@ -16,7 +16,8 @@ void add_drive(CLI::App &app, int &exit_code) {
     commands::DriveOptions opt = checked_options([&] { return commands::drive_options(a.values()); });
     const DriveModel model(load_stepper_params(a.file("params"), "drive"));
     const io::Motion motion = io::load_motion_file(a.input_file());
-    opt.tolerances = a.run_tolerances(motion.duration, motion.output_step);
+    opt.tolerances =
+        a.run_tolerances(motion.duration, motion.output_step, 0.0, commands::microstep_events(model, motion));
     return run_to_csv(a, "the drive", [&](run::RowSink &sink, const run::RunHooks &hooks) {
       return commands::drive(model, motion, opt, sink, hooks);
     });

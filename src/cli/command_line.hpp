@@ -42,13 +42,16 @@ public:
   /// The tolerances of a run of `duration` [s] with rows every `output_step` [s] and a control
   /// period `period` [s] (`track`; 0: none): as given, and the default step budget
   /// (commands::default_step_budget(), the Python binding's too) when --max-steps was not given.
-  commands::Tolerances run_tolerances(double duration, double output_step, double period = 0.0) const {
+  /// `events`: the run's other stops of the integrator, counted as control periods (`drive`'s
+  /// microstep boundaries, commands::microstep_events()).
+  commands::Tolerances run_tolerances(double duration, double output_step, double period = 0.0,
+                                      double events = 0.0) const {
     commands::Tolerances tol = commands::tolerances_of(values_);
     if (values_.given("max_steps")) {
       detail::g_default_step_budget = 0;
       return tol;
     }
-    const double samples = period > 0.0 ? std::floor(duration / period) : 0.0;
+    const double samples = (period > 0.0 ? std::floor(duration / period) : 0.0) + events;
     tol.max_steps =
         commands::default_step_budget(duration, run::OutputTimes(duration, output_step).count(), samples);
     detail::g_default_step_budget = tol.max_steps;

@@ -94,6 +94,35 @@ inline const CommandInfo &pullout_command() {
   return info;
 }
 
+/// The microstep boundaries a motion's command crosses (MODEL.md section 15: with
+/// `stepper.microsteps` mu > 0 every boundary of the table is an event of the integration, a stop
+/// and restart): per motor, N_r N (integral of |eta_cmd| over [0, duration]) / D + 1, D = pi / (2
+/// mu), summed over both; 0 for the ideal driver or the continuous table. The default step budget
+/// counts them as control periods (bounds.hpp): at mu = 256 and 10 rad/s at the wheel that is 1.6e5
+/// events a second.
+inline double microstep_events(const DriveModel &model, const run::Motion &motion) {
+  if (!model.stepper().has_value() || model.stepper()->driver == StepperDriver::Ideal ||
+      model.stepper()->microsteps == 0)
+    return 0.0;
+  const double per_wheel = model.stepper()->rotor_teeth * model.params().motor.gear_ratio;
+  const double D = 3.14159265358979323846 / (2.0 * model.stepper()->microsteps);
+  double travel = 0.0; // integral of |eta_r| + |eta_l| [rad]
+  const std::vector<Breakpoint> &w = motion.wheel_rates;
+  const auto piece = [](double a, double b, double dt) { // integral of |linear from a to b| over dt
+    const double fa = std::fabs(a), fb = std::fabs(b);
+    if (a * b >= 0.0) return 0.5 * (fa + fb) * dt;
+    return 0.5 * (a * a + b * b) / (fa + fb) * dt;
+  };
+  for (std::size_t k = 0; k + 1 < w.size(); ++k) {
+    const double t1 = std::min(w[k + 1].t, motion.duration);
+    if (t1 <= w[k].t) break;
+    travel += piece(w[k].right, w[k + 1].right, t1 - w[k].t) + piece(w[k].left, w[k + 1].left, t1 - w[k].t);
+  }
+  if (!w.empty() && w.back().t < motion.duration)
+    travel += (std::fabs(w.back().right) + std::fabs(w.back().left)) * (motion.duration - w.back().t);
+  return per_wheel * travel / D + 2.0 * double(w.size() + 1);
+}
+
 /// \throws std::invalid_argument unless the model has a stepper section (MODEL.md section 13).
 inline void require_stepper(const DriveModel &model, const char *command) {
   if (!model.stepper().has_value())

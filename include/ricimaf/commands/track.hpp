@@ -20,7 +20,9 @@
 #include "ricimaf/run/loop.hpp"
 #include "ricimaf/run/stepper_report.hpp"
 #include "ricimaf/run/tracking_input.hpp"
+#include "ricimaf/run/electrical_report.hpp"
 #include "ricimaf/tracking/closed_loop.hpp"
+#include "ricimaf/tracking/electrical_step_rate.hpp"
 
 namespace ricimaf {
 namespace commands {
@@ -180,8 +182,17 @@ void add_track_columns(run::Recorder &rec, const Loop *loop) {
         const double delta = at(r).load_angle[i];
         return std::isnan(delta) ? delta : double(StepperMotor::lost_steps(delta));
       });
-    rec.add("torque_limit_r", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[0]; });
-    rec.add("torque_limit_l", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[1]; });
+    if constexpr (Loop::kStates > 0) { // the currents as states (MODEL.md section 15): N K_m |i|
+      const auto *d = &loop->drive();
+      rec.add("torque_limit_r", "N m",
+              [d](const TrajectoryRow &r) { return run::current_torque_limit(*d, r)[0]; });
+      rec.add("torque_limit_l", "N m",
+              [d](const TrajectoryRow &r) { return run::current_torque_limit(*d, r)[1]; });
+      run::add_electrical_columns(rec, loop->drive());
+    } else {
+      rec.add("torque_limit_r", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[0]; });
+      rec.add("torque_limit_l", "N m", [m](const TrajectoryRow &r) { return m->torque_limit(r.qdot)[1]; });
+    }
   }
   rec.add("x_ref", "m", [at](const TrajectoryRow &r) { return at(r).reference.x; });
   rec.add("y_ref", "m", [at](const TrajectoryRow &r) { return at(r).reference.y; });
@@ -224,6 +235,10 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
       monitor->add_step(ta, tb, q, w);
     });
   }
+  // the currents as states: the electrical report of `drive`
+  std::unique_ptr<run::ElectricalMonitor<typename Loop::DriveType>> electrical;
+  if constexpr (Loop::kStates > 0)
+    electrical = std::make_unique<run::ElectricalMonitor<typename Loop::DriveType>>(loop.drive());
   const tracking::Reference ref = loop.reference();
   double last_t = 0.0;
   Vector2<double> last_tau = Vector2<double>::Zero();
@@ -245,6 +260,7 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
     rep.final_position_error = ep;
     rep.final_heading_error = eh;
     if constexpr (Loop::kStepperDrive) steps->add(row);
+    if constexpr (Loop::kStates > 0) electrical->add(row);
     last_t = row.t;
     last_tau = row.tau;
   };
@@ -270,6 +286,7 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
   rep.torque_sq =
       tot.torque_sq + (last_t > tot.last_sample ? (last_t - tot.last_sample) * last_tau.squaredNorm() : 0.0);
   if (steps) result.run.stepper = steps->result();
+  if (electrical) result.run.electrical = electrical->result();
   return result;
 }
 
@@ -308,6 +325,16 @@ auto with_closed_loop(const DriveModel &robot, const Model &controller, const ru
       if (tr.sensing.pose == tracking::PoseSensing::Steps)
         throw std::invalid_argument(
             "pose sensing 'steps' (the commanded step counts) needs the stepper drive");
+    }
+    if constexpr (Drive::kSteps) {
+      // a robot whose drivers have dynamics (MODEL.md section 15): the currents as states
+      if (robot.stepper()->driver != StepperDriver::Ideal) {
+        tracking::ElectricalStepRateDriveTpl<double> d(StepperPair(robot), *robot.stepper(),
+                                                       std::isfinite(tr.controller.limits.max_accel));
+        d.set_start_angles(Vector2<double>(tr.q0[coord::THETA_R], tr.q0[coord::THETA_L]));
+        return f(tracking::ClosedLoopTpl<double, tracking::ElectricalStepRateDriveTpl<double>>(
+            controller, ref, tr.controller, tr.sensing, d));
+      }
     }
     return f(tracking::ClosedLoopTpl<double, Drive>(controller, ref, tr.controller, tr.sensing,
                                                     drive.make(robot, tr.controller)));

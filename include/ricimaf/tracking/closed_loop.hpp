@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "ricimaf/component.hpp"
 #include "ricimaf/input.hpp"
 #include "ricimaf/stepper_drive.hpp"
 #include "ricimaf/tracking/controller.hpp"
@@ -131,6 +132,15 @@ public:
   }
   /// The step rate as wheel rates eta_cmd(t) [rad/s].
   Vector2<Scalar> eta_cmd(Scalar t) const { return rate_at(t); }
+  /// Its rate of change [rad/s^2] at t: the ramp's slope within the ramp, else 0.
+  Vector2<Scalar> accel_cmd(Scalar t) const {
+    if (!ramp_ || t - t_k_ >= period_) return Vector2<Scalar>::Zero();
+    return (to_ - from_) / period_;
+  }
+  /// Where theta_cmd changes its polynomial after t [s]: the end of the ramp, or +infinity.
+  Scalar next_kink(Scalar t) const {
+    return ramp_ && t < t_k_ + period_ ? t_k_ + period_ : std::numeric_limits<Scalar>::infinity();
+  }
 
   Vector2<Scalar> torque(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v,
                          InputJacobianTpl<Scalar> *J = nullptr) const {
@@ -211,7 +221,12 @@ public:
   static constexpr int kSwitches = Drive::kSwitches;
   /// A stepper drive's torque is continuous across a sample (theta_cmd is), a torque drive's
   /// jumps (input.hpp): the integrators restart at each sample only for the latter.
-  static constexpr bool kContinuousAtEvents = Drive::kSteps;
+  /// A drive with states of its own (the phase currents, MODEL.md section 15) has events of its
+  /// own too and restarts the integrators at each (its currents' rates jump there).
+  static constexpr bool kContinuousAtEvents = Drive::kSteps && input_states<Drive>::value == 0;
+  /// The drive's continuous states (component.hpp), forwarded: 0 for the section 13 drives.
+  static constexpr int kStates = input_states<Drive>::value;
+  using Z = ComponentStateTpl<Scalar, kStates>;
   /// A torque drive's held torque extends to before the sample (input.hpp): IDA keeps its order
   /// across a sample by rebuilding its history for the new torque.
   static constexpr bool kExtendsBackwards = Drive::kExtendsBackwards;
@@ -238,8 +253,48 @@ public:
                          InputJacobianTpl<Scalar> *J = nullptr) const {
     return drive_.torque(t, q, v, J);
   }
-  /// The first sample time t0 + k T > t.
+  // --- with the drive's states (component.hpp; kStates > 0) -----------------------------------
+  template <int NZ = kStates, typename std::enable_if<(NZ > 0), int>::type = 0>
+  Vector2<Scalar> torque(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
+                         InputJacobianTpl<Scalar> *J = nullptr,
+                         Eigen::Matrix<Scalar, 2, NZ> *Jz = nullptr) const {
+    return drive_.torque(t, q, v, z, J, Jz);
+  }
+  template <int NZ = kStates, typename std::enable_if<(NZ > 0), int>::type = 0>
+  Z state_rate(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
+               Eigen::Matrix<Scalar, NZ, 14> *Jqv = nullptr,
+               Eigen::Matrix<Scalar, NZ, NZ> *Jz = nullptr) const {
+    return drive_.state_rate(t, q, v, z, Jqv, Jz);
+  }
+  template <int NZ = kStates, typename std::enable_if<(NZ > 0), int>::type = 0>
+  Z initial_state() const {
+    return drive_.initial_state();
+  }
+  /// An event with the drive's states: a control sample as sample(t, q, v) (the torques with z),
+  /// and at every event the drive's own bookkeeping up to the next event (its table levels).
+  template <int NZ = kStates, typename std::enable_if<(NZ > 0), int>::type = 0>
+  void sample(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z) {
+    sample_at(t, q, v, [&] { return drive_.torque(t, q, v, z); });
+    drive_.on_event(t, next_event(t));
+  }
+  template <int NZ = kStates, typename std::enable_if<(NZ > 0), int>::type = 0>
+  void switching(Scalar t, const Vector7<Scalar> &, const Vector7<Scalar> &, const Z &z, Scalar *g) const {
+    drive_.switching(t, z, g);
+  }
+  /// The drive, to set it up before the run starts (a stateful drive's start angles).
+  Drive &drive_to_set_up() { return drive_; }
+
+  /// The first event after t: the next sample time t0 + k T > t, or the drive's own event
+  /// before it (kStates > 0).
   Scalar next_event(Scalar t) const {
+    const Scalar ts = next_sample(t);
+    if constexpr (kStates > 0)
+      return drive_.next_event(t, ts);
+    else
+      return ts;
+  }
+  /// The first sample time t0 + k T > t.
+  Scalar next_sample(Scalar t) const {
     using std::floor;
     const Scalar T = controller_.settings().period;
     long long k = static_cast<long long>(floor((t - t0_) / T)) + 1;
@@ -253,10 +308,39 @@ public:
   /// A sample at t = t0 + k T (the integrators call it at t0 and at each event time); a second
   /// call for the same k does nothing.
   void sample(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v) {
+    sample_at(t, q, v, [&] { return drive_.torque(t, q, v); });
+  }
+  void switching(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &v, Scalar *g) const {
+    drive_.switching(v, g);
+  }
+
+  // --- what a command reports ----------------------------------------------------------------
+
+  const ModelTpl<Scalar> &controller_model() const { return model_; }
+  const ReferenceTpl<Scalar> &reference() const { return reference_; }
+  const ControllerSettingsTpl<Scalar> &controller_settings() const { return controller_.settings(); }
+  const SensingSettingsTpl<Scalar> &sensing() const { return sensing_; }
+  const Drive &drive() const { return drive_; }
+  /// The last sample's estimates and command (in force until the next sample).
+  const EstimateTpl<Scalar> &estimate() const { return estimate_; }
+  const TrackingCommandTpl<Scalar> &command() const { return command_; }
+  /// The wheel-rate command in force at t [rad/s] (t within the current period): a stepper's
+  /// step rate (ramping within the period when the acceleration is limited), a torque drive's eta_c.
+  Vector2<Scalar> eta_cmd(Scalar t) const { return drive_.eta_cmd(t); }
+  const LoopTotalsTpl<Scalar> &totals() const { return totals_; }
+
+private:
+  /// A control sample at t = t0 + k T (the integrators call sample() at t0 and at each event
+  /// time; an event that is not a sample time, a drive's own, and a second call for the same k do
+  /// nothing here). `torque_now()` gives the drive's torque at (t, q, v) (with its states).
+  template <typename TorqueNow>
+  void sample_at(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, TorqueNow &&torque_now) {
+    using std::abs;
     using std::floor;
     const Scalar T = controller_.settings().period;
     const long long k = static_cast<long long>(floor((t - t0_) / T + Scalar(0.5)));
     if (started_ && k <= k_) return;
+    if (started_ && abs(t - sample_time(k)) > Scalar(1e-6) * T) return; // a drive's event between samples
     const Vector2<Scalar> wheels(q[coord::THETA_R], q[coord::THETA_L]);
     const Vector2<Scalar> rates(v[coord::THETA_R], v[coord::THETA_L]);
     const PoseTpl<Scalar> truth{Scalar(q[coord::X]), Scalar(q[coord::Y]), Scalar(q[coord::PSI])};
@@ -275,7 +359,7 @@ public:
     } else {
       // the period [t_prev, t] just ended: its torque integral, then the sensors
       const Scalar dt = t - last_t_;
-      tau_end = drive_.torque(t, q, v);
+      tau_end = torque_now();
       totals_.torque_sq += Scalar(0.5) * dt * (torque_before_.squaredNorm() + tau_end.squaredNorm());
       ++totals_.periods;
       const Vector2<Scalar> reading = sensing_.pose == PoseSensing::Steps ? drive_theta(t) : wheels;
@@ -301,32 +385,14 @@ public:
     if (Drive::kSteps && !first)
       torque_before_ = tau_end;
     else
-      torque_before_ = drive_.torque(t, q, v);
+      torque_before_ = torque_now();
     ++totals_.commands;
     if (command_.rates.active()) ++totals_.limited_periods;
     if (command_.rates.rate_scale < Scalar(1)) ++totals_.rate_limited;
     if (command_.rates.accel_scale < Scalar(1)) ++totals_.accel_limited;
     totals_.last_sample = t;
   }
-  void switching(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &v, Scalar *g) const {
-    drive_.switching(v, g);
-  }
 
-  // --- what a command reports ----------------------------------------------------------------
-  const ModelTpl<Scalar> &controller_model() const { return model_; }
-  const ReferenceTpl<Scalar> &reference() const { return reference_; }
-  const ControllerSettingsTpl<Scalar> &controller_settings() const { return controller_.settings(); }
-  const SensingSettingsTpl<Scalar> &sensing() const { return sensing_; }
-  const Drive &drive() const { return drive_; }
-  /// The last sample's estimates and command (in force until the next sample).
-  const EstimateTpl<Scalar> &estimate() const { return estimate_; }
-  const TrackingCommandTpl<Scalar> &command() const { return command_; }
-  /// The wheel-rate command in force at t [rad/s] (t within the current period): a stepper's
-  /// step rate (ramping within the period when the acceleration is limited), a torque drive's eta_c.
-  Vector2<Scalar> eta_cmd(Scalar t) const { return drive_.eta_cmd(t); }
-  const LoopTotalsTpl<Scalar> &totals() const { return totals_; }
-
-private:
   Scalar sample_time(long long k) const { return t0_ + Scalar(k) * controller_.settings().period; }
   Vector2<Scalar> drive_theta(Scalar t) const {
     if constexpr (Drive::kSteps)
