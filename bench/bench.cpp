@@ -228,12 +228,29 @@ RunResult run_once(const Model &model, const io::Scenario &sc, const std::string
 
 // One whole stepper drive (MODEL.md section 13): every output row computed (multipliers, loads,
 // the commanded angles and load angles of the stepper columns), nothing written.
+// With a current or voltage driver (MODEL.md section 15) the drive with the phase currents as
+// states (commands::OwnedElectricalDrive), as ricimaf-sim drive runs it.
+template <typename Drive>
+RunResult run_drive_input(const DriveModel &model, const io::Motion &mo, const Drive &drive,
+                          const std::string &integrator, double rtol, double atol);
+
 RunResult run_drive_once(const DriveModel &model, const io::Motion &mo, const std::string &integrator,
                          double rtol, double atol) {
+  if (model.stepper()->driver != StepperDriver::Ideal)
+    return run_drive_input(
+        model, mo,
+        commands::OwnedElectricalDrive(StepperPair(model), *model.stepper(), mo.owned_wheel_rate_profile(),
+                                       Vector2<double>(mo.q0[coord::THETA_R], mo.q0[coord::THETA_L])),
+        integrator, rtol, atol);
+  return run_drive_input(model, mo, commands::stepper_drive(model, mo), integrator, rtol, atol);
+}
+
+template <typename Drive>
+RunResult run_drive_input(const DriveModel &model, const io::Motion &mo, const Drive &drive,
+                          const std::string &integrator, double rtol, double atol) {
   const io::OutputTimes times(mo.duration, mo.output_step);
   RunResult r;
   double sink = 0;
-  const commands::OwnedStepperDrive drive = commands::stepper_drive(model, mo);
   const Vector2<double> eta0 = drive.eta_cmd(0.0);
   auto rows = [&](auto &sim, auto failure) {
     sink = compute_rows(sim, times, r, failure, [&sim](const TrajectoryRow &row) {
@@ -245,15 +262,15 @@ RunResult run_drive_once(const DriveModel &model, const io::Motion &mo, const st
     ida::Options opt;
     opt.rtol = rtol;
     opt.atol = atol;
-    ida::Simulator<commands::OwnedStepperDrive> sim(model, drive, mo.q0, eta0, 0.0, opt);
+    ida::Simulator<Drive> sim(model, drive, mo.q0, eta0, 0.0, opt);
     rows(sim, [&] { return sim.error(); });
-    r.q_final = sim.y().segment<7>(IQ);
+    r.q_final = sim.y().template segment<7>(IQ);
     r.steps = sim.stats().steps;
     r.residual_evals = sim.stats().residual_evals;
     r.jacobian_evals = sim.stats().jacobian_evals;
   } else {
-    ReducedSimulatorTpl<double, commands::OwnedStepperDrive> sim(model, drive, mo.q0, eta0, 0.0,
-                                                                 RkOptionsTpl<double>{rtol, atol, 0, false});
+    ReducedSimulatorTpl<double, Drive> sim(model, drive, mo.q0, eta0, 0.0,
+                                           RkOptionsTpl<double>{rtol, atol, 0, false});
     rows(sim, [&] { return std::string(rk_status_text(sim.status())); });
     r.q_final = sim.q();
     r.steps = sim.stats().steps;

@@ -193,6 +193,27 @@ TEXT
     echo "| \`$label\` | $med | $fast | $steps | $err |"
   done
   echo
+  echo "## Electrical drive: the phase currents as states (MODEL.md section 15), drive_turn.yaml"
+  echo
+  echo "The same 10 s motion, default tolerances; the ideal drive (section 13) beside the current and voltage drivers (examples/electrical/); final position error against the rk path at rtol 1e-12 of the same driver."
+  echo
+  echo "| run | integration, median [ms] | fastest [ms] | steps | final position error [m] | vs ideal, same integrator |"
+  echo "|---|---|---|---|---|---|"
+  for integ in rk ida; do
+    ideal=""
+    for pf in $P examples/electrical/current.params.yaml examples/electrical/voltage.params.yaml; do
+      reps=11
+      "$bench" drive --params "$pf" --motion "$D" --integrator $integ --repeat $reps > "$build/bench-run.txt"
+      med=$(awk '/integration_ms_median/ {print $2}' "$build/bench-run.txt")
+      fast=$(awk '/integration_ms_fastest/ {print $2}' "$build/bench-run.txt")
+      steps=$(awk '/^steps:/ {print $2}' "$build/bench-run.txt")
+      err=$(awk '/final_position_error_m/ {print $2}' "$build/bench-run.txt")
+      [ -z "$ideal" ] && ideal=$med
+      ratio=$(awk -v a="$med" -v b="$ideal" 'BEGIN {printf "%.2fx", a / b}')
+      echo "| \`drive $integ, $(basename "$pf")\` | $med | $fast | $steps | $err | $ratio |"
+    done
+  done
+  echo
   # the firmware rebuilt from this tree first (a stale build-fw/ would report old figures)
   if command -v arm-none-eabi-g++ > /dev/null; then
     bash scripts/check-firmware.sh build-fw > /dev/null 2>&1 || echo "run-benchmarks: the firmware check failed" >&2

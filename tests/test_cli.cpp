@@ -488,6 +488,76 @@ TEST_CASE("ricimaf-sim drive matches the stepper reference cases with both integ
   }
 }
 
+TEST_CASE("ricimaf-sim drive and pullout reproduce the electrical reference cases (MODEL.md section 15)") {
+  // edrive_current_gentle through the binary with both integrators by the reference rule
+  // (tests/reference_support.hpp: the electrical columns 1e-5 of their largest value), and
+  // epullout_voltage: the dynamometer's grid is the reference's, so every row is compared at its
+  // speed (torque within 1e-4 (T_ideal(0) + 1e-3 N m) = 2.9e-5 N m, the flag equal; the onset row
+  // within 2e-3 N m); the summary names the driver and the unstable speeds.
+  using ricimaf_test::reference_path;
+  const std::string base = reference_path("edrive_current_gentle");
+  for (const char *integrator : {"ida", "rk"}) {
+    const std::string out = kTmp + "/edrive." + integrator + ".csv";
+    const Result r =
+        run("drive --params '" + base + ".params.yaml' --motion '" + base +
+            ".motion.yaml' --rtol 1e-10 --atol 1e-12 --integrator " + integrator + " --output '" + out + "'");
+    INFO(integrator << "\n" << r.err);
+    REQUIRE(r.code == 0);
+    CHECK(contains(r.err, "; electrical: right motor max current "));
+    CHECK(contains(r.err, " balance error "));
+    const ricimaf_test::Comparison cmp = ricimaf_test::compare_to_reference(
+        ricimaf_test::read_csv(base + ".csv"), ricimaf_test::read_csv(out), 50.0);
+    INFO(cmp.summary());
+    CHECK(cmp.ok);
+  }
+  const std::string pv = reference_path("epullout_voltage");
+  const Result r = run("pullout --params '" + pv + ".params.yaml'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(contains(r.err, "ricimaf-sim pullout (dynamometer, voltage driver): 30 rows"));
+  CHECK(contains(r.err, "unstable from 1371.44 full steps/s"));
+  std::istringstream csv(r.out);
+  const ricimaf_test::Table t = ricimaf_test::parse_csv(csv);
+  const ricimaf_test::Table e = ricimaf_test::read_csv(pv + ".csv");
+  REQUIRE(t.columns == e.columns);
+  REQUIRE(t.rows.size() == e.rows.size());
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    INFO("row " << i << " at " << e.rows[i][0] << " full steps/s");
+    CHECK(std::abs(t.rows[i][0] - e.rows[i][0]) <= 1e-9 * std::max(1.0, e.rows[i][0]));
+    CHECK(t.rows[i][7] == e.rows[i][7]);
+    CHECK(std::abs(t.rows[i][4] - e.rows[i][4]) <= (std::abs(e.rows[i][0] - 1136.63) < 0.01 ? 2e-3 : 2.9e-5));
+  }
+  // the dynamometer's options are bounded (bounds.hpp), exit 2 naming the option
+  for (const char *bad : {"--acceleration 0", "--load-inertia -1", "--speed-step 1e6"}) {
+    const Result b = run("pullout --params '" + pv + ".params.yaml' " + bad);
+    INFO(bad << ": " << b.err);
+    CHECK(b.code == 2);
+    CHECK(contains(b.err, std::string(bad).substr(0, std::string(bad).find(' '))));
+  }
+}
+
+TEST_CASE(
+    "drive, voltage driver: a commanded rate reaching 0 at a breakpoint that is a row (a root at an event)") {
+  // The voltage drive's switching function omega_cmd(t) (the corner of |omega_cmd| in V_a,
+  // MODEL.md section 15) vanishes exactly where the command stops at a breakpoint that is also an
+  // output time. A build of 2026-12-22 failed here: IDA's root finder returned a root within
+  // rounding of that stop, from where IDA cannot step ("tout too close to t0": exit 1 at t = 1 s,
+  // and at 5 s on examples/motions/stepper_gentle.yaml). Where the root falls depends on the step
+  // sequence, and the final code does not put it there without the guard either; the guard
+  // (ida::detail::Integrator::at_root: a root within 1000 rounding units of the target is taken at
+  // it) stays, and this run with it. Both integrators run through, at the default tolerances.
+  const std::string params = std::string(RICIMAF_SOURCE_DIR) + "/examples/electrical/voltage.params.yaml";
+  const std::string mot = write_file("stop_at_row.yaml", "duration: 1.2\noutput_step: 0.01\nwheel_rates:\n"
+                                                         "  - [0.0, 0.0, 0.0]\n  - [0.2, 7.5, 7.5]\n"
+                                                         "  - [1.0, 0.0, 0.0]\n  - [1.2, 0.0, 0.0]\n");
+  for (const char *integrator : {"ida", "rk"}) {
+    const Result r = run("drive --params '" + params + "' --motion '" + mot + "' --integrator " + integrator);
+    INFO(integrator << ": " << r.err);
+    CHECK(r.code == 0);
+    CHECK(lines_of(r.out).size() == 122); // the header and 121 rows
+  }
+}
+
 TEST_CASE("drive and pullout need a stepper section; a bad stepper key writes nothing") {
   using ricimaf_test::reference_path;
   const std::string mot = write_file("drive_motion.yaml", kMotion);

@@ -37,6 +37,7 @@ from ._core import (  # noqa: E402
     null_space_basis,
     null_space_basis_dot,
     outer_loops,
+    dynamometer_curve,
     pullout_curve,
     reduced_dynamics,
     stepper_amplitude,
@@ -56,6 +57,7 @@ from ._core import CONTACTS, COORDINATES, GRIPS, MULTIPLIERS, NORMAL_LOADS, RATE
 from ._results import (  # noqa: E402
     ContactSummary,
     Interrupted,
+    MotorElectrical,
     MotorReport,
     MotorTorqueNeed,
     Result,
@@ -81,6 +83,7 @@ __all__ = [
     "Result",
     "Summary",
     "ContactSummary",
+    "MotorElectrical",
     "MotorReport",
     "MotorTorqueNeed",
     "TrackingSummary",
@@ -123,5 +126,6 @@ __all__ = [
     "stepper_lost_steps",
     "stepper_torque_margin",
     "stepper_constants",
+    "dynamometer_curve",
     "pullout_curve",
 ]

@@ -7,7 +7,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-__all__ = ["ContactSummary", "MotorReport", "MotorTorqueNeed", "TrackingSummary", "Summary", "Result", "SolverError", "RunError",
+__all__ = ["ContactSummary", "MotorReport", "MotorElectrical", "MotorTorqueNeed", "TrackingSummary", "Summary", "Result", "SolverError", "RunError",
            "Interrupted"]
 
 
@@ -41,6 +41,21 @@ class MotorReport:
     max_abs_load_angle_time: float  #: [s]
     min_torque_margin: float  #: smallest 1 - |sin delta| before the first slip, over the steps [1]
     min_torque_margin_time: float  #: [s]
+
+
+@dataclasses.dataclass(frozen=True)
+class MotorElectrical:
+    """One stepper's electrical figures over a ``drive`` or ``track`` run with the phase currents
+    as states (``stepper.driver`` current or voltage; MODEL.md section 15, docs/stepper.md)."""
+
+    name: str  #: "right" or "left"
+    max_current: float  #: largest current amplitude sqrt(i_A^2 + i_B^2) over the rows [A]
+    max_current_time: float  #: [s]
+    supply_energy: float  #: integral of v.i [J]
+    copper_loss: float  #: integral of R |i|^2 [J]
+    work: float  #: integral of T_em omega_m, the electromagnetic work on the rotor [J]
+    magnetic_change: float  #: L (|i(T)|^2 - |i(0)|^2) / 2 [J]
+    balance_error: float  #: supply - copper - magnetic change - work [J] (0 for exact integration)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -103,6 +118,8 @@ class Summary:
     torque_need: Optional[Tuple[MotorTorqueNeed, MotorTorqueNeed]] = None
     #: the tracking figures of a ``track`` run; None otherwise
     tracking: Optional[TrackingSummary] = None
+    #: the two motors' electrical figures with a current or voltage driver; None otherwise
+    electrical: Optional[Tuple[MotorElectrical, MotorElectrical]] = None
 
     @property
     def lost_steps(self) -> Optional[Tuple[int, int]]:
@@ -138,6 +155,8 @@ class Summary:
             fields["tracking"] = TrackingSummary(**d["tracking"])
         if d.get("torque_need") is not None:
             fields["torque_need"] = tuple(MotorTorqueNeed(**m) for m in d["torque_need"]["motors"])
+        if d.get("electrical") is not None:
+            fields["electrical"] = tuple(MotorElectrical(**m) for m in d["electrical"]["motors"])
         return cls(**fields)
 
 

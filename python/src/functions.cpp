@@ -14,6 +14,8 @@
 #include <pybind11/pybind11.h>
 
 #include "ricimaf/commands/bounds.hpp"
+#include "ricimaf/commands/drive.hpp"
+#include "ricimaf/run/memory_sink.hpp"
 #include "ricimaf/constraints.hpp"
 #include "ricimaf/dynamics.hpp"
 #include "ricimaf/kinematics.hpp"
@@ -629,6 +631,44 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       "(intervals from 2 to 10^6, as ricimaf-sim pullout's): a dict of "
       "arrays full_steps_per_s [1/s], motor_rev_per_s [rev/s], wheel_rate [rad/s], robot_speed [m/s], "
       "torque_motor [N m], torque_wheel [N m].");
+  m.def(
+      "dynamometer_curve",
+      [](const PyParams &p, double load_inertia, double acceleration, double speed_step) {
+        stepper_motor(p); // ValueError without a stepper section
+        if (p.params.stepper.driver == ricimaf::StepperDriver::Ideal)
+          throw py::value_error(
+              "dynamometer_curve needs stepper.driver current or voltage (MODEL.md section 15); "
+              "the ideal driver's curve is pullout_curve()");
+        namespace cmd = ricimaf::commands;
+        cmd::PulloutOptions opt;
+        opt.load_inertia = load_inertia;
+        opt.acceleration = acceleration;
+        opt.speed_step = speed_step;
+        cmd::check(opt); // OptionError (a ValueError): the bounds of ricimaf-sim pullout's options
+        ricimaf::run::MemorySink sink;
+        {
+          py::gil_scoped_release release;
+          cmd::dynamometer_pullout(p.model, sink, opt);
+        }
+        const ricimaf::run::ColumnTable &t = sink.table();
+        py::dict d;
+        for (std::size_t j = 0; j < t.width(); ++j) {
+          py::array_t<double> col(py::ssize_t(t.rows()));
+          double *w = col.mutable_data();
+          for (std::size_t r = 0; r < t.rows(); ++r)
+            w[r] = t.at(r, j);
+          d[py::str(t.names()[j])] = col;
+        }
+        return d;
+      },
+      py::arg("params"), py::arg("load_inertia") = 0.0, py::arg("acceleration") = 2000.0,
+      py::arg("speed_step") = 50.0,
+      "The pull-out curve of a current or voltage driver on the simulated dynamometer (MODEL.md section 15, "
+      "ricimaf-sim pullout with such a driver): load_inertia J_L [kg m^2] and acceleration [rad/s^2] at the "
+      "shaft, the grid every speed_step full steps/s with the section 13 onset and end speed, up to the "
+      "first "
+      "unstable speed. A dict of arrays: the columns of pullout_curve, torque_motor_ideal [N m] and unstable "
+      "(1 where the motor slipped before the brake).");
 }
 
 } // namespace ricimaf_py

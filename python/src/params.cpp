@@ -128,7 +128,7 @@ void set_slot(ParamValues &p, const Slot &s, py::handle v) {
         drref(p, s) = ricimaf::StepperDriver(k);
         return;
       }
-    throw py::value_error(s.full + " = " + show_any(v) + " is not allowed; allowed: " + s.allowed);
+    throw py::value_error(s.full + " = " + word + " is not allowed; allowed: " + s.allowed);
   }
   if (!is_real_number(v))
     throw py::type_error(s.full + " = " + show_any(v) + " is a " + type_name(v) + "; expected " + s.allowed);

@@ -238,6 +238,7 @@ py::dict result_dict(const Ran &ran) {
   py::dict d = to_py(r.summary);
   d["stepper"] = r.stepper ? py::object(to_py(*r.stepper)) : py::none();
   d["torque_need"] = r.torque_need ? py::object(to_py(*r.torque_need)) : py::none();
+  d["electrical"] = r.electrical ? py::object(to_py(*r.electrical)) : py::none();
   d["tracking"] = ran.tracking ? py::object(to_py(*ran.tracking)) : py::none();
   std::string text = ricimaf::run::result_text(r);
   if (ran.tracking) text += "\n" + ricimaf::commands::tracking_text(*ran.tracking);
@@ -538,6 +539,8 @@ void bind_runs(py::module_ &m) {
         d["motor"] = fields_of<ricimaf::run::MotorReport>();
         d["torque_need"] = fields_of<ricimaf::run::TorqueNeedReport>();
         d["torque_need_motor"] = fields_of<ricimaf::run::TorqueNeedReport::Motor>();
+        d["electrical"] = fields_of<ricimaf::run::ElectricalReport>();
+        d["electrical_motor"] = fields_of<ricimaf::run::ElectricalMotorReport>();
         d["tracking"] = fields_of<cmd::TrackingReport>();
         return d;
       },

@@ -86,6 +86,7 @@ def test_stubs_are_the_module():
         (_results.ContactSummary, "contact"),
         (_results.MotorReport, "motor"),
         (_results.MotorTorqueNeed, "torque_need_motor"),
+        (_results.MotorElectrical, "electrical_motor"),
         (_results.TrackingSummary, "tracking"),
     ],
 )

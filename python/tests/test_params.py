@@ -27,7 +27,13 @@ def without_position(message, source):
 def test_file_values_by_name():
     p = ricimaf.Params.from_file(DATA_PARAMS)
     expected = file_values(DATA_PARAMS)
-    assert sorted(p.keys()) == sorted(expected)
+    # data/params.yaml leaves out MODEL.md section 15's keys, which take their defaults
+    section15 = {"stepper.driver": "ideal", "stepper.current_bandwidth": 3000.0,
+                 "stepper.voltage_gradient": expected["stepper.holding_torque"] / (2**0.5 * expected["stepper.rated_current"]),
+                 "stepper.microsteps": 0}
+    assert sorted(p.keys()) == sorted(list(expected) + list(section15))
+    for key, value in section15.items():
+        assert p[key] == pytest.approx(value, rel=1e-15) and type(p[key]) is type(value), key
     for key, value in expected.items():
         assert p[key] == value and type(p[key]) is type(value), key
     assert p.has_stepper and isinstance(p["stepper.rotor_teeth"], int)
@@ -184,7 +190,7 @@ def test_has_stepper_switch():
     with pytest.raises(ValueError, match="no stepper"):
         p.update({"stepper.damping": 0.01})
     p.has_stepper = True
-    assert len(p) == 31 and p["stepper.damping"] == 5.0e-3
+    assert len(p) == 35 and p["stepper.damping"] == 5.0e-3  # 9 keys of MODEL.md 13, 4 of section 15
 
 
 def test_pickle_copy_and_total_mass():
@@ -203,3 +209,32 @@ def test_file_errors():
         ricimaf.Params.from_yaml("geometry: [1, 2", "bad.yaml")
     with pytest.raises(TypeError):
         ricimaf.Params([1, 2, 3])
+
+
+def test_electrical_keys():
+    """MODEL.md section 15's keys: the driver a word, microsteps an int 0..256, the loader's sentences."""
+    p = ricimaf.Params()
+    p["stepper.driver"] = "voltage"
+    p["stepper.microsteps"] = 16
+    assert p["stepper.driver"] == "voltage" and p["stepper.microsteps"] == 16
+    assert "driver: voltage" in p.to_yaml() and ricimaf.Params.from_yaml(p.to_yaml()) == p
+    with pytest.raises(ValueError, match="stepper.driver = chopper is not allowed; allowed: one of ideal, current, voltage"):
+        p["stepper.driver"] = "chopper"
+    with pytest.raises(TypeError, match="stepper.driver"):
+        p["stepper.driver"] = 1
+    with pytest.raises(ValueError, match="stepper.microsteps = 257 is out of range; allowed: an integer from 0 to 256"):
+        p["stepper.microsteps"] = 257
+    with pytest.raises(ValueError, match="stepper.current_bandwidth = 0 is out of range"):
+        p["stepper.current_bandwidth"] = 0
+    d = p.to_dict()
+    del d["stepper"]["voltage_gradient"]
+    q = ricimaf.Params.from_dict(d)  # a dict without the gradient gets K_m, as a file does
+    assert q["stepper.voltage_gradient"] == pytest.approx(0.4 / (2**0.5 * 1.7), rel=1e-15)
+    curve = ricimaf.dynamometer_curve(p.replace({"stepper.microsteps": 0}))
+    assert list(curve) == ["full_steps_per_s", "motor_rev_per_s", "wheel_rate", "robot_speed", "torque_motor",
+                           "torque_wheel", "torque_motor_ideal", "unstable"]
+    assert curve["unstable"][-1] == 1.0 and curve["full_steps_per_s"][0] == 0.0
+    with pytest.raises(ValueError, match="acceleration = 0: must be"):
+        ricimaf.dynamometer_curve(p, acceleration=0.0)
+    with pytest.raises(ValueError, match="needs stepper.driver current or voltage"):
+        ricimaf.dynamometer_curve(ricimaf.Params())

@@ -24,6 +24,11 @@ int dynamometer(const Invocation &a, const DriveModel &model, int intervals) {
   opt.load_inertia = a.values().real("load_inertia");
   opt.acceleration = a.values().real("acceleration");
   opt.speed_step = a.values().real("speed_step");
+  try {
+    commands::check(opt); // the Python binding's bounds too
+  } catch (const commands::OptionError &e) {
+    throw bad_option(e);
+  }
   const StepperMotor motor(*model.stepper(), model.params().motor.gear_ratio);
   const double steps_per_rad = 2.0 * motor.rotor_teeth() / 3.14159265358979323846;
   const double end = motor.pullout_zero_speed() * steps_per_rad;

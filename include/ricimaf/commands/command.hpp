@@ -70,11 +70,15 @@ enum class Report {
   Stepper,    ///< the motors' pole slips, lost steps and margins (run::StepperReport)
   TorqueNeed, ///< where the motion needs more torque than the motors give (run::TorqueNeedReport)
   Tracking,   ///< the tracking figures (TrackingReport)
+  Electrical, ///< the motors' currents and energies with a current/voltage driver (run::ElectricalReport)
 };
 
 /// The name of a report, as the Python summary's field calls it.
 inline const char *report_name(Report r) {
-  return r == Report::Stepper ? "stepper" : r == Report::TorqueNeed ? "torque_need" : "tracking";
+  return r == Report::Stepper      ? "stepper"
+         : r == Report::TorqueNeed ? "torque_need"
+         : r == Report::Electrical ? "electrical"
+                                   : "tracking";
 }
 
 /// The description of a command.

@@ -47,7 +47,7 @@ inline const CommandInfo &drive_command() {
       "motion", "motion file (YAML: duration, output_step, initial, wheel_rates): the step-rate command",
       {integrator_option(
           "ida: SUNDIALS IDA on the 19-unknown DAE; rk: Dormand-Prince 5(4) on the reduced ODE")},
-      {Report::Stepper});
+      {Report::Stepper, Report::Electrical});
   return info;
 }
 
@@ -222,6 +222,22 @@ struct PulloutOptions {
   double speed_step = 50.0;   ///< the dynamometer grid's spacing [full steps/s]
 };
 
+/// \throws OptionError for a dynamometer setting out of its range (bounds.hpp): the load inertia
+///         0 to 1 kg m^2, the acceleration 1 to 10^7 rad/s^2, the grid 1 to 10^4 full steps/s.
+inline void check(const PulloutOptions &opt) {
+  check_pullout_intervals(opt.intervals);
+  const auto bounded = [](const char *name, double v, double lo, double hi, const char *unit) {
+    if (!(v >= lo && v <= hi))
+      throw OptionError(name, run::summary_number(v),
+                        "must be from " + run::summary_number(lo) + " to " + run::summary_number(hi) + " " +
+                            unit);
+  };
+  bounded("load_inertia", opt.load_inertia, 0.0, kMaxDynamometerInertia, "kg m^2");
+  bounded("acceleration", opt.acceleration, kMinDynamometerAcceleration, kMaxDynamometerAcceleration,
+          "rad/s^2");
+  bounded("speed_step", opt.speed_step, kMinDynamometerSpeedStep, kMaxDynamometerSpeedStep, "full steps/s");
+}
+
 /// `pullout` with a current or voltage driver: the dynamometer of MODEL.md section 15 at every
 /// speed of for_each_dynamometer_row()'s grid, the columns of the ideal curve plus
 /// torque_motor_ideal, unstable. `progress(row, speed)` after each row, if given.
@@ -229,6 +245,7 @@ struct PulloutOptions {
 ///         are delivered).
 inline void dynamometer_pullout(const DriveModel &model, run::RowSink &sink, const PulloutOptions &opt,
                                 const std::function<bool(long, double)> &progress = {}) {
+  check(opt);
   const StepperPair motors(model);
   const PhaseElectrics el(*model.stepper(), 1.0);
   DynamometerTpl<double> d;

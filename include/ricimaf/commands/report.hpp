@@ -10,6 +10,7 @@
 
 #include <optional>
 
+#include "ricimaf/run/electrical_report.hpp"
 #include "ricimaf/run/stepper_report.hpp"
 #include "ricimaf/run/summary.hpp"
 
@@ -87,6 +88,24 @@ void for_each_field(const run::TorqueNeedReport::Motor &m, F &&f) {
 /// The torque-need report: the two motors, right then left.
 template <typename F>
 void for_each_field(const run::TorqueNeedReport &s, F &&f) {
+  f("motors", "", s.motors);
+}
+
+/// One motor's electrical figures (MODEL.md section 15, run::ElectricalMotorReport).
+template <typename F>
+void for_each_field(const run::ElectricalMotorReport &m, F &&f) {
+  f("name", "", m.name);
+  f("max_current", "A", m.max_current);
+  f("max_current_time", "s", m.max_current_time);
+  f("supply_energy", "J", m.supply_energy);
+  f("copper_loss", "J", m.copper_loss);
+  f("work", "J", m.work);
+  f("magnetic_change", "J", m.magnetic_change);
+  f("balance_error", "J", m.balance_error);
+}
+
+template <typename F>
+void for_each_field(const run::ElectricalReport &s, F &&f) {
   f("motors", "", s.motors);
 }
 

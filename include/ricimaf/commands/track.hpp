@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -100,7 +101,7 @@ inline const CommandInfo &track_command() {
       "track",
       "closed-loop tracking: a controller follows a reference (tracking file), motion and errors out",
       "tracking", "tracking file (YAML: duration, output_step, initial, reference, controller, drive)",
-      {integrator_option(kIntegratorHelp)}, {Report::Tracking, Report::Stepper});
+      {integrator_option(kIntegratorHelp)}, {Report::Tracking, Report::Stepper, Report::Electrical});
   return info;
 }
 
@@ -329,11 +330,14 @@ auto with_closed_loop(const DriveModel &robot, const Model &controller, const ru
     if constexpr (Drive::kSteps) {
       // a robot whose drivers have dynamics (MODEL.md section 15): the currents as states
       if (robot.stepper()->driver != StepperDriver::Ideal) {
-        tracking::ElectricalStepRateDriveTpl<double> d(StepperPair(robot), *robot.stepper(),
-                                                       std::isfinite(tr.controller.limits.max_accel));
-        d.set_start_angles(Vector2<double>(tr.q0[coord::THETA_R], tr.q0[coord::THETA_L]));
-        return f(tracking::ClosedLoopTpl<double, tracking::ElectricalStepRateDriveTpl<double>>(
-            controller, ref, tr.controller, tr.sensing, d));
+        const auto loop_with = [&](auto stepped) {
+          using E = tracking::ElectricalStepRateDriveTpl<double, decltype(stepped)::value>;
+          E d(StepperPair(robot), *robot.stepper(), std::isfinite(tr.controller.limits.max_accel));
+          d.set_start_angles(Vector2<double>(tr.q0[coord::THETA_R], tr.q0[coord::THETA_L]));
+          return f(tracking::ClosedLoopTpl<double, E>(controller, ref, tr.controller, tr.sensing, d));
+        };
+        if (robot.stepper()->microsteps > 0) return loop_with(std::true_type());
+        return loop_with(std::false_type());
       }
     }
     return f(tracking::ClosedLoopTpl<double, Drive>(controller, ref, tr.controller, tr.sensing,

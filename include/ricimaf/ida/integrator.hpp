@@ -390,10 +390,16 @@ private:
   }
 
   /// A switching function changed sign at tret (IDA_ROOT_RETURN; y and ydot hold the values
-  /// interpolated there): restart from there.
-  void at_root(double tret) {
+  /// interpolated there): restart from there. A root within 1000 rounding units of `target` (a
+  /// switching function of t alone that vanishes at a breakpoint, e.g. the commanded rate of
+  /// MODEL.md section 15's voltage drive reaching 0 there) is taken at the target: IDA cannot
+  /// step the 1e-14 s left ("tout too close to t0"), and the state moves by less than that times
+  /// its rate.
+  void at_root(double tret, double target) {
     const double t_start = t_int_;
-    t_int_ = time_ = tret;
+    const bool snap = tret < target && target - tret <= 1000.0 * std::numeric_limits<double>::epsilon() *
+                                                            std::fmax(1.0, std::fabs(target));
+    t_int_ = time_ = snap ? target : tret;
     if (opt_.project) project(N_VGetArrayPointer(y_nv_.get()));
     copy_out();
     if (observer_) observer_(t_start, tret, y_.data());
@@ -455,7 +461,8 @@ private:
         const int flag = IDASolve(mem, target, &tret, y_nv_.get(), yp_nv_.get(), IDA_NORMAL);
         if (flag < 0) return solve_failed(flag, tret, target);
         if (flag == IDA_ROOT_RETURN) {
-          at_root(tret);
+          at_root(tret, target);
+          if (time_ >= target) return true; // at the target itself (at_root())
           if (!prepare(tstop, target)) return false;
           continue;
         }
@@ -475,7 +482,8 @@ private:
       const int flag = IDASolve(mem, target, &tret, y_nv_.get(), yp_nv_.get(), IDA_ONE_STEP);
       if (flag < 0) return solve_failed(flag, tret, target);
       if (flag == IDA_ROOT_RETURN) {
-        at_root(tret);
+        at_root(tret, target);
+        if (time_ >= target) return true; // at the target itself (at_root())
         if (!prepare(tstop, target)) return false;
         continue;
       }

@@ -221,9 +221,10 @@ public:
   static constexpr int kSwitches = Drive::kSwitches;
   /// A stepper drive's torque is continuous across a sample (theta_cmd is), a torque drive's
   /// jumps (input.hpp): the integrators restart at each sample only for the latter.
-  /// A drive with states of its own (the phase currents, MODEL.md section 15) has events of its
-  /// own too and restarts the integrators at each (its currents' rates jump there).
-  static constexpr bool kContinuousAtEvents = Drive::kSteps && input_states<Drive>::value == 0;
+  /// A drive with states of its own (the phase currents, MODEL.md section 15) says whether its
+  /// states' rates are continuous at the events too (its kContinuousAtEvents).
+  static constexpr bool kContinuousAtEvents =
+      Drive::kSteps && (input_states<Drive>::value == 0 || input_continuous_at_events<Drive>::value);
   /// The drive's continuous states (component.hpp), forwarded: 0 for the section 13 drives.
   static constexpr int kStates = input_states<Drive>::value;
   using Z = ComponentStateTpl<Scalar, kStates>;

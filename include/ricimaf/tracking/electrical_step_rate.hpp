@@ -24,16 +24,21 @@ namespace tracking {
 /// Events of its own: with a microstepped table every microstep boundary of the command angle
 /// (next_event() within the current period; on_event() holds the level of the interval that
 /// starts there). Switching functions: the driver law's corners.
-template <typename Scalar>
+///
+/// \tparam Stepped whether the driver's table is microstepped (`stepper.microsteps` > 0). With the
+///   continuous table (false) the currents' rates are continuous across a control sample too (the
+///   step rate is, so the reference currents and V_a are C1 in t): the integrators keep their
+///   step history there, as for the section 13 drive. A microstep's voltage jumps, so a stepped
+///   table restarts them at every event (true). Measured on lemniscate_kanayama_stepper.yaml with
+///   the `current` driver, rk: 747 222 steps restarting at each sample, docs/performance.md.
+template <typename Scalar, bool Stepped = false>
 class ElectricalStepRateDriveTpl {
 public:
   static constexpr bool kStateDependent = true;
   static constexpr int kSwitches = 4;
   static constexpr bool kSteps = true;
   static constexpr bool kExtendsBackwards = false;
-  /// The currents are continuous at a sample but their rates are not (a microstep's voltage jumps,
-  /// the chopper's reference rate changes with the ramp): the integrators restart at each event.
-  static constexpr bool kContinuousAtEvents = false;
+  static constexpr bool kContinuousAtEvents = !Stepped;
   static constexpr int kStates = electrical_state::COUNT;
   using Z = ComponentStateTpl<Scalar, kStates>;
 
