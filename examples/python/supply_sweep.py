@@ -2,14 +2,15 @@
 """A supply-voltage sweep of the electrical stepper drive: how fast can the robot cruise before a
 motor loses steps, for each supply, with the phase currents as states (MODEL.md section 15)?
 
-For each supply V_s and each cruise speed, `drive` runs a fast ramp (0.25 s) to that wheel rate,
-held 1 s, on the `current` driver (a 3 kHz chopper clamped to +-V_s), with ricimaf.sweep over
+For each supply V_s and each cruise speed, `drive` runs a ramp at 40 rad/s^2 (at the wheel) to
+that wheel rate, held 1 s, on the `current` driver (a 3 kHz chopper clamped to +-V_s), with ricimaf.sweep over
 the grid. Prints the table of lost steps and the smallest torque margin, and the fastest speed
 each supply keeps without a slip; the section 13 model's pull-out end speed beside it.
 
-What it shows: a higher supply pushes the voltage limit (and with it the speed where the rotor
-falls out of step) up; the current driver's per-phase clamp lets the motor run past the
-quasi-static end speed of section 13 (docs/stepper.md, "Electrical drives").
+What it shows: from 9 to 12 V the supply sets the fastest cruise (30 then 40 rad/s, close to
+the end of section 13's pull-out curve at that supply); beyond 12 V the damping estimate b_m does
+(b_m omega_m = 0.25 N m at 50 rad/s against T_0 = 0.28 N m): 18 and 24 V keep no more than 12 V.
+The margins are section 13's load-angle margins over the integrator's steps (docs/stepper.md).
 
     PYTHONPATH=build/python:python /usr/bin/python3 examples/python/supply_sweep.py [--workers 2]
 """
@@ -22,6 +23,7 @@ import ricimaf
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SUPPLY = [9.0, 12.0, 18.0, 24.0]  # [V]
 RATE = [20.0, 30.0, 40.0, 50.0, 60.0, 75.0, 90.0]  # wheel rates of the cruise [rad/s]
+ACCEL = 40.0  # the ramp's acceleration at the wheel [rad/s^2]
 
 
 def runs_of(params):
@@ -29,8 +31,9 @@ def runs_of(params):
     for vs in SUPPLY:
         p = params.replace({"stepper.driver": "current", "stepper.supply_voltage": vs})
         for w in RATE:
-            motion = {"duration": 1.25, "output_step": 0.01,
-                      "wheel_rates": [[0.0, 0.0, 0.0], [0.25, w, w], [1.25, w, w]]}
+            ramp = w / ACCEL
+            motion = {"duration": ramp + 1.0, "output_step": 0.01,
+                      "wheel_rates": [[0.0, 0.0, 0.0], [ramp, w, w], [ramp + 1.0, w, w]]}
             runs.append({"command": "drive", "params": p, "motion": motion})
     return runs
 
