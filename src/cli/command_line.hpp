@@ -66,7 +66,7 @@ public:
       CLI::Option *opt = nullptr;
       switch (o.kind) {
       case OptionKind::OutputFile:
-        opt = add_output_option(cmd, v.text);
+        opt = add_output_option(cmd, v.text, o.flags, o.help);
         break;
       case OptionKind::InputFile:
         opt = cmd.add_option(o.flags, v.text, o.help);

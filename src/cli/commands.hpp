@@ -12,6 +12,7 @@ void add_inverse(CLI::App &app, int &exit_code);
 void add_drive(CLI::App &app, int &exit_code);
 void add_pullout(CLI::App &app, int &exit_code);
 void add_track(CLI::App &app, int &exit_code);
+void add_identify(CLI::App &app, int &exit_code);
 
 } // namespace cli
 } // namespace ricimaf

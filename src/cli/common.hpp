@@ -179,9 +179,12 @@ inline std::vector<std::pair<std::string, std::string>> input_files() {
 
 // --- options -------------------------------------------------------------------------------
 
-/// Adds --output (-o) to `cmd`: a file name, never empty (standard output when it is not given).
-inline CLI::Option *add_output_option(CLI::App &cmd, std::string &path) {
-  return cmd.add_option("--output,-o", path, "write the CSV to FILE instead of standard output")
+/// Adds --output (-o) to `cmd` (or the output option `flags` with `help`): a file name, never
+/// empty (standard output when --output is not given).
+inline CLI::Option *
+add_output_option(CLI::App &cmd, std::string &path, const std::string &flags = "--output,-o",
+                  const std::string &help = "write the CSV to FILE instead of standard output") {
+  return cmd.add_option(flags, path, help)
       ->type_name("FILE")
       ->check(CLI::Validator(
           [](std::string &s) {
