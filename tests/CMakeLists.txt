@@ -59,6 +59,8 @@ if(TARGET ricimaf::ida)
     ricimaf_add_test(test_drive test_drive.cpp LIBS ricimaf::commands ricimaf::io)
     # the phase currents as states (MODEL.md section 15): the electrical case, the physics, the dynamometer
     ricimaf_add_test(test_electrical test_electrical.cpp LIBS ricimaf::commands ricimaf::io)
+    # identify (MODEL.md section 16): the public dataset, the sensitivities, the statistics, bad input
+    ricimaf_add_test(test_identify test_identify.cpp LIBS ricimaf::commands ricimaf::io)
   endif()
   ricimaf_add_test(test_tracking_ida test_tracking_ida.cpp LIBS ricimaf::ida)
 endif()
@@ -113,4 +115,8 @@ if(TARGET ricimaf-sim)
   add_dependencies(test_cli_help ricimaf-sim)
   target_compile_definitions(test_cli_help PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>"
                                                    RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")
+  if(TARGET test_identify) # its command-line case
+    add_dependencies(test_identify ricimaf-sim)
+    target_compile_definitions(test_identify PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>")
+  endif()
 endif()

@@ -1,0 +1,443 @@
+// identify (MODEL.md section 16, INTERFACE.md "Identification: identify"): the public dataset
+// torque_pose against its truth and the independent fit EXPECTED.yaml by the reference README's
+// rule; the finite-difference sensitivities against Richardson extrapolation and against the IDA
+// integrator; the reported standard errors against the spread of refits of freshly noised logs;
+// a key a straight-line run cannot determine; the experiments file's bad inputs; the command line.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "ricimaf/commands/identify.hpp"
+#include "ricimaf/commands/identify_report.hpp"
+#include "ricimaf/io/experiments_yaml.hpp"
+#include "ricimaf/io/params_text.hpp"
+#include "ricimaf/io/params_yaml.hpp"
+
+using namespace ricimaf;
+
+namespace {
+
+const std::string kDir = std::string(RICIMAF_SOURCE_DIR) + "/tests/reference/ident/torque_pose/";
+
+io::LogColumnSets log_sets() {
+  const auto c = commands::identify_log_columns();
+  io::LogColumnSets s;
+  s.simulate = c.first;
+  s.drive = c.second;
+  return s;
+}
+
+run::Experiments public_setup() {
+  return io::load_experiments_file(kDir + "experiments.yaml", log_sets());
+}
+
+/// A copy of `e` with the log's used columns replaced by `values` (row-major: row j, column c at
+/// j * used.size() + c), other columns dropped.
+run::Experiment with_log(const run::Experiment &e, const Eigen::VectorXd &values) {
+  run::Experiment out;
+  out.name = e.name;
+  out.command = e.command;
+  out.scenario = e.scenario;
+  out.motion = e.motion;
+  out.used = e.used;
+  out.holdout = e.holdout;
+  std::vector<run::ColumnInfo> cols = {{"t", "s"}};
+  for (const run::LoggedColumn &c : e.used)
+    cols.push_back({c.name, ""});
+  out.log = run::ColumnTable(cols, e.log.rows());
+  const double *t = e.log.column("t");
+  std::vector<double> row(cols.size());
+  for (std::size_t j = 0; j < e.log.rows(); ++j) {
+    row[0] = t[j];
+    for (std::size_t c = 0; c < e.used.size(); ++c)
+      row[c + 1] = values[Eigen::Index(j * e.used.size() + c)];
+    out.log.append(row.data());
+  }
+  return out;
+}
+
+/// The model's values at the log times of `e` for `params` (the residuals with no key fitted,
+/// times sigma, plus the log).
+Eigen::VectorXd model_values(const DriveParams &params, const run::Experiment &e,
+                             const commands::IdentifyOptions &opt = {}) {
+  commands::IdentifyProblem problem(params, {}, {}, {&e}, opt);
+  const Eigen::VectorXd r = problem.residuals(Eigen::VectorXd());
+  Eigen::VectorXd y(r.size());
+  for (std::size_t j = 0; j < e.log.rows(); ++j)
+    for (std::size_t c = 0; c < e.used.size(); ++c) {
+      const Eigen::Index k = Eigen::Index(j * e.used.size() + c);
+      y[k] = e.log.column(e.used[c].name)[j] + r[k] * e.used[c].sigma;
+    }
+  return y;
+}
+
+/// `y` plus Gaussian noise of each column's sigma.
+Eigen::VectorXd noised(const Eigen::VectorXd &y, const run::Experiment &e, std::mt19937_64 &rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd out = y;
+  for (Eigen::Index k = 0; k < y.size(); ++k)
+    out[k] += e.used[std::size_t(k) % e.used.size()].sigma * normal(rng);
+  return out;
+}
+
+double truth_of(const std::string &key) {
+  return YAML::LoadFile(kDir + "TRUTH.yaml")["truth"][key].as<double>();
+}
+
+std::string temp_dir() {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / ("ricimaf_test_identify_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+void write(const std::string &path, const std::string &text) {
+  std::ofstream(path) << text;
+}
+
+/// The message of the InputError parse_experiments() throws for `text` (in `dir`), or "" if none.
+std::string loader_error(const std::string &dir, const std::string &text) {
+  try {
+    io::parse_experiments(text, dir + "/e.yaml", dir, log_sets());
+  } catch (const io::InputError &e) {
+    return e.what();
+  }
+  return "";
+}
+
+} // namespace
+
+TEST_CASE("torque_pose: the fit meets the dataset's rule against TRUTH.yaml and EXPECTED.yaml") {
+  const run::Experiments setup = public_setup();
+  const DriveParams start = io::load_params_file(kDir + "start.params.yaml");
+  const commands::IdentifyResult r = commands::identify(start, setup);
+  const YAML::Node expected = YAML::LoadFile(kDir + "EXPECTED.yaml");
+  const YAML::Node truth = YAML::LoadFile(kDir + "TRUTH.yaml")["truth"];
+  REQUIRE(r.converged);
+  REQUIRE(r.keys.size() == expected["fit"].size());
+  // The tolerances below are the dataset's rule (shared/reference/README.md, "Identification
+  // dataset"): they come from the statistics of the fit, not from this implementation.
+  for (std::size_t i = 0; i < r.keys.size(); ++i) {
+    const std::string &k = r.keys[i];
+    INFO(k << " = " << r.estimate[i] << " +- " << r.std_error[i]);
+    REQUIRE(k == expected["fit"][i].as<std::string>());
+    const double se_exp = expected["std_errors"][k].as<double>();
+    CHECK(std::abs(r.estimate[i] - truth[k].as<double>()) <= 3.0 * r.std_error[i]);
+    CHECK(std::abs(r.estimate[i] - expected["estimates"][k].as<double>()) <= se_exp);
+    CHECK(r.std_error[i] <= 1.5 * se_exp);
+    CHECK(r.std_error[i] >= se_exp / 1.5);
+    CHECK(r.start[i] == start.robot.inertia.chassis_mass * (k == "inertia.chassis_mass") +
+                            start.robot.inertia.chassis_yaw_inertia * (k == "inertia.chassis_yaw_inertia") +
+                            start.robot.friction.axle_viscous * (k == "friction.axle_viscous"));
+    for (std::size_t j = 0; j < r.keys.size(); ++j)
+      CHECK(std::abs(r.correlation(long(i), long(j)) - expected["correlation"][i][j].as<double>()) <= 0.1);
+  }
+  const double chi2_exp = expected["chi2_reduced"].as<double>();
+  CHECK(std::abs(r.chi2_reduced - chi2_exp) <= 0.1 * chi2_exp);
+  CHECK(r.observations == expected["n_obs"].as<long>());
+  REQUIRE(r.experiments.size() == 4);
+  for (const commands::ExperimentFit &e : r.experiments) {
+    INFO(e.name << ": " << e.rms_before << " -> " << e.rms_after);
+    const double before = expected["rms_before"][e.name].as<double>();
+    const double after = expected["rms_after"][e.name].as<double>();
+    CHECK(std::abs(e.rms_before - before) <= 0.1 * before + 0.05);
+    CHECK(std::abs(e.rms_after - after) <= 0.1 * after + 0.05);
+    CHECK(e.holdout == (e.name == "slalom"));
+  }
+  CHECK(r.unresolved.empty()); // EXPECTED.yaml: unresolved: []
+  CHECK(r.at_bound.empty());
+  // the report carries every field INTERFACE.md names, and reads back as YAML
+  const YAML::Node report = YAML::Load(commands::identify_report_yaml(r));
+  for (const char *key : {"correlation", "chi2_reduced", "singular_values", "unresolved", "at_bound"})
+    CHECK(report[key].IsDefined());
+  for (const std::string &k : r.keys)
+    for (const char *f : {"estimate", "std_error", "start"})
+      CHECK(report["parameters"][k][f].IsDefined());
+  for (const commands::ExperimentFit &e : r.experiments)
+    CHECK(report["experiments"][e.name]["rms_after"].as<double>() == e.rms_after);
+  // the fitted parameter file reads back to the estimates (shortest round-trip numbers: exact)
+  const DriveParams back = io::parse_params(io::params_text(r.fitted, "fitted"), "fitted.params.yaml");
+  CHECK(back.robot.inertia.chassis_mass == r.estimate[0]);
+  CHECK(back.robot.inertia.chassis_yaw_inertia == r.estimate[1]);
+  CHECK(back.robot.friction.axle_viscous == r.estimate[2]);
+  CHECK(back.robot.geometry.caster_pivot_offset == start.robot.geometry.caster_pivot_offset);
+}
+
+TEST_CASE("sensitivities: central differences agree with their Richardson extrapolation and with IDA's") {
+  const run::Experiments setup = public_setup();
+  const DriveParams truth = io::load_params_file(kDir + "truth.params.yaml");
+  const std::vector<std::string> keys = {"inertia.chassis_mass", "inertia.chassis_yaw_inertia",
+                                         "friction.axle_viscous"};
+  const std::vector<double> scale = {1.5, 0.012, 1e-3};
+  Eigen::VectorXd z(3);
+  for (int i = 0; i < 3; ++i)
+    z[i] =
+        commands::parameter(const_cast<DriveParams &>(truth), keys[std::size_t(i)]) / scale[std::size_t(i)];
+  const run::Experiment &e = setup.experiments[0]; // accel_turn: a turn, so every key matters
+  commands::IdentifyOptions opt;
+  commands::IdentifyProblem rk(truth, keys, scale, {&e}, opt);
+  const Eigen::VectorXd r0 = rk.residuals(z);
+  const double h = opt.step;
+  const Eigen::MatrixXd Jh = rk.jacobian(z, r0, h);
+  const Eigen::MatrixXd J2h = rk.jacobian(z, r0, 2 * h);
+  // central differences err by (h^2 / 6) r''' + O(h^4); the extrapolation (4 J(h) - J(2h)) / 3
+  // removes the h^2 term, so J(h) - extrapolation estimates J(h)'s truncation error
+  const Eigen::MatrixXd richardson = (4.0 * Jh - J2h) / 3.0;
+  opt.integrator = commands::IntegratorKind::Ida;
+  commands::IdentifyProblem ida(truth, keys, scale, {&e}, opt);
+  const Eigen::MatrixXd Jida = ida.jacobian(z, ida.residuals(z), h);
+  for (int i = 0; i < 3; ++i) {
+    const double norm = richardson.col(i).norm();
+    const double truncation = (Jh.col(i) - richardson.col(i)).norm() / norm;
+    const double between = (Jh.col(i) - Jida.col(i)).norm() / norm;
+    INFO(keys[std::size_t(i)] << ": |J| " << norm << ", truncation " << truncation << ", rk vs ida "
+                              << between);
+    // The standard errors need J to ~1e-3 (a relative error d in J moves them by ~d times J's
+    // condition number, here < 2). The estimate of docs/identification.md: truncation ~1e-6,
+    // integration noise eps/h ~ 1e-6/1e-3 / |dr/dz| ~ 1e-5 relative. 1e-4 leaves a factor 10
+    // over the estimate and still fails for a step 100 times too small or too large.
+    CHECK(truncation < 1e-4);
+    // Two integrators with independent errors at rtol 1e-10 (IDA's error near 1e-9 m, i.e. 1e-6
+    // of sigma): their columns differ by the noise term alone, ~1e-5
+    CHECK(between < 1e-4);
+    CHECK(norm > 100.0); // every key moves this run's residuals (not a vacuous comparison)
+  }
+}
+
+TEST_CASE("statistics: the spread of refits of freshly noised logs matches the reported standard errors") {
+  // The logs are this project's own simulation of the truth plus fresh noise (fixed seed): the
+  // model is then exact, and only the statistics are tested, not the physics.
+  const run::Experiments setup = public_setup();
+  const DriveParams truth = io::load_params_file(kDir + "truth.params.yaml");
+  const DriveParams start = io::load_params_file(kDir + "start.params.yaml");
+  std::vector<Eigen::VectorXd> clean;
+  run::Experiments base;
+  base.fit = setup.fit;
+  for (const run::Experiment &e : setup.experiments)
+    if (!e.holdout) clean.push_back(model_values(truth, e));
+  std::mt19937_64 rng(20261222);
+  const int refits = 20;
+  const std::size_t np = setup.fit.size();
+  std::vector<double> sum(np, 0.0), sum2(np, 0.0), se(np, 0.0);
+  double chi2_sum = 0.0;
+  for (int k = 0; k < refits; ++k) {
+    run::Experiments noisy;
+    noisy.fit = setup.fit;
+    std::size_t m = 0;
+    for (const run::Experiment &e : setup.experiments)
+      if (!e.holdout) {
+        noisy.experiments.push_back(with_log(e, noised(clean[m], e, rng)));
+        ++m;
+      }
+    const commands::IdentifyResult r = commands::identify(start, noisy);
+    REQUIRE(r.converged);
+    for (std::size_t i = 0; i < np; ++i) {
+      const double d = r.estimate[i] - truth_of(r.keys[i]);
+      sum[i] += d;
+      sum2[i] += d * d;
+      se[i] += r.std_error[i] / refits;
+    }
+    chi2_sum += r.chi2_reduced;
+  }
+  // For K refits, (1/K) sum d^2 / se^2 is chi2_K / K (the truth is known, so K degrees of
+  // freedom). Its 0.1 % and 99.9 % quantiles by Wilson-Hilferty: (1 - 2/(9K) -+ 3.09
+  // sqrt(2/(9K)))^3, for K = 20 about 0.29 and 2.25: a wrong standard error by a factor 1.5 or
+  // more fails (the rule asks for a factor 1.5 against EXPECTED).
+  const double K = refits, c = 2.0 / (9.0 * K);
+  const double lo = std::pow(1.0 - c - 3.09 * std::sqrt(c), 3),
+               hi = std::pow(1.0 - c + 3.09 * std::sqrt(c), 3);
+  for (std::size_t i = 0; i < np; ++i) {
+    const double ratio = sum2[i] / K / (se[i] * se[i]);
+    const double mean_z = sum[i] / K / (se[i] / std::sqrt(K));
+    INFO(setup.fit[i].key << ": mean square error / se^2 = " << ratio << " in [" << lo << ", " << hi
+                          << "], mean error in se/sqrt(K) = " << mean_z);
+    CHECK(ratio > lo);
+    CHECK(ratio < hi);
+    CHECK(std::abs(mean_z) < 3.3); // unbiased: the mean error within 3.3 of its standard error (0.1 %)
+  }
+  // the mean reduced chi-square of K fits of n - p = 1806 degrees of freedom: 1 +- sqrt(2/1806/K)
+  // = 1 +- 0.0074; 4 of those
+  CHECK(std::abs(chi2_sum / K - 1.0) < 0.03);
+}
+
+TEST_CASE("a straight-line run cannot determine the chassis yaw inertia: unresolved, no finite std error") {
+  // Equal torques from rest with the caster aligned: the robot never turns (omega = 0 exactly), so
+  // I_c does not enter the motion at all; mass and axle friction do (acceleration, then the
+  // deceleration's speed dependence).
+  run::Experiment line;
+  line.name = "line";
+  line.command = run::ExperimentCommand::Simulate;
+  line.scenario.duration = 3.0;
+  line.scenario.output_step = 0.02;
+  line.scenario.torque = {{0.0, 0.02, 0.02}, {1.5, 0.02, 0.02}, {1.6, -0.01, -0.01}};
+  line.used = {{"x", 0.0015}, {"y", 0.0015}, {"psi", 0.008}};
+  {
+    run::ColumnTable t({{"t", "s"}, {"x", "m"}, {"y", "m"}, {"psi", "rad"}});
+    for (int j = 0; j <= 150; ++j) {
+      const double row[4] = {j * 0.02, 0.0, 0.0, 0.0};
+      t.append(row);
+    }
+    line.log = std::move(t);
+  }
+  DriveParams truth = io::load_params_file(kDir + "truth.params.yaml");
+  std::mt19937_64 rng(7);
+  run::Experiments setup;
+  setup.fit = {{"inertia.chassis_mass", 0.0, std::numeric_limits<double>::infinity(), true},
+               {"inertia.chassis_yaw_inertia", 0.0, std::numeric_limits<double>::infinity(), true},
+               {"friction.axle_viscous", 0.0, std::numeric_limits<double>::infinity(), false}};
+  setup.experiments.push_back(with_log(line, noised(model_values(truth, line), line, rng)));
+  const DriveParams start = io::load_params_file(kDir + "start.params.yaml");
+  const commands::IdentifyResult r = commands::identify(start, setup);
+  INFO(commands::identify_summary(r));
+  REQUIRE(r.converged);
+  CHECK(std::isinf(r.std_error[1]));
+  CHECK(std::find(r.unresolved.begin(), r.unresolved.end(), "inertia.chassis_yaw_inertia") !=
+        r.unresolved.end());
+  // the data do not move it: its Jacobian column is rounding noise (a singular value ~1e-13 of the
+  // largest), so a damped step moves it by ~1e-13 of its scale
+  CHECK(std::abs(r.estimate[1] - start.robot.inertia.chassis_yaw_inertia) <=
+        1e-9 * start.robot.inertia.chassis_yaw_inertia);
+  CHECK(r.singular_values.back() < 1e-9 * r.singular_values.front());
+  // the mass is determined: finite, within 3 standard errors of the truth, not listed
+  CHECK(std::isfinite(r.std_error[0]));
+  CHECK(std::abs(r.estimate[0] - truth.robot.inertia.chassis_mass) <= 3.0 * r.std_error[0]);
+  CHECK(std::find(r.unresolved.begin(), r.unresolved.end(), "inertia.chassis_mass") == r.unresolved.end());
+  CHECK(std::isnan(r.correlation(0, 1)));
+  const YAML::Node report = YAML::Load(commands::identify_report_yaml(r));
+  CHECK(std::isinf(report["parameters"]["inertia.chassis_yaw_inertia"]["std_error"].as<double>()));
+}
+
+TEST_CASE(
+    "the experiments file: each bad input is an error naming file:line:col, key, value and what is allowed") {
+  const std::string dir = temp_dir();
+  write(dir + "/s.yaml", "duration: 1.0\noutput_step: 0.02\ntorque:\n  - [0.0, 0.01, 0.01]\n");
+  write(dir + "/ok.csv", "t,x,y\n0,0,0\n0.02,0,0\n0.04,0,0\n");
+  const auto file = [](const std::string &fit, const std::string &log, const std::string &sigma,
+                       const std::string &extra = "") {
+    return "fit: " + fit + "\n" + extra +
+           "experiments:\n  - name: a\n    command: simulate\n    input: s.yaml\n" + "    log: " + log +
+           "\n    sigma: " + sigma + "\n";
+  };
+  const std::string good = file("[inertia.chassis_mass]", "ok.csv", "{x: 0.002}");
+  CHECK(loader_error(dir, good).empty());
+
+  SECTION("an unknown key in fit") {
+    const std::string m = loader_error(dir, file("[inertia.chassis_mas]", "ok.csv", "{x: 0.002}"));
+    CHECK(m.find("e.yaml:1:7: fit[0] = inertia.chassis_mas") != std::string::npos);
+    CHECK(m.find("allowed: geometry.wheel_radius") != std::string::npos);
+    CHECK(loader_error(dir, file("[stepper.rotor_teeth]", "ok.csv", "{x: 0.002}")).find("real-valued") !=
+          std::string::npos);
+    CHECK(loader_error(dir, file("[inertia.chassis_mass, inertia.chassis_mass]", "ok.csv", "{x: 0.002}"))
+              .find("listed twice") != std::string::npos);
+  }
+  SECTION("a log column that is not a trajectory column") {
+    write(dir + "/foo.csv", "t,x,speed\n0,0,0\n");
+    const std::string m = loader_error(dir, file("[inertia.chassis_mass]", "foo.csv", "{x: 0.002}"));
+    CHECK(m.find("foo.csv") != std::string::npos);
+    CHECK(m.find("speed") != std::string::npos);
+    const std::string s = loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", "{speed: 0.002}"));
+    CHECK(s.find("e.yaml:7:13: experiments[0].sigma.speed: speed is not a trajectory column") !=
+          std::string::npos);
+    const std::string absent = loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", "{psi: 0.002}"));
+    CHECK(absent.find("has no column psi") != std::string::npos);
+  }
+  SECTION("non-monotone or out-of-range log times") {
+    write(dir + "/back.csv", "t,x\n0,0\n0.04,0\n0.02,0\n");
+    CHECK(loader_error(dir, file("[inertia.chassis_mass]", "back.csv", "{x: 0.002}")).find("back.csv:4") !=
+          std::string::npos);
+    write(dir + "/neg.csv", "t,x\n-0.02,0\n0,0\n");
+    const std::string neg = loader_error(dir, file("[inertia.chassis_mass]", "neg.csv", "{x: 0.002}"));
+    CHECK(neg.find("neg.csv:2: t = -0.02 is outside the input's duration; allowed: 0 <= t <= 1 s") !=
+          std::string::npos);
+  }
+  SECTION("a log longer than its input's duration") {
+    write(dir + "/long.csv", "t,x\n0,0\n0.5,0\n1.02,0\n");
+    const std::string m = loader_error(dir, file("[inertia.chassis_mass]", "long.csv", "{x: 0.002}"));
+    CHECK(m.find("long.csv:4: t = 1.02 is outside the input's duration; allowed: 0 <= t <= 1 s") !=
+          std::string::npos);
+    write(dir + "/end.csv", "t,x\n0,0\n1.0,0\n");
+    CHECK(loader_error(dir, file("[inertia.chassis_mass]", "end.csv", "{x: 0.002}"))
+              .empty()); // t = duration: allowed
+  }
+  SECTION("sigma <= 0") {
+    for (const char *bad : {"0", "-0.001", ".nan", "\"0.1\""}) {
+      INFO(bad);
+      const std::string m =
+          loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", std::string("{x: ") + bad + "}"));
+      CHECK(m.find("e.yaml:7:16: experiments[0].sigma.x") != std::string::npos);
+      CHECK(m.find("experiments[0].sigma.x") != std::string::npos);
+      CHECK(m.find("> 0") != std::string::npos);
+    }
+  }
+  SECTION("bounds, scales and the experiment's keys") {
+    CHECK(loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", "{x: 0.002}",
+                                 "bounds: {inertia.chassis_mass: [-1, 2]}\n"))
+              .find("e.yaml:2:32: bounds.inertia.chassis_mass = [-1, 2] is out of range") !=
+          std::string::npos);
+    CHECK(loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", "{x: 0.002}",
+                                 "bounds: {inertia.chassis_mass: [2, 1]}\n"))
+              .find("out of range") != std::string::npos);
+    CHECK(loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", "{x: 0.002}",
+                                 "bounds: {friction.axle_viscous: [0, 1]}\n"))
+              .find("not a fitted key") != std::string::npos);
+    CHECK(loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", "{x: 0.002}",
+                                 "bounds: {inertia.chassis_mass: [0.5, .inf]}\n"))
+              .empty());
+    CHECK(loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", "{x: 0.002}",
+                                 "scales: {inertia.chassis_mass: 0}\n"))
+              .find("scales.inertia.chassis_mass = 0 is out of range") != std::string::npos);
+    CHECK(loader_error(dir, good + "    colour: red\n").find("unknown key experiments[0].colour") !=
+          std::string::npos);
+    CHECK(loader_error(dir, good + "    holdout: true\n").find("every experiment is a holdout") !=
+          std::string::npos);
+    std::string drive = good;
+    drive.replace(drive.find("command: simulate"), 17, "command: steer");
+    CHECK(loader_error(dir, drive).find("experiments[0].command = steer is not allowed") !=
+          std::string::npos);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+#ifdef RICIMAF_SIM_EXE
+TEST_CASE("ricimaf-sim identify: exit 0 with the fitted file and report, exit 2 for bad input") {
+  const std::string dir = temp_dir();
+  const std::string exe = RICIMAF_SIM_EXE;
+  const auto run = [&](const std::string &args) {
+    const int status = std::system(
+        ("cd '" + kDir + "' && '" + exe + "' identify " + args + " >'" + dir + "/out' 2>'" + dir + "/err'")
+            .c_str());
+    REQUIRE(WIFEXITED(status));
+    return WEXITSTATUS(status);
+  };
+  CHECK(run("--params start.params.yaml --experiments experiments.yaml --output '" + dir +
+            "/fitted.yaml' --report '" + dir + "/report.yaml'") == 0);
+  const DriveParams fitted = io::load_params_file(dir + "/fitted.yaml");
+  const YAML::Node report = YAML::LoadFile(dir + "/report.yaml");
+  CHECK(fitted.robot.inertia.chassis_mass ==
+        report["parameters"]["inertia.chassis_mass"]["estimate"].as<double>());
+  CHECK(std::abs(fitted.robot.inertia.chassis_mass - truth_of("inertia.chassis_mass")) <
+        3.0 * report["parameters"]["inertia.chassis_mass"]["std_error"].as<double>());
+  // bad input: an experiments file naming an unknown key, and an output that is an input
+  write(dir + "/bad.yaml", "fit: [inertia.mass]\nexperiments: []\n");
+  CHECK(run("--params start.params.yaml --experiments '" + dir + "/bad.yaml'") == 2);
+  std::ifstream err(dir + "/err");
+  std::stringstream text;
+  text << err.rdbuf();
+  CHECK(text.str().find("bad.yaml:1:7: fit[0] = inertia.mass is not a real-valued key") != std::string::npos);
+  CHECK(run("--params start.params.yaml --experiments experiments.yaml --output start.params.yaml") == 2);
+  CHECK(run("--params start.params.yaml --experiments experiments.yaml --step 0") == 2);
+  std::filesystem::remove_all(dir);
+}
+#endif
