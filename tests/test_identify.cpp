@@ -177,14 +177,13 @@ TEST_CASE("torque_pose: the fit meets the dataset's rule against TRUTH.yaml and 
 
 TEST_CASE("sensitivities: central differences agree with their Richardson extrapolation and with IDA's") {
   const run::Experiments setup = public_setup();
-  const DriveParams truth = io::load_params_file(kDir + "truth.params.yaml");
+  DriveParams truth = io::load_params_file(kDir + "truth.params.yaml");
   const std::vector<std::string> keys = {"inertia.chassis_mass", "inertia.chassis_yaw_inertia",
                                          "friction.axle_viscous"};
   const std::vector<double> scale = {1.5, 0.012, 1e-3};
   Eigen::VectorXd z(3);
   for (int i = 0; i < 3; ++i)
-    z[i] =
-        commands::parameter(const_cast<DriveParams &>(truth), keys[std::size_t(i)]) / scale[std::size_t(i)];
+    z[i] = commands::parameter(truth, keys[std::size_t(i)]) / scale[std::size_t(i)];
   const run::Experiment &e = setup.experiments[0]; // accel_turn: a turn, so every key matters
   commands::IdentifyOptions opt;
   commands::IdentifyProblem rk(truth, keys, scale, {&e}, opt);
@@ -198,21 +197,27 @@ TEST_CASE("sensitivities: central differences agree with their Richardson extrap
   opt.integrator = commands::IntegratorKind::Ida;
   commands::IdentifyProblem ida(truth, keys, scale, {&e}, opt);
   const Eigen::MatrixXd Jida = ida.jacobian(z, ida.residuals(z), h);
+  const Eigen::MatrixXd J4h = rk.jacobian(z, r0, 4 * h);
   for (int i = 0; i < 3; ++i) {
     const double norm = richardson.col(i).norm();
     const double truncation = (Jh.col(i) - richardson.col(i)).norm() / norm;
+    const double truncation_2h = (J2h.col(i) - (4.0 * J2h.col(i) - J4h.col(i)) / 3.0).norm() / norm;
     const double between = (Jh.col(i) - Jida.col(i)).norm() / norm;
-    INFO(keys[std::size_t(i)] << ": |J| " << norm << ", truncation " << truncation << ", rk vs ida "
-                              << between);
-    // The standard errors need J to ~1e-3 (a relative error d in J moves them by ~d times J's
-    // condition number, here < 2). The estimate of docs/identification.md: truncation ~1e-6,
-    // integration noise eps/h ~ 1e-6/1e-3 / |dr/dz| ~ 1e-5 relative. 1e-4 leaves a factor 10
-    // over the estimate and still fails for a step 100 times too small or too large.
-    CHECK(truncation < 1e-4);
-    // Two integrators with independent errors at rtol 1e-10 (IDA's error near 1e-9 m, i.e. 1e-6
-    // of sigma): their columns differ by the noise term alone, ~1e-5
-    CHECK(between < 1e-4);
+    INFO(keys[std::size_t(i)] << ": |J| " << norm << ", truncation " << truncation
+                              << " (2h: " << truncation_2h << "), rk vs ida " << between);
     CHECK(norm > 100.0); // every key moves this run's residuals (not a vacuous comparison)
+    // Truncation (h^2/6) r'''/r' = 1.7e-7 times r'''/r', which is O(1)-O(10) for keys such as the
+    // mass (it enters as 1/m, whose third derivative over the first is 6/z^2): 1e-5 allows 60
+    // and fails for a step 10 times larger (100 times the error).
+    CHECK(truncation < 1e-5);
+    // ... and it is the h^2 term: doubling h quadruples it (within 25 %: the h^4 term and the noise
+    // are below 1e-2 of it at these steps)
+    CHECK(truncation_2h / truncation > 3.0);
+    CHECK(truncation_2h / truncation < 5.0);
+    // IDA's error is not smooth in the parameters (its steps and Newton iterations change): eps
+    // ~ 1e-7 sigma at rtol 1e-10 gives eps/h = 1e-4 per unit of z against ~150 per unit (|J| over
+    // sqrt(603) residuals): ~1e-6 relative; 1e-5 allows 10 and fails for a step 1000 times smaller.
+    CHECK(between < 1e-5);
   }
 }
 
@@ -231,7 +236,7 @@ TEST_CASE("statistics: the spread of refits of freshly noised logs matches the r
   const int refits = 20;
   const std::size_t np = setup.fit.size();
   std::vector<double> sum(np, 0.0), sum2(np, 0.0), se(np, 0.0);
-  double chi2_sum = 0.0;
+  double chi2_sum = 0.0, mahalanobis = 0.0;
   for (int k = 0; k < refits; ++k) {
     run::Experiments noisy;
     noisy.fit = setup.fit;
@@ -243,29 +248,48 @@ TEST_CASE("statistics: the spread of refits of freshly noised logs matches the r
       }
     const commands::IdentifyResult r = commands::identify(start, noisy);
     REQUIRE(r.converged);
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(Eigen::Index(np));
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(Eigen::Index(np), Eigen::Index(np));
     for (std::size_t i = 0; i < np; ++i) {
-      const double d = r.estimate[i] - truth_of(r.keys[i]);
-      sum[i] += d;
-      sum2[i] += d * d;
+      d[Eigen::Index(i)] = r.estimate[i] - truth_of(r.keys[i]);
+      sum[i] += d[Eigen::Index(i)];
+      sum2[i] += d[Eigen::Index(i)] * d[Eigen::Index(i)];
       se[i] += r.std_error[i] / refits;
+      for (std::size_t j = 0; j < np; ++j)
+        C(Eigen::Index(i), Eigen::Index(j)) =
+            r.correlation(long(i), long(j)) * r.std_error[i] * r.std_error[j];
     }
+    // the estimate's distance from the truth in the reported covariance: chi2 with np degrees of
+    // freedom when the standard errors and the correlations are right
+    mahalanobis += d.dot(C.ldlt().solve(d));
     chi2_sum += r.chi2_reduced;
   }
-  // For K refits, (1/K) sum d^2 / se^2 is chi2_K / K (the truth is known, so K degrees of
-  // freedom). Its 0.1 % and 99.9 % quantiles by Wilson-Hilferty: (1 - 2/(9K) -+ 3.09
-  // sqrt(2/(9K)))^3, for K = 20 about 0.29 and 2.25: a wrong standard error by a factor 1.5 or
-  // more fails (the rule asks for a factor 1.5 against EXPECTED).
-  const double K = refits, c = 2.0 / (9.0 * K);
-  const double lo = std::pow(1.0 - c - 3.09 * std::sqrt(c), 3),
-               hi = std::pow(1.0 - c + 3.09 * std::sqrt(c), 3);
+  // A sum of n chi2_1 variables over n is chi2_n / n; its 0.1 % and 99.9 % quantiles by
+  // Wilson-Hilferty: (1 - c -+ 3.09 sqrt(c))^3, c = 2 / (9 n).
+  const auto quantiles = [](double n) {
+    const double c = 2.0 / (9.0 * n);
+    return std::make_pair(std::pow(1.0 - c - 3.09 * std::sqrt(c), 3),
+                          std::pow(1.0 - c + 3.09 * std::sqrt(c), 3));
+  };
+  const double K = refits;
+  // (1) all keys together: the Mahalanobis distances of K refits, n = K np = 60: 0.53 to 1.66,
+  // so standard errors wrong by a factor 1.5 (0.44 or 2.25) fail, and so do wrong correlations
+  const auto all = quantiles(K * double(np));
+  INFO("mean Mahalanobis distance / np = " << mahalanobis / (K * double(np)) << " in [" << all.first << ", "
+                                           << all.second << "]");
+  CHECK(mahalanobis / (K * double(np)) > all.first);
+  CHECK(mahalanobis / (K * double(np)) < all.second);
+  // (2) each key alone, n = K = 20: 0.29 to 2.25 (a factor 2 in one standard error fails), and
+  // unbiased: the mean error within 3.3 of its standard error se / sqrt(K) (0.1 %)
+  const auto one = quantiles(K);
   for (std::size_t i = 0; i < np; ++i) {
     const double ratio = sum2[i] / K / (se[i] * se[i]);
     const double mean_z = sum[i] / K / (se[i] / std::sqrt(K));
-    INFO(setup.fit[i].key << ": mean square error / se^2 = " << ratio << " in [" << lo << ", " << hi
-                          << "], mean error in se/sqrt(K) = " << mean_z);
-    CHECK(ratio > lo);
-    CHECK(ratio < hi);
-    CHECK(std::abs(mean_z) < 3.3); // unbiased: the mean error within 3.3 of its standard error (0.1 %)
+    INFO(setup.fit[i].key << ": mean square error / se^2 = " << ratio << " in [" << one.first << ", "
+                          << one.second << "], mean error in se/sqrt(K) = " << mean_z);
+    CHECK(ratio > one.first);
+    CHECK(ratio < one.second);
+    CHECK(std::abs(mean_z) < 3.3);
   }
   // the mean reduced chi-square of K fits of n - p = 1806 degrees of freedom: 1 +- sqrt(2/1806/K)
   // = 1 +- 0.0074; 4 of those

@@ -46,16 +46,18 @@ namespace commands {
 
 /// The settings of `identify`.
 struct IdentifyOptions {
-  /// The simulations' tolerances. rtol 1e-10: the global position error of a 4 s run is then
-  /// ~1e-9 m, 1e-6 of a 1.5 mm noise sigma, so the model error is nothing beside the noise, and the
-  /// finite differences below keep 5 digits (docs/identification.md).
+  /// The simulations' tolerances. At rtol 1e-10 the two integrators' residuals agree within 2e-8
+  /// (in units of sigma) on the public dataset, so the model's error is nothing beside the noise,
+  /// and the finite differences below keep 6 digits (docs/identification.md).
   Tolerances tolerances{1e-10, 1e-12, 0};
-  /// rk (the reduced ODE: the constraints hold exactly, ~10x faster than IDA) or ida.
+  /// rk (the reduced ODE: the constraints hold exactly; ~7x faster than IDA here) or ida.
   IntegratorKind integrator = IntegratorKind::Rk;
-  /// Finite-difference step in scaled units (a fraction of the key's scale). With integration
-  /// noise eps ~1e-6 in a normalised residual and third derivatives of the order of the first, the
-  /// step that balances eps/h against h^2/6 is ~(3 eps)^(1/3) ~ 1e-2 of the derivative's own
-  /// scale; 1e-3 keeps the truncation error below 1e-6 relative and the noise error ~1e-5.
+  /// Finite-difference step in scaled units (a fraction of the key's scale). Central differences
+  /// err by (h^2/6) r'''/r' relative, ~1e-7 to 1e-6 at h = 1e-3 for keys whose effect is O(1)
+  /// nonlinear over one scale; the integration noise adds eps/h: with rk, whose step sequence does
+  /// not change under such perturbations, eps ~1e-12 sigma (negligible); with IDA eps ~1e-7 sigma,
+  /// 1e-4 sigma per unit of z against derivatives of ~100 sigma per unit. 1e-3 balances both for
+  /// either integrator (docs/identification.md has the measured table).
   double step = 1e-3;
   /// Stop after this many Levenberg-Marquardt iterations (not converged).
   int max_iterations = 50;
