@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ricimaf/commands/drive.hpp"
+#include "ricimaf/commands/identify.hpp"
 #include "ricimaf/commands/inverse.hpp"
 #include "ricimaf/commands/simulate.hpp"
 #include "ricimaf/commands/track.hpp"
@@ -75,8 +76,8 @@ std::string shown_flags(const std::string &flags) {
 
 const std::vector<const CommandInfo *> kCommands = {
     &ricimaf::commands::simulate_command(), &ricimaf::commands::inverse_command(),
-    &ricimaf::commands::drive_command(), &ricimaf::commands::pullout_command(),
-    &ricimaf::commands::track_command()};
+    &ricimaf::commands::drive_command(),    &ricimaf::commands::pullout_command(),
+    &ricimaf::commands::track_command(),    &ricimaf::commands::identify_command()};
 
 } // namespace
 

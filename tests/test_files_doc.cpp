@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <ricimaf/io/schema.hpp>
+#include <ricimaf/io/experiments_yaml.hpp>
 #include <ricimaf/io/scenario_yaml.hpp>
 #include <ricimaf/io/tracking_yaml.hpp>
 
@@ -286,4 +287,29 @@ TEST_CASE("docs/files.md: the gains table is the outer-loop registry's, defaults
       });
     });
   }
+}
+
+TEST_CASE("docs/files.md: the experiments table is the loader's keys, required as documented") {
+  const std::vector<Row> rows = rows_of("Experiments file");
+  const std::string top = error_of([] { io::parse_experiments("colour: 1\n", "e.yaml", ""); });
+  CHECK(documented(rows, "") == listed_keys(top, "the keys of an experiments file are "));
+  const std::string entry = error_of([] {
+    io::parse_experiments("fit: [inertia.chassis_mass]\nexperiments:\n  - {colour: 1}\n", "e.yaml", "");
+  });
+  CHECK(documented(rows, "experiments[i].") == listed_keys(entry, "the keys of an experiment are "));
+  // the keys documented as required, in table order, are those the loader names when all are missing
+  std::string top_required, entry_required;
+  for (const Row &r : rows) {
+    if (r.fallback != "required") continue;
+    std::string &list = r.key.rfind("experiments[i].", 0) == 0 ? entry_required : top_required;
+    list += (list.empty() ? "" : ", ") +
+            r.key.substr(r.key.rfind('.') == std::string::npos ? 0 : r.key.rfind('.') + 1);
+  }
+  CHECK(error_of([] {
+          io::parse_experiments("bounds: {}\n", "e.yaml", "");
+        }).find("missing required key(s): " + top_required + " (") != std::string::npos);
+  CHECK(error_of([] {
+          io::parse_experiments("fit: [inertia.chassis_mass]\nexperiments:\n  - {holdout: false}\n", "e.yaml",
+                                "");
+        }).find("lacks the required key(s) " + entry_required + " (") != std::string::npos);
 }

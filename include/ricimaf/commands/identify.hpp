@@ -68,16 +68,19 @@ struct IdentifyOptions {
 
 /// The range check() allows.
 constexpr double kMinIdentifyStep = 1e-8, kMaxIdentifyStep = 0.1;
+constexpr int kMaxIdentifyIterations = 10000;
 
-/// \throws OptionError for bad tolerances, a step outside [1e-8, 0.1] or max_iterations < 1.
+/// \throws OptionError for bad tolerances, a step outside [1e-8, 0.1] or max_iterations outside
+///         [1, 10000].
 inline void check(const IdentifyOptions &opt) {
   check(opt.tolerances);
   if (!(opt.step >= kMinIdentifyStep && opt.step <= kMaxIdentifyStep))
     throw OptionError("step", run::summary_number(opt.step),
                       "the finite-difference step must be a number from 1e-08 to 0.1 (a fraction of the "
                       "key's scale)");
-  if (opt.max_iterations < 1)
-    throw OptionError("max_iterations", std::to_string(opt.max_iterations), "must be an integer >= 1");
+  if (opt.max_iterations < 1 || opt.max_iterations > kMaxIdentifyIterations)
+    throw OptionError("max_iterations", std::to_string(opt.max_iterations),
+                      "must be an integer from 1 to 10000");
   if (!(opt.step_tolerance > 0.0 && std::isfinite(opt.step_tolerance)))
     throw OptionError("step_tolerance", run::summary_number(opt.step_tolerance),
                       "must be a finite number > 0");
@@ -110,7 +113,7 @@ inline const CommandInfo &identify_command() {
         file_option("report", OptionKind::OutputFile, "write the fit's report (YAML) to FILE");
     report.scope = OptionScope::Cli;
     c.options.push_back(report);
-    OptionInfo it = real_option("max_iterations", "N", "1", d.max_iterations, 1, 10000,
+    OptionInfo it = real_option("max_iterations", "N", "1", d.max_iterations, 1, kMaxIdentifyIterations,
                                 "stop after N Levenberg-Marquardt iterations");
     it.kind = OptionKind::Count;
     c.options.push_back(it);
