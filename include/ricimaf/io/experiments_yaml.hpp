@@ -72,7 +72,7 @@ inline std::string relative_to(const std::string &base_dir, const std::string &p
 }
 
 /// A plain non-empty string value (a name, a path).
-inline std::string read_word(const YAML::Node &node, const std::string &source, const std::string &key,
+inline std::string read_name(const YAML::Node &node, const std::string &source, const std::string &key,
                              const std::string &allowed) {
   if (!node.IsScalar() || node.Scalar().empty())
     throw InputError(where(source, node) + ": " + key + " = " + show(node) + " is " + kind(node) +
@@ -100,10 +100,10 @@ inline run::Experiment read_experiment(const YAML::Node &entry, const std::strin
     const YAML::Node &value = kv.second;
     if (key == "name") {
       seen.add(key, full, at);
-      e.name = read_word(value, source, full, "a name (a non-empty string)");
+      e.name = read_name(value, source, full, "a name (a non-empty string)");
     } else if (key == "command") {
       seen.add(key, full, at);
-      const std::string word = read_word(value, source, full, "simulate or drive");
+      const std::string word = read_name(value, source, full, "simulate or drive");
       if (word == "simulate")
         e.command = run::ExperimentCommand::Simulate;
       else if (word == "drive")
@@ -115,10 +115,10 @@ inline run::Experiment read_experiment(const YAML::Node &entry, const std::strin
     } else if (key == "input") {
       seen.add(key, full, at);
       e.input_path =
-          relative_to(base_dir, read_word(value, source, full, "a file name (scenario or motion)"));
+          relative_to(base_dir, read_name(value, source, full, "a file name (scenario or motion)"));
     } else if (key == "log") {
       seen.add(key, full, at);
-      e.log_path = relative_to(base_dir, read_word(value, source, full, "a file name (a CSV log)"));
+      e.log_path = relative_to(base_dir, read_name(value, source, full, "a file name (a CSV log)"));
     } else if (key == "sigma") {
       seen.add(key, full, at);
       sigma_node = value;
@@ -246,7 +246,7 @@ inline run::Experiments parse_experiments(const std::string &text, const std::st
                          "; expected a non-empty list of parameter-file keys, e.g. [inertia.chassis_mass]");
       for (std::size_t i = 0; i < v.size(); ++i) {
         const std::string fkey = "fit[" + std::to_string(i) + "]";
-        const std::string name = detail::read_word(v[i], source, fkey, "a parameter-file key");
+        const std::string name = detail::read_name(v[i], source, fkey, "a parameter-file key");
         const detail::ParamSlot *slot = nullptr;
         for (const detail::ParamSlot &s : slots)
           if (s.full == name) slot = &s;
