@@ -343,6 +343,46 @@ TEST_CASE("a straight-line run cannot determine the chassis yaw inertia: unresol
   CHECK(std::isinf(report["parameters"]["inertia.chassis_yaw_inertia"]["std_error"].as<double>()));
 }
 
+TEST_CASE("a drive experiment: wheel encoders of a stepper run determine the motor damping and the mass") {
+  // The step-rate command of the public stepper_gentle case; the log is this project's own drive
+  // of a robot whose stepper.damping and chassis_mass differ from the start, plus encoder noise
+  // (4096 counts per turn: quantisation of 2 pi / 4096 rad, sigma = that / sqrt(12) = 4.4e-4 rad).
+  const std::string ref = std::string(RICIMAF_SOURCE_DIR) + "/tests/reference/";
+  const DriveParams start = io::load_params_file(ref + "stepper_gentle.params.yaml");
+  DriveParams truth = start;
+  truth.stepper->damping = 6.5e-3;
+  truth.robot.inertia.chassis_mass = 1.68;
+  run::Experiment gentle;
+  gentle.name = "gentle";
+  gentle.command = run::ExperimentCommand::Drive;
+  gentle.motion = io::load_motion_file(ref + "stepper_gentle.motion.yaml");
+  const double sigma = 2.0 * 3.14159265358979323846 / 4096.0 / std::sqrt(12.0);
+  gentle.used = {{"theta_r", sigma}, {"theta_l", sigma}};
+  gentle.log = run::ColumnTable({{"t", "s"}, {"theta_r", "rad"}, {"theta_l", "rad"}});
+  for (int j = 0; j <= 300; ++j) { // 50 Hz: every second row of the motion's 0.01 s grid
+    const double row[3] = {j * 0.02, 0.0, 0.0};
+    gentle.log.append(row);
+  }
+  std::mt19937_64 rng(13);
+  run::Experiments setup;
+  setup.fit = {{"stepper.damping", 0.0, std::numeric_limits<double>::infinity(), false},
+               {"inertia.chassis_mass", 0.0, std::numeric_limits<double>::infinity(), true}};
+  setup.experiments.push_back(with_log(gentle, noised(model_values(truth, gentle), gentle, rng)));
+  const commands::IdentifyResult r = commands::identify(start, setup);
+  INFO(commands::identify_summary(r));
+  REQUIRE(r.converged);
+  CHECK(r.unresolved.empty());
+  // one fixed noise draw: each estimate within 3 of its standard errors (a 0.3 % event otherwise)
+  CHECK(std::abs(r.estimate[0] - 6.5e-3) <= 3.0 * r.std_error[0]);
+  CHECK(std::abs(r.estimate[1] - 1.68) <= 3.0 * r.std_error[1]);
+  CHECK(r.std_error[0] < 0.1 * 6.5e-3); // determined, not merely listed as resolved
+  // chi2_reduced of 602 - 2 degrees of freedom: 1 +- sqrt(2/600) = 0.058; 4 of those
+  CHECK(std::abs(r.chi2_reduced - 1.0) < 0.23);
+  // the start was off (not a vacuous fit): were it the truth, the fit would lower chi2 by a chi2
+  // with 2 degrees of freedom (mean 2; a decrease above 100 has probability e^-50)
+  CHECK(r.chi2_start - r.chi2 > 100.0);
+}
+
 TEST_CASE(
     "the experiments file: each bad input is an error naming file:line:col, key, value and what is allowed") {
   const std::string dir = temp_dir();
@@ -374,6 +414,15 @@ TEST_CASE(
     const std::string s = loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", "{speed: 0.002}"));
     CHECK(s.find("e.yaml:7:13: experiments[0].sigma.speed: speed is not a trajectory column") !=
           std::string::npos);
+    // the stepper columns belong to drive's logs only
+    write(dir + "/m.yaml", "duration: 1.0\noutput_step: 0.02\nwheel_rates:\n  - [0.0, 1.0, 1.0]\n");
+    write(dir + "/steps.csv", "t,theta_r,load_angle_r\n0,0,0\n0.02,0,0\n");
+    const std::string drive =
+        "fit: [stepper.damping]\nexperiments:\n  - {name: d, command: drive, input: m.yaml, "
+        "log: steps.csv, sigma: {load_angle_r: 0.01}}\n";
+    CHECK(loader_error(dir, drive).empty());
+    CHECK(loader_error(dir, file("[inertia.chassis_mass]", "steps.csv", "{theta_r: 0.002}"))
+              .find("load_angle_r") != std::string::npos);
     const std::string absent = loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", "{psi: 0.002}"));
     CHECK(absent.find("has no column psi") != std::string::npos);
   }
