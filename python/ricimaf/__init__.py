@@ -64,6 +64,7 @@ from ._results import (  # noqa: E402
     Summary,
     TrackingSummary,
 )
+from ._identify import ExperimentFit, IdentifyResult, identify  # noqa: E402
 from ._sweep import sweep  # noqa: E402
 
 __version__ = _core.__version__
@@ -78,6 +79,9 @@ __all__ = [
     "drive",
     "track",
     "sweep",
+    "identify",
+    "IdentifyResult",
+    "ExperimentFit",
     "Result",
     "Summary",
     "ContactSummary",

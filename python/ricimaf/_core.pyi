@@ -211,3 +211,12 @@ def stepper_torque_margin(delta: ArrayLike) -> _F:
     """1 - |sin delta| [1]."""
 def stepper_constants(params: Params) -> Dict[str, float]: ...
 def pullout_curve(params: Params, intervals: int = 100) -> Dict[str, FloatArray]: ...
+def identify(
+    params: Params,
+    experiments: str,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    integrator: str = "rk",
+    max_iterations: int = 50,
+    step: float = 0.001,
+) -> Dict[str, Any]: ...

@@ -100,6 +100,9 @@ void bind_layout(py::module_ &m) {
   m.attr("UNITS") = units;
 }
 
+/// identify(): python/src/identify.cpp (MODEL.md section 16).
+void bind_identify(py::module_ &m);
+
 } // namespace ricimaf_py
 
 PYBIND11_MODULE(_core, m) {
@@ -122,4 +125,5 @@ PYBIND11_MODULE(_core, m) {
   ricimaf_py::bind_tracking(m);
   ricimaf_py::bind_functions(m);
   ricimaf_py::bind_runs(m);
+  ricimaf_py::bind_identify(m);
 }
