@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <unsupported/Eigen/NonLinearOptimization>
 #include <yaml-cpp/yaml.h>
 
 #include "ricimaf/commands/identify.hpp"
@@ -173,6 +174,61 @@ TEST_CASE("torque_pose: the fit meets the dataset's rule against TRUTH.yaml and 
   CHECK(back.robot.inertia.chassis_yaw_inertia == r.estimate[1]);
   CHECK(back.robot.friction.axle_viscous == r.estimate[2]);
   CHECK(back.robot.geometry.caster_pivot_offset == start.robot.geometry.caster_pivot_offset);
+}
+
+namespace {
+/// The fitted residuals of an IdentifyProblem as Eigen's (unsupported) LevenbergMarquardt wants them.
+struct EigenFunctor {
+  using Scalar = double;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+  commands::IdentifyProblem *problem;
+  int inputs() const { return 3; }
+  int values() const { return int(problem->size()); }
+  int operator()(const Eigen::VectorXd &z, Eigen::VectorXd &f) const {
+    try {
+      f = problem->residuals(z);
+    } catch (const commands::SimulationFailed &) {
+      return -1; // a step out of the parameters' range: Eigen's solver has no bounds
+    }
+    return 0;
+  }
+  int df(const Eigen::VectorXd &z, Eigen::MatrixXd &J) const {
+    J = problem->jacobian(z, problem->residuals(z), 1e-3);
+    return 0;
+  }
+};
+} // namespace
+
+TEST_CASE("solver: the projected Levenberg-Marquardt ends where Eigen's MINPACK LevenbergMarquardt does") {
+  // On torque_pose no bound is active at the minimum, so the unbounded library solver (MINPACK's
+  // lmder, Eigen's port) applies: from the same start with the same residuals and Jacobian it must
+  // find the same minimum. Ours stops when the Gauss-Newton step is under 1e-3 standard errors,
+  // MINPACK when the step is under xtol = 1.5e-8 of |z| (~1e-4 standard errors here): 2e-3.
+  const run::Experiments setup = public_setup();
+  const DriveParams start = io::load_params_file(kDir + "start.params.yaml");
+  const commands::IdentifyResult ours = commands::identify(start, setup);
+  std::vector<const run::Experiment *> fitted;
+  for (const run::Experiment &e : setup.experiments)
+    if (!e.holdout) fitted.push_back(&e);
+  commands::IdentifyProblem problem(start, ours.keys, ours.scale, fitted, {});
+  problem.set_box({0.0, 0.0, 0.0}, {1e300, 1e300, 1e300}); // one-sided differences at axle_viscous = 0
+  EigenFunctor f{&problem};
+  Eigen::LevenbergMarquardt<EigenFunctor> lm(f);
+  Eigen::VectorXd z(3);
+  for (int i = 0; i < 3; ++i)
+    z[i] = ours.start[std::size_t(i)] / ours.scale[std::size_t(i)];
+  const Eigen::LevenbergMarquardtSpace::Status status = lm.minimize(z);
+  INFO("MINPACK status " << int(status) << " after " << lm.nfev << " evaluations");
+  REQUIRE((status == Eigen::LevenbergMarquardtSpace::RelativeReductionTooSmall ||
+           status == Eigen::LevenbergMarquardtSpace::RelativeErrorTooSmall ||
+           status == Eigen::LevenbergMarquardtSpace::RelativeErrorAndReductionTooSmall));
+  for (std::size_t i = 0; i < 3; ++i) {
+    INFO(ours.keys[i] << ": " << ours.estimate[i] << " against " << z[Eigen::Index(i)] * ours.scale[i]);
+    CHECK(std::abs(ours.estimate[i] - z[Eigen::Index(i)] * ours.scale[i]) <= 2e-3 * ours.std_error[i]);
+  }
 }
 
 TEST_CASE("sensitivities: central differences agree with their Richardson extrapolation and with IDA's") {
