@@ -629,8 +629,11 @@ inline IdentifyResult identify(const DriveParams &start, const run::Experiments 
     }
     if (progress) progress({it + 1, 2.0 * cost, lambda, problem.simulations() + everything.simulations()});
     if (!accepted) {
-      res.stop_reason = "no step lowers chi2 any more (30 damping increases)";
-      res.converged = true; // at the noise floor of the simulations
+      // at the noise floor of the simulations: converged when the Gauss-Newton step was already
+      // within one standard error (chi2 cannot then fall by more than ~1)
+      res.converged = gn_length < 1.0;
+      res.stop_reason = "no step lowers chi2 any more (30 damping increases), the Gauss-Newton step " +
+                        run::summary_number(gn_length) + " standard errors long";
       ++it;
       break;
     }
