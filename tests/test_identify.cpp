@@ -277,6 +277,40 @@ TEST_CASE("sensitivities: central differences agree with their Richardson extrap
   }
 }
 
+TEST_CASE("sampling: log times on no uniform grid are interpolated within 1e-5 of sigma of exact rows") {
+  // accel_turn's input, logged at jittered times (0.02 j + 0 / 3.7 / 7.4 ms): no uniform grid from 0
+  // holds them, so the run is made on a grid of a quarter of the smallest spacing and interpolated
+  // (cubic Hermite for x, y, psi). The exact values: the same input with output_step 1e-4 s, whose
+  // rows include every such time.
+  const run::Experiments setup = public_setup();
+  const DriveParams truth = io::load_params_file(kDir + "truth.params.yaml");
+  const run::Experiment &turn = setup.experiments[0];
+  run::Experiment jittered;
+  jittered.name = "jittered";
+  jittered.scenario = turn.scenario;
+  jittered.used = turn.used;
+  jittered.log = run::ColumnTable({{"t", "s"}, {"x", "m"}, {"y", "m"}, {"psi", "rad"}});
+  for (int j = 0; j < 199; ++j) {
+    const double row[4] = {0.02 * j + 0.0037 * (j % 3), 0.0, 0.0, 0.0};
+    jittered.log.append(row);
+  }
+  run::Experiment exact = with_log(jittered, Eigen::VectorXd::Zero(199 * 3));
+  exact.scenario.output_step = 1e-4;
+  REQUIRE(commands::detail::sampling_of(exact).on_grid);
+  REQUIRE_FALSE(commands::detail::sampling_of(jittered).on_grid);
+  const Eigen::VectorXd a = model_values(truth, jittered), b = model_values(truth, exact);
+  // Error of cubic Hermite over a step h = 3.2 ms: h^4/384 |y''''| where the torque is smooth,
+  // ~h^3 |jump of y'''| / 100 at a torque breakpoint (y''' jumps by ~10 m/s^3 or rad/s^3 here):
+  // ~3e-10 m or rad, 2e-7 of sigma; rk's dense output adds ~1e-9. 1e-5 of sigma allows 50 times
+  // that, and fails for linear interpolation (h^2/8 |y''|: ~1e-6 m for x, y and ~1e-5 rad for psi
+  // at angular accelerations of ~10 rad/s^2, about 1e-3 of sigma).
+  double worst = 0.0;
+  for (Eigen::Index k = 0; k < a.size(); ++k)
+    worst = std::max(worst, std::abs(a[k] - b[k]) / jittered.used[std::size_t(k) % 3].sigma);
+  INFO("largest difference " << worst << " sigma");
+  CHECK(worst < 1e-5);
+}
+
 TEST_CASE("statistics: the spread of refits of freshly noised logs matches the reported standard errors") {
   // The logs are this project's own simulation of the truth plus fresh noise (fixed seed): the
   // model is then exact, and only the statistics are tested, not the physics.
