@@ -446,10 +446,11 @@ TEST_CASE("a drive experiment: wheel encoders of a stepper run determine the mot
   gentle.name = "gentle";
   gentle.command = run::ExperimentCommand::Drive;
   gentle.motion = io::load_motion_file(ref + "stepper_gentle.motion.yaml");
+  gentle.motion.duration = 3.2; // the start, the turn and back: four changes of acceleration
   const double sigma = 2.0 * 3.14159265358979323846 / 4096.0 / std::sqrt(12.0);
   gentle.used = {{"theta_r", sigma}, {"theta_l", sigma}};
   gentle.log = run::ColumnTable({{"t", "s"}, {"theta_r", "rad"}, {"theta_l", "rad"}});
-  for (int j = 0; j <= 300; ++j) { // 50 Hz: every second row of the motion's 0.01 s grid
+  for (int j = 0; j <= 160; ++j) { // 50 Hz: every second row of the motion's 0.01 s grid
     const double row[3] = {j * 0.02, 0.0, 0.0};
     gentle.log.append(row);
   }
@@ -466,8 +467,8 @@ TEST_CASE("a drive experiment: wheel encoders of a stepper run determine the mot
   CHECK(std::abs(r.estimate[0] - 6.5e-3) <= 3.0 * r.std_error[0]);
   CHECK(std::abs(r.estimate[1] - 1.68) <= 3.0 * r.std_error[1]);
   CHECK(r.std_error[0] < 0.1 * 6.5e-3); // determined, not merely listed as resolved
-  // chi2_reduced of 602 - 2 degrees of freedom: 1 +- sqrt(2/600) = 0.058; 4 of those
-  CHECK(std::abs(r.chi2_reduced - 1.0) < 0.23);
+  // chi2_reduced of 322 - 2 degrees of freedom: 1 +- sqrt(2/320) = 0.079; 4 of those
+  CHECK(std::abs(r.chi2_reduced - 1.0) < 0.32);
   // the start was off (not a vacuous fit): were it the truth, the fit would lower chi2 by a chi2
   // with 2 degrees of freedom (mean 2; a decrease above 100 has probability e^-50)
   CHECK(r.chi2_start - r.chi2 > 100.0);
@@ -513,6 +514,16 @@ TEST_CASE(
     CHECK(loader_error(dir, drive).empty());
     CHECK(loader_error(dir, file("[inertia.chassis_mass]", "steps.csv", "{theta_r: 0.002}"))
               .find("load_angle_r") != std::string::npos);
+    CHECK(loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", "{t: 0.002}"))
+              .find("experiments[0].sigma.t: t is not a trajectory column of `simulate`; allowed: x, y,") !=
+          std::string::npos);
+    // an input of the wrong kind: the input's loader's message, then which experiment named it
+    std::string wrong = file("[inertia.chassis_mass]", "ok.csv", "{x: 0.002}");
+    wrong.replace(wrong.find("command: simulate"), 17, "command: drive");
+    const std::string w = loader_error(dir, wrong);
+    CHECK(w.find("s.yaml:3:1: unknown key torque in a motion file") != std::string::npos);
+    CHECK(w.find("(" + dir + "/e.yaml:5:12: experiments[0].input of a drive experiment: a motion file)") !=
+          std::string::npos);
     const std::string absent = loader_error(dir, file("[inertia.chassis_mass]", "ok.csv", "{psi: 0.002}"));
     CHECK(absent.find("has no column psi") != std::string::npos);
   }

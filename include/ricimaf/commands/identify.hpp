@@ -439,6 +439,14 @@ private:
     const std::size_t rows = e.log.rows(), cols = e.used.size();
     Eigen::VectorXd r = Eigen::VectorXd::Zero(Eigen::Index(rows * cols));
     const double *t = e.log.column("t");
+    if (s.on_grid && rows > 0) { // the rows are the log's times (the grid was chosen for that)
+      const double *tm = table.column(std::size_t(0));
+      const std::size_t last = s.row[rows - 1];
+      if (table.rows() <= last ||
+          std::abs(tm[last] - t[rows - 1]) > 1e-9 * s.output_step + 1e-15 * t[rows - 1])
+        throw SimulationFailed("experiment " + e.name + ": the run's rows are not at the log's times (" +
+                               std::to_string(table.rows()) + " rows)");
+    }
     for (std::size_t c = 0; c < cols; ++c) {
       const std::string &name = e.used[c].name;
       const int model_column = table.index(name);
@@ -542,7 +550,6 @@ inline IdentifyResult identify(const DriveParams &start, const run::Experiments 
   Eigen::VectorXd z = Eigen::VectorXd::Zero(Eigen::Index(np));
   for (std::size_t i = 0; i < np; ++i)
     z[long(i)] = res.start[i] / res.scale[i];
-  const Eigen::VectorXd z_start = z;
   const Eigen::VectorXd r_all_start = everything.residuals(z);
 
   Eigen::VectorXd r = problem.residuals(z);
@@ -717,7 +724,6 @@ inline IdentifyResult identify(const DriveParams &start, const run::Experiments 
   res.fitted = problem.params_at(z);
   res.simulations = problem.simulations() + everything.simulations();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock0).count();
-  (void)z_start;
   return res;
 }
 

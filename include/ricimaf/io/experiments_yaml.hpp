@@ -92,7 +92,7 @@ inline run::Experiment read_experiment(const YAML::Node &entry, const std::strin
                      "; expected a mapping of the keys " + kExperimentKeys);
   run::Experiment e;
   KeySet seen;
-  YAML::Node sigma_node;
+  YAML::Node sigma_node, input_node;
   for (const auto &kv : entry) {
     const std::string key = key_text(kv.first, source);
     const std::string at = where(source, kv.first);
@@ -114,6 +114,7 @@ inline run::Experiment read_experiment(const YAML::Node &entry, const std::strin
                          "motion file: the steppers' step-rate command)");
     } else if (key == "input") {
       seen.add(key, full, at);
+      input_node = value;
       e.input_path =
           relative_to(base_dir, read_name(value, source, full, "a file name (scenario or motion)"));
     } else if (key == "log") {
@@ -139,12 +140,18 @@ inline run::Experiment read_experiment(const YAML::Node &entry, const std::strin
                      " (the keys of an experiment are " + kExperimentKeys + "; holdout is optional)");
   // the input, by its own loader (its messages name its file)
   double duration = 0.0;
-  if (e.command == run::ExperimentCommand::Simulate) {
-    e.scenario = load_scenario_file(e.input_path);
-    duration = e.scenario.duration;
-  } else {
-    e.motion = load_motion_file(e.input_path);
-    duration = e.motion.duration;
+  try {
+    if (e.command == run::ExperimentCommand::Simulate) {
+      e.scenario = load_scenario_file(e.input_path);
+      duration = e.scenario.duration;
+    } else {
+      e.motion = load_motion_file(e.input_path);
+      duration = e.motion.duration;
+    }
+  } catch (const InputError &err) {
+    throw InputError(std::string(err.what()) + " (" + where(source, input_node) + ": " + prefix +
+                     ".input of a " + run::experiment_command_name(e.command) + " experiment: a " +
+                     (e.command == run::ExperimentCommand::Simulate ? "scenario" : "motion") + " file)");
   }
   // sigma: a mapping of log columns to numbers > 0
   const std::string sigma_key = prefix + ".sigma";
@@ -164,11 +171,11 @@ inline run::Experiment read_experiment(const YAML::Node &entry, const std::strin
     bool is_known = false;
     std::string unit;
     for (const run::ColumnInfo &c : known)
-      if (c.name == name) is_known = true, unit = c.unit;
+      if (c.name == name && name != "t") is_known = true, unit = c.unit;
     if (!is_known) {
       std::string names;
       for (const run::ColumnInfo &c : known)
-        names += (names.empty() ? "" : ", ") + c.name;
+        if (c.name != "t") names += (names.empty() ? "" : ", ") + c.name;
       throw InputError(at + ": " + full + ": " + cut(name) + " is not a trajectory column of `" +
                        run::experiment_command_name(e.command) + "`; allowed: " + names);
     }
