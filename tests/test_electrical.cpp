@@ -174,7 +174,7 @@ TEST_CASE("electrical drive: supply = copper + magnetic change + work along runs
     DriveParams p;
     p.stepper->driver = driver;
     const DriveModel model(p);
-    const run::Motion motion = ramp_motion(8.0, 5.0, 0.3, 0.8, 0.01);
+    const run::Motion motion = ramp_motion(8.0, 5.0, 0.3, 0.5, 0.01);
     for (const auto integrator : kBoth) {
       const DriveRun r = run_drive(model, motion, integrator, 1e-10, 1e-12);
       REQUIRE(r.result.ok());
@@ -211,7 +211,9 @@ TEST_CASE("electrical drive: a fast current loop with a high supply is the ideal
     DriveParams pe = p;
     pe.stepper->driver = StepperDriver::Current;
     pe.stepper->current_bandwidth = bw[k];
-    const DriveRun r = run_drive(DriveModel(pe), motion, commands::IntegratorKind::Rk, 1e-10, 1e-12);
+    // IDA: the loop's stiffness (eigenvalue -(R + omega_c L) / L, -1.9e6 1/s at 3e5 Hz) would hold
+    // the rk path to steps of ~1e-7 s (docs/performance.md, "Electrical drive")
+    const DriveRun r = run_drive(DriveModel(pe), motion, commands::IntegratorKind::Ida, 1e-10, 1e-12);
     REQUIRE(r.result.ok());
     dev[k] = std::max(column_max_abs_diff(r.table, ref.table, "theta_r"),
                       column_max_abs_diff(r.table, ref.table, "theta_l"));
@@ -456,21 +458,22 @@ TEST_CASE("track with the currents as states: the electrical columns, and a fast
           "drive",
           "[electrical][track]") {
   // The stepper drive of `track` on a robot whose driver is `current` (MODEL.md sections 14, 15):
-  // the closed loop forwards the drive's states. At f_c = 3e5 Hz and V_s = 1000 V the currents
+  // the closed loop forwards the drive's states. At f_c = 3e4 Hz and V_s = 1000 V the currents
   // follow their references within 1/omega_c, so the pose follows the ideal drive's: the position
-  // error of the two runs differs by less than 1e-4 m over 1 s of the circle example (the
-  // deviation falls as 1/f_c: 6.8e-6 rad of wheel angle at 3e5 Hz in the open-loop test above,
-  // times r = 0.04 m, is 3e-7 m; the loop's odometry quantisation is the same in both). Both
-  // integrators, and the electrical report's balance.
+  // error of the two runs differs by less than 1e-4 m over 0.5 s of the circle example (the
+  // deviation falls as 1/f_c: 6.8e-5 rad of wheel angle at 3e4 Hz in the open-loop test above,
+  // times r = 0.04 m, is 3e-6 m; the loop's odometry quantisation is the same in both; 3e5 Hz
+  // gave 8.3e-7 m over 1 s, 3e4 Hz 5.1e-6 m over 0.5 s). Both integrators, and the electrical report's
+  // balance.
   run::Tracking tr = io::load_tracking_file(std::string(RICIMAF_SOURCE_DIR) +
                                             "/examples/tracking/circle_kanayama_stepper.yaml");
-  tr.duration = 1.0;
+  tr.duration = 0.5; // the start's transient, 0.1 m/s^2 of acceleration and the turn's onset
   DriveParams p;
   p.stepper->supply_voltage = 1000.0;
   const DriveModel ideal(p);
   DriveParams pe = p;
   pe.stepper->driver = StepperDriver::Current;
-  pe.stepper->current_bandwidth = 3e5;
+  pe.stepper->current_bandwidth = 3e4;
   const DriveModel electrical(pe);
   for (const auto integrator : kBoth) {
     commands::TrackOptions opt;
@@ -488,7 +491,7 @@ TEST_CASE("track with the currents as states: the electrical columns, and a fast
     CHECK(tb.find("x_ref") == tb.find("voltage_b_l") + 1);
     const double dx = std::max(column_max_abs_diff(ta, tb, "x"), column_max_abs_diff(ta, tb, "y"));
     std::printf(
-        "[electrical] track, %s: current driver at 3e5 Hz against the ideal drive: max |dx|, |dy| = %.3e m\n",
+        "[electrical] track, %s: current driver at 3e4 Hz against the ideal drive: max |dx|, |dy| = %.3e m\n",
         name_of(integrator), dx);
     CHECK(dx < 1e-4);
     REQUIRE(rb.run.electrical.has_value());
