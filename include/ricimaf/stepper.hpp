@@ -27,18 +27,20 @@ enum class StepperDriver : int {
   Voltage = 2, ///< voltage-mode PWM (as StealthChop): V_a (cos, sin) of the table angle, no current loop
 };
 
-/// The names of the drivers in the parameter file, in the enum's order.
-constexpr const char *kStepperDriverNames[3] = {"ideal", "current", "voltage"};
-
-/// The name of a driver ("ideal", "current", "voltage"), or "?" for a value out of the enum.
-constexpr const char *driver_name(StepperDriver d) {
-  return int(d) >= 0 && int(d) < 3 ? kStepperDriverNames[int(d)] : "?";
-}
+/// The number of drivers, and their names in the parameter file in the enum's order: the one
+/// list the loader, Python's Params and driver_name() read.
+constexpr int kStepperDriverCount = 3;
+constexpr const char *kStepperDriverNames[kStepperDriverCount] = {"ideal", "current", "voltage"};
 
 /// Whether `d` is one of the three drivers (a value cast from an integer may not be); the
 /// Range::Choice check of validate() (validation.hpp, FirstOutOfRange).
 constexpr bool valid_choice(StepperDriver d) {
-  return int(d) >= 0 && int(d) < 3;
+  return int(d) >= 0 && int(d) < kStepperDriverCount;
+}
+
+/// The name of a driver ("ideal", "current", "voltage"), or "?" for a value out of the enum.
+constexpr const char *driver_name(StepperDriver d) {
+  return valid_choice(d) ? kStepperDriverNames[int(d)] : "?";
 }
 
 /// The largest microstep count of `stepper.microsteps` (MODEL.md section 15).

@@ -65,7 +65,7 @@ bool in_range(Scalar v, Range r) {
   if (r == Range::NonNegative) return v >= Scalar(0);
   if (r == Range::NonZero) return v != Scalar(0);
   if (r == Range::Microsteps) return v >= Scalar(0) && v <= Scalar(256) && v == Scalar(int(v));
-  if (r == Range::Choice) return v >= Scalar(0) && v == Scalar(int(v));
+  if (r == Range::Choice) return v >= Scalar(0) && v < Scalar(1e9) && v == Scalar(int(v)); // int(v) defined
   return true;
 }
 

@@ -123,7 +123,7 @@ void set_slot(ParamValues &p, const Slot &s, py::handle v) {
       throw py::type_error(s.full + " = " + show_any(v) + " is a " + type_name(v) + "; expected " +
                            s.allowed);
     const std::string word = py::cast<std::string>(v);
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < ricimaf::kStepperDriverCount; ++k)
       if (word == ricimaf::kStepperDriverNames[k]) {
         drref(p, s) = ricimaf::StepperDriver(k);
         return;

@@ -185,7 +185,7 @@ inline DriveParams parse_params(const std::string &yaml_text, const std::string 
           throw InputError(w_at + ": " + slot->full + " = " + detail::show(w) + " is " + detail::kind(w) +
                            "; allowed: " + allowed);
         bool found = false;
-        for (int k = 0; k < 3; ++k)
+        for (int k = 0; k < kStepperDriverCount; ++k)
           if (w.Scalar() == kStepperDriverNames[k]) {
             *slot->driver = StepperDriver(k);
             found = true;
