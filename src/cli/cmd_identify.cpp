@@ -3,11 +3,6 @@
 // report (YAML) to --report, a summary on standard error.
 #include "commands.hpp"
 
-#include <sys/stat.h>
-
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -21,40 +16,6 @@
 
 namespace ricimaf {
 namespace cli {
-
-namespace {
-
-/// Refuses an output that is one of the run's input files (the parameter, experiments, input and
-/// log files). \throws BadInput.
-void refuse_overwriting_inputs(const std::string &path, const char *option) {
-  struct stat out {};
-  if (path.empty() || ::stat(path.c_str(), &out) != 0) return;
-  for (const auto &input : input_files()) {
-    struct stat in {};
-    if (::stat(input.second.c_str(), &in) == 0 && in.st_dev == out.st_dev && in.st_ino == out.st_ino)
-      throw BadInput(std::string(option) + " '" + path + "' is the input file given as " + input.first +
-                     " ('" + input.second + "'); refusing to overwrite an input");
-  }
-}
-
-/// Writes `text` to `path`, or to standard output when `path` is empty. \throws BadInput when the
-/// file cannot be opened, std::runtime_error when the write fails.
-void write_text(const std::string &path, const std::string &text, const char *option) {
-  if (path.empty()) {
-    std::cout << text << std::flush;
-    if (!std::cout) throw std::runtime_error("cannot write to standard output");
-    return;
-  }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out)
-    throw BadInput(std::string("cannot open ") + option + " '" + path +
-                   "' for writing: " + std::strerror(errno));
-  out << text;
-  out.flush();
-  if (!out) throw std::runtime_error(std::string("cannot write ") + option + " '" + path + "'");
-}
-
-} // namespace
 
 void add_identify(CLI::App &app, int &exit_code) {
   add_command(app, commands::identify_command(), exit_code, [](const Invocation &a) {

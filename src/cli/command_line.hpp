@@ -3,7 +3,12 @@
 // progress line or heartbeat, the run, the report on standard error and the exit status.
 #pragma once
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -133,6 +138,36 @@ private:
   std::map<std::string, bool> raw_flags_; // a negated flag's state: given or not
   std::map<std::string, CLI::Option *> parsed_;
 };
+
+/// Refuses an output that is one of the run's input files (the parameter, experiments, input and
+/// log files). \throws BadInput.
+inline void refuse_overwriting_inputs(const std::string &path, const char *option) {
+  struct stat out {};
+  if (path.empty() || ::stat(path.c_str(), &out) != 0) return;
+  for (const auto &input : input_files()) {
+    struct stat in {};
+    if (::stat(input.second.c_str(), &in) == 0 && in.st_dev == out.st_dev && in.st_ino == out.st_ino)
+      throw BadInput(std::string(option) + " '" + path + "' is the input file given as " + input.first +
+                     " ('" + input.second + "'); refusing to overwrite an input");
+  }
+}
+
+/// Writes `text` to `path`, or to standard output when `path` is empty. \throws BadInput when the
+/// file cannot be opened, std::runtime_error when the write fails.
+inline void write_text(const std::string &path, const std::string &text, const char *option) {
+  if (path.empty()) {
+    std::cout << text << std::flush;
+    if (!std::cout) throw std::runtime_error("cannot write to standard output");
+    return;
+  }
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out)
+    throw BadInput(std::string("cannot open ") + option + " '" + path +
+                   "' for writing: " + std::strerror(errno));
+  out << text;
+  out.flush();
+  if (!out) throw std::runtime_error(std::string("cannot write ") + option + " '" + path + "'");
+}
 
 /// Adds the subcommand of `info` to `app` with its options; when it is the one parsed, `run`
 /// (called with the Invocation) sets exit_code.

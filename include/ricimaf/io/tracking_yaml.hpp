@@ -134,6 +134,99 @@ inline std::string resolve_path(const std::string &path, const std::string &base
   return (std::filesystem::path(base) / p).lexically_normal().string();
 }
 
+/// Reads a `reference:` mapping (MODEL.md section 14, INTERFACE.md "Closed-loop tracking": kind,
+/// centre, size, rate, start_phase, file, reverse) into `tr`'s reference_kind, circle,
+/// lemniscate, samples_file and reverse: shared by the tracking file and the path file of `plan`.
+/// A samples file is resolved against `base_dir` but not read. \throws InputError.
+template <typename Out>
+void read_reference(const YAML::Node &reference, const std::string &source, const std::string &base_dir,
+                    Out &tr) {
+  using detail::KeySet;
+  using detail::show;
+  using detail::where;
+  const std::string keys = "kind, centre, size, rate, start_phase (circle), file (samples), reverse";
+  detail::require_map(reference, source, "reference", keys, false);
+  KeySet k;
+  YAML::Node kind_node, centre, size, rate, phase, file;
+  const auto read_key = [&](const std::string &name, const std::string &full, const std::string &at,
+                            const YAML::Node &value) {
+    if (name == "kind")
+      kind_node = value;
+    else if (name == "centre")
+      centre = value;
+    else if (name == "size")
+      size = value;
+    else if (name == "rate")
+      rate = value;
+    else if (name == "start_phase")
+      phase = value;
+    else if (name == "file")
+      file = value;
+    else if (name == "reverse")
+      tr.reverse = detail::read_bool(value, source, full);
+    else
+      throw detail::unknown_key(at, full, "reference", keys);
+  };
+  detail::for_each_entry(reference, source, "reference.", k, read_key);
+  if (!k.has("kind"))
+    throw InputError(where(source, reference) +
+                     ": reference has no kind; allowed: circle | lemniscate | samples");
+  const std::string kind =
+      detail::read_word(kind_node, source, "reference.kind", {"circle", "lemniscate", "samples"});
+  const auto refuse = [&](const YAML::Node &n, const char *name, const char *why) {
+    if (k.has(name))
+      throw InputError(where(source, n) + ": reference." + name + " = " + show(n) + " does not apply to " +
+                       "reference.kind " + kind + " (" + why + "); remove it");
+  };
+  if (kind == "samples") {
+    tr.reference_kind = tracking::ReferenceKind::Samples;
+    refuse(centre, "centre", "the samples give the path");
+    refuse(size, "size", "the samples give the path");
+    refuse(rate, "rate", "the samples give the timing");
+    refuse(phase, "start_phase", "a circle's key");
+    if (!k.has("file"))
+      throw InputError(where(source, reference) +
+                       ": reference.kind samples needs reference.file, a CSV with the columns t, x, y, psi, "
+                       "v, omega");
+    tr.samples_file = detail::resolve_path(
+        detail::read_text(file, source, "reference.file", "the path of a CSV (t, x, y, psi, v, omega)"),
+        base_dir);
+  } else {
+    refuse(file, "file", "a samples reference's key");
+    if (kind == "lemniscate")
+      refuse(phase, "start_phase", "a circle's key; the lemniscate starts at its centre");
+    double cx = 0.0, cy = 0.0;
+    if (k.has("centre")) {
+      if (!centre.IsSequence() || centre.size() != 2)
+        throw InputError(where(source, centre) + ": reference.centre = " + show(centre) +
+                         " is not a point; expected [x, y] in metres");
+      cx = detail::read_finite(centre[0], source, "reference.centre x", "a finite number (m)");
+      cy = detail::read_finite(centre[1], source, "reference.centre y", "a finite number (m)");
+    }
+    const char *size_text =
+        kind == "circle" ? "the radius R, a finite number > 0 (m)" : "the size a, a finite number > 0 (m)";
+    if (!k.has("size"))
+      throw InputError(where(source, reference) + ": reference.kind " + kind + " needs reference.size, " +
+                       size_text);
+    if (!k.has("rate"))
+      throw InputError(where(source, reference) + ": reference.kind " + kind +
+                       " needs reference.rate, a finite number != 0 (rad/s, signed)");
+    const double a = detail::read_number(size, source, "reference.size", size_text, true);
+    const double w = detail::read_number(rate, source, "reference.rate",
+                                         "a finite number != 0 (rad/s, signed)", false, true);
+    if (kind == "circle") {
+      tr.reference_kind = tracking::ReferenceKind::Circle;
+      tr.circle = {cx, cy, a, w,
+                   k.has("start_phase")
+                       ? detail::read_finite(phase, source, "reference.start_phase", "a finite number (rad)")
+                       : 0.0};
+    } else {
+      tr.reference_kind = tracking::ReferenceKind::Lemniscate;
+      tr.lemniscate = {cx, cy, a, w};
+    }
+  }
+}
+
 } // namespace detail
 
 /// Parses the text of a tracking file (INTERFACE.md "Closed-loop tracking").
@@ -184,90 +277,7 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
                      "drive: mappings, see INTERFACE.md)");
 
   // --- reference ---------------------------------------------------------------------------
-  {
-    const std::string keys = "kind, centre, size, rate, start_phase (circle), file (samples), reverse";
-    detail::require_map(reference, source, "reference", keys, false);
-    KeySet k;
-    YAML::Node kind_node, centre, size, rate, phase, file;
-    const auto read_key = [&](const std::string &name, const std::string &full, const std::string &at,
-                              const YAML::Node &value) {
-      if (name == "kind")
-        kind_node = value;
-      else if (name == "centre")
-        centre = value;
-      else if (name == "size")
-        size = value;
-      else if (name == "rate")
-        rate = value;
-      else if (name == "start_phase")
-        phase = value;
-      else if (name == "file")
-        file = value;
-      else if (name == "reverse")
-        tr.reverse = detail::read_bool(value, source, full);
-      else
-        throw detail::unknown_key(at, full, "reference", keys);
-    };
-    detail::for_each_entry(reference, source, "reference.", k, read_key);
-    if (!k.has("kind"))
-      throw InputError(where(source, reference) +
-                       ": reference has no kind; allowed: circle | lemniscate | samples");
-    const std::string kind =
-        detail::read_word(kind_node, source, "reference.kind", {"circle", "lemniscate", "samples"});
-    const auto refuse = [&](const YAML::Node &n, const char *name, const char *why) {
-      if (k.has(name))
-        throw InputError(where(source, n) + ": reference." + name + " = " + show(n) + " does not apply to " +
-                         "reference.kind " + kind + " (" + why + "); remove it");
-    };
-    if (kind == "samples") {
-      tr.reference_kind = tracking::ReferenceKind::Samples;
-      refuse(centre, "centre", "the samples give the path");
-      refuse(size, "size", "the samples give the path");
-      refuse(rate, "rate", "the samples give the timing");
-      refuse(phase, "start_phase", "a circle's key");
-      if (!k.has("file"))
-        throw InputError(
-            where(source, reference) +
-            ": reference.kind samples needs reference.file, a CSV with the columns t, x, y, psi, "
-            "v, omega");
-      tr.samples_file = detail::resolve_path(
-          detail::read_text(file, source, "reference.file", "the path of a CSV (t, x, y, psi, v, omega)"),
-          base_dir);
-    } else {
-      refuse(file, "file", "a samples reference's key");
-      if (kind == "lemniscate")
-        refuse(phase, "start_phase", "a circle's key; the lemniscate starts at its centre");
-      double cx = 0.0, cy = 0.0;
-      if (k.has("centre")) {
-        if (!centre.IsSequence() || centre.size() != 2)
-          throw InputError(where(source, centre) + ": reference.centre = " + show(centre) +
-                           " is not a point; expected [x, y] in metres");
-        cx = detail::read_finite(centre[0], source, "reference.centre x", "a finite number (m)");
-        cy = detail::read_finite(centre[1], source, "reference.centre y", "a finite number (m)");
-      }
-      const char *size_text =
-          kind == "circle" ? "the radius R, a finite number > 0 (m)" : "the size a, a finite number > 0 (m)";
-      if (!k.has("size"))
-        throw InputError(where(source, reference) + ": reference.kind " + kind + " needs reference.size, " +
-                         size_text);
-      if (!k.has("rate"))
-        throw InputError(where(source, reference) + ": reference.kind " + kind +
-                         " needs reference.rate, a finite number != 0 (rad/s, signed)");
-      const double a = detail::read_number(size, source, "reference.size", size_text, true);
-      const double w = detail::read_number(rate, source, "reference.rate",
-                                           "a finite number != 0 (rad/s, signed)", false, true);
-      if (kind == "circle") {
-        tr.reference_kind = tracking::ReferenceKind::Circle;
-        tr.circle = {cx, cy, a, w,
-                     k.has("start_phase") ? detail::read_finite(phase, source, "reference.start_phase",
-                                                                "a finite number (rad)")
-                                          : 0.0};
-      } else {
-        tr.reference_kind = tracking::ReferenceKind::Lemniscate;
-        tr.lemniscate = {cx, cy, a, w};
-      }
-    }
-  }
+  detail::read_reference(reference, source, base_dir, tr);
 
   // --- controller --------------------------------------------------------------------------
   std::string pose_at, counts_at;
