@@ -5,8 +5,9 @@
 #   run       include/ricimaf/run/         core, run/
 #   ida       include/ricimaf/ida/         core, ida/, SUNDIALS
 #   io        include/ricimaf/io/          core, run/, io/, yaml-cpp
-#   commands  include/ricimaf/commands/    core, run/, ida/, commands/, Eigen (identify's least
-#                                          squares: dynamic sizes, Cholesky, SVD)
+#   plan      include/ricimaf/plan/        core, plan/, the standard library (the planner's grid)
+#   commands  include/ricimaf/commands/    core, run/, ida/, plan/, commands/, Eigen (identify's
+#                                          least squares: dynamic sizes, Cholesky, SVD)
 # Within the core, no header includes one above it: the graph of the core's own includes has no
 # cycle (a header never reaches itself through its includes; a cycle is the one way an include can
 # point up), and params.hpp (the robot's parameters, at the bottom) does not reach stepper.hpp
@@ -17,10 +18,11 @@ set(allowed_core "^ricimaf/[a-z_]+\\.hpp$|^ricimaf/tracking/|^Eigen/|^[a-z_]+$")
 set(allowed_run "^ricimaf/[a-z_]+\\.hpp$|^ricimaf/tracking/|^ricimaf/run/|^[a-z_]+$")
 set(allowed_ida "^ricimaf/[a-z_]+\\.hpp$|^ricimaf/tracking/|^ricimaf/ida/|^Eigen/|^[a-z_]+$|^ida/|^nvector/|^sundials/|^sunlinsol/|^sunmatrix/")
 set(allowed_io "^ricimaf/[a-z_]+\\.hpp$|^ricimaf/tracking/|^ricimaf/run/|^ricimaf/io/|^yaml-cpp/|^[a-z_]+$")
-set(allowed_commands "^ricimaf/[a-z_]+\\.hpp$|^ricimaf/tracking/|^ricimaf/run/|^ricimaf/ida/|^ricimaf/commands/|^Eigen/|^[a-z_]+$")
+set(allowed_plan "^ricimaf/[a-z_]+\\.hpp$|^ricimaf/tracking/|^ricimaf/plan/|^[a-z_]+$")
+set(allowed_commands "^ricimaf/[a-z_]+\\.hpp$|^ricimaf/tracking/|^ricimaf/run/|^ricimaf/ida/|^ricimaf/plan/|^ricimaf/commands/|^Eigen/|^[a-z_]+$")
 set(failures "")
 set(checked 0)
-foreach(layer core run ida io commands)
+foreach(layer core run ida io plan commands)
   if(layer STREQUAL "core")
     file(GLOB headers ${SOURCE}/include/ricimaf/*.hpp ${SOURCE}/include/ricimaf/tracking/*.hpp)
   else()
