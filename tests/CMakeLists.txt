@@ -61,6 +61,8 @@ if(TARGET ricimaf::ida)
     ricimaf_add_test(test_electrical test_electrical.cpp LIBS ricimaf::commands ricimaf::io)
     # identify (MODEL.md section 16): the public dataset, the sensitivities, the statistics, bad input
     ricimaf_add_test(test_identify test_identify.cpp LIBS ricimaf::commands ricimaf::io)
+    # plan (MODEL.md section 17): the geometry, the closed-form profile, feasibility by drive and inverse, optimality
+    ricimaf_add_test(test_plan test_plan.cpp LIBS ricimaf::commands ricimaf::io)
   endif()
   ricimaf_add_test(test_tracking_ida test_tracking_ida.cpp LIBS ricimaf::ida)
 endif()

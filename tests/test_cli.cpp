@@ -834,3 +834,53 @@ TEST_CASE("track: the example tracking files run") {
   }
   CHECK(ran >= 10);
 }
+
+TEST_CASE(
+    "plan: a motion file out that drive accepts, exit 2 for bad input, exit 1 for an impossible start") {
+  const std::string dir = kSrc + "/examples/plan/";
+  const std::string motion = kTmp + "/plan.motion.yaml";
+  Result r = run("plan --params '" + kParams + "' --path '" + dir + "circle.path.yaml' -o '" + motion + "'");
+  INFO(r.err);
+  CHECK(r.code == 0);
+  CHECK(r.out.empty());
+  CHECK(contains(r.err, "ricimaf-sim plan: "));
+  CHECK(contains(r.err, "binding: "));
+  const Result d = run("drive --integrator rk --quiet --params '" + kParams + "' --motion '" + motion + "'");
+  INFO(d.err);
+  CHECK(d.code == 0);
+  CHECK(lines_of(d.out).size() > 100);
+  // to standard output without --output
+  r = run("plan --quiet --params '" + kParams + "' --path '" + dir + "slalom.path.yaml'");
+  CHECK(r.code == 0);
+  CHECK(contains(r.out, "wheel_rates:\n  - [0, 0, 0]\n"));
+  CHECK(r.err.empty());
+  // bad input: exit 2 naming what is wrong
+  const std::string cusp_csv = write_file("cusp.csv", "t,x,y\n0,0,0\n1,1,0\n2,0.2,0.1\n");
+  const std::string cusp =
+      write_file("cusp.path.yaml", "reference: {kind: samples, file: " + cusp_csv +
+                                       "}\nlimits: {max_wheel_rate: 25, max_wheel_accel: 100, "
+                                       "torque_reserve: 0.3, grip_reserve: 0.2}\n");
+  r = run("plan --params '" + kParams + "' --path '" + cusp + "'");
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "row 2 is a cusp"));
+  const std::string zero = write_file(
+      "zero.path.yaml", "reference: {kind: circle, size: 1, rate: 0.3}\nlimits: {max_wheel_rate: 25, "
+                        "max_wheel_accel: 0, torque_reserve: 0.3, grip_reserve: 0.2}\n");
+  r = run("plan --params '" + kParams + "' --path '" + zero + "'");
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "limits.max_wheel_accel = 0 is out of range"));
+  r = run("plan --params '" + kParams + "' --path '" + dir + "circle.path.yaml' --intervals 5");
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "--intervals"));
+  // an impossible start: exit 1 naming the binding constraint
+  const std::string slippery = write_file("slippery.params.yaml", slurp(kParams) + "");
+  std::string text = slurp(kParams);
+  const std::size_t at = text.find("ground_mu:");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "ground_mu: 0.0");
+  write_file("slippery.params.yaml", text);
+  r = run("plan --params '" + slippery + "' --path '" + dir + "circle.path.yaml'");
+  CHECK(r.code == 1);
+  CHECK(contains(r.err, "cannot even start"));
+  CHECK(contains(r.err, "grip"));
+}

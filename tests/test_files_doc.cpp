@@ -16,6 +16,7 @@
 
 #include <ricimaf/io/schema.hpp>
 #include <ricimaf/io/experiments_yaml.hpp>
+#include <ricimaf/io/path_yaml.hpp>
 #include <ricimaf/io/scenario_yaml.hpp>
 #include <ricimaf/io/tracking_yaml.hpp>
 
@@ -312,4 +313,34 @@ TEST_CASE("docs/files.md: the experiments table is the loader's keys, required a
           io::parse_experiments("fit: [inertia.chassis_mass]\nexperiments:\n  - {holdout: false}\n", "e.yaml",
                                 "");
         }).find("lacks the required key(s) " + entry_required + " (") != std::string::npos);
+}
+
+TEST_CASE("docs/files.md: the path table is the loader's keys, required and defaulted as documented") {
+  const std::vector<Row> rows = rows_of("Path file");
+  const std::string top = error_of([] { io::parse_path("colour: 1\n", "p.yaml"); });
+  CHECK(documented(rows, "") == listed_keys(top, "the keys of a path file are "));
+  const std::string ref = "reference: {kind: circle, size: 1.0, rate: 0.3}\n";
+  const std::string lim = error_of([&] { io::parse_path(ref + "limits: {colour: 1}\n", "p.yaml"); });
+  CHECK(documented(rows, "limits.") == listed_keys(lim, "the keys of limits are "));
+  std::string top_required, limits_required;
+  for (const Row &r : rows) {
+    if (r.fallback != "required") continue;
+    std::string &list = r.key.rfind("limits.", 0) == 0 ? limits_required : top_required;
+    list += (list.empty() ? "" : ", ") +
+            r.key.substr(r.key.rfind('.') == std::string::npos ? 0 : r.key.rfind('.') + 1);
+  }
+  CHECK(error_of([] {
+          io::parse_path("laps: 1\n", "p.yaml");
+        }).find("missing required key(s): " + top_required + " (") != std::string::npos);
+  CHECK(error_of([&] {
+          io::parse_path(ref + "limits: {}\n", "p.yaml");
+        }).find("limits misses " + limits_required + " (") != std::string::npos);
+  // laps' default is what a file without it loads
+  for (const Row &r : rows)
+    if (r.key == "laps")
+      CHECK(io::parse_path(
+                ref + "limits: {max_wheel_rate: 25, max_wheel_accel: 100, torque_reserve: 0.3, grip_reserve: "
+                      "0.2}\n",
+                "p.yaml")
+                .laps == number_of(r.fallback));
 }
