@@ -67,6 +67,7 @@ from ._results import (  # noqa: E402
     TrackingSummary,
 )
 from ._identify import ExperimentFit, IdentifyResult, identify  # noqa: E402
+from ._plan import PlanInfeasible, PlanResult, Stretch, plan  # noqa: E402
 from ._sweep import sweep  # noqa: E402
 
 __version__ = _core.__version__
@@ -84,6 +85,10 @@ __all__ = [
     "identify",
     "IdentifyResult",
     "ExperimentFit",
+    "plan",
+    "PlanResult",
+    "Stretch",
+    "PlanInfeasible",
     "Result",
     "Summary",
     "ContactSummary",

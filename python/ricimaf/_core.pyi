@@ -218,6 +218,16 @@ def identify(
     max_iterations: int = 50,
     step: float = 0.001,
 ) -> Dict[str, Any]: ...
+def plan(
+    params: Params,
+    path: str,
+    intervals: int = 0,
+    constraints: str = "all",
+    output_step: float = 0.01,
+) -> Dict[str, Any]: ...
+
+class PlanInfeasible(RuntimeError): ...
+
 def stepper_constants(params: Params) -> Dict[str, float]: ...
 def pullout_curve(params: Params, intervals: int = 100) -> Dict[str, FloatArray]: ...
 def dynamometer_curve(

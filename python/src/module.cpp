@@ -103,6 +103,9 @@ void bind_layout(py::module_ &m) {
 /// identify(): python/src/identify.cpp (MODEL.md section 16).
 void bind_identify(py::module_ &m);
 
+/// plan(): python/src/plan.cpp (MODEL.md section 17).
+void bind_plan(py::module_ &m);
+
 } // namespace ricimaf_py
 
 PYBIND11_MODULE(_core, m) {
@@ -126,4 +129,5 @@ PYBIND11_MODULE(_core, m) {
   ricimaf_py::bind_functions(m);
   ricimaf_py::bind_runs(m);
   ricimaf_py::bind_identify(m);
+  ricimaf_py::bind_plan(m);
 }
