@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Installs what ricimaf needs on Debian 12 and is missing: the build tools, the libraries
-# (Eigen, SUNDIALS, yaml-cpp, CLI11, Catch2), the ARM cross toolchain for the firmware build,
+# (Eigen, SUNDIALS, yaml-cpp, CLI11, Catch2), the ARM cross toolchain for the firmware build and
+# QEMU's Arm system emulator to run it (mps2-an386),
 # and for Python: the binding's build (pybind11-dev, python3-dev, python3-venv for `pip install .`), what it
 # runs with and is tested with (python3-numpy, python3-pandas, python3-pytest, python3-distributed
 # for Dask), python3-matplotlib, python3-pil and python3-yaml for the plot and animation scripts. Runs apt-get
 # only when something is missing.
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev catch2
-          gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
+          gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi qemu-system-arm
           python3 python3-matplotlib python3-pil python3-yaml clang-format
           pybind11-dev python3-dev python3-venv python3-numpy python3-pandas python3-pytest python3-distributed)
 missing=()

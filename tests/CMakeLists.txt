@@ -110,6 +110,15 @@ if(TARGET ricimaf-sim)
   add_dependencies(test_cli_faults ricimaf-sim)
   target_compile_definitions(test_cli_faults PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>"
                                                      RICIMAF_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli_tmp")
+  # the firmware's control period on the emulated Cortex-M4F (QEMU mps2-an386) against the host
+  # float and double builds, on input from ricimaf-sim track (issue #27, docs/firmware.md); skipped
+  # (exit 77) without qemu-system-arm or the Arm toolchain; not in a sanitizer build (nothing of
+  # it runs sanitized: the host twins are built by the script, the board's by the cross compiler)
+  if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    add_test(NAME firmware_qemu COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-firmware-qemu.sh
+                                        $<TARGET_FILE:ricimaf-sim> ${CMAKE_CURRENT_BINARY_DIR}/firmware_qemu 20)
+    set_tests_properties(firmware_qemu PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+  endif()
   # the CLI's CSV sink in-process, with and without its writer threads
   ricimaf_add_test(test_csv_sink test_csv_sink.cpp LIBS ricimaf::commands ricimaf::io CLI11::CLI11 Threads::Threads)
   # --help against the commands' descriptions (ricimaf/commands/command.hpp)

@@ -37,6 +37,8 @@ if(CMAKE_CROSSCOMPILING)
   if(RICIMAF_ARM_SIZE)
     add_custom_command(TARGET ricimaf-fw POST_BUILD COMMAND ${RICIMAF_ARM_SIZE} $<TARGET_FILE:ricimaf-fw>)
   endif()
+  # The same control period for QEMU's mps2-an386 (qemu/, scripts/check-firmware-qemu.sh).
+  add_subdirectory(qemu)
 else()
   target_compile_definitions(ricimaf-fw PRIVATE RICIMAF_FW_HOST_PERIODS=100000)
 endif()

@@ -14,10 +14,8 @@
 // time. With RICIMAF_FW_HOST_PERIODS defined (the host build) the loop runs that many periods and
 // returns, so the same file can be run on a PC.
 #include <cstdint>
-#include <variant>
 
-#include "motor_controller.hpp"
-#include "ricimaf/tracking/controller.hpp"
+#include "control_loop.hpp"
 
 namespace {
 
@@ -47,67 +45,29 @@ void wait_for_period() {
 
 int main() {
   using namespace ricimaf;
-  firmware::ControllerConfigf config;
-  config.counts_per_rev = 4096;
-  config.period = 1e-3f;
-  firmware::MotorControllerf controller(config);
-
-  // The reference and the outer loop (the settings of examples/tracking/lemniscate_kanayama_stepper.yaml).
-  const tracking::Referencef reference = tracking::Referencef::lemniscate({0.0f, 0.0f, 1.0f, 0.3f});
-  // Only the outer loop this firmware runs is linked: a choice of one (the simulator's controller
-  // holds the registry's, tracking/outer_loops.hpp; the law and the limits are the same code).
-  using Outer = std::variant<tracking::KanayamaGainsTpl<float>>;
-  tracking::ControllerSettingsTpl<float, Outer> settings;
-  settings.outer = tracking::KanayamaGainsTpl<float>{2.0f, 9.0f, 6.0f};
-  settings.period = config.period;
-  settings.limits.max_rate = 25.0f;
-  settings.limits.max_accel = 100.0f;
-  tracking::TrackingControllerTpl<float, Outer> tracker(controller.model(), settings);
-
-  std::int32_t last_right = encoder_right, last_left = encoder_left;
-  Vector2<float> previous = Vector2<float>::Zero(); // the step rate of the last period
+  // One period of the controller (control_loop.hpp: odometry, caster tracking, Kanayama, limits,
+  // the torque check), the same code the emulated board's build runs (qemu/pil_main.cpp).
+  firmware::ControlLoopf loop(encoder_right, encoder_left);
 #ifdef RICIMAF_FW_HOST_PERIODS
   for (long k = 0; k < RICIMAF_FW_HOST_PERIODS; ++k) {
 #else
   for (;;) {
 #endif
     wait_for_period();
-    const std::int32_t right = encoder_right, left = encoder_left;
-    // Counter differences in unsigned arithmetic: a wrapping 32-bit (or 16-bit, sign-extended)
-    // hardware counter gives the right increment across the wrap.
-    controller.update(std::int32_t(std::uint32_t(right) - std::uint32_t(last_right)),
-                      std::int32_t(std::uint32_t(left) - std::uint32_t(last_left)));
-    last_right = right;
-    last_left = left;
-
-    // The sample time from the period counter (no float sum of periods).
-    const float t = float(timer_ticks) * config.period;
-    const tracking::TrackingCommandTpl<float> cmd = tracker.update(reference, t, controller.pose());
-    const Vector2<float> rate = cmd.rates.eta, accel = (rate - previous) / config.period;
-    previous = rate;
-
-    // The stepper torque check of the motion commanded (MODEL.md section 13).
-    const firmware::SetpointTpl<float> sp = controller.setpoint(
-        twist_from_wheel_rates(controller.model(), rate), twist_from_wheel_rates(controller.model(), accel));
-
-    out_rate[0] = rate[0];
-    out_rate[1] = rate[1];
-    out_accel[0] = accel[0];
-    out_accel[1] = accel[1];
-    out_motor_torque[0] = sp.torque.motor_torque[0];
-    out_motor_torque[1] = sp.torque.motor_torque[1];
-    out_torque_margin[0] = sp.torque_margin[0];
-    out_torque_margin[1] = sp.torque_margin[1];
-    out_torque_fault = !sp.torque_ok || sp.accel_scale < 1.0f;
-    out_limited = cmd.rates.active();
-    out_error[0] = cmd.error.x;
-    out_error[1] = cmd.error.y;
-    out_error[2] = cmd.error.psi;
-    const Posef pose = controller.pose();
-    out_pose[0] = pose.x;
-    out_pose[1] = pose.y;
-    out_pose[2] = pose.psi;
-    out_caster = controller.caster_angle();
+    const firmware::PeriodOutputsTpl<float> out = loop.period(timer_ticks, encoder_right, encoder_left);
+    for (int i = 0; i < 2; ++i) {
+      out_rate[i] = out.rate[i];
+      out_accel[i] = out.accel[i];
+      out_motor_torque[i] = out.motor_torque[i];
+      out_torque_margin[i] = out.torque_margin[i];
+    }
+    out_torque_fault = out.torque_fault;
+    out_limited = out.limited;
+    for (int i = 0; i < 3; ++i) {
+      out_error[i] = out.error[i];
+      out_pose[i] = out.pose[i];
+    }
+    out_caster = out.caster;
   }
   return 0;
 }
