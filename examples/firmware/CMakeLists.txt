@@ -21,22 +21,30 @@ if(NOT EXISTS ${RICIMAF_EIGEN_INCLUDE_DIR}/Eigen/Core)
   message(FATAL_ERROR "Eigen not found: set RICIMAF_EIGEN_INCLUDE_DIR (now ${RICIMAF_EIGEN_INCLUDE_DIR})")
 endif()
 
-add_executable(ricimaf-fw main.cpp)
-target_include_directories(ricimaf-fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${RICIMAF_ROOT}/include)
-target_include_directories(ricimaf-fw SYSTEM PRIVATE ${RICIMAF_EIGEN_INCLUDE_DIR})
-# Eigen for firmware: no heap (an allocation would assert, and the nm check of
-# scripts/check-firmware.sh proves none is linked), no eigen_assert (its assert() would pull in
-# printf), no SIMD paths (the M4 has none), no iostream/sstream.
-target_compile_definitions(ricimaf-fw PRIVATE EIGEN_NO_MALLOC EIGEN_NO_DEBUG EIGEN_DONT_VECTORIZE EIGEN_NO_IO)
-target_compile_options(ricimaf-fw PRIVATE -Wall -Wextra -Wpedantic)
-
-if(CMAKE_CROSSCOMPILING)
-  set_target_properties(ricimaf-fw PROPERTIES SUFFIX .elf)
-  target_link_options(ricimaf-fw PRIVATE -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/ricimaf-fw.map)
-  find_program(RICIMAF_ARM_SIZE NAMES arm-none-eabi-size)
-  if(RICIMAF_ARM_SIZE)
-    add_custom_command(TARGET ricimaf-fw POST_BUILD COMMAND ${RICIMAF_ARM_SIZE} $<TARGET_FILE:ricimaf-fw>)
+# ricimaf-fw: the full tracking loop (RICIMAF_FW_CONFIG 3); the two smaller configurations of
+# main.cpp are built beside it for their sizes (docs/firmware.md, "Size").
+function(ricimaf_firmware name config)
+  add_executable(${name} main.cpp)
+  target_compile_definitions(${name} PRIVATE RICIMAF_FW_CONFIG=${config})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${RICIMAF_ROOT}/include)
+  target_include_directories(${name} SYSTEM PRIVATE ${RICIMAF_EIGEN_INCLUDE_DIR})
+  # Eigen for firmware: no heap (an allocation would assert, and the nm check of
+  # scripts/check-firmware.sh proves none is linked), no eigen_assert (its assert() would pull in
+  # printf), no SIMD paths (the M4 has none), no iostream/sstream.
+  target_compile_definitions(${name} PRIVATE EIGEN_NO_MALLOC EIGEN_NO_DEBUG EIGEN_DONT_VECTORIZE EIGEN_NO_IO)
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CMAKE_CROSSCOMPILING)
+    set_target_properties(${name} PROPERTIES SUFFIX .elf)
+    target_link_options(${name} PRIVATE -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map)
+    find_program(RICIMAF_ARM_SIZE NAMES arm-none-eabi-size)
+    if(RICIMAF_ARM_SIZE)
+      add_custom_command(TARGET ${name} POST_BUILD COMMAND ${RICIMAF_ARM_SIZE} $<TARGET_FILE:${name}>)
+    endif()
+  else()
+    target_compile_definitions(${name} PRIVATE RICIMAF_FW_HOST_PERIODS=100000)
   endif()
-else()
-  target_compile_definitions(ricimaf-fw PRIVATE RICIMAF_FW_HOST_PERIODS=100000)
-endif()
+endfunction()
+
+ricimaf_firmware(ricimaf-fw 3)
+ricimaf_firmware(ricimaf-fw-odometry 1)
+ricimaf_firmware(ricimaf-fw-torque 2)

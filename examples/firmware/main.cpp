@@ -16,6 +16,13 @@
 #include <cstdint>
 #include <variant>
 
+// RICIMAF_FW_CONFIG selects how much of the controller is linked (docs/firmware.md, "Size"):
+// 1 the odometry and caster tracking alone, 2 those and the stepper torque check of a commanded
+// ramp, 3 (the default) the full tracking loop.
+#ifndef RICIMAF_FW_CONFIG
+#define RICIMAF_FW_CONFIG 3
+#endif
+
 #include "motor_controller.hpp"
 #include "ricimaf/tracking/controller.hpp"
 
@@ -34,6 +41,9 @@ volatile float out_error[3];             // tracking errors e_x, e_y [m], e_psi 
 volatile float out_pose[3];              // odometry (x, y, psi) for telemetry [m, m, rad]
 volatile float out_caster;               // caster angle estimate [rad]
 volatile std::uint32_t timer_ticks = 0;  // control-period timer (an interrupt would set it)
+#if RICIMAF_FW_CONFIG == 2
+volatile float in_accel = 0.5f; // configuration 2's commanded wheel acceleration [rad/s^2]
+#endif
 
 void wait_for_period() {
   // A board would sleep here (WFI) until the period timer fires; this stand-in simulates the
@@ -50,8 +60,20 @@ int main() {
   firmware::ControllerConfigf config;
   config.counts_per_rev = 4096;
   config.period = 1e-3f;
+  // Your robot: every field of config.params starts at the RICIMAF value (data/params.yaml);
+  // set the ones you measured (docs/firmware.md, "Your own parameters"), e.g.
+  config.params.robot.geometry.wheel_radius = 0.04f;                                // r [m]
+  config.params.robot.inertia.chassis_mass = 1.5f;                                  // m_c [kg]
+  if (config.params.stepper.has_value()) config.params.stepper->run_current = 1.2f; // I_run [A RMS]
+  // Check them before the controller is built: its model's constructor would trap on an invalid
+  // value (no exceptions here). validate() names the first key out of range; stay in a safe state.
+  if (!validate(config.params).ok) {
+    for (;;)
+      out_torque_fault = true; // a volatile store each time round: the loop is not UB
+  }
   firmware::MotorControllerf controller(config);
 
+#if RICIMAF_FW_CONFIG == 3
   // The reference and the outer loop (the settings of examples/tracking/lemniscate_kanayama_stepper.yaml).
   const tracking::Referencef reference = tracking::Referencef::lemniscate({0.0f, 0.0f, 1.0f, 0.3f});
   // Only the outer loop this firmware runs is linked: a choice of one (the simulator's controller
@@ -63,9 +85,12 @@ int main() {
   settings.limits.max_rate = 25.0f;
   settings.limits.max_accel = 100.0f;
   tracking::TrackingControllerTpl<float, Outer> tracker(controller.model(), settings);
+#endif
 
   std::int32_t last_right = encoder_right, last_left = encoder_left;
+#if RICIMAF_FW_CONFIG >= 2
   Vector2<float> previous = Vector2<float>::Zero(); // the step rate of the last period
+#endif
 #ifdef RICIMAF_FW_HOST_PERIODS
   for (long k = 0; k < RICIMAF_FW_HOST_PERIODS; ++k) {
 #else
@@ -80,10 +105,17 @@ int main() {
     last_right = right;
     last_left = left;
 
+#if RICIMAF_FW_CONFIG >= 2
+#if RICIMAF_FW_CONFIG == 3
     // The sample time from the period counter (no float sum of periods).
     const float t = float(timer_ticks) * config.period;
     const tracking::TrackingCommandTpl<float> cmd = tracker.update(reference, t, controller.pose());
     const Vector2<float> rate = cmd.rates.eta, accel = (rate - previous) / config.period;
+#else
+    // Configuration 2: no tracking; a wheel-rate ramp at `in_accel` (a volatile stand-in for a
+    // commanded acceleration) is the motion whose torque is checked.
+    const Vector2<float> accel(in_accel, in_accel), rate = previous + accel * config.period;
+#endif
     previous = rate;
 
     // The stepper torque check of the motion commanded (MODEL.md section 13).
@@ -99,10 +131,13 @@ int main() {
     out_torque_margin[0] = sp.torque_margin[0];
     out_torque_margin[1] = sp.torque_margin[1];
     out_torque_fault = !sp.torque_ok || sp.accel_scale < 1.0f;
+#endif
+#if RICIMAF_FW_CONFIG == 3
     out_limited = cmd.rates.active();
     out_error[0] = cmd.error.x;
     out_error[1] = cmd.error.y;
     out_error[2] = cmd.error.psi;
+#endif
     const Posef pose = controller.pose();
     out_pose[0] = pose.x;
     out_pose[1] = pose.y;

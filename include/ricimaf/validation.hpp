@@ -33,11 +33,35 @@ constexpr const char *range_text(Range r) {
                                    : "a finite number";
 }
 
+/// The offending value of a ParamCheck, kept in the type it was checked in (double, float or an
+/// integer), so that validating float parameters does no double arithmetic: on a
+/// single-precision FPU (Cortex-M4F) every float-to-double or int-to-double conversion is a
+/// soft-float library call (`__aeabi_f2d`, `__aeabi_i2d`, which link libgcc's 888-byte double
+/// add/subtract object). Reading it as a double (describe(), messages, tests) converts then.
+class ParamValue {
+public:
+  constexpr ParamValue() = default;
+  constexpr ParamValue(double v) : double_(v) {}
+  constexpr ParamValue(float v) : float_(v), kind_(Kind::Float) {}
+  constexpr ParamValue(int v) : int_(v), kind_(Kind::Int) {}
+  /// The value as a double (exact for every float and int).
+  constexpr operator double() const {
+    return kind_ == Kind::Float ? double(float_) : kind_ == Kind::Int ? double(int_) : double_;
+  }
+
+private:
+  enum class Kind : unsigned char { Double, Float, Int };
+  double double_ = 0.0;
+  float float_ = 0.0f;
+  int int_ = 0;
+  Kind kind_ = Kind::Double;
+};
+
 /// Outcome of validate(): `ok` or the first parameter that is out of range.
 struct ParamCheck {
   bool ok = true;
   const char *key = nullptr; ///< "section.key" as in the parameter file, e.g. "geometry.wheel_radius"
-  double value = 0.0;        ///< the offending value
+  ParamValue value;          ///< the offending value (reads as a double)
   Range allowed = Range::Finite;
 };
 
@@ -52,15 +76,17 @@ struct ParamMessage {
 inline ParamMessage describe(const ParamCheck &check) {
   ParamMessage m{};
   if (!check.ok)
-    std::snprintf(m.text, sizeof m.text, "%s = %.17g is out of range; allowed: %s", check.key, check.value,
-                  range_text(check.allowed));
+    std::snprintf(m.text, sizeof m.text, "%s = %.17g is out of range; allowed: %s", check.key,
+                  double(check.value), range_text(check.allowed));
   return m;
 }
 
 /// True when `v` lies in `r`. For an integer (stepper.rotor_teeth) Range::Positive means >= 1.
 template <typename Scalar>
 bool in_range(Scalar v, Range r) {
-  if (!std::isfinite(v)) return false;
+  if constexpr (std::is_floating_point<Scalar>::value) {
+    if (!std::isfinite(v)) return false; // an integer is finite (and std::isfinite(int) goes through double)
+  }
   if (r == Range::Positive) return v > Scalar(0);
   if (r == Range::NonNegative) return v >= Scalar(0);
   if (r == Range::NonZero) return v != Scalar(0);
@@ -77,13 +103,13 @@ struct FirstOutOfRange {
   template <typename V>
   void operator()(const char *key, const V &v, Range r) {
     bool ok = false;
-    double value = 0.0;
+    ParamValue value;
     if constexpr (std::is_enum<V>::value) {
       ok = valid_choice(v);
-      value = double(static_cast<int>(v));
+      value = ParamValue(static_cast<int>(v));
     } else {
       ok = in_range(v, r);
-      value = double(v);
+      value = ParamValue(v); // in its own type: no conversion to double here (ParamValue)
     }
     if (result.ok && !ok) {
       result.ok = false;
