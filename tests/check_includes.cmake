@@ -1,5 +1,5 @@
-# Run by ctest: the include graph of include/ricimaf/ (README "What is in it"; STYLE.md: nothing
-# includes upwards). Each layer may include only the layers below it:
+# Run by ctest: the include graph of include/ricimaf/ (README "What is in it"; the project's rule:
+# nothing includes upwards). Each layer may include only the layers below it:
 #   core      include/ricimaf/*.hpp,       ricimaf/*.hpp and ricimaf/tracking/ (core), Eigen, the
 #             include/ricimaf/tracking/    standard library
 #   run       include/ricimaf/run/         core, run/

@@ -146,7 +146,6 @@ TEST_CASE("data/params.yaml holds the MODEL.md values") {
 
 TEST_CASE("the reference cases' parameter file loads with the MODEL.md values") {
   std::string path = std::string(RICIMAF_SOURCE_DIR) + "/tests/reference/params_default.yaml";
-  if (!file_exists(path)) path = "/work/shared/reference/params_default.yaml";
   if (!file_exists(path)) {
     WARN("no params_default.yaml found; skipped");
     return;
@@ -351,7 +350,6 @@ TEST_CASE("stepper: the drive reference cases' parameter files load with the exp
   int found = 0;
   for (const std::string name : {"stepper_gentle.params.yaml", "stepper_stall.params.yaml"}) {
     std::string path = std::string(RICIMAF_SOURCE_DIR) + "/tests/reference/" + name;
-    if (!file_exists(path)) path = "/work/shared/reference/" + name;
     if (!file_exists(path)) {
       WARN("no " << name << " found; skipped");
       continue;
@@ -541,7 +539,6 @@ TEST_CASE("a motion file loads") {
 
 TEST_CASE("the reference scenario and motion files load") {
   std::string dir = std::string(RICIMAF_SOURCE_DIR) + "/tests/reference/";
-  if (!file_exists(dir + "straight_then_turn.scenario.yaml")) dir = "/work/shared/reference/";
   if (!file_exists(dir + "straight_then_turn.scenario.yaml")) {
     WARN("no reference files found; skipped");
     return;

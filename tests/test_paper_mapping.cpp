@@ -1,4 +1,5 @@
-// The paper's equations (../shared/seed/000_80dc6da457f3ccd1.txt) under the three convention
+// The paper's equations (del Pozo Quintero, "Modelo cinemático dinámico del mini robot móvil
+// RICIMAF"; docs/model.md) under the three convention
 // mappings M1, M2, M3 of docs/paper-mapping.md section 1, against the library's own functions
 // (kinematics.hpp, constraints.hpp, dynamics.hpp) for random states with a fixed seed: the
 // corrected forms agree, and the printed forms the document lists as wrong fail by the amounts

@@ -50,12 +50,10 @@ double unit_roundoff() {
   return double(std::numeric_limits<S>::epsilon()) / 2;
 }
 
-/// A reference file: tests/reference/ of the source tree, else the shared copy (the drive cases
-/// are not in the tree yet); "" when neither exists.
+/// A reference file of tests/reference/ in the source tree; "" when it does not exist.
 std::string find_reference(const std::string &file) {
-  for (const std::string &p : {ricimaf_test::reference_path(file), "/work/shared/reference/" + file})
-    if (std::ifstream(p).good()) return p;
-  return "";
+  const std::string p = ricimaf_test::reference_path(file);
+  return std::ifstream(p).good() ? p : "";
 }
 
 /// Central difference of f at x with step h.
