@@ -61,6 +61,8 @@ if(TARGET ricimaf::ida)
     ricimaf_add_test(test_electrical test_electrical.cpp LIBS ricimaf::commands ricimaf::io)
     # identify (MODEL.md section 16): the public dataset, the sensitivities, the statistics, bad input
     ricimaf_add_test(test_identify test_identify.cpp LIBS ricimaf::commands ricimaf::io)
+    # docs/files.md's column tables against the columns each command writes (no integration)
+    ricimaf_add_test(test_columns_doc test_columns_doc.cpp LIBS ricimaf::commands ricimaf::io)
   endif()
   ricimaf_add_test(test_tracking_ida test_tracking_ida.cpp LIBS ricimaf::ida)
 endif()
@@ -75,7 +77,8 @@ if(TARGET ricimaf::io)
   target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
   # Pure pursuit (docs/extending.md's worked example): the law, the loop on a circle, the file's keys.
   ricimaf_add_test(test_pure_pursuit test_pure_pursuit.cpp LIBS ricimaf::io)
-  # docs/files.md (every key of the scenario, motion and tracking files) against the loaders.
+  # docs/files.md (every key of the parameter, scenario, motion, tracking and experiments files)
+  # against the loaders.
   ricimaf_add_test(test_files_doc test_files_doc.cpp LIBS ricimaf::io)
 endif()
 
