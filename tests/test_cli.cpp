@@ -599,6 +599,29 @@ TEST_CASE("pullout: the curve from 0 to its end, the onset of the voltage limit 
   }
   CHECK(contains(r.err, "voltage limit from"));
   CHECK(contains(r.err, "supply 12 V"));
+  CHECK_FALSE(contains(r.err, "beyond the curve's end"));
+}
+
+TEST_CASE("pullout at 24 V: the damping estimate sets the top speed, the onset lies beyond the curve") {
+  // At 24 V the voltage limit would set in at 2464 full steps/s; the curve T_0 - b_m omega_m has
+  // reached 0 before, at T_0 / b_m = (0.4 * 1.2 / 1.7) / 5e-3 = 56.47 rad/s = 1797.6 full steps/s.
+  const std::string params =
+      write_file("supply24.params.yaml", params_with("supply_voltage", "  supply_voltage: 24.0"));
+  const Result r = run("pullout --params '" + params + "'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  std::istringstream csv(r.out);
+  const ricimaf_test::Table t = ricimaf_test::parse_csv(csv);
+  const double end_rad_s = (0.4 * 1.2 / 1.7) / 5e-3;                // at the shaft (N = 1)
+  const double end_steps = end_rad_s * 2.0 * 50 / 3.14159265358979; // 4 N_r / (2 pi) full steps per rad
+  CHECK(std::abs(t.rows.back()[0] - end_steps) < 1e-6 * end_steps);
+  CHECK(t.rows.back()[4] == Approx(0.0).margin(1e-12));
+  // the torque falls linearly with b_m all the way (no voltage limit inside the curve)
+  for (const auto &row : t.rows)
+    CHECK(std::abs(row[4] - (0.4 * 1.2 / 1.7 - 5e-3 * row[2])) < 1e-12);
+  CHECK(contains(r.err, "voltage limit beyond the curve's end, from"));
+  CHECK(contains(r.err, "the top speed is set by the damping estimate, where b_m omega_m = T_0 (b_m 0.005"));
+  CHECK(contains(r.err, "supply 24 V"));
 }
 
 TEST_CASE("ricimaf-sim at the default tolerances: constraint_residual below 1e-9 m/s on every row") {
@@ -754,7 +777,7 @@ TEST_CASE("track: the columns of INTERFACE.md, one row per output time, the trac
       for (std::size_t i = 1; i < lines.size(); ++i)
         CHECK(fields(lines[i]) == fields(want));
       CHECK(contains(r.err, "ricimaf-sim track: 6 rows to t = 0.5 s"));
-      CHECK(contains(r.err, "slip (grip > mu"));
+      CHECK(contains(r.err, "; floor slip (grip > mu"));
       CHECK(contains(r.err, "position error RMS"));
       CHECK(contains(r.err, "heading error RMS"));
       CHECK(contains(r.err, "limits active in"));
@@ -764,6 +787,26 @@ TEST_CASE("track: the columns of INTERFACE.md, one row per output time, the trac
             (drive == "stepper")); // drive's report
     }
   }
+}
+
+TEST_CASE("track --from T: the errors over the late window in the summary, beside the whole run's") {
+  const std::string file = write_file("window.tracking.yaml", tracking_file("torque"));
+  // default: the second half of the 0.5 s run, the rows at 0.3, 0.4 and 0.5 s
+  Result r = run(track_args(kParams, file) + " --integrator rk");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(contains(r.err, "; from t = 0.25 s (3 rows): position error RMS "));
+  r = run(track_args(kParams, file) + " --integrator rk --from 0.4");
+  REQUIRE(r.code == 0);
+  CHECK(contains(r.err, "; from t = 0.4 s (2 rows): position error RMS "));
+  // after the last row: no rows, no figures
+  r = run(track_args(kParams, file) + " --integrator rk --from 9");
+  REQUIRE(r.code == 0);
+  CHECK(contains(r.err, "; from t = 9 s (0 rows): position error RMS nan m"));
+  r = run(track_args(kParams, file) + " --from -1");
+  INFO(r.err);
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "--window-from -1: must be a number of seconds >= 0"));
 }
 
 TEST_CASE("track: bad tracking files and impossible combinations exit 2 naming file, key and value") {

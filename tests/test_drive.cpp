@@ -88,12 +88,12 @@ TEST_CASE("stepper_stall: the right motor loses steps in multiples of 4 and the 
     REQUIRE(r.result.ok());
     REQUIRE(r.result.stepper);
     const run::MotorReport &right = r.result.stepper->motors[0], &left = r.result.stepper->motors[1];
-    CHECK(right.slipped);
+    CHECK(right.pole_slip);
     // the slip is timed on a cubic through the rows at 0.04 and 0.05 s; the reference locates it
     // by events: a cubic over 10 ms of a load angle that moves ~1 rad/ms is good to a few 1e-5 s
-    CHECK(std::abs(right.first_slip - 0.04654) < 1e-4);
+    CHECK(std::abs(right.first_pole_slip - 0.04654) < 1e-4);
     CHECK(right.lost_steps == 88);
-    CHECK_FALSE(left.slipped);
+    CHECK_FALSE(left.pole_slip);
     CHECK(left.lost_steps == 0);
     // The reference README's "largest |delta| 1.172 rad at 0.04 s" is its largest row (rows every
     // 0.01 s); the swing peaks between the 0.03 and 0.04 s rows, which the report now sees on the
@@ -338,11 +338,11 @@ TEST_CASE("the motors' report comes from the integrator's steps: coarse rows giv
     }
     const run::MotorReport &right = reports[0].motors[0], &left = reports[0].motors[1];
     // the slipping motor: |delta| passed pi/2 before pi, so no margin was left before the slip
-    CHECK(right.slipped);
+    CHECK(right.pole_slip);
     CHECK(right.lost_steps == 228);
     CHECK(right.min_torque_margin == 0.0);
-    CHECK(right.min_torque_margin_time < right.first_slip);
-    CHECK_FALSE(left.slipped);
+    CHECK(right.min_torque_margin_time < right.first_pole_slip);
+    CHECK_FALSE(left.pole_slip);
     for (std::size_t k = 1; k < reports.size(); ++k) {
       const run::MotorReport &r = reports[k].motors[0], &l = reports[k].motors[1];
       INFO("rows every " << (k == 1 ? 0.005 : 0.001) << " s against 0.1 s");
@@ -351,7 +351,7 @@ TEST_CASE("the motors' report comes from the integrator's steps: coarse rows giv
       // delta near the slip, where delta moves at ~200 rad/s: ~1e-8 s. The cubic between steps of
       // ~1e-4 s there errs by h^4 |delta''''| / 384 < 1e-7 rad. 1e-6 s is 100 times that, and the
       // row-based slip time was 1.3e-3 s off.
-      CHECK(std::abs(r.first_slip - right.first_slip) < 1e-6);
+      CHECK(std::abs(r.first_pole_slip - right.first_pole_slip) < 1e-6);
       CHECK(std::abs(r.min_torque_margin_time - right.min_torque_margin_time) < 1e-6);
       CHECK(r.min_torque_margin == 0.0);
       // the left motor's extremes: its largest |delta| (0.988 rad) is a maximum of the ringing, where
@@ -384,8 +384,8 @@ TEST_CASE("the motors' report comes from the integrator's steps: coarse rows giv
     CHECK(fl.max_abs_load_angle >= rows_max_l);
     CHECK(fl.max_abs_load_angle - rows_max_l < 5e-7);
     CHECK(std::abs(fl.max_abs_load_angle - left.max_abs_load_angle) < 1e-6);
-    CHECK(first_row_past_pi >= fr.first_slip);
-    CHECK(first_row_past_pi - fr.first_slip <= 1e-5 + 1e-9);
-    CHECK(std::abs(fr.first_slip - right.first_slip) < 1e-6);
+    CHECK(first_row_past_pi >= fr.first_pole_slip);
+    CHECK(first_row_past_pi - fr.first_pole_slip <= 1e-5 + 1e-9);
+    CHECK(std::abs(fr.first_pole_slip - right.first_pole_slip) < 1e-6);
   }
 }

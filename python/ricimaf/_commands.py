@@ -214,15 +214,17 @@ def drive(
 
 def track(
     params: ParamsLike, tracking: TrackingLike, *, integrator: str = "ida", rtol: float = 1e-8, atol: float = 1e-10,
-    max_steps: Optional[int] = None
+    max_steps: Optional[int] = None, window_from: Optional[float] = None
 ) -> Result:
     """Closed-loop tracking (``ricimaf-sim track``; MODEL.md section 14): the robot of ``params``
     driven by the controller of ``tracking`` (a Tracking, a tracking file path or a mapping) at its
     period, every sample an event of the integration. The same rows as the CSV: the standard
     columns, the stepper columns (stepper drive), the tracking columns (x_ref ... dtheta_cmd_l),
     the controller's estimates and limit_active. ``summary.tracking`` has the RMS, largest and
-    final errors, the limited periods and the integral of tau^T tau; ``summary.stepper`` the
-    motors' report (stepper drive).
+    final errors, the limited periods and the integral of tau^T tau, and the same errors over the
+    late window t >= window_from [s] (None, the default: half the duration; ``--from`` on the
+    command line), apart from the start transient; ``summary.stepper`` the motors' report
+    (stepper drive).
 
     The controller uses ``tracking``'s own parameters (controller.params) when it names them,
     else the robot's. integrator: "ida" or "rk"; rtol [1], atol; max_steps (None: the default

@@ -3,9 +3,15 @@
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
+
+def _deprecated(old: str, new: str) -> None:
+    warnings.warn(f"{old} is deprecated: use {new} (floor slip and a stepper's pole slip are named apart)",
+                  DeprecationWarning, stacklevel=3)
+
 
 __all__ = ["ContactSummary", "MotorReport", "MotorElectrical", "MotorTorqueNeed", "TrackingSummary", "Summary", "Result", "SolverError", "RunError",
            "Interrupted"]
@@ -19,8 +25,8 @@ class ContactSummary:
     """
 
     name: str  #: "right wheel", "left wheel" or "caster"
-    slipped: bool  #: whether any row needed more grip than mu
-    first_slip: float  #: time of the first slipping row [s] (0 when none)
+    floor_slip: bool  #: whether any row needed more grip than mu (the floor; not a lost step)
+    first_floor_slip: float  #: time of the first slipping row [s] (0 when none)
     max_grip: float  #: the largest grip of the slipping rows [1] (0 when none)
     max_grip_time: float  #: its time [s]
     lifted_rows: int  #: rows with N <= 0
@@ -28,19 +34,43 @@ class ContactSummary:
     first_lift: float  #: first row of the first lifted stretch [s]
     first_lift_last: float  #: last row of the first lifted stretch [s]
 
+    @property
+    def slipped(self) -> bool:
+        """Deprecated: floor_slip."""
+        _deprecated("ContactSummary.slipped", "floor_slip")
+        return self.floor_slip
+
+    @property
+    def first_slip(self) -> float:
+        """Deprecated: first_floor_slip."""
+        _deprecated("ContactSummary.first_slip", "first_floor_slip")
+        return self.first_floor_slip
+
 
 @dataclasses.dataclass(frozen=True)
 class MotorReport:
     """One stepper over a ``drive`` run (MODEL.md section 13; docs/stepper.md)."""
 
     name: str  #: "right" or "left"
-    slipped: bool  #: whether the load angle passed pi (a pole slip)
-    first_slip: Optional[float]  #: when |delta| first passed pi [s] (None when never)
+    pole_slip: bool  #: whether the load angle passed pi (a pole slip: the motor lost steps; not floor slip)
+    first_pole_slip: Optional[float]  #: when |delta| first passed pi [s] (None when never)
     lost_steps: int  #: full steps lost at the last row (signed like delta)
     max_abs_load_angle: float  #: largest |delta| over the integrator's steps [electrical rad]
     max_abs_load_angle_time: float  #: [s]
     min_torque_margin: float  #: smallest 1 - |sin delta| before the first slip, over the steps [1]
     min_torque_margin_time: float  #: [s]
+
+    @property
+    def slipped(self) -> bool:
+        """Deprecated: pole_slip."""
+        _deprecated("MotorReport.slipped", "pole_slip")
+        return self.pole_slip
+
+    @property
+    def first_slip(self) -> Optional[float]:
+        """Deprecated: first_pole_slip."""
+        _deprecated("MotorReport.first_slip", "first_pole_slip")
+        return self.first_pole_slip
 
 
 @dataclasses.dataclass(frozen=True)
@@ -77,7 +107,9 @@ class MotorTorqueNeed:
 @dataclasses.dataclass(frozen=True)
 class TrackingSummary:
     """The tracking figures of a ``track`` run (MODEL.md section 14, "Reported per run"): the
-    robot's true pose against the reference over the output rows."""
+    robot's true pose against the reference over the output rows, and over the late window from
+    ``window_from`` (``track(..., window_from=T)``, ``--from T``; default half the duration), where
+    the start transient no longer dominates."""
 
     rows: int  #: rows compared
     rms_position_error: float  #: RMS of |p_d - p| [m]
@@ -93,6 +125,12 @@ class TrackingSummary:
     rate_limited: int  #: periods with the wheel-rate limit active
     accel_limited: int  #: periods with the acceleration limit active
     torque_sq: float  #: integral of tau^T tau over the run [N^2 m^2 s]
+    window_from: float  #: start of the late window [s]
+    window_rows: int  #: rows in it
+    window_rms_position_error: float  #: RMS of |p_d - p| over it [m] (nan when it has no rows)
+    window_max_position_error: float  #: largest |p_d - p| in it [m]
+    window_rms_heading_error: float  #: RMS of |e_psi| over it [rad]
+    window_max_heading_error: float  #: largest |e_psi| in it [rad]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -129,9 +167,38 @@ class Summary:
         return (self.stepper[0].lost_steps, self.stepper[1].lost_steps)
 
     @property
+    def right_wheel(self) -> ContactSummary:
+        """The right wheel's contact (contacts[0])."""
+        return self.contacts[0]
+
+    @property
+    def left_wheel(self) -> ContactSummary:
+        """The left wheel's contact (contacts[1])."""
+        return self.contacts[1]
+
+    @property
+    def caster(self) -> ContactSummary:
+        """The caster's contact (contacts[2])."""
+        return self.contacts[2]
+
+    @property
+    def floor_slip(self) -> bool:
+        """Whether any contact slipped on the floor (needed grip > mu on some row)."""
+        return any(c.floor_slip for c in self.contacts)
+
+    @property
+    def pole_slip(self) -> Optional[bool]:
+        """Whether either stepper had a pole slip (lost steps) in a ``drive`` or ``track`` run with
+        steppers; None otherwise."""
+        if self.stepper is None:
+            return None
+        return any(m.pole_slip for m in self.stepper)
+
+    @property
     def slipped(self) -> bool:
-        """Whether any contact slipped (needed grip > mu on some row)."""
-        return any(c.slipped for c in self.contacts)
+        """Deprecated: floor_slip."""
+        _deprecated("Summary.slipped", "floor_slip")
+        return self.floor_slip
 
     @property
     def lifted(self) -> bool:
@@ -139,10 +206,16 @@ class Summary:
         return any(c.lifted_rows > 0 for c in self.contacts)
 
     @property
-    def first_slip(self) -> Optional[float]:
-        """The time of the first slipping row over all contacts [s], or None."""
-        times = [c.first_slip for c in self.contacts if c.slipped]
+    def first_floor_slip(self) -> Optional[float]:
+        """The time of the first row any contact slipped on the floor [s], or None."""
+        times = [c.first_floor_slip for c in self.contacts if c.floor_slip]
         return min(times) if times else None
+
+    @property
+    def first_slip(self) -> Optional[float]:
+        """Deprecated: first_floor_slip."""
+        _deprecated("Summary.first_slip", "first_floor_slip")
+        return self.first_floor_slip
 
     @classmethod
     def _from_dict(cls, d: Dict[str, Any]) -> "Summary":

@@ -122,8 +122,8 @@ def test_motor_report_first_slip_none_without_a_slip(params):
     p = ricimaf.Params.from_file(SOURCE / "tests" / "reference" / "stepper_stall.params.yaml")
     r = ricimaf.drive(p, MOTIONS / "stepper_lost_steps.yaml", integrator="rk")
     right, left = r.summary.stepper
-    assert right.slipped and right.first_slip is not None and right.first_slip > 0
-    assert not left.slipped and left.first_slip is None
+    assert right.pole_slip and right.first_pole_slip is not None and right.first_pole_slip > 0
+    assert not left.pole_slip and left.first_pole_slip is None
 
 
 def test_unknown_option_names_the_command_not_a_private_function(params):

@@ -62,7 +62,7 @@ def test_drive_reference(case, integrator):
     # the summary's report matches the expected table's last row
     last = tuple(int(v) for v in expected[-1, [header.index("lost_steps_r"), header.index("lost_steps_l")]])
     assert r.summary.lost_steps == last
-    assert [m.slipped for m in r.summary.stepper] == [s != 0 for s in last]
+    assert [m.pole_slip for m in r.summary.stepper] == [s != 0 for s in last]
 
 
 def test_drive_needs_a_stepper_section():

@@ -63,9 +63,16 @@ def test_summary(params):
     assert s.max_power_error is None  # the power balance is simulate's
     # the reference README: the driven wheels need grip 2.067 from t = 1.50 s, more than mu = 0.8
     right, left, caster = s.contacts
-    assert right.name == "right wheel" and right.slipped and left.slipped and not caster.slipped
-    assert right.first_slip == 1.5 and abs(right.max_grip - 2.067) < 1e-3
-    assert s.slipped and not s.lifted and s.first_slip == 1.5 and s.lost_steps is None
+    assert right.name == "right wheel" and right.floor_slip and left.floor_slip and not caster.floor_slip
+    assert right.first_floor_slip == 1.5 and abs(right.max_grip - 2.067) < 1e-3
+    assert s.floor_slip and not s.lifted and s.first_floor_slip == 1.5 and s.lost_steps is None
+    # the contacts by name, and the old names of floor slip as deprecated aliases
+    assert (s.right_wheel, s.left_wheel, s.caster) == s.contacts
+    assert s.pole_slip is None  # no steppers in inverse: no pole slip report
+    with pytest.warns(DeprecationWarning, match="floor_slip"):
+        assert s.slipped is True
+    with pytest.warns(DeprecationWarning, match="first_floor_slip"):
+        assert s.right_wheel.first_slip == 1.5 and s.first_slip == 1.5
     flip = ricimaf.simulate(REFERENCE / "params_default.yaml", REFERENCE / "reverse_flip.scenario.yaml")
     # the left wheel's load is negative from 2.21 to 2.55 s (35 rows), the right's from 2.66 s
     assert flip.summary.lifted and flip.summary.contacts[1].lifted_rows == 35

@@ -45,6 +45,27 @@ def test_the_tracking_figures_are_those_of_the_rows():
     assert r.summary.stepper is None and r.summary.lost_steps is None
 
 
+def test_the_late_window_is_that_of_the_rows_after_its_start():
+    r = ricimaf.track(DATA_PARAMS, short(CIRCLE), integrator="rk")
+    s = r.summary.tracking
+    e = np.hypot(r["x_ref"] - r["x"], r["y_ref"] - r["y"])
+    h = np.abs(np.angle(np.exp(1j * (r["psi_ref"] - r["psi"]))))
+    late = r["t"] >= 1.0
+    # the default window: the second half of the 2 s run, the start transient left out
+    assert s.window_from == 1.0 and s.window_rows == late.sum() == 101
+    assert s.window_rms_position_error == pytest.approx(math.sqrt(np.mean(e[late] ** 2)), rel=1e-12)
+    assert s.window_max_position_error == pytest.approx(e[late].max(), rel=1e-12)
+    assert s.window_rms_heading_error == pytest.approx(math.sqrt(np.mean(h[late] ** 2)), rel=1e-9)
+    assert s.window_max_heading_error == pytest.approx(h[late].max(), rel=1e-9)
+    assert s.window_rms_position_error < s.rms_position_error  # the transient is in the whole run only
+    # a window of one's own
+    w = ricimaf.track(DATA_PARAMS, short(CIRCLE), integrator="rk", window_from=1.5).summary.tracking
+    assert w.window_from == 1.5 and w.window_rows == (r["t"] >= 1.5).sum()
+    assert w.window_rms_position_error == pytest.approx(math.sqrt(np.mean(e[r["t"] >= 1.5] ** 2)), rel=1e-12)
+    with pytest.raises(ValueError, match="window_from"):
+        ricimaf.track(DATA_PARAMS, short(CIRCLE), integrator="rk", window_from=-1.0)
+
+
 def test_a_stepper_drive_reports_its_motors():
     d = short(TRACKING / "lemniscate_kanayama_stepper.yaml")
     r = ricimaf.track(DATA_PARAMS, d, integrator="rk")
@@ -55,7 +76,10 @@ def test_a_stepper_drive_reports_its_motors():
     lost = ricimaf.track(TRACKING / "weak_motors.params.yaml", short(TRACKING / "lost_steps.yaml", 1.0),
                          integrator="rk")
     assert lost.summary.lost_steps == (int(lost["lost_steps_r"][-1]), int(lost["lost_steps_l"][-1]))
-    assert lost.summary.lost_steps[0] != 0 and lost.summary.stepper[0].slipped
+    assert lost.summary.lost_steps[0] != 0 and lost.summary.stepper[0].pole_slip and lost.summary.pole_slip
+    assert r.summary.pole_slip is False  # steppers, none lost a step
+    with pytest.warns(DeprecationWarning, match="pole_slip"):
+        assert lost.summary.stepper[0].slipped  # the old name, kept as an alias
 
 
 def test_the_controller_model_of_the_file_is_used():

@@ -101,13 +101,22 @@ void add_pullout(CLI::App &app, int &exit_code) {
       const StepperMotor motor(*model.stepper(), model.params().motor.gear_ratio);
       const double steps_per_rad = 2.0 * motor.rotor_teeth() / 3.14159265358979323846;
       const double onset = motor.voltage_limit_onset(), end = motor.pullout_zero_speed();
+      // What sets the top speed: within the voltage limit's onset the curve ends where the damping
+      // estimate b_m omega_m uses up the whole (flat) amplitude, T_0 / b_m (docs/stepper.md); then
+      // the onset is beyond the curve and not one of its rows.
+      const bool damping_end = !(onset < end);
       std::cerr << "ricimaf-sim pullout: " << intervals + 1 << " rows from 0 to " << num(end * steps_per_rad)
                 << " full steps/s (" << num(end / motor.gear_ratio()) << " rad/s at the wheel, "
                 << num(model.r() * end / motor.gear_ratio()) << " m/s); holding torque amplitude "
-                << num(motor.standstill_amplitude()) << " N m at the shaft; voltage limit from "
+                << num(motor.standstill_amplitude()) << " N m at the shaft; "
+                << (damping_end ? "voltage limit beyond the curve's end, from " : "voltage limit from ")
                 << num(onset * steps_per_rad) << " full steps/s (" << num(onset / motor.gear_ratio())
-                << " rad/s at the wheel, " << num(model.r() * onset / motor.gear_ratio()) << " m/s); supply "
-                << num(model.stepper()->supply_voltage) << " V\n";
+                << " rad/s at the wheel, " << num(model.r() * onset / motor.gear_ratio()) << " m/s)"
+                << (damping_end
+                        ? ": the top speed is set by the damping estimate, where b_m omega_m = T_0 (b_m " +
+                              num(model.stepper()->damping) + " N m s/rad)"
+                        : std::string())
+                << "; supply " << num(model.stepper()->supply_voltage) << " V\n";
     }
     return int(kOk);
   });

@@ -21,8 +21,8 @@ namespace commands {
 template <typename F>
 void for_each_field(const run::ContactSummary &c, F &&f) {
   f("name", "", c.name);
-  f("slipped", "", c.slipped);
-  f("first_slip", "s", c.first_slip);
+  f("floor_slip", "", c.floor_slip);
+  f("first_floor_slip", "s", c.first_floor_slip);
   f("max_grip", "1", c.max_grip);
   f("max_grip_time", "s", c.max_grip_time);
   f("lifted_rows", "1", c.lifted_rows);
@@ -50,14 +50,14 @@ void for_each_field(const run::RunSummary &s, F &&f) {
   f("first_indeterminate", "s", s.first_indeterminate);
 }
 
-/// The fields of one stepper's report over a run (MODEL.md section 13); first_slip empty
+/// The fields of one stepper's report over a run (MODEL.md section 13); first_pole_slip empty
 /// (std::nullopt) when the motor did not slip.
 template <typename F>
 void for_each_field(const run::MotorReport &m, F &&f) {
   f("name", "", m.name);
-  f("slipped", "", m.slipped);
+  f("pole_slip", "", m.pole_slip);
   // empty (Python's None) for a motor that did not slip: run::MotorReport keeps 0 there
-  f("first_slip", "s", m.slipped ? std::optional<double>(m.first_slip) : std::nullopt);
+  f("first_pole_slip", "s", m.pole_slip ? std::optional<double>(m.first_pole_slip) : std::nullopt);
   f("lost_steps", "1", m.lost_steps);
   f("max_abs_load_angle", "rad", m.max_abs_load_angle);
   f("max_abs_load_angle_time", "s", m.max_abs_load_angle_time);

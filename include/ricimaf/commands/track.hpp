@@ -4,6 +4,7 @@
 ///        command as a library function: the CLI and a binding both call it.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -32,6 +33,10 @@ namespace commands {
 struct TrackOptions {
   Tolerances tolerances;
   IntegratorKind integrator = IntegratorKind::Ida;
+  /// The start of the late window of the tracking report [s] (`--from`): the errors over the rows
+  /// with t >= window_from, apart from the start transient that dominates the whole run's RMS.
+  /// NaN (the default): half the run's duration.
+  double window_from = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The tracking figures of a run (MODEL.md section 14, "Reported per run"), of the robot's true
@@ -49,6 +54,13 @@ struct TrackingReport {
   long limited_periods = 0;                                     ///< with a limit active
   long rate_limited = 0, accel_limited = 0;
   double torque_sq = 0.0; ///< integral of tau^T tau over the run [N^2 m^2 s]
+  /// The late window (TrackOptions::window_from): the same errors over the rows with t >= window_from.
+  double window_from = 0.0;               ///< its start [s]
+  long window_rows = 0;                   ///< rows in it
+  double window_rms_position_error = 0.0; ///< RMS of |p_d - p| over it [m]
+  double window_max_position_error = 0.0; ///< largest |p_d - p| in it [m]
+  double window_rms_heading_error = 0.0;  ///< RMS of |e_psi| over it [rad]
+  double window_max_heading_error = 0.0;  ///< largest |e_psi| in it [rad]
 };
 
 /// The fields of the tracking report (report.hpp), in the order of TrackingReport.
@@ -68,6 +80,12 @@ void for_each_field(const TrackingReport &r, F &&f) {
   f("rate_limited", "1", r.rate_limited);
   f("accel_limited", "1", r.accel_limited);
   f("torque_sq", "N^2 m^2 s", r.torque_sq);
+  f("window_from", "s", r.window_from);
+  f("window_rows", "1", r.window_rows);
+  f("window_rms_position_error", "m", r.window_rms_position_error);
+  f("window_max_position_error", "m", r.window_max_position_error);
+  f("window_rms_heading_error", "rad", r.window_rms_heading_error);
+  f("window_max_heading_error", "rad", r.window_max_heading_error);
 }
 
 /// The outcome of `track`: the run (status, base summary; with a stepper drive run.stepper, the
@@ -91,7 +109,23 @@ inline std::string tracking_text(const TrackingReport &r) {
                     " %; wheel rate " + std::to_string(r.rate_limited) + ", acceleration " +
                     std::to_string(r.accel_limited) + "); integral of tau^T tau " + num(r.torque_sq) +
                     " N^2 m^2 s";
+  out += "; from t = " + num(r.window_from) + " s (" + std::to_string(r.window_rows) +
+         " rows): position error RMS " + num(r.window_rms_position_error) + " m, max " +
+         num(r.window_max_position_error) + " m; heading error RMS " + num(r.window_rms_heading_error) +
+         " rad, max " + num(r.window_max_heading_error) + " rad";
   return out;
+}
+
+/// --from T (Python's window_from): the start of the tracking report's late window; default half
+/// the run (computed by the run: Python's None).
+inline OptionInfo window_option() {
+  OptionInfo o = real_option("window_from", "T", "s", 0.0, 0.0, std::numeric_limits<double>::infinity(),
+                             "the tracking report's late window: its errors over the rows with t >= T, "
+                             "apart from the start transient (default: half the duration)");
+  o.flags = "--from,--window-from"; // the second as the library's messages name it (window_from)
+  o.run_default = true;
+  o.show_default = false;
+  return o;
 }
 
 /// The description of `track` (command.hpp): the options of every run command and the
@@ -101,19 +135,25 @@ inline const CommandInfo &track_command() {
       "track",
       "closed-loop tracking: a controller follows a reference (tracking file), motion and errors out",
       "tracking", "tracking file (YAML: duration, output_step, initial, reference, controller, drive)",
-      {integrator_option(kIntegratorHelp)}, {Report::Tracking, Report::Stepper, Report::Electrical});
+      {integrator_option(kIntegratorHelp), window_option()},
+      {Report::Tracking, Report::Stepper, Report::Electrical});
   return info;
 }
 
 /// The options of `track` given in `v` (unchecked: check()).
 /// \throws OptionError for an integrator other than ida and rk.
 inline TrackOptions track_options(const OptionValues &v) {
-  return integrated_options<TrackOptions>(v);
+  TrackOptions opt = integrated_options<TrackOptions>(v);
+  if (v.given("window_from")) opt.window_from = v.real("window_from");
+  return opt;
 }
 
-/// \throws OptionError for bad tolerances.
+/// \throws OptionError for bad tolerances or a window start that is not a number >= 0 (NaN: the default).
 inline void check(const TrackOptions &opt) {
   check(opt.tolerances);
+  if (!std::isnan(opt.window_from) && !(opt.window_from >= 0.0 && std::isfinite(opt.window_from)))
+    throw OptionError("window_from", run::summary_number(opt.window_from),
+                      "must be a number of seconds >= 0 (the start of the late window)");
 }
 
 /// The core integrator's options for `track`: free steps with dense output, and the step size
@@ -213,8 +253,8 @@ void add_track_columns(run::Recorder &rec, const Loop *loop) {
 
 /// Runs the loop of `runner` (whose simulator's input is the closed loop) over the rows of `tr`.
 template <typename Runner>
-TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &tr, run::RowSink &sink,
-                      const run::RunHooks &hooks) {
+TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &tr, double window_from,
+                      run::RowSink &sink, const run::RunHooks &hooks) {
   const auto &loop = runner.simulator().input();
   using Loop = std::decay_t<decltype(loop)>;
   const run::OutputTimes times(tr.duration, tr.output_step);
@@ -224,7 +264,8 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
 
   TrackResult result;
   TrackingReport &rep = result.tracking;
-  double sum_p2 = 0.0, sum_h2 = 0.0;
+  double sum_p2 = 0.0, sum_h2 = 0.0, window_p2 = 0.0, window_h2 = 0.0;
+  rep.window_from = std::isnan(window_from) ? 0.5 * tr.duration : window_from;
   // a stepper drive: the motors' report of `drive` (on the integrator's steps; lost steps at the rows)
   std::unique_ptr<run::StepperMonitor> steps;
   if constexpr (Loop::kStepperDrive) {
@@ -260,6 +301,13 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
     }
     rep.final_position_error = ep;
     rep.final_heading_error = eh;
+    if (row.t >= rep.window_from) {
+      ++rep.window_rows;
+      window_p2 += ep * ep;
+      window_h2 += eh * eh;
+      rep.window_max_position_error = std::max(rep.window_max_position_error, ep);
+      rep.window_max_heading_error = std::max(rep.window_max_heading_error, eh);
+    }
     if constexpr (Loop::kStepperDrive) steps->add(row);
     if constexpr (Loop::kStates > 0) electrical->add(row);
     last_t = row.t;
@@ -269,6 +317,13 @@ TrackResult run_track(Runner &runner, const Model &robot, const run::Tracking &t
   if (rep.rows > 0) {
     rep.rms_position_error = std::sqrt(sum_p2 / double(rep.rows));
     rep.rms_heading_error = std::sqrt(sum_h2 / double(rep.rows));
+  }
+  if (rep.window_rows > 0) {
+    rep.window_rms_position_error = std::sqrt(window_p2 / double(rep.window_rows));
+    rep.window_rms_heading_error = std::sqrt(window_h2 / double(rep.window_rows));
+  } else { // a window after the last row: no figures, rather than zeros
+    rep.window_rms_position_error = rep.window_max_position_error = std::numeric_limits<double>::quiet_NaN();
+    rep.window_rms_heading_error = rep.window_max_heading_error = std::numeric_limits<double>::quiet_NaN();
   }
   const tracking::LoopTotalsTpl<double> &tot = loop.totals();
   rep.periods = tot.commands;
@@ -299,8 +354,9 @@ TrackResult track_with(const Model &robot, Loop loop, const run::Tracking &tr, c
   how.integrator = opt.integrator;
   how.rk = track_rk_options(opt.tolerances);
   how.ida = track_ida_options(opt.tolerances);
-  return with_runner(robot, std::move(loop), tr.q0, tr.eta0, how,
-                     [&](auto &runner) { return run_track(runner, robot, tr, sink, hooks); });
+  return with_runner(robot, std::move(loop), tr.q0, tr.eta0, how, [&](auto &runner) {
+    return run_track(runner, robot, tr, opt.window_from, sink, hooks);
+  });
 }
 
 } // namespace detail

@@ -70,8 +70,8 @@ inline Recorder &add_torque_limit_columns(Recorder &rec, const StepperPair &moto
 /// not depend on output_step.
 struct MotorReport {
   const char *name = "";
-  bool slipped = false;            ///< the load angle passed pi (a pole slip)
-  double first_slip = 0.0;         ///< when |delta| first passed pi [s] (0 when it did not)
+  bool pole_slip = false;          ///< the load angle passed pi (a pole slip: steps lost; not floor slip)
+  double first_pole_slip = 0.0;    ///< when |delta| first passed pi [s] (0 when it did not)
   long long lost_steps = 0;        ///< full steps lost at the last row (signed like delta)
   double max_abs_load_angle = 0.0; ///< largest |delta| over the run [electrical rad]
   double max_abs_load_angle_time = 0.0;
@@ -91,12 +91,12 @@ inline std::string stepper_report_text(const StepperReport &s) {
   std::string out = "; steppers:";
   for (std::size_t i = 0; i < 2; ++i) {
     const MotorReport &m = s.motors[i];
-    out +=
-        std::string(i ? "," : "") + " " + m.name + " motor " +
-        (m.slipped ? "first pole slip at t = " + num(m.first_slip) + " s, " : std::string("no pole slip, ")) +
-        std::to_string(m.lost_steps) + " steps lost, max |load angle| " + num(m.max_abs_load_angle) +
-        " rad at " + num(m.max_abs_load_angle_time) + " s, min torque margin " + num(m.min_torque_margin) +
-        " at " + num(m.min_torque_margin_time) + " s";
+    out += std::string(i ? "," : "") + " " + m.name + " motor " +
+           (m.pole_slip ? "first pole slip at t = " + num(m.first_pole_slip) + " s, "
+                        : std::string("no pole slip, ")) +
+           std::to_string(m.lost_steps) + " steps lost, max |load angle| " + num(m.max_abs_load_angle) +
+           " rad at " + num(m.max_abs_load_angle_time) + " s, min torque margin " + num(m.min_torque_margin) +
+           " at " + num(m.min_torque_margin_time) + " s";
   }
   return out;
 }
@@ -226,8 +226,8 @@ private:
       m.min_torque_margin = StepperMotor::torque_margin(delta[i]);
       m.min_torque_margin_time = x.t;
       if (ad > kPi) {
-        m.slipped = true;
-        m.first_slip = x.t;
+        m.pole_slip = true;
+        m.first_pole_slip = x.t;
       }
     }
   }
@@ -300,13 +300,13 @@ private:
           m.max_abs_load_angle_time = ts[j];
         }
       }
-      if (m.slipped) continue; // the margin counts before the first slip only
+      if (m.pole_slip) continue; // the margin counts before the first slip only
       double t_end = t_hi;
       if (peak > kPi) {
         const double tc = first_cross(g, i, kPi, t_hi);
-        m.slipped = true;
-        m.first_slip = std::isnan(tc) ? t_hi : tc;
-        t_end = m.first_slip;
+        m.pole_slip = true;
+        m.first_pole_slip = std::isnan(tc) ? t_hi : tc;
+        t_end = m.first_pole_slip;
       }
       if (!(m.min_torque_margin > 0.0)) continue;
       // delta's range over [ta, t_end]: its ends and the extrema inside

@@ -20,10 +20,10 @@ namespace run {
 struct ContactSummary {
   const char *name = "";
   // slip: N > 0 and grip > mu
-  bool slipped = false;
-  double first_slip = 0.0;    ///< [s]
-  double max_grip = 0.0;      ///< the largest grip of the slipping rows [1]
-  double max_grip_time = 0.0; ///< [s]
+  bool floor_slip = false;       ///< some row needed more grip than mu (not a stepper's lost step)
+  double first_floor_slip = 0.0; ///< the first such row [s]
+  double max_grip = 0.0;         ///< the largest grip of the slipping rows [1]
+  double max_grip_time = 0.0;    ///< [s]
   // lift: N <= 0 (grip = inf)
   long lifted_rows = 0;
   int lift_spans = 0;           ///< separate stretches of lifted rows
@@ -46,9 +46,17 @@ struct RunSummary {
   double max_power_error = 0.0;           ///< largest |dT/dt - (P_in - P_diss)| [W] (MODEL.md section 7)
   double max_power = 0.0;                 ///< largest |P_in| [W], its scale
   double mu = 0.8;                        ///< friction.ground_mu, the slip threshold [1]
-  std::array<ContactSummary, 3> contacts; ///< right wheel, left wheel, caster
+  std::array<ContactSummary, 3> contacts; ///< right wheel, left wheel, caster (also by name below)
   long indeterminate_rows = 0;            ///< rows whose contacts were collinear (loads NaN)
   double first_indeterminate = 0.0;       ///< [s]
+
+  const ContactSummary &right_wheel() const { return contacts[0]; } ///< contacts[0]
+  const ContactSummary &left_wheel() const { return contacts[1]; }  ///< contacts[1]
+  const ContactSummary &caster() const { return contacts[2]; }      ///< contacts[2]
+  /// Whether any contact slipped on the floor (floor_slip; a stepper's pole slip is in MotorReport).
+  bool floor_slip() const {
+    return contacts[0].floor_slip || contacts[1].floor_slip || contacts[2].floor_slip;
+  }
 };
 
 /// Formats a number for the summary (6 significant digits).
@@ -70,11 +78,11 @@ inline std::string summary_text(const RunSummary &s) {
         "; power balance error " + num(s.max_power_error) + " W (max input power " + num(s.max_power) + " W)";
   std::string slip;
   for (const ContactSummary &c : s.contacts) {
-    if (!c.slipped) continue;
-    slip += std::string(slip.empty() ? "" : ", ") + c.name + " from t = " + num(c.first_slip) +
+    if (!c.floor_slip) continue;
+    slip += std::string(slip.empty() ? "" : ", ") + c.name + " from t = " + num(c.first_floor_slip) +
             " s, max grip " + num(c.max_grip) + " at " + num(c.max_grip_time) + " s";
   }
-  out += "; slip (grip > mu = " + num(s.mu) + "): " + (slip.empty() ? "none" : slip);
+  out += "; floor slip (grip > mu = " + num(s.mu) + "): " + (slip.empty() ? "none" : slip);
   std::string lift;
   for (const ContactSummary &c : s.contacts) {
     if (c.lifted_rows == 0) continue;
@@ -153,8 +161,8 @@ private:
       }
       ++c.lifted_rows;
     } else if (grip > s_.mu) {
-      if (!c.slipped) c.first_slip = t;
-      c.slipped = true;
+      if (!c.floor_slip) c.first_floor_slip = t;
+      c.floor_slip = true;
       if (grip > c.max_grip) {
         c.max_grip = grip;
         c.max_grip_time = t;
