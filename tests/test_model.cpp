@@ -3,7 +3,9 @@
 // parameters they come from.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <type_traits>
 
@@ -111,4 +113,25 @@ TEST_CASE("a drive model holds the validated stepper section beside the robot (M
   // a DriveModel is the robot's Model to every physics function
   const Model &robot = mf.cast<double>();
   CHECK(robot.params().geometry.wheel_radius == Approx(0.05).epsilon(1e-7)); // a float's rounding
+}
+
+TEST_CASE("a float validation keeps the offending value in float (no double arithmetic on an FPv4-SP), read "
+          "as a double",
+          "[model]") {
+  Paramsf p;
+  p.geometry.caster_trail = -0.02f;
+  const ParamCheck c = validate(p);
+  CHECK_FALSE(c.ok);
+  CHECK(std::strcmp(c.key, "geometry.caster_trail") == 0);
+  CHECK(double(c.value) == double(-0.02f)); // exactly the float's value, not -0.02
+  CHECK(std::string(describe(c).text) ==
+        "geometry.caster_trail = -0.019999999552965164 is out of range; allowed: a finite number > 0");
+  // an integer key keeps an int; a non-finite float is refused as before
+  Stepperf s;
+  s.rotor_teeth = -3;
+  CHECK(double(validate(s).value) == -3.0);
+  s.rotor_teeth = 50;
+  s.damping = std::numeric_limits<float>::quiet_NaN();
+  CHECK(std::strcmp(validate(s).key, "stepper.damping") == 0);
+  CHECK(std::isnan(double(validate(s).value)));
 }
