@@ -3,13 +3,14 @@
 the robot should be at, the robot (chassis, driven wheels, caster fork and wheel at its swivel
 angle sigma) and the trail of its axle midpoint O.
 
-    /usr/bin/python3 examples/animate_tracking.py run.csv out.gif [--every 0.2] [--fps 10] [--title TEXT]
+    /usr/bin/python3 examples/animate_tracking.py run.csv [out.gif] [--every 0.2] [--fps 10] [--title TEXT]
         [--track-width 0.20] [--wheel-radius 0.04] [--pivot 0.10] [--trail 0.02]
 
 Needs Debian's python3-matplotlib and python3-pil (matplotlib's Pillow writer). The geometry
 options draw the robot (data/params.yaml's values by default); the motion is the CSV's.
 """
 import argparse
+import pathlib
 import math
 
 import matplotlib
@@ -40,7 +41,7 @@ def rectangle(cx, cy, length, width, angle=0.0):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("csv")
-    ap.add_argument("gif")
+    ap.add_argument("gif", nargs="?", help="the GIF (default: beside the CSV file, with .gif)")
     ap.add_argument("--every", type=float, default=0.2, help="time between frames [s]")
     ap.add_argument("--fps", type=float, default=10)
     ap.add_argument("--title", default=None)
@@ -51,6 +52,7 @@ def main():
     ap.add_argument("--size", type=float, default=6.0, help="figure width [in]")
     ap.add_argument("--dpi", type=float, default=72)
     a = ap.parse_args()
+    a.gif = a.gif or str(pathlib.Path(a.csv).with_suffix(".gif"))
     c = read_columns(a.csv)
     t = c["t"]
     step = t[1] - t[0]

@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Plot a `ricimaf-sim drive` CSV (the stepper drive, MODEL.md section 13) into a PNG.
 
-    python3 examples/plot_drive.py drive.csv out.png [--title TEXT]
+    python3 examples/plot_drive.py drive.csv [out.png] [--title TEXT]   (default: drive.png beside the CSV)
 
 Panels: the path of O; the commanded and the actual wheel rates; the load angles against the
 pull-out angle +-pi/2 and the pole-slip angle +-pi, with each pole slip marked; the wheel torques
 against the torque limit N T_0 of the motors; the lost steps. Needs python3-matplotlib.
 """
 import argparse
+import pathlib
 import math
 
 import matplotlib
@@ -29,9 +30,10 @@ def first_slip(t, delta):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("csv")
-    ap.add_argument("png")
+    ap.add_argument("png", nargs="?", help="the PNG (default: beside the CSV file, with .png)")
     ap.add_argument("--title", default=None)
     a = ap.parse_args()
+    a.png = a.png or str(pathlib.Path(a.csv).with_suffix(".png"))
     c = read_columns(a.csv)
     for k in ("theta_cmd_r", "load_angle_r", "torque_limit_r", "lost_steps_r"):
         if k not in c:

@@ -2,7 +2,7 @@
 """Plot a `ricimaf-sim track` CSV into a PNG: the path against the reference, the errors over time,
 and the commands against the limits.
 
-    /usr/bin/python3 examples/plot_tracking.py run.csv out.png [--max-rate 25] [--max-accel 100] [--title TEXT]
+    /usr/bin/python3 examples/plot_tracking.py run.csv [out.png] [--max-rate 25] [--max-accel 100] [--title TEXT]
 
 Panels: the path of O, the reference and the controller's own estimate (x_est, y_est); the
 position error |p_d - p| (log scale) and the tracking errors e_x, e_y, e_psi; the commanded wheel
@@ -11,6 +11,7 @@ active shaded; the commands' change between rows against +-max_wheel_accel; the 
 angles (a stepper drive) or the wheel torques (a torque drive). Needs Debian's python3-matplotlib.
 """
 import argparse
+import pathlib
 import math
 
 import matplotlib
@@ -35,11 +36,12 @@ def shade_limits(ax, t, active):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("csv")
-    ap.add_argument("png")
+    ap.add_argument("png", nargs="?", help="the PNG (default: beside the CSV file, with .png)")
     ap.add_argument("--max-rate", type=float, default=None, help="controller.max_wheel_rate [rad/s], drawn")
     ap.add_argument("--max-accel", type=float, default=None, help="controller.max_wheel_accel [rad/s^2], drawn")
     ap.add_argument("--title", default=None)
     a = ap.parse_args()
+    a.png = a.png or str(pathlib.Path(a.csv).with_suffix(".png"))
     c = read_columns(a.csv)
     t = c["t"]
     stepper = "load_angle_r" in c

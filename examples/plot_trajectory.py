@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Plot a ricimaf-sim trajectory CSV (simulate or inverse) into a PNG.
 
-    python3 examples/plot_trajectory.py trajectory.csv out.png [--mu 0.8] [--title TEXT]
+    python3 examples/plot_trajectory.py trajectory.csv [out.png] [--mu 0.8] [--title TEXT]   (default: beside the CSV)
 
 Panels: the path of O with heading arrows and caster marks; the wheel rates; the torques; the
 floor's contact forces; the grip each contact needs against mu. Needs python3-matplotlib.
 """
 import argparse
+import pathlib
 import math
 
 import matplotlib
@@ -20,11 +21,12 @@ from csv_columns import read_columns  # noqa: E402
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("csv")
-    ap.add_argument("png")
+    ap.add_argument("png", nargs="?", help="the PNG (default: beside the CSV file, with .png)")
     ap.add_argument("--mu", type=float, default=0.8, help="friction coefficient to draw on the grip panel")
     ap.add_argument("--title", default=None)
     ap.add_argument("--caster-offset", type=float, default=0.10, help="swivel axis ahead of O [m] (marks only)")
     a = ap.parse_args()
+    a.png = a.png or str(pathlib.Path(a.csv).with_suffix(".png"))
     c = read_columns(a.csv)
     t = c["t"]
     fig = plt.figure(figsize=(12, 9), constrained_layout=True)

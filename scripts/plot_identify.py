@@ -3,7 +3,9 @@
 before the fit (the start parameters) and after it (the fitted parameters), MODEL.md section 16,
 docs/identification.md.
 
-    python3 scripts/plot_identify.py EXPERIMENTS START_PARAMS FITTED_PARAMS OUT.png [--sim ricimaf-sim]
+    python3 scripts/plot_identify.py EXPERIMENTS START_PARAMS FITTED_PARAMS [OUT.png] [--sim ricimaf-sim]
+
+OUT.png defaults to EXPERIMENTS with .fit.png (beside the experiments file).
 
 The model runs are `ricimaf-sim simulate` (scenario experiments) or `drive` (motion experiments)
 at rtol 1e-10 with the rk integrator, as `identify` runs them. Needs matplotlib and PyYAML-free
@@ -11,6 +13,7 @@ Python 3 (the experiments file is read with a minimal reader below: it only need
 experiment's name, command, input, log and holdout, one key a line as INTERFACE.md writes it).
 """
 import argparse
+import pathlib
 import csv
 import io
 import os
@@ -60,9 +63,10 @@ def main():
     ap.add_argument("experiments")
     ap.add_argument("start")
     ap.add_argument("fitted")
-    ap.add_argument("out")
+    ap.add_argument("out", nargs="?", help="the PNG (default: beside the experiments file, with .fit.png)")
     ap.add_argument("--sim", default="ricimaf-sim")
     a = ap.parse_args()
+    a.out = a.out or str(pathlib.Path(a.experiments).with_suffix("")) + ".fit.png"
     base = os.path.dirname(os.path.abspath(a.experiments))
     exps = experiments_of(a.experiments)
     fig, axes = plt.subplots(2, len(exps), figsize=(4.2 * len(exps), 7.5), squeeze=False)

@@ -6,10 +6,11 @@ Every parameter the file marks as an estimate is drawn around its value (the spr
 floor's mu uniformly between 0.5 and 0.9; each draw runs the same scenario (a hard start, a
 turn, a brake) with the rk integrator through ricimaf.sweep. Prints the distribution of the final
 pose, of the largest grip any contact needs and the probability of slip, with the sensitivity of
-the largest grip to each parameter; saves the histograms (docs/img/monte_carlo.png).
+the largest grip to each parameter; saves the histograms (--output, default monte_carlo.png in the
+working directory).
 
     PYTHONPATH=build/python:python /usr/bin/python3 examples/python/monte_carlo.py [--runs 2000]
-        [--workers 2 | --scheduler tcp://host:8786] [--output docs/img/monte_carlo.png]
+        [--workers 2 | --scheduler tcp://host:8786] [--output monte_carlo.png]
 """
 
 import argparse
@@ -73,7 +74,7 @@ def main():
     ap.add_argument("--workers", type=int, default=None)
     ap.add_argument("--scheduler", help="a Dask scheduler address: run the sweep on that cluster")
     ap.add_argument("--seed", type=int, default=14)
-    ap.add_argument("--output", default=str(ROOT / "docs" / "img" / "monte_carlo.png"))
+    ap.add_argument("--output", default="monte_carlo.png", help="the figure (default: monte_carlo.png here)")
     a = ap.parse_args()
 
     base = ricimaf.Params.from_file(ROOT / "data" / "params.yaml")
@@ -95,7 +96,7 @@ def main():
     y = np.array([r["y"][-1] if r.ok else np.nan for r in results])
     psi = np.array([r["psi"][-1] if r.ok else np.nan for r in results])
     grip = np.array([largest_grip(r) if r.ok else np.nan for r in results])
-    slipped = np.array([r.ok and r.summary.slipped for r in results])
+    slipped = np.array([r.ok and r.summary.floor_slip for r in results])
     lifted = np.array([r.ok and r.summary.lifted for r in results])
     mu = drawn["friction.ground_mu"]
     n = int(ok.sum())
