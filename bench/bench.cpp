@@ -226,9 +226,9 @@ RunResult run_once(const Model &model, const io::Scenario &sc, const std::string
   return r;
 }
 
-// One whole stepper drive (MODEL.md section 13): every output row computed (multipliers, loads,
+// One whole stepper drive (docs/model.md section 13): every output row computed (multipliers, loads,
 // the commanded angles and load angles of the stepper columns), nothing written.
-// With a current or voltage driver (MODEL.md section 15) the drive with the phase currents as
+// With a current or voltage driver (docs/model.md section 15) the drive with the phase currents as
 // states (commands::OwnedElectricalDrive), as ricimaf-sim drive runs it.
 template <typename Drive>
 RunResult run_drive_input(const DriveModel &model, const io::Motion &mo, const Drive &drive,

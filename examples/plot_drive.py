@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plot a `ricimaf-sim drive` CSV (the stepper drive, MODEL.md section 13) into a PNG.
+"""Plot a `ricimaf-sim drive` CSV (the stepper drive, docs/model.md section 13) into a PNG.
 
     python3 examples/plot_drive.py drive.csv [out.png] [--title TEXT]   (default: drive.png beside the CSV)
 

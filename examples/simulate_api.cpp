@@ -10,7 +10,7 @@
 
 int main() {
   using namespace ricimaf;
-  const Model model; // the RICIMAF values of MODEL.md section 3 (also in data/params.yaml)
+  const Model model; // the RICIMAF values of docs/model.md section 3 (also in data/params.yaml)
 
   // 1. Forward: torques in. Ramp both wheels to 0.02 N m over 1 s, then drive only the right one.
   const std::vector<Breakpoint> torque = {
@@ -36,7 +36,7 @@ int main() {
   std::printf("IDA: %ld steps, %ld residual and %ld Jacobian evaluations\n", st.steps, st.residual_evals,
               st.jacobian_evals);
 
-  // 2. Inverse: the torques a commanded motion needs (MODEL.md section 11), 0 -> 12 rad/s in 0.6 s.
+  // 2. Inverse: the torques a commanded motion needs (docs/model.md section 11), 0 -> 12 rad/s in 0.6 s.
   const std::vector<Breakpoint> rates = {{0.0, 0.0, 0.0}, {0.6, 12.0, 12.0}};
   const PiecewiseLinear wheel_rates(rates.data(), int(rates.size()));
   MotionIntegrator motion(model, wheel_rates, q0, 0.0, RkOptionsTpl<double>{1e-10, 1e-12, 0});

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The figures of docs/stepper.md "Electrical drives" (MODEL.md section 15), measured with the
+"""The figures of docs/stepper.md "Electrical drives" (docs/model.md section 15), measured with the
 ricimaf-sim binary:
 
 1. the dynamometer's unstable speeds of the motor alone per driver, at the estimate b_m and at

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Plot an identification fit: each experiment's logged x-y path and heading against the model
-before the fit (the start parameters) and after it (the fitted parameters), MODEL.md section 16,
+before the fit (the start parameters) and after it (the fitted parameters), docs/model.md section 16,
 docs/identification.md.
 
     python3 scripts/plot_identify.py EXPERIMENTS START_PARAMS FITTED_PARAMS [OUT.png] [--sim ricimaf-sim]
@@ -10,7 +10,7 @@ OUT.png defaults to EXPERIMENTS with .fit.png (beside the experiments file).
 The model runs are `ricimaf-sim simulate` (scenario experiments) or `drive` (motion experiments)
 at rtol 1e-10 with the rk integrator, as `identify` runs them. Needs matplotlib and PyYAML-free
 Python 3 (the experiments file is read with a minimal reader below: it only needs each
-experiment's name, command, input, log and holdout, one key a line as INTERFACE.md writes it).
+experiment's name, command, input, log and holdout, one key a line as docs/files.md writes it).
 """
 import argparse
 import pathlib

@@ -193,7 +193,7 @@ TEXT
     echo "| \`$label\` | $med | $fast | $steps | $err |"
   done
   echo
-  echo "## Electrical drive: the phase currents as states (MODEL.md section 15), drive_turn.yaml"
+  echo "## Electrical drive: the phase currents as states (docs/model.md section 15), drive_turn.yaml"
   echo
   echo "The same 10 s motion, default tolerances; the ideal drive (section 13) beside the current and voltage drivers (examples/electrical/); final position error against the rk path at rtol 1e-12 of the same driver."
   echo
@@ -310,7 +310,7 @@ file (1.5 M with every comment removed: the scanner, not the comments, is the co
 
 Of the 28.6 M instructions of the rk run (callgrind), 16.0 M (56 %) are libstdc++'s
 `std::to_chars`: 29 numbers a row in the shortest form that reads back to the same double
-(INTERFACE.md asks for full precision, at least 12 significant digits; ricimaf writes the exact
+(docs/files.md asks for full precision, at least 12 significant digits; ricimaf writes the exact
 round-trip form, ~550 instructions a number, 29 029 of them). The rows are therefore formatted and
 written by two writer threads, in order, through a bounded queue of 64-row chunks, while the
 integration goes on (src/cli/csv_sink.hpp): median 8.8 ms with the formatting in the main thread,

@@ -25,7 +25,7 @@ ricimaf_add_test(test_reference_core test_reference_core.cpp)
 ricimaf_add_test(test_roundtrip test_roundtrip.cpp)
 # The paper's equations under docs/paper-mapping.md's convention mappings, through library calls.
 ricimaf_add_test(test_paper_mapping test_paper_mapping.cpp)
-# Closed-loop tracking (MODEL.md section 14): the pieces, then the loop on the core's integrator.
+# Closed-loop tracking (docs/model.md section 14): the pieces, then the loop on the core's integrator.
 ricimaf_add_test(test_tracking test_tracking.cpp)
 ricimaf_add_test(test_tracking_loop test_tracking_loop.cpp)
 # The heading mode's stability bound with the stepper drive (b_m N^2 / (H11 - H12), shifted by the yaw coupling).
@@ -57,9 +57,9 @@ if(TARGET ricimaf::ida)
   if(TARGET ricimaf::io)
     # the stepper drive through the library command (ricimaf::commands): the reference cases, the physics
     ricimaf_add_test(test_drive test_drive.cpp LIBS ricimaf::commands ricimaf::io)
-    # the phase currents as states (MODEL.md section 15): the electrical case, the physics, the dynamometer
+    # the phase currents as states (docs/model.md section 15): the electrical case, the physics, the dynamometer
     ricimaf_add_test(test_electrical test_electrical.cpp LIBS ricimaf::commands ricimaf::io)
-    # identify (MODEL.md section 16): the public dataset, the sensitivities, the statistics, bad input
+    # identify (docs/model.md section 16): the public dataset, the sensitivities, the statistics, bad input
     ricimaf_add_test(test_identify test_identify.cpp LIBS ricimaf::commands ricimaf::io)
     # docs/files.md's column tables against the columns each command writes (no integration)
     ricimaf_add_test(test_columns_doc test_columns_doc.cpp LIBS ricimaf::commands ricimaf::io)

@@ -10,7 +10,7 @@ int main() {
   const ricimaf::ParamCheck chk = ricimaf::validate(model.params());
   // inverse after forward: the torques come back (float rounding, |tau| ~ 0.02 N m)
   const float err = (inv.tau - tau).cwiseAbs().maxCoeff();
-  // the stepper law (MODEL.md section 13) at standstill and zero load angle: only the detent,
+  // the stepper law (docs/model.md section 13) at standstill and zero load angle: only the detent,
   // which is 0 at theta = 0, so no torque; the amplitude is T_hold I_run / I_rated
   // the RICIMAF robot has its motors: the optional's has_value() and operator*, no value() (it throws)
   if (!model.stepper().has_value()) return 1;

@@ -14,7 +14,7 @@
 
 namespace ricimaf_test {
 
-/// A torque-driven scenario (INTERFACE.md "Scenario file").
+/// A torque-driven scenario (docs/files.md "Scenario file").
 struct Scenario {
   std::string name;
   double duration = 0.0;    ///< [s]
@@ -23,7 +23,7 @@ struct Scenario {
   ricimaf::Vector2<double> eta0 = ricimaf::Vector2<double>::Zero();
   std::vector<ricimaf::Breakpoint> torque;
 
-  /// Output times k * output_step while <= duration, plus duration (INTERFACE.md).
+  /// Output times k * output_step while <= duration, plus duration (docs/files.md).
   std::vector<double> output_times() const { return ricimaf_test::output_times(duration, output_step); }
 };
 

@@ -1,4 +1,4 @@
-// The output times of INTERFACE.md for tests that run cases without the YAML loader (whose
+// The output times of docs/files.md for tests that run cases without the YAML loader (whose
 // io::OutputTimes is the production version): k * step while <= duration, plus duration.
 #pragma once
 

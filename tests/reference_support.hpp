@@ -107,7 +107,7 @@ inline std::string reference_path(const std::string &file) {
   return std::string(RICIMAF_SOURCE_DIR) + "/tests/reference/" + file;
 }
 
-/// The INTERFACE.md columns: the 23 fixed ones, then the 6 load columns (the names of the
+/// The docs/files.md columns: the 23 fixed ones, then the 6 load columns (the names of the
 /// coordinates, rates, torques, multipliers and contacts from the robot's layout).
 inline const std::vector<std::string> &trajectory_columns() {
   static const std::vector<std::string> cols = [] {
@@ -158,7 +158,7 @@ inline std::vector<double> row_values(const ricimaf::TrajectoryRow &r) {
   return v;
 }
 
-/// Computed rows as a table with the INTERFACE.md header.
+/// Computed rows as a table with the docs/files.md header.
 inline Table table_from_rows(const std::vector<ricimaf::TrajectoryRow> &rows) {
   Table t;
   t.columns = trajectory_columns();
@@ -203,8 +203,8 @@ struct Comparison {
 ///   `electrical_per_wheel` = N_r N; `lost_steps_*` exactly (a row whose expected load angle is
 ///   within the load-angle allowance of an odd multiple of pi is excused); `torque_limit_*` by the
 ///   lambda rule.
-/// - the electrical columns (MODEL.md section 15) `current_*`, `voltage_*`: |a - e| <= 1e-5 max(1,
-///   max_rows |e|) (shared/reference/README.md, electrical cases).
+/// - the electrical columns (docs/model.md section 15) `current_*`, `voltage_*`: |a - e| <= 1e-5 max(1,
+///   max_rows |e|) (tests/reference/README.md, electrical cases).
 /// A NaN on one side only, or a non-finite value in a column that must be finite, is a mismatch.
 /// The times must agree to 1e-9 s and the row counts exactly.
 inline Comparison
@@ -297,7 +297,7 @@ compare_to_reference(const Table &expected, const Table &actual,
     }
     const bool grip = starts(name, "grip_");
     const bool limit = starts(name, "torque_limit_"), cmd = starts(name, "theta_cmd_");
-    const bool phase = starts(name, "current_") || starts(name, "voltage_"); // MODEL.md section 15
+    const bool phase = starts(name, "current_") || starts(name, "voltage_"); // docs/model.md section 15
     if (!(is_state(name) || starts(name, "lambda_") || name == "kinetic_energy" || starts(name, "tau_") ||
           starts(name, "normal_") || grip || limit || cmd || phase))
       continue;

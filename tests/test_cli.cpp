@@ -232,7 +232,7 @@ TEST_CASE("an inverse run: header and rows; the torques it needs") {
   while (std::getline(row, c, ','))
     cols.push_back(c);
   // data/params.yaml has a stepper: section, so after the 29 columns come the motors' torque
-  // limits (INTERFACE.md, "inverse with a stepper: section"), and the summary the torque report
+  // limits (docs/files.md, "inverse with a stepper: section"), and the summary the torque report
   REQUIRE(cols.size() == 31);
   CHECK(lines[0].size() > 30);
   CHECK(lines[0].substr(lines[0].size() - 30) == ",torque_limit_r,torque_limit_l");
@@ -488,7 +488,8 @@ TEST_CASE("ricimaf-sim drive matches the stepper reference cases with both integ
   }
 }
 
-TEST_CASE("ricimaf-sim drive and pullout reproduce the electrical reference cases (MODEL.md section 15)") {
+TEST_CASE(
+    "ricimaf-sim drive and pullout reproduce the electrical reference cases (docs/model.md section 15)") {
   // edrive_current_gentle through the binary with both integrators by the reference rule
   // (tests/reference_support.hpp: the electrical columns 1e-5 of their largest value), and
   // epullout_voltage: the dynamometer's grid is the reference's, so every row is compared at its
@@ -539,7 +540,7 @@ TEST_CASE("ricimaf-sim drive and pullout reproduce the electrical reference case
 TEST_CASE(
     "drive, voltage driver: a commanded rate reaching 0 at a breakpoint that is a row (a root at an event)") {
   // The voltage drive's switching function omega_cmd(t) (the corner of |omega_cmd| in V_a,
-  // MODEL.md section 15) vanishes exactly where the command stops at a breakpoint that is also an
+  // docs/model.md section 15) vanishes exactly where the command stops at a breakpoint that is also an
   // output time. A build of 2026-12-22 failed here: IDA's root finder returned a root within
   // rounding of that stop, from where IDA cannot step ("tout too close to t0": exit 1 at t = 1 s,
   // and at 5 s on examples/motions/stepper_gentle.yaml). Where the root falls depends on the step
@@ -735,7 +736,7 @@ TEST_CASE("a tall robot turning fast lifts its inner wheel, and the summary says
   CHECK(contains(low.err, "lift (N <= 0): none"));
 }
 
-// --- track: closed-loop tracking (MODEL.md section 14, INTERFACE.md "Closed-loop tracking") ------
+// --- track: closed-loop tracking (docs/model.md section 14, docs/files.md "Closed-loop tracking") ------
 
 namespace {
 
@@ -754,7 +755,7 @@ std::string track_args(const std::string &params, const std::string &tracking) {
 
 } // namespace
 
-TEST_CASE("track: the columns of INTERFACE.md, one row per output time, the tracking summary") {
+TEST_CASE("track: the columns of docs/files.md, one row per output time, the tracking summary") {
   const std::string fixed =
       "t,x,y,psi,theta_r,theta_l,sigma,theta_c,dtheta_r,dtheta_l,dsigma,dtheta_c,v,omega,tau_r,"
       "tau_l,lambda_lat,lambda_r,lambda_l,lambda_caster_roll,lambda_caster_lat,kinetic_energy,"

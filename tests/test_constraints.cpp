@@ -1,4 +1,4 @@
-// Constraints and caster kinematics (MODEL.md section 5; paper eq. 20-29, 38-49).
+// Constraints and caster kinematics (docs/model.md section 5; paper eq. 20-29, 38-49).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -180,7 +180,7 @@ TEST_CASE("caster: forward motion aligns it, backward motion flips it, spinning 
 }
 
 TEST_CASE("admissible_acceleration is S etadot + Sdot eta", "[constraints]") {
-  // The body-frame form (constraints.hpp) against the world-frame matrices of MODEL.md section 5
+  // The body-frame form (constraints.hpp) against the world-frame matrices of docs/model.md section 5
   // (null_space_basis, null_space_basis_dot), which are themselves tested against finite
   // differences above. Entries ~ rates 30 x accelerations 100: agreement to 1e-12 relative.
   RandomStates<double> rs;

@@ -63,7 +63,7 @@ TEST_CASE("a log: columns by name with their units, rows and their lines", "[io]
 }
 
 TEST_CASE("the public identification logs read as the test support's strtod reads them", "[io][csv]") {
-  // a copy of shared/reference/ident/torque_pose/runs/spin.csv in the seed corpus of the log target
+  // a copy of tests/reference/ident/torque_pose/runs/spin.csv in the seed corpus of the log target
   const std::string path = std::string(RICIMAF_SOURCE_DIR) + "/fuzz/corpus/log/reference_ident_spin.csv";
   const CsvTable log = load_log(path);
   const ricimaf_test::Table expected = ricimaf_test::read_csv(path);

@@ -1,4 +1,4 @@
-// The DAE of MODEL.md section 8 (dae.hpp): the analytic iteration matrix dF/dy + cj dF/dydot
+// The DAE of docs/model.md section 8 (dae.hpp): the analytic iteration matrix dF/dy + cj dF/dydot
 // against central differences of dae_residual(), and consistent initial values.
 #include <catch2/catch.hpp>
 

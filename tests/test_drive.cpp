@@ -1,4 +1,4 @@
-// The stepper drive (MODEL.md section 13): the `drive` cases of tests/reference/ through the
+// The stepper drive (docs/model.md section 13): the `drive` cases of tests/reference/ through the
 // library command with both integrators, and the physics the issue asks for: the energy balance
 // with the motor work and the damping, the ringing of the load angle, a gentle command followed
 // with the torques `inverse` computes, a hard command losing steps in multiples of 4.
@@ -71,7 +71,7 @@ TEST_CASE("drive reproduces the stepper reference cases with both integrators", 
       const ricimaf_test::Comparison c = ricimaf_test::compare_to_reference(expected, r.table, npw);
       INFO(name << " " << name_of(integrator) << ": " << c.summary());
       CHECK(c.ok);
-      CHECK(r.table.columns == expected.columns); // the INTERFACE.md column order
+      CHECK(r.table.columns == expected.columns); // the docs/files.md column order
     }
   }
 }
@@ -153,7 +153,7 @@ TEST_CASE("inverse with steppers: the torque limits and the steps that would thr
 }
 
 TEST_CASE("drive: the energy balance with the motor work, the detent and the damping", "[drive][power]") {
-  // d/dt (T + E_detent) = P_em - P_damp per motor, with (MODEL.md section 13, tau = N T_m):
+  // d/dt (T + E_detent) = P_em - P_damp per motor, with (docs/model.md section 13, tau = N T_m):
   //   P_em = N T_0 sin(delta) thetadot, P_damp = N^2 b_m thetadot^2 (+ c_w thetadot^2 at the axle),
   //   E_detent = -(T_d / (4 N_r)) cos(4 N_r N theta) (the potential of -T_d sin(4 N_r theta_m)).
   // Integrated with Simpson's rule over rows 0.1 ms apart: the fastest term of P is the detent's,

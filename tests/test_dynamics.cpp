@@ -1,4 +1,4 @@
-// Constrained Lagrangian dynamics (MODEL.md sections 6-7): T, M, c, KKT, reduced and inverse
+// Constrained Lagrangian dynamics (docs/model.md sections 6-7): T, M, c, KKT, reduced and inverse
 // dynamics, power, symmetry, the massless caster.
 #include <catch2/catch.hpp>
 
@@ -110,7 +110,7 @@ TEST_CASE("M_b's sigma derivatives equal central differences", "[dynamics][fd]")
 }
 
 TEST_CASE("c equals finite differences of the Lagrangian", "[dynamics][fd]") {
-  // c = d/dt(dT/dqdot)|_{qddot = 0} - dT/dq = Mdot qdot - dT/dq (MODEL.md section 7), with
+  // c = d/dt(dT/dqdot)|_{qddot = 0} - dT/dq = Mdot qdot - dT/dq (docs/model.md section 7), with
   // dT/dq and Mdot from central differences of the body-by-body T and of M along q + s qdot.
   // h = 1e-5: truncation ~h^2 |T'''| ~ 1e-10, rounding eps |T| / h ~ 1e-11 for T ~ 1 J.
   const double h = 1e-5;
@@ -365,7 +365,7 @@ TEST_CASE("float and double dynamics agree", "[dynamics][float]") {
 }
 
 TEST_CASE("D qdot: damping_matrix() times qdot is damping_forces()", "[dynamics]") {
-  // MODEL.md section 7: c_w on the wheel angles, c_s on sigma, zero elsewhere; and the power
+  // docs/model.md section 7: c_w on the wheel angles, c_s on sigma, zero elsewhere; and the power
   // qdot^T D qdot is power_dissipated(). Exact: the same products (one term per row).
   Params p;
   p.friction.axle_viscous = 2e-3;

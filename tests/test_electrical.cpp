@@ -1,4 +1,4 @@
-// The phase currents as states (MODEL.md section 15): the public electrical drive case with both
+// The phase currents as states (docs/model.md section 15): the public electrical drive case with both
 // integrators, the component's Jacobians by finite differences, the energy balance, the `current`
 // driver against the ideal drive at a high bandwidth and supply, the `voltage` driver's steady
 // current against the phasor formula, the microstep staircase and the clamp's corners.
@@ -97,7 +97,7 @@ TEST_CASE("electrical drive: edrive_current_gentle with both integrators (refere
     INFO("edrive_current_gentle " << name_of(integrator) << ": " << c.summary());
     std::printf("[electrical] edrive_current_gentle %s: %s\n", name_of(integrator), c.summary().c_str());
     CHECK(c.ok);
-    CHECK(r.table.columns == expected.columns); // the INTERFACE.md column order
+    CHECK(r.table.columns == expected.columns); // the docs/files.md column order
     REQUIRE(r.result.electrical.has_value());
   }
 }
@@ -165,7 +165,7 @@ TEST_CASE("electrical drive: the component's Jacobians equal central differences
 
 TEST_CASE("electrical drive: supply = copper + magnetic change + work along runs, both drivers",
           "[electrical][power]") {
-  // The balance is exact for the equations (MODEL.md section 15); the quadratures and the
+  // The balance is exact for the equations (docs/model.md section 15); the quadratures and the
   // currents are integrated together, so the error left is the integration error of the
   // currents, about rtol of the energies: at rtol 1e-10 it must stay below 1e-8 of the supply
   // energy. A wrong sign of the back-EMF or of the torque would leave an error of the size of
@@ -194,7 +194,7 @@ TEST_CASE("electrical drive: supply = copper + magnetic change + work along runs
 
 TEST_CASE("electrical drive: a fast current loop with a high supply is the ideal drive",
           "[electrical][ideal]") {
-  // MODEL.md section 15: the `current` driver's currents follow their references with a lag of
+  // docs/model.md section 15: the `current` driver's currents follow their references with a lag of
   // about 1/omega_c and a steady back-EMF error of K_m omega_m / (R + omega_c L), so the motion
   // approaches section 13's drive as f_c grows (the supply high enough that the bridge never
   // clamps and the ideal amplitude stays flat). The deviation of the wheel angles falls like
@@ -229,7 +229,7 @@ TEST_CASE("electrical drive: the voltage driver's steady current is the phasor w
           "[electrical][phasor]") {
   // At a constant command, once the ringing has died out, the voltage drive's currents are a
   // rotating phasor I = (V_a - j K_m omega_m e^{-j delta}) / (R + j omega_e L) in the frame of the
-  // table angle (MODEL.md section 15; the reference README's check), with omega_e = N_r omega_m and
+  // table angle (docs/model.md section 15; the reference README's check), with omega_e = N_r omega_m and
   // delta the settled load angle. Its magnitude is compared to the simulated |i| at the last row.
   // Without the detent torque the steady state is exact (the motor is symmetric in the rotating
   // frame); a damping b_m of 0.02 (4x the default) makes the load angle's ringing decay at about
@@ -263,7 +263,7 @@ TEST_CASE("electrical drive: the voltage driver's steady current is the phasor w
 }
 
 TEST_CASE("pullout dynamometer: epullout_voltage by the reference rule", "[electrical][pullout][reference]") {
-  // shared/reference/README.md, electrical cases: at each of our grid speeds the dynamometer's
+  // tests/reference/README.md, electrical cases: at each of our grid speeds the dynamometer's
   // torque within 1e-4 (T_ideal(0) + 1e-3 N m) of the reference's row at that speed, the unstable
   // flag equal (a difference excused within 0.5 % of the speed of a point where the reference's
   // flag changes), the onset row's torque within 2e-3 N m (its slip hangs on grazing clamp
@@ -316,7 +316,7 @@ TEST_CASE("pullout dynamometer: epullout_voltage by the reference rule", "[elect
 
 TEST_CASE("electrical drive: a microstepped table is a staircase in the voltages, and both integrators agree",
           "[electrical][microsteps]") {
-  // MODEL.md section 15: with mu microsteps the table angle is phi_q = D floor(phi_cmd / D + 1/2),
+  // docs/model.md section 15: with mu microsteps the table angle is phi_q = D floor(phi_cmd / D + 1/2),
   // D = pi / (2 mu), phi_cmd = N_r N theta_cmd. The voltage driver applies V_a (cos phi_q, sin
   // phi_q): at every row (none falls on a boundary here: checked) the voltage columns must be that
   // staircase of the row's theta_cmd column, to rounding (1e-12 V; a smoothed table would differ
@@ -457,7 +457,7 @@ TEST_CASE("electrical drive: bad stepper keys are refused with the loader's sent
 TEST_CASE("track with the currents as states: the electrical columns, and a fast current loop is the ideal "
           "drive",
           "[electrical][track]") {
-  // The stepper drive of `track` on a robot whose driver is `current` (MODEL.md sections 14, 15):
+  // The stepper drive of `track` on a robot whose driver is `current` (docs/model.md sections 14, 15):
   // the closed loop forwards the drive's states. At f_c = 3e4 Hz and V_s = 1000 V the currents
   // follow their references within 1/omega_c, so the pose follows the ideal drive's: the position
   // error of the two runs differs by less than 1e-4 m over 0.5 s of the circle example (the

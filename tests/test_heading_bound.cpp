@@ -1,15 +1,15 @@
-// The heading mode of the stepper drive's closed loop (MODEL.md sections 13-14): its stability
+// The heading mode of the stepper drive's closed loop (docs/model.md sections 13-14): its stability
 // bound is not the common mode's. Every expected value is derived here from the library's reduced
-// inertia H = S^T M S (MODEL.md section 7) and the parameters, by the linearisation below, not read
+// inertia H = S^T M S (docs/model.md section 7) and the parameters, by the linearisation below, not read
 // from the code under test.
 //
 // The linearisation. A stepper wheel follows its commanded angle through a spring: per wheel,
-// tau = K (theta_cmd - theta) - c thetadot with K = N_r N^2 T_0 and c = b_m N^2 (MODEL.md section
+// tau = K (theta_cmd - theta) - c thetadot with K = N_r N^2 T_0 and c = b_m N^2 (docs/model.md section
 // 13, sin delta ~ delta). On the robot the two wheels are coupled by H: with x_c = (theta_r +
 // theta_l) / 2 and x_d = (theta_r - theta_l) / 2 the kinetic energy is (H11 + H12) x_c'^2 + (H11 -
 // H12) x_d'^2 (H11 = H22 and H12 = H21 by the robot's symmetry), so per wheel the common mode has
 // the inertia J_cm = H11 + H12 and the differential (heading) mode J_dm = H11 - H12. The heading
-// psi = (2 r / l) x_d + const (MODEL.md section 9 item 17). Kanayama's omega_c = omega_d + v_d k_y
+// psi = (2 r / l) x_d + const (docs/model.md section 9 item 17). Kanayama's omega_c = omega_d + v_d k_y
 // e_y + |v_d| k_theta sin e_psi commands x_d' = (l / 2r) omega_c, so the differential command
 // integrates |v_d| k_theta times the heading error in wheel angle: with k = |v_d| k_theta,
 // theta_cmd,d' = ... + k (x_d,ref - x_d), the loop gain k w^2 / (s (s^2 + 2 zeta w s + w^2)) with
@@ -69,7 +69,7 @@ const double kRadius = 100;        // [m]: nearly straight (omega_d = 0.003 rad/
 const double kHeadingError = 0.01; // e_psi at t = 0 [rad]
 const double kFrom = 1, kTo = 3;   // the fitted window [s]
 
-/// The reduced inertia H = S^T M S at rest (MODEL.md section 7) from the library's inverse
+/// The reduced inertia H = S^T M S at rest (docs/model.md section 7) from the library's inverse
 /// dynamics: at eta = 0 the bias terms vanish, so tau = H etadot and etadot = (1, 0) gives H's
 /// first column (H11, H21 = H12).
 struct ReducedInertia {
@@ -166,7 +166,7 @@ double located_bound(double k1, double g1, double k2, double g2) {
 }
 
 /// The ringing frequency of the heading mode, sqrt(K cos delta_0 / J_dm) [rad/s]: K = N_r N^2 T_0
-/// with T_0 = T_hold I_run / I_rated (MODEL.md section 13; at 7.5 rad/s the motors run far below
+/// with T_0 = T_hold I_run / I_rated (docs/model.md section 13; at 7.5 rad/s the motors run far below
 /// the voltage limit), and delta_0 the static load angle that holds the damping torque at the
 /// wheel rate |v_d| / r: N T_0 sin delta_0 = b_m N^2 |v_d| / r (sin delta_0 = 0.13, so the
 /// stiffness is 0.9 % below K).
@@ -209,7 +209,7 @@ TEST_CASE("stepper loop, heading mode without yaw coupling: stable below |v_d| k
   CHECK(c / H0.common() == Approx(3.635).epsilon(1e-3));
 
   // The uncoupled robot: a = 0 and a massless caster (fork and caster wheel without mass or
-  // inertia: MODEL.md section 7 allows it, S^T M S stays positive definite). a = 0 alone is not
+  // inertia: docs/model.md section 7 allows it, S^T M S stays positive definite). a = 0 alone is not
   // enough: the caster's 25 g at the pivot and its swivel still couple the yaw to the speed, by
   // 0.01-0.07 1/s (the centred-chassis robot of the next test case). Without them the robot is
   // symmetric fore and aft, and a reverse run is the forward run mirrored (right and left wheels

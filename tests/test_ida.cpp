@@ -139,7 +139,7 @@ TEST_CASE("the error against the reference falls with the tolerance", "[ida][ref
 }
 
 TEST_CASE("constraint residual and power balance at the default tolerances", "[ida][physics]") {
-  // The DAE of MODEL.md section 8 enforces d/dt (A v) = 0, not A v = 0; Options::project (the
+  // The DAE of docs/model.md section 8 enforces d/dt (A v) = 0, not A v = 0; Options::project (the
   // default) projects v onto S(q) eta after every step and at every interpolated output.
   // Requirement (issue #4): |A v| < 1e-9 m/s on every row at the default tolerances.
   if (!projection_built()) return;
@@ -180,7 +180,7 @@ TEST_CASE("constraint residual and power balance at the default tolerances", "[i
 }
 
 TEST_CASE("power balance with viscous friction", "[ida][physics]") {
-  // The dissipation term of MODEL.md section 7 (c_w on the wheels, c_s on the swivel).
+  // The dissipation term of docs/model.md section 7 (c_w on the wheels, c_s on the swivel).
   Params p;
   p.friction.axle_viscous = 2e-4;
   p.friction.swivel_viscous = 1e-5;
@@ -365,7 +365,7 @@ TEST_CASE("the structured linear solver solves the iteration matrix", "[ida][sol
 }
 
 TEST_CASE("the structured linear solver with a stepper drive's wheel-angle columns", "[ida][solver]") {
-  // With the stepper drive (MODEL.md section 13) the iteration matrix gains d tau / d theta in the
+  // With the stepper drive (docs/model.md section 13) the iteration matrix gains d tau / d theta in the
   // q columns theta_r, theta_l of the v rows (beside psi and sigma): the solver must take them.
   // Against Eigen's full-pivoting LU as above, same bounds.
   DriveParams p;

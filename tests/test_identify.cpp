@@ -1,4 +1,4 @@
-// identify (MODEL.md section 16, INTERFACE.md "Identification: identify"): the public dataset
+// identify (docs/model.md section 16, docs/files.md "Identification: identify"): the public dataset
 // torque_pose against its truth and the independent fit EXPECTED.yaml by the reference README's
 // rule; the finite-difference sensitivities against Richardson extrapolation and against the IDA
 // integrator; the reported standard errors against the spread of refits of freshly noised logs;
@@ -128,7 +128,7 @@ TEST_CASE("torque_pose: the fit meets the dataset's rule against TRUTH.yaml and 
   const YAML::Node truth = YAML::LoadFile(kDir + "TRUTH.yaml")["truth"];
   REQUIRE(r.converged);
   REQUIRE(r.keys.size() == expected["fit"].size());
-  // The tolerances below are the dataset's rule (shared/reference/README.md, "Identification
+  // The tolerances below are the dataset's rule (tests/reference/README.md, "Identification
   // dataset"): they come from the statistics of the fit, not from this implementation.
   for (std::size_t i = 0; i < r.keys.size(); ++i) {
     const std::string &k = r.keys[i];
@@ -159,7 +159,7 @@ TEST_CASE("torque_pose: the fit meets the dataset's rule against TRUTH.yaml and 
   }
   CHECK(r.unresolved.empty()); // EXPECTED.yaml: unresolved: []
   CHECK(r.at_bound.empty());
-  // the report carries every field INTERFACE.md names, and reads back as YAML
+  // the report carries every field docs/files.md names, and reads back as YAML
   const YAML::Node report = YAML::Load(commands::identify_report_yaml(r));
   for (const char *key : {"correlation", "chi2_reduced", "singular_values", "unresolved", "at_bound"})
     CHECK(report[key].IsDefined());

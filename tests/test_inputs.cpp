@@ -91,7 +91,7 @@ struct Kink {
 } // namespace
 
 TEST_CASE("a state-dependent input runs through the rk path and matches friction.axle_viscous", "[input]") {
-  // Same equations of motion: c_w thetadot in D qdot (MODEL.md section 7) or -c thetadot in tau.
+  // Same equations of motion: c_w thetadot in D qdot (docs/model.md section 7) or -c thetadot in tau.
   // Both runs at rtol 1e-11: their difference is integration error, ~1e-10; a sign error in the
   // input (or the friction) gives ~1e-2 over 2.5 s.
   Params with_friction;
@@ -140,7 +140,7 @@ TEST_CASE("a state-dependent input runs through the rk path and matches friction
 }
 
 TEST_CASE("input Jacobians against central differences", "[input][jacobian]") {
-  // d tau / d(q, v) of the viscous input and of the stepper drive (MODEL.md section 13, through
+  // d tau / d(q, v) of the viscous input and of the stepper drive (docs/model.md section 13, through
   // StepperPairTpl), and dae_jacobian_to with an input against central differences of
   // dae_residual with that input. Steps h ~ 1e-6 of the variable's scale: truncation h^2 |f'''|
   // and rounding eps |f| / h both ~1e-10 of the entries; bound 1e-6 relative to the column.

@@ -20,7 +20,7 @@ using namespace ricimaf::io;
 
 namespace {
 
-// Every geometry and inertia key with the MODEL.md value, and nothing else.
+// Every geometry and inertia key with the docs/model.md value, and nothing else.
 const std::string kRequired = R"(geometry:
   wheel_radius: 0.04
   track_width: 0.20
@@ -140,11 +140,11 @@ TEST_CASE("optional keys are read when given; empty optional sections are allowe
   CHECK(q.motor.rotor_inertia == 0.0);
 }
 
-TEST_CASE("data/params.yaml holds the MODEL.md values") {
+TEST_CASE("data/params.yaml holds the docs/model.md values") {
   check_full_model_values(load_params_file(std::string(RICIMAF_SOURCE_DIR) + "/data/params.yaml").robot);
 }
 
-TEST_CASE("the reference cases' parameter file loads with the MODEL.md values") {
+TEST_CASE("the reference cases' parameter file loads with the docs/model.md values") {
   std::string path = std::string(RICIMAF_SOURCE_DIR) + "/tests/reference/params_default.yaml";
   if (!file_exists(path)) {
     WARN("no params_default.yaml found; skipped");
@@ -231,7 +231,7 @@ TEST_CASE("non-finite values are rejected") {
   CHECK(contains(msg, "geometry.com_offset = .nan is not finite; expected a finite number"));
 }
 
-TEST_CASE("values out of their INTERFACE.md range are rejected") {
+TEST_CASE("values out of their docs/files.md range are rejected") {
   struct Case {
     std::string key, value, allowed;
   };
@@ -268,11 +268,11 @@ TEST_CASE("malformed YAML and unreadable files") {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The stepper: section (MODEL.md section 13)
+// The stepper: section (docs/model.md section 13)
 
 namespace {
 
-// The RICIMAF stepper section (MODEL.md section 13's table), every key given.
+// The RICIMAF stepper section (docs/model.md section 13's table), every key given.
 const std::string kStepper = R"(stepper:
   rotor_teeth: 50
   holding_torque: 0.40
@@ -285,7 +285,7 @@ const std::string kStepper = R"(stepper:
   supply_voltage: 12.0
 )";
 
-// The stepper keys with the text of their allowed values (MODEL.md section 13), as the loader must
+// The stepper keys with the text of their allowed values (docs/model.md section 13), as the loader must
 // write it; written out here, not taken from the code's list.
 const std::vector<std::pair<std::string, std::string>> kStepperKeys = {
     {"rotor_teeth", "an integer >= 1"},          {"holding_torque", "a finite number > 0"},
@@ -340,7 +340,7 @@ TEST_CASE("stepper: the section loads; without it there are no stepper drives") 
   CHECK(validate(p).ok);
 }
 
-TEST_CASE("stepper: data/params.yaml holds the MODEL.md section 13 values") {
+TEST_CASE("stepper: data/params.yaml holds the docs/model.md section 13 values") {
   const DriveParams p = load_params_file(std::string(RICIMAF_SOURCE_DIR) + "/data/params.yaml");
   check_full_model_values(p.robot);
   check_stepper_values(p);
@@ -411,7 +411,7 @@ TEST_CASE("stepper: non-finite values are rejected, naming the key") {
   }
 }
 
-TEST_CASE("stepper: values out of their MODEL.md range are rejected, naming the key") {
+TEST_CASE("stepper: values out of their docs/model.md range are rejected, naming the key") {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"rotor_teeth", "0"},        {"rotor_teeth", "-50"},      {"holding_torque", "0"},
       {"holding_torque", "-0.4"},  {"rated_current", "0"},      {"phase_resistance", "-1.5"},

@@ -1,5 +1,5 @@
-// Kinematics (MODEL.md section 4; paper eq. 1-15): wheel rates <-> twist, J(psi) and J+, eq. (15),
-// exact-arc odometry, and the paper-convention mapping of MODEL.md section 2.
+// Kinematics (docs/model.md section 4; paper eq. 1-15): wheel rates <-> twist, J(psi) and J+, eq. (15),
+// exact-arc odometry, and the paper-convention mapping of docs/model.md section 2.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -30,7 +30,7 @@ TEMPLATE_TEST_CASE("inverse kinematics after forward kinematics is the identity"
   }
 }
 
-TEST_CASE("twist formulas of MODEL.md section 4 with hand values", "[kinematics]") {
+TEST_CASE("twist formulas of docs/model.md section 4 with hand values", "[kinematics]") {
   const Model model; // r = 0.04 m, l = 0.2 m
   const Twist tw = twist_from_wheel_rates(model, 10.0, 5.0);
   CHECK(tw.u == Approx(0.04 * 15 / 2).epsilon(1e-15));      // 0.3 m/s
@@ -61,7 +61,7 @@ TEMPLATE_TEST_CASE("J+ J = I and J+ is the least-squares inverse", "[kinematics]
   }
 }
 
-// Paper eq. (5), (6), (9) and (15) under the MODEL.md section 2 mapping: tests/test_paper_mapping.cpp.
+// Paper eq. (5), (6), (9) and (15) under the docs/model.md section 2 mapping: tests/test_paper_mapping.cpp.
 
 namespace {
 // The pose after dt with a constant twist by a fine RK4 integration of xdot = u cos psi,

@@ -1,6 +1,6 @@
-// The robot's layout (include/ricimaf/layout.hpp) against the column header of INTERFACE.md
+// The robot's layout (include/ricimaf/layout.hpp) against the column header of docs/files.md
 // ("Trajectory CSV", "Load columns"; written out here from that text, not from the code) and the
-// coordinate order of MODEL.md section 2.
+// coordinate order of docs/model.md section 2.
 #include <catch2/catch.hpp>
 
 #include <sstream>
@@ -22,7 +22,7 @@ std::vector<std::string> split(const std::string &line) {
   return out;
 }
 
-// INTERFACE.md, "Trajectory CSV" and "Load columns"
+// docs/files.md, "Trajectory CSV" and "Load columns"
 const std::vector<std::string> kFixed =
     split("t,x,y,psi,theta_r,theta_l,sigma,theta_c,dtheta_r,dtheta_l,dsigma,dtheta_c,v,omega,tau_r,tau_l,"
           "lambda_lat,"
@@ -48,7 +48,7 @@ static_assert(layout::coordinate_index("sigma") == coord::SIGMA, "constexpr look
 static_assert(layout::coordinate_index("dtheta_r") == -1, "a rate is not a coordinate");
 static_assert(layout::index_of(layout::contacts, "caster") == contact::CASTER, "constexpr lookup");
 
-TEST_CASE("the layout's names are the INTERFACE.md columns, in their order", "[layout]") {
+TEST_CASE("the layout's names are the docs/files.md columns, in their order", "[layout]") {
   REQUIRE(kFixed.size() == 23);
   REQUIRE(kLoads.size() == 6);
   CHECK(names(layout::coordinates) == slice(kFixed, 1, NQ));
@@ -59,7 +59,7 @@ TEST_CASE("the layout's names are the INTERFACE.md columns, in their order", "[l
   CHECK(names(layout::grips) == slice(kLoads, 3, NCONTACT));
 }
 
-TEST_CASE("the counts and indices follow MODEL.md sections 2, 5 and 10", "[layout]") {
+TEST_CASE("the counts and indices follow docs/model.md sections 2, 5 and 10", "[layout]") {
   CHECK(NQ == 7);
   CHECK(NC == 5);
   CHECK(NU == 2);
@@ -86,7 +86,7 @@ TEST_CASE("the counts and indices follow MODEL.md sections 2, 5 and 10", "[layou
   CHECK(layout::index_of(layout::multipliers, "lambda_r") == RIGHT_ROLL);
 }
 
-TEST_CASE("the layout's units are SI (INTERFACE.md)", "[layout]") {
+TEST_CASE("the layout's units are SI (docs/files.md)", "[layout]") {
   for (int i = 0; i < NQ; ++i)
     CHECK(std::string(layout::coordinates[i].unit) == (i < coord::PSI ? "m" : "rad"));
   for (const layout::Quantity &r : layout::rates)

@@ -1,4 +1,4 @@
-// Normal loads and grip (MODEL.md section 10).
+// Normal loads and grip (docs/model.md section 10).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -11,7 +11,7 @@ using ricimaf_test::RandomStates;
 
 TEST_CASE("at rest the loads are the static distribution, computed by hand for RICIMAF", "[loads]") {
   const Model model;
-  // sigma = 0: caster contact at x_c = p - d = 0.08 m on the centre line. Mass centre (MODEL.md s. 10):
+  // sigma = 0: caster contact at x_c = p - d = 0.08 m on the centre line. Mass centre (docs/model.md s. 10):
   // x_G = (m_c a + m_f p + m_cw (p - d)) / m = (1.5*0.02 + 0.01*0.1 + 0.015*0.08) / 1.645 m.
   const double m = 1.5 + 2 * 0.06 + 0.01 + 0.015, g = 9.80665;
   const double xg = (1.5 * 0.02 + 0.01 * 0.1 + 0.015 * 0.08) / m;

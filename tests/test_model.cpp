@@ -62,7 +62,7 @@ TEST_CASE("create() reports a status and leaves the model unchanged on failure",
   CHECK(m.params().geometry.wheel_radius == 0.05);
 }
 
-TEST_CASE("the cached constants follow the parameters (MODEL.md sections 3 and 6)", "[model]") {
+TEST_CASE("the cached constants follow the parameters (docs/model.md sections 3 and 6)", "[model]") {
   Params p;
   p.geometry.wheel_radius = 0.05;
   p.geometry.track_width = 0.25;
@@ -85,7 +85,7 @@ TEST_CASE("the cached constants follow the parameters (MODEL.md sections 3 and 6
   CHECK(mf.params().motor.gear_ratio == 4.0f);
 }
 
-TEST_CASE("a drive model holds the validated stepper section beside the robot (MODEL.md section 13)",
+TEST_CASE("a drive model holds the validated stepper section beside the robot (docs/model.md section 13)",
           "[model]") {
   DriveModel m; // RICIMAF values, motors included
   DriveParams p;

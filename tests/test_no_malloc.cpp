@@ -1,5 +1,5 @@
 // Core calls never allocate: every core function and both core integrators (also in the closed
-// loop of MODEL.md section 14) under EIGEN_RUNTIME_NO_MALLOC with allocation disallowed (Eigen then
+// loop of docs/model.md section 14) under EIGEN_RUNTIME_NO_MALLOC with allocation disallowed (Eigen then
 // checks every heap allocation with eigen_assert). Eigen's own eigen_assert is compiled out under
 // NDEBUG, as in the README's Release build, which would make this test unable to fail: here
 // eigen_assert throws, in every build type, and the last test case shows an allocation is caught.
@@ -57,7 +57,7 @@ S exercise_core() {
   acc += mi.q()[coord::X];
   acc += make_row(model, S(0), q, qd, qd, tau, inv.lambda).kinetic_energy;
   acc += sim.row().kinetic_energy + mi.row().kinetic_energy;
-  // the stepper drives (MODEL.md section 13)
+  // the stepper drives (docs/model.md section 13)
   const DriveModelTpl<S> copy(model.drive_params());
   const StepperMotorTpl<S> motor(*copy.stepper(), S(2));
   S d1 = 0, d2 = 0, d3 = 0;
@@ -70,7 +70,7 @@ S exercise_core() {
   PullOutRowTpl<S> rows[16];
   acc += S(pullout_curve(motor, S(0.04), rows, 16)) + rows[15].wheel_rate;
   acc += S(validate(*model.stepper()).ok) + S(validate(model.drive_params()).ok);
-  // closed-loop tracking (MODEL.md section 14): both drives' loops on the core's integrator, which
+  // closed-loop tracking (docs/model.md section 14): both drives' loops on the core's integrator, which
   // run the references, the outer loop, the limits, the computed torque, the odometry and the
   // caster tracking at every sample
   const tracking::ReferenceTpl<S> ref = tracking::ReferenceTpl<S>::lemniscate({S(0), S(0), S(1), S(0.3)});

@@ -1,4 +1,4 @@
-// The holonomic invariant psi - (r/l)(theta_r - theta_l) of the paper's eq. (24) (MODEL.md
+// The holonomic invariant psi - (r/l)(theta_r - theta_l) of the paper's eq. (24) (docs/model.md
 // section 9 item 17; kinematics.hpp::holonomic_invariant): its rate against the rolling rows of
 // A(q), and its drift along a reduced-ODE run (ReducedSimulator) and an IDA run
 // (ida::Simulator, only when ricimaf::ida is built: RICIMAF_TEST_IDA).
@@ -62,7 +62,7 @@ TEMPLATE_TEST_CASE("holonomic_invariant: its rate is (row 2 - row 3)/l of A(q) q
       const Vector7<S> qdot = coordinate_rates(model, q, rs.eta());
       CHECK(std::abs(rate(qdot)) <= bound(qdot));
       // Along any rate, slipping or not: (A qdot)_2 - (A qdot)_3 = l omega - r (thetadot_r -
-      // thetadot_l) = l times the rate (MODEL.md section 5 rows 2, 3). A rate error in the
+      // thetadot_l) = l times the rate (docs/model.md section 5 rows 2, 3). A rate error in the
       // invariant's r/l, or in its sign, shows here.
       const Vector7<S> any = rs.qdot(10.0);
       const Vector5<S> rows = constraint_matrix(model, q) * any;
@@ -184,7 +184,7 @@ TEST_CASE("the holonomic invariant holds to rounding along reduced-ODE and IDA r
 #endif
   }
 #if RICIMAF_TEST_IDA
-  // Nor is the velocity projection what keeps it: the plain DAE of MODEL.md section 8, whose
+  // Nor is the velocity projection what keeps it: the plain DAE of docs/model.md section 8, whose
   // A v drifts (docs/ida.md), keeps h just as well.
   check("IDA without projection", 1e-8, ida_run(model, c, 1e-8, 1e-10, false));
 #endif

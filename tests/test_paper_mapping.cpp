@@ -35,7 +35,7 @@ double dot(const Vector2<double> &a, const Vector2<double> &b) {
 }
 
 /// A rate of the coordinates that need not satisfy any constraint: the body velocity (u, w,
-/// omega) of O, written out here from MODEL.md section 2, for the checks on slipping motion.
+/// omega) of O, written out here from docs/model.md section 2, for the checks on slipping motion.
 struct BodyVelocity {
   double u, w, omega;
   BodyVelocity(const Vector7<double> &q, const Vector7<double> &qdot) {
@@ -186,7 +186,7 @@ TEST_CASE("M1: the printed (11), (14) and (15) fail by the amounts of errata 1, 
     CHECK((r / 2) * (thi + thd) * sP == same(-XdotP, 1.2));    // the sign of eq. (1) lost
     CHECK((thi - thd) * r / 4 == same(l / 4 * psidotP, 12.0)); // r/4 for r/l: l/4 = 1/20 of the rate
 
-    // printed (11), read as MODEL.md reads the OCR's "2 1" (= 2l; erratum 1, OCR-dependent):
+    // printed (11), read as docs/model.md reads the OCR's "2 1" (= 2l; erratum 1, OCR-dependent):
     // v = r Sigma / (2 l) = u / l, five times the forward speed
     CHECK(r * (thi + thd) / (2 * l) == same(tw.u / l, 6.0));
   }
@@ -256,7 +256,7 @@ TEST_CASE("M2: the corrected (29) is the rows (25), (26) of A(q); the printed on
   const Params p;
   const Model model(p);
   const double r = p.geometry.wheel_radius;
-  // (25) = row 1 and (26) = (row 2 + row 3)/2 of MODEL.md section 5: the paper's two rows are C A
+  // (25) = row 1 and (26) = (row 2 + row 3)/2 of docs/model.md section 5: the paper's two rows are C A
   Eigen::Matrix<double, 2, 5> C;
   C << 1, 0, 0, 0, 0, 0, 0.5, 0.5, 0, 0;
   // (28)'s qdot_P = (Xdot_P, Ydot_P, thd_i, thd_d) = (xdot, -ydot, thetadot_l, thetadot_r) = Pm qdot

@@ -1,4 +1,4 @@
-// Pure pursuit (MODEL.md section 14; include/ricimaf/tracking/pure_pursuit.hpp), the outer loop
+// Pure pursuit (docs/model.md section 14; include/ricimaf/tracking/pure_pursuit.hpp), the outer loop
 // added as docs/extending.md's worked example: the law at a pose against the chord geometry worked
 // out by hand, the closed loop on a circle (forwards and reversing) converging onto the circle
 // itself, and the tracking file's `outer: pure_pursuit` with its gain and messages.

@@ -2,7 +2,7 @@
 // reproduced by the core's own integration paths, with no SUNDIALS and no YAML:
 // - simulate cases: the reduced 9-state ODE (ReducedSimulator, Dormand-Prince), multipliers
 //   from the inverse dynamics at each output row;
-// - inverse cases (MODEL.md section 11): q from qdot = S(q) eta(t) (MotionIntegrator), tau and
+// - inverse cases (docs/model.md section 11): q from qdot = S(q) eta(t) (MotionIntegrator), tau and
 //   lambda from inverse_dynamics with etadot the slope of the segment that starts at the row time.
 // The cases are transcribed by hand from tests/reference/*.yaml.
 #include <catch2/catch.hpp>

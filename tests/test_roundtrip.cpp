@@ -1,4 +1,4 @@
-// Round trip (MODEL.md sections 7 and 11): the torques the inverse dynamics reports along a
+// Round trip (docs/model.md sections 7 and 11): the torques the inverse dynamics reports along a
 // commanded motion, fed back as a torque profile to the forward dynamics, reproduce the motion.
 #include <catch2/catch.hpp>
 

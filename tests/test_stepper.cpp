@@ -1,4 +1,4 @@
-// The stepper drives of MODEL.md section 13 (include/ricimaf/stepper.hpp): the torque amplitude
+// The stepper drives of docs/model.md section 13 (include/ricimaf/stepper.hpp): the torque amplitude
 // T_0(omega_m) against the voltage equation solved here by hand, every derivative the code
 // computes against central differences, the torque law against the reference CSVs of the drive
 // cases (computed independently of this project), the load-angle bookkeeping, the pull-out torque
@@ -21,7 +21,7 @@ namespace {
 
 const long double kPi = 3.141592653589793238462643383279502884L;
 
-/// The voltage equation of MODEL.md section 13 at current amplitude I [A] and shaft speed w >= 0,
+/// The voltage equation of docs/model.md section 13 at current amplitude I [A] and shaft speed w >= 0,
 /// V(I, w)^2 = (N_r w L I)^2 + (R I + K_m w)^2, in long double from the parameters (K_m written out
 /// from its definition here, not taken from the code).
 long double voltage_squared(const Stepper &s, long double I, long double w) {
@@ -31,7 +31,7 @@ long double voltage_squared(const Stepper &s, long double I, long double w) {
   return x * x + y * y;
 }
 
-/// The onset of the voltage limit by hand: MODEL.md's voltage equation at I = sqrt 2 I_run,
+/// The onset of the voltage limit by hand: docs/model.md's voltage equation at I = sqrt 2 I_run,
 ///   (N_r^2 L^2 I^2 + K_m^2) w^2 + 2 R K_m I w + (R^2 I^2 - V_s^2) = 0,
 /// solved with the schoolbook formula (-b + sqrt(b^2 - 4ac)) / 2a in long double (its mild
 /// cancellation, b ~ 0.85 against sqrt ~ 7.7 here, costs one digit of 19).
@@ -81,7 +81,7 @@ TEMPLATE_TEST_CASE("stepper: the standstill amplitude is T_hold I_run / I_rated"
     CHECK(m.amplitude(w) == m.amplitude(S(0)));
     CHECK(m.amplitude(-w) == m.amplitude(S(0)));
   }
-  // K_m and I as MODEL.md defines them: T_hold / (sqrt 2 I_rated), sqrt 2 I_run (a few roundings)
+  // K_m and I as docs/model.md defines them: T_hold / (sqrt 2 I_rated), sqrt 2 I_run (a few roundings)
   CHECK(std::abs(double(m.torque_constant()) - 0.4 / (std::sqrt(2.0) * 1.7)) <= 8 * u * 0.17);
   CHECK(std::abs(double(m.peak_current()) - std::sqrt(2.0) * 1.2) <= 8 * u * 1.7);
 }
@@ -317,7 +317,7 @@ TEST_CASE("stepper: the motor torque law, its partials, and tau = N T_m", "[step
 TEST_CASE("stepper: the torque law reproduces the drive reference cases", "[stepper][reference]") {
   // The reference CSVs (computed independently: sympy and DOP853) hold, on every row, the state
   // theta, dtheta, the command theta_cmd, and the motors' tau, load angle, lost steps and
-  // torque_limit. Each is a function of the row's state in MODEL.md section 13, so the motor law
+  // torque_limit. Each is a function of the row's state in docs/model.md section 13, so the motor law
   // must give them from the printed state. Tolerances: the inputs are printed with 17 digits
   // (relative 1.1e-16), and delta = N_r (theta_cmd - theta) amplifies the rounding of the two
   // angles (up to ~110 rad in stepper_gentle) by N_r: |d delta| <= 50 * 2 * 1.1e-16 * 110 =
@@ -697,5 +697,5 @@ TEST_CASE("stepper: parameter validation and cast", "[stepper]") {
   CHECK_FALSE(p.cast<float>().stepper.has_value());
   int count = 0;
   for_each_stepper_parameter(s, [&](const char *, const auto &, Range) { ++count; });
-  CHECK(count == 13); // MODEL.md section 13 (9 keys) and section 15 (4)
+  CHECK(count == 13); // docs/model.md section 13 (9 keys) and section 15 (4)
 }

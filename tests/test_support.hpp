@@ -19,7 +19,7 @@ struct NamedParams {
   ParamsTpl<S> params;
 };
 
-/// RICIMAF (MODEL.md section 3) and the unusual layouts the issues name: a rear caster, a
+/// RICIMAF (docs/model.md section 3) and the unusual layouts the issues name: a rear caster, a
 /// centre of mass behind the axle, a large trail, friction everywhere, a massless caster.
 template <typename S>
 std::vector<NamedParams<S>> parameter_sets(bool include_massless = true) {

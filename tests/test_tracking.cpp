@@ -1,4 +1,4 @@
-// The pieces of the closed-loop tracking of MODEL.md section 14 (include/ricimaf/tracking/), one at
+// The pieces of the closed-loop tracking of docs/model.md section 14 (include/ricimaf/tracking/), one at
 // a time, float and double: the references against their geometric properties (on the curve,
 // moving along the heading at v_d, turning at omega_d, by central differences), the tracking errors
 // and the outer loops against values worked out by hand, the look-ahead law against the point's
@@ -285,9 +285,9 @@ TEST_CASE(
   CHECK(out.eta[0] == Approx(10.1));
   CHECK(out.eta[1] == Approx(10.05));
   CHECK(out.accel_scale == Approx(0.05));
-  // Both bind, the case where MODEL.md's order (the acceleration step first, then the rate scale)
+  // Both bind, the case where docs/model.md's order (the acceleration step first, then the rate scale)
   // breaks the acceleration limit: from (25, 25) at eta_max 25 towards (125, -75). By hand:
-  // MODEL.md's order: (25, 25) + 0.001 (100, -100) = (25.1, 24.9), times 25 / 25.1: (25, 24.8008),
+  // docs/model.md's order: (25, 25) + 0.001 (100, -100) = (25.1, 24.9), times 25 / 25.1: (25, 24.8008),
   // a change of 0.199 > alpha T = 0.1 on the left wheel. The order used: the target
   // (125, -75) * 25/125 = (25, -15), then (25, 25) + (0.1 / 40) (0, -40) = (25, 24.9).
   lim.max_rate = 25;
@@ -295,7 +295,7 @@ TEST_CASE(
   CHECK(out.eta[0] == Approx(25));
   CHECK(out.eta[1] == Approx(24.9));
   const double model_order_left = 24.9 * 25 / 25.1;
-  CHECK(25 - model_order_left > 0.1 * 1.9); // MODEL.md's order would have moved it by 0.199
+  CHECK(25 - model_order_left > 0.1 * 1.9); // docs/model.md's order would have moved it by 0.199
 }
 
 TEST_CASE("limits: never above the wheel-rate or the acceleration limit (random commands)", "[tracking]") {
@@ -385,7 +385,7 @@ TEST_CASE("odometry with encoder counts: whole counts, the heading within (r/l) 
           "[tracking]") {
   // Random wheel-angle paths read through a 1024-count encoder: each reading is floor(theta / k)
   // counts, off the true angle by [0, k), so the heading (r/l) (n_r - n_l) k is within (r/l) k of
-  // (r/l)(theta_r - theta_l) plus the start's own quantisation: the holonomic relation of MODEL.md
+  // (r/l)(theta_r - theta_l) plus the start's own quantisation: the holonomic relation of docs/model.md
   // section 9 item 17 makes that the whole heading error, at every period, whatever the path.
   const Model model;
   WheelOdometry odo(model, 1024);

@@ -1,4 +1,4 @@
-// The closed loop of MODEL.md section 14 with the IDA integrator (ricimaf::ida): it agrees with the
+// The closed loop of docs/model.md section 14 with the IDA integrator (ricimaf::ida): it agrees with the
 // core's integrator for both drives, takes every sample whatever the rows; where the torque jumps
 // (the torque drive's zero-order hold) it rebuilds its step history for the new torque
 // (ida::Options::rebuild_history_at_events) or, when told not to, restarts; the stepper drive's

@@ -1,5 +1,5 @@
 // The tracking file of `ricimaf-sim track` and the samples reference CSV (ricimaf/io/tracking_yaml.hpp):
-// INTERFACE.md's example reads back with its values, omitted keys take their documented defaults,
+// docs/files.md's example reads back with its values, omitted keys take their documented defaults,
 // and every kind of bad input (an unknown key, a wrong kind, a value out of range, a combination
 // that cannot work, a samples file that does not cover the run) is an InputError that names the
 // file with line and column, the key, the value and what is allowed.
@@ -19,7 +19,7 @@ using namespace ricimaf::io;
 
 namespace {
 
-// INTERFACE.md's example tracking file, as written there.
+// docs/files.md's example tracking file, as written there.
 const std::string kExample = R"(duration: 20.0
 output_step: 0.01
 initial: {x: 0.0, y: -0.05, psi: 0.1, sigma: 0.0}   # the robot's start, off the reference
@@ -89,7 +89,7 @@ std::string torque_example() {
 
 } // namespace
 
-TEST_CASE("INTERFACE.md's example reads back with its values", "[tracking][io]") {
+TEST_CASE("docs/files.md's example reads back with its values", "[tracking][io]") {
   const Tracking t = parse_tracking(kExample, "exp.yaml", "/base");
   CHECK(t.duration == 20.0);
   CHECK(t.output_step == 0.01);

@@ -1,4 +1,4 @@
-// The closed loop of MODEL.md section 14 (include/ricimaf/tracking/closed_loop.hpp) with the
+// The closed loop of docs/model.md section 14 (include/ricimaf/tracking/closed_loop.hpp) with the
 // core's integrator: the linearised Kanayama loop decays with the poles of (s + k_x)(s^2 + v_d
 // k_theta s + v_d^2 k_y), the look-ahead point at rate k; Yun and Yamamoto's result (the look-ahead
 // robot turns around when its path is reversed, Kanayama's with |v_d| does not); the limits in
@@ -30,7 +30,7 @@ const double kPi = 3.14159265358979323846;
 using ricimaf_test::tight;
 using ricimaf_test::truth;
 
-/// The coordinates of a robot whose errors against `r` are e = (e_x, e_y, e_psi) (MODEL.md
+/// The coordinates of a robot whose errors against `r` are e = (e_x, e_y, e_psi) (docs/model.md
 /// section 14 inverted: p = p_d - R(psi) (e_x, e_y), psi = psi_d - e_psi).
 Vector7<double> offset_pose(const ReferenceState &r, double ex, double ey, double epsi) {
   Vector7<double> q = Vector7<double>::Zero();
@@ -246,7 +246,7 @@ TEST_CASE("limits in the loop: never above the wheel-rate or acceleration limit,
 TEST_CASE("step-count odometry: off by the load angles, exactly, so by the lost steps once a motor slips",
           "[tracking][loop][stepper]") {
   // A stepper robot without encoders runs its odometry on the commanded angles. The heading is
-  // holonomic (MODEL.md section 9 item 17): psi = psi0 + (r/l)(Delta theta_r - Delta theta_l), so
+  // holonomic (docs/model.md section 9 item 17): psi = psi0 + (r/l)(Delta theta_r - Delta theta_l), so
   // the step-count heading is off by exactly (r/l)(delta_r - delta_l) / (N_r N), delta the load
   // angles N_r N (theta_cmd - theta), at every sample: bounded (|delta| < pi) while no step is
   // lost, and off by (r/l) (pi/2) / (N_r N) per full step lost on one wheel more than the other
@@ -525,7 +525,7 @@ TEST_CASE("stepper drive with pose feedback: the loop through the motors' resona
 
 TEST_CASE("Loop totals: the torque integral of a torque drive is the sum of its held torques' squares",
           "[tracking]") {
-  // MODEL.md section 14, "Reported per run": the integral of tau^T tau over the run. A torque drive
+  // docs/model.md section 14, "Reported per run": the integral of tau^T tau over the run. A torque drive
   // holds tau_k over [t_k, t_k + T], so the integral is sum_k T |tau_k|^2 exactly; the loop's
   // trapezoid over each period (exact for a held torque; for a stepper drive, whose torque varies
   // within the period, an O(T^2) approximation) must give that to rounding (50 terms of ~1e-5:

@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
 """Independent check of the RICIMAF mass matrix and bias forces (docs/derivation.md).
 
-Builds the kinetic energy body by body from world-frame positions (MODEL.md section 6), never
+Builds the kinetic energy body by body from world-frame positions (docs/model.md section 6), never
 from the library's formulas, and then
 
 1. prints M_b(sigma) = R(psi) M(q) R(psi)^T entry by entry, with M = d2T/dqdot2;
 2. compares it with the entries typed from include/ricimaf/dynamics.hpp::body_mass_matrix;
 3. compares c = d/dt(dT/dqdot) - dT/dq - M qddot (world-frame Lagrange) with the library's
    route c = R^T (M_b rho + g) of dynamics.hpp::bias_forces/body_bias, at random numeric points;
-4. checks that A(q) S(q) = 0 for the MODEL.md section 5 rows and S;
+4. checks that A(q) S(q) = 0 for the docs/model.md section 5 rows and S;
 5. checks the contact-point velocity components against the rows of A_b (constraints.hpp).
 
 Run: python3 docs/tools/check_mass_matrix.py   (sympy >= 1.10; takes a few seconds)
@@ -31,7 +31,7 @@ r, l, a, p, d, rc = sp.symbols("r l a p d r_c", positive=True)
 m_c, I_c, m_w, J_w, I_wd, m_f, I_f, m_cw, J_c, I_cd, J_m, N = sp.symbols(
     "m_c I_c m_w J_w I_wd m_f I_f m_cw J_c I_cd J_m N", positive=True)
 
-# --- geometry in the world frame (MODEL.md section 2) -------------------------------------
+# --- geometry in the world frame (docs/model.md section 2) -------------------------------------
 xb = sp.Matrix([sp.cos(psi), sp.sin(psi)])
 yb = sp.Matrix([-sp.sin(psi), sp.cos(psi)])
 O = sp.Matrix([x, y])

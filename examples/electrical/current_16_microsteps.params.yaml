@@ -1,5 +1,5 @@
 # The current drive of current.params.yaml with a 1/16-step table: the table angle is a staircase,
-# every microstep boundary an event of the integration (MODEL.md section 15).
+# every microstep boundary an event of the integration (docs/model.md section 15).
 geometry:
   wheel_radius: 0.04            # r [m], from the paper
   track_width: 0.20             # l [m], from the paper: between the driven wheel centres
@@ -43,6 +43,6 @@ stepper:
   damping: 5.0e-3               # b_m [N m s/rad], estimate: eddy currents and the driver, at the shaft
   run_current: 1.2              # I_run [A RMS], estimate: the driver's current setting (70 % of rated)
   supply_voltage: 12.0          # V_s [V], estimate: the driver's supply (a 12 V battery)
-  driver: current                # MODEL.md 15: ideal, current or voltage
+  driver: current                # docs/model.md 15: ideal, current or voltage
   current_bandwidth: 3000.0     # f_c [Hz], the chopper's current loop
   microsteps: 16                # mu per full step: a 1/16-step table (every microstep an event)

@@ -1,4 +1,4 @@
-# RICIMAF (data/params.yaml) with the phase currents as states: stepper.driver voltage (MODEL.md section 15,
+# RICIMAF (data/params.yaml) with the phase currents as states: stepper.driver voltage (docs/model.md section 15,
 # docs/stepper.md "Electrical drives"). The section 15 keys are at the end of the stepper section.
 geometry:
   wheel_radius: 0.04            # r [m], from the paper
@@ -43,6 +43,6 @@ stepper:
   damping: 5.0e-3               # b_m [N m s/rad], estimate: eddy currents and the driver, at the shaft
   run_current: 1.2              # I_run [A RMS], estimate: the driver's current setting (70 % of rated)
   supply_voltage: 12.0          # V_s [V], estimate: the driver's supply (a 12 V battery)
-  driver: voltage                # MODEL.md 15: ideal, current or voltage
+  driver: voltage                # docs/model.md 15: ideal, current or voltage
   # voltage_gradient: g [V s/rad at the shaft], default K_m = T_hold / (sqrt 2 I_rated) = 0.1664: the back-EMF feed-forward
   microsteps: 0                 # mu per full step, 0..256 (0: the continuous sine table)

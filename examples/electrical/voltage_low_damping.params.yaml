@@ -1,5 +1,5 @@
 # The voltage drive of voltage.params.yaml with b_m = 1e-3 N m s/rad, a fifth of the estimate: the motor
-# alone is unstable in a mid band (MODEL.md section 15, docs/stepper.md "Electrical drives").
+# alone is unstable in a mid band (docs/model.md section 15, docs/stepper.md "Electrical drives").
 geometry:
   wheel_radius: 0.04            # r [m], from the paper
   track_width: 0.20             # l [m], from the paper: between the driven wheel centres
@@ -40,9 +40,9 @@ stepper:
   phase_resistance: 1.5         # R [ohm], datasheet: per phase
   phase_inductance: 2.8e-3      # L [H], datasheet: per phase
   detent_torque: 0.015          # T_d [N m], estimate: detent amplitude (the datasheet gives at most 0.022)
-  damping: 1.0e-3               # b_m [N m s/rad]: a fifth of the estimate (MODEL.md 15: the voltage drive has a mid-band band)
+  damping: 1.0e-3               # b_m [N m s/rad]: a fifth of the estimate (docs/model.md 15: the voltage drive has a mid-band band)
   run_current: 1.2              # I_run [A RMS], estimate: the driver's current setting (70 % of rated)
   supply_voltage: 12.0          # V_s [V], estimate: the driver's supply (a 12 V battery)
-  driver: voltage                # MODEL.md 15: ideal, current or voltage
+  driver: voltage                # docs/model.md 15: ideal, current or voltage
   # voltage_gradient: g [V s/rad at the shaft], default K_m = T_hold / (sqrt 2 I_rated) = 0.1664: the back-EMF feed-forward
   microsteps: 0                 # mu per full step, 0..256 (0: the continuous sine table)

@@ -1,11 +1,11 @@
 // Bare-metal style main loop of a RICIMAF motor controller (Cortex-M4F, no OS): closed-loop
-// tracking of a lemniscate (MODEL.md section 14) with the core's tracking controller in float.
+// tracking of a lemniscate (docs/model.md section 14) with the core's tracking controller in float.
 //
 // Every period: the encoder increments go into the core's exact-arc odometry and caster tracking
 // (through MotorControllerTpl), the core's Kanayama loop and limits (tracking::TrackingControllerTpl)
 // turn the reference and the pose estimate into the wheel-rate command, which the step generators
 // run as the step rate of the coming period, and the stepper torque check says whether the motors
-// can give that motion's feed-forward torque (MODEL.md section 13). The same headers run in the
+// can give that motion's feed-forward torque (docs/model.md section 13). The same headers run in the
 // simulator (ricimaf-sim track), so what is simulated is what runs here.
 //
 // The hardware is stood in for by volatile variables: on a board the encoder counters and the
@@ -118,7 +118,7 @@ int main() {
 #endif
     previous = rate;
 
-    // The stepper torque check of the motion commanded (MODEL.md section 13).
+    // The stepper torque check of the motion commanded (docs/model.md section 13).
     const firmware::SetpointTpl<float> sp = controller.setpoint(
         twist_from_wheel_rates(controller.model(), rate), twist_from_wheel_rates(controller.model(), accel));
 

@@ -4,7 +4,7 @@
 ///        exact-arc odometry from encoder increments and tracking of the unmeasured caster angle
 ///        (the core's ricimaf/tracking/sensing.hpp, which the simulator's closed loop runs too),
 ///        the torque feed-forward of the inverse dynamics, and the check that the stepper motors
-///        can give that torque (MODEL.md section 13), which limits the acceleration when they
+///        can give that torque (docs/model.md section 13), which limits the acceleration when they
 ///        cannot.
 ///
 /// Firmware rules: fixed sizes only, no heap, no exceptions, no I/O. Everything here is a
@@ -28,11 +28,11 @@ namespace firmware {
 /// Settings of one controller: the robot, its encoders and the control period.
 template <typename Scalar>
 struct ControllerConfigTpl {
-  DriveParamsTpl<Scalar> params;      ///< the robot (MODEL.md section 3) and its motors (section 13)
+  DriveParamsTpl<Scalar> params;      ///< the robot (docs/model.md section 3) and its motors (section 13)
   std::int32_t counts_per_rev = 4096; ///< encoder counts per revolution of the motor shaft [-]
   Scalar period = Scalar(1e-3);       ///< control period T [s]
   /// The torque margin 1 - |sin delta| [-] the stepper motors must keep at the set-point's steady
-  /// load angle (MODEL.md section 13; used when params.stepper is there). The load angle rings about
+  /// load angle (docs/model.md section 13; used when params.stepper is there). The load angle rings about
   /// that value when the acceleration changes, up to about twice it for a sudden ramp, and the
   /// detent torque (5 % of T_0 for RICIMAF) comes on top. 0.3 separates the two reference drive
   /// cases: the stepper_stall ramp needs 0.24 on the right motor (which slips) and 0.41-0.49 on
@@ -42,7 +42,7 @@ struct ControllerConfigTpl {
 };
 using ControllerConfigf = ControllerConfigTpl<float>;
 
-/// Torques the commanded motion needs (MODEL.md sections 7 and 11).
+/// Torques the commanded motion needs (docs/model.md sections 7 and 11).
 template <typename Scalar>
 struct FeedForwardTpl {
   Vector2<Scalar> wheel_torque; ///< (tau_r, tau_l) [N m] on the wheel axles, after the gearbox
@@ -60,7 +60,7 @@ struct SetpointTpl {
   Vector2<Scalar> torque_margin;
   /// The factor in [0, 1] the requested accelerations were scaled by so that both motors keep
   /// ControllerConfigTpl::min_torque_margin (1: as requested). One factor for both wheels, so the
-  /// commanded curvature's rate of change keeps its direction (MODEL.md section 14, "Limits").
+  /// commanded curvature's rate of change keeps its direction (docs/model.md section 14, "Limits").
   Scalar accel_scale = Scalar(1);
   /// False when no acceleration in [0, 1] of the request keeps the margin: the wheel rate itself is
   /// too fast for the load (then accel_scale is 0 and the caller must slow down).
@@ -70,7 +70,7 @@ struct SetpointTpl {
 /// The core's angle wrap into [-pi, pi] (ricimaf/tracking/angle.hpp), by its firmware name.
 using ricimaf::tracking::wrap_angle;
 
-/// The per-period work of a differential-drive motor controller (MODEL.md sections 4, 5, 7, 11).
+/// The per-period work of a differential-drive motor controller (docs/model.md sections 4, 5, 7, 11).
 ///
 /// State: the integer encoder totals, the integer heading count, the odometry position and the
 /// caster angle estimate. Call update() once per period with the encoder increments, then
@@ -97,16 +97,16 @@ public:
   const ModelTpl<Scalar> &model() const { return model_; }
   /// Wheel turn per encoder count [rad]: 2 pi / (counts_per_rev N).
   Scalar rad_per_count() const { return odometry_.rad_per_count(); }
-  /// The stepper motor of each wheel (MODEL.md section 13).
+  /// The stepper motor of each wheel (docs/model.md section 13).
   const StepperMotorTpl<Scalar> &motor() const { return motor_; }
 
   /// Wheel-rate set-points (thetadot_r, thetadot_l) [rad/s] of a commanded body twist (u [m/s],
-  /// omega [rad/s]) (MODEL.md section 4): wheel_rates_from_twist().
+  /// omega [rad/s]) (docs/model.md section 4): wheel_rates_from_twist().
   Vector2<Scalar> wheel_rates(const TwistTpl<Scalar> &command) const {
     return wheel_rates_from_twist(model_, command);
   }
 
-  /// Feed-forward torques (MODEL.md section 7, inverse dynamics) for the wheel rates `rate`
+  /// Feed-forward torques (docs/model.md section 7, inverse dynamics) for the wheel rates `rate`
   /// [rad/s] and their rates of change `accel` [rad/s^2], at the tracked caster angle.
   FeedForwardTpl<Scalar> feed_forward(const Vector2<Scalar> &rate, const Vector2<Scalar> &accel) const {
     const InverseResultTpl<Scalar> inv = inverse_dynamics(model_, caster_.angle(), rate, accel);
@@ -119,7 +119,7 @@ public:
   ///
   /// Torque check (with stepper parameters): each motor must give its wheel torque with a steady
   /// torque margin of at least min_torque_margin, i.e. |tau_j / N + b_m omega_m,j| <= (1 - m)
-  /// T_0(omega_m,j) (StepperMotorTpl::steady_torque_margin, MODEL.md section 13), evaluated at
+  /// T_0(omega_m,j) (StepperMotorTpl::steady_torque_margin, docs/model.md section 13), evaluated at
   /// the set-point's wheel rates. When the requested accelerations need more, they are scaled by
   /// the largest k in [0, 1] that both motors can give: the torque is affine in the acceleration
   /// (tau(k) = tau(0) + k (tau(1) - tau(0)), inverse dynamics at fixed rates and caster angle),
@@ -167,7 +167,7 @@ public:
     return s;
   }
 
-  /// Steady torque margin of each motor (StepperMotorTpl::steady_torque_margin, MODEL.md section
+  /// Steady torque margin of each motor (StepperMotorTpl::steady_torque_margin, docs/model.md section
   /// 13) for the wheel torques `wheel_torque` [N m] at the wheel rates `rate` [rad/s].
   Vector2<Scalar> torque_margins(const Vector2<Scalar> &rate, const Vector2<Scalar> &wheel_torque) const {
     return Vector2<Scalar>(motor_.steady_torque_margin(wheel_torque[0], rate[0]),
@@ -177,7 +177,7 @@ public:
   /// Advances the estimates by one period from the encoder increments (counts since the last call,
   /// signed, positive when the wheel drives the robot forward): the core's exact-arc odometry
   /// (tracking::WheelOdometryTpl, integer heading count and Kahan-summed position) and caster
-  /// tracking (tracking::CasterTrackerTpl, RK4 substeps on the period's mean twist), MODEL.md
+  /// tracking (tracking::CasterTrackerTpl, RK4 substeps on the period's mean twist), docs/model.md
   /// sections 4, 5 and 14.
   void update(std::int32_t delta_counts_r, std::int32_t delta_counts_l) {
     odometry_.update_counts(delta_counts_r, delta_counts_l);
@@ -190,7 +190,7 @@ public:
   PoseTpl<Scalar> pose() const { return odometry_.pose(); }
   /// Heading psi in [-pi, pi] [rad], from the integer heading count.
   Scalar heading() const { return odometry_.heading(); }
-  /// Caster swivel angle estimate sigma in [-pi, pi] [rad] (MODEL.md section 2).
+  /// Caster swivel angle estimate sigma in [-pi, pi] [rad] (docs/model.md section 2).
   Scalar caster_angle() const { return caster_.angle(); }
   /// Substeps the last caster update used.
   int last_caster_substeps() const { return caster_.last_substeps(); }
@@ -213,7 +213,7 @@ private:
   Scalar period_;
   tracking::WheelOdometryTpl<Scalar> odometry_;
   tracking::CasterTrackerTpl<Scalar> caster_;
-  StepperMotorTpl<Scalar> motor_; ///< the same motor on both wheels (MODEL.md section 13)
+  StepperMotorTpl<Scalar> motor_; ///< the same motor on both wheels (docs/model.md section 13)
   bool has_stepper_;
   Scalar min_torque_margin_;     ///< ControllerConfigTpl::min_torque_margin [-]
   Scalar torque_limit_fraction_; ///< 1 - min_torque_margin: the share of T_0 a motor may use

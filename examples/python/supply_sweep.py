@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """A supply-voltage sweep of the electrical stepper drive: how fast can the robot cruise before a
-motor loses steps, for each supply, with the phase currents as states (MODEL.md section 15)?
+motor loses steps, for each supply, with the phase currents as states (docs/model.md section 15)?
 
 For each supply V_s and each cruise speed, `drive` runs a ramp at 40 rad/s^2 (at the wheel) to
 that wheel rate, held 1 s, on the `current` driver (a 3 kHz chopper clamped to +-V_s), with ricimaf.sweep over

@@ -5,7 +5,7 @@
 # Everything else below is our estimate for a small two-wheeled robot of that size; replace the
 # estimates with measured values when you have them. Every geometry and inertia key is required;
 # a motor or friction key left out takes its neutral value (rotor_inertia 0, gear_ratio 1,
-# axle_viscous 0, swivel_viscous 0, ground_mu 0.8). The stepper section (MODEL.md section 13) may
+# axle_viscous 0, swivel_viscous 0, ground_mu 0.8). The stepper section (docs/model.md section 13) may
 # be left out as a whole (then only the torque-driven commands run); when it is there every key in
 # it is required but run_current, which defaults to rated_current.
 

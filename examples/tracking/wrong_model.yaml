@@ -11,7 +11,7 @@ reference:
   reverse: false
 controller:
   outer: kanayama
-  gains: {kx: 10.0, ky: 64.0, ktheta: 16.0}   # INTERFACE.md's gains
+  gains: {kx: 10.0, ky: 64.0, ktheta: 16.0}   # docs/files.md's gains
   period: 0.001
   max_wheel_rate: 25.0
   max_wheel_accel: 100.0

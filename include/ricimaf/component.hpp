@@ -143,7 +143,7 @@ void switching(const Input &input, Scalar t, const Vector7<Scalar> &q, const Vec
 
 /// The right-hand side of the reduced ODE augmented with the input's states, x = (q, eta, z)
 /// (9 + NZ): (qdot, etadot, zdot) = (S(q) eta, reduced_dynamics(sigma, eta, tau(t, q, qdot, z)),
-/// f_z(t, q, qdot, z)) (MODEL.md section 7 for the robot's part). For NZ = 0 exactly
+/// f_z(t, q, qdot, z)) (docs/model.md section 7 for the robot's part). For NZ = 0 exactly
 /// reduced_ode_rate() (dynamics.hpp).
 template <typename Scalar, typename Derived, typename Input>
 Eigen::Matrix<Scalar, 9 + input_states<Input>::value, 1>

@@ -1,5 +1,5 @@
 /// \file constraints.hpp
-/// \brief The five nonholonomic constraints A(q) qdot = 0 (MODEL.md section 5; paper eq. 20-29),
+/// \brief The five nonholonomic constraints A(q) qdot = 0 (docs/model.md section 5; paper eq. 20-29),
 ///        their null-space basis S(q), the time derivatives of both, and the caster kinematics
 ///        (paper eq. 38-49).
 ///
@@ -8,7 +8,7 @@
 /// quasi-velocity nu = R(psi) qdot = (u, w, omega, thetadot_r, thetadot_l, sigmadot, thetadot_c),
 /// A(q) = A_b(sigma) R(psi) and S(q) = R(psi)^T S_b(sigma), where A_b and S_b depend on the caster
 /// angle sigma alone. The `body_*` functions give A_b and S_b; the others give the world-frame
-/// matrices MODEL.md writes.
+/// matrices docs/model.md writes.
 #pragma once
 
 #include <cmath>
@@ -17,7 +17,7 @@
 
 namespace ricimaf {
 
-/// R(psi) qdot: the body quasi-velocity nu of a coordinate rate (MODEL.md section 2):
+/// R(psi) qdot: the body quasi-velocity nu of a coordinate rate (docs/model.md section 2):
 /// u = xdot cos psi + ydot sin psi, w = -xdot sin psi + ydot cos psi; the other 5 unchanged.
 template <typename Scalar, typename Derived>
 Vector7<Scalar> to_body(const SinCos<Scalar> &heading, const Eigen::MatrixBase<Derived> &qdot) {
@@ -64,7 +64,7 @@ Matrix7<Scalar> body_rotation(Scalar psi) {
   return R;
 }
 
-/// Caster swivel rate sigmadot [rad/s] (MODEL.md section 5; the corrected paper eq. 48):
+/// Caster swivel rate sigmadot [rad/s] (docs/model.md section 5; the corrected paper eq. 48):
 /// sigmadot = (-u sin sigma + p omega cos sigma) / d - omega. The caster's lateral constraint
 /// solved for sigmadot with w = 0.
 template <typename Scalar>
@@ -79,7 +79,7 @@ Scalar caster_swivel_rate(const ModelTpl<Scalar> &model, Scalar sigma, const Twi
   return caster_swivel_rate(model, SinCos<Scalar>(sigma), twist);
 }
 
-/// Caster wheel spin rate thetadot_c [rad/s] (MODEL.md section 5; the corrected paper eq. 47,
+/// Caster wheel spin rate thetadot_c [rad/s] (docs/model.md section 5; the corrected paper eq. 47,
 /// with the caster wheel's own radius r_c): thetadot_c = (u cos sigma + p omega sin sigma) / r_c.
 template <typename Scalar>
 Scalar caster_wheel_rate(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
@@ -94,7 +94,7 @@ Scalar caster_wheel_rate(const ModelTpl<Scalar> &model, Scalar sigma, const Twis
 }
 
 /// nu = S_b(sigma) eta (7): the body quasi-velocity of the admissible motion with wheel rates
-/// eta [rad/s] (MODEL.md sections 4-5): (u, 0, omega, eta_r, eta_l, sigmadot, thetadot_c).
+/// eta [rad/s] (docs/model.md sections 4-5): (u, 0, omega, eta_r, eta_l, sigmadot, thetadot_c).
 template <typename Scalar, typename Derived>
 Vector7<Scalar> admissible_body_velocity(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
                                          const Eigen::MatrixBase<Derived> &eta) {
@@ -131,7 +131,7 @@ EIGEN_ALWAYS_INLINE Matrix5x4<Scalar> body_constraint_block(const ModelTpl<Scala
 }
 
 /// A_b(sigma) (5x7): the constraint rows on the body quasi-velocity, A(q) = A_b(sigma) R(psi).
-/// Row k is one velocity component of a contact point [m/s] (MODEL.md section 5):
+/// Row k is one velocity component of a contact point [m/s] (docs/model.md section 5):
 /// 1 w; 2 u + (l/2) omega - r thetadot_r; 3 u - (l/2) omega - r thetadot_l;
 /// 4 u cos sigma + (w + p omega) sin sigma - r_c thetadot_c;
 /// 5 -u sin sigma + (w + p omega) cos sigma - d (omega + sigmadot).
@@ -219,7 +219,7 @@ Vector7<Scalar> body_constraint_transpose_times(const ModelTpl<Scalar> &model, c
   return y;
 }
 
-/// A(q) (5x7) of MODEL.md section 5: A(q) qdot = 0 on every admissible motion.
+/// A(q) (5x7) of docs/model.md section 5: A(q) qdot = 0 on every admissible motion.
 template <typename Scalar, typename Derived>
 Matrix5x7<Scalar> constraint_matrix(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {
   using std::cos;
@@ -272,7 +272,7 @@ Vector5<Scalar> constraint_bias(const ModelTpl<Scalar> &model, const Eigen::Matr
   return b;
 }
 
-/// S_b(sigma) (7x2): nu = S_b eta for eta = (thetadot_r, thetadot_l) (MODEL.md section 5).
+/// S_b(sigma) (7x2): nu = S_b eta for eta = (thetadot_r, thetadot_l) (docs/model.md section 5).
 /// Rows: u = r/2 (eta_r + eta_l); w = 0; omega = r/l (eta_r - eta_l); the wheel rates; the caster
 /// swivel and spin rates of caster_swivel_rate() and caster_wheel_rate().
 template <typename Scalar>
@@ -324,7 +324,7 @@ Matrix7x2<Scalar> body_null_space_basis_dsigma(const ModelTpl<Scalar> &model, Sc
   return body_null_space_basis_dsigma(model, SinCos<Scalar>(sigma));
 }
 
-/// S(q) (7x2) of MODEL.md section 5: qdot = S(q) eta, and A(q) S(q) = 0 identically.
+/// S(q) (7x2) of docs/model.md section 5: qdot = S(q) eta, and A(q) S(q) = 0 identically.
 template <typename Scalar, typename Derived>
 Matrix7x2<Scalar> null_space_basis(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {
   using std::cos;

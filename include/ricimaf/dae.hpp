@@ -1,5 +1,5 @@
 /// \file dae.hpp
-/// \brief The index-reduced DAE of MODEL.md section 8: residual, its analytic Jacobian and
+/// \brief The index-reduced DAE of docs/model.md section 8: residual, its analytic Jacobian and
 ///        consistent initial values. Eigen only (the IDA wrapper in ricimaf/ida/ calls these).
 ///
 /// Unknowns y = (q, v, lambda) (7 + 7 + 5 = 19); residual F(t, y, ydot) = 0:
@@ -27,7 +27,7 @@ using DaeMatrix = Eigen::Matrix<S, NY, NY>;
 
 namespace detail {
 /// E = M_b (a + rho) + g(sigma, nu) + D nu - A_b^T lambda - B tau (7) [N, N m]: the equations of
-/// motion in the body quasi-velocity (MODEL.md section 7; F_v = R^T E), from arho = a + rho(nu)
+/// motion in the body quasi-velocity (docs/model.md section 7; F_v = R^T E), from arho = a + rho(nu)
 /// and the body momentum p = M_b nu. Shared by dae_residual() and dae_jacobian_to().
 template <typename Scalar>
 Vector7<Scalar> body_force_balance(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
@@ -42,7 +42,7 @@ Vector7<Scalar> body_force_balance(const ModelTpl<Scalar> &model, const SinCos<S
 }
 } // namespace detail
 
-/// F(t, y, ydot) (19) of MODEL.md section 8 for the wheel-torque input tau(t, q, v) (input.hpp)
+/// F(t, y, ydot) (19) of docs/model.md section 8 for the wheel-torque input tau(t, q, v) (input.hpp)
 /// at time t [s] and Baumgarte damping alpha >= 0 [1/s]. Rows: [m/s, rad/s] for F_q, [N, N m] for
 /// F_v, [m/s^2] for F_lambda.
 template <typename Scalar, typename D1, typename D2, typename Input>
@@ -256,7 +256,7 @@ DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::Matri
   return J;
 }
 
-/// Consistent initial values of the DAE (MODEL.md section 8) from a configuration q and wheel
+/// Consistent initial values of the DAE (docs/model.md section 8) from a configuration q and wheel
 /// rates eta: v = S(q) eta; etadot from the reduced dynamics, vdot = S etadot + Sdot eta
 /// (admissible_acceleration()) and lambda from the inverse dynamics at that etadot; qdot = v.
 /// Returns y and ydot. The same values as the KKT system of forward_dynamics_kkt() (the two

@@ -1,6 +1,6 @@
 /// \file drive_params.hpp
-/// \brief The robot with its drive: the robot's parameters (MODEL.md section 3) and, optionally,
-///        those of its stepper motors (MODEL.md section 13), i.e. what a parameter file holds;
+/// \brief The robot with its drive: the robot's parameters (docs/model.md section 3) and, optionally,
+///        those of its stepper motors (docs/model.md section 13), i.e. what a parameter file holds;
 ///        and the validated model of both, what the commands that drive the motors take.
 ///
 /// Part of `ricimaf::core`: no heap (std::optional holds the stepper in place), no exceptions
@@ -14,13 +14,13 @@
 
 namespace ricimaf {
 
-/// The parameters of a parameter file: the robot's (MODEL.md section 3) and, when the file has a
-/// `stepper:` section, its motors' (MODEL.md section 13). Default-constructed it holds the RICIMAF
+/// The parameters of a parameter file: the robot's (docs/model.md section 3) and, when the file has a
+/// `stepper:` section, its motors' (docs/model.md section 13). Default-constructed it holds the RICIMAF
 /// values of both (data/params.yaml); a robot without stepper motors has `stepper` empty.
 template <typename Scalar>
 struct DriveParamsTpl {
-  ParamsTpl<Scalar> robot;                                          ///< MODEL.md section 3
-  std::optional<StepperTpl<Scalar>> stepper = StepperTpl<Scalar>{}; ///< MODEL.md section 13, or none
+  ParamsTpl<Scalar> robot;                                          ///< docs/model.md section 3
+  std::optional<StepperTpl<Scalar>> stepper = StepperTpl<Scalar>{}; ///< docs/model.md section 13, or none
 
   /// The same parameters in another scalar type.
   template <typename Other>
@@ -39,7 +39,7 @@ using DriveParams = DriveParamsTpl<double>;
 using DriveParamsf = DriveParamsTpl<float>;
 
 /// Checks the robot's parameters, then the stepper's when there are any (the ranges of
-/// INTERFACE.md and MODEL.md section 13); no exceptions, usable in firmware.
+/// docs/files.md and docs/model.md section 13); no exceptions, usable in firmware.
 /// \return the first parameter out of range, or `ok`.
 template <typename Scalar>
 ParamCheck validate(const DriveParamsTpl<Scalar> &params) {
@@ -49,7 +49,7 @@ ParamCheck validate(const DriveParamsTpl<Scalar> &params) {
 }
 
 /// The robot's model (ModelTpl: the validated robot parameters and their derived constants) with
-/// the validated parameters of its stepper motors, if it has any (MODEL.md section 13). It is a
+/// the validated parameters of its stepper motors, if it has any (docs/model.md section 13). It is a
 /// ModelTpl, so every physics function takes it; what drives the motors (StepperPairTpl, the
 /// `drive`, `pullout`, `inverse` and `track` commands) reads stepper() from it. Immutable.
 template <typename Scalar>
@@ -76,7 +76,7 @@ public:
     return check;
   }
 
-  /// The stepper motors' parameters (MODEL.md section 13), empty when the robot has none.
+  /// The stepper motors' parameters (docs/model.md section 13), empty when the robot has none.
   const std::optional<StepperTpl<Scalar>> &stepper() const { return stepper_; }
   /// The parameters it was built from.
   DriveParamsTpl<Scalar> drive_params() const { return {this->params(), stepper_}; }

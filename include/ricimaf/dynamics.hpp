@@ -1,5 +1,5 @@
 /// \file dynamics.hpp
-/// \brief Constrained Lagrangian dynamics (MODEL.md sections 6-7; the corrected paper eq. 50-74):
+/// \brief Constrained Lagrangian dynamics (docs/model.md sections 6-7; the corrected paper eq. 50-74):
 ///        the kinetic energy body by body, M(q), c(q, qdot), B, D, the KKT forward dynamics,
 ///        the reduced dynamics on the wheel rates, the inverse dynamics and the power terms.
 ///
@@ -30,7 +30,7 @@ namespace ricimaf {
 /// kp = m_cw d p and c, s = cos, sin sigma: M_uu = M_ww = m; M_{u,omega} = M_{u,sigma} = k s;
 /// M_{w,omega} = m_c a + (m_f + m_cw) p - k c; M_{w,sigma} = -k c; M_{omega,omega} = I_c + m_c a^2
 /// + m_w l^2/2 + 2 I_wd + m_f p^2 + I_f + I_cd + m_cw (p^2 + d^2) - 2 kp c; M_{omega,sigma} = I_f
-/// + I_cd + m_cw d^2 - kp c; M_{sigma,sigma} = I_f + I_cd + m_cw d^2 (MODEL.md section 6).
+/// + I_cd + m_cw d^2 - kp c; M_{sigma,sigma} = I_f + I_cd + m_cw d^2 (docs/model.md section 6).
 /// \param order 0 for the block of M_b, 1 or 2 for that of its first or second derivative in sigma.
 template <typename Scalar>
 EIGEN_ALWAYS_INLINE Matrix4<Scalar> body_mass_block(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
@@ -55,7 +55,7 @@ EIGEN_ALWAYS_INLINE Matrix4<Scalar> body_mass_block(const ModelTpl<Scalar> &mode
   return M;
 }
 
-/// M_b(sigma) (7x7), the mass matrix in the body quasi-velocity (MODEL.md section 6):
+/// M_b(sigma) (7x7), the mass matrix in the body quasi-velocity (docs/model.md section 6):
 /// T = 1/2 nu^T M_b nu. The entries of body_mass_block() on b = (u, w, omega, sigmadot) and the
 /// constant diagonal M_{theta_r,theta_r} = M_{theta_l,theta_l} = J_w + N^2 J_m, M_{theta_c,theta_c} = J_c.
 /// \param order 0 for M_b, 1 or 2 for its first or second derivative in sigma.
@@ -162,7 +162,7 @@ Vector7<Scalar> body_bias(const ModelTpl<Scalar> &model, Scalar sigma, const Mat
   return body_bias(model, SinCos<Scalar>(sigma), Mb, nu);
 }
 
-/// The kinetic energy of each body [J] (MODEL.md section 6), and their sum.
+/// The kinetic energy of each body [J] (docs/model.md section 6), and their sum.
 template <typename Scalar>
 struct KineticEnergyTpl {
   Scalar chassis = Scalar(0);
@@ -173,7 +173,7 @@ struct KineticEnergyTpl {
   Scalar total() const { return chassis + right_wheel + left_wheel + fork + caster_wheel; }
 };
 
-/// T(q, qdot) body by body, straight from the body velocities of MODEL.md section 6 (no mass
+/// T(q, qdot) body by body, straight from the body velocities of docs/model.md section 6 (no mass
 /// matrix): the independent route that body_mass_matrix() is tested against.
 template <typename Scalar, typename D1, typename D2>
 KineticEnergyTpl<Scalar> kinetic_energy_bodies(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
@@ -212,7 +212,7 @@ Scalar kinetic_energy(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1>
   return Scalar(0.5) * nu.dot(body_mass_matrix(model, Scalar(q[coord::SIGMA])) * nu);
 }
 
-/// M(q) (7x7) = d2T/dqdot2 (MODEL.md section 7), = R(psi)^T M_b(sigma) R(psi). Symmetric;
+/// M(q) (7x7) = d2T/dqdot2 (docs/model.md section 7), = R(psi)^T M_b(sigma) R(psi). Symmetric;
 /// positive definite when every body has mass and inertia, semi-definite with a massless caster.
 template <typename Scalar, typename Derived>
 Matrix7<Scalar> mass_matrix(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<Derived> &q) {
@@ -220,7 +220,7 @@ Matrix7<Scalar> mass_matrix(const ModelTpl<Scalar> &model, const Eigen::MatrixBa
   return R.transpose() * body_mass_matrix(model, Scalar(q[coord::SIGMA])) * R;
 }
 
-/// c(q, qdot) (7) = Mdot qdot - dT/dq (MODEL.md section 7), = R^T (M_b rho + g).
+/// c(q, qdot) (7) = Mdot qdot - dT/dq (docs/model.md section 7), = R^T (M_b rho + g).
 template <typename Scalar, typename D1, typename D2>
 Vector7<Scalar> bias_forces(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                             const Eigen::MatrixBase<D2> &qdot) {
@@ -234,7 +234,7 @@ Vector7<Scalar> bias_forces(const ModelTpl<Scalar> &model, const Eigen::MatrixBa
 }
 
 /// B (7x2): the wheel torques tau = (tau_r, tau_l) [N m] act on the theta_r and theta_l rows
-/// (MODEL.md section 7; the paper's eq. 74 lacks it, erratum 13).
+/// (docs/model.md section 7; the paper's eq. 74 lacks it, erratum 13).
 template <typename Scalar>
 Matrix7x2<Scalar> input_matrix() {
   Matrix7x2<Scalar> B = Matrix7x2<Scalar>::Zero();
@@ -243,7 +243,7 @@ Matrix7x2<Scalar> input_matrix() {
   return B;
 }
 
-/// D (7x7, diagonal): c_w on theta_r and theta_l, c_s on sigma [N m s/rad] (MODEL.md section 7).
+/// D (7x7, diagonal): c_w on theta_r and theta_l, c_s on sigma [N m s/rad] (docs/model.md section 7).
 template <typename Scalar>
 Matrix7<Scalar> damping_matrix(const ModelTpl<Scalar> &model) {
   Matrix7<Scalar> D = Matrix7<Scalar>::Zero();
@@ -280,7 +280,7 @@ Scalar power_dissipated(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D
 
 /// dT/dt [W] along a motion with rates qdot and accelerations qddot: with nu = R qdot and
 /// nudot = R qddot + rho(nu), dT/dt = nu^T M_b nudot + 1/2 sigmadot nu^T dM_b/dsigma nu.
-/// Equal to power_input() - power_dissipated() on every solution (MODEL.md section 7).
+/// Equal to power_input() - power_dissipated() on every solution (docs/model.md section 7).
 template <typename Scalar, typename D1, typename D2, typename D3>
 Scalar kinetic_energy_rate(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                            const Eigen::MatrixBase<D2> &qdot, const Eigen::MatrixBase<D3> &qddot) {
@@ -297,11 +297,11 @@ Scalar kinetic_energy_rate(const ModelTpl<Scalar> &model, const Eigen::MatrixBas
 template <typename Scalar>
 struct ForwardResultTpl {
   Vector7<Scalar> qddot;  ///< [m/s^2, rad/s^2]
-  Vector5<Scalar> lambda; ///< floor forces [N], MODEL.md section 5 order
+  Vector5<Scalar> lambda; ///< floor forces [N], docs/model.md section 5 order
 };
 using ForwardResult = ForwardResultTpl<double>;
 
-/// Forward dynamics by the KKT system of MODEL.md section 7 in world coordinates:
+/// Forward dynamics by the KKT system of docs/model.md section 7 in world coordinates:
 /// [[M, -A^T], [A, 0]] [qddot; lambda] = [B tau - D qdot - c; -Adot qdot]. A dense 12x12 LU
 /// (fixed size, no heap); the cross-check route for reduced_dynamics().
 /// \param qdot must satisfy A(q) qdot = 0.
@@ -321,7 +321,7 @@ ForwardResultTpl<Scalar> forward_dynamics_kkt(const ModelTpl<Scalar> &model, con
   return {sol.template head<7>(), sol.template tail<5>()};
 }
 
-/// Reduced dynamics (MODEL.md section 7): etadot [rad/s^2] from
+/// Reduced dynamics (docs/model.md section 7): etadot [rad/s^2] from
 /// (S^T M S) etadot + S^T (M Sdot eta + c + D S eta) = tau, evaluated in body terms
 /// (S_b^T M_b S_b) etadot = tau - S_b^T (M_b sigmadot dS_b/dsigma eta + g + D nu). Depends on
 /// sigma and eta alone: the right-hand side of the 9-state ODE (q, eta).
@@ -388,7 +388,7 @@ Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, Scalar sigma,
   return reduced_dynamics(model, SinCos<Scalar>(sigma), eta, tau);
 }
 
-/// The right-hand side of the 9-state reduced ODE x = (q, eta) (MODEL.md section 7) under a
+/// The right-hand side of the 9-state reduced ODE x = (q, eta) (docs/model.md section 7) under a
 /// wheel-torque input (input.hpp): (qdot, etadot) = (S(q) eta, reduced_dynamics(sigma, eta,
 /// tau(t, q, qdot))), with one sincos of sigma and one of psi.
 template <typename Scalar, typename Derived, typename Input>
@@ -429,14 +429,14 @@ Vector2<Scalar> reduced_dynamics(const ModelTpl<Scalar> &model, const Eigen::Mat
 template <typename Scalar>
 struct InverseResultTpl {
   Vector2<Scalar> tau;    ///< (tau_r, tau_l) [N m]
-  Vector5<Scalar> lambda; ///< floor forces [N], MODEL.md section 5 order
+  Vector5<Scalar> lambda; ///< floor forces [N], docs/model.md section 5 order
   /// nudot = S_b etadot + sigmadot dS_b/dsigma eta [m/s^2, rad/s^2]: the body acceleration of the
   /// motion (body_to_world_acceleration() gives qddot), a by-product the rows reuse
   Vector7<Scalar> nudot;
 };
 using InverseResult = InverseResultTpl<double>;
 
-/// Inverse dynamics (MODEL.md section 7): the torques tau a motion (q, eta, etadot) needs, from the
+/// Inverse dynamics (docs/model.md section 7): the torques tau a motion (q, eta, etadot) needs, from the
 /// reduced equation, and the floor forces lambda from the full one.
 ///
 /// With nudot = S_b etadot + sigmadot dS_b/dsigma eta and f = M_b nudot + g + D nu, tau = S_b^T f

@@ -1,5 +1,5 @@
 /// \file electrical_drive.hpp
-/// \brief The open-loop stepper drive with the phase currents as states (MODEL.md section 15): a
+/// \brief The open-loop stepper drive with the phase currents as states (docs/model.md section 15): a
 ///        component (component.hpp) whose states are the two motors' phase currents and the
 ///        three energy integrals of each motor, driven by the step-rate command of a motion file
 ///        (`ricimaf-sim drive` with `stepper.driver: current` or `voltage`).
@@ -34,7 +34,7 @@ enum : int {
 };
 } // namespace electrical_state
 
-/// The two motors' electrical side as the robot's wheels see it (MODEL.md section 15): the
+/// The two motors' electrical side as the robot's wheels see it (docs/model.md section 15): the
 /// torques of the phase currents z, the rates of the currents and of the energy quadratures, the
 /// driver law's switching functions, with their Jacobians. The table angles phi_q [electrical rad]
 /// and the commanded shaft rates omega_cmd [rad/s] of both motors are arguments: the command is
@@ -62,7 +62,7 @@ public:
   /// The phase currents [A] of motor m (0 right, 1 left) in z.
   static PhasePairTpl<Scalar> currents(const Z &z, int m) { return {z[2 * m], z[2 * m + 1]}; }
 
-  /// z at the start: the currents at their references i*(phi_q) (MODEL.md section 15), energies 0.
+  /// z at the start: the currents at their references i*(phi_q) (docs/model.md section 15), energies 0.
   Z initial_state(const Vector2<Scalar> &phi_q) const {
     Z z = Z::Zero();
     for (int m = 0; m < 2; ++m) {
@@ -181,7 +181,7 @@ private:
 };
 
 /// The stepper drive of StepperDriveTpl (the same command: theta_cmd(t) = theta(0) + integral of
-/// eta_cmd) with the currents of MODEL.md section 15 as states instead of section 13's
+/// eta_cmd) with the currents of docs/model.md section 15 as states instead of section 13's
 /// quasi-static amplitude (ElectricalPairTpl).
 ///
 /// Events: the command's breakpoints and, with a microstepped table, every microstep boundary of

@@ -14,13 +14,13 @@
 ///     void sample(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v);
 ///     void switching(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, Scalar *g) const;
 ///
-/// - torque(): the wheel torques (tau_r, tau_l) [N m] on the axles (MODEL.md section 7: B tau)
+/// - torque(): the wheel torques (tau_r, tau_l) [N m] on the axles (docs/model.md section 7: B tau)
 ///   at time t [s], coordinates q and coordinate rates v = qdot [m/s, rad/s]. When J is not null,
 ///   also d tau / d(q, v) into it (2 x 14: the q columns, then the v columns); a null J must cost
 ///   nothing (manif's optional-Jacobian pattern).
 /// - next_event(): the times where tau(t, ...) has a kink or a jump in t (profile breakpoints,
 ///   controller samples). Both integrators stop exactly there and restart their step history
-///   (MODEL.md section 8: consistent values again), so no step spans one.
+///   (docs/model.md section 8: consistent values again), so no step spans one.
 /// - sample(): called by the integrators at the start time and at every event time they reach,
 ///   with the state there, before they integrate on: a discrete-time controller samples its
 ///   sensors and sets the output it holds until the next event (zero-order hold). The row written
@@ -106,7 +106,7 @@ private:
 };
 using ConstantTorque = ConstantTorqueTpl<double>;
 
-/// The torques of a scenario file (INTERFACE.md): a piecewise-linear profile of t, whose
+/// The torques of a scenario file (docs/files.md): a piecewise-linear profile of t, whose
 /// breakpoints are the events.
 /// \tparam Storage the profile's storage (BreakpointView: caller-owned; a container: owned).
 template <typename Scalar, typename Storage = BreakpointView<Scalar>>

@@ -1,5 +1,5 @@
 /// \file kinematics.hpp
-/// \brief Differential-drive kinematics (MODEL.md section 4; paper eq. 1-15): wheel rates and
+/// \brief Differential-drive kinematics (docs/model.md section 4; paper eq. 1-15): wheel rates and
 ///        body twist, the pose-rate Jacobian J(psi) and its pseudo-inverse, the wheel-rate
 ///        Jacobian of eq. (15), exact-arc odometry, the holonomic invariant of eq. (24), and the
 ///        paper-convention mapping.
@@ -31,7 +31,7 @@ struct TwistTpl {
 using Twist = TwistTpl<double>;
 using Twistf = TwistTpl<float>;
 
-/// Wheel rates (thetadot_r, thetadot_l) [rad/s] to the body twist (MODEL.md section 4;
+/// Wheel rates (thetadot_r, thetadot_l) [rad/s] to the body twist (docs/model.md section 4;
 /// the corrected paper eq. 11-12): u = r (thetadot_r + thetadot_l) / 2, omega = r (thetadot_r -
 /// thetadot_l) / l.
 template <typename Scalar>
@@ -45,7 +45,7 @@ TwistTpl<Scalar> twist_from_wheel_rates(const ModelTpl<Scalar> &model, const Vec
   return twist_from_wheel_rates(model, eta[0], eta[1]);
 }
 
-/// Body twist to the wheel rates [rad/s] (MODEL.md section 4; the paper's garbled eq. 13):
+/// Body twist to the wheel rates [rad/s] (docs/model.md section 4; the paper's garbled eq. 13):
 /// thetadot_r = (u + omega l/2) / r, thetadot_l = (u - omega l/2) / r.
 template <typename Scalar>
 Vector2<Scalar> wheel_rates_from_twist(const ModelTpl<Scalar> &model, const TwistTpl<Scalar> &twist) {
@@ -53,7 +53,7 @@ Vector2<Scalar> wheel_rates_from_twist(const ModelTpl<Scalar> &model, const Twis
   return {(twist.u + half_turn) * model.inv_r(), (twist.u - half_turn) * model.inv_r()};
 }
 
-/// J(psi) (3x2), pose rate = J [u, omega]^T (MODEL.md section 4; paper eq. 4-6 in this
+/// J(psi) (3x2), pose rate = J [u, omega]^T (docs/model.md section 4; paper eq. 4-6 in this
 /// convention): J = [[cos psi, 0], [sin psi, 0], [0, 1]].
 template <typename Scalar>
 Matrix3x2<Scalar> pose_rate_jacobian(Scalar psi) {
@@ -89,7 +89,7 @@ Matrix2<Scalar> twist_wheel_matrix(const ModelTpl<Scalar> &model) {
 
 /// The wheel-rate Jacobian of the corrected paper eq. (15) (3x2): pose rate = J_w(psi) eta,
 /// J_w = J(psi) [[r/2, r/2], [r/l, -r/l]]. With RICIMAF's values the position rows carry
-/// r/2 = 0.02 m and the heading row r/l = 0.2 (MODEL.md section 9, erratum 4).
+/// r/2 = 0.02 m and the heading row r/l = 0.2 (docs/model.md section 9, erratum 4).
 template <typename Scalar>
 Matrix3x2<Scalar> wheel_rate_jacobian(const ModelTpl<Scalar> &model, Scalar psi) {
   return pose_rate_jacobian(psi) * twist_wheel_matrix(model);
@@ -110,7 +110,7 @@ Scalar sinc(Scalar x) {
 }
 } // namespace detail
 
-/// Exact-arc odometry (MODEL.md section 4): the pose after moving for `dt` [s] with a constant
+/// Exact-arc odometry (docs/model.md section 4): the pose after moving for `dt` [s] with a constant
 /// twist. With the travelled distance ds = u dt and the turn dpsi = omega dt, the chord has length
 /// ds sinc(dpsi/2) and direction psi + dpsi/2. Exact for any turn; at dpsi -> 0 it uses the
 /// series of sinc, so omega = 0 and omega = 1e-12 rad/s are as exact as any other value.
@@ -134,8 +134,8 @@ PoseTpl<Scalar> odometry_step(const ModelTpl<Scalar> &model, const PoseTpl<Scala
   return integrate_arc(pose, twist_from_wheel_rates(model, delta_r, delta_l), Scalar(1));
 }
 
-/// The holonomic invariant of the driven wheels (MODEL.md section 9 item 17 / paper eq. (24)):
-/// psi - (r/l)(theta_r - theta_l) [rad]. The two rolling rows of A(q) (MODEL.md section 5, rows 2
+/// The holonomic invariant of the driven wheels (docs/model.md section 9 item 17 / paper eq. (24)):
+/// psi - (r/l)(theta_r - theta_l) [rad]. The two rolling rows of A(q) (docs/model.md section 5, rows 2
 /// and 3) differ by l omega - r (thetadot_r - thetadot_l) = l d/dt of this value, so it stays
 /// constant along every admissible motion; the paper's integrated (24) states it with the
 /// constant taken as 0. Along a simulation its change from t = 0 is a position-level check
@@ -151,7 +151,7 @@ Scalar holonomic_invariant(const ModelTpl<Scalar> &model, const Eigen::MatrixBas
 }
 
 /// The paper's first-section convention (eq. 1-15) as a pose: heading along the body j axis,
-/// xdot = -v sin psi. (X_paper, Y_paper, psi_paper) = (y, x, -psi) (MODEL.md section 2).
+/// xdot = -v sin psi. (X_paper, Y_paper, psi_paper) = (y, x, -psi) (docs/model.md section 2).
 /// The map is its own inverse.
 template <typename Scalar>
 PoseTpl<Scalar> to_paper_pose(const PoseTpl<Scalar> &pose) {

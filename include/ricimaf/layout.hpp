@@ -1,5 +1,5 @@
 /// \file layout.hpp
-/// \brief The robot's layout in one place (MODEL.md sections 2, 5 and 10; INTERFACE.md column
+/// \brief The robot's layout in one place (docs/model.md sections 2, 5 and 10; docs/files.md column
 ///        names): how many coordinates, constraints, wheels and contacts there are, the index of
 ///        each, and the names and SI units that the CSV columns, the input files and the Python
 ///        module give them.
@@ -15,13 +15,13 @@
 
 namespace ricimaf {
 
-/// Sizes of the problem (MODEL.md sections 2, 5 and 10): 7 generalised coordinates, 5 constraints
+/// Sizes of the problem (docs/model.md sections 2, 5 and 10): 7 generalised coordinates, 5 constraints
 /// (one multiplier each), 2 driven wheels (so 2 inputs, the wheel torques, and 2 degrees of
 /// mobility, the wheel rates) and 3 floor contacts.
 enum : int { NQ = 7, NC = 5, NU = 2, NCONTACT = 3 };
 
 /// Index of each generalised coordinate in q = (x, y, psi, theta_r, theta_l, sigma, theta_c)
-/// (MODEL.md section 2): `q[coord::PSI]`. Scoped, so `using namespace ricimaf` brings no one-letter
+/// (docs/model.md section 2): `q[coord::PSI]`. Scoped, so `using namespace ricimaf` brings no one-letter
 /// names into a user's scope.
 namespace coord {
 enum Index : int { X = 0, Y = 1, PSI = 2, THETA_R = 3, THETA_L = 4, SIGMA = 5, THETA_C = 6 };
@@ -33,7 +33,7 @@ enum Index : int { X = 0, Y = 1, PSI = 2, THETA_R = 3, THETA_L = 4, SIGMA = 5, T
 namespace body {
 enum Index : int { U = 0, W = 1, OMEGA = 2 };
 } // namespace body
-/// Index of each constraint row / multiplier (MODEL.md section 5, INTERFACE.md column order).
+/// Index of each constraint row / multiplier (docs/model.md section 5, docs/files.md column order).
 enum Constraint : int {
   LATERAL = 0,        ///< driven axle lateral, lambda_lat
   RIGHT_ROLL = 1,     ///< right wheel rolling, lambda_r
@@ -46,7 +46,7 @@ enum Constraint : int {
 namespace wheel {
 enum Index : int { R = 0, L = 1 };
 } // namespace wheel
-/// Index of each floor contact (MODEL.md section 10): the two driven wheels, then the caster wheel.
+/// Index of each floor contact (docs/model.md section 10): the two driven wheels, then the caster wheel.
 namespace contact {
 enum Index : int { R = 0, L = 1, CASTER = 2 };
 } // namespace contact
@@ -92,10 +92,10 @@ inline constexpr Quantity torques[NU] = {{"tau_r", "N m"}, {"tau_l", "N m"}};
 
 /// The floor contacts, in contact:: order: the suffix of every per-contact name (normal_caster).
 inline constexpr const char *contacts[NCONTACT] = {"r", "l", "caster"};
-/// The normal load of each contact (MODEL.md section 10), in contact:: order.
+/// The normal load of each contact (docs/model.md section 10), in contact:: order.
 inline constexpr Quantity normal_loads[NCONTACT] = {
     {"normal_r", "N"}, {"normal_l", "N"}, {"normal_caster", "N"}};
-/// The grip of each contact, |tangential force| / normal load (MODEL.md section 10), in contact:: order.
+/// The grip of each contact, |tangential force| / normal load (docs/model.md section 10), in contact:: order.
 inline constexpr Quantity grips[NCONTACT] = {{"grip_r", "1"}, {"grip_l", "1"}, {"grip_caster", "1"}};
 
 /// The position of the quantity named `name` in `list`, or -1.

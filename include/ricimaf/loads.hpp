@@ -1,5 +1,5 @@
 /// \file loads.hpp
-/// \brief Normal loads on the three contacts and the friction each needs (MODEL.md section 10):
+/// \brief Normal loads on the three contacts and the friction each needs (docs/model.md section 10):
 ///        is the rigid no-slip model still true?
 #pragma once
 
@@ -10,7 +10,7 @@
 
 namespace ricimaf {
 
-/// Normal loads [N] and grip [-] of the three contacts at one instant (MODEL.md section 10).
+/// Normal loads [N] and grip [-] of the three contacts at one instant (docs/model.md section 10).
 template <typename Scalar>
 struct ContactLoadsTpl {
   bool determinate = true; ///< false when the three contacts are collinear: loads and grips are NaN
@@ -21,7 +21,7 @@ struct ContactLoadsTpl {
 };
 using ContactLoads = ContactLoadsTpl<double>;
 
-/// The robot's mass centre G in the body frame [m] (MODEL.md section 10): the mass-weighted mean of
+/// The robot's mass centre G in the body frame [m] (docs/model.md section 10): the mass-weighted mean of
 /// the body centres of section 6 (it moves with sigma through the caster wheel).
 template <typename Scalar>
 Vector2<Scalar> mass_centre(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc) {
@@ -47,7 +47,7 @@ Vector2<Scalar> caster_contact(const ModelTpl<Scalar> &model, Scalar sigma) {
   return caster_contact(model, SinCos<Scalar>(sigma));
 }
 
-/// The floor's total horizontal force on the robot in the body frame [N] (MODEL.md section 10):
+/// The floor's total horizontal force on the robot in the body frame [N] (docs/model.md section 10):
 /// F = (lambda_r + lambda_l) x_b + lambda_lat y_b + lambda_caster_roll h + lambda_caster_lat n.
 template <typename Scalar, typename Derived>
 Vector2<Scalar> floor_force(const SinCos<Scalar> &sc, const Eigen::MatrixBase<Derived> &lambda) {
@@ -62,7 +62,7 @@ Vector2<Scalar> floor_force(Scalar sigma, const Eigen::MatrixBase<Derived> &lamb
   return floor_force(SinCos<Scalar>(sigma), lambda);
 }
 
-/// Normal loads and grip (MODEL.md section 10) from the caster angle and the five multipliers.
+/// Normal loads and grip (docs/model.md section 10) from the caster angle and the five multipliers.
 ///
 /// All masses lumped at the height h_G, the bodies' own heights and the wheels' spin momentum
 /// neglected (a few percent of the load transfer on RICIMAF; docs/derivation.md). With F from

@@ -3,9 +3,9 @@
 ///        core's Dormand-Prince integrator (rk.hpp): no heap, no exceptions.
 ///
 /// - MotionIntegratorTpl: q(t) from qdot = S(q) eta(t) for a piecewise-linear wheel-rate profile
-///   eta(t) (MODEL.md section 11). The caller computes tau and lambda at its output times with
+///   eta(t) (docs/model.md section 11). The caller computes tau and lambda at its output times with
 ///   inverse_dynamics(model, q, profile.value(t), profile.slope(t)), or takes row().
-/// - ReducedSimulatorTpl: the 9-state ODE (q, eta) of the reduced dynamics (MODEL.md section 7)
+/// - ReducedSimulatorTpl: the 9-state ODE (q, eta) of the reduced dynamics (docs/model.md section 7)
 ///   under a wheel-torque input (input.hpp); the constraints hold by construction.
 ///
 /// Both own what they integrate: the model (copied) and the profile or input (held by value; a
@@ -144,7 +144,7 @@ RkStatus advance_through_events(Rk &rk, F &&f, Events &ev, Scalar &t_int, State 
 
 } // namespace detail
 
-/// q(t) along a commanded wheel-rate motion (MODEL.md section 11).
+/// q(t) along a commanded wheel-rate motion (docs/model.md section 11).
 /// \tparam Profile the wheel-rate profile, PiecewiseLinearTpl<Scalar> (a view) by default or one
 ///         that owns its breakpoints.
 template <typename Scalar, typename Profile = PiecewiseLinearTpl<Scalar>>
@@ -172,7 +172,7 @@ public:
   /// Wheel rates eta(t) [rad/s] at time().
   Vector2<Scalar> eta() const { return profile_.value(t_); }
   /// Their rate of change [rad/s^2] at time(): the slope of the segment that starts at or contains
-  /// time() (MODEL.md section 11).
+  /// time() (docs/model.md section 11).
   Vector2<Scalar> etadot() const { return profile_.slope(t_); }
   /// qdot = S(q) eta at time().
   Vector7<Scalar> qdot() const { return coordinate_rates(model_, q_, eta()); }
@@ -182,7 +182,7 @@ public:
   const Profile &profile() const { return profile_; }
 
   /// The output row at time(): the torques and floor forces the motion needs (inverse dynamics,
-  /// MODEL.md sections 7 and 11), the accelerations S etadot + Sdot eta, the energy and the loads.
+  /// docs/model.md sections 7 and 11), the accelerations S etadot + Sdot eta, the energy and the loads.
   TrajectoryRowTpl<Scalar> row() const {
     const Vector2<Scalar> e = eta(), ed = etadot();
     const InverseResultTpl<Scalar> inv = inverse_dynamics(model_, q_, e, ed);
@@ -215,7 +215,7 @@ private:
 };
 using MotionIntegrator = MotionIntegratorTpl<double>;
 
-/// The reduced forward dynamics (MODEL.md section 7) under a wheel-torque input (input.hpp), as
+/// The reduced forward dynamics (docs/model.md section 7) under a wheel-torque input (input.hpp), as
 /// the ODE x = (q, eta, z) of 9 + NZ states: qdot = S(q) eta, etadot = reduced_dynamics(sigma,
 /// eta, tau(t, q, qdot, z)), zdot = the input's state_rate() (augmented_ode_rate(),
 /// component.hpp). NZ = input_states<Input>::value is 0 for an input without states of its own
@@ -277,7 +277,7 @@ public:
   }
 
   /// The output row at time(): rates, accelerations, torques, the multipliers from the inverse
-  /// dynamics at the current etadot (MODEL.md section 7), the energy, the constraint residual,
+  /// dynamics at the current etadot (docs/model.md section 7), the energy, the constraint residual,
   /// the loads and the input's states.
   TrajectoryRowTpl<Scalar> row() const {
     const SinCos<Scalar> sc{Scalar(x_[coord::SIGMA])}, heading{Scalar(x_[coord::PSI])};

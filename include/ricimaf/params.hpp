@@ -1,5 +1,5 @@
 /// \file params.hpp
-/// \brief The robot's parameters (MODEL.md section 3), their validation, and the derived
+/// \brief The robot's parameters (docs/model.md section 3), their validation, and the derived
 ///        constants every other core header uses.
 ///
 /// Part of `ricimaf::core`: Eigen-free even, no heap; exceptions only where the compiler has them
@@ -20,7 +20,7 @@
 
 namespace ricimaf {
 
-/// Geometry of the robot (MODEL.md section 3), all in metres.
+/// Geometry of the robot (docs/model.md section 3), all in metres.
 template <typename Scalar>
 struct GeometryTpl {
   Scalar wheel_radius = Scalar(0.04); ///< r [m], driven wheel radius (paper: 4 cm)
@@ -33,7 +33,7 @@ struct GeometryTpl {
   Scalar com_height = Scalar(0.05); ///< h_G [m], height of the whole robot's CoM (estimate; loads only)
 };
 
-/// Masses [kg] and inertias [kg m^2] of the five bodies (MODEL.md section 3, all estimates).
+/// Masses [kg] and inertias [kg m^2] of the five bodies (docs/model.md section 3, all estimates).
 template <typename Scalar>
 struct InertiaTpl {
   Scalar chassis_mass = Scalar(1.5);          ///< m_c [kg]
@@ -48,14 +48,14 @@ struct InertiaTpl {
   Scalar caster_wheel_yaw_inertia = Scalar(5.9e-7);   ///< I_cd [kg m^2], about a vertical diameter
 };
 
-/// Drive train (MODEL.md section 3). Neutral values: rotor_inertia 0, gear_ratio 1.
+/// Drive train (docs/model.md section 3). Neutral values: rotor_inertia 0, gear_ratio 1.
 template <typename Scalar>
 struct MotorTpl {
   Scalar rotor_inertia = Scalar(5.4e-6); ///< J_m [kg m^2], motor rotor (NEMA-17 class stepper, estimate)
   Scalar gear_ratio = Scalar(1.0);       ///< N [-], motor turns per wheel turn
 };
 
-/// Friction (MODEL.md section 3). Neutral values: 0, 0, 0.8.
+/// Friction (docs/model.md section 3). Neutral values: 0, 0, 0.8.
 template <typename Scalar>
 struct FrictionTpl {
   Scalar axle_viscous = Scalar(0.0);   ///< c_w [N m s/rad], at each driven axle
@@ -63,7 +63,7 @@ struct FrictionTpl {
   Scalar ground_mu = Scalar(0.8);      ///< mu [-], floor friction coefficient (slip checks only)
 };
 
-/// All parameters of the robot. Default-constructed, it holds the RICIMAF values of MODEL.md
+/// All parameters of the robot. Default-constructed, it holds the RICIMAF values of docs/model.md
 /// section 3. Plain values: ModelTpl validates them and derives its constants from them. The
 /// stepper motors that may drive its wheels are DriveParamsTpl's (drive_params.hpp).
 template <typename Scalar>
@@ -75,11 +75,11 @@ struct ParamsTpl {
 
   /// p = a + b [m]: the swivel axis position along x_b.
   Scalar pivot() const { return geometry.caster_pivot_offset; }
-  /// J_w + N^2 J_m [kg m^2]: effective spin inertia of one driven wheel (MODEL.md section 3).
+  /// J_w + N^2 J_m [kg m^2]: effective spin inertia of one driven wheel (docs/model.md section 3).
   Scalar effective_wheel_spin_inertia() const {
     return inertia.wheel_spin_inertia + motor.gear_ratio * motor.gear_ratio * motor.rotor_inertia;
   }
-  /// m = m_c + 2 m_w + m_f + m_cw [kg]: total mass (MODEL.md section 10).
+  /// m = m_c + 2 m_w + m_f + m_cw [kg]: total mass (docs/model.md section 10).
   Scalar total_mass() const {
     return inertia.chassis_mass + Scalar(2) * inertia.wheel_mass + inertia.fork_mass +
            inertia.caster_wheel_mass;
@@ -141,7 +141,7 @@ void for_each_parameter(P &p, F &&f) {
   f("friction.ground_mu", p.friction.ground_mu, Range::NonNegative);
 }
 
-/// Checks every parameter against INTERFACE.md's ranges; no exceptions, usable in firmware.
+/// Checks every parameter against docs/files.md's ranges; no exceptions, usable in firmware.
 /// \return the first parameter out of range, or `ok`.
 template <typename Scalar>
 ParamCheck validate(const ParamsTpl<Scalar> &params) {
@@ -180,21 +180,21 @@ inline InvalidParameterHandler &invalid_parameter_handler() {
 #endif
 }
 
-/// The robot: its parameters (MODEL.md section 3), validated, and the constants derived from them
-/// once (the products that appear in the mass matrix of MODEL.md section 6). Every physics
+/// The robot: its parameters (docs/model.md section 3), validated, and the constants derived from them
+/// once (the products that appear in the mass matrix of docs/model.md section 6). Every physics
 /// function takes a ModelTpl, so it never recomputes them. Immutable: the accessors are read-only,
 /// so the cache cannot disagree with the parameters; to change a parameter, build a new model
 /// from modified ParamsTpl (which validates it again). There is no separate workspace ("Data")
 /// object: every function of the core returns its fixed-size result by value.
 ///
-/// Notation (MODEL.md section 3): r, l, a, p = a + b, d, r_c; masses m_c, m_w, m_f, m_cw.
+/// Notation (docs/model.md section 3): r, l, a, p = a + b, d, r_c; masses m_c, m_w, m_f, m_cw.
 template <typename Scalar>
 class ModelTpl {
 public:
-  /// The RICIMAF values of MODEL.md section 3 (ParamsTpl's defaults).
+  /// The RICIMAF values of docs/model.md section 3 (ParamsTpl's defaults).
   ModelTpl() { derive(); }
 
-  /// Validates `prm` (validate(): INTERFACE.md's ranges) and derives the constants. On invalid
+  /// Validates `prm` (validate(): docs/files.md's ranges) and derives the constants. On invalid
   /// parameters: throws InvalidParameter when exceptions are on; otherwise calls
   /// invalid_parameter_handler() (a trap by default). Firmware: see create().
   explicit ModelTpl(const ParamsTpl<Scalar> &prm) : params_(prm) {
@@ -292,7 +292,7 @@ private:
 using Model = ModelTpl<double>;
 using Modelf = ModelTpl<float>;
 
-/// Standard gravity g [m/s^2] (MODEL.md section 10).
+/// Standard gravity g [m/s^2] (docs/model.md section 10).
 template <typename Scalar>
 constexpr Scalar gravity() {
   return Scalar(9.80665);

@@ -1,6 +1,6 @@
 /// \file profile.hpp
 /// \brief Piecewise-linear two-channel profiles: the torque breakpoints of a scenario and the
-///        wheel-rate breakpoints of a motion (INTERFACE.md).
+///        wheel-rate breakpoints of a motion (docs/files.md).
 ///
 /// The breakpoints live in a storage the profile holds by value: in the core a BreakpointView
 /// (a pointer and a count, no heap: the caller keeps the array alive), on a host any container
@@ -39,7 +39,7 @@ private:
   int count_ = 0;
 };
 
-/// Linear between breakpoints, held before the first and after the last (INTERFACE.md). The
+/// Linear between breakpoints, held before the first and after the last (docs/files.md). The
 /// breakpoints have strictly increasing t (the loaders check it); an empty profile is zero.
 /// \tparam Storage BreakpointView<Scalar> (default) or an owning container of BreakpointTpl<Scalar>.
 template <typename Scalar, typename Storage = BreakpointView<Scalar>>
@@ -59,7 +59,7 @@ public:
   PiecewiseLinearTpl<Scalar> view() const { return PiecewiseLinearTpl<Scalar>(points_.data(), size()); }
 
   /// Index of the segment that contains t: the largest k with t_k <= t, or -1 before the first.
-  /// At a breakpoint time this is the segment that starts there (MODEL.md section 11).
+  /// At a breakpoint time this is the segment that starts there (docs/model.md section 11).
   int segment(Scalar t) const {
     const BreakpointTpl<Scalar> *p = points_.data();
     int lo = -1, hi = size(); // invariant: t_lo <= t < t_hi
@@ -87,7 +87,7 @@ public:
   }
 
   /// The slope at t [unit/s]: that of the segment that starts at or contains t; zero before the
-  /// first breakpoint and from the last one on (MODEL.md section 11).
+  /// first breakpoint and from the last one on (docs/model.md section 11).
   Vector2<Scalar> slope(Scalar t) const {
     const int k = segment(t);
     if (k < 0 || k >= size() - 1) return Vector2<Scalar>::Zero();

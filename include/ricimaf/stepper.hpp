@@ -1,5 +1,5 @@
 /// \file stepper.hpp
-/// \brief The hybrid stepper motors that drive RICIMAF's wheels (MODEL.md section 13): their
+/// \brief The hybrid stepper motors that drive RICIMAF's wheels (docs/model.md section 13): their
 ///        parameters, the voltage-limited torque amplitude T_0(omega_m), the torque law, the load
 ///        angle and the lost steps, the pull-out torque and its curve.
 ///
@@ -20,7 +20,7 @@
 
 namespace ricimaf {
 
-/// The driver model of the phase currents (MODEL.md section 15; `stepper.driver`).
+/// The driver model of the phase currents (docs/model.md section 15; `stepper.driver`).
 enum class StepperDriver : int {
   Ideal = 0,   ///< the currents are what the driver sets (section 13, quasi-static): no electrical states
   Current = 1, ///< a cycle-averaged chopper: per-phase current loop of bandwidth f_c, clamped to +-V_s
@@ -43,10 +43,10 @@ constexpr const char *driver_name(StepperDriver d) {
   return valid_choice(d) ? kStepperDriverNames[int(d)] : "?";
 }
 
-/// The largest microstep count of `stepper.microsteps` (MODEL.md section 15).
+/// The largest microstep count of `stepper.microsteps` (docs/model.md section 15).
 constexpr int kMaxMicrosteps = 256;
 
-/// The stepper motor and its driver (MODEL.md section 13, table "Parameters"; the `stepper:`
+/// The stepper motor and its driver (docs/model.md section 13, table "Parameters"; the `stepper:`
 /// section of a parameter file). Default-constructed it holds the RICIMAF values: a
 /// 17HS4401-class NEMA-17 motor on a 12 V sine-cosine microstepping driver set to 1.2 A.
 ///
@@ -63,7 +63,7 @@ struct StepperTpl {
   Scalar damping = Scalar(5.0e-3);          ///< b_m [N m s/rad], shaft viscous damping (estimate)
   Scalar run_current = Scalar(1.2);         ///< I_run [A RMS], the driver's setting (default: rated_current)
   Scalar supply_voltage = Scalar(12.0);     ///< V_s [V], the driver's supply
-  // --- MODEL.md section 15: the phase currents and the driver ---------------------------------
+  // --- docs/model.md section 15: the phase currents and the driver ---------------------------------
   StepperDriver driver = StepperDriver::Ideal; ///< the driver model (ideal: section 13 exactly)
   Scalar current_bandwidth = Scalar(3000);     ///< f_c [Hz], the `current` driver's loop bandwidth
   /// g [V s/rad at the shaft], the `voltage` driver's back-EMF feed-forward; default K_m =
@@ -95,7 +95,7 @@ struct StepperTpl {
 using Stepper = StepperTpl<double>;
 using Stepperf = StepperTpl<float>;
 
-/// Calls `f(key, value_ref, range)` for every stepper parameter, in parameter-file order (MODEL.md
+/// Calls `f(key, value_ref, range)` for every stepper parameter, in parameter-file order (docs/model.md
 /// section 13): the one list of keys and ranges that validate() and the YAML loader use.
 /// `stepper.rotor_teeth` is passed as an `int` reference with Range::Positive, which for an
 /// integer means >= 1, `stepper.microsteps` as an `int` with Range::Microsteps (0..256),
@@ -120,14 +120,14 @@ void for_each_stepper_parameter(S &s, F &&f) {
 }
 
 /// The default of `stepper.voltage_gradient` for these parameters: K_m = T_hold / (sqrt 2 I_rated)
-/// [V s/rad] (MODEL.md section 15's table), the back-EMF constant, so V_a = R I_pk + K_m |omega_cmd|
+/// [V s/rad] (docs/model.md section 15's table), the back-EMF constant, so V_a = R I_pk + K_m |omega_cmd|
 /// feeds the back-EMF of the commanded speed forward.
 template <typename Scalar>
 Scalar default_voltage_gradient(const StepperTpl<Scalar> &s) {
   return s.holding_torque / (Scalar(1.41421356237309504880) * s.rated_current);
 }
 
-/// Checks every stepper parameter against MODEL.md section 13's ranges (rotor_teeth >= 1, the
+/// Checks every stepper parameter against docs/model.md section 13's ranges (rotor_teeth >= 1, the
 /// others finite and > 0 or >= 0); no exceptions, usable in firmware.
 /// \return the first parameter out of range, or `ok`.
 template <typename Scalar>
@@ -137,7 +137,7 @@ ParamCheck validate(const StepperTpl<Scalar> &stepper) {
   return first.result;
 }
 
-/// One stepper motor with its gearbox, as the wheel sees it (MODEL.md section 13): the torque
+/// One stepper motor with its gearbox, as the wheel sees it (docs/model.md section 13): the torque
 /// amplitude T_0(omega_m), the torque law, the load angle and its bookkeeping, the pull-out torque.
 ///
 /// Built once from the parameters and the gear ratio N (`motor.gear_ratio`, motor turns per wheel
@@ -161,7 +161,7 @@ public:
 
   StepperMotorTpl() : StepperMotorTpl(StepperTpl<Scalar>{}, Scalar(1)) {}
 
-  /// \param[in] stepper    the motor and driver (MODEL.md section 13).
+  /// \param[in] stepper    the motor and driver (docs/model.md section 13).
   /// \param[in] gear_ratio N [-], motor turns per wheel turn (`motor.gear_ratio`).
   StepperMotorTpl(const StepperTpl<Scalar> &stepper, Scalar gear_ratio) : prm_(stepper), gear_(gear_ratio) {
     using std::sqrt;
@@ -204,9 +204,9 @@ public:
   Scalar gear_ratio() const { return gear_; }
   /// N_r [-] as a Scalar.
   Scalar rotor_teeth() const { return teeth_; }
-  /// K_m = T_hold / (sqrt 2 I_rated) [N m / A], the peak torque constant (MODEL.md section 13).
+  /// K_m = T_hold / (sqrt 2 I_rated) [N m / A], the peak torque constant (docs/model.md section 13).
   Scalar torque_constant() const { return k_m_; }
-  /// I = sqrt 2 I_run [A], the peak phase current the driver sets (MODEL.md section 13).
+  /// I = sqrt 2 I_run [A], the peak phase current the driver sets (docs/model.md section 13).
   Scalar peak_current() const { return i_peak_; }
   /// T_0(0) [N m], the standstill amplitude: T_hold I_run / I_rated while R I <= V_s, else K_m V_s / R.
   Scalar standstill_amplitude() const { return t_flat_; }
@@ -236,7 +236,7 @@ public:
   }
 
   // --- the torque amplitude ------------------------------------------------------------------
-  /// The voltage-limited quasi-static torque amplitude T_0(omega_m) [N m] (MODEL.md section 13,
+  /// The voltage-limited quasi-static torque amplitude T_0(omega_m) [N m] (docs/model.md section 13,
   /// "Voltage limit"); even in omega_m.
   ///
   /// Below the onset T_0 = K_m I (constant). Above it T_0 = K_m I(w), w = |omega_m|, with I(w)
@@ -279,7 +279,7 @@ public:
   }
 
   /// Pull-out torque [N m] at the shaft speed `omega_m` [rad/s]: the largest steady load the motor
-  /// holds at that speed, T_0(omega_m) - b_m |omega_m| (INTERFACE.md `pullout`, MODEL.md section 13);
+  /// holds at that speed, T_0(omega_m) - b_m |omega_m| (docs/files.md `pullout`, docs/model.md section 13);
   /// negative beyond pullout_zero_speed() (there it cannot even carry its own damping).
   Scalar pullout_torque(Scalar omega_m) const {
     using std::abs;
@@ -287,7 +287,7 @@ public:
   }
 
   // --- the torque law ------------------------------------------------------------------------
-  /// The motor shaft torque (MODEL.md section 13)
+  /// The motor shaft torque (docs/model.md section 13)
   ///   T_m = T_0(omega_m) sin(delta) - T_d sin(4 N_r theta_m) - b_m omega_m  [N m]
   /// as a function of three independent arguments; the load angle is an argument of its own
   /// (delta = phi_cmd - N_r theta_m), so a caller keeps its precision by forming it from the
@@ -314,10 +314,10 @@ public:
     return t0 * s - t_d_ * sin(detent_angle) - b_m_ * omega_m;
   }
 
-  /// The wheel-axle torque of the motor (MODEL.md section 13), tau = N T_m with theta_m = N theta,
+  /// The wheel-axle torque of the motor (docs/model.md section 13), tau = N T_m with theta_m = N theta,
   /// omega_m = N thetadot and delta = N_r N (theta_cmd - theta):
   ///   tau = N [T_0(N thetadot) sin(N_r N (theta_cmd - theta)) - T_d sin(4 N_r N theta) - b_m N thetadot]
-  /// The optional partial derivatives are the entries the DAE Jacobian gains (MODEL.md section
+  /// The optional partial derivatives are the entries the DAE Jacobian gains (docs/model.md section
   /// 13, "Equations"); each costs nothing when its pointer is null:
   ///   dtau/dtheta     = -N^2 N_r [T_0 cos(delta) + 4 T_d cos(4 N_r N theta)]      [N m/rad]
   ///   dtau/dthetadot  = N^2 [T_0'(omega_m) sin(delta) - b_m]                     [N m s/rad]
@@ -348,11 +348,11 @@ public:
   }
 
   /// The torque amplitude at the wheel, N T_0(N thetadot) [N m] (the `torque_limit` column of
-  /// INTERFACE.md `drive`).
+  /// docs/files.md `drive`).
   Scalar wheel_torque_limit(Scalar thetadot) const { return gear_ * amplitude(gear_ * thetadot); }
 
   // --- load angle and synchronism ------------------------------------------------------------
-  /// Load angle delta = N_r N (theta_cmd - theta) [electrical rad], not wrapped (MODEL.md section 13).
+  /// Load angle delta = N_r N (theta_cmd - theta) [electrical rad], not wrapped (docs/model.md section 13).
   Scalar load_angle(Scalar theta_cmd, Scalar theta) const {
     return electrical_per_wheel_ * (theta_cmd - theta);
   }
@@ -361,7 +361,7 @@ public:
   /// (9.22e18) with the factor 4 applied.
   static constexpr long long kMaxLostSteps = 8000000000000000000LL;
 
-  /// Full steps lost at the load angle `delta` [electrical rad]: 4 round(delta / (2 pi)) (MODEL.md
+  /// Full steps lost at the load angle `delta` [electrical rad]: 4 round(delta / (2 pi)) (docs/model.md
   /// section 13), signed like delta (> 0 when the rotor is behind the command). One electrical
   /// period is 4 full steps. An odd multiple of pi, where the rotor sits on the unstable
   /// equilibrium between two stable positions, rounds away from zero (std::llround), the same
@@ -383,7 +383,7 @@ public:
     return 4 * std::llround(periods);
   }
 
-  /// Torque margin 1 - |sin delta| [-] (MODEL.md section 13): 1 at delta = 0, 0 at the pull-out
+  /// Torque margin 1 - |sin delta| [-] (docs/model.md section 13): 1 at delta = 0, 0 at the pull-out
   /// load angle pi/2.
   static Scalar torque_margin(Scalar delta) {
     using std::abs;
@@ -410,7 +410,7 @@ public:
   }
 
 private:
-  /// The shaft speed where T_0(w) = b_m w (MODEL.md section 13; the end of the pull-out curve).
+  /// The shaft speed where T_0(w) = b_m w (docs/model.md section 13; the end of the pull-out curve).
   /// T_0 - b_m w falls strictly from T_0(0) > 0 (b_m > 0), so the zero is unique. Below the onset
   /// it is K_m I / b_m. Above, K_m I(w) = b_m w: with I = (b_m / K_m) w in the voltage equation,
   /// (N_r L (b_m/K_m) w^2)^2 + ((R b_m / K_m + K_m) w)^2 = V_s^2, a quadratic in z = w^2,
@@ -447,7 +447,7 @@ private:
 using StepperMotor = StepperMotorTpl<double>;
 using StepperMotorf = StepperMotorTpl<float>;
 
-/// One row of the pull-out curve (INTERFACE.md `pullout`, in its column order).
+/// One row of the pull-out curve (docs/files.md `pullout`, in its column order).
 template <typename Scalar>
 struct PullOutRowTpl {
   Scalar full_steps_per_s; ///< shaft speed in full steps per second: omega_m / ((pi/2) / N_r) [1/s]
@@ -458,7 +458,7 @@ struct PullOutRowTpl {
   Scalar torque_wheel;     ///< N torque_motor [N m] at the wheel
 };
 
-/// The pull-out curve (INTERFACE.md `pullout`, MODEL.md section 13) row by row: calls
+/// The pull-out curve (docs/files.md `pullout`, docs/model.md section 13) row by row: calls
 /// `f(const PullOutRowTpl<Scalar> &)` for `intervals + 1` shaft speeds from 0 to
 /// pullout_zero_speed() (whose row has torque 0 exactly: that is where the curve ends).
 ///

@@ -1,6 +1,6 @@
 /// \file stepper_drive.hpp
 /// \brief The robot's two stepper motors as a wheel-torque input (input.hpp): the torques the
-///        motors give at the commanded wheel angles (MODEL.md section 13), with their Jacobian and
+///        motors give at the commanded wheel angles (docs/model.md section 13), with their Jacobian and
 ///        the switching functions of the voltage limit, and the open-loop drive whose step-rate
 ///        command is a motion file's wheel-rate profile (`ricimaf-sim drive`).
 ///
@@ -17,7 +17,7 @@
 
 namespace ricimaf {
 
-/// The two wheel motors (identical, MODEL.md section 13) at given commanded wheel angles: the
+/// The two wheel motors (identical, docs/model.md section 13) at given commanded wheel angles: the
 /// torque law of StepperMotorTpl on both wheels, with the entries of d tau / d(q, v) and the
 /// switching functions where T_0 has a kink in the shaft speed.
 template <typename Scalar>
@@ -37,7 +37,7 @@ public:
   const StepperMotorTpl<Scalar> &motor() const { return motor_; }
 
   /// (tau_r, tau_l) [N m] on the wheel axles for the commanded wheel angles theta_cmd [rad] at
-  /// the coordinates q and rates v (MODEL.md section 13: tau = N T_m). With J, also d tau / d(q, v)
+  /// the coordinates q and rates v (docs/model.md section 13: tau = N T_m). With J, also d tau / d(q, v)
   /// (only the wheel angles and their rates enter); with dtau_dcmd, d tau_i / d theta_cmd_i.
   Vector2<Scalar> torque(const Vector2<Scalar> &theta_cmd, const Vector7<Scalar> &q, const Vector7<Scalar> &v,
                          InputJacobianTpl<Scalar> *J = nullptr, Vector2<Scalar> *dtau_dcmd = nullptr) const {
@@ -86,7 +86,7 @@ private:
 };
 using StepperPair = StepperPairTpl<double>;
 
-/// The open-loop stepper drive (MODEL.md section 13, `ricimaf-sim drive`): the step-rate command
+/// The open-loop stepper drive (docs/model.md section 13, `ricimaf-sim drive`): the step-rate command
 /// is a wheel-rate profile eta_cmd(t) (a motion file's wheel_rates), the commanded wheel angles
 /// theta_cmd(t) = theta(0) + integral of eta_cmd from 0 (piecewise quadratic), and the wheel
 /// torques those of the two motors. An input of input.hpp: state dependent (the wheel angles and
@@ -101,7 +101,7 @@ public:
 
   /// \param command the step-rate command as wheel rates (dtheta_r, dtheta_l) [rad/s] against t [s].
   /// \param theta0 the wheel angles at t = 0 [rad] (the rotors sit at the commanded angle: load
-  ///        angle 0, MODEL.md section 13).
+  ///        angle 0, docs/model.md section 13).
   StepperDriveTpl(const StepperPairTpl<Scalar> &motors, Profile command, const Vector2<Scalar> &theta0)
       : motors_(motors), command_(std::move(command)), theta0_(theta0),
         F0_(command_.antiderivative(Scalar(0))) {}

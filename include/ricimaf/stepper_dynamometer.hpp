@@ -1,6 +1,6 @@
 /// \file stepper_dynamometer.hpp
 /// \brief The pull-out torque of a motor with a non-ideal driver as a dynamometer measures it
-///        (MODEL.md section 15, "Pull-out curve with a non-ideal driver"): the motor alone, its
+///        (docs/model.md section 15, "Pull-out curve with a non-ideal driver"): the motor alone, its
 ///        command accelerated from rest to a speed, held, then braked by a rising torque until
 ///        the first pole slip. Core: Eigen only (the Dormand-Prince integrator), no heap, no
 ///        exceptions, float and double.
@@ -14,7 +14,7 @@
 
 namespace ricimaf {
 
-/// The protocol of the simulated dynamometer (MODEL.md section 15). Units at the motor shaft.
+/// The protocol of the simulated dynamometer (docs/model.md section 15). Units at the motor shaft.
 template <typename Scalar>
 struct DynamometerTpl {
   Scalar load_inertia = Scalar(0);    ///< J_L [kg m^2] at the shaft, beside the rotor's J_m; >= 0
@@ -43,7 +43,7 @@ struct DynamometerPointTpl {
   long steps = 0;               ///< accepted integrator steps
 };
 
-/// The dynamometer of MODEL.md section 15 at the shaft speed `speed` [rad/s] (>= 0): the motor
+/// The dynamometer of docs/model.md section 15 at the shaft speed `speed` [rad/s] (>= 0): the motor
 /// alone, (J_m + J_L) omega_m' = T_m - T_L, with T_m = T_em - T_d sin 4 theta_e - b_m omega_m and
 /// the phase currents of `el` (PhaseElectricsTpl at gear ratio 1) as states. The command starts at
 /// rest with the rotor at its angle and the currents at their references, accelerates at alpha_p
@@ -204,18 +204,18 @@ DynamometerPointTpl<Scalar> dynamometer_point(const PhaseElectricsTpl<Scalar> &e
   return out;
 }
 
-/// One row of the dynamometer's pull-out curve (INTERFACE.md `pullout` with a non-ideal driver):
+/// One row of the dynamometer's pull-out curve (docs/files.md `pullout` with a non-ideal driver):
 /// the ideal curve's columns, torque_motor the dynamometer's figure, then the section 13 value and
 /// the flag.
 template <typename Scalar>
 struct DynamometerRowTpl {
   PullOutRowTpl<Scalar> curve;     ///< speeds; torque_motor, torque_wheel the dynamometer's [N m]
-  Scalar torque_motor_ideal;       ///< max(T_0(omega_m) - b_m omega_m, 0) [N m] (MODEL.md section 13)
+  Scalar torque_motor_ideal;       ///< max(T_0(omega_m) - b_m omega_m, 0) [N m] (docs/model.md section 13)
   bool unstable;                   ///< slipped before the brake started (torque 0)
   DynamometerPointTpl<Scalar> run; ///< how the run at this speed ended
 };
 
-/// The dynamometer's pull-out curve (MODEL.md section 15): calls `f(const DynamometerRowTpl &)`
+/// The dynamometer's pull-out curve (docs/model.md section 15): calls `f(const DynamometerRowTpl &)`
 /// for the shaft speeds 0, s, 2 s, ... (s = `step_full_steps` full steps per second) with the
 /// section 13 onset and end speed inserted, continued past the end until the first unstable row,
 /// which is the last one. Stops early when `f` returns false, when a run fails (its row is still

@@ -1,5 +1,5 @@
 /// \file stepper_electrical.hpp
-/// \brief One stepper motor's phase currents and its driver (MODEL.md section 15): the back-EMF,
+/// \brief One stepper motor's phase currents and its driver (docs/model.md section 15): the back-EMF,
 ///        the phase equations L di/dt = v - R i - e, the torque of the currents, the driver's
 ///        table angle (continuous or microstepped), and the two driver laws (`current`: a clamped
 ///        cycle-averaged chopper; `voltage`: voltage-mode PWM with a back-EMF gradient).
@@ -22,7 +22,7 @@ struct PhasePairTpl {
   Scalar a = Scalar(0), b = Scalar(0);
 };
 
-/// The electrical side of one motor with its driver (MODEL.md section 15). Notation: theta_e =
+/// The electrical side of one motor with its driver (docs/model.md section 15). Notation: theta_e =
 /// N_r theta_m the rotor's electrical angle [rad] (theta_m the shaft angle, theta_m = N theta),
 /// omega_m the shaft speed [rad/s], phi_q the driver's table angle [electrical rad], i = (i_A, i_B)
 /// the phase currents [A], v = (v_A, v_B) the phase voltages [V].
@@ -41,7 +41,7 @@ class PhaseElectricsTpl {
 public:
   PhaseElectricsTpl() : PhaseElectricsTpl(StepperTpl<Scalar>{}, Scalar(1)) {}
 
-  /// \param[in] stepper    the motor and driver (MODEL.md sections 13 and 15).
+  /// \param[in] stepper    the motor and driver (docs/model.md sections 13 and 15).
   /// \param[in] gear_ratio N [-], motor turns per wheel turn.
   PhaseElectricsTpl(const StepperTpl<Scalar> &stepper, Scalar gear_ratio)
       : driver_(stepper.driver), microsteps_(stepper.microsteps), gear_(gear_ratio) {
@@ -77,7 +77,7 @@ public:
   Scalar detent_torque() const { return t_d_; }   ///< T_d [N m]
 
   /// The table level of the commanded electrical angle phi_cmd [rad]: floor(phi_cmd / D + 1/2)
-  /// (MODEL.md section 15), as a Scalar holding an integer; 0 for the continuous table.
+  /// (docs/model.md section 15), as a Scalar holding an integer; 0 for the continuous table.
   Scalar table_level(Scalar phi_cmd) const {
     using std::floor;
     return microsteps_ > 0 ? floor(phi_cmd / step_ + Scalar(0.5)) : Scalar(0);
@@ -107,7 +107,7 @@ public:
     return va < v_s_ ? va : v_s_;
   }
 
-  /// The phase voltages the driver applies [V] (MODEL.md section 15): `current`: clamp(u, -V_s,
+  /// The phase voltages the driver applies [V] (docs/model.md section 15): `current`: clamp(u, -V_s,
   /// V_s) per phase (chopper_command()); `voltage`: V_a (cos phi_q, sin phi_q); `ideal`: the
   /// voltages that hold the currents at their references in the steady state, R i* (a driver
   /// without dynamics has no other; only for completeness).
@@ -176,7 +176,7 @@ public:
     return k_m_ * (-i.a * sin(theta_e) + i.b * cos(theta_e));
   }
 
-  /// The shaft torque T_m = T_em - T_d sin(4 theta_e) - b_m omega_m [N m] (MODEL.md section 15).
+  /// The shaft torque T_m = T_em - T_d sin(4 theta_e) - b_m omega_m [N m] (docs/model.md section 15).
   Scalar shaft_torque(Scalar theta_e, Scalar omega_m, const PhasePairTpl<Scalar> &i) const {
     using std::sin;
     return electromagnetic_torque(theta_e, i) - t_d_ * sin(Scalar(4) * theta_e) - b_m_ * omega_m;

@@ -1,5 +1,5 @@
 /// \file trajectory.hpp
-/// \brief One output row of a trajectory (the INTERFACE.md CSV columns) from a state, the
+/// \brief One output row of a trajectory (the docs/files.md CSV columns) from a state, the
 ///        torques and the multipliers, shared by the torque-driven and the motion-driven paths.
 #pragma once
 
@@ -8,7 +8,7 @@
 
 namespace ricimaf {
 
-/// Everything a trajectory row reports (INTERFACE.md "Trajectory CSV" and "Load columns").
+/// Everything a trajectory row reports (docs/files.md "Trajectory CSV" and "Load columns").
 template <typename Scalar>
 struct TrajectoryRowTpl {
   Scalar t = Scalar(0);                             ///< [s]

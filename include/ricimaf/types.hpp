@@ -1,5 +1,5 @@
 /// \file types.hpp
-/// \brief Fixed-size Eigen types (MODEL.md section 2); the sizes and indices they are used with
+/// \brief Fixed-size Eigen types (docs/model.md section 2); the sizes and indices they are used with
 ///        (NQ, coord::, body::, Constraint, ...) are those of layout.hpp, which it includes.
 #pragma once
 

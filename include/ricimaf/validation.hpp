@@ -1,5 +1,5 @@
 /// \file validation.hpp
-/// \brief What the parameter checks share (INTERFACE.md "Parameter file", MODEL.md sections 3 and
+/// \brief What the parameter checks share (docs/files.md "Parameter file", docs/model.md sections 3 and
 ///        13): the ranges a parameter may lie in, their text for messages, the outcome of a check
 ///        and its sentence.
 ///
@@ -13,13 +13,13 @@
 
 namespace ricimaf {
 
-/// The physical range a parameter must lie in (INTERFACE.md, "Parameter file").
+/// The physical range a parameter must lie in (docs/files.md, "Parameter file").
 enum class Range {
   Positive,    ///< finite and > 0
   NonNegative, ///< finite and >= 0
   Finite,      ///< any finite value
   NonZero,     ///< finite and != 0 (a signed setting, e.g. a tracking gain whose sign is a direction)
-  Microsteps,  ///< an integer from 0 to 256 (`stepper.microsteps`, MODEL.md section 15)
+  Microsteps,  ///< an integer from 0 to 256 (`stepper.microsteps`, docs/model.md section 15)
   Choice,      ///< one of a list of names (an enumeration, e.g. `stepper.driver`; in_range(): >= 0)
 };
 

@@ -2,8 +2,8 @@
 
 The C++ library's parameters, inputs and commands (simulate, inverse, drive, track) with NumPy
 results, the core functions vectorised over a batch axis, and sweep() for many runs on this machine's cores
-or on a Dask cluster. SI units throughout (MODEL.md); the columns of a result are those of the
-command line's CSV (INTERFACE.md).
+or on a Dask cluster. SI units throughout (docs/model.md); the columns of a result are those of the
+command line's CSV (docs/files.md).
 
     import ricimaf
     p = ricimaf.Params.from_file("data/params.yaml")

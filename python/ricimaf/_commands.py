@@ -186,7 +186,7 @@ def inverse(
     params: ParamsLike, motion: MotionLike, *, rtol: float = 1e-8, atol: float = 1e-10, max_steps: Optional[int] = None
 ) -> Result:
     """Inverse dynamics, commanded wheel rates in (``ricimaf-sim inverse``): the torques the motion
-    needs and the floor forces, the same rows as its CSV (MODEL.md section 11).
+    needs and the floor forces, the same rows as its CSV (docs/model.md section 11).
 
     params: a Params, a parameter file path or a mapping; motion: a Motion, a motion file path or
     a mapping. rtol [1], atol [m, rad]: the tolerances of the coordinate integration; max_steps: a
@@ -200,7 +200,7 @@ def drive(
     max_steps: Optional[int] = None
 ) -> Result:
     """The motion's wheel rates sent to the two steppers as their step-rate command, the robot
-    integrated under the motors' torques (``ricimaf-sim drive``; MODEL.md section 13): the same
+    integrated under the motors' torques (``ricimaf-sim drive``; docs/model.md section 13): the same
     rows as its CSV (the standard columns, then theta_cmd, load_angle, lost_steps and
     torque_limit for each wheel). ``summary.stepper`` has each motor's pole slips, lost steps
     and smallest torque margin.
@@ -216,7 +216,7 @@ def track(
     params: ParamsLike, tracking: TrackingLike, *, integrator: str = "ida", rtol: float = 1e-8, atol: float = 1e-10,
     max_steps: Optional[int] = None, window_from: Optional[float] = None
 ) -> Result:
-    """Closed-loop tracking (``ricimaf-sim track``; MODEL.md section 14): the robot of ``params``
+    """Closed-loop tracking (``ricimaf-sim track``; docs/model.md section 14): the robot of ``params``
     driven by the controller of ``tracking`` (a Tracking, a tracking file path or a mapping) at its
     period, every sample an event of the integration. The same rows as the CSV: the standard
     columns, the stepper columns (stepper drive), the tracking columns (x_ref ... dtheta_cmd_l),

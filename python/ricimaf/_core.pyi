@@ -24,7 +24,7 @@ FloatArray = npt.NDArray[np.float64]
 _Path = Union[str, "PathLike[str]"]
 
 class Params:
-    """The robot's parameters by their file names, always valid (MODEL.md sections 3, 13)."""
+    """The robot's parameters by their file names, always valid (docs/model.md sections 3, 13)."""
 
     @overload
     def __init__(self) -> None: ...

@@ -1,4 +1,4 @@
-"""identify(): parameters fitted to logged runs (MODEL.md section 16), the command line's
+"""identify(): parameters fitted to logged runs (docs/model.md section 16), the command line's
 ``ricimaf-sim identify`` as a function returning an IdentifyResult (the report's figures, the
 fitted Params). The fit itself is C++ (ricimaf/commands/identify.hpp, ``_core.identify``), run
 with the GIL released."""
@@ -71,7 +71,7 @@ def identify(
     step: float = 1e-3,
 ) -> IdentifyResult:
     """Fits the keys of the experiments file's ``fit`` to its logged runs, starting from ``params``
-    (a Params, a parameter file or a mapping), and predicts its held-out runs (MODEL.md section 16,
+    (a Params, a parameter file or a mapping), and predicts its held-out runs (docs/model.md section 16,
     docs/identification.md). ValueError for a bad file or option, with the command line's message."""
     d = _core.identify(
         as_params(params),

@@ -19,7 +19,7 @@ __all__ = ["ContactSummary", "MotorReport", "MotorElectrical", "MotorTorqueNeed"
 
 @dataclasses.dataclass(frozen=True)
 class ContactSummary:
-    """Slip and lift of one contact over a run (MODEL.md section 10).
+    """Slip and lift of one contact over a run (docs/model.md section 10).
 
     Slip is a row with N > 0 and grip > mu; lift a row with N <= 0 (grip = inf).
     """
@@ -49,7 +49,7 @@ class ContactSummary:
 
 @dataclasses.dataclass(frozen=True)
 class MotorReport:
-    """One stepper over a ``drive`` run (MODEL.md section 13; docs/stepper.md)."""
+    """One stepper over a ``drive`` run (docs/model.md section 13; docs/stepper.md)."""
 
     name: str  #: "right" or "left"
     pole_slip: bool  #: whether the load angle passed pi (a pole slip: the motor lost steps; not floor slip)
@@ -76,7 +76,7 @@ class MotorReport:
 @dataclasses.dataclass(frozen=True)
 class MotorElectrical:
     """One stepper's electrical figures over a ``drive`` or ``track`` run with the phase currents
-    as states (``stepper.driver`` current or voltage; MODEL.md section 15, docs/stepper.md)."""
+    as states (``stepper.driver`` current or voltage; docs/model.md section 15, docs/stepper.md)."""
 
     name: str  #: "right" or "left"
     max_current: float  #: largest current amplitude sqrt(i_A^2 + i_B^2) over the rows [A]
@@ -106,7 +106,7 @@ class MotorTorqueNeed:
 
 @dataclasses.dataclass(frozen=True)
 class TrackingSummary:
-    """The tracking figures of a ``track`` run (MODEL.md section 14, "Reported per run"): the
+    """The tracking figures of a ``track`` run (docs/model.md section 14, "Reported per run"): the
     robot's true pose against the reference over the output rows, and over the late window from
     ``window_from`` (``track(..., window_from=T)``, ``--from T``; default half the duration), where
     the start transient no longer dominates."""
@@ -250,7 +250,7 @@ def _index_of(columns: Sequence[str]) -> Dict[str, int]:
 class Result:
     """The rows and the summary of one run.
 
-    ``result["x"]`` (or ``result.x``) is a column of the CSV of the same run (INTERFACE.md: the 23
+    ``result["x"]`` (or ``result.x``) is a column of the CSV of the same run (docs/files.md: the 23
     fixed columns, the 6 load columns, then the command's own), a float64 array that views the
     binding's buffer without a copy; ``result.values`` is the (rows, columns) table. ``summary``
     is the end-of-run report, ``error`` the exception that stopped the run (None when it

@@ -152,7 +152,7 @@ void store(double *out, const M &m) {
 ricimaf::StepperMotor stepper_motor(const PyParams &p) {
   if (!p.params.has_stepper)
     throw py::value_error(
-        "these parameters have no stepper: section (MODEL.md section 13); the stepper functions "
+        "these parameters have no stepper: section (docs/model.md section 13); the stepper functions "
         "need it");
   return ricimaf::StepperMotor(p.params.stepper, p.params.robot.motor.gear_ratio);
 }
@@ -228,7 +228,7 @@ std::string doc(std::initializer_list<const char *> parts) {
 } // namespace
 
 void bind_functions(py::module_ &m) {
-  // --- kinematics (MODEL.md section 4) -------------------------------------------------------
+  // --- kinematics (docs/model.md section 4) -------------------------------------------------------
   m.def(
       "twist_from_wheel_rates",
       [](const PyParams &p, py::handle eta) {
@@ -248,7 +248,7 @@ void bind_functions(py::module_ &m) {
       py::arg("params"), py::arg("eta"),
       doc({"Body twist (u [m/s], omega [rad/s]) of the wheel rates, shape (..., 2): u = r (eta_r + eta_l) / "
            "2, "
-           "omega = r (eta_r - eta_l) / l (MODEL.md section 4). ",
+           "omega = r (eta_r - eta_l) / l (docs/model.md section 4). ",
            kParams, kEta})
           .c_str());
   m.def(
@@ -266,7 +266,8 @@ void bind_functions(py::module_ &m) {
         return result(out);
       },
       py::arg("params"), py::arg("twist"),
-      doc({"Wheel rates (dtheta_r, dtheta_l) [rad/s] of a body twist, shape (..., 2) (MODEL.md section 4). ",
+      doc({"Wheel rates (dtheta_r, dtheta_l) [rad/s] of a body twist, shape (..., 2) (docs/model.md section "
+           "4). ",
            kParams, "twist: (..., 2) (u [m/s], omega [rad/s])."})
           .c_str());
   m.def(
@@ -281,12 +282,13 @@ void bind_functions(py::module_ &m) {
         return result(out);
       },
       py::arg("params"), py::arg("q"),
-      doc({"psi - (r/l)(theta_r - theta_l) [rad], constant along every admissible motion (MODEL.md section 9 "
+      doc({"psi - (r/l)(theta_r - theta_l) [rad], constant along every admissible motion (docs/model.md "
+           "section 9 "
            "item 17), shape (...). ",
            kParams, kQ})
           .c_str());
 
-  // --- constraints (MODEL.md section 5) ------------------------------------------------------
+  // --- constraints (docs/model.md section 5) ------------------------------------------------------
   m.def(
       "constraint_matrix",
       [](const PyParams &p, py::handle q) {
@@ -295,7 +297,8 @@ void bind_functions(py::module_ &m) {
         });
       },
       py::arg("params"), py::arg("q"),
-      doc({"A(q), shape (..., 5, 7): A(q) qdot = 0 on every admissible motion (MODEL.md section 5; rows: "
+      doc({"A(q), shape (..., 5, 7): A(q) qdot = 0 on every admissible motion (docs/model.md section 5; "
+           "rows: "
            "driven "
            "axle lateral, right rolling, left rolling, caster rolling, caster lateral). ",
            kParams, kQ})
@@ -318,7 +321,8 @@ void bind_functions(py::module_ &m) {
         });
       },
       py::arg("params"), py::arg("q"),
-      doc({"S(q), shape (..., 7, 2): qdot = S(q) eta and A(q) S(q) = 0 (MODEL.md section 5). ", kParams, kQ})
+      doc({"S(q), shape (..., 7, 2): qdot = S(q) eta and A(q) S(q) = 0 (docs/model.md section 5). ", kParams,
+           kQ})
           .c_str());
   m.def(
       "null_space_basis_dot",
@@ -341,7 +345,7 @@ void bind_functions(py::module_ &m) {
       py::arg("params"), py::arg("q"), py::arg("eta"),
       doc({"qdot = S(q) eta [m/s, rad/s], shape (..., 7). ", kParams, kQ, kEta}).c_str());
 
-  // --- dynamics (MODEL.md sections 6-7) ------------------------------------------------------
+  // --- dynamics (docs/model.md sections 6-7) ------------------------------------------------------
   m.def(
       "mass_matrix",
       [](const PyParams &p, py::handle q) {
@@ -350,7 +354,8 @@ void bind_functions(py::module_ &m) {
         });
       },
       py::arg("params"), py::arg("q"),
-      doc({"M(q) = d2T/dqdot2 [kg, kg m, kg m^2], shape (..., 7, 7) (MODEL.md section 7). ", kParams, kQ})
+      doc({"M(q) = d2T/dqdot2 [kg, kg m, kg m^2], shape (..., 7, 7) (docs/model.md section 7). ", kParams,
+           kQ})
           .c_str());
   m.def(
       "bias_forces",
@@ -361,7 +366,7 @@ void bind_functions(py::module_ &m) {
                                      });
       },
       py::arg("params"), py::arg("q"), py::arg("qdot"),
-      doc({"c(q, qdot) = Mdot qdot - dT/dq [N, N m], shape (..., 7) (MODEL.md section 7). ", kParams, kQ,
+      doc({"c(q, qdot) = Mdot qdot - dT/dq [N, N m], shape (..., 7) (docs/model.md section 7). ", kParams, kQ,
            kQdot})
           .c_str());
   m.def(
@@ -395,7 +400,7 @@ void bind_functions(py::module_ &m) {
       },
       py::arg("params"), py::arg("q"), py::arg("eta"), py::arg("tau"),
       doc({"Wheel accelerations etadot [rad/s^2] under the torques tau, shape (..., 2): (S^T M S) etadot + "
-           "S^T (M Sdot eta + c + D S eta) = tau (MODEL.md section 7; only sigma of q is used). ",
+           "S^T (M Sdot eta + c + D S eta) = tau (docs/model.md section 7; only sigma of q is used). ",
            kParams, kQ, kEta, "tau: (..., 2) wheel torques (tau_r, tau_l) [N m]."})
           .c_str());
   m.def(
@@ -416,7 +421,7 @@ void bind_functions(py::module_ &m) {
         return py::make_tuple(result(qdd), result(lam));
       },
       py::arg("params"), py::arg("q"), py::arg("qdot"), py::arg("tau"),
-      doc({"Forward dynamics by the KKT system (MODEL.md section 7): (qddot (..., 7) [m/s^2, rad/s^2], "
+      doc({"Forward dynamics by the KKT system (docs/model.md section 7): (qddot (..., 7) [m/s^2, rad/s^2], "
            "lambda "
            "(..., 5) [N]). qdot must satisfy A(q) qdot = 0. ",
            kParams, kQ, kQdot, "tau: (..., 2) [N m]."})
@@ -438,13 +443,13 @@ void bind_functions(py::module_ &m) {
         return py::make_tuple(result(tau), result(lam));
       },
       py::arg("params"), py::arg("q"), py::arg("eta"), py::arg("etadot"),
-      doc({"Inverse dynamics (MODEL.md section 7): the torques tau (..., 2) [N m] the motion (q, eta, "
+      doc({"Inverse dynamics (docs/model.md section 7): the torques tau (..., 2) [N m] the motion (q, eta, "
            "etadot) "
            "needs and the floor forces lambda (..., 5) [N] (lat, r, l, caster_roll, caster_lat). ",
            kParams, kQ, kEta, "etadot: (..., 2) wheel accelerations [rad/s^2]."})
           .c_str());
 
-  // --- loads (MODEL.md section 10) -----------------------------------------------------------
+  // --- loads (docs/model.md section 10) -----------------------------------------------------------
   m.def(
       "contact_loads",
       [](const PyParams &p, py::handle q, py::handle lam) {
@@ -467,13 +472,14 @@ void bind_functions(py::module_ &m) {
       },
       py::arg("params"), py::arg("q"), py::arg("lam"),
       doc({"Normal loads (..., 3) [N] and grips (..., 3) [1] of the right wheel, left wheel and caster "
-           "(MODEL.md section 10): grip = |tangential force| / N, inf where N <= 0, NaN where the contacts "
+           "(docs/model.md section 10): grip = |tangential force| / N, inf where N <= 0, NaN where the "
+           "contacts "
            "are "
            "collinear. ",
            kParams, kQ, "lam: (..., 5) the multipliers [N]."})
           .c_str());
 
-  // --- the stepper motor law (MODEL.md section 13) -------------------------------------------
+  // --- the stepper motor law (docs/model.md section 13) -------------------------------------------
   m.def(
       "stepper_wheel_torque",
       [](const PyParams &p, py::handle theta_cmd, py::handle theta, py::handle thetadot,
@@ -494,7 +500,7 @@ void bind_functions(py::module_ &m) {
       },
       py::arg("params"), py::arg("theta_cmd"), py::arg("theta"), py::arg("thetadot"),
       py::arg("derivatives") = false,
-      R"doc(The stepper's wheel-axle torque (MODEL.md section 13) [N m], shape (...):
+      R"doc(The stepper's wheel-axle torque (docs/model.md section 13) [N m], shape (...):
 tau = N [T_0(N thetadot) sin(N_r N (theta_cmd - theta)) - T_d sin(4 N_r N theta) - b_m N thetadot].
 params: ricimaf.Params with a stepper section. theta_cmd: commanded wheel angle [rad]; theta:
 wheel angle [rad]; thetadot: wheel rate [rad/s] (each (...), broadcast as the batch rule says).
@@ -508,7 +514,8 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       },
       py::arg("params"), py::arg("delta"), py::arg("theta_m"), py::arg("omega_m"),
       "The motor shaft torque T_m = T_0(omega_m) sin(delta) - T_d sin(4 N_r theta_m) - b_m omega_m [N m] "
-      "(MODEL.md section 13). delta: load angle [electrical rad]; theta_m: shaft angle [rad]; omega_m: shaft "
+      "(docs/model.md section 13). delta: load angle [electrical rad]; theta_m: shaft angle [rad]; omega_m: "
+      "shaft "
       "speed [rad/s].");
   m.def(
       "stepper_amplitude",
@@ -517,7 +524,8 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
         return map_scalar<1>({{{omega_m, "omega_m"}}}, [&](double om) { return motor.amplitude(om); });
       },
       py::arg("params"), py::arg("omega_m"),
-      "The voltage-limited torque amplitude T_0(omega_m) [N m] at the shaft speed omega_m [rad/s] (MODEL.md "
+      "The voltage-limited torque amplitude T_0(omega_m) [N m] at the shaft speed omega_m [rad/s] "
+      "(docs/model.md "
       "section 13, 'Voltage limit').");
   m.def(
       "stepper_pullout_torque",
@@ -593,7 +601,7 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
         return d;
       },
       py::arg("params"),
-      "The motor's constants (MODEL.md section 13): torque_constant K_m [N m/A], peak_current I [A], "
+      "The motor's constants (docs/model.md section 13): torque_constant K_m [N m/A], peak_current I [A], "
       "standstill_amplitude T_0(0) [N m], and the shaft speeds [rad/s] voltage_limit_onset, "
       "amplitude_zero_speed "
       "(V_s / K_m) and pullout_zero_speed.");
@@ -627,7 +635,7 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
         return d;
       },
       py::arg("params"), py::arg("intervals") = 100,
-      "The pull-out curve (INTERFACE.md `pullout`), intervals + 1 speeds from 0 to where it reaches 0 "
+      "The pull-out curve (docs/files.md `pullout`), intervals + 1 speeds from 0 to where it reaches 0 "
       "(intervals from 2 to 10^6, as ricimaf-sim pullout's): a dict of "
       "arrays full_steps_per_s [1/s], motor_rev_per_s [rev/s], wheel_rate [rad/s], robot_speed [m/s], "
       "torque_motor [N m], torque_wheel [N m].");
@@ -637,7 +645,7 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
         stepper_motor(p); // ValueError without a stepper section
         if (p.params.stepper.driver == ricimaf::StepperDriver::Ideal)
           throw py::value_error(
-              "dynamometer_curve needs stepper.driver current or voltage (MODEL.md section 15); "
+              "dynamometer_curve needs stepper.driver current or voltage (docs/model.md section 15); "
               "the ideal driver's curve is pullout_curve()");
         namespace cmd = ricimaf::commands;
         cmd::PulloutOptions opt;
@@ -663,7 +671,8 @@ derivatives=True: (tau, dtau/dtheta [N m/rad], dtau/dthetadot [N m s/rad], dtau/
       },
       py::arg("params"), py::arg("load_inertia") = 0.0, py::arg("acceleration") = 2000.0,
       py::arg("speed_step") = 50.0,
-      "The pull-out curve of a current or voltage driver on the simulated dynamometer (MODEL.md section 15, "
+      "The pull-out curve of a current or voltage driver on the simulated dynamometer (docs/model.md section "
+      "15, "
       "ricimaf-sim pullout with such a driver): load_inertia J_L [kg m^2] and acceleration [rad/s^2] at the "
       "shaft, the grid every speed_step full steps/s with the section 13 onset and end speed, up to the "
       "first "

@@ -1,4 +1,4 @@
-// ricimaf._core.identify: the parameter fit of MODEL.md section 16 (ricimaf/commands/identify.hpp)
+// ricimaf._core.identify: the parameter fit of docs/model.md section 16 (ricimaf/commands/identify.hpp)
 // from Python, with the experiments file read by the command line's loader
 // (ricimaf/io/experiments_yaml.hpp) and the integration run with the GIL released. The result is a
 // dict that python/ricimaf/_identify.py turns into an IdentifyResult.
@@ -123,7 +123,7 @@ void bind_identify(py::module_ &m) {
       py::arg("atol") = d.tolerances.atol, py::arg("integrator") = "rk",
       py::arg("max_iterations") = d.max_iterations, py::arg("step") = d.step,
       R"doc(
-Fits the keys of an experiments file's ``fit`` to its logged runs from ``params`` (MODEL.md
+Fits the keys of an experiments file's ``fit`` to its logged runs from ``params`` (docs/model.md
 section 16; the command line's ``ricimaf-sim identify``). Returns a dict of the report's figures
 (``ricimaf.identify`` wraps it in an IdentifyResult). A bad file raises ValueError with the
 loader's message (file:line:col, key, value, what is allowed).

@@ -1,4 +1,4 @@
-// ricimaf.Scenario and ricimaf.Motion: the inputs of `simulate` and `inverse` (INTERFACE.md
+// ricimaf.Scenario and ricimaf.Motion: the inputs of `simulate` and `inverse` (docs/files.md
 // "Scenario file", "Motion file"). A dict is written out as a YAML document and read by the file
 // loader itself (io::parse_scenario, io::parse_motion), so it is checked by the same rules and
 // reported with the same sentences; only the file position is left out of the message.
@@ -182,7 +182,7 @@ void bind_inputs(py::module_ &m) {
   using ricimaf::run::Scenario;
 
   py::class_<PyScenario, std::shared_ptr<PyScenario>> sc(m, "Scenario", R"doc(
-A `simulate` input (INTERFACE.md "Scenario file"): torques in. Immutable.
+A `simulate` input (docs/files.md "Scenario file"): torques in. Immutable.
 
 duration [s] and output_step [s] (rows at t = 0, output_step, ..., duration); the initial state
 q(0) = (x, y, psi, theta_r, theta_l, sigma, theta_c) [m, rad] and wheel rates (dtheta_r,
@@ -245,7 +245,7 @@ for a value that is not a number, a list or a mapping).
           "The breakpoints as an (n, 3) array of [t, tau_r, tau_l] [s, N m], a copy.")
       .def_property_readonly(
           "times", [](const PyScenario &s) { return output_times(s.value.duration, s.value.output_step); },
-          "The output times [s] (INTERFACE.md: k output_step while <= duration, and duration).")
+          "The output times [s] (docs/files.md: k output_step while <= duration, and duration).")
       .def(
           "to_dict",
           [](const PyScenario &s) {
@@ -286,7 +286,7 @@ for a value that is not a number, a list or a mapping).
           }));
 
   py::class_<PyMotion, std::shared_ptr<PyMotion>> mo(m, "Motion", R"doc(
-An `inverse` input (INTERFACE.md "Motion file"): commanded wheel rates in. Immutable.
+An `inverse` input (docs/files.md "Motion file"): commanded wheel rates in. Immutable.
 
 duration [s], output_step [s]; the initial configuration (``initial``: x, y, psi, theta_r,
 theta_l, sigma, theta_c [m, rad], each 0 when left out; no wheel rates: the profile gives them);

@@ -100,7 +100,7 @@ void bind_layout(py::module_ &m) {
   m.attr("UNITS") = units;
 }
 
-/// identify(): python/src/identify.cpp (MODEL.md section 16).
+/// identify(): python/src/identify.cpp (docs/model.md section 16).
 void bind_identify(py::module_ &m);
 
 } // namespace ricimaf_py

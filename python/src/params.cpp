@@ -1,5 +1,5 @@
-// ricimaf.Params: the robot's parameters by their YAML names (INTERFACE.md "Parameter file",
-// MODEL.md sections 3 and 13). Built from a file, a YAML text or a dict; every value is checked
+// ricimaf.Params: the robot's parameters by their YAML names (docs/files.md "Parameter file",
+// docs/model.md sections 3 and 13). Built from a file, a YAML text or a dict; every value is checked
 // with the parameter-file loader's rules and reported with its sentences (without the file
 // position, which a dict has not): the key list, the ranges and the required keys are the
 // loader's own (io::detail::param_slots, from for_each_parameter and for_each_stepper_parameter).
@@ -247,9 +247,9 @@ void apply_mapping(ParamValues &p, py::handle mapping, bool fresh) {
   if (!missing.empty()) throw py::value_error("missing required key(s): " + missing);
   if (p.has_stepper && !seen[std::size_t(t.find("stepper.run_current") - t.slots.data())])
     p.stepper.run_current =
-        p.stepper.rated_current; // MODEL.md section 13: run_current defaults to rated_current
+        p.stepper.rated_current; // docs/model.md section 13: run_current defaults to rated_current
   if (p.has_stepper && !seen[std::size_t(t.find("stepper.voltage_gradient") - t.slots.data())])
-    p.stepper.voltage_gradient = ricimaf::default_voltage_gradient(p.stepper); // MODEL.md 15: K_m
+    p.stepper.voltage_gradient = ricimaf::default_voltage_gradient(p.stepper); // docs/model.md 15: K_m
 }
 
 PyParams from_mapping(py::handle mapping) {
@@ -316,7 +316,7 @@ bool equal(const ParamValues &a, const ParamValues &b) {
 
 void bind_params(py::module_ &m) {
   py::class_<PyParams> cls(m, "Params", R"doc(
-The robot's parameters (MODEL.md section 3; the optional stepper section, MODEL.md section 13),
+The robot's parameters (docs/model.md section 3; the optional stepper section, docs/model.md section 13),
 in SI units, by the names of the parameter file: ``p["geometry.wheel_radius"]`` [m].
 
 Always valid: building and every change are checked with the parameter-file loader's rules,
@@ -438,11 +438,12 @@ stepper section, when given, needs every key but run_current (default: rated_cur
             p.has_stepper = on;
             self.assign(p);
           },
-          "Whether the parameters have the stepper section (MODEL.md section 13). Setting it True keeps the "
+          "Whether the parameters have the stepper section (docs/model.md section 13). Setting it True keeps "
+          "the "
           "stepper values held (the RICIMAF motor unless changed).")
       .def_property_readonly(
           "total_mass", [](const PyParams &self) { return self.params.robot.total_mass(); },
-          "m = m_c + 2 m_w + m_f + m_cw [kg] (MODEL.md section 10).")
+          "m = m_c + 2 m_w + m_f + m_cw [kg] (docs/model.md section 10).")
       .def("__eq__",
            [](const PyParams &a, py::handle b) {
              if (!py::isinstance<PyParams>(b)) return false;

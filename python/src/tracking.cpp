@@ -1,4 +1,4 @@
-// ricimaf.Tracking: the input of `track` (INTERFACE.md "Closed-loop tracking"). Read from a
+// ricimaf.Tracking: the input of `track` (docs/files.md "Closed-loop tracking"). Read from a
 // tracking file, its YAML text, or a dict shaped like it, which is written out as YAML and read by
 // the file loader itself (io::parse_tracking, io::read_tracking_files): the same rules, the same
 // sentences, without the file position for a dict. The files it names (a samples CSV, the
@@ -145,7 +145,7 @@ void bind_tracking(py::module_ &m) {
         "{name: {gain: {\"unit\", \"range\", \"default\"}}}, from the C++ registry "
         "(tracking/outer_loops.hpp).");
   py::class_<PyTracking, std::shared_ptr<PyTracking>> cls(m, "Tracking", R"doc(
-A `track` input (INTERFACE.md "Closed-loop tracking"; MODEL.md section 14): the reference, the
+A `track` input (docs/files.md "Closed-loop tracking"; docs/model.md section 14): the reference, the
 controller (outer loop, gains, period, limits, sensing) and the drive. Immutable.
 
 Built from a tracking file (``Tracking.from_file``), its YAML text (``Tracking.from_yaml``) or a

@@ -1,4 +1,4 @@
-"""The core functions on NumPy arrays: against MODEL.md's formulas and identities, batched
+"""The core functions on NumPy arrays: against docs/model.md's formulas and identities, batched
 against one element at a time, and with bad arrays (shapes, dtypes, layouts, NaN)."""
 
 import math
@@ -24,7 +24,7 @@ def states(n, p):
 
 
 def test_twist_formula(p):
-    # MODEL.md section 4: u = r (eta_r + eta_l) / 2, omega = r (eta_r - eta_l) / l
+    # docs/model.md section 4: u = r (eta_r + eta_l) / 2, omega = r (eta_r - eta_l) / l
     r, l = p["geometry.wheel_radius"], p["geometry.track_width"]
     eta = rng.normal(size=(50, 2))
     tw = ricimaf.twist_from_wheel_rates(p, eta)
@@ -43,7 +43,7 @@ def test_constraints_and_null_space(p):
     qdot = ricimaf.coordinate_rates(p, q, eta)
     np.testing.assert_allclose(qdot, np.einsum("nij,nj->ni", S, eta), rtol=1e-14, atol=1e-14)
     # rows 2 and 3 of A hold the wheels' rolling: (row 2 - row 3)/l of A qdot is the rate of the
-    # holonomic invariant psi - (r/l)(theta_r - theta_l) (MODEL.md section 9 item 17)
+    # holonomic invariant psi - (r/l)(theta_r - theta_l) (docs/model.md section 9 item 17)
     h = ricimaf.holonomic_invariant(p, q)
     r, l = p["geometry.wheel_radius"], p["geometry.track_width"]
     np.testing.assert_allclose(h, q[:, 2] - r / l * (q[:, 3] - q[:, 4]), rtol=1e-15, atol=1e-15)
@@ -73,7 +73,7 @@ def test_dynamics_identities(p):
     tau_back, lam_back = ricimaf.inverse_dynamics(p, q, eta, etadot)
     np.testing.assert_allclose(tau_back, tau, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(lam_back, lam, rtol=1e-8, atol=1e-9)
-    # M qdd + c = B tau + A^T lambda (MODEL.md section 7; no friction in these parameters)
+    # M qdd + c = B tau + A^T lambda (docs/model.md section 7; no friction in these parameters)
     c = ricimaf.bias_forces(p, q, qdot)
     A = ricimaf.constraint_matrix(p, q)
     B = np.zeros((7, 2))
@@ -150,10 +150,10 @@ def test_batch_mismatch_and_nan(p):
         ricimaf.mass_matrix({"geometry": {}}, np.zeros(7))
 
 
-# --- the stepper motor law (MODEL.md section 13), written from its text ----------------------
+# --- the stepper motor law (docs/model.md section 13), written from its text ----------------------
 
 def amplitude(p, omega_m):
-    """T_0(omega_m) by MODEL.md section 13: K_m I at the peak current while the supply covers
+    """T_0(omega_m) by docs/model.md section 13: K_m I at the peak current while the supply covers
     (N_r w L I)^2 + (R I + K_m w)^2 <= V_s^2, else K_m times the positive root I(w)."""
     g = lambda k: p["stepper." + k]
     K = g("holding_torque") / (math.sqrt(2) * g("rated_current"))
@@ -209,7 +209,7 @@ def test_stepper_steps_margins_and_curve(p):
     np.testing.assert_allclose(ricimaf.stepper_torque_margin(delta), 1 - np.abs(np.sin(delta)), atol=1e-15)
     # a NaN load angle has no count (ValueError; it was 0): test_hardening.py
     const = ricimaf.stepper_constants(p)
-    assert math.isclose(const["voltage_limit_onset"], 35.708, rel_tol=1e-4)  # MODEL.md / the reference README
+    assert math.isclose(const["voltage_limit_onset"], 35.708, rel_tol=1e-4)  # docs/model.md / the reference README
     curve = ricimaf.pullout_curve(p, 40)
     assert len(curve["torque_motor"]) == 41 and curve["torque_motor"][-1] == 0.0
     assert const["voltage_limit_onset"] in set(curve["wheel_rate"] * p["motor.gear_ratio"])

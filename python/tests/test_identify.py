@@ -1,4 +1,4 @@
-"""ricimaf.identify (MODEL.md section 16) on the public dataset torque_pose: the same figures as
+"""ricimaf.identify (docs/model.md section 16) on the public dataset torque_pose: the same figures as
 the command line's report, the dataset's rule against its independent fit, and bad input as
 ValueError with the loader's message."""
 
@@ -24,7 +24,7 @@ def test_the_fit_meets_the_dataset_rule(fit):
     assert fit.converged
     assert fit.keys == expected["fit"]
     for k in fit.keys:
-        # the rule of shared/reference/README.md, "Identification dataset"
+        # the rule of tests/reference/README.md, "Identification dataset"
         assert abs(fit.estimate[k] - expected["truth"][k]) <= 3 * fit.std_error[k], k
         assert abs(fit.estimate[k] - expected["estimates"][k]) <= expected["std_errors"][k], k
         assert expected["std_errors"][k] / 1.5 <= fit.std_error[k] <= 1.5 * expected["std_errors"][k], k

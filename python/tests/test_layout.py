@@ -1,4 +1,4 @@
-"""The robot's layout from the module (include/ricimaf/layout.hpp): the names of INTERFACE.md's
+"""The robot's layout from the module (include/ricimaf/layout.hpp): the names of docs/files.md's
 columns (written out here from that text), their units, and the columns of a run in that order."""
 
 import ricimaf

@@ -27,7 +27,7 @@ def without_position(message, source):
 def test_file_values_by_name():
     p = ricimaf.Params.from_file(DATA_PARAMS)
     expected = file_values(DATA_PARAMS)
-    # data/params.yaml leaves out MODEL.md section 15's keys, which take their defaults
+    # data/params.yaml leaves out docs/model.md section 15's keys, which take their defaults
     section15 = {"stepper.driver": "ideal", "stepper.current_bandwidth": 3000.0,
                  "stepper.voltage_gradient": expected["stepper.holding_torque"] / (2**0.5 * expected["stepper.rated_current"]),
                  "stepper.microsteps": 0}
@@ -61,7 +61,7 @@ def test_reference_params_have_no_stepper_and_neutral_defaults():
         p["stepper.rotor_teeth"]
     with pytest.raises(KeyError, match="no stepper"):
         p["stepper.damping"] = 0.01
-    # a motor or friction key left out takes its neutral value (INTERFACE.md, MODEL.md section 3)
+    # a motor or friction key left out takes its neutral value (docs/files.md, docs/model.md section 3)
     doc = yaml.safe_load(open(REFERENCE / "params_default.yaml"))
     del doc["motor"], doc["friction"]
     q = ricimaf.Params(doc)
@@ -190,7 +190,7 @@ def test_has_stepper_switch():
     with pytest.raises(ValueError, match="no stepper"):
         p.update({"stepper.damping": 0.01})
     p.has_stepper = True
-    assert len(p) == 35 and p["stepper.damping"] == 5.0e-3  # 9 keys of MODEL.md 13, 4 of section 15
+    assert len(p) == 35 and p["stepper.damping"] == 5.0e-3  # 9 keys of docs/model.md 13, 4 of section 15
 
 
 def test_pickle_copy_and_total_mass():
@@ -198,7 +198,7 @@ def test_pickle_copy_and_total_mass():
     p["inertia.chassis_mass"] = 1.6
     for q in (pickle.loads(pickle.dumps(p)), copy.copy(p), copy.deepcopy(p), p.copy()):
         assert q == p and q is not p
-    # m = m_c + 2 m_w + m_f + m_cw (MODEL.md section 10)
+    # m = m_c + 2 m_w + m_f + m_cw (docs/model.md section 10)
     assert math.isclose(p.total_mass, 1.6 + 2 * 0.06 + 0.01 + 0.015, rel_tol=1e-15)
 
 
@@ -212,7 +212,7 @@ def test_file_errors():
 
 
 def test_electrical_keys():
-    """MODEL.md section 15's keys: the driver a word, microsteps an int 0..256, the loader's sentences."""
+    """docs/model.md section 15's keys: the driver a word, microsteps an int 0..256, the loader's sentences."""
     p = ricimaf.Params()
     p["stepper.driver"] = "voltage"
     p["stepper.microsteps"] = 16

@@ -14,7 +14,7 @@ TIGHT = dict(rtol=1e-10, atol=1e-12)  # the tolerances the reference rule is mea
 SIMULATE_CASES = ["straight_then_turn", "reverse_flip"]
 INVERSE_CASES = ["trapezoid_turn", "hard_stop"]
 
-# INTERFACE.md, "Trajectory CSV" and "Load columns", typed from the document
+# docs/files.md, "Trajectory CSV" and "Load columns", typed from the document
 COLUMNS = ("t,x,y,psi,theta_r,theta_l,sigma,theta_c,dtheta_r,dtheta_l,dsigma,dtheta_c,v,omega,tau_r,tau_l,"
            "lambda_lat,lambda_r,lambda_l,lambda_caster_roll,lambda_caster_lat,kinetic_energy,constraint_residual,"
            "normal_r,normal_l,normal_caster,grip_r,grip_l,grip_caster").split(",")

@@ -1,4 +1,4 @@
-# ricimaf-sim: the command line (INTERFACE.md). Files, options, terminals and exit codes live
+# ricimaf-sim: the command line (docs/files.md). Files, options, terminals and exit codes live
 # only here; the libraries below it know none of them.
 find_package(Threads REQUIRED)
 add_executable(ricimaf-sim main.cpp cmd_simulate.cpp cmd_inverse.cpp cmd_drive.cpp cmd_pullout.cpp cmd_track.cpp cmd_identify.cpp commands.hpp command_line.hpp

@@ -1,5 +1,5 @@
 // ricimaf-sim drive: the motion file's wheel rates as the steppers' step-rate command, motion out
-// (MODEL.md section 13, INTERFACE.md "Stepper drives").
+// (docs/model.md section 13, docs/files.md "Stepper drives").
 #include "commands.hpp"
 
 #include "ricimaf/commands/drive.hpp"

@@ -1,4 +1,4 @@
-// ricimaf-sim identify: parameters fitted to logged runs (MODEL.md section 16, INTERFACE.md
+// ricimaf-sim identify: parameters fitted to logged runs (docs/model.md section 16, docs/files.md
 // "Identification: identify"): the fitted parameter file to standard output or --output, the
 // report (YAML) to --report, a summary on standard error.
 #include "commands.hpp"

@@ -1,5 +1,5 @@
 // ricimaf-sim inverse: commanded wheel rates in (motion file), torques and floor forces out
-// (MODEL.md section 11, INTERFACE.md).
+// (docs/model.md section 11, docs/files.md).
 #include "commands.hpp"
 
 #include "ricimaf/commands/inverse.hpp"

@@ -1,5 +1,5 @@
-// ricimaf-sim pullout: the pull-out curve of the motors and their driver (MODEL.md section 13,
-// INTERFACE.md "Stepper drives").
+// ricimaf-sim pullout: the pull-out curve of the motors and their driver (docs/model.md section 13,
+// docs/files.md "Stepper drives").
 #include "commands.hpp"
 
 #include <cmath>
@@ -15,7 +15,7 @@ namespace cli {
 
 namespace {
 
-/// `pullout` with a current or voltage driver: the dynamometer of MODEL.md section 15, a progress
+/// `pullout` with a current or voltage driver: the dynamometer of docs/model.md section 15, a progress
 /// line (speed against the section 13 end speed), the curve's summary: the speeds it covers, the
 /// largest pull-out torque, where the flag says unstable (the end, and any band before it).
 int dynamometer(const Invocation &a, const DriveModel &model, int intervals) {

@@ -1,4 +1,4 @@
-// ricimaf-sim simulate: torques in (scenario file), motion out (INTERFACE.md).
+// ricimaf-sim simulate: torques in (scenario file), motion out (docs/files.md).
 #include "commands.hpp"
 
 #include "ricimaf/commands/simulate.hpp"

@@ -1,5 +1,5 @@
-// ricimaf-sim track: closed-loop tracking of a reference trajectory (MODEL.md section 14,
-// INTERFACE.md "Closed-loop tracking").
+// ricimaf-sim track: closed-loop tracking of a reference trajectory (docs/model.md section 14,
+// docs/files.md "Closed-loop tracking").
 #include "commands.hpp"
 
 #include "ricimaf/commands/track.hpp"
@@ -30,7 +30,7 @@ void add_track(CLI::App &app, int &exit_code) {
     if (tracking::steps_commanded(tracking.drive) && !robot.stepper().has_value())
       throw BadInput(
           params_file + ": the tracking file " + tracking_file +
-          " has drive.kind stepper, which needs the robot's stepper: section (MODEL.md section 13); "
+          " has drive.kind stepper, which needs the robot's stepper: section (docs/model.md section 13); "
           "this parameter file has none");
     commands::TrackingReport figures;
     return run_to_csv(

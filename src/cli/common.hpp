@@ -36,7 +36,7 @@
 namespace ricimaf {
 namespace cli {
 
-/// Exit statuses (INTERFACE.md), and 128 + the signal number after SIGINT, SIGTERM or SIGHUP
+/// Exit statuses (docs/files.md), and 128 + the signal number after SIGINT, SIGTERM or SIGHUP
 /// (the process ends by the signal itself, so a shell reports 130, 143, 129), and kOutputClosed
 /// when the reader of standard output or of a FIFO went away while SIGPIPE was ignored (with
 /// SIGPIPE's default action the process ends by SIGPIPE: the same 141 to a shell).
@@ -215,7 +215,7 @@ inline DriveParams load_stepper_params(const std::string &path, const char *comm
   if (!p.stepper.has_value())
     throw BadInput(
         path + ": no stepper: section; ricimaf-sim " + command +
-        " needs one (MODEL.md section 13: rotor_teeth, holding_torque, rated_current, "
+        " needs one (docs/model.md section 13: rotor_teeth, holding_torque, rated_current, "
         "phase_resistance, phase_inductance, detent_torque, damping, run_current, supply_voltage)");
   return p;
 }

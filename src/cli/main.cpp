@@ -1,4 +1,4 @@
-// ricimaf-sim: the command line of INTERFACE.md. This file only wires the subcommands
+// ricimaf-sim: the command line of docs/files.md. This file only wires the subcommands
 // (cmd_*.cpp) together and maps errors to exit codes:
 //
 //   0 success, 2 bad input (files, YAML, parameters, options, an output that cannot be opened),
@@ -25,7 +25,7 @@ namespace {
 int run(int argc, char **argv) {
   using namespace ricimaf;
   CLI::App app{"ricimaf-sim: dynamics of the RICIMAF differential-drive robot with a caster.\n"
-               "Writes the trajectory as CSV (INTERFACE.md columns) to standard output or --output.\n"
+               "Writes the trajectory as CSV (docs/files.md columns) to standard output or --output.\n"
                "Exit status: 0 success, 1 solver failure or write error, 2 bad input; after SIGINT, SIGTERM\n"
                "or SIGHUP the rows so far are written whole and the process ends by the signal.",
                "ricimaf-sim"};

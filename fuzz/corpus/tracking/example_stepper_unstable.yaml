@@ -1,4 +1,4 @@
-# INTERFACE.md's example tracking file (less its params line): its gains (kx 10, ky 64, ktheta 16)
+# docs/files.md's example tracking file (less its params line): its gains (kx 10, ky 64, ktheta 16)
 # close the loop through the steppers' lightly damped resonance with too much gain, and the motors
 # lose steps (docs/tracking.md: the loop gain there is about k_x / (2 zeta omega_n) = 2.7 > 1).
 duration: 20.0

@@ -1,4 +1,4 @@
-# Parameters of the RICIMAF robot (MODEL.md section 3), SI units throughout.
+# Parameters of the RICIMAF robot (docs/model.md section 3), SI units throughout.
 #
 # The paper gives two numbers: the driven wheel radius r = 4 cm and the track width l = 20 cm.
 # Everything else below is our estimate for a small two-wheeled robot of that size; replace the

@@ -74,7 +74,7 @@ inline std::string step_budget_hint(const std::string &error, long budget, doubl
 /// of a smooth curve and only costs memory (10^9 asked for six 7.45 GiB columns).
 constexpr long long kMinPulloutIntervals = 2, kMaxPulloutIntervals = 1000000;
 
-/// The dynamometer's options (`pullout --load-inertia`, `--acceleration`, `--speed-step`; MODEL.md
+/// The dynamometer's options (`pullout --load-inertia`, `--acceleration`, `--speed-step`; docs/model.md
 /// section 15): a load up to 1 kg m^2 at the shaft (2e5 rotors), accelerations from 1 to 10^7
 /// rad/s^2, a grid of 1 to 10^4 full steps/s.
 constexpr double kMaxDynamometerInertia = 1.0;

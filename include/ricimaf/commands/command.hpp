@@ -152,7 +152,7 @@ inline OptionInfo file_option(std::string name, OptionKind kind, std::string hel
 }
 
 /// --params: the robot's parameter file.
-inline OptionInfo params_option(std::string help = "parameter file (YAML, MODEL.md section 3 keys)") {
+inline OptionInfo params_option(std::string help = "parameter file (YAML, docs/model.md section 3 keys)") {
   return file_option("params", OptionKind::InputFile, std::move(help));
 }
 

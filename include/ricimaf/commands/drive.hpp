@@ -1,7 +1,7 @@
 /// \file drive.hpp
 /// \brief `drive`: the motion file's wheel rates sent to the two steppers as their step-rate
-///        command, the robot integrated with the motor torques (MODEL.md section 13,
-///        INTERFACE.md "Stepper drives"), with either integrator. The command as a library
+///        command, the robot integrated with the motor torques (docs/model.md section 13,
+///        docs/files.md "Stepper drives"), with either integrator. The command as a library
 ///        function: the CLI and the Python binding both call it.
 #pragma once
 
@@ -30,7 +30,7 @@ namespace commands {
 /// The stepper drive of a motion, owning its command profile.
 using OwnedStepperDrive = StepperDriveTpl<double, std::vector<Breakpoint>>;
 
-/// The electrical stepper drive of a motion (MODEL.md section 15), owning its command profile.
+/// The electrical stepper drive of a motion (docs/model.md section 15), owning its command profile.
 using OwnedElectricalDrive = ElectricalStepperDriveTpl<double, std::vector<Breakpoint>>;
 
 /// The settings of `drive`.
@@ -81,7 +81,7 @@ inline const CommandInfo &pullout_command() {
     c.options.push_back(
         real_option("load_inertia", "J", "kg m^2", 0.0, 0.0, kMaxDynamometerInertia,
                     "dynamometer (current/voltage driver): load inertia at the shaft, beside the "
-                    "rotor's (MODEL.md section 15)"));
+                    "rotor's (docs/model.md section 15)"));
     c.options.push_back(real_option(
         "acceleration", "A", "rad/s^2", 2000.0, kMinDynamometerAcceleration, kMaxDynamometerAcceleration,
         "dynamometer: the command's acceleration from rest to each speed, at the shaft"));
@@ -94,7 +94,7 @@ inline const CommandInfo &pullout_command() {
   return info;
 }
 
-/// The microstep boundaries a motion's command crosses (MODEL.md section 15: with
+/// The microstep boundaries a motion's command crosses (docs/model.md section 15: with
 /// `stepper.microsteps` mu > 0 every boundary of the table is an event of the integration, a stop
 /// and restart): per motor, N_r N (integral of |eta_cmd| over [0, duration]) / D + 1, D = pi / (2
 /// mu), summed over both; 0 for the ideal driver or the continuous table. The default step budget
@@ -123,11 +123,12 @@ inline double microstep_events(const DriveModel &model, const run::Motion &motio
   return per_wheel * travel / D + 2.0 * double(w.size() + 1);
 }
 
-/// \throws std::invalid_argument unless the model has a stepper section (MODEL.md section 13).
+/// \throws std::invalid_argument unless the model has a stepper section (docs/model.md section 13).
 inline void require_stepper(const DriveModel &model, const char *command) {
   if (!model.stepper().has_value())
-    throw std::invalid_argument(std::string(command) +
-                                " needs the stepper: section of the parameter file (MODEL.md section 13)");
+    throw std::invalid_argument(
+        std::string(command) +
+        " needs the stepper: section of the parameter file (docs/model.md section 13)");
 }
 
 /// The open-loop drive of `motion` for `model`'s motors: the command is the motion's wheel-rate
@@ -137,7 +138,7 @@ inline OwnedStepperDrive stepper_drive(const DriveModel &model, const run::Motio
                            Vector2<double>(motion.q0[coord::THETA_R], motion.q0[coord::THETA_L]));
 }
 
-/// `drive` with the phase currents as states (MODEL.md section 15: `stepper.driver` current or
+/// `drive` with the phase currents as states (docs/model.md section 15: `stepper.driver` current or
 /// voltage): the columns of the ideal drive (torque_limit = N K_m |i|), then the 8 electrical
 /// columns; the stepper report as for the ideal drive, and the electrical report (result.electrical).
 inline run::RunResult electrical_drive(const DriveModel &model, const run::Motion &motion,
@@ -174,9 +175,9 @@ inline run::RunResult electrical_drive(const DriveModel &model, const run::Motio
   return result;
 }
 
-/// Runs `motion` as the steppers' step-rate command (MODEL.md section 13): the robot starts at
+/// Runs `motion` as the steppers' step-rate command (docs/model.md section 13): the robot starts at
 /// the motion's pose and angles with the wheel rates of the command at t = 0 (load angle 0). The
-/// standard columns, then the stepper columns (INTERFACE.md), into `sink`; the power balance is
+/// standard columns, then the stepper columns (docs/files.md), into `sink`; the power balance is
 /// checked on every row (the motors' torques include their damping). Rows are step ends with both
 /// integrators (the kinks of the voltage limit are located: they are switching functions). The
 /// motors' report (result.stepper) follows the integrator's steps (run::StepperMonitor), so it does
@@ -214,7 +215,7 @@ inline run::RunResult drive(const DriveModel &model, const run::Motion &motion, 
   return result;
 }
 
-/// The dynamometer settings of `pullout` (MODEL.md section 15), at the shaft.
+/// The dynamometer settings of `pullout` (docs/model.md section 15), at the shaft.
 struct PulloutOptions {
   int intervals = 200;        ///< the ideal curve's speed intervals
   double load_inertia = 0.0;  ///< J_L [kg m^2]
@@ -238,7 +239,7 @@ inline void check(const PulloutOptions &opt) {
   bounded("speed_step", opt.speed_step, kMinDynamometerSpeedStep, kMaxDynamometerSpeedStep, "full steps/s");
 }
 
-/// `pullout` with a current or voltage driver: the dynamometer of MODEL.md section 15 at every
+/// `pullout` with a current or voltage driver: the dynamometer of docs/model.md section 15 at every
 /// speed of for_each_dynamometer_row()'s grid, the columns of the ideal curve plus
 /// torque_motor_ideal, unstable. `progress(row, speed)` after each row, if given.
 /// 	hrows std::runtime_error when a speed's run fails or ends without a slip (the rows so far
@@ -288,7 +289,7 @@ inline void dynamometer_pullout(const DriveModel &model, run::RowSink &sink, con
   if (!failure.empty()) throw std::runtime_error(failure);
 }
 
-/// `pullout`: the pull-out curve of the motor and driver (INTERFACE.md): one row per speed from 0
+/// `pullout`: the pull-out curve of the motor and driver (docs/files.md): one row per speed from 0
 /// to where the pull-out torque T_0 - b_m omega_m reaches 0, on a grid that includes the onset of
 /// the voltage limit (StepperMotorTpl, for_each_pullout_row()), `intervals` rows in all plus one.
 inline void pullout(const DriveModel &model, run::RowSink &sink, int intervals = 200) {

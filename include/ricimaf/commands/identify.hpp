@@ -1,6 +1,6 @@
 /// \file identify.hpp
 /// \brief `identify`: parameters fitted to logged runs by weighted least squares through the
-///        simulator (MODEL.md section 16, INTERFACE.md "Identification: identify"). The command as
+///        simulator (docs/model.md section 16, docs/files.md "Identification: identify"). The command as
 ///        a library function: the CLI and the Python binding both call it.
 ///
 /// Method (docs/identification.md):
@@ -142,7 +142,7 @@ inline IdentifyOptions identify_options(const OptionValues &v) {
 }
 
 /// The columns a log of each command may have: `simulate`'s 29 (run::standard_columns()), and for
-/// `drive` those plus the stepper columns (INTERFACE.md "Stepper drives").
+/// `drive` those plus the stepper columns (docs/files.md "Stepper drives").
 inline std::pair<std::vector<run::ColumnInfo>, std::vector<run::ColumnInfo>> identify_log_columns() {
   run::Recorder drive_columns = run::standard_columns();
   const DriveModel probe;
@@ -162,7 +162,7 @@ inline double &parameter(DriveParams &p, const std::string &key) {
   if (found == nullptr && key.rfind("stepper.", 0) == 0) {
     if (!p.stepper.has_value())
       throw std::invalid_argument(key + " is fitted, but the parameter file has no stepper: section "
-                                        "(MODEL.md section 13)");
+                                        "(docs/model.md section 13)");
     for_each_stepper_parameter(*p.stepper, [&](const char *k, auto &v, Range) {
       using V = std::decay_t<decltype(v)>;
       if constexpr (std::is_same<V, double>::value)
@@ -182,7 +182,7 @@ struct ExperimentFit {
   double rms_after = 0.0;  ///< the same at the estimate
 };
 
-/// What `identify` found (MODEL.md section 16). Vectors are in the order of `fit`.
+/// What `identify` found (docs/model.md section 16). Vectors are in the order of `fit`.
 struct IdentifyResult {
   DriveParams fitted;                     ///< the start parameters with the estimates
   std::vector<std::string> keys;          ///< the fitted keys
@@ -263,7 +263,7 @@ inline Sampling sampling_of(const run::Experiment &e) {
 }
 
 /// The rate column of a coordinate column (for Hermite interpolation), or "" for none; x and y
-/// take v cos psi, v sin psi (no lateral slip, MODEL.md section 5).
+/// take v cos psi, v sin psi (no lateral slip, docs/model.md section 5).
 inline const char *rate_of(const std::string &column) {
   if (column == "psi") return "omega";
   if (column == "theta_r") return "dtheta_r";
@@ -330,7 +330,7 @@ public:
       if (e->command == run::ExperimentCommand::Drive && !base_.stepper.has_value())
         throw std::invalid_argument("experiment " + e->name +
                                     " is a drive, which needs the stepper: section of the parameter file "
-                                    "(MODEL.md section 13)");
+                                    "(docs/model.md section 13)");
     }
     lower_.assign(keys_.size(), -std::numeric_limits<double>::infinity());
     upper_.assign(keys_.size(), std::numeric_limits<double>::infinity());
@@ -499,7 +499,7 @@ inline std::string combination_text(const Eigen::VectorXd &v, const std::vector<
 
 } // namespace detail
 
-/// Fits the keys of `setup.fit` to the fitted experiments of `setup` from `start` (MODEL.md
+/// Fits the keys of `setup.fit` to the fitted experiments of `setup` from `start` (docs/model.md
 /// section 16) and predicts the holdouts.
 ///
 /// The report's `unresolved`: (1) each key whose standard error exceeds half of max(|estimate|,

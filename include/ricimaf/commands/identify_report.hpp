@@ -1,5 +1,5 @@
 /// \file identify_report.hpp
-/// \brief The report of `identify` as YAML (INTERFACE.md "Identification: identify", MODEL.md
+/// \brief The report of `identify` as YAML (docs/files.md "Identification: identify", docs/model.md
 ///        section 16), and its human-readable summary (part of `ricimaf::commands`: text only, no
 ///        YAML library).
 ///
@@ -50,7 +50,7 @@ inline std::string yaml_list(const std::vector<double> &v) {
 /// The report of `r` as a YAML document.
 inline std::string identify_report_yaml(const IdentifyResult &r) {
   using detail::yaml_number;
-  std::string y = "# ricimaf-sim identify: the fit's report (MODEL.md section 16)\n";
+  std::string y = "# ricimaf-sim identify: the fit's report (docs/model.md section 16)\n";
   y += "fit: [";
   for (std::size_t i = 0; i < r.keys.size(); ++i)
     y += (i ? ", " : "") + r.keys[i];

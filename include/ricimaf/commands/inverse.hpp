@@ -1,6 +1,6 @@
 /// \file inverse.hpp
 /// \brief `inverse`: commanded wheel rates in (a motion), the torques the motion needs and the
-///        floor forces out (MODEL.md section 11, INTERFACE.md). The command as a library function.
+///        floor forces out (docs/model.md section 11, docs/files.md). The command as a library function.
 #pragma once
 
 #include "ricimaf/commands/command.hpp"
@@ -41,7 +41,7 @@ inline void check(const InverseOptions &opt) {
 /// Integrates q along the motion (qdot = S(q) eta(t), the core's Dormand-Prince stopping at every
 /// output time and breakpoint) and writes the standard columns with the inverse dynamics' tau and
 /// lambda at each row (at a breakpoint, the slope of the segment that starts there). With a
-/// stepper section (MODEL.md section 13) also torque_limit_r, torque_limit_l, and the result's
+/// stepper section (docs/model.md section 13) also torque_limit_r, torque_limit_l, and the result's
 /// torque_need report says where the motion needs more torque than the motors give.
 /// \throws OptionError for bad tolerances (before anything reaches the sink); what the sink throws.
 inline run::RunResult inverse(const DriveModel &model, const run::Motion &motion, const InverseOptions &opt,

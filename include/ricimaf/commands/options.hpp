@@ -32,14 +32,14 @@ private:
 
 /// The integrators of simulate and drive.
 enum class IntegratorKind {
-  Ida, ///< SUNDIALS IDA on the 19-unknown DAE (MODEL.md section 8), the reference path
-  Rk,  ///< the core's Dormand-Prince 5(4) on the reduced 9-state ODE (MODEL.md section 7)
+  Ida, ///< SUNDIALS IDA on the 19-unknown DAE (docs/model.md section 8), the reference path
+  Rk,  ///< the core's Dormand-Prince 5(4) on the reduced 9-state ODE (docs/model.md section 7)
 };
 
 /// Tolerances and the step cap, shared by every command.
 struct Tolerances {
-  double rtol = 1e-8;  ///< relative tolerance [1] (INTERFACE.md default)
-  double atol = 1e-10; ///< absolute tolerance [m, rad, m/s, rad/s] (INTERFACE.md default)
+  double rtol = 1e-8;  ///< relative tolerance [1] (docs/files.md default)
+  double atol = 1e-10; ///< absolute tolerance [m, rad, m/s, rad/s] (docs/files.md default)
   long max_steps = 0;  ///< stop with a solver failure after this many steps; 0: no cap
 };
 

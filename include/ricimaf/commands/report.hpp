@@ -5,7 +5,7 @@
 ///        python/src/runs.cpp) and a test checks the Python dataclasses against it. The base
 ///        summary (run::RunSummary, its contacts), the stepper report (run::StepperReport) and
 ///        the torque-need report (run::TorqueNeedReport); the tracking report's own is beside it
-///        (track.hpp). Units as MODEL.md and INTERFACE.md give them; "" for names and flags.
+///        (track.hpp). Units as docs/model.md and docs/files.md give them; "" for names and flags.
 #pragma once
 
 #include <optional>
@@ -17,7 +17,7 @@
 namespace ricimaf {
 namespace commands {
 
-/// The fields of one contact's slip and lift report (MODEL.md section 10).
+/// The fields of one contact's slip and lift report (docs/model.md section 10).
 template <typename F>
 void for_each_field(const run::ContactSummary &c, F &&f) {
   f("name", "", c.name);
@@ -50,7 +50,7 @@ void for_each_field(const run::RunSummary &s, F &&f) {
   f("first_indeterminate", "s", s.first_indeterminate);
 }
 
-/// The fields of one stepper's report over a run (MODEL.md section 13); first_pole_slip empty
+/// The fields of one stepper's report over a run (docs/model.md section 13); first_pole_slip empty
 /// (std::nullopt) when the motor did not slip.
 template <typename F>
 void for_each_field(const run::MotorReport &m, F &&f) {
@@ -91,7 +91,7 @@ void for_each_field(const run::TorqueNeedReport &s, F &&f) {
   f("motors", "", s.motors);
 }
 
-/// One motor's electrical figures (MODEL.md section 15, run::ElectricalMotorReport).
+/// One motor's electrical figures (docs/model.md section 15, run::ElectricalMotorReport).
 template <typename F>
 void for_each_field(const run::ElectricalMotorReport &m, F &&f) {
   f("name", "", m.name);

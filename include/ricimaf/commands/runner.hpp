@@ -2,7 +2,7 @@
 /// \brief The integrator of a command's run, chosen once: the runners (run/loop.hpp) of both
 ///        integrators and with_runner(), which builds the one the options name and hands it to
 ///        the command's body (part of `ricimaf::commands`). The rk path integrates the reduced
-///        ODE (MODEL.md section 7), the IDA path the DAE (MODEL.md section 8).
+///        ODE (docs/model.md section 7), the IDA path the DAE (docs/model.md section 8).
 #pragma once
 
 #include <string>
@@ -62,10 +62,11 @@ inline ida::Options ida_options(const Tolerances &tol, double alpha, bool projec
   o.project = project && ida::kProjectionAvailable;
   if (project && !ida::kProjectionAvailable) {
     if (o.alpha == 0.0) o.alpha = kFallbackAlpha;
-    notes.push_back("no velocity projection in this build: " + ida::projection_unavailable_reason() +
-                    "; the IDA path integrates the plain DAE of MODEL.md section 8 with Baumgarte damping "
-                    "alpha = " +
-                    run::summary_number(o.alpha) + " 1/s, so constraint_residual drifts (docs/ida.md)");
+    notes.push_back(
+        "no velocity projection in this build: " + ida::projection_unavailable_reason() +
+        "; the IDA path integrates the plain DAE of docs/model.md section 8 with Baumgarte damping "
+        "alpha = " +
+        run::summary_number(o.alpha) + " 1/s, so constraint_residual drifts (docs/ida.md)");
   }
   return o;
 }

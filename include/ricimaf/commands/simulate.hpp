@@ -1,5 +1,5 @@
 /// \file simulate.hpp
-/// \brief `simulate`: torques in (a scenario), motion out (INTERFACE.md), with either integrator.
+/// \brief `simulate`: torques in (a scenario), motion out (docs/files.md), with either integrator.
 ///        The command as a library function: the CLI and the Python binding both call it.
 #pragma once
 
@@ -21,7 +21,7 @@ namespace commands {
 struct SimulateOptions {
   Tolerances tolerances;
   IntegratorKind integrator = IntegratorKind::Ida;
-  double alpha = 0.0; ///< ida: Baumgarte damping [1/s], 0 <= alpha <= kMaxAlpha (MODEL.md section 8)
+  double alpha = 0.0; ///< ida: Baumgarte damping [1/s], 0 <= alpha <= kMaxAlpha (docs/model.md section 8)
   bool interpolate =
       false;           ///< ida: rows interpolated between free steps (ida::Options::stop_at_outputs false)
   bool project = true; ///< ida: velocity projection after every step (ida::Options::project)
@@ -83,8 +83,8 @@ inline SimulateOptions simulate_options(const OptionValues &v) {
   return opt;
 }
 
-/// Runs a scenario with the torques as the input (MODEL.md sections 7-8): the standard columns
-/// (INTERFACE.md: the fixed and the load columns) into `sink`, the power balance checked on
+/// Runs a scenario with the torques as the input (docs/model.md sections 7-8): the standard columns
+/// (docs/files.md: the fixed and the load columns) into `sink`, the power balance checked on
 /// every row. \throws OptionError for bad options and std::invalid_argument for inputs the
 /// integrator refuses, both before anything reaches the sink; what the sink throws.
 inline run::RunResult simulate(const Model &model, const run::Scenario &scenario, const SimulateOptions &opt,

@@ -1,6 +1,6 @@
 /// \file track.hpp
-/// \brief `track`: closed-loop tracking of a reference trajectory (MODEL.md section 14,
-///        INTERFACE.md "Closed-loop tracking"), with either drive and either integrator. The
+/// \brief `track`: closed-loop tracking of a reference trajectory (docs/model.md section 14,
+///        docs/files.md "Closed-loop tracking"), with either drive and either integrator. The
 ///        command as a library function: the CLI and a binding both call it.
 #pragma once
 
@@ -39,7 +39,7 @@ struct TrackOptions {
   double window_from = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// The tracking figures of a run (MODEL.md section 14, "Reported per run"), of the robot's true
+/// The tracking figures of a run (docs/model.md section 14, "Reported per run"), of the robot's true
 /// pose against the reference over the output rows.
 struct TrackingReport {
   long rows = 0;
@@ -192,7 +192,7 @@ struct TrackRowCache {
 };
 
 /// The columns of `track` after the fixed and load columns: the stepper columns (a stepper drive),
-/// the tracking columns of INTERFACE.md, then the controller's estimates and whether a limit is
+/// the tracking columns of docs/files.md, then the controller's estimates and whether a limit is
 /// active. `loop` is the simulator's input (it outlives the recorder's use).
 template <typename Loop>
 void add_track_columns(run::Recorder &rec, const Loop *loop) {
@@ -212,7 +212,7 @@ void add_track_columns(run::Recorder &rec, const Loop *loop) {
     }
     return *cache;
   };
-  if constexpr (Loop::kStepperDrive) { // the stepper drive (INTERFACE.md "drive" columns)
+  if constexpr (Loop::kStepperDrive) { // the stepper drive (docs/files.md "drive" columns)
     const StepperPair *m = &loop->drive().motors();
     rec.add("theta_cmd_r", "rad", [at](const TrajectoryRow &r) { return at(r).theta_cmd[0]; });
     rec.add("theta_cmd_l", "rad", [at](const TrajectoryRow &r) { return at(r).theta_cmd[1]; });
@@ -223,7 +223,7 @@ void add_track_columns(run::Recorder &rec, const Loop *loop) {
         const double delta = at(r).load_angle[i];
         return std::isnan(delta) ? delta : double(StepperMotor::lost_steps(delta));
       });
-    if constexpr (Loop::kStates > 0) { // the currents as states (MODEL.md section 15): N K_m |i|
+    if constexpr (Loop::kStates > 0) { // the currents as states (docs/model.md section 15): N K_m |i|
       const auto *d = &loop->drive();
       rec.add("torque_limit_r", "N m",
               [d](const TrajectoryRow &r) { return run::current_torque_limit(*d, r)[0]; });
@@ -361,7 +361,7 @@ TrackResult track_with(const Model &robot, Loop loop, const run::Tracking &tr, c
 
 } // namespace detail
 
-/// Builds the closed loop of `tr` (MODEL.md section 14) and calls `f(loop)` with it: a
+/// Builds the closed loop of `tr` (docs/model.md section 14) and calls `f(loop)` with it: a
 /// tracking::StepperLoop for a stepper drive (the robot's motors, the step rate ramping when the
 /// acceleration is limited), a tracking::TorqueLoop for a torque drive. The loop's reference views
 /// tr's samples (tr must outlive what f does with it).
@@ -377,14 +377,14 @@ auto with_closed_loop(const DriveModel &robot, const Model &controller, const ru
       if (!robot.stepper().has_value())
         throw std::invalid_argument(
             "the stepper drive needs the robot's stepper motors: its parameter file has no "
-            "stepper: section (MODEL.md section 13)");
+            "stepper: section (docs/model.md section 13)");
     } else {
       if (tr.sensing.pose == tracking::PoseSensing::Steps)
         throw std::invalid_argument(
             "pose sensing 'steps' (the commanded step counts) needs the stepper drive");
     }
     if constexpr (Drive::kSteps) {
-      // a robot whose drivers have dynamics (MODEL.md section 15): the currents as states
+      // a robot whose drivers have dynamics (docs/model.md section 15): the currents as states
       if (robot.stepper()->driver != StepperDriver::Ideal) {
         const auto loop_with = [&](auto stepped) {
           using E = tracking::ElectricalStepRateDriveTpl<double, decltype(stepped)::value>;
@@ -401,10 +401,10 @@ auto with_closed_loop(const DriveModel &robot, const Model &controller, const ru
   });
 }
 
-/// Runs a tracking experiment (MODEL.md section 14): the robot `robot` driven by the closed loop
+/// Runs a tracking experiment (docs/model.md section 14): the robot `robot` driven by the closed loop
 /// whose controller uses the model `controller` (the robot's own, or one that differs from it: the
 /// robustness question), with the drive, sensing and reference of `tr`. Writes the standard
-/// columns, the stepper columns (stepper drive), the tracking columns of INTERFACE.md and the
+/// columns, the stepper columns (stepper drive), the tracking columns of docs/files.md and the
 /// estimates into `sink`.
 /// \throws OptionError for bad options; std::invalid_argument when the robot has no stepper
 ///         parameters for a stepper drive, for PoseSensing::Steps with a torque drive, or for

@@ -34,7 +34,7 @@ struct ConsistentValues {
 };
 
 /// Consistent values at time t [s] from the reduced state x = (q, eta, z) (9 + NZ) under the
-/// input: the robot's part by dae_consistent_initial() (MODEL.md section 8) with the torques
+/// input: the robot's part by dae_consistent_initial() (docs/model.md section 8) with the torques
 /// tau(t, q, S(q) eta, z), then z and dz/dt = f_z. For NZ = 0, dae_consistent_initial() itself.
 template <typename Input, typename Derived>
 ConsistentValues<input_states<Input>::value>
@@ -61,7 +61,7 @@ consistent_values(const Model &model, double t, const Eigen::MatrixBase<Derived>
 /// Rebuilds IDA's history at its current point t_n (IDA stopped at an event, where the input
 /// has just sampled; the state at t_n is IDA's phi_0). The nodes are t_n - psi[j-1], j = 1..K,
 /// K = k + 1 for the order k of the next step (phi_{k+1} enters the order-raising test), at most
-/// the maximum order and the nodes IDA still knows (k_used + 1). The reduced ODE (MODEL.md
+/// the maximum order and the nodes IDA still knows (k_used + 1). The reduced ODE (docs/model.md
 /// section 7) is integrated from t_n back to the farthest node by Dormand-Prince at 1/1000 of
 /// IDA's tolerances, the nodes taken from the continuous extension of the step covering each
 /// (3 steps over 5 nodes on average, on the lemniscate at the default tolerances), each completed

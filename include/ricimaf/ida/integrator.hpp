@@ -1,5 +1,5 @@
 /// \file integrator.hpp
-/// \brief The IDA integration of the index-reduced DAE of MODEL.md section 8 (dae.hpp) under a
+/// \brief The IDA integration of the index-reduced DAE of docs/model.md section 8 (dae.hpp) under a
 ///        wheel-torque input (input.hpp): options, counters and the integrator that owns every
 ///        SUNDIALS object. ida::Simulator (simulator.hpp) is its public face.
 ///
@@ -39,9 +39,9 @@ namespace ida {
 
 /// Integrator settings.
 struct Options {
-  double rtol = 1e-8;  ///< relative tolerance [-] (INTERFACE.md default of ricimaf-sim)
+  double rtol = 1e-8;  ///< relative tolerance [-] (docs/files.md default of ricimaf-sim)
   double atol = 1e-10; ///< absolute tolerance [m, rad, m/s, rad/s] on q and v
-  double alpha = 0.0;  ///< Baumgarte damping of the velocity constraint [1/s], >= 0 (MODEL.md section 8)
+  double alpha = 0.0;  ///< Baumgarte damping of the velocity constraint [1/s], >= 0 (docs/model.md section 8)
   long max_steps = 0;  ///< cap on the total number of steps over the run; 0: no cap
   /// true (default): IDASetStopTime at every output time, so each output row is the end of a
   /// step. false: free steps, outputs interpolated from IDA's polynomial: about half the steps
@@ -53,7 +53,7 @@ struct Options {
   /// true (default): after every accepted step, the velocities in IDA's history are projected onto
   /// the constraint manifold, v <- S(q) (thetadot_r, thetadot_l) (the wheel rates are kept, the
   /// other rates follow from the constraints, as at the start and at every restart), and so is v
-  /// at every interpolated output. The index-1 DAE of MODEL.md section 8 only enforces
+  /// at every interpolated output. The index-1 DAE of docs/model.md section 8 only enforces
   /// d/dt (A v) = 0, so without it A v drifts with the local errors (up to 7e-7 m/s at the
   /// default tolerances on the reference cases, growing without bound over long runs); with it
   /// |A v| is at roundoff on every row, and the reference cases come out 2-38x more accurate
@@ -77,7 +77,7 @@ struct Options {
   /// the zero-order hold of a discrete-time controller's torque, which jumps there), IDA is not
   /// restarted at order 1. Its step history, the modified divided differences phi_j of BDF at
   /// the past step points t_n - psi_{j-1} (IDA's own nodes), is replaced by that of the solution
-  /// under the new torque continued backwards from the sample: the reduced ODE (MODEL.md section
+  /// under the new torque continued backwards from the sample: the reduced ODE (docs/model.md section
   /// 7) integrated from t_n back through those nodes by Dormand-Prince at 1/1000 of the
   /// tolerances (the nodes from its continuous extension), each node completed to consistent
   /// (q, v, lambda) (dae_consistent_initial). The BDF step that follows is then the one IDA would
@@ -392,7 +392,7 @@ private:
   /// A switching function changed sign at tret (IDA_ROOT_RETURN; y and ydot hold the values
   /// interpolated there): restart from there. A root within 1000 rounding units of `target` (a
   /// switching function of t alone that vanishes at a breakpoint, e.g. the commanded rate of
-  /// MODEL.md section 15's voltage drive reaching 0 there) is taken at the target: IDA cannot
+  /// docs/model.md section 15's voltage drive reaching 0 there) is taken at the target: IDA cannot
   /// step the 1e-14 s left ("tout too close to t0"), and the state moves by less than that times
   /// its rate.
   void at_root(double tret, double target) {

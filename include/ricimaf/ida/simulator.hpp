@@ -1,6 +1,6 @@
 /// \file simulator.hpp
 /// \brief Simulation of the RICIMAF robot with SUNDIALS IDA (target `ricimaf::ida`): the DAE of
-///        MODEL.md section 8 under a wheel-torque input (input.hpp).
+///        docs/model.md section 8 under a wheel-torque input (input.hpp).
 ///
 /// The pieces, one concern per file: sundials.hpp (headers, version checks, owning handles),
 /// vector_ops.hpp (fixed-size N_Vector operations), linear_solver.hpp (the structured LU of the
@@ -21,7 +21,7 @@
 namespace ricimaf {
 namespace ida {
 
-/// Torque-driven simulation of the DAE of MODEL.md section 8 with SUNDIALS IDA.
+/// Torque-driven simulation of the DAE of docs/model.md section 8 with SUNDIALS IDA.
 ///
 /// Typical use: construct, then call advance_to() at each output time and read time(), y(),
 /// ydot() and torque(), or row(). Memory is constant: nothing is stored per step.

@@ -1,5 +1,5 @@
 /// \file csv.hpp
-/// \brief The trajectory CSV of INTERFACE.md: numbers in the shortest form that reads back to the
+/// \brief The trajectory CSV of docs/files.md: numbers in the shortest form that reads back to the
 ///        same double, and rows of them (the columns come from a run::Recorder, whose header() is
 ///        the CSV header). Part of `ricimaf::io`.
 #pragma once

@@ -276,7 +276,7 @@ inline CsvTable load_csv_table(const std::string &path, const CsvColumns &spec) 
   return parse_csv_table(detail::read_csv_file(path, spec.what), path, spec);
 }
 
-/// What a logged run may hold (issue #24, INTERFACE.md "Identification"): t and any of the
+/// What a logged run may hold (issue #24, docs/files.md "Identification"): t and any of the
 /// trajectory columns `columns` (by default the 29 of simulate and inverse,
 /// run::standard_columns()), another name being an error; every value finite.
 inline CsvColumns log_columns(std::vector<run::ColumnInfo> columns = run::standard_columns().info()) {

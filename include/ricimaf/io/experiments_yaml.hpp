@@ -1,5 +1,5 @@
 /// \file experiments_yaml.hpp
-/// \brief The experiments file of `identify` (INTERFACE.md "Identification: identify", MODEL.md
+/// \brief The experiments file of `identify` (docs/files.md "Identification: identify", docs/model.md
 ///        section 16): the keys to fit, their bounds, and the experiments with their inputs, logs and
 ///        noise, read into the plain values of ricimaf/run/experiments.hpp with every input and log
 ///        loaded and checked. Part of `ricimaf::io`.
@@ -215,7 +215,7 @@ inline run::Experiment read_experiment(const YAML::Node &entry, const std::strin
 /// The keys of an experiments file.
 constexpr const char *kExperimentsFileKeys = "fit, bounds, scales, experiments";
 
-/// Parses an experiments file's text (INTERFACE.md "Identification: identify") and loads every
+/// Parses an experiments file's text (docs/files.md "Identification: identify") and loads every
 /// experiment's input (detail: load_scenario_file, load_motion_file) and log (load_log with the
 /// columns `columns` of its command). Relative paths are taken from `base_dir`.
 /// \throws InputError for malformed YAML, an unknown or repeated key, a `fit` that is not a

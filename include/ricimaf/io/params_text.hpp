@@ -1,5 +1,5 @@
 /// \file params_text.hpp
-/// \brief A parameter file written back (INTERFACE.md "Parameter file"): every key of the robot's
+/// \brief A parameter file written back (docs/files.md "Parameter file"): every key of the robot's
 ///        sections and, when there is one, the stepper section, in the loader's order (the slots
 ///        of io::detail::param_slots()), numbers in the shortest form that reads back to the same
 ///        double. What `identify` writes as its fitted parameters. Part of `ricimaf::io`.

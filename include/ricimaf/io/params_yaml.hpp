@@ -1,7 +1,7 @@
 /// \file params_yaml.hpp
-/// \brief The parameter file (INTERFACE.md "Parameter file"): YAML sections geometry, inertia,
-///        motor, friction with the keys of MODEL.md section 3, and the optional stepper section of
-///        MODEL.md section 13. Part of `ricimaf::io`.
+/// \brief The parameter file (docs/files.md "Parameter file"): YAML sections geometry, inertia,
+///        motor, friction with the keys of docs/model.md section 3, and the optional stepper section of
+///        docs/model.md section 13. Part of `ricimaf::io`.
 ///
 /// The key names and ranges come from ricimaf::for_each_parameter() and
 /// ricimaf::for_each_stepper_parameter(), the lists the core's validate() uses too, so the loader
@@ -20,7 +20,7 @@
 namespace ricimaf {
 namespace io {
 
-/// Parameters with the neutral values of MODEL.md section 3 for the optional keys: rotor_inertia
+/// Parameters with the neutral values of docs/model.md section 3 for the optional keys: rotor_inertia
 /// 0 [kg m^2], gear_ratio 1, axle_viscous 0 and swivel_viscous 0 [N m s/rad], ground_mu 0.8.
 /// (DriveParams{} holds the RICIMAF values instead, whose rotor_inertia is 5.4e-6.) The geometry and
 /// inertia members keep the RICIMAF values; a parameter file must give every one of them. No
@@ -74,7 +74,7 @@ inline long long integer_max(const ParamSlot &s) {
 }
 
 /// Whether a parameter of the stepper section has a default (the others are required when the
-/// section is there): run_current (rated_current) and MODEL.md section 15's keys.
+/// section is there): run_current (rated_current) and docs/model.md section 15's keys.
 inline bool stepper_key_optional(const std::string &name) {
   return name == "run_current" || name == "driver" || name == "current_bandwidth" ||
          name == "voltage_gradient" || name == "microsteps";
@@ -88,7 +88,7 @@ inline std::vector<ParamSlot> param_slots(Params &p, Stepper &stepper) {
     const char *dot = std::strchr(key, '.');
     std::string section(key, std::size_t(dot - key));
     const std::string name(dot + 1);
-    // stepper.run_current defaults to stepper.rated_current (MODEL.md section 13), the section 15
+    // stepper.run_current defaults to stepper.rated_current (docs/model.md section 13), the section 15
     // keys to their table's defaults.
     const bool required = section == "geometry" || section == "inertia" ||
                           (section == "stepper" && !stepper_key_optional(name));
@@ -129,13 +129,13 @@ inline std::string list_names(const std::vector<ParamSlot> &slots, const std::st
 /// \param source_name the file name to put in messages.
 /// \return the parameters; a missing motor/friction key takes its neutral value (neutral_params()).
 ///         With a `stepper:` section `stepper` holds the motors' and every stepper key is required
-///         but run_current, which defaults to rated_current (MODEL.md section 13); without one
+///         but run_current, which defaults to rated_current (docs/model.md section 13); without one
 ///         `stepper` is empty.
 /// 	hrows InputError on text over kMaxInputBytes, malformed YAML (also: nested deeper than the
 ///         parser's limit, more than one document), a missing geometry/inertia key (or stepper
 ///         key, when the section is there), an unknown section or key, a key given twice, a value
 ///         that is not a number (string, sequence, boolean, empty), a non-finite number (.nan,
-///         .inf), one outside its INTERFACE.md / MODEL.md range, or a rotor_teeth that is not
+///         .inf), one outside its docs/files.md / docs/model.md range, or a rotor_teeth that is not
 ///         written as an integer. The message names the file, line and column, the key
 ///         ("geometry.wheel_radius"), the value and what is allowed.
 inline DriveParams parse_params(const std::string &yaml_text, const std::string &source_name) {
@@ -228,7 +228,7 @@ inline DriveParams parse_params(const std::string &yaml_text, const std::string 
     for (const auto &s : slots)
       run_current_given = run_current_given || (s.full == "stepper.run_current" && s.seen);
     if (!run_current_given) stepper.run_current = stepper.rated_current;
-    // stepper.voltage_gradient defaults to this motor's K_m = T_hold / (sqrt 2 I_rated) (MODEL.md 15)
+    // stepper.voltage_gradient defaults to this motor's K_m = T_hold / (sqrt 2 I_rated) (docs/model.md 15)
     bool gradient_given = false;
     for (const auto &s : slots)
       gradient_given = gradient_given || (s.full == "stepper.voltage_gradient" && s.seen);

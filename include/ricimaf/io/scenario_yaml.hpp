@@ -1,6 +1,6 @@
 /// \file scenario_yaml.hpp
 /// \brief Scenario files (torques in, for `simulate`) and motion files (wheel rates in, for
-///        `inverse`), INTERFACE.md, read into the plain values of ricimaf/run/inputs.hpp. Part of
+///        `inverse`), docs/files.md, read into the plain values of ricimaf/run/inputs.hpp. Part of
 ///        `ricimaf::io`.
 #pragma once
 
@@ -177,7 +177,7 @@ inline TimedInput parse_timed(const std::string &text, const std::string &source
 
 } // namespace detail
 
-/// Parses a scenario file's text (INTERFACE.md "Scenario file").
+/// Parses a scenario file's text (docs/files.md "Scenario file").
 /// \throws InputError on malformed YAML, an unknown key, a key given twice, a value of the wrong type,
 ///         a non-finite number, a non-positive duration or output_step, a missing duration,
 ///         output_step or torque, an empty torque list, a breakpoint that is not a list of 3 numbers,
@@ -200,7 +200,7 @@ inline Scenario load_scenario_file(const std::string &path) {
   return parse_scenario(detail::read_text_file(path, "scenario file"), path);
 }
 
-/// Parses a motion file's text (INTERFACE.md "Motion file"); the same checks as parse_scenario()
+/// Parses a motion file's text (docs/files.md "Motion file"); the same checks as parse_scenario()
 /// with wheel_rates for torque, and initial.dtheta_r / initial.dtheta_l are rejected (the profile
 /// gives the wheel rates).
 inline Motion parse_motion(const std::string &yaml_text, const std::string &source_name) {

@@ -1,5 +1,5 @@
 /// \file tracking_yaml.hpp
-/// \brief The tracking file of `ricimaf-sim track` (INTERFACE.md "Closed-loop tracking"), read into
+/// \brief The tracking file of `ricimaf-sim track` (docs/files.md "Closed-loop tracking"), read into
 ///        run::Tracking, and the CSV of a samples reference (columns t, x, y, psi, v, omega).
 ///        Part of `ricimaf::io`.
 ///
@@ -9,7 +9,7 @@
 /// circle or a lemniscate, a sampled inner loop that is unstable at its period, a samples file that
 /// does not cover the run, ...) are an InputError naming the file, line and column, the key, the
 /// value and what is allowed. drive.kv, the torque drive's gain, is checked and left unused with a
-/// stepper drive: INTERFACE.md's example tracking file writes it there.
+/// stepper drive: docs/files.md's example tracking file writes it there.
 ///
 /// Relative paths in a tracking file (reference.file, controller.params) are taken relative to the
 /// directory of the tracking file (so an experiment and its data can move together and run from
@@ -136,7 +136,7 @@ inline std::string resolve_path(const std::string &path, const std::string &base
 
 } // namespace detail
 
-/// Parses the text of a tracking file (INTERFACE.md "Closed-loop tracking").
+/// Parses the text of a tracking file (docs/files.md "Closed-loop tracking").
 /// \param source   the file name to put in messages.
 /// \param base_dir the directory relative paths are resolved against (the tracking file's; empty:
 ///                 the paths are kept as written).
@@ -181,7 +181,7 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
   if (!missing.empty())
     throw InputError(source + ": missing required key(s): " + missing +
                      " (duration and output_step: a finite number > 0 in seconds; reference, controller, "
-                     "drive: mappings, see INTERFACE.md)");
+                     "drive: mappings, see docs/files.md)");
 
   // --- reference ---------------------------------------------------------------------------
   {
@@ -366,7 +366,7 @@ inline Tracking parse_tracking(const std::string &text, const std::string &sourc
                        ": drive has no kind; allowed: " + detail::join_words(detail::choice_words<Drives>()));
     const std::string word = detail::read_choice_word<Drives>(kind_node, source, "drive.kind");
     tracking::select_choice(tr.drive, word.c_str());
-    // A setting of another drive is checked and not used: INTERFACE.md's own example writes
+    // A setting of another drive is checked and not used: docs/files.md's own example writes
     // drive.kv, the torque drive's gain, beside drive.kind stepper.
     for (const auto &s : settings)
       if (!detail::read_choice_setting(tr.drive, s.first, s.second, source, "drive." + s.first))

@@ -1,6 +1,6 @@
 /// \file electrical_report.hpp
-/// \brief What a run with the phase currents as states adds to its table and its report (MODEL.md
-///        section 15, INTERFACE.md "Electrical drives"): the 8 electrical columns, and per motor
+/// \brief What a run with the phase currents as states adds to its table and its report (docs/model.md
+///        section 15, docs/files.md "Electrical drives"): the 8 electrical columns, and per motor
 ///        the largest current amplitude, the supply energy, the copper loss and the electrical
 ///        energy balance error. Part of `ricimaf::run`.
 #pragma once
@@ -17,7 +17,7 @@ namespace ricimaf {
 namespace run {
 
 /// Appends current_a_r, current_b_r, current_a_l, current_b_l [A] and voltage_a_r, voltage_b_r,
-/// voltage_a_l, voltage_b_l [V] (INTERFACE.md "Electrical drives"): the states of the row and the
+/// voltage_a_l, voltage_b_l [V] (docs/files.md "Electrical drives"): the states of the row and the
 /// voltages the driver applies at the row (its table angle at the row's time). `drive` must
 /// outlive the recorder (the simulator's own input).
 template <typename Drive>
@@ -35,14 +35,14 @@ Recorder &add_electrical_columns(Recorder &rec, const Drive &drive) {
 }
 
 /// The torque limit N K_m |i| [N m] at the wheel of both motors in a row (the `torque_limit`
-/// columns with the currents as states, MODEL.md section 15).
+/// columns with the currents as states, docs/model.md section 15).
 template <typename Drive>
 Vector2<double> current_torque_limit(const Drive &drive, const TrajectoryRow &r) {
   const double k = drive.electrics().gear_ratio() * drive.electrics().torque_constant();
   return {k * std::hypot(double(r.z[0]), double(r.z[1])), k * std::hypot(double(r.z[2]), double(r.z[3]))};
 }
 
-/// One motor's electrical figures over a run (MODEL.md section 15).
+/// One motor's electrical figures over a run (docs/model.md section 15).
 struct ElectricalMotorReport {
   const char *name = "";
   double max_current = 0.0;      ///< largest |i| = sqrt(i_A^2 + i_B^2) over the rows [A]

@@ -2,7 +2,7 @@
 /// \brief What an identification starts from, as plain values (part of `ricimaf::run`, the host
 ///        layer): the parameters to fit with their bounds and scales, and the experiments, each an
 ///        input (a scenario for `simulate`, a motion for `drive`), a log and the noise of its
-///        columns (MODEL.md section 16, INTERFACE.md "Identification: identify"). The loader
+///        columns (docs/model.md section 16, docs/files.md "Identification: identify"). The loader
 ///        (ricimaf/io/experiments_yaml.hpp) fills them; a binding or a test may build them itself.
 #pragma once
 
@@ -18,8 +18,8 @@ namespace run {
 
 /// The command that reproduces an experiment.
 enum class ExperimentCommand {
-  Simulate, ///< torques in: the input is a Scenario (`simulate`, MODEL.md sections 7-8)
-  Drive,    ///< step-rate command in: the input is a Motion (`drive`, MODEL.md section 13)
+  Simulate, ///< torques in: the input is a Scenario (`simulate`, docs/model.md sections 7-8)
+  Drive,    ///< step-rate command in: the input is a Motion (`drive`, docs/model.md section 13)
 };
 
 /// The word of an experiment command in a file ("simulate", "drive").

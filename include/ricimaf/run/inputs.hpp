@@ -2,7 +2,7 @@
 /// \brief What a run starts from, as plain values (part of `ricimaf::run`, the host layer: the
 ///        standard library's containers are allowed here, the core's are fixed-size): the
 ///        scenario of `simulate` (torques in) and the motion of `inverse` (wheel rates in),
-///        INTERFACE.md. The YAML loaders (ricimaf/io/) fill them; a binding may build them itself.
+///        docs/files.md. The YAML loaders (ricimaf/io/) fill them; a binding may build them itself.
 #pragma once
 
 #include <vector>

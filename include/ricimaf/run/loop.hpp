@@ -72,8 +72,9 @@ struct RunResult {
   RunSummary summary;
   std::optional<StepperReport> stepper;        ///< `drive`: the motors' pole slips and margins
   std::optional<TorqueNeedReport> torque_need; ///< `inverse` with a stepper section
-  std::optional<ElectricalReport> electrical;  ///< `drive`, `track` with the currents as states (MODEL.md 15)
-  std::vector<std::string> notes;              ///< how the run differed from what was asked, and why
+  std::optional<ElectricalReport>
+      electrical;                 ///< `drive`, `track` with the currents as states (docs/model.md 15)
+  std::vector<std::string> notes; ///< how the run differed from what was asked, and why
   bool ok() const { return status == RunStatus::Ok; }
 };
 
@@ -180,7 +181,7 @@ private:
   StepObserver observer_;
 };
 
-/// A runner on the motion integrator with the inverse dynamics at each row (MODEL.md section 11).
+/// A runner on the motion integrator with the inverse dynamics at each row (docs/model.md section 11).
 class InverseRunner {
 public:
   InverseRunner(const Model &model, Profile rates, const Vector7<double> &q0, const RkOptionsTpl<double> &opt)

@@ -1,5 +1,5 @@
 /// \file output_times.hpp
-/// \brief The output times of a run (INTERFACE.md, "Scenario file"): part of `ricimaf::run`.
+/// \brief The output times of a run (docs/files.md, "Scenario file"): part of `ricimaf::run`.
 #pragma once
 
 #include <algorithm>
@@ -9,7 +9,7 @@
 namespace ricimaf {
 namespace run {
 
-/// The output times of INTERFACE.md: t_k = k * step for k = 0, 1, ... while t_k <= duration, plus
+/// The output times of docs/files.md: t_k = k * step for k = 0, 1, ... while t_k <= duration, plus
 /// a last row at t = duration when duration is not a multiple of step.
 ///
 /// "Multiple" is decided with a relative tolerance of 1e-9 of the step: duration / step is computed

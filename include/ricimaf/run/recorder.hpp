@@ -1,6 +1,6 @@
 /// \file recorder.hpp
 /// \brief The columns of a trajectory table: a list of named columns (name, unit, getter) that a
-///        command or a binding composes, and the column sets of INTERFACE.md. Part of
+///        command or a binding composes, and the column sets of docs/files.md. Part of
 ///        `ricimaf::run`.
 ///
 /// A getter reads one number from the physics of one instant (a TrajectoryRow, trajectory.hpp);
@@ -23,13 +23,13 @@ namespace run {
 
 /// The name and unit of a column (what a sink needs to know of a table's columns).
 struct ColumnInfo {
-  std::string name; ///< header name (INTERFACE.md), e.g. "lambda_r"
+  std::string name; ///< header name (docs/files.md), e.g. "lambda_r"
   std::string unit; ///< SI unit, e.g. "N", "rad/s", "N m", "1" for a pure number
 };
 
 /// One column of a trajectory table.
 struct Column {
-  std::string name; ///< header name (INTERFACE.md), e.g. "lambda_r"
+  std::string name; ///< header name (docs/files.md), e.g. "lambda_r"
   std::string unit; ///< SI unit, e.g. "N", "rad/s", "N m", "1" for a pure number
   std::function<double(const TrajectoryRow &)> value; ///< the value at one output row
 };
@@ -83,7 +83,7 @@ private:
   std::vector<Column> columns_;
 };
 
-/// Appends the 23 fixed columns of INTERFACE.md ("Trajectory CSV"), in their order; the names and
+/// Appends the 23 fixed columns of docs/files.md ("Trajectory CSV"), in their order; the names and
 /// units of the coordinates, rates, torques and multipliers are the robot's layout (layout.hpp).
 inline Recorder &add_trajectory_columns(Recorder &rec) {
   rec.add("t", "s", [](const TrajectoryRow &r) { return r.t; });
@@ -106,7 +106,7 @@ inline Recorder &add_trajectory_columns(Recorder &rec) {
   return rec;
 }
 
-/// Appends the 6 load columns of INTERFACE.md ("Load columns"): normal loads [N] and grips [1] of
+/// Appends the 6 load columns of docs/files.md ("Load columns"): normal loads [N] and grips [1] of
 /// the contacts of layout.hpp, in contact:: order.
 inline Recorder &add_load_columns(Recorder &rec) {
   using Member = double ContactLoads::*;

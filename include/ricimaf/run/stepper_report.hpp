@@ -1,6 +1,6 @@
 /// \file stepper_report.hpp
-/// \brief What a run of the stepper-driven robot adds to its table and its report (MODEL.md
-///        section 13, INTERFACE.md "Stepper drives"): the stepper columns of `drive`, the torque
+/// \brief What a run of the stepper-driven robot adds to its table and its report (docs/model.md
+///        section 13, docs/files.md "Stepper drives"): the stepper columns of `drive`, the torque
 ///        limit columns of `inverse`, the per-motor pole-slip report and the report of where a
 ///        commanded motion needs more torque than the motors give. Part of `ricimaf::run`.
 #pragma once
@@ -24,10 +24,10 @@ using CommandAngles = std::function<Vector2<double>(double t)>;
 /// The commanded wheel rates eta_cmd(t) [rad/s] (right, left) of a run.
 using CommandRates = std::function<Vector2<double>(double t)>;
 
-/// Appends the 8 stepper columns of INTERFACE.md `drive`: theta_cmd_r, theta_cmd_l [rad],
+/// Appends the 8 stepper columns of docs/files.md `drive`: theta_cmd_r, theta_cmd_l [rad],
 /// load_angle_r, load_angle_l [electrical rad, not wrapped], lost_steps_r, lost_steps_l [full
 /// steps, integers], torque_limit_r, torque_limit_l [N m: N T_0(omega_m) at the wheel, or, when
-/// `torque_limit` is given, what it says of the row: with the phase currents as states (MODEL.md
+/// `torque_limit` is given, what it says of the row: with the phase currents as states (docs/model.md
 /// section 15) N K_m |i|, the torque the present current amplitude can give].
 inline Recorder &
 add_stepper_columns(Recorder &rec, const CommandAngles &theta_cmd, const StepperPair &motors,
@@ -359,7 +359,7 @@ private:
 ///   pi - delta_b, i.e. unless (the equal-area criterion, normalised by T_0)
 ///     cos delta_a + cos delta_b - sin delta_b (pi - delta_a - delta_b) >= 0.
 ///   From rest (delta_a = 0) that allows a sudden load of 72.5 % of T_0: the classic dynamic
-///   limit of a synchronous machine. The first row is a step from delta = 0 (MODEL.md section 13:
+///   limit of a synchronous machine. The first row is a step from delta = 0 (docs/model.md section 13:
 ///   the rotors start at the commanded angle). Conservative, since b_m damps the swing;
 /// - little reserve: a steady margin in [0, kTorqueReserve). Neither check above sees the lag the
 ///   load angle's ringing adds to a load that keeps growing (a fast ramp): stepper_stall's right

@@ -1,6 +1,6 @@
 /// \file summary.hpp
 /// \brief What a run reports at its end, as a result object: the solver work, the largest
-///        constraint residual, the power balance, and MODEL.md section 10's slip and lift report.
+///        constraint residual, the power balance, and docs/model.md section 10's slip and lift report.
 ///        Accumulated row by row (the trajectory itself is never held). Part of `ricimaf::run`.
 #pragma once
 
@@ -16,7 +16,7 @@
 namespace ricimaf {
 namespace run {
 
-/// Slip and lift of one contact over a run (MODEL.md section 10).
+/// Slip and lift of one contact over a run (docs/model.md section 10).
 struct ContactSummary {
   const char *name = "";
   // slip: N > 0 and grip > mu
@@ -39,11 +39,11 @@ struct RunSummary {
   long steps = 0;                       ///< integrator steps
   double max_constraint_residual = 0.0; ///< largest |A(q) qdot| over the rows [m/s]
   /// largest |h(q(t)) - h(q(0))| over the rows [rad], h = psi - (r/l)(theta_r - theta_l) the
-  /// holonomic invariant (MODEL.md section 9 item 17, paper eq. 24; holonomic_invariant()). Both
+  /// holonomic invariant (docs/model.md section 9 item 17, paper eq. 24; holonomic_invariant()). Both
   /// integrators keep it to rounding (docs/derivation.md section 7): a larger value is a defect.
   double max_holonomic_drift = 0.0;
   bool has_power_balance = false;         ///< whether the power balance below was computed
-  double max_power_error = 0.0;           ///< largest |dT/dt - (P_in - P_diss)| [W] (MODEL.md section 7)
+  double max_power_error = 0.0;           ///< largest |dT/dt - (P_in - P_diss)| [W] (docs/model.md section 7)
   double max_power = 0.0;                 ///< largest |P_in| [W], its scale
   double mu = 0.8;                        ///< friction.ground_mu, the slip threshold [1]
   std::array<ContactSummary, 3> contacts; ///< right wheel, left wheel, caster (also by name below)
@@ -105,7 +105,7 @@ inline std::string summary_text(const RunSummary &s) {
 class SummaryBuilder {
 public:
   /// \param power_balance whether to check dT/dt = P_in - P_diss on every row (from the row's q,
-  ///        qdot, qddot and tau; MODEL.md section 7).
+  ///        qdot, qddot and tau; docs/model.md section 7).
   SummaryBuilder(const Model &model, const char *command, bool power_balance) : model_(model) {
     s_.command = command;
     s_.has_power_balance = power_balance;

@@ -1,6 +1,6 @@
 /// \file tracking_input.hpp
 /// \brief What a `track` run starts from, as plain values (part of `ricimaf::run`): the tracking
-///        file of INTERFACE.md "Closed-loop tracking" after loading (ricimaf/io/tracking_yaml.hpp
+///        file of docs/files.md "Closed-loop tracking" after loading (ricimaf/io/tracking_yaml.hpp
 ///        fills it; a binding may build it itself).
 #pragma once
 
@@ -15,7 +15,7 @@
 namespace ricimaf {
 namespace run {
 
-/// A tracking experiment (INTERFACE.md "Closed-loop tracking").
+/// A tracking experiment (docs/files.md "Closed-loop tracking").
 struct Tracking {
   double duration = 0.0;    ///< [s], > 0
   double output_step = 0.0; ///< [s], > 0; rows as for a scenario
@@ -29,11 +29,11 @@ struct Tracking {
   /// The rows of a samples reference (owned here; reference() views them).
   std::vector<tracking::ReferenceSample> samples;
   std::string samples_file; ///< where they came from (the path as resolved), for messages
-  bool reverse = false;     ///< drive the path backwards (MODEL.md section 14)
+  bool reverse = false;     ///< drive the path backwards (docs/model.md section 14)
 
   tracking::ControllerSettingsTpl<double> controller;
   tracking::SensingSettingsTpl<double> sensing;
-  /// The drive (MODEL.md section 14, "Drives"; tracking/drives.hpp): stepper, or torque with its k_v.
+  /// The drive (docs/model.md section 14, "Drives"; tracking/drives.hpp): stepper, or torque with its k_v.
   tracking::DriveSettingsTpl<double> drive;
   /// The controller's parameter file as resolved (empty: the controller uses the robot's model).
   std::string controller_params_file;

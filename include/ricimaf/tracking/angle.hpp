@@ -1,5 +1,5 @@
 /// \file angle.hpp
-/// \brief Angle wrapping for the tracking layer (MODEL.md section 14: e_psi wrapped to (-pi, pi];
+/// \brief Angle wrapping for the tracking layer (docs/model.md section 14: e_psi wrapped to (-pi, pi];
 ///        the odometry heading and the caster estimate kept in [-pi, pi]). Core: no heap, no
 ///        exceptions, float and double.
 #pragma once
@@ -30,7 +30,7 @@ Scalar wrap_angle(Scalar angle) {
   return (angle - turns * two_pi_hi) - turns * two_pi_lo;
 }
 
-/// The heading error convention of MODEL.md section 14: angle wrapped to (-pi, pi] [rad] (a
+/// The heading error convention of docs/model.md section 14: angle wrapped to (-pi, pi] [rad] (a
 /// result at -pi, to rounding, is reported as +pi).
 template <typename Scalar>
 Scalar wrap_to_half_open(Scalar angle) {

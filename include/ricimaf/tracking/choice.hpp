@@ -1,5 +1,5 @@
 /// \file choice.hpp
-/// \brief Open choices of the tracking controller (MODEL.md section 14): a choice is a
+/// \brief Open choices of the tracking controller (docs/model.md section 14): a choice is a
 ///        std::variant of settings structs (the outer loops, the reference kinds, the drives),
 ///        each alternative with its name and its settings (name, unit, range, default), and a
 ///        visitor over them. The loader, its messages, the Python binding and the docs' key tables

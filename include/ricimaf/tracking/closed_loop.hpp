@@ -1,5 +1,5 @@
 /// \file closed_loop.hpp
-/// \brief The closed loop of MODEL.md section 14 as a wheel-torque input (input.hpp): a
+/// \brief The closed loop of docs/model.md section 14 as a wheel-torque input (input.hpp): a
 ///        discrete-time tracking controller at its period T, sampling the robot at t_k = t0 + k T
 ///        (every sample an event of the integration) and holding its output until t_{k+1} (zero-
 ///        order hold), with either drive: the stepper motors at a commanded step rate, or the
@@ -29,7 +29,7 @@
 namespace ricimaf {
 namespace tracking {
 
-/// Where the pose estimate comes from (MODEL.md section 14, "Sensing").
+/// Where the pose estimate comes from (docs/model.md section 14, "Sensing").
 enum class PoseSensing : int {
   Odometry = 0, ///< exact-arc odometry of the wheel encoders (the true wheel angles, quantised)
   Steps = 1,    ///< the same odometry on the commanded wheel angles (stepper drive only): wrong once
@@ -62,7 +62,7 @@ struct EstimateTpl {
   Vector2<Scalar> eta = Vector2<Scalar>::Zero(); ///< wheel-rate estimate [rad/s]
 };
 
-/// Totals over the periods of a run (MODEL.md section 14, "Reported per run").
+/// Totals over the periods of a run (docs/model.md section 14, "Reported per run").
 template <typename Scalar>
 struct LoopTotalsTpl {
   long periods = 0;               ///< samples taken after the first, i.e. periods completed
@@ -76,7 +76,7 @@ struct LoopTotalsTpl {
   long commands = 0;
 };
 
-/// The stepper drive of the closed loop (MODEL.md sections 13 and 14): the controller's
+/// The stepper drive of the closed loop (docs/model.md sections 13 and 14): the controller's
 /// wheel-rate command is the motors' step rate. The commanded wheel angles theta_cmd(t) are the
 /// exact integral of the step rate, kept here. Within a period the step rate is
 ///   - with the acceleration limited (ramp): linear from the previous command at t_k to the new one
@@ -105,7 +105,7 @@ public:
   bool ramp() const { return ramp_; }
 
   /// At the first sample t0: the rotors sit at the commanded angles theta0 [rad] (load angle 0)
-  /// and the step rate is the wheel rates eta0 [rad/s] (MODEL.md section 13).
+  /// and the step rate is the wheel rates eta0 [rad/s] (docs/model.md section 13).
   void start(Scalar t0, const Vector2<Scalar> &theta0, const Vector2<Scalar> &eta0) {
     t_k_ = t0;
     theta_k_ = theta0;
@@ -163,7 +163,7 @@ private:
 };
 using StepRateDrive = StepRateDriveTpl<double>;
 
-/// The torque drive of the closed loop (MODEL.md section 14): the wheel torques of the computed-
+/// The torque drive of the closed loop (docs/model.md section 14): the wheel torques of the computed-
 /// torque inner loop (computed_torque()) with the controller's model, at the same period, held
 /// over it (zero-order hold). Its torques depend on t only between samples: no Jacobian, no
 /// switching functions.
@@ -205,7 +205,7 @@ private:
 };
 using ComputedTorqueDrive = ComputedTorqueDriveTpl<double>;
 
-/// The closed loop as an input of input.hpp (MODEL.md section 14): events at t_k = t0 + k T; at
+/// The closed loop as an input of input.hpp (docs/model.md section 14): events at t_k = t0 + k T; at
 /// each the sensors, the controller and the drive as in the file comment; the torques those of
 /// the drive. The first sample (at t0, from the integrator's constructor) starts everything from
 /// the robot's initial state: the estimates start at the true initial pose, caster angle and
@@ -221,7 +221,7 @@ public:
   static constexpr int kSwitches = Drive::kSwitches;
   /// A stepper drive's torque is continuous across a sample (theta_cmd is), a torque drive's
   /// jumps (input.hpp): the integrators restart at each sample only for the latter.
-  /// A drive with states of its own (the phase currents, MODEL.md section 15) says whether its
+  /// A drive with states of its own (the phase currents, docs/model.md section 15) says whether its
   /// states' rates are continuous at the events too (its kContinuousAtEvents).
   static constexpr bool kContinuousAtEvents =
       Drive::kSteps && (input_states<Drive>::value == 0 || input_continuous_at_events<Drive>::value);

@@ -1,5 +1,5 @@
 /// \file controller.hpp
-/// \brief The tracking controller of MODEL.md section 14: the outer loop of the choice
+/// \brief The tracking controller of docs/model.md section 14: the outer loop of the choice
 ///        OuterLoopSettingsTpl (outer_loops.hpp: Kanayama, the look-ahead point, pure pursuit), the
 ///        wheel-rate and wheel-acceleration limits with one common scale, the computed-torque
 ///        inner loop on the reduced dynamics, and TrackingControllerTpl, which runs them once per
@@ -22,7 +22,7 @@
 namespace ricimaf {
 namespace tracking {
 
-/// The wheel-rate and wheel-acceleration limits (MODEL.md section 14, "Limits"), the same for both
+/// The wheel-rate and wheel-acceleration limits (docs/model.md section 14, "Limits"), the same for both
 /// wheels. An infinite value is no limit.
 template <typename Scalar>
 struct WheelLimitsTpl {
@@ -39,13 +39,13 @@ struct LimitedRatesTpl {
   bool active() const { return rate_scale < Scalar(1) || accel_scale < Scalar(1); }
 };
 
-/// The limits of MODEL.md section 14 with one common scale for both wheels:
+/// The limits of docs/model.md section 14 with one common scale for both wheels:
 ///   target = s_v eta_c, s_v = min(1, eta_max / max_i |eta_c,i|)            (the curvature is kept)
 ///   eta    = eta_prev + s_a (target - eta_prev), s_a = min(1, alpha_max T / max_i |target_i - eta_prev,i|)
 /// The rate limit is applied to the target first, then the acceleration limit towards it. This is
-/// MODEL.md's pair of scalings in the other order, chosen because it keeps both limits: eta is
+/// docs/model.md's pair of scalings in the other order, chosen because it keeps both limits: eta is
 /// a convex combination of eta_prev and a target inside the box |eta_i| <= eta_max, so it is
-/// inside the box whenever eta_prev is, and it moves by at most alpha_max T. MODEL.md's order
+/// inside the box whenever eta_prev is, and it moves by at most alpha_max T. docs/model.md's order
 /// (the acceleration step first, then the rate scale) can exceed the acceleration limit when the
 /// rate limit binds: from eta_prev = (25, 25) at eta_max = 25 towards (125, -75) with
 /// alpha_max T = 0.1 it gives (25, 24.80), a change of 0.2 on the left wheel. When only the rate
@@ -70,12 +70,12 @@ LimitedRatesTpl<Scalar> limit_wheel_rates(const Vector2<Scalar> &eta_c, const Ve
   return out;
 }
 
-/// The computed-torque inner loop on the wheel rates (MODEL.md section 14, torque drive):
+/// The computed-torque inner loop on the wheel rates (docs/model.md section 14, torque drive):
 ///   tau = H(sigma_hat) (etadot_ff + k_v (eta_c - eta_hat)) + h(sigma_hat, eta_hat, sigmadot_hat),
-/// H = S^T M S and h = S^T (M Sdot eta + c + D S eta) those of the reduced dynamics (MODEL.md
+/// H = S^T M S and h = S^T (M Sdot eta + c + D S eta) those of the reduced dynamics (docs/model.md
 /// section 7), here through inverse_dynamics() of the controller's model at (sigma_hat, eta_hat)
 /// with the desired wheel accelerations; sigmadot_hat is the caster swivel rate of that state,
-/// caster_swivel_rate(sigma_hat, twist(eta_hat)) (MODEL.md section 5), as the reduced dynamics
+/// caster_swivel_rate(sigma_hat, twist(eta_hat)) (docs/model.md section 5), as the reduced dynamics
 /// have it. With a perfect model and sensing the wheel rates then obey etadot = etadot_ff +
 /// k_v (eta_c - eta).
 /// \param model     the controller's model.
@@ -114,7 +114,7 @@ struct TrackingCommandTpl {
   Vector2<Scalar> etadot_ff = Vector2<Scalar>::Zero();
 };
 
-/// The outer loop and the limits of MODEL.md section 14, once per control period, with its state:
+/// The outer loop and the limits of docs/model.md section 14, once per control period, with its state:
 /// the previous period's wheel-rate command (for the acceleration limit) and the outer loop's own
 /// (pure pursuit's closest point).
 ///

@@ -1,5 +1,5 @@
 /// \file drives.hpp
-/// \brief The registry of the closed loop's drives (MODEL.md section 14, "Drives"): the choice
+/// \brief The registry of the closed loop's drives (docs/model.md section 14, "Drives"): the choice
 ///        `drive.kind` of a tracking file, each alternative with its name, its settings and the
 ///        drive it builds for ClosedLoopTpl. A new drive is its class (the interface of
 ///        StepRateDriveTpl and ComputedTorqueDriveTpl, closed_loop.hpp), its settings struct here

@@ -1,5 +1,5 @@
 /// \file electrical_step_rate.hpp
-/// \brief The closed loop's stepper drive with the phase currents as states (MODEL.md sections 14
+/// \brief The closed loop's stepper drive with the phase currents as states (docs/model.md sections 14
 ///        and 15): the controller's step rate as in StepRateDriveTpl, the motors' torques from
 ///        their currents (ElectricalPairTpl), which are states of the run.
 ///
@@ -17,7 +17,7 @@ namespace tracking {
 
 /// `drive.kind: stepper` on a robot whose `stepper.driver` is `current` or `voltage`: the step
 /// rate of StepRateDriveTpl (ramping over each period when the acceleration is limited) is the
-/// command of the drivers of MODEL.md section 15; the currents and the energy quadratures are the
+/// command of the drivers of docs/model.md section 15; the currents and the energy quadratures are the
 /// component's states (electrical_drive.hpp). A component of component.hpp through ClosedLoopTpl,
 /// which forwards the states.
 ///

@@ -1,5 +1,5 @@
 /// \file kanayama.hpp
-/// \brief The Kanayama outer loop (MODEL.md section 14; Kanayama et al. 1990), an alternative of
+/// \brief The Kanayama outer loop (docs/model.md section 14; Kanayama et al. 1990), an alternative of
 ///        the outer-loop choice (outer_loops.hpp): `outer: kanayama`, gains kx, ky, ktheta.
 ///
 /// Core: Eigen only, fixed sizes, no heap, no exceptions, float and double.
@@ -15,7 +15,7 @@ namespace tracking {
 template <typename Scalar>
 struct KanayamaGainsTpl;
 
-/// Kanayama's law (MODEL.md section 14): v_c = v_d cos e_psi + k_x e_x, omega_c = omega_d +
+/// Kanayama's law (docs/model.md section 14): v_c = v_d cos e_psi + k_x e_x, omega_c = omega_d +
 /// v_d k_y e_y + |v_d| k_theta sin e_psi. Linearised about e = 0 on a straight reference the
 /// errors obey e_x' = -k_x e_x and (e_y, e_psi)' = [[0, v_d], [-v_d k_y, -|v_d| k_theta]] (e_y,
 /// e_psi): the poles of (s + k_x)(s^2 + |v_d| k_theta s + v_d^2 k_y), stable for either sign of v_d
@@ -33,7 +33,7 @@ TwistTpl<Scalar> kanayama(const ReferenceStateTpl<Scalar> &ref, const TrackingEr
           ref.omega + ref.v * g.ky * e.y + abs(ref.v) * g.ktheta * sin(e.psi)};
 }
 
-/// Gains of the Kanayama loop (MODEL.md section 14; Kanayama et al. 1990), and the loop itself
+/// Gains of the Kanayama loop (docs/model.md section 14; Kanayama et al. 1990), and the loop itself
 /// as an outer loop of the choice (outer_loop.hpp).
 template <typename Scalar>
 struct KanayamaGainsTpl {

@@ -1,5 +1,5 @@
 /// \file lookahead.hpp
-/// \brief The look-ahead outer loop (MODEL.md section 14; Yun & Yamamoto 1993), an alternative
+/// \brief The look-ahead outer loop (docs/model.md section 14; Yun & Yamamoto 1993), an alternative
 ///        of the outer-loop choice (outer_loops.hpp): `outer: lookahead`, gains distance, k.
 ///
 /// Core: Eigen only, fixed sizes, no heap, no exceptions, float and double.
@@ -23,7 +23,7 @@ Vector2<Scalar> lookahead_point(Scalar x, Scalar y, Scalar psi, Scalar distance)
   return {x + distance * cos(psi), y + distance * sin(psi)};
 }
 
-/// The look-ahead law (MODEL.md section 14): (v_c, omega_c) = A(psi)^-1 (pdot_Pd + k (p_Pd - p_P)),
+/// The look-ahead law (docs/model.md section 14): (v_c, omega_c) = A(psi)^-1 (pdot_Pd + k (p_Pd - p_P)),
 /// A = [cos psi, -L_p sin psi; sin psi, L_p cos psi] (det A = L_p), p_Pd = p_d + L_p (cos psi_d,
 /// sin psi_d) and pdot_Pd = v_d (cos psi_d, sin psi_d) + L_p omega_d (-sin psi_d, cos psi_d). With
 /// the commanded twist realised, p_P' = pdot_Pd + k (p_Pd - p_P): the point's error decays as
@@ -45,7 +45,7 @@ TwistTpl<Scalar> lookahead(const ReferenceStateTpl<Scalar> &ref, const PoseTpl<S
   return {c * w[0] + s * w[1], (-s * w[0] + c * w[1]) / L};
 }
 
-/// Gains of the look-ahead loop (MODEL.md section 14; Yun & Yamamoto 1993), and the loop itself
+/// Gains of the look-ahead loop (docs/model.md section 14; Yun & Yamamoto 1993), and the loop itself
 /// as an outer loop of the choice (outer_loop.hpp).
 template <typename Scalar>
 struct LookaheadGainsTpl {

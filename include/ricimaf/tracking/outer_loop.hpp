@@ -1,5 +1,5 @@
 /// \file outer_loop.hpp
-/// \brief What every outer loop of MODEL.md section 14 sees: the tracking errors in the robot
+/// \brief What every outer loop of docs/model.md section 14 sees: the tracking errors in the robot
 ///        frame, and the inputs of one control period (OuterLoopInputTpl). The outer loops
 ///        themselves are the alternatives of OuterLoopSettingsTpl (outer_loops.hpp), one header
 ///        each (kanayama.hpp, lookahead.hpp, pure_pursuit.hpp).
@@ -24,7 +24,7 @@
 namespace ricimaf {
 namespace tracking {
 
-/// Tracking errors (MODEL.md section 14) of a pose against the reference, in the robot frame.
+/// Tracking errors (docs/model.md section 14) of a pose against the reference, in the robot frame.
 template <typename Scalar>
 struct TrackingErrorTpl {
   Scalar x = Scalar(0);   ///< e_x = cos psi (x_d - x) + sin psi (y_d - y) [m], ahead of the robot
@@ -32,7 +32,7 @@ struct TrackingErrorTpl {
   Scalar psi = Scalar(0); ///< e_psi = psi_d - psi wrapped to (-pi, pi] [rad]
 };
 
-/// The errors of `pose` against the reference state `ref` (MODEL.md section 14).
+/// The errors of `pose` against the reference state `ref` (docs/model.md section 14).
 template <typename Scalar>
 TrackingErrorTpl<Scalar> tracking_error(const ReferenceStateTpl<Scalar> &ref, const PoseTpl<Scalar> &pose) {
   using std::cos;

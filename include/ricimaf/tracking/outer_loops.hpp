@@ -1,5 +1,5 @@
 /// \file outer_loops.hpp
-/// \brief The registry of the outer loops (MODEL.md section 14): the choice `controller.outer`
+/// \brief The registry of the outer loops (docs/model.md section 14): the choice `controller.outer`
 ///        of a tracking file. A new outer loop is its header (the interface of outer_loop.hpp) and
 ///        one line here; the loader, its messages, the Python binding and the key table of
 ///        docs/files.md follow from this list (docs/extending.md, "Add a controller").

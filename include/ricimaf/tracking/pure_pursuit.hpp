@@ -1,5 +1,5 @@
 /// \file pure_pursuit.hpp
-/// \brief The pure-pursuit outer loop (MODEL.md section 14; Coulter 1992, Nav2's Regulated Pure
+/// \brief The pure-pursuit outer loop (docs/model.md section 14; Coulter 1992, Nav2's Regulated Pure
 ///        Pursuit without its regulations), an alternative of the outer-loop choice
 ///        (outer_loops.hpp): `outer: pure_pursuit`, `gains: {distance: L_d}`. The worked example
 ///        of docs/extending.md, "Add a controller (outer loop)".
@@ -15,7 +15,7 @@
 namespace ricimaf {
 namespace tracking {
 
-/// Pure pursuit (MODEL.md section 14): the goal G is the path point at the distance L_d (straight
+/// Pure pursuit (docs/model.md section 14): the goal G is the path point at the distance L_d (straight
 /// line) from the path point C closest to O, searched along the path forwards (in the direction of
 /// travel, increasing reference time); with (g_x, g_y) = R(psi)^T (G - O) in the robot frame,
 ///   v_c = v_d(C),   omega_c = v_c 2 g_y / L_d^2.

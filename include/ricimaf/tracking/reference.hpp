@@ -1,5 +1,5 @@
 /// \file reference.hpp
-/// \brief Reference trajectories of the axle midpoint O for closed-loop tracking (MODEL.md section
+/// \brief Reference trajectories of the axle midpoint O for closed-loop tracking (docs/model.md section
 ///        14, "Reference"): a circle and a lemniscate of Gerono in closed form, caller-owned samples
 ///        linear in between, and for each of them `reverse`, the same path driven backwards.
 ///
@@ -14,7 +14,7 @@
 namespace ricimaf {
 namespace tracking {
 
-/// The reference at one instant (MODEL.md section 14): pose, twist and the twist's rate, what the
+/// The reference at one instant (docs/model.md section 14): pose, twist and the twist's rate, what the
 /// outer loops and the computed-torque feed-forward need.
 template <typename Scalar>
 struct ReferenceStateTpl {
@@ -28,7 +28,7 @@ struct ReferenceStateTpl {
 };
 using ReferenceState = ReferenceStateTpl<double>;
 
-/// A circle (MODEL.md section 14): centre c, radius R, signed rate W, start phase s0;
+/// A circle (docs/model.md section 14): centre c, radius R, signed rate W, start phase s0;
 /// s = s0 + W t, p_d = c + R (cos s, sin s), psi_d = s + sign(W) pi/2, v_d = R |W|, omega_d = W.
 template <typename Scalar>
 struct CircleTpl {
@@ -52,7 +52,7 @@ struct CircleTpl {
   }
 };
 
-/// A lemniscate of Gerono (MODEL.md section 14): centre c, size a, rate W; s = W t,
+/// A lemniscate of Gerono (docs/model.md section 14): centre c, size a, rate W; s = W t,
 /// p_d = c + (a sin s, (a/2) sin 2s). It starts at c heading at pi/4 (W > 0), turns clockwise
 /// through the lobe x > 0 and anticlockwise through the other. With pdot = a W (cos s, cos 2s),
 /// pddot = -a W^2 (sin s, 2 sin 2s) and pdddot = -a W^3 (cos s, 4 cos 2s):
@@ -106,7 +106,7 @@ struct ReferenceSampleTpl {
 };
 using ReferenceSample = ReferenceSampleTpl<double>;
 
-/// A reference from `count` caller-owned rows (MODEL.md section 14, "samples"): every column
+/// A reference from `count` caller-owned rows (docs/model.md section 14, "samples"): every column
 /// linear in t between rows, so vdot_d and omegadot_d are the slopes of v and omega on the
 /// segment that contains t (at a row time, the segment that starts there). Before the first row
 /// and after the last the end row is held, with zero slopes. The rows must outlive the reference;
@@ -161,7 +161,7 @@ private:
 /// Which reference a ReferenceTpl holds.
 enum class ReferenceKind : int { Circle = 0, Lemniscate = 1, Samples = 2 };
 
-/// Any of the three references, optionally driven in reverse (MODEL.md section 14: the same path
+/// Any of the three references, optionally driven in reverse (docs/model.md section 14: the same path
 /// p_d(t) backwards, psi_d + pi, v_d < 0; omega_d and omegadot_d unchanged, vdot_d negated).
 template <typename Scalar>
 class ReferenceTpl {

@@ -1,5 +1,5 @@
 /// \file sensing.hpp
-/// \brief What a tracking controller knows of the robot (MODEL.md section 14, "Sensing"): the
+/// \brief What a tracking controller knows of the robot (docs/model.md section 14, "Sensing"): the
 ///        exact-arc odometry of the wheel angles (encoder counts, or exact angles), and the
 ///        tracking of the unmeasured caster angle from the odometry twist. Moved into the core from
 ///        the firmware example (examples/firmware/motor_controller.hpp), so that the firmware and
@@ -36,7 +36,7 @@ inline std::int32_t wrap_sub(std::int32_t a, std::int32_t b) {
 }
 } // namespace detail
 
-/// Exact-arc odometry of the two driven wheels (MODEL.md sections 4 and 14).
+/// Exact-arc odometry of the two driven wheels (docs/model.md sections 4 and 14).
 ///
 /// Two ways to feed it. A firmware passes encoder *increments*, update_counts(); a simulator
 /// passes absolute wheel-angle *readings*, update_angles(), which are quantised to the encoder
@@ -48,10 +48,10 @@ inline std::int32_t wrap_sub(std::int32_t a, std::int32_t b) {
 /// period after period (float(D) is exact for |D| < 2^24), so its error stays at eps |psi|, the
 /// floor the parameters themselves set. With exact angles psi = psi0 + (r/l) ((theta_r -
 /// theta_r0) - (theta_l - theta_l0)) from the readings, likewise. Both are the holonomic relation
-/// of MODEL.md section 9 item 17: the heading follows from the wheel angles alone, so its error is
+/// of docs/model.md section 9 item 17: the heading follows from the wheel angles alone, so its error is
 /// that of the readings, (r/l) k at most with counts, and does not grow.
 ///
-/// Position: each period moves it by the exact arc of odometry_step() (MODEL.md section 4) from
+/// Position: each period moves it by the exact arc of odometry_step() (docs/model.md section 4) from
 /// the previous heading, summed with Kahan compensation (O(eps |x|) in total, not O(n eps |x|)).
 template <typename Scalar>
 class WheelOdometryTpl {
@@ -181,7 +181,7 @@ private:
 using WheelOdometry = WheelOdometryTpl<double>;
 using WheelOdometryf = WheelOdometryTpl<float>;
 
-/// Tracking of the unmeasured caster angle (MODEL.md sections 5 and 14): sigma obeys sigmadot =
+/// Tracking of the unmeasured caster angle (docs/model.md sections 5 and 14): sigma obeys sigmadot =
 /// caster_swivel_rate(sigma, twist). Over a period the odometry increments give the mean twist;
 /// taking it constant over the period (the assumption exact-arc odometry makes too), the swivel
 /// equation is an autonomous scalar ODE, integrated by classical RK4 in n substeps. Its Lipschitz
@@ -246,7 +246,7 @@ public:
     last_substeps_ = n;
   }
 
-  /// The caster angle estimate sigma in [-pi, pi] [rad] (MODEL.md section 2).
+  /// The caster angle estimate sigma in [-pi, pi] [rad] (docs/model.md section 2).
   Scalar angle() const { return sigma_; }
   /// Substeps the last update used.
   int last_substeps() const { return last_substeps_; }
