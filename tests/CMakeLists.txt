@@ -86,6 +86,11 @@ endif()
 ricimaf_add_test(test_firmware test_firmware.cpp)
 target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/examples/firmware)
 
+# --- no link or citation of a file outside the repository (docs/model.md, docs/files.md) -------
+add_test(NAME citations COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_citations.cmake)
+add_test(NAME citations_refuses COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/citations_refuses -P ${CMAKE_CURRENT_SOURCE_DIR}/check_citations_selftest.cmake)
+
 # --- the include graph: each layer of include/ricimaf/ includes only the layers below it ------
 add_test(NAME include_graph COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 add_test(NAME include_graph_refuses COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
