@@ -285,9 +285,9 @@ TEST_CASE(
   CHECK(out.eta[0] == Approx(10.1));
   CHECK(out.eta[1] == Approx(10.05));
   CHECK(out.accel_scale == Approx(0.05));
-  // Both bind, the case where docs/model.md's order (the acceleration step first, then the rate scale)
+  // Both bind, the case where the opposite order (the acceleration step first, then the rate scale)
   // breaks the acceleration limit: from (25, 25) at eta_max 25 towards (125, -75). By hand:
-  // docs/model.md's order: (25, 25) + 0.001 (100, -100) = (25.1, 24.9), times 25 / 25.1: (25, 24.8008),
+  // the opposite order: (25, 25) + 0.001 (100, -100) = (25.1, 24.9), times 25 / 25.1: (25, 24.8008),
   // a change of 0.199 > alpha T = 0.1 on the left wheel. The order used: the target
   // (125, -75) * 25/125 = (25, -15), then (25, 25) + (0.1 / 40) (0, -40) = (25, 24.9).
   lim.max_rate = 25;
@@ -295,7 +295,7 @@ TEST_CASE(
   CHECK(out.eta[0] == Approx(25));
   CHECK(out.eta[1] == Approx(24.9));
   const double model_order_left = 24.9 * 25 / 25.1;
-  CHECK(25 - model_order_left > 0.1 * 1.9); // docs/model.md's order would have moved it by 0.199
+  CHECK(25 - model_order_left > 0.1 * 1.9); // the opposite order would have moved it by 0.199
 }
 
 TEST_CASE("limits: never above the wheel-rate or the acceleration limit (random commands)", "[tracking]") {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <variant>
 
@@ -88,6 +89,13 @@ std::string torque_example() {
 }
 
 } // namespace
+
+TEST_CASE("docs/files.md shows the example as written here", "[tracking][io]") {
+  std::ifstream in(std::string(RICIMAF_SOURCE_DIR) + "/docs/files.md");
+  std::stringstream page;
+  page << in.rdbuf();
+  CHECK(page.str().find("```yaml\n" + kExample + "```\n") != std::string::npos);
+}
 
 TEST_CASE("docs/files.md's example reads back with its values", "[tracking][io]") {
   const Tracking t = parse_tracking(kExample, "exp.yaml", "/base");

@@ -42,11 +42,11 @@ struct LimitedRatesTpl {
 /// The limits of docs/model.md section 14 with one common scale for both wheels:
 ///   target = s_v eta_c, s_v = min(1, eta_max / max_i |eta_c,i|)            (the curvature is kept)
 ///   eta    = eta_prev + s_a (target - eta_prev), s_a = min(1, alpha_max T / max_i |target_i - eta_prev,i|)
-/// The rate limit is applied to the target first, then the acceleration limit towards it. This is
-/// docs/model.md's pair of scalings in the other order, chosen because it keeps both limits: eta is
-/// a convex combination of eta_prev and a target inside the box |eta_i| <= eta_max, so it is
-/// inside the box whenever eta_prev is, and it moves by at most alpha_max T. docs/model.md's order
-/// (the acceleration step first, then the rate scale) can exceed the acceleration limit when the
+/// The rate limit is applied to the target first, then the acceleration limit towards it (the order
+/// docs/model.md section 14 gives), because it keeps both limits: eta is a convex combination of
+/// eta_prev and a target inside the box |eta_i| <= eta_max, so it is inside the box whenever
+/// eta_prev is, and it moves by at most alpha_max T. The other order, as first specified
+/// (the acceleration step first, then the rate scale), can exceed the acceleration limit when the
 /// rate limit binds: from eta_prev = (25, 25) at eta_max = 25 towards (125, -75) with
 /// alpha_max T = 0.1 it gives (25, 24.80), a change of 0.2 on the left wheel. When only the rate
 /// limit binds both orders give s_v eta_c, whose wheel-rate ratio is that of eta_c; when the
