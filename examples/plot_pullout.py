@@ -25,12 +25,9 @@ import argparse
 import math
 import pathlib
 
-import matplotlib
 import yaml
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from csv_columns import read_columns  # noqa: E402
+from csv_columns import read_columns
 
 
 def parse_args(argv=None):
@@ -95,6 +92,10 @@ def operating_points(path, st, gear):
 
 def main(argv=None):
     a = parse_args(argv)
+    import matplotlib  # after the arguments: a usage error costs no matplotlib start-up
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
     top_speed, top_steps, top_torque = 0.0, 0.0, 0.0
     summary = []

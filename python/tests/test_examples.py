@@ -53,7 +53,8 @@ def test_plot_pullout_overlays_two_supplies_and_marks_a_run(tmp_path):
         names = ["full_steps_per_s", "motor_rev_per_s", "wheel_rate", "robot_speed", "torque_motor", "torque_wheel"]
         write_csv(tmp_path / f"curve{volts:g}.csv", names, np.column_stack([c[n] for n in names]))
         curves.append((tmp_path / f"curve{volts:g}.csv", p))
-    run = ricimaf.drive(DATA_PARAMS, SOURCE / "examples" / "motions" / "stepper_gentle.yaml", integrator="rk")
+    motion = {"duration": 0.5, "output_step": 0.05, "wheel_rates": [[0.0, 0.0, 0.0], [0.3, 20.0, 15.0]]}
+    run = ricimaf.drive(DATA_PARAMS, motion, integrator="rk")
     write_csv(tmp_path / "run.csv", run.columns, run.values)
     work = tmp_path / "work"
     work.mkdir()
