@@ -25,7 +25,7 @@ ricimaf_add_test(test_reference_core test_reference_core.cpp)
 ricimaf_add_test(test_roundtrip test_roundtrip.cpp)
 # The paper's equations under docs/paper-mapping.md's convention mappings, through library calls.
 ricimaf_add_test(test_paper_mapping test_paper_mapping.cpp)
-# Closed-loop tracking (MODEL.md section 14): the pieces, then the loop on the core's integrator.
+# Closed-loop tracking (docs/model.md section 14): the pieces, then the loop on the core's integrator.
 ricimaf_add_test(test_tracking test_tracking.cpp)
 ricimaf_add_test(test_tracking_loop test_tracking_loop.cpp)
 # The heading mode's stability bound with the stepper drive (b_m N^2 / (H11 - H12), shifted by the yaw coupling).
@@ -57,12 +57,14 @@ if(TARGET ricimaf::ida)
   if(TARGET ricimaf::io)
     # the stepper drive through the library command (ricimaf::commands): the reference cases, the physics
     ricimaf_add_test(test_drive test_drive.cpp LIBS ricimaf::commands ricimaf::io)
-    # the phase currents as states (MODEL.md section 15): the electrical case, the physics, the dynamometer
+    # the phase currents as states (docs/model.md section 15): the electrical case, the physics, the dynamometer
     ricimaf_add_test(test_electrical test_electrical.cpp LIBS ricimaf::commands ricimaf::io)
-    # identify (MODEL.md section 16): the public dataset, the sensitivities, the statistics, bad input
+    # identify (docs/model.md section 16): the public dataset, the sensitivities, the statistics, bad input
     ricimaf_add_test(test_identify test_identify.cpp LIBS ricimaf::commands ricimaf::io)
     # plan (MODEL.md section 17): the geometry, the closed-form profile, feasibility by drive and inverse, optimality
     ricimaf_add_test(test_plan test_plan.cpp LIBS ricimaf::commands ricimaf::io)
+    # docs/files.md's column tables against the columns each command writes (no integration)
+    ricimaf_add_test(test_columns_doc test_columns_doc.cpp LIBS ricimaf::commands ricimaf::io)
   endif()
   ricimaf_add_test(test_tracking_ida test_tracking_ida.cpp LIBS ricimaf::ida)
 endif()
@@ -77,13 +79,19 @@ if(TARGET ricimaf::io)
   target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
   # Pure pursuit (docs/extending.md's worked example): the law, the loop on a circle, the file's keys.
   ricimaf_add_test(test_pure_pursuit test_pure_pursuit.cpp LIBS ricimaf::io)
-  # docs/files.md (every key of the scenario, motion and tracking files) against the loaders.
+  # docs/files.md (every key of the parameter, scenario, motion, tracking and experiments files)
+  # against the loaders.
   ricimaf_add_test(test_files_doc test_files_doc.cpp LIBS ricimaf::io)
 endif()
 
 # --- firmware controller (examples/firmware) in float against the double core ---------------
 ricimaf_add_test(test_firmware test_firmware.cpp)
 target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/examples/firmware)
+
+# --- no link or citation of a file outside the repository (docs/model.md, docs/files.md) -------
+add_test(NAME citations COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_citations.cmake)
+add_test(NAME citations_refuses COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/citations_refuses -P ${CMAKE_CURRENT_SOURCE_DIR}/check_citations_selftest.cmake)
 
 # --- the include graph: each layer of include/ricimaf/ includes only the layers below it ------
 add_test(NAME include_graph COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)

@@ -45,20 +45,23 @@ public:
     c.period = Scalar(1e-3);
     return c;
   }
-  static tracking::ControllerSettingsTpl<Scalar, Outer> settings() {
+  static tracking::ControllerSettingsTpl<Scalar, Outer> settings(Scalar period) {
     tracking::ControllerSettingsTpl<Scalar, Outer> s;
     s.outer = tracking::KanayamaGainsTpl<Scalar>{Scalar(2), Scalar(9), Scalar(6)};
-    s.period = config().period;
+    s.period = period;
     s.limits.max_rate = Scalar(25);
     s.limits.max_accel = Scalar(100);
     return s;
   }
 
   /// \param right, left the encoder counters at the start [counts].
-  ControlLoopTpl(std::int32_t right, std::int32_t left)
-      : controller_(config()), reference_(tracking::ReferenceTpl<Scalar>::lemniscate(
-                                   {Scalar(0), Scalar(0), Scalar(1), Scalar(0.3)})),
-        tracker_(controller_.model(), settings()), last_right_(right), last_left_(left) {}
+  ControlLoopTpl(std::int32_t right, std::int32_t left) : ControlLoopTpl(config(), right, left) {}
+  /// With the robot, encoders and period of `cfg` (its parameters validated by the caller: the
+  /// model's constructor traps on an invalid one without exceptions; docs/firmware.md).
+  ControlLoopTpl(const ControllerConfigTpl<Scalar> &cfg, std::int32_t right, std::int32_t left)
+      : period_(cfg.period), controller_(cfg), reference_(tracking::ReferenceTpl<Scalar>::lemniscate(
+                                                   {Scalar(0), Scalar(0), Scalar(1), Scalar(0.3)})),
+        tracker_(controller_.model(), settings(cfg.period)), last_right_(right), last_left_(left) {}
 
   /// The period that starts at tick `tick` (t = tick T), with the counters read then.
   PeriodOutputsTpl<Scalar> period(std::uint32_t tick, std::int32_t right, std::int32_t left) {
@@ -69,9 +72,9 @@ public:
     last_right_ = right;
     last_left_ = left;
     // The sample time from the period counter (no float sum of periods).
-    const Scalar t = Scalar(tick) * config().period;
+    const Scalar t = Scalar(tick) * period_;
     const tracking::TrackingCommandTpl<Scalar> cmd = tracker_.update(reference_, t, controller_.pose());
-    const Vector2<Scalar> rate = cmd.rates.eta, accel = (rate - previous_) / config().period;
+    const Vector2<Scalar> rate = cmd.rates.eta, accel = (rate - previous_) / period_;
     previous_ = rate;
     // The stepper torque check of the motion commanded (MODEL.md section 13).
     const SetpointTpl<Scalar> sp = controller_.setpoint(twist_from_wheel_rates(controller_.model(), rate),
@@ -97,6 +100,7 @@ public:
   }
 
 private:
+  Scalar period_; ///< T [s]
   MotorControllerTpl<Scalar> controller_;
   tracking::ReferenceTpl<Scalar> reference_;
   tracking::TrackingControllerTpl<Scalar, Outer> tracker_;

@@ -14,7 +14,7 @@ TIGHT = dict(rtol=1e-10, atol=1e-12)  # the tolerances the reference rule is mea
 SIMULATE_CASES = ["straight_then_turn", "reverse_flip"]
 INVERSE_CASES = ["trapezoid_turn", "hard_stop"]
 
-# INTERFACE.md, "Trajectory CSV" and "Load columns", typed from the document
+# docs/files.md, "Trajectory CSV" and "Load columns", typed from the document
 COLUMNS = ("t,x,y,psi,theta_r,theta_l,sigma,theta_c,dtheta_r,dtheta_l,dsigma,dtheta_c,v,omega,tau_r,tau_l,"
            "lambda_lat,lambda_r,lambda_l,lambda_caster_roll,lambda_caster_lat,kinetic_energy,constraint_residual,"
            "normal_r,normal_l,normal_caster,grip_r,grip_l,grip_caster").split(",")
@@ -62,7 +62,7 @@ def test_drive_reference(case, integrator):
     # the summary's report matches the expected table's last row
     last = tuple(int(v) for v in expected[-1, [header.index("lost_steps_r"), header.index("lost_steps_l")]])
     assert r.summary.lost_steps == last
-    assert [m.slipped for m in r.summary.stepper] == [s != 0 for s in last]
+    assert [m.pole_slip for m in r.summary.stepper] == [s != 0 for s in last]
 
 
 def test_drive_needs_a_stepper_section():

@@ -5,7 +5,7 @@
 ///        python/src/runs.cpp) and a test checks the Python dataclasses against it. The base
 ///        summary (run::RunSummary, its contacts), the stepper report (run::StepperReport) and
 ///        the torque-need report (run::TorqueNeedReport); the tracking report's own is beside it
-///        (track.hpp). Units as MODEL.md and INTERFACE.md give them; "" for names and flags.
+///        (track.hpp). Units as docs/model.md and docs/files.md give them; "" for names and flags.
 #pragma once
 
 #include <optional>
@@ -17,12 +17,12 @@
 namespace ricimaf {
 namespace commands {
 
-/// The fields of one contact's slip and lift report (MODEL.md section 10).
+/// The fields of one contact's slip and lift report (docs/model.md section 10).
 template <typename F>
 void for_each_field(const run::ContactSummary &c, F &&f) {
   f("name", "", c.name);
-  f("slipped", "", c.slipped);
-  f("first_slip", "s", c.first_slip);
+  f("floor_slip", "", c.floor_slip);
+  f("first_floor_slip", "s", c.first_floor_slip);
   f("max_grip", "1", c.max_grip);
   f("max_grip_time", "s", c.max_grip_time);
   f("lifted_rows", "1", c.lifted_rows);
@@ -50,14 +50,14 @@ void for_each_field(const run::RunSummary &s, F &&f) {
   f("first_indeterminate", "s", s.first_indeterminate);
 }
 
-/// The fields of one stepper's report over a run (MODEL.md section 13); first_slip empty
+/// The fields of one stepper's report over a run (docs/model.md section 13); first_pole_slip empty
 /// (std::nullopt) when the motor did not slip.
 template <typename F>
 void for_each_field(const run::MotorReport &m, F &&f) {
   f("name", "", m.name);
-  f("slipped", "", m.slipped);
+  f("pole_slip", "", m.pole_slip);
   // empty (Python's None) for a motor that did not slip: run::MotorReport keeps 0 there
-  f("first_slip", "s", m.slipped ? std::optional<double>(m.first_slip) : std::nullopt);
+  f("first_pole_slip", "s", m.pole_slip ? std::optional<double>(m.first_pole_slip) : std::nullopt);
   f("lost_steps", "1", m.lost_steps);
   f("max_abs_load_angle", "rad", m.max_abs_load_angle);
   f("max_abs_load_angle_time", "s", m.max_abs_load_angle_time);
@@ -91,7 +91,7 @@ void for_each_field(const run::TorqueNeedReport &s, F &&f) {
   f("motors", "", s.motors);
 }
 
-/// One motor's electrical figures (MODEL.md section 15, run::ElectricalMotorReport).
+/// One motor's electrical figures (docs/model.md section 15, run::ElectricalMotorReport).
 template <typename F>
 void for_each_field(const run::ElectricalMotorReport &m, F &&f) {
   f("name", "", m.name);

@@ -1,6 +1,6 @@
 /// \file stepper_report.hpp
-/// \brief What a run of the stepper-driven robot adds to its table and its report (MODEL.md
-///        section 13, INTERFACE.md "Stepper drives"): the stepper columns of `drive`, the torque
+/// \brief What a run of the stepper-driven robot adds to its table and its report (docs/model.md
+///        section 13, docs/files.md "Stepper drives"): the stepper columns of `drive`, the torque
 ///        limit columns of `inverse`, the per-motor pole-slip report and the report of where a
 ///        commanded motion needs more torque than the motors give. Part of `ricimaf::run`.
 #pragma once
@@ -24,10 +24,10 @@ using CommandAngles = std::function<Vector2<double>(double t)>;
 /// The commanded wheel rates eta_cmd(t) [rad/s] (right, left) of a run.
 using CommandRates = std::function<Vector2<double>(double t)>;
 
-/// Appends the 8 stepper columns of INTERFACE.md `drive`: theta_cmd_r, theta_cmd_l [rad],
+/// Appends the 8 stepper columns of docs/files.md `drive`: theta_cmd_r, theta_cmd_l [rad],
 /// load_angle_r, load_angle_l [electrical rad, not wrapped], lost_steps_r, lost_steps_l [full
 /// steps, integers], torque_limit_r, torque_limit_l [N m: N T_0(omega_m) at the wheel, or, when
-/// `torque_limit` is given, what it says of the row: with the phase currents as states (MODEL.md
+/// `torque_limit` is given, what it says of the row: with the phase currents as states (docs/model.md
 /// section 15) N K_m |i|, the torque the present current amplitude can give].
 inline Recorder &
 add_stepper_columns(Recorder &rec, const CommandAngles &theta_cmd, const StepperPair &motors,
@@ -70,8 +70,8 @@ inline Recorder &add_torque_limit_columns(Recorder &rec, const StepperPair &moto
 /// not depend on output_step.
 struct MotorReport {
   const char *name = "";
-  bool slipped = false;            ///< the load angle passed pi (a pole slip)
-  double first_slip = 0.0;         ///< when |delta| first passed pi [s] (0 when it did not)
+  bool pole_slip = false;          ///< the load angle passed pi (a pole slip: steps lost; not floor slip)
+  double first_pole_slip = 0.0;    ///< when |delta| first passed pi [s] (0 when it did not)
   long long lost_steps = 0;        ///< full steps lost at the last row (signed like delta)
   double max_abs_load_angle = 0.0; ///< largest |delta| over the run [electrical rad]
   double max_abs_load_angle_time = 0.0;
@@ -91,12 +91,12 @@ inline std::string stepper_report_text(const StepperReport &s) {
   std::string out = "; steppers:";
   for (std::size_t i = 0; i < 2; ++i) {
     const MotorReport &m = s.motors[i];
-    out +=
-        std::string(i ? "," : "") + " " + m.name + " motor " +
-        (m.slipped ? "first pole slip at t = " + num(m.first_slip) + " s, " : std::string("no pole slip, ")) +
-        std::to_string(m.lost_steps) + " steps lost, max |load angle| " + num(m.max_abs_load_angle) +
-        " rad at " + num(m.max_abs_load_angle_time) + " s, min torque margin " + num(m.min_torque_margin) +
-        " at " + num(m.min_torque_margin_time) + " s";
+    out += std::string(i ? "," : "") + " " + m.name + " motor " +
+           (m.pole_slip ? "first pole slip at t = " + num(m.first_pole_slip) + " s, "
+                        : std::string("no pole slip, ")) +
+           std::to_string(m.lost_steps) + " steps lost, max |load angle| " + num(m.max_abs_load_angle) +
+           " rad at " + num(m.max_abs_load_angle_time) + " s, min torque margin " + num(m.min_torque_margin) +
+           " at " + num(m.min_torque_margin_time) + " s";
   }
   return out;
 }
@@ -226,8 +226,8 @@ private:
       m.min_torque_margin = StepperMotor::torque_margin(delta[i]);
       m.min_torque_margin_time = x.t;
       if (ad > kPi) {
-        m.slipped = true;
-        m.first_slip = x.t;
+        m.pole_slip = true;
+        m.first_pole_slip = x.t;
       }
     }
   }
@@ -300,13 +300,13 @@ private:
           m.max_abs_load_angle_time = ts[j];
         }
       }
-      if (m.slipped) continue; // the margin counts before the first slip only
+      if (m.pole_slip) continue; // the margin counts before the first slip only
       double t_end = t_hi;
       if (peak > kPi) {
         const double tc = first_cross(g, i, kPi, t_hi);
-        m.slipped = true;
-        m.first_slip = std::isnan(tc) ? t_hi : tc;
-        t_end = m.first_slip;
+        m.pole_slip = true;
+        m.first_pole_slip = std::isnan(tc) ? t_hi : tc;
+        t_end = m.first_pole_slip;
       }
       if (!(m.min_torque_margin > 0.0)) continue;
       // delta's range over [ta, t_end]: its ends and the extrema inside
@@ -359,7 +359,7 @@ private:
 ///   pi - delta_b, i.e. unless (the equal-area criterion, normalised by T_0)
 ///     cos delta_a + cos delta_b - sin delta_b (pi - delta_a - delta_b) >= 0.
 ///   From rest (delta_a = 0) that allows a sudden load of 72.5 % of T_0: the classic dynamic
-///   limit of a synchronous machine. The first row is a step from delta = 0 (MODEL.md section 13:
+///   limit of a synchronous machine. The first row is a step from delta = 0 (docs/model.md section 13:
 ///   the rotors start at the commanded angle). Conservative, since b_m damps the swing;
 /// - little reserve: a steady margin in [0, kTorqueReserve). Neither check above sees the lag the
 ///   load angle's ringing adds to a load that keeps growing (a fast ramp): stepper_stall's right
