@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plots a plan (ricimaf.plan, MODEL.md section 17): the speed along the path with each
+"""Plots a plan (ricimaf.plan, docs/model.md section 17): the speed along the path with each
 constraint's own speed limit and the binding constraint of each stretch shaded; below, the motor
 loads (over T_0) and the largest grip (over its bound) along the path.
 

@@ -61,7 +61,7 @@ if(TARGET ricimaf::ida)
     ricimaf_add_test(test_electrical test_electrical.cpp LIBS ricimaf::commands ricimaf::io)
     # identify (docs/model.md section 16): the public dataset, the sensitivities, the statistics, bad input
     ricimaf_add_test(test_identify test_identify.cpp LIBS ricimaf::commands ricimaf::io)
-    # plan (MODEL.md section 17): the geometry, the closed-form profile, feasibility by drive and inverse, optimality
+    # plan (docs/model.md section 17): the geometry, the closed-form profile, feasibility by drive and inverse, optimality
     ricimaf_add_test(test_plan test_plan.cpp LIBS ricimaf::commands ricimaf::io)
     # docs/files.md's column tables against the columns each command writes (no integration)
     ricimaf_add_test(test_columns_doc test_columns_doc.cpp LIBS ricimaf::commands ricimaf::io)

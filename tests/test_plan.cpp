@@ -1,4 +1,4 @@
-// The planner (MODEL.md section 17, docs/planning.md): the path geometry against closed forms and
+// The planner (docs/model.md section 17, docs/planning.md): the path geometry against closed forms and
 // finite differences, the classical kinematic profile against its closed form, the caster's
 // geometric state against the time integration of `inverse`, the torque split against the
 // inverse dynamics, feasibility (drive, inverse, grip) of the examples and of random paths, and
@@ -286,7 +286,7 @@ TEST_CASE("plan: the examples and random paths are feasible for drive and invers
 }
 
 TEST_CASE("plan: time-optimal, some constraint is active at every point", "[plan][optimal]") {
-  // Each constraint evaluated here from its definition (MODEL.md 17, docs/planning.md) with the
+  // Each constraint evaluated here from its definition (docs/model.md 17, docs/planning.md) with the
   // core's functions, not the planner's split: the wheel rates and accelerations, the steady
   // torque margin of the inverse dynamics' torques, the grip with the ringing swing, the lift,
   // and the load-rate limit. At a point where none is active to 1e-3 the profile could be sped

@@ -1,5 +1,5 @@
 /// \file control_loop.hpp
-/// \brief One control period of the firmware example (MODEL.md section 14): the encoder counts
+/// \brief One control period of the firmware example (docs/model.md section 14): the encoder counts
 ///        in, the step-rate set-points and the telemetry out. The flash build (main.cpp, the
 ///        counters and outputs stand-ins for registers) and the emulated board's build
 ///        (qemu/pil_main.cpp, the counts and set-points through semihosting files) run this same
@@ -76,7 +76,7 @@ public:
     const tracking::TrackingCommandTpl<Scalar> cmd = tracker_.update(reference_, t, controller_.pose());
     const Vector2<Scalar> rate = cmd.rates.eta, accel = (rate - previous_) / period_;
     previous_ = rate;
-    // The stepper torque check of the motion commanded (MODEL.md section 13).
+    // The stepper torque check of the motion commanded (docs/model.md section 13).
     const SetpointTpl<Scalar> sp = controller_.setpoint(twist_from_wheel_rates(controller_.model(), rate),
                                                         twist_from_wheel_rates(controller_.model(), accel));
     PeriodOutputsTpl<Scalar> out;

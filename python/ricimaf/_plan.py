@@ -1,4 +1,4 @@
-"""plan(): the fastest motion along a path that the motors and the floor allow (MODEL.md section
+"""plan(): the fastest motion along a path that the motors and the floor allow (docs/model.md section
 17, docs/planning.md), the command line's ``ricimaf-sim plan`` as a function returning a
 PlanResult: the time, the binding constraint of each stretch, the profile on the planner's grid,
 and the motion (a ricimaf.Motion that drive() and inverse() run as it is). The planner is C++
@@ -81,7 +81,7 @@ def plan(
     output_step: float = 0.01,
 ) -> PlanResult:
     """The fastest motion from rest to rest along the path of a path file (``reference``,
-    ``limits``, ``laps``: INTERFACE.md "Planning: plan") for the robot of ``params`` (a Params, a
+    ``limits``, ``laps``: docs/files.md "Planning: plan") for the robot of ``params`` (a Params, a
     parameter file or a mapping; with a stepper section the motors' torque is a constraint).
     ``intervals``: the grid (0: one per 5 mm); ``constraints``: "all" or "kinematic" (the wheel-rate
     and acceleration limits alone). ValueError for a bad file or option; PlanInfeasible when the

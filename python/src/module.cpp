@@ -103,7 +103,7 @@ void bind_layout(py::module_ &m) {
 /// identify(): python/src/identify.cpp (docs/model.md section 16).
 void bind_identify(py::module_ &m);
 
-/// plan(): python/src/plan.cpp (MODEL.md section 17).
+/// plan(): python/src/plan.cpp (docs/model.md section 17).
 void bind_plan(py::module_ &m);
 
 } // namespace ricimaf_py

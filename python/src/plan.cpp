@@ -1,4 +1,4 @@
-// ricimaf._core.plan: the time-optimal motion along a path of MODEL.md section 17
+// ricimaf._core.plan: the time-optimal motion along a path of docs/model.md section 17
 // (ricimaf/commands/plan.hpp) from Python, the path file read by the command line's loader
 // (ricimaf/io/path_yaml.hpp) and the plan made with the GIL released. The result is a dict that
 // python/ricimaf/_plan.py turns into a PlanResult.
@@ -115,7 +115,7 @@ void bind_plan(py::module_ &m) {
       py::arg("params"), py::arg("path"), py::arg("intervals") = d.intervals,
       py::arg("constraints") = d.constraints, py::arg("output_step") = d.output_step,
       R"doc(
-Plans the fastest motion along the path of a path file (MODEL.md section 17; the command line's
+Plans the fastest motion along the path of a path file (docs/model.md section 17; the command line's
 ``ricimaf-sim plan``). Returns a dict (``ricimaf.plan`` wraps it in a PlanResult). A bad file
 or option raises ValueError with the loader's message; a start the limits do not allow raises
 ricimaf.PlanInfeasible (a RuntimeError) naming the binding constraint.

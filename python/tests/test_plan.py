@@ -1,4 +1,4 @@
-"""ricimaf.plan (MODEL.md section 17): the Python face of ``ricimaf-sim plan``. The planner's
+"""ricimaf.plan (docs/model.md section 17): the Python face of ``ricimaf-sim plan``. The planner's
 physics is tested in tests/test_plan.cpp; here: the result's fields, the motion running through
 drive() as it is, the kinematic problem never slower, and the errors."""
 

@@ -1,5 +1,5 @@
-// ricimaf-sim plan: the fastest motion along a path that the motors and the floor allow (MODEL.md
-// section 17, INTERFACE.md "Planning: plan"): the motion file to standard output or --output, the
+// ricimaf-sim plan: the fastest motion along a path that the motors and the floor allow (docs/model.md
+// section 17, docs/files.md "Planning: plan"): the motion file to standard output or --output, the
 // summary (time, binding constraint of each stretch) on standard error.
 #include "commands.hpp"
 

@@ -1,6 +1,6 @@
 /// \file plan.hpp
-/// \brief `plan`: the fastest motion along a path that the motors and the floor allow (MODEL.md
-///        section 17, INTERFACE.md "Planning: plan"), as a library function: a path file in, a
+/// \brief `plan`: the fastest motion along a path that the motors and the floor allow (docs/model.md
+///        section 17, docs/files.md "Planning: plan"), as a library function: a path file in, a
 ///        motion file (section 11) that `drive` and `inverse` accept out, and the summary of which
 ///        constraint binds on which stretch. The planner is plan/planner.hpp (docs/planning.md).
 #pragma once
@@ -162,7 +162,7 @@ inline std::string plan_short(double v) {
 }
 } // namespace detail
 
-/// The plan as a motion (MODEL.md section 11): one breakpoint per grid point, from rest to rest,
+/// The plan as a motion (docs/model.md section 11): one breakpoint per grid point, from rest to rest,
 /// the start pose and the caster's trailing angle as `initial`.
 inline run::Motion plan_motion(const plan::PlanResult &r, double output_step) {
   run::Motion m;
@@ -178,7 +178,7 @@ inline run::Motion plan_motion(const plan::PlanResult &r, double output_step) {
   return m;
 }
 
-/// The plan as the text of a motion file (INTERFACE.md "Motion file"), with a comment saying what
+/// The plan as the text of a motion file (docs/files.md "Motion file"), with a comment saying what
 /// it is; numbers to 17 digits.
 inline std::string plan_motion_yaml(const PlanOutput &out, double output_step) {
   const plan::PlanResult &r = out.result;
@@ -189,7 +189,7 @@ inline std::string plan_motion_yaml(const PlanOutput &out, double output_step) {
     return std::string(buf);
   };
   std::ostringstream s;
-  s << "# ricimaf-sim plan: the fastest motion along the path (MODEL.md section 17), "
+  s << "# ricimaf-sim plan: the fastest motion along the path (docs/model.md section 17), "
     << detail::plan_short(r.duration) << " s over " << detail::plan_short(r.length) << " m"
     << (r.reverse ? " driven backwards" : "") << "\n# limits: max_wheel_rate "
     << sh(out.limits.max_wheel_rate) << " rad/s, max_wheel_accel " << sh(out.limits.max_wheel_accel)

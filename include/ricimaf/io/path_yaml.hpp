@@ -1,5 +1,5 @@
 /// \file path_yaml.hpp
-/// \brief The path file of `ricimaf-sim plan` (INTERFACE.md "Planning: plan", MODEL.md section
+/// \brief The path file of `ricimaf-sim plan` (docs/files.md "Planning: plan", docs/model.md section
 ///        17), read into run::PathSpec: `reference:` as in the tracking file (its rate gives only
 ///        the direction round; a samples file is read for its x, y), `limits:` and `laps:`. Part
 ///        of `ricimaf::io`.
@@ -23,7 +23,7 @@
 namespace ricimaf {
 namespace io {
 
-/// The limits keys of a path file, in INTERFACE.md's order.
+/// The limits keys of a path file, in docs/files.md's order.
 inline constexpr const char *kPathLimitKeys = "max_wheel_rate, max_wheel_accel, torque_reserve, grip_reserve";
 
 /// Parses the text of a path file. \param source the file name for messages; \param base_dir the

@@ -134,7 +134,7 @@ inline std::string resolve_path(const std::string &path, const std::string &base
   return (std::filesystem::path(base) / p).lexically_normal().string();
 }
 
-/// Reads a `reference:` mapping (MODEL.md section 14, INTERFACE.md "Closed-loop tracking": kind,
+/// Reads a `reference:` mapping (docs/model.md section 14, docs/files.md "Closed-loop tracking": kind,
 /// centre, size, rate, start_phase, file, reverse) into `tr`'s reference_kind, circle,
 /// lemniscate, samples_file and reverse: shared by the tracking file and the path file of `plan`.
 /// A samples file is resolved against `base_dir` but not read. \throws InputError.

@@ -1,5 +1,5 @@
 /// \file path.hpp
-/// \brief The geometry of a path for the planner (MODEL.md section 17): the curve of the axle
+/// \brief The geometry of a path for the planner (docs/model.md section 17): the curve of the axle
 ///        midpoint O, parametrised by its arc length s, with the heading of its tangent and its
 ///        curvature. Built from a section 14 reference (circle, lemniscate: closed forms; samples:
 ///        a cubic spline through the rows' x, y), its timing ignored. Part of `ricimaf::plan`.
@@ -38,7 +38,7 @@ struct PathPoint {
   double dkappa = 0.0; ///< dkappa/ds [1/m^2]
 };
 
-/// A planar curve of O parametrised by arc length (MODEL.md section 17), from one of the section
+/// A planar curve of O parametrised by arc length (docs/model.md section 17), from one of the section
 /// 14 references: only its geometry (the reference's rate gives the direction of travel along a
 /// circle or lemniscate, nothing else).
 class Path {

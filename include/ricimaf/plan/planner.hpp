@@ -1,5 +1,5 @@
 /// \file planner.hpp
-/// \brief The fastest motion along a path that the motors and the floor allow (MODEL.md section
+/// \brief The fastest motion along a path that the motors and the floor allow (docs/model.md section
 ///        17): the time-optimal speed profile from rest to rest in the phase plane (s, sdot^2),
 ///        with a limit on how fast the motors' load may change so that the load angle's ringing
 ///        stays inside the torque reserve. Part of `ricimaf::plan` (docs/planning.md).
@@ -57,7 +57,7 @@
 namespace ricimaf {
 namespace plan {
 
-/// The limits of a plan (MODEL.md section 17; the path file's `limits:`).
+/// The limits of a plan (docs/model.md section 17; the path file's `limits:`).
 struct Limits {
   double max_wheel_rate = 25.0;   ///< eta_max [rad/s], > 0: |eta_i| <= eta_max
   double max_wheel_accel = 100.0; ///< alpha_max [rad/s^2], > 0: |etadot_i| <= alpha_max
@@ -194,7 +194,7 @@ public:
     if (opt_.constraints.torque && !model_.stepper().has_value())
       throw std::invalid_argument(
           "the torque constraint needs the parameter file's stepper section "
-          "(MODEL.md section 13); without one plan the kinematic and grip limits only");
+          "(docs/model.md section 13); without one plan the kinematic and grip limits only");
     if (opt_.constraints.torque) {
       motor_.emplace(*model_.stepper(), model_.params().motor.gear_ratio);
       gear_ = model_.params().motor.gear_ratio;
@@ -387,7 +387,7 @@ private:
   /// carries almost nothing lifts on the first disturbance). +inf where the loads are
   /// indeterminate. \param[out] lift set when a load term is the largest.
   double contact_excess(const Node &nd, const Vector5<double> &lam, bool &lift) const {
-    // The loads are affine in lambda at a caster angle (MODEL.md section 10; Node::normal_map), the
+    // The loads are affine in lambda at a caster angle (docs/model.md section 10; Node::normal_map), the
     // grips as contact_loads() forms them.
     const double inf = std::numeric_limits<double>::infinity();
     const Vector3<double> N = Vector3<double>(nd.rest[0], nd.rest[1], nd.rest[2]) + nd.normal_map * lam;

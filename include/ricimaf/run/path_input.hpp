@@ -1,6 +1,6 @@
 /// \file path_input.hpp
 /// \brief What a `plan` run starts from, as plain values (part of `ricimaf::run`): the path file
-///        of INTERFACE.md "Planning: plan" after loading (ricimaf/io/path_yaml.hpp fills it; a
+///        of docs/files.md "Planning: plan" after loading (ricimaf/io/path_yaml.hpp fills it; a
 ///        binding may build it itself).
 #pragma once
 
@@ -12,7 +12,7 @@
 namespace ricimaf {
 namespace run {
 
-/// A path file (MODEL.md section 17): the geometry of a section 14 reference, the limits, the laps.
+/// A path file (docs/model.md section 17): the geometry of a section 14 reference, the limits, the laps.
 struct PathSpec {
   tracking::ReferenceKind reference_kind = tracking::ReferenceKind::Circle;
   tracking::CircleTpl<double> circle;         ///< its rate's sign: the direction round
