@@ -10,7 +10,11 @@
 #   3. runs the ARM binary under qemu-system-arm -M mps2-an386 -icount shift=0 (one instruction
 #      per virtual ns), the host float twin and the host double twin on that input;
 #   4. compares the set-points and telemetry: ARM against host float, both against double, and
-#      turns the SysTick ticks of the periods into instructions per period.
+#      turns the SysTick ticks of the periods into instructions per period;
+#   5. closes the loop: `ricimaf-sim track --pil` of the same lemniscate (started at the origin,
+#      where the firmware's odometry starts) with the ARM binary in the loop (over the board's
+#      UART, QEMU's -serial stdio), with the host float build in the loop, and with the
+#      simulator's own (double) controller; compares the trajectories and the tracking figures.
 # Usage: scripts/check-firmware-qemu.sh RICIMAF_SIM [WORK_DIR] [DURATION_S]
 # Exit 0 when the comparison holds, 1 when it does not, 77 (ctest's skip) without qemu-system-arm
 # or the Arm toolchain, 2 for a usage error.
@@ -97,5 +101,57 @@ print(f"  SysTick: 2e6 instructions = {calib} ticks ({per_tick:.1f} instructions
 print(f"  instructions per control period: mean {ticks * per_tick / periods:.0f}, "
       f"longest {int(stats['longest_period_ticks']) * per_tick:.0f} (+- {per_tick:.0f}, the tick)")
 ok = ok and abs(per_tick - 40.0) < 0.5  # 25 MHz SysTick, 1 instruction per ns under -icount shift=0
+sys.exit(0 if ok else 1)
+PY
+
+# 5. the closed loop, the ARM binary in it
+sed -e 's/^initial: .*/initial: {x: 0.0, y: 0.0, psi: 0.0, sigma: 0.0}/' -e 's/^output_step: .*/output_step: 0.01/' \
+  "$work/lemniscate.tracking.yaml" \
+  > "$work/pil.tracking.yaml"
+qemu="qemu-system-arm -M mps2-an386 -display none -monitor none -serial stdio \
+-semihosting-config enable=on,target=native,arg=pil,arg=-,arg=- -kernel $elf"
+run_track() { # name, then --pil CMD or nothing
+  local name=$1
+  shift
+  local t0
+  t0=$(date +%s%N)
+  "$sim" track --params "$root/data/params.yaml" --tracking "$work/pil.tracking.yaml" --integrator rk \
+    -o "$work/pil_$name.csv" "$@" 2> "$work/pil_$name.txt"
+  echo $(( ($(date +%s%N) - t0) / 1000000 )) > "$work/pil_$name.ms"
+}
+run_track arm --pil "$qemu"
+run_track host --pil "$work/pil_host_float - -"
+run_track simulator
+python3 - "$work" <<'PY'
+import csv, re, sys
+work = sys.argv[1]
+def table(name):
+    with open(f"{work}/pil_{name}.csv") as f:
+        rows = list(csv.DictReader(f))
+    return {c: [float(r[c]) for r in rows] for c in ("t", "x", "y", "psi")}
+def figures(name):
+    text = open(f"{work}/pil_{name}.txt").read()
+    return [float(v) for v in re.findall(r"position error RMS ([0-9.e+-]+) m, max ([0-9.e+-]+) m", text)[0]]
+runs = {n: table(n) for n in ("arm", "host", "simulator")}
+figs = {n: figures(n) for n in runs}
+ms = {n: int(open(f"{work}/pil_{n}.ms").read()) for n in runs}
+ok = len(runs["arm"]["t"]) == len(runs["host"]["t"]) == len(runs["simulator"]["t"]) > 1
+print(f"check-firmware-qemu: closed loop, {runs['arm']['t'][-1]:g} s of the lemniscate, {len(runs['arm']['t'])} rows")
+print(f"  {'controller in the loop':28s} {'RMS position error [m]':>23s} {'max [m]':>10s} {'wall [s]':>9s}")
+for n, label in (("arm", "firmware on QEMU (--pil)"), ("host", "firmware, host float (--pil)"), ("simulator", "simulator's own (double)")):
+    print(f"  {label:28s} {figs[n][0]:23.7g} {figs[n][1]:10.6g} {ms[n] / 1000:9.2f}")
+# The ARM and host float controllers differ by libm's last bits (step 4), each from the double
+# controller by its float error: the ARM run must stay within twice the float runs' largest
+# distance from the double run (+1 nm), and its figures within 1e-4 of the host float run's.
+for c in ("x", "y", "psi"):
+    ah = max(abs(a - h) for a, h in zip(runs["arm"][c], runs["host"][c]))
+    ad = max(abs(a - d) for a, d in zip(runs["arm"][c], runs["simulator"][c]))
+    hd = max(abs(h - d) for h, d in zip(runs["host"][c], runs["simulator"][c]))
+    good = ah <= 2 * max(ad, hd) + 1e-9
+    ok = ok and good
+    print(f"  max abs {c:3s}: ARM - host float {ah:.3g}, ARM - double {ad:.3g}, host float - double {hd:.3g}{'' if good else '  FAIL'}")
+for i in range(2):
+    good = abs(figs["arm"][i] - figs["host"][i]) <= 1e-4 * figs["host"][i]
+    ok = ok and good
 sys.exit(0 if ok else 1)
 PY

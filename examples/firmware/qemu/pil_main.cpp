@@ -48,30 +48,108 @@ std::uint32_t ticks(std::uint32_t a, std::uint32_t b) {
 
 } // namespace
 
+// The processor-in-the-loop stream ("-" for IN and OUT): one line of counters in, one line of
+// outputs out, every period. On the board it is the MPS2's UART0 (CMSDK APB UART at 0x40004000:
+// DATA, STATE bit 0 TX full and bit 1 RX full, CTRL bits 0 and 1 TX and RX enable, BAUDDIV at
+// least 16), which QEMU connects to its standard input and output with -serial stdio: QEMU's
+// semihosting console answers a read at once with no byte when none has arrived, so it cannot
+// carry a conversation. On the host, standard input and output.
+#if defined(__arm__)
+volatile std::uint32_t *const kUart = reinterpret_cast<volatile std::uint32_t *>(0x40004000u);
+void stream_start() {
+  kUart[4] = 16; // BAUDDIV
+  kUart[2] = 3;  // CTRL: TX and RX enabled
+}
+int stream_getc() {
+  while (!(kUart[1] & 2u)) { // wait for a byte
+  }
+  return int(kUart[0] & 0xFFu);
+}
+void stream_puts(const char *text) {
+  for (; *text; ++text) {
+    while (kUart[1] & 1u) { // wait while the transmitter is full
+    }
+    kUart[0] = std::uint32_t(static_cast<unsigned char>(*text));
+  }
+}
+#else
+void stream_start() {}
+int stream_getc() {
+  return std::getchar();
+}
+void stream_puts(const char *text) {
+  std::fputs(text, stdout);
+  std::fflush(stdout);
+}
+#endif
+
+/// Reads "right left" into the two counters; false at the end of the input (the end of the file,
+/// or in the stream a line "end" or the end of standard input).
+bool read_counts(std::FILE *in, bool streaming, long &right, long &left) {
+  if (!streaming) return std::fscanf(in, "%ld %ld", &right, &left) == 2;
+  char line[64];
+  std::size_t n = 0;
+  for (;;) {
+    const int c = stream_getc();
+    if (c == EOF) return false;
+    if (c == '\n') break;
+    if (n + 1 < sizeof line) line[n++] = char(c);
+  }
+  line[n] = 0;
+  return std::strcmp(line, "end") != 0 && std::sscanf(line, "%ld %ld", &right, &left) == 2;
+}
+
+/// The outputs of one period as one line (float bit patterns in hex, or a double's 17 digits).
+template <typename T>
+void write_line(std::FILE *out, bool streaming, const ricimaf::firmware::PeriodOutputsTpl<T> &o) {
+  const T v[15] = {o.rate[0],         o.rate[1],          o.accel[0],         o.accel[1], o.motor_torque[0],
+                   o.motor_torque[1], o.torque_margin[0], o.torque_margin[1], o.error[0], o.error[1],
+                   o.error[2],        o.pose[0],          o.pose[1],          o.pose[2],  o.caster};
+  char line[15 * 26 + 8];
+  std::size_t n = 0;
+  for (const T x : v)
+    n += std::size_t(sizeof(T) == sizeof(float)
+                         ? std::snprintf(line + n, sizeof line - n, "%08lx ", bits(float(x)))
+                         : std::snprintf(line + n, sizeof line - n, "%.17g ", double(x)));
+  std::snprintf(line + n, sizeof line - n, "%d %d\n", int(o.torque_fault), int(o.limited));
+  if (streaming)
+    stream_puts(line);
+  else
+    std::fputs(line, out);
+}
+
 int main(int argc, char **argv) {
   if (argc < 3) {
     std::printf("usage: pil_main IN OUT\n");
     return 2;
   }
-  std::FILE *in = std::fopen(argv[1], "r");
-  std::FILE *out = std::fopen(argv[2], "w");
+  // "- -": the processor-in-the-loop stream of `ricimaf-sim track --pil` (above).
+  const bool streaming = std::strcmp(argv[1], "-") == 0 && std::strcmp(argv[2], "-") == 0;
+  std::FILE *in = streaming ? stdin : std::fopen(argv[1], "r");
+  std::FILE *out = streaming ? stdout : std::fopen(argv[2], "w");
+  if (streaming) stream_start();
   if (!in || !out) {
     std::printf("pil_main: cannot open %s or %s\n", argv[1], argv[2]);
     return 2;
   }
   long right = 0, left = 0;
-  if (std::fscanf(in, "%ld %ld", &right, &left) != 2) {
-    std::printf("pil_main: %s has no first line\n", argv[1]);
+  if (!read_counts(in, streaming, right, left)) {
+    if (!streaming) std::printf("pil_main: %s has no first line\n", argv[1]);
     return 2;
   }
   ricimaf::firmware::ControlLoopTpl<Scalar> loop(static_cast<std::int32_t>(right),
                                                  static_cast<std::int32_t>(left));
+  // In the loop the simulator needs a command at t = 0 too: a period at tick 0 on the first
+  // counters (no increment; the reference at t = 0).
+  if (streaming) {
+    write_line(out, true, loop.period(0, std::int32_t(right), std::int32_t(left)));
+  }
   unsigned long spent = 0, longest = 0; // SysTick ticks (32 bits: 4e9 ticks are 1.6e11 instructions)
   std::uint32_t tick = 0;
 #if defined(__arm__)
   systick_start();
 #endif
-  while (std::fscanf(in, "%ld %ld", &right, &left) == 2) {
+  while (read_counts(in, streaming, right, left)) {
     ++tick;
 #if defined(__arm__)
     const std::uint32_t a = systick_now();
@@ -83,17 +161,9 @@ int main(int argc, char **argv) {
     spent += d;
     longest = d > longest ? d : longest;
 #endif
-    const Scalar v[15] = {
-        o.rate[0],         o.rate[1],          o.accel[0],         o.accel[1], o.motor_torque[0],
-        o.motor_torque[1], o.torque_margin[0], o.torque_margin[1], o.error[0], o.error[1],
-        o.error[2],        o.pose[0],          o.pose[1],          o.pose[2],  o.caster};
-    for (const Scalar x : v)
-      if (sizeof(Scalar) == sizeof(float))
-        std::fprintf(out, "%08lx ", bits(float(x)));
-      else
-        std::fprintf(out, "%.17g ", double(x));
-    std::fprintf(out, "%d %d\n", int(o.torque_fault), int(o.limited));
+    write_line(out, streaming, o);
   }
+  if (streaming) return 0; // the simulator sent "end": the run is over
   std::fclose(out);
   std::printf("periods %lu\n", (unsigned long)tick);
 #if defined(__arm__)

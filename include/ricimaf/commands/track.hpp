@@ -37,6 +37,8 @@ struct TrackOptions {
   /// with t >= window_from, apart from the start transient that dominates the whole run's RMS.
   /// NaN (the default): half the run's duration.
   double window_from = std::numeric_limits<double>::quiet_NaN();
+  /// A controller outside the simulator in the loop (processor in the loop, `--pil`; empty: none).
+  tracking::ExternalControllerTpl<double> external;
 };
 
 /// The tracking figures of a run (docs/model.md section 14, "Reported per run"), of the robot's true
@@ -130,12 +132,27 @@ inline OptionInfo window_option() {
 
 /// The description of `track` (command.hpp): the options of every run command and the
 /// integrator; the tracking report, and with a stepper drive the stepper report.
+/// --pil CMD (the command line only): the processor in the loop, a program that talks the line
+/// protocol of examples/firmware/qemu/pil_main.cpp on its standard input and output (the firmware
+/// on the emulated board, or its host build); docs/firmware.md.
+inline OptionInfo pil_option() {
+  OptionInfo o =
+      file_option("pil", OptionKind::InputFile,
+                  "processor in the loop: run the shell command CMD (e.g. qemu-system-arm with the "
+                  "firmware, docs/firmware.md) as the controller, encoder counts to its standard "
+                  "input and wheel-rate set-points from its standard output each period");
+  o.type_name = "CMD";
+  o.required = false;
+  o.scope = OptionScope::Cli;
+  return o;
+}
+
 inline const CommandInfo &track_command() {
   static const CommandInfo info = run_command(
       "track",
       "closed-loop tracking: a controller follows a reference (tracking file), motion and errors out",
       "tracking", "tracking file (YAML: duration, output_step, initial, reference, controller, drive)",
-      {integrator_option(kIntegratorHelp), window_option()},
+      {integrator_option(kIntegratorHelp), window_option(), pil_option()},
       {Report::Tracking, Report::Stepper, Report::Electrical});
   return info;
 }
@@ -413,6 +430,7 @@ inline TrackResult track(const DriveModel &robot, const Model &controller, const
                          const TrackOptions &opt, run::RowSink &sink, const run::RunHooks &hooks = {}) {
   check(opt);
   return with_closed_loop(robot, controller, tr, [&](auto loop) {
+    loop.set_external_controller(opt.external);
     return detail::track_with(robot, std::move(loop), tr, opt, sink, hooks);
   });
 }

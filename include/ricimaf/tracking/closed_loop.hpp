@@ -214,6 +214,21 @@ using ComputedTorqueDrive = ComputedTorqueDriveTpl<double>;
 /// The controller uses its own model (`controller_model`: the odometry's r and l, the caster
 /// tracking's geometry, the computed torque's dynamics), which may differ from the robot's.
 /// \tparam Drive StepRateDriveTpl<Scalar> or ComputedTorqueDriveTpl<Scalar>.
+/// A controller outside the simulator in the loop (processor in the loop: the firmware on an
+/// emulated board, `ricimaf-sim track --pil`, docs/firmware.md). At each control sample k (t = t0 +
+/// k T) `command` is given the true wheel angles (what the encoders see; it quantizes them as its
+/// encoders do) and returns the wheel-rate command eta [rad/s] of the coming period, which replaces
+/// the simulator's own controller's (that one still runs, for the tracking columns' errors and the
+/// limit counts). A function pointer and its context: no heap; a caller built with exceptions may
+/// throw from it (the link broke), which ends the run as its other errors do.
+template <typename Scalar>
+struct ExternalControllerTpl {
+  void (*command)(void *context, long long k, Scalar t, const Vector2<Scalar> &wheel_angles,
+                  Vector2<Scalar> &eta) = nullptr;
+  void *context = nullptr;
+  explicit operator bool() const { return command != nullptr; }
+};
+
 template <typename Scalar, typename Drive>
 class ClosedLoopTpl {
 public:
@@ -325,6 +340,8 @@ public:
   /// The last sample's estimates and command (in force until the next sample).
   const EstimateTpl<Scalar> &estimate() const { return estimate_; }
   const TrackingCommandTpl<Scalar> &command() const { return command_; }
+  /// Puts an external controller in the loop (ExternalControllerTpl); an empty one takes it out.
+  void set_external_controller(const ExternalControllerTpl<Scalar> &external) { external_ = external; }
   /// The wheel-rate command in force at t [rad/s] (t within the current period): a stepper's
   /// step rate (ramping within the period when the acceleration is limited), a torque drive's eta_c.
   Vector2<Scalar> eta_cmd(Scalar t) const { return drive_.eta_cmd(t); }
@@ -380,6 +397,12 @@ private:
     k_ = k;
     last_t_ = t;
     command_ = controller_.update(reference_, t, estimate_.pose);
+    if (external_) { // processor in the loop: its command, no feed-forward (a stepper drive has none)
+      Vector2<Scalar> eta = command_.rates.eta;
+      external_.command(external_.context, k, t, wheels, eta);
+      command_.rates.eta = eta;
+      command_.etadot_ff.setZero();
+    }
     drive_.command(t, command_.rates.eta, T, command_.etadot_ff, model_, estimate_);
     // the torque at the start of the coming period: a stepper's is continuous across the sample
     // (theta_cmd is), so the one just evaluated; a torque drive's jumps to its new value
@@ -415,6 +438,7 @@ private:
   Scalar last_t_ = Scalar(0);
   EstimateTpl<Scalar> estimate_;
   TrackingCommandTpl<Scalar> command_;
+  ExternalControllerTpl<Scalar> external_;
   Vector2<Scalar> torque_before_ = Vector2<Scalar>::Zero(); ///< at the start of the current period [N m]
   LoopTotalsTpl<Scalar> totals_;
 };
