@@ -7,7 +7,7 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 
 pybind11_add_module(ricimaf_python MODULE
-  src/module.cpp src/params.cpp src/inputs.cpp src/tracking.cpp src/functions.cpp src/runs.cpp src/identify.cpp src/common.hpp)
+  src/module.cpp src/params.cpp src/inputs.cpp src/tracking.cpp src/functions.cpp src/runs.cpp src/identify.cpp src/export.cpp src/common.hpp)
 # The module is ricimaf/_core.<abi>.so in the build tree, beside nothing else: the package's
 # Python files stay in the source tree, and ricimaf/__init__.py joins the two (pkgutil.extend_path).
 set_target_properties(ricimaf_python PROPERTIES OUTPUT_NAME _core

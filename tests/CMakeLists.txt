@@ -120,3 +120,38 @@ if(TARGET ricimaf-sim)
     target_compile_definitions(test_identify PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>")
   endif()
 endif()
+
+# --- export (issue #26, docs/export.md): the URDF and MJCF of a parameter file ----------------
+# The exporter and its command line always; the MJCF loaded by MuJoCo (libmujoco-dev) and the URDF
+# parsed by urdfdom (liburdfdom-dev) when those are installed (scripts/setup.sh --all installs
+# them), otherwise tests that say so and are reported skipped.
+if(TARGET ricimaf::io)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/export_tmp)
+  ricimaf_add_test(test_export test_export.cpp LIBS ricimaf::io)
+  target_compile_definitions(test_export PRIVATE RICIMAF_EXPORT_TMP="${CMAKE_CURRENT_BINARY_DIR}/export_tmp")
+  if(TARGET ricimaf-sim)
+    add_dependencies(test_export ricimaf-sim)
+    target_compile_definitions(test_export PRIVATE RICIMAF_SIM_EXE="$<TARGET_FILE:ricimaf-sim>")
+  endif()
+  # the header and the library, not Debian's mujocoConfig.cmake: its target names
+  # /usr/include/libqhull_r, which only libqhull-dev creates
+  find_path(RICIMAF_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+  find_library(RICIMAF_MUJOCO_LIBRARY mujoco)
+  find_package(urdfdom CONFIG QUIET)
+  find_library(RICIMAF_TINYXML_LIBRARY tinyxml) # urdfdom's own XML library: the transmissions
+  if(RICIMAF_MUJOCO_INCLUDE_DIR AND RICIMAF_MUJOCO_LIBRARY)
+    ricimaf_add_test(test_export_mujoco test_export_mujoco.cpp LIBS ricimaf::io ${RICIMAF_MUJOCO_LIBRARY})
+    target_include_directories(test_export_mujoco PRIVATE ${RICIMAF_MUJOCO_INCLUDE_DIR})
+    target_compile_definitions(test_export_mujoco PRIVATE RICIMAF_EXPORT_TMP="${CMAKE_CURRENT_BINARY_DIR}/export_tmp")
+  else()
+    add_test(NAME test_export_mujoco COMMAND sh -c "echo 'skipped: MuJoCo (libmujoco-dev) not found; scripts/setup.sh --all installs it'; exit 77")
+    set_tests_properties(test_export_mujoco PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
+  if(urdfdom_FOUND AND RICIMAF_TINYXML_LIBRARY)
+    ricimaf_add_test(test_export_urdf test_export_urdf.cpp LIBS ricimaf::io ${urdfdom_LIBRARIES} ${RICIMAF_TINYXML_LIBRARY})
+    target_include_directories(test_export_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})
+  else()
+    add_test(NAME test_export_urdf COMMAND sh -c "echo 'skipped: urdfdom (liburdfdom-dev) not found; scripts/setup.sh --all installs it'; exit 77")
+    set_tests_properties(test_export_urdf PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
+endif()

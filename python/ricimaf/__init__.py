@@ -68,6 +68,7 @@ from ._results import (  # noqa: E402
 )
 from ._identify import ExperimentFit, IdentifyResult, identify  # noqa: E402
 from ._sweep import sweep  # noqa: E402
+from ._export import export  # noqa: E402
 
 __version__ = _core.__version__
 
@@ -82,6 +83,7 @@ __all__ = [
     "track",
     "sweep",
     "identify",
+    "export",
     "IdentifyResult",
     "ExperimentFit",
     "Result",

@@ -223,3 +223,5 @@ def pullout_curve(params: Params, intervals: int = 100) -> Dict[str, FloatArray]
 def dynamometer_curve(
     params: Params, load_inertia: float = 0.0, acceleration: float = 2000.0, speed_step: float = 50.0
 ) -> Dict[str, FloatArray]: ...
+def export_robot(params: Params, format: str, source: str = "") -> str:
+    """The robot as URDF or MJCF text (docs/export.md)."""

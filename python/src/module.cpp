@@ -102,6 +102,8 @@ void bind_layout(py::module_ &m) {
 
 /// identify(): python/src/identify.cpp (MODEL.md section 16).
 void bind_identify(py::module_ &m);
+/// export_robot(): python/src/export.cpp (docs/export.md).
+void bind_export(py::module_ &m);
 
 } // namespace ricimaf_py
 
@@ -126,4 +128,5 @@ PYBIND11_MODULE(_core, m) {
   ricimaf_py::bind_functions(m);
   ricimaf_py::bind_runs(m);
   ricimaf_py::bind_identify(m);
+  ricimaf_py::bind_export(m);
 }

@@ -1,7 +1,7 @@
 # ricimaf-sim: the command line (INTERFACE.md). Files, options, terminals and exit codes live
 # only here; the libraries below it know none of them.
 find_package(Threads REQUIRED)
-add_executable(ricimaf-sim main.cpp cmd_simulate.cpp cmd_inverse.cpp cmd_drive.cpp cmd_pullout.cpp cmd_track.cpp cmd_identify.cpp commands.hpp command_line.hpp
+add_executable(ricimaf-sim main.cpp cmd_simulate.cpp cmd_inverse.cpp cmd_drive.cpp cmd_pullout.cpp cmd_track.cpp cmd_identify.cpp cmd_export.cpp commands.hpp command_line.hpp
   common.hpp csv_sink.hpp)
 target_link_libraries(ricimaf-sim PRIVATE ricimaf::commands ricimaf::io CLI11::CLI11 Threads::Threads ricimaf_warnings)
 

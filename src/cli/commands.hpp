@@ -13,6 +13,7 @@ void add_drive(CLI::App &app, int &exit_code);
 void add_pullout(CLI::App &app, int &exit_code);
 void add_track(CLI::App &app, int &exit_code);
 void add_identify(CLI::App &app, int &exit_code);
+void add_export(CLI::App &app, int &exit_code);
 
 } // namespace cli
 } // namespace ricimaf

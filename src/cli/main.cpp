@@ -41,6 +41,7 @@ int run(int argc, char **argv) {
   cli::add_pullout(app, exit_code);
   cli::add_track(app, exit_code);
   cli::add_identify(app, exit_code);
+  cli::add_export(app, exit_code);
   try {
     app.parse(argc, argv); // runs the chosen subcommand's callback
   } catch (const CLI::ParseError &e) {
