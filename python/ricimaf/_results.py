@@ -249,6 +249,15 @@ class Result:
             raise ImportError("Result.to_pandas() needs pandas (Debian: python3-pandas)") from e
         return pd.DataFrame(self.values, columns=self.columns, copy=False)
 
+    def to_mcap(self, path) -> None:
+        """Writes the run to the MCAP file ``path`` for Foxglove or PlotJuggler (docs/export.md): the
+        pose as foxglove.PoseInFrame on /pose and foxglove.FrameTransform on /tf, the wheel signals on
+        /wheels, the motor columns on /motors, every column on /columns (JSON, SI units, NaN and
+        infinities as null), the summary as metadata. Needs the mcap package (pip install mcap)."""
+        from ._mcap import write_mcap
+
+        write_mcap(self, path)
+
     def __repr__(self) -> str:
         state = "ok" if self.ok else f"error: {self.error}"
         return f"<ricimaf.Result {self.command}: {len(self)} rows x {len(self.columns)} columns, {state}>"
