@@ -111,7 +111,13 @@ if((RICIMAF_TOP_LEVEL OR RICIMAF_PYTHON_ONLY) AND TARGET ricimaf_commands AND TA
     set(Python3_EXECUTABLE /usr/bin/python3)
   endif()
   find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module OPTIONAL_COMPONENTS NumPy)
-  if(Python3_FOUND)
+  if(Python3_FOUND AND SKBUILD)
+    # `pip install .`: the pybind11 of the build environment (pyproject.toml: >= 2.12, which reads
+    # NumPy 1.x and 2.x), not Debian's 2.10
+    execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pybind11; print(pybind11.get_cmake_dir())"
+                    OUTPUT_VARIABLE _ricimaf_pybind11_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    find_package(pybind11 2.12 CONFIG REQUIRED HINTS ${_ricimaf_pybind11_dir})
+  elseif(Python3_FOUND)
     find_package(pybind11 2.6 CONFIG QUIET)
   endif()
   # NumPy is needed to run the module, not to build it (pybind11 finds it at run time): a
@@ -156,3 +162,4 @@ install(FILES ${PROJECT_BINARY_DIR}/ricimafConfig.cmake ${PROJECT_BINARY_DIR}/ri
   DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf/cmake)
 install(FILES data/params.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf)
 endif()
+

@@ -111,6 +111,18 @@ PYBIND11_MODULE(_core, m) {
   namespace py = pybind11;
   m.doc() = "ricimaf._core: the compiled binding of the ricimaf C++ library (use the package ricimaf)";
   m.attr("__version__") = RICIMAF_VERSION_STRING;
+#if PYBIND11_VERSION_HEX < 0x020C0000
+  // pybind11 before 2.12 (Debian 12 has 2.10) reads arrays with NumPy 1.x's ABI: refuse NumPy 2
+  // here rather than misread its arrays (`pip install .` builds with pybind11 >= 2.12)
+  {
+    const std::string numpy = py::str(py::module_::import("numpy").attr("__version__"));
+    if (numpy.compare(0, 2, "1.") != 0)
+      throw py::import_error("ricimaf._core was built with pybind11 " + std::to_string(PYBIND11_VERSION_MAJOR) + "." +
+                             std::to_string(PYBIND11_VERSION_MINOR) + ", which supports NumPy 1.x only, and NumPy " +
+                             numpy + " is installed: build it with pybind11 >= 2.12 (pip install ., "
+                             "docs/python.md) or use NumPy 1.x");
+  }
+#endif
   // A problem with an input (file or dict): ValueError, as the command line's exit status 2.
   // OptionError and InvalidParameter derive from std::invalid_argument, which pybind11 already
   // raises as ValueError.
