@@ -117,10 +117,11 @@ PYBIND11_MODULE(_core, m) {
   {
     const std::string numpy = py::str(py::module_::import("numpy").attr("__version__"));
     if (numpy.compare(0, 2, "1.") != 0)
-      throw py::import_error("ricimaf._core was built with pybind11 " + std::to_string(PYBIND11_VERSION_MAJOR) + "." +
-                             std::to_string(PYBIND11_VERSION_MINOR) + ", which supports NumPy 1.x only, and NumPy " +
-                             numpy + " is installed: build it with pybind11 >= 2.12 (pip install ., "
-                             "docs/python.md) or use NumPy 1.x");
+      throw py::import_error(
+          "ricimaf._core was built with pybind11 " + std::to_string(PYBIND11_VERSION_MAJOR) + "." +
+          std::to_string(PYBIND11_VERSION_MINOR) + ", which supports NumPy 1.x only, and NumPy " + numpy +
+          " is installed: build it with pybind11 >= 2.12 (pip install ., "
+          "docs/python.md) or use NumPy 1.x");
   }
 #endif
   // A problem with an input (file or dict): ValueError, as the command line's exit status 2.
