@@ -163,3 +163,22 @@ install(FILES ${PROJECT_BINARY_DIR}/ricimafConfig.cmake ${PROJECT_BINARY_DIR}/ri
 install(FILES data/params.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf)
 endif()
 
+# --- the API reference (docs/api.md): `cmake --build build --target docs`, Debian's doxygen ----
+# Every doxygen warning (an undocumented public member, a \param that names no parameter, a broken
+# link) fails the target: WARN_AS_ERROR = FAIL_ON_WARNINGS (all warnings are listed, then it fails).
+if(RICIMAF_TOP_LEVEL AND NOT RICIMAF_PYTHON_ONLY)
+  find_package(Doxygen 1.9 QUIET)
+  if(DOXYGEN_FOUND)
+    set(RICIMAF_DOCS_DIR ${PROJECT_BINARY_DIR}/docs)
+    configure_file(cmake/Doxyfile.in ${RICIMAF_DOCS_DIR}/Doxyfile @ONLY)
+    add_custom_target(docs
+      COMMAND Doxygen::doxygen ${RICIMAF_DOCS_DIR}/Doxyfile
+      COMMAND ${CMAKE_COMMAND} -E echo "docs: no warnings; the reference is ${RICIMAF_DOCS_DIR}/html/index.html"
+      WORKING_DIRECTORY ${RICIMAF_DOCS_DIR}
+      COMMENT "doxygen: the API reference of include/ricimaf" VERBATIM)
+  else()
+    add_custom_target(docs
+      COMMAND ${CMAKE_COMMAND} -E echo "docs: doxygen not found (Debian: apt-get install doxygen; scripts/setup.sh --all)"
+      COMMAND ${CMAKE_COMMAND} -E false)
+  endif()
+endif()

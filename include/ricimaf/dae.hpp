@@ -20,8 +20,10 @@ namespace ricimaf {
 /// Size and layout of the DAE unknowns: q at 0, v at 7, lambda at 14.
 enum : int { NY = 19, IQ = 0, IV = 7, ILAMBDA = 14 };
 
+/// Fixed-size NY-vector of S.
 template <typename S>
 using DaeVector = Eigen::Matrix<S, NY, 1>;
+/// Fixed-size NY x NY matrix of S.
 template <typename S>
 using DaeMatrix = Eigen::Matrix<S, NY, NY>;
 
@@ -264,9 +266,14 @@ DaeMatrix<Scalar> dae_jacobian(const ModelTpl<Scalar> &model, const Eigen::Matri
 /// 1.8 us): an IDA run restarts from here at every sample of a discrete-time controller.
 template <typename Scalar>
 struct DaeInitialTpl {
+  ///@{
+  /// y = (q, v, lambda) [m, rad; m/s, rad/s; N] and ydot = (qdot, vdot, lambdadot) (lambdadot 0)
   DaeVector<Scalar> y, ydot;
+  ///@}
 };
 
+/// The consistent initial values of DaeInitialTpl at coordinates q [m, rad], wheel rates eta
+/// [rad/s] and wheel torques tau [N m] (MODEL.md section 8).
 template <typename Scalar, typename D1, typename D2>
 DaeInitialTpl<Scalar> dae_consistent_initial(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                                              const Eigen::MatrixBase<D2> &eta, const Vector2<Scalar> &tau) {

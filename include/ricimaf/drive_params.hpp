@@ -35,8 +35,8 @@ struct DriveParamsTpl {
   }
 };
 
-using DriveParams = DriveParamsTpl<double>;
-using DriveParamsf = DriveParamsTpl<float>;
+using DriveParams = DriveParamsTpl<double>; ///< DriveParamsTpl in double
+using DriveParamsf = DriveParamsTpl<float>; ///< DriveParamsTpl in float
 
 /// Checks the robot's parameters, then the stepper's when there are any (the ranges of
 /// INTERFACE.md and MODEL.md section 13); no exceptions, usable in firmware.
@@ -91,7 +91,7 @@ private:
   std::optional<StepperTpl<Scalar>> stepper_;
 };
 
-using DriveModel = DriveModelTpl<double>;
-using DriveModelf = DriveModelTpl<float>;
+using DriveModel = DriveModelTpl<double>; ///< DriveModelTpl in double
+using DriveModelf = DriveModelTpl<float>; ///< DriveModelTpl in float
 
 } // namespace ricimaf

@@ -31,6 +31,8 @@ namespace ricimaf {
 /// M_{w,omega} = m_c a + (m_f + m_cw) p - k c; M_{w,sigma} = -k c; M_{omega,omega} = I_c + m_c a^2
 /// + m_w l^2/2 + 2 I_wd + m_f p^2 + I_f + I_cd + m_cw (p^2 + d^2) - 2 kp c; M_{omega,sigma} = I_f
 /// + I_cd + m_cw d^2 - kp c; M_{sigma,sigma} = I_f + I_cd + m_cw d^2 (MODEL.md section 6).
+/// \param model the robot.
+/// \param sc    cos and sin of the caster angle sigma.
 /// \param order 0 for the block of M_b, 1 or 2 for that of its first or second derivative in sigma.
 template <typename Scalar>
 EIGEN_ALWAYS_INLINE Matrix4<Scalar> body_mass_block(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc,
@@ -58,6 +60,8 @@ EIGEN_ALWAYS_INLINE Matrix4<Scalar> body_mass_block(const ModelTpl<Scalar> &mode
 /// M_b(sigma) (7x7), the mass matrix in the body quasi-velocity (MODEL.md section 6):
 /// T = 1/2 nu^T M_b nu. The entries of body_mass_block() on b = (u, w, omega, sigmadot) and the
 /// constant diagonal M_{theta_r,theta_r} = M_{theta_l,theta_l} = J_w + N^2 J_m, M_{theta_c,theta_c} = J_c.
+/// \param model the robot.
+/// \param sc    cos and sin of the caster angle sigma.
 /// \param order 0 for M_b, 1 or 2 for its first or second derivative in sigma.
 template <typename Scalar>
 Matrix7<Scalar> body_mass_matrix(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc, int order = 0) {
@@ -147,7 +151,10 @@ Vector7<Scalar> body_bias_from_momentum(const ModelTpl<Scalar> &model, const Sin
 }
 
 /// g(sigma, nu) (7): the velocity-product terms of the Boltzmann-Hamel equations (file comment).
-/// \param Mb body_mass_matrix(model, sigma), passed in so callers that have it do not rebuild it.
+/// \param model the robot.
+/// \param sc    cos and sin of the caster angle sigma.
+/// \param nu    the body quasi-velocity (u, w, omega, thetadot_r, thetadot_l, sigmadot, thetadot_c) [m/s,
+/// rad/s]. \param Mb body_mass_matrix(model, sigma), passed in so callers that have it do not rebuild it.
 template <typename Scalar, typename Derived>
 Vector7<Scalar> body_bias(const ModelTpl<Scalar> &model, const SinCos<Scalar> &sc, const Matrix7<Scalar> &Mb,
                           const Eigen::MatrixBase<Derived> &nu) {
@@ -165,11 +172,12 @@ Vector7<Scalar> body_bias(const ModelTpl<Scalar> &model, Scalar sigma, const Mat
 /// The kinetic energy of each body [J] (MODEL.md section 6), and their sum.
 template <typename Scalar>
 struct KineticEnergyTpl {
-  Scalar chassis = Scalar(0);
-  Scalar right_wheel = Scalar(0); ///< with the right motor's rotor
-  Scalar left_wheel = Scalar(0);  ///< with the left motor's rotor
-  Scalar fork = Scalar(0);
-  Scalar caster_wheel = Scalar(0);
+  Scalar chassis = Scalar(0);      ///< [J]
+  Scalar right_wheel = Scalar(0);  ///< with the right motor's rotor
+  Scalar left_wheel = Scalar(0);   ///< with the left motor's rotor
+  Scalar fork = Scalar(0);         ///< the caster fork's [J]
+  Scalar caster_wheel = Scalar(0); ///< the caster wheel's [J]
+  /// T [J], the sum of the five bodies'.
   Scalar total() const { return chassis + right_wheel + left_wheel + fork + caster_wheel; }
 };
 
@@ -299,12 +307,15 @@ struct ForwardResultTpl {
   Vector7<Scalar> qddot;  ///< [m/s^2, rad/s^2]
   Vector5<Scalar> lambda; ///< floor forces [N], MODEL.md section 5 order
 };
-using ForwardResult = ForwardResultTpl<double>;
+using ForwardResult = ForwardResultTpl<double>; ///< ForwardResultTpl in double
 
 /// Forward dynamics by the KKT system of MODEL.md section 7 in world coordinates:
 /// [[M, -A^T], [A, 0]] [qddot; lambda] = [B tau - D qdot - c; -Adot qdot]. A dense 12x12 LU
 /// (fixed size, no heap); the cross-check route for reduced_dynamics().
-/// \param qdot must satisfy A(q) qdot = 0.
+/// \param model the robot.
+/// \param q     the coordinates [m, rad].
+/// \param qdot  the coordinate rates [m/s, rad/s]; must satisfy A(q) qdot = 0.
+/// \param tau   the wheel torques (tau_r, tau_l) [N m].
 template <typename Scalar, typename D1, typename D2>
 ForwardResultTpl<Scalar> forward_dynamics_kkt(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                                               const Eigen::MatrixBase<D2> &qdot, const Vector2<Scalar> &tau) {
@@ -434,7 +445,7 @@ struct InverseResultTpl {
   /// motion (body_to_world_acceleration() gives qddot), a by-product the rows reuse
   Vector7<Scalar> nudot;
 };
-using InverseResult = InverseResultTpl<double>;
+using InverseResult = InverseResultTpl<double>; ///< InverseResultTpl in double
 
 /// Inverse dynamics (MODEL.md section 7): the torques tau a motion (q, eta, etadot) needs, from the
 /// reduced equation, and the floor forces lambda from the full one.

@@ -48,14 +48,19 @@ enum : int {
 /// the integrator's tolerance): the supply energy, the copper loss and the electromagnetic work.
 template <typename Scalar>
 class ElectricalPairTpl {
+  /// How many continuous states of its own it has (the component concept, component.hpp).
 public:
   static constexpr int kStates = electrical_state::COUNT;
+  /// Its continuous states: the phase currents (MODEL.md section 15).
   using Z = ComponentStateTpl<Scalar, kStates>;
 
   ElectricalPairTpl() = default;
+  /// The two motors' phase electrics (MODEL.md section 15) of `stepper` behind a gearbox of ratio
+  /// `gear_ratio` [-].
   ElectricalPairTpl(const StepperTpl<Scalar> &stepper, Scalar gear_ratio)
       : el_(stepper, gear_ratio), per_wheel_(el_.rotor_teeth() * gear_ratio) {}
 
+  /// The phase electrics of one motor (both are alike).
   const PhaseElectricsTpl<Scalar> &electrics() const { return el_; }
   /// N_r N [electrical rad per wheel rad].
   Scalar per_wheel() const { return per_wheel_; }
@@ -193,12 +198,16 @@ private:
 template <typename Scalar, typename Storage = BreakpointView<Scalar>>
 class ElectricalStepperDriveTpl {
 public:
+  /// Whether tau depends on the state (the Input concept, input.hpp).
   static constexpr bool kStateDependent = true;
-  static constexpr int kStates = electrical_state::COUNT;
+  static constexpr int kStates = electrical_state::COUNT; ///< how many continuous states of its own it has
+                                                          ///< (the component concept, component.hpp)
+  /// How many switching functions the input has (the Input concept, input.hpp).
   static constexpr int kSwitches = 4;
-  using Command = StepperDriveTpl<Scalar, Storage>;
-  using Profile = typename Command::Profile;
-  using Z = ComponentStateTpl<Scalar, kStates>;
+  using Command = StepperDriveTpl<Scalar, Storage>; ///< the step-rate command it follows
+  using Profile = typename Command::Profile;        ///< the command's wheel-rate profile [rad/s against s]
+  using Z = ComponentStateTpl<Scalar, kStates>; ///< its continuous states: the two motors' phase currents [A]
+                                                ///< (MODEL.md section 15)
 
   /// \param motors  the motors (for the load angle and the section 13 helpers of the report).
   /// \param stepper the parameters (driver, table, electrical constants), the motors' own.
@@ -211,11 +220,17 @@ public:
       level_[m] = electrics().table_level(pair_.per_wheel() * theta0[m]);
   }
 
+  /// The step-rate command the drive follows.
   const Command &command() const { return cmd_; }
+  /// The two motors (MODEL.md section 13).
   const StepperPairTpl<Scalar> &motors() const { return cmd_.motors(); }
+  /// The phase electrics of one motor (MODEL.md section 15).
   const PhaseElectricsTpl<Scalar> &electrics() const { return pair_.electrics(); }
+  /// The two motors' electrics.
   const ElectricalPairTpl<Scalar> &pair() const { return pair_; }
+  /// The commanded wheel angles theta_cmd(t) [rad].
   Vector2<Scalar> theta_cmd(Scalar t) const { return cmd_.theta_cmd(t); }
+  /// The commanded wheel rates eta_cmd(t) [rad/s].
   Vector2<Scalar> eta_cmd(Scalar t) const { return cmd_.eta_cmd(t); }
 
   /// The table angles phi_q [electrical rad] of both motors at t (the held levels with a
@@ -233,14 +248,19 @@ public:
                                 ElectricalPairTpl<Scalar>::currents(z, m));
   }
 
+  /// The states z at the start time (the component concept, component.hpp).
   Z initial_state() const { return pair_.initial_state(table_angles(Scalar(0))); }
 
+  /// The wheel torques (tau_r, tau_l) [N m] at (t, q, v), and their Jacobian into J when it is given (the
+  /// Input concept, input.hpp).
   Vector2<Scalar> torque(Scalar, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
                          InputJacobianTpl<Scalar> *J = nullptr,
                          Eigen::Matrix<Scalar, 2, kStates> *Jz = nullptr) const {
     return pair_.torque(q, v, z, J, Jz);
   }
 
+  /// dz/dt of its states in their units per second, with the Jacobians when asked (the component concept,
+  /// component.hpp).
   Z state_rate(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
                Eigen::Matrix<Scalar, kStates, 14> *Jqv = nullptr,
                Eigen::Matrix<Scalar, kStates, kStates> *Jz = nullptr) const {
@@ -271,6 +291,8 @@ public:
       level_[m] = electrics().table_level(phi[m]);
   }
 
+  /// The switching functions g_i, whose sign changes mark kinks of tau in the state (the Input concept,
+  /// input.hpp).
   void switching(Scalar t, const Vector7<Scalar> &, const Vector7<Scalar> &, const Z &z, Scalar *g) const {
     pair_.switching(table_angles(t), omega_cmd(t), z, g);
   }
@@ -281,6 +303,6 @@ private:
   Scalar level_[2] = {Scalar(0), Scalar(0)};
 };
 
-using ElectricalStepperDrive = ElectricalStepperDriveTpl<double>;
+using ElectricalStepperDrive = ElectricalStepperDriveTpl<double>; ///< ElectricalStepperDriveTpl in double
 
 } // namespace ricimaf

@@ -80,31 +80,39 @@ struct input_extends_backwards<Input, std::void_t<decltype(Input::kExtendsBackwa
 /// coordinates q, columns 7-13 their rates v.
 template <typename Scalar>
 using InputJacobianTpl = Eigen::Matrix<Scalar, 2, 14>;
-using InputJacobian = InputJacobianTpl<double>;
+using InputJacobian = InputJacobianTpl<double>; ///< InputJacobianTpl in double
 
 /// Wheel torques held constant (tau_r, tau_l) [N m]: no events, no state dependence.
 template <typename Scalar>
 class ConstantTorqueTpl {
 public:
+  /// Whether tau depends on the state (the Input concept, input.hpp).
   static constexpr bool kStateDependent = false;
+  /// How many switching functions the input has (the Input concept, input.hpp).
   static constexpr int kSwitches = 0;
 
   ConstantTorqueTpl() = default;
+  /// Torques tau = (tau_r, tau_l) [N m] held for all t.
   explicit ConstantTorqueTpl(const Vector2<Scalar> &tau) : tau_(tau) {}
 
+  /// The wheel torques (tau_r, tau_l) [N m] at (t, q, v), and their Jacobian into J when it is given (the
+  /// Input concept, input.hpp).
   Vector2<Scalar> torque(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &,
                          InputJacobianTpl<Scalar> *J = nullptr) const {
     if (J) J->setZero();
     return tau_;
   }
+  /// The first event time after t [s], +inf if none (the Input concept, input.hpp).
   Scalar next_event(Scalar) const { return std::numeric_limits<Scalar>::infinity(); }
+  /// Nothing to sample: the torques do not depend on the state (the Input concept, input.hpp).
   void sample(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &) {}
+  /// No switching functions (the Input concept, input.hpp).
   void switching(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &, Scalar *) const {}
 
 private:
   Vector2<Scalar> tau_ = Vector2<Scalar>::Zero();
 };
-using ConstantTorque = ConstantTorqueTpl<double>;
+using ConstantTorque = ConstantTorqueTpl<double>; ///< ConstantTorqueTpl in double
 
 /// The torques of a scenario file (INTERFACE.md): a piecewise-linear profile of t, whose
 /// breakpoints are the events.
@@ -112,31 +120,39 @@ using ConstantTorque = ConstantTorqueTpl<double>;
 template <typename Scalar, typename Storage = BreakpointView<Scalar>>
 class TorqueProfileTpl {
 public:
+  /// Whether tau depends on the state (the Input concept, input.hpp).
   static constexpr bool kStateDependent = false;
+  /// How many switching functions the input has (the Input concept, input.hpp).
   static constexpr int kSwitches = 0;
-  using Profile = PiecewiseLinearTpl<Scalar, Storage>;
+  using Profile = PiecewiseLinearTpl<Scalar, Storage>; ///< the breakpoints of the torques [N m against s]
 
   TorqueProfileTpl() = default;
   /// Implicit: a profile of torques is a torque input.
   TorqueProfileTpl(Profile profile) : profile_(std::move(profile)) {}
 
+  /// The wheel torques (tau_r, tau_l) [N m] at (t, q, v), and their Jacobian into J when it is given (the
+  /// Input concept, input.hpp).
   Vector2<Scalar> torque(Scalar t, const Vector7<Scalar> &, const Vector7<Scalar> &,
                          InputJacobianTpl<Scalar> *J = nullptr) const {
     if (J) J->setZero();
     return profile_.value(t);
   }
+  /// The first event time after t [s], +inf if none (the Input concept, input.hpp).
   Scalar next_event(Scalar t) const {
     return profile_.next_breakpoint_after(t, std::numeric_limits<Scalar>::infinity());
   }
+  /// Nothing to sample: the torques do not depend on the state (the Input concept, input.hpp).
   void sample(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &) {}
+  /// No switching functions (the Input concept, input.hpp).
   void switching(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &, Scalar *) const {}
 
+  /// The torque profile [N m against s].
   const Profile &profile() const { return profile_; }
 
 private:
   Profile profile_;
 };
-using TorqueProfile = TorqueProfileTpl<double>;
+using TorqueProfile = TorqueProfileTpl<double>; ///< TorqueProfileTpl in double
 
 /// A torque profile over a view of `count` caller-owned breakpoints (they must outlive its use).
 template <typename Scalar>

@@ -19,8 +19,8 @@ struct PoseTpl {
   Scalar y = Scalar(0);   ///< [m]
   Scalar psi = Scalar(0); ///< heading [rad], from X to x_b, counter-clockwise positive
 };
-using Pose = PoseTpl<double>;
-using Posef = PoseTpl<float>;
+using Pose = PoseTpl<double>; ///< PoseTpl in double
+using Posef = PoseTpl<float>; ///< PoseTpl in float
 
 /// Body twist of O: forward speed u [m/s] (the CSV's `v`) and yaw rate omega [rad/s].
 template <typename Scalar>
@@ -28,8 +28,8 @@ struct TwistTpl {
   Scalar u = Scalar(0);     ///< [m/s]
   Scalar omega = Scalar(0); ///< [rad/s]
 };
-using Twist = TwistTpl<double>;
-using Twistf = TwistTpl<float>;
+using Twist = TwistTpl<double>; ///< TwistTpl in double
+using Twistf = TwistTpl<float>; ///< TwistTpl in float
 
 /// Wheel rates (thetadot_r, thetadot_l) [rad/s] to the body twist (MODEL.md section 4;
 /// the corrected paper eq. 11-12): u = r (thetadot_r + thetadot_l) / 2, omega = r (thetadot_r -
@@ -143,6 +143,7 @@ PoseTpl<Scalar> odometry_step(const ModelTpl<Scalar> &model, const PoseTpl<Scala
 /// rounding at any tolerance, since it is linear in q with constant coefficients
 /// (tests/test_paper_holonomic.cpp), so a larger change means a state that left the
 /// constraints some other way.
+/// \param model the robot (r, l).
 /// \param q coordinates (x, y, psi, theta_r, theta_l, sigma, theta_c) [m, rad] (dim 7)
 /// \return psi - (r/l)(theta_r - theta_l) [rad]
 template <typename Scalar, typename Derived>

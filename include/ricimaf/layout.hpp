@@ -24,6 +24,7 @@ enum : int { NQ = 7, NC = 5, NU = 2, NCONTACT = 3 };
 /// (MODEL.md section 2): `q[coord::PSI]`. Scoped, so `using namespace ricimaf` brings no one-letter
 /// names into a user's scope.
 namespace coord {
+/// The coordinates' positions in q (MODEL.md section 2).
 enum Index : int { X = 0, Y = 1, PSI = 2, THETA_R = 3, THETA_L = 4, SIGMA = 5, THETA_C = 6 };
 } // namespace coord
 /// The body quasi-velocity nu = (u, w, omega, thetadot_r, thetadot_l, sigmadot, thetadot_c) shares
@@ -31,6 +32,8 @@ enum Index : int { X = 0, Y = 1, PSI = 2, THETA_R = 3, THETA_L = 4, SIGMA = 5, T
 /// rate omega of O in the body frame (`nu[body::U]`); the others are the rates of the coordinates of
 /// the same slot (`nu[coord::SIGMA]` is sigmadot).
 namespace body {
+/// The body twist's positions in nu (MODEL.md section 2): forward speed u [m/s], lateral speed w [m/s], yaw
+/// rate omega [rad/s].
 enum Index : int { U = 0, W = 1, OMEGA = 2 };
 } // namespace body
 /// Index of each constraint row / multiplier (MODEL.md section 5, INTERFACE.md column order).
@@ -44,10 +47,12 @@ enum Constraint : int {
 /// Index of each driven wheel in the 2-vectors of the inputs (tau), the wheel rates (eta) and
 /// every other per-wheel pair: right, then left.
 namespace wheel {
+/// The driven wheels' positions in the per-wheel 2-vectors: right, left.
 enum Index : int { R = 0, L = 1 };
 } // namespace wheel
 /// Index of each floor contact (MODEL.md section 10): the two driven wheels, then the caster wheel.
 namespace contact {
+/// The floor contacts' positions (MODEL.md section 10): right wheel, left wheel, caster wheel.
 enum Index : int { R = 0, L = 1, CASTER = 2 };
 } // namespace contact
 
@@ -56,8 +61,8 @@ namespace layout {
 /// A named quantity: its name in the CSV columns and input files, and its SI unit ("1" for a pure
 /// number).
 struct Quantity {
-  const char *name;
-  const char *unit;
+  const char *name; ///< its name in the CSV columns, the input files and Python
+  const char *unit; ///< its SI unit ("1" for a pure number)
 };
 
 /// The coordinates q, in coord:: order: the CSV columns x .. theta_c and the keys of `initial:`.

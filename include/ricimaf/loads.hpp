@@ -14,12 +14,17 @@ namespace ricimaf {
 template <typename Scalar>
 struct ContactLoadsTpl {
   bool determinate = true; ///< false when the three contacts are collinear: loads and grips are NaN
-  Scalar normal_r = Scalar(0), normal_l = Scalar(0), normal_caster = Scalar(0); ///< [N]
+  ///@{
+  /// The normal load of the right wheel, the left wheel and the caster wheel [N] (MODEL.md section 10).
+  Scalar normal_r = Scalar(0), normal_l = Scalar(0), normal_caster = Scalar(0);
+  ///@}
+  ///@{
   /// The friction coefficient each contact needs: |tangential force| / N [-]; +inf where that
   /// contact has lifted (N <= 0).
   Scalar grip_r = Scalar(0), grip_l = Scalar(0), grip_caster = Scalar(0);
+  ///@}
 };
-using ContactLoads = ContactLoadsTpl<double>;
+using ContactLoads = ContactLoadsTpl<double>; ///< ContactLoadsTpl in double
 
 /// The robot's mass centre G in the body frame [m] (MODEL.md section 10): the mass-weighted mean of
 /// the body centres of section 6 (it moves with sigma through the caster wheel).

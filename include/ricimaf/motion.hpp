@@ -150,8 +150,11 @@ RkStatus advance_through_events(Rk &rk, F &&f, Events &ev, Scalar &t_int, State 
 template <typename Scalar, typename Profile = PiecewiseLinearTpl<Scalar>>
 class MotionIntegratorTpl {
 public:
+  /// \param model the robot.
   /// \param profile wheel rates (dtheta_r, dtheta_l) [rad/s] against t [s] (held by value).
   /// \param q0 coordinates at t0 [m, rad].
+  /// \param t0 the start time [s].
+  /// \param opt the integrator's tolerances and step limits.
   MotionIntegratorTpl(const ModelTpl<Scalar> &model, Profile profile, const Vector7<Scalar> &q0, Scalar t0,
                       const RkOptionsTpl<Scalar> &opt = {})
       : model_(model), profile_(std::move(profile)), rk_(opt), t_(t0), t_int_(t0), q_(q0), q_int_(q0) {}
@@ -167,7 +170,9 @@ public:
     return status_ == RkStatus::Ok;
   }
 
+  /// The time reached [s].
   Scalar time() const { return t_; }
+  /// The coordinates q at time() [m, rad].
   const Vector7<Scalar> &q() const { return q_; }
   /// Wheel rates eta(t) [rad/s] at time().
   Vector2<Scalar> eta() const { return profile_.value(t_); }
@@ -176,9 +181,13 @@ public:
   Vector2<Scalar> etadot() const { return profile_.slope(t_); }
   /// qdot = S(q) eta at time().
   Vector7<Scalar> qdot() const { return coordinate_rates(model_, q_, eta()); }
+  /// Why the last advance_to() stopped (Ok when it reached its time).
   RkStatus status() const { return status_; }
+  /// The integrator's step counts.
   const RkStats &stats() const { return rk_.stats(); }
+  /// The robot's model.
   const ModelTpl<Scalar> &model() const { return model_; }
+  /// The wheel-rate profile [rad/s against s].
   const Profile &profile() const { return profile_; }
 
   /// The output row at time(): the torques and floor forces the motion needs (inverse dynamics,
@@ -213,7 +222,7 @@ private:
   RkStatus status_ = RkStatus::Ok;
   bool event_pending_ = false; ///< an event at t_int_ not yet handled (advance_through_events)
 };
-using MotionIntegrator = MotionIntegratorTpl<double>;
+using MotionIntegrator = MotionIntegratorTpl<double>; ///< MotionIntegratorTpl in double
 
 /// The reduced forward dynamics (MODEL.md section 7) under a wheel-torque input (input.hpp), as
 /// the ODE x = (q, eta, z) of 9 + NZ states: qdot = S(q) eta, etadot = reduced_dynamics(sigma,
@@ -227,10 +236,13 @@ class ReducedSimulatorTpl {
 public:
   /// The number of the input's own states.
   static constexpr int NZ = input_states<Input>::value;
-  using State = Eigen::Matrix<Scalar, 9 + NZ, 1>;
-  using ComponentState = ComponentStateTpl<Scalar, NZ>;
+  using State = Eigen::Matrix<Scalar, 9 + NZ, 1>;       ///< (q, eta) and the inputs' own states
+  using ComponentState = ComponentStateTpl<Scalar, NZ>; ///< the inputs' own states (component.hpp)
 
+  /// \param model the robot.
   /// \param input the wheel torques (held by value; its sample() is called here at t0).
+  /// \param t0 the start time [s].
+  /// \param opt the integrator's tolerances and step limits.
   /// \param q0 initial coordinates [m, rad]; \param eta0 initial wheel rates [rad/s]; the input's
   ///        states start at its initial_state().
   ReducedSimulatorTpl(const ModelTpl<Scalar> &model, Input input, const Vector7<Scalar> &q0,
@@ -243,6 +255,8 @@ public:
     component::sample(input_, t0, q0, qdot(), z());
   }
 
+  /// Integrates to t >= time() [s]. False when the integrator stops early (status() says why; time() and
+  /// state() hold the last accepted step).
   bool advance_to(Scalar t) {
     auto f = [this](Scalar tt, const State &x, State &xd) { xd = augmented_ode_rate(model_, tt, x, input_); };
     Events ev{this, &event_pending_};
@@ -250,12 +264,17 @@ public:
     return status_ == RkStatus::Ok;
   }
 
+  /// The time reached [s].
   Scalar time() const { return t_; }
+  /// The coordinates q at time() [m, rad].
   Vector7<Scalar> q() const { return x_.template head<7>(); }
+  /// The wheel rates eta = (thetadot_r, thetadot_l) at time() [rad/s].
   Vector2<Scalar> eta() const { return x_.template segment<2>(7); }
   /// The input's own states at time() (empty for NZ = 0).
   ComponentState z() const { return x_.template tail<NZ>(); }
+  /// The whole state (q, eta, the input's states).
   const State &state() const { return x_; }
+  /// The coordinate rates qdot = S(q) eta at time() [m/s, rad/s] (MODEL.md section 5).
   Vector7<Scalar> qdot() const { return coordinate_rates(model_, q(), eta()); }
   /// The input's torques [N m] at time() and the current state.
   Vector2<Scalar> torque() const { return component::torque(input_, t_, q(), qdot(), z()); }
@@ -263,9 +282,13 @@ public:
   Vector2<Scalar> etadot() const {
     return reduced_dynamics(model_, Scalar(x_[coord::SIGMA]), eta(), torque());
   }
+  /// Why the last advance_to() stopped (Ok when it reached its time).
   RkStatus status() const { return status_; }
+  /// The integrator's step counts.
   const RkStats &stats() const { return rk_.stats(); }
+  /// The robot's model.
   const ModelTpl<Scalar> &model() const { return model_; }
+  /// The wheel-torque input.
   const Input &input() const { return input_; }
 
   /// Reports every accepted step of the integrator to `observer` (DormandPrince::observe_steps:
@@ -323,6 +346,6 @@ private:
   RkStatus status_ = RkStatus::Ok;
   bool event_pending_ = false; ///< an event at t_int_ not yet handled (advance_through_events)
 };
-using ReducedSimulator = ReducedSimulatorTpl<double>;
+using ReducedSimulator = ReducedSimulatorTpl<double>; ///< ReducedSimulatorTpl in double
 
 } // namespace ricimaf

@@ -26,9 +26,9 @@ struct GeometryTpl {
   Scalar wheel_radius = Scalar(0.04); ///< r [m], driven wheel radius (paper: 4 cm)
   Scalar track_width = Scalar(0.20);  ///< l [m], distance between the driven wheel centres (paper: 20 cm)
   Scalar com_offset = Scalar(0.02);   ///< a [m], chassis CoM ahead of O along x_b (estimate)
-  Scalar caster_pivot_offset =
-      Scalar(0.10);                   ///< p = a + b [m], swivel axis ahead of O (estimate; < 0: rear caster)
-  Scalar caster_trail = Scalar(0.02); ///< d [m], swivel axis to caster wheel centre (estimate)
+  /// P = a + b [m], swivel axis ahead of O (estimate; < 0: rear caster).
+  Scalar caster_pivot_offset = Scalar(0.10);
+  Scalar caster_trail = Scalar(0.02);          ///< d [m], swivel axis to caster wheel centre (estimate)
   Scalar caster_wheel_radius = Scalar(0.0125); ///< r_c [m], caster wheel radius (estimate)
   Scalar com_height = Scalar(0.05); ///< h_G [m], height of the whole robot's CoM (estimate; loads only)
 };
@@ -68,10 +68,10 @@ struct FrictionTpl {
 /// stepper motors that may drive its wheels are DriveParamsTpl's (drive_params.hpp).
 template <typename Scalar>
 struct ParamsTpl {
-  GeometryTpl<Scalar> geometry;
-  InertiaTpl<Scalar> inertia;
-  MotorTpl<Scalar> motor;
-  FrictionTpl<Scalar> friction;
+  GeometryTpl<Scalar> geometry; ///< r, l, a, p, d, r_c, h_G [m] (MODEL.md section 3)
+  InertiaTpl<Scalar> inertia;   ///< the five bodies' masses [kg] and inertias [kg m^2] (MODEL.md section 3)
+  MotorTpl<Scalar> motor;       ///< the drive train: J_m [kg m^2], N [-]
+  FrictionTpl<Scalar> friction; ///< c_w, c_s [N m s/rad], mu [-]
 
   /// p = a + b [m]: the swivel axis position along x_b.
   Scalar pivot() const { return geometry.caster_pivot_offset; }
@@ -109,8 +109,8 @@ struct ParamsTpl {
   }
 };
 
-using Params = ParamsTpl<double>;
-using Paramsf = ParamsTpl<float>;
+using Params = ParamsTpl<double>; ///< ParamsTpl in double
+using Paramsf = ParamsTpl<float>; ///< ParamsTpl in float
 
 /// Calls `f(key, value_ref, range)` for every parameter, in parameter-file order. The one list
 /// of keys and ranges that validate() and the YAML loader both use.
@@ -155,6 +155,7 @@ ParamCheck validate(const ParamsTpl<Scalar> &params) {
 /// sentence the parameter-file loader gives for that key (without the file position).
 class InvalidParameter : public std::invalid_argument {
 public:
+  /// The exception of a failed check, with describe()'s sentence as what().
   explicit InvalidParameter(const ParamCheck &check) : std::invalid_argument(describe(check).text) {}
 };
 #endif
@@ -164,6 +165,7 @@ public:
 /// Default: __builtin_trap() (no library call, nothing linked). Firmware that wants a status instead uses
 /// ModelTpl::create().
 using InvalidParameterHandler = void (*)(const ParamCheck &);
+/// The handler in force (a reference: assign a function to replace the default trap).
 inline InvalidParameterHandler &invalid_parameter_handler() {
   static InvalidParameterHandler handler = [](const ParamCheck &) { __builtin_trap(); };
   return handler;
@@ -220,6 +222,7 @@ public:
     return ModelTpl<Other>(params_.template cast<Other>());
   }
 
+  /// The parameters the model was built from (validated).
   const ParamsTpl<Scalar> &params() const { return params_; }
   Scalar r() const { return r_; }           ///< wheel radius r [m]
   Scalar l() const { return l_; }           ///< track width l [m]
@@ -289,8 +292,8 @@ private:
   Scalar m_w_omega0_, m_omega_omega0_, m_sigma_sigma_, k_, kp_, j_wheel_, j_caster_, c_w_, c_s_, xg0_, kg_;
 };
 
-using Model = ModelTpl<double>;
-using Modelf = ModelTpl<float>;
+using Model = ModelTpl<double>; ///< ModelTpl in double
+using Modelf = ModelTpl<float>; ///< ModelTpl in float
 
 /// Standard gravity g [m/s^2] (MODEL.md section 10).
 template <typename Scalar>

@@ -19,19 +19,22 @@ namespace ricimaf {
 /// (dtheta_r, dtheta_l) [rad/s].
 template <typename Scalar>
 struct BreakpointTpl {
-  Scalar t;
-  Scalar right;
-  Scalar left;
+  Scalar t;     ///< time [s]
+  Scalar right; ///< the right wheel's value at t (a rate [rad/s] or a torque [N m], as the profile says)
+  Scalar left;  ///< the left wheel's value at t
 };
-using Breakpoint = BreakpointTpl<double>;
+using Breakpoint = BreakpointTpl<double>; ///< BreakpointTpl in double
 
 /// `count` breakpoints owned by someone else (the core's storage: no heap).
 template <typename Scalar>
 class BreakpointView {
 public:
   BreakpointView() = default;
+  /// A view of `count` breakpoints at `points` (caller-owned, strictly increasing t).
   BreakpointView(const BreakpointTpl<Scalar> *points, int count) : points_(points), count_(count) {}
+  /// The first breakpoint.
   const BreakpointTpl<Scalar> *data() const { return points_; }
+  /// How many breakpoints there are.
   int size() const { return count_; }
 
 private:
@@ -46,14 +49,18 @@ template <typename Scalar, typename Storage = BreakpointView<Scalar>>
 class PiecewiseLinearTpl {
 public:
   PiecewiseLinearTpl() = default;
+  /// The profile of the breakpoints `points` (strictly increasing t [s]; the loaders check it).
   explicit PiecewiseLinearTpl(Storage points) : points_(std::move(points)) {}
   /// A view on `count` caller-owned breakpoints (only with the default storage).
   template <typename S = Storage,
             typename = typename std::enable_if<std::is_same<S, BreakpointView<Scalar>>::value>::type>
   PiecewiseLinearTpl(const BreakpointTpl<Scalar> *points, int count) : points_(points, count) {}
 
+  /// How many breakpoints there are.
   int size() const { return int(points_.size()); }
+  /// The breakpoint k, 0 <= k < size().
   const BreakpointTpl<Scalar> &operator[](int k) const { return points_.data()[k]; }
+  /// The breakpoints' storage.
   const Storage &storage() const { return points_; }
   /// A view on the same breakpoints (valid while this profile lives and is unchanged).
   PiecewiseLinearTpl<Scalar> view() const { return PiecewiseLinearTpl<Scalar>(points_.data(), size()); }
@@ -130,6 +137,6 @@ public:
 private:
   Storage points_;
 };
-using PiecewiseLinear = PiecewiseLinearTpl<double>;
+using PiecewiseLinear = PiecewiseLinearTpl<double>; ///< PiecewiseLinearTpl in double
 
 } // namespace ricimaf

@@ -1,6 +1,6 @@
 /// \file ricimaf.hpp
 /// \brief Umbrella header of `ricimaf::core`: the Eigen-only physics of the RICIMAF robot.
-///        Pulls in nothing but Eigen and the C++ standard library's <cmath>/<limits>.
+///        Pulls in nothing but Eigen and the C++ standard library's `<cmath>` and `<limits>`.
 #pragma once
 
 #include "ricimaf/version.hpp"

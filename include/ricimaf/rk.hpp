@@ -64,9 +64,11 @@ struct RkStats {
 /// `void f(Scalar t, const State &x, State &dxdt)`.
 template <typename Scalar, int N>
 class DormandPrince {
+  /// The integrated state.
 public:
   using State = Eigen::Matrix<Scalar, N, 1>;
 
+  /// An integrator with the tolerances and step limits of `opt`.
   explicit DormandPrince(const RkOptionsTpl<Scalar> &opt = {}) : opt_(opt) {}
 
   /// Called after every accepted step with its start and end times and the state at its end;
@@ -88,7 +90,9 @@ public:
     h_ = Scalar(0);
   }
 
+  /// Accepted and rejected steps and right-hand side evaluations so far.
   const RkStats &stats() const { return stats_; }
+  /// The options it was built with.
   const RkOptionsTpl<Scalar> &options() const { return opt_; }
 
   /// Integrates from (t, x) to t_end, updating both. Returns Ok or why it stopped (t, x then hold

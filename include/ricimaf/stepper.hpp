@@ -30,6 +30,7 @@ enum class StepperDriver : int {
 /// The number of drivers, and their names in the parameter file in the enum's order: the one
 /// list the loader, Python's Params and driver_name() read.
 constexpr int kStepperDriverCount = 3;
+/// The drivers' names in the parameter file (stepper.driver), in StepperDriver order.
 constexpr const char *kStepperDriverNames[kStepperDriverCount] = {"ideal", "current", "voltage"};
 
 /// Whether `d` is one of the three drivers (a value cast from an integer may not be); the
@@ -92,8 +93,8 @@ struct StepperTpl {
   }
 };
 
-using Stepper = StepperTpl<double>;
-using Stepperf = StepperTpl<float>;
+using Stepper = StepperTpl<double>; ///< StepperTpl in double
+using Stepperf = StepperTpl<float>; ///< StepperTpl in float
 
 /// Calls `f(key, value_ref, range)` for every stepper parameter, in parameter-file order (MODEL.md
 /// section 13): the one list of keys and ranges that validate() and the YAML loader use.
@@ -222,7 +223,9 @@ public:
   Scalar pullout_zero_speed() const { return pullout_zero_; }
   /// The same three speeds as wheel rates [rad/s] (divided by N), for events on thetadot.
   Scalar onset_wheel_rate() const { return onset_ / gear_; }
+  /// amplitude_zero_speed() as a wheel rate [rad/s] (divided by N).
   Scalar amplitude_zero_wheel_rate() const { return zero_speed_ / gear_; }
+  /// pullout_zero_speed() as a wheel rate [rad/s] (divided by N): where the wheel's pull-out torque ends.
   Scalar pullout_zero_wheel_rate() const { return pullout_zero_ / gear_; }
 
   /// Which formula T_0 uses at the shaft speed `omega_m` [rad/s] (the same comparisons as
@@ -327,6 +330,9 @@ public:
   ///
   /// \param[in] theta_cmd commanded wheel angle [rad]; \param[in] theta wheel angle [rad];
   /// \param[in] thetadot wheel rate [rad/s].
+  /// \param[out] dtau_dtheta     if not null, dtau/dtheta [N m/rad].
+  /// \param[out] dtau_dthetadot  if not null, dtau/dthetadot [N m s/rad].
+  /// \param[out] dtau_dtheta_cmd if not null, dtau/dtheta_cmd [N m/rad].
   /// \return tau [N m] on the wheel axle.
   Scalar wheel_torque(Scalar theta_cmd, Scalar theta, Scalar thetadot, Scalar *dtau_dtheta = nullptr,
                       Scalar *dtau_dthetadot = nullptr, Scalar *dtau_dtheta_cmd = nullptr) const {
@@ -444,8 +450,8 @@ private:
   Scalar pullout_zero_;         ///< where T_0 = b_m w [rad/s]
 };
 
-using StepperMotor = StepperMotorTpl<double>;
-using StepperMotorf = StepperMotorTpl<float>;
+using StepperMotor = StepperMotorTpl<double>; ///< StepperMotorTpl in double
+using StepperMotorf = StepperMotorTpl<float>; ///< StepperMotorTpl in float
 
 /// One row of the pull-out curve (INTERFACE.md `pullout`, in its column order).
 template <typename Scalar>
@@ -469,6 +475,7 @@ struct PullOutRowTpl {
 /// \param[in] motor        the motor and its gearbox.
 /// \param[in] wheel_radius r [m], for robot_speed.
 /// \param[in] intervals    number of speed intervals, >= 2 (fewer: nothing is called).
+/// \param[in] f            called with each row, in order of speed.
 /// \return the number of rows, intervals + 1 (0 when intervals < 2).
 template <typename Scalar, typename F>
 int for_each_pullout_row(const StepperMotorTpl<Scalar> &motor, Scalar wheel_radius, int intervals, F &&f) {

@@ -28,12 +28,14 @@ public:
   static constexpr int kSwitches = 4;
 
   StepperPairTpl() : motor_(StepperTpl<Scalar>{}, Scalar(1)) {}
+  /// Two motors with the parameters `stepper` behind gearboxes of ratio `gear_ratio` [-].
   StepperPairTpl(const StepperTpl<Scalar> &stepper, Scalar gear_ratio) : motor_(stepper, gear_ratio) {}
   /// The motors of a model's `stepper` and `motor.gear_ratio` parameters.
   /// Precondition (not checked: no exceptions here): model.stepper().has_value().
   explicit StepperPairTpl(const DriveModelTpl<Scalar> &model)
       : motor_(*model.stepper(), model.params().motor.gear_ratio) {}
 
+  /// One motor (both are alike).
   const StepperMotorTpl<Scalar> &motor() const { return motor_; }
 
   /// (tau_r, tau_l) [N m] on the wheel axles for the commanded wheel angles theta_cmd [rad] at
@@ -84,7 +86,7 @@ public:
 private:
   StepperMotorTpl<Scalar> motor_;
 };
-using StepperPair = StepperPairTpl<double>;
+using StepperPair = StepperPairTpl<double>; ///< StepperPairTpl in double
 
 /// The open-loop stepper drive (MODEL.md section 13, `ricimaf-sim drive`): the step-rate command
 /// is a wheel-rate profile eta_cmd(t) (a motion file's wheel_rates), the commanded wheel angles
@@ -95,10 +97,14 @@ using StepperPair = StepperPairTpl<double>;
 template <typename Scalar, typename Storage = BreakpointView<Scalar>>
 class StepperDriveTpl {
 public:
+  /// Whether tau depends on the state (the Input concept, input.hpp).
   static constexpr bool kStateDependent = true;
+  /// How many switching functions the input has (the Input concept, input.hpp).
   static constexpr int kSwitches = StepperPairTpl<Scalar>::kSwitches;
-  using Profile = PiecewiseLinearTpl<Scalar, Storage>;
+  using Profile = PiecewiseLinearTpl<Scalar, Storage>; ///< the commanded wheel rates [rad/s against s]
+                                                       ///< (MODEL.md section 13)
 
+  /// \param motors the two motors (MODEL.md section 13).
   /// \param command the step-rate command as wheel rates (dtheta_r, dtheta_l) [rad/s] against t [s].
   /// \param theta0 the wheel angles at t = 0 [rad] (the rotors sit at the commanded angle: load
   ///        angle 0, MODEL.md section 13).
@@ -120,19 +126,27 @@ public:
   /// The commanded wheel rates eta_cmd(t) [rad/s].
   Vector2<Scalar> eta_cmd(Scalar t) const { return command_.value(t); }
 
+  /// The wheel torques (tau_r, tau_l) [N m] at (t, q, v), and their Jacobian into J when it is given (the
+  /// Input concept, input.hpp).
   Vector2<Scalar> torque(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v,
                          InputJacobianTpl<Scalar> *J = nullptr) const {
     return motors_.torque(theta_cmd(t), q, v, J);
   }
+  /// The first event time after t [s], +inf if none (the Input concept, input.hpp).
   Scalar next_event(Scalar t) const {
     return command_.next_breakpoint_after(t, std::numeric_limits<Scalar>::infinity());
   }
+  /// Nothing to sample: the torques do not depend on the state (the Input concept, input.hpp).
   void sample(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &) {}
+  /// The switching functions g_i, whose sign changes mark kinks of tau in the state (the Input concept,
+  /// input.hpp).
   void switching(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &v, Scalar *g) const {
     motors_.switching(v, g);
   }
 
+  /// The two motors (MODEL.md section 13).
   const StepperPairTpl<Scalar> &motors() const { return motors_; }
+  /// The step-rate command as wheel rates [rad/s against s].
   const Profile &command() const { return command_; }
 
 private:
@@ -143,6 +157,6 @@ private:
   mutable int cache_seg_ = -2;
   mutable Vector2<Scalar> cache_F_ = Vector2<Scalar>::Zero();
 };
-using StepperDrive = StepperDriveTpl<double>;
+using StepperDrive = StepperDriveTpl<double>; ///< StepperDriveTpl in double
 
 } // namespace ricimaf

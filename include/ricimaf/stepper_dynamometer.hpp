@@ -37,7 +37,7 @@ enum class DynamometerStatus : int {
 /// One speed of the dynamometer.
 template <typename Scalar>
 struct DynamometerPointTpl {
-  DynamometerStatus status = DynamometerStatus::Failed;
+  DynamometerStatus status = DynamometerStatus::Failed; ///< how the run at this speed ended
   Scalar torque = Scalar(0);    ///< the brake torque at the first pole slip [N m] (0 unless Slipped)
   Scalar slip_time = Scalar(0); ///< when |delta| first reached pi [s]
   long steps = 0;               ///< accepted integrator steps
@@ -222,6 +222,12 @@ struct DynamometerRowTpl {
 /// given, run.status Failed or NoSlip) or after `max_rows` rows.
 /// \param[in] motor the section 13 motor (the ideal column, the grid's inserted speeds).
 /// \param[in] el    the electrical model at gear ratio 1 (the motor alone).
+/// \param[in] rotor_inertia J_m [kg m^2], the rotor's (the load's is in `d`).
+/// \param[in] wheel_radius r [m], for the rows' robot speed.
+/// \param[in] d     the dynamometer's settings (load inertia, acceleration, brake; MODEL.md section 15).
+/// \param[in] step_full_steps the grid's step s [full steps/s], > 0.
+/// \param[in] max_rows the most rows given.
+/// \param[in] f     called with each row; returns false to stop.
 /// \return the number of rows given.
 template <typename Scalar, typename F>
 long for_each_dynamometer_row(const StepperMotorTpl<Scalar> &motor, const PhaseElectricsTpl<Scalar> &el,

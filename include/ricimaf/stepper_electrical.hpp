@@ -19,7 +19,10 @@ namespace ricimaf {
 /// Two numbers for the phases A and B of one motor (currents [A], voltages [V], ...).
 template <typename Scalar>
 struct PhasePairTpl {
+  ///@{
+  /// phase A's value, phase B's value
   Scalar a = Scalar(0), b = Scalar(0);
+  ///@}
 };
 
 /// The electrical side of one motor with its driver (MODEL.md section 15). Notation: theta_e =
@@ -59,6 +62,7 @@ public:
     step_ = microsteps_ > 0 ? Scalar(3.14159265358979323846) / Scalar(2 * microsteps_) : Scalar(0);
   }
 
+  /// The driver (MODEL.md section 15): ideal, current or voltage.
   StepperDriver driver() const { return driver_; }
   /// mu, microsteps per full step (0: the continuous table).
   int microsteps() const { return microsteps_; }
@@ -111,6 +115,9 @@ public:
   /// V_s) per phase (chopper_command()); `voltage`: V_a (cos phi_q, sin phi_q); `ideal`: the
   /// voltages that hold the currents at their references in the steady state, R i* (a driver
   /// without dynamics has no other; only for completeness).
+  /// \param[in]  phi_q     the driver's table angle [electrical rad] (table_angle()).
+  /// \param[in]  omega_cmd the commanded shaft speed [rad/s] (the voltage driver's amplitude grows with it).
+  /// \param[in]  i         the phase currents [A].
   /// \param[out] dv_di if not null, dv_A/di_A and dv_B/di_B: -omega_c L where a `current` phase is
   ///             not clamped, else 0.
   PhasePairTpl<Scalar> voltages(Scalar phi_q, Scalar omega_cmd, const PhasePairTpl<Scalar> &i,
@@ -196,13 +203,18 @@ private:
   Scalar step_ = Scalar(0);
 };
 
-using PhaseElectrics = PhaseElectricsTpl<double>;
+using PhaseElectrics = PhaseElectricsTpl<double>; ///< PhaseElectricsTpl in double
 
 /// The first time s in (t, t_end] at which a quadratic angle phi(s) = phi_t + w (s - t) + a (s -
 /// t)^2 / 2 [rad] crosses a boundary of the microstep table between two levels, D (n + 1/2), or
 /// +infinity when it crosses none. The boundaries tried are the four nearest phi_t, which covers
 /// phi_t lying on a boundary itself (just reached by an event) whichever way it rounded; a root
 /// closer to t than 1e-14 max(1, |t|) (the boundary t itself sits on) is not counted.
+/// \param[in] t     the start of the interval [s].
+/// \param[in] t_end its end [s].
+/// \param[in] phi_t the angle at t [rad].
+/// \param[in] w     its rate at t [rad/s].
+/// \param[in] a     its acceleration [rad/s^2].
 /// \param[in] D the microstep angle [rad], > 0.
 template <typename Scalar>
 Scalar next_table_boundary(Scalar t, Scalar t_end, Scalar phi_t, Scalar w, Scalar a, Scalar D) {

@@ -26,7 +26,7 @@ struct TrajectoryRowTpl {
   /// in the component's units. Fixed capacity kMaxComponentStates: no heap.
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxComponentStates, 1> z;
 };
-using TrajectoryRow = TrajectoryRowTpl<double>;
+using TrajectoryRow = TrajectoryRowTpl<double>; ///< TrajectoryRowTpl in double
 
 /// Fills a row from qdot and its body quasi-velocity nu = R(psi) qdot, with the sine and cosine of
 /// sigma already at hand (the fast path of make_row(), for callers that have both).

@@ -35,17 +35,17 @@ constexpr const char *range_text(Range r) {
 
 /// Outcome of validate(): `ok` or the first parameter that is out of range.
 struct ParamCheck {
-  bool ok = true;
-  const char *key = nullptr; ///< "section.key" as in the parameter file, e.g. "geometry.wheel_radius"
-  double value = 0.0;        ///< the offending value
-  Range allowed = Range::Finite;
+  bool ok = true;                ///< true when every parameter is in range
+  const char *key = nullptr;     ///< "section.key" as in the parameter file, e.g. "geometry.wheel_radius"
+  double value = 0.0;            ///< the offending value
+  Range allowed = Range::Finite; ///< the range the key allows
 };
 
 /// A fixed-size message (no heap): the sentence the parameter-file loader gives for a value out of
 /// range, without the file position, e.g. "geometry.caster_trail = 0 is out of range; allowed: a
 /// finite number > 0".
 struct ParamMessage {
-  char text[160];
+  char text[160]; ///< the sentence, NUL-terminated
 };
 
 /// The message for a failed ParamCheck (empty text when `check.ok`).
@@ -72,7 +72,7 @@ bool in_range(Scalar v, Range r) {
 /// The visitor that validate() passes to a for_each_*_parameter() list: it keeps the first key
 /// whose value is out of its range (`result`; `ok` while there is none).
 struct FirstOutOfRange {
-  ParamCheck result;
+  ParamCheck result; ///< the first check that failed, or ok
   /// An enumeration (Range::Choice) is checked by the valid_choice() found next to its type.
   template <typename V>
   void operator()(const char *key, const V &v, Range r) {

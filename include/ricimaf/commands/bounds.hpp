@@ -19,6 +19,7 @@ namespace commands {
 
 // --- the default step budget -----------------------------------------------------------------
 
+///@{
 /// The default step budget of a run (no step cap given): kStepBudgetBase + kStepBudgetPerSecond
 /// per simulated second + kStepBudgetPerRow per output row + kStepBudgetPerSample per control
 /// period (`track`). Generous: the stiffest example (examples/motions/drive_turn.yaml with `drive`,
@@ -32,6 +33,7 @@ namespace commands {
 /// (docs/reliability.md).
 constexpr double kStepBudgetBase = 1e6, kStepBudgetPerSecond = 1e6, kStepBudgetPerRow = 10,
                  kStepBudgetPerSample = 10;
+///@}
 /// A budget this large or larger is no cap at all.
 constexpr double kStepBudgetMax = 1e15;
 
@@ -69,17 +71,21 @@ inline std::string step_budget_hint(const std::string &error, long budget, doubl
 
 // --- pullout -----------------------------------------------------------------------------------
 
+///@{
 /// The pull-out grid's speed intervals (`pullout --intervals`, Python's pullout_curve): from 2 to
 /// 10^6, 10^6 + 1 rows of 6 columns (about 150 MB of CSV, 48 MB of float64). More resolves nothing
 /// of a smooth curve and only costs memory (10^9 asked for six 7.45 GiB columns).
 constexpr long long kMinPulloutIntervals = 2, kMaxPulloutIntervals = 1000000;
+///@}
 
+///@{
 /// The dynamometer's options (`pullout --load-inertia`, `--acceleration`, `--speed-step`; MODEL.md
 /// section 15): a load up to 1 kg m^2 at the shaft (2e5 rotors), accelerations from 1 to 10^7
 /// rad/s^2, a grid of 1 to 10^4 full steps/s.
 constexpr double kMaxDynamometerInertia = 1.0;
 constexpr double kMinDynamometerAcceleration = 1.0, kMaxDynamometerAcceleration = 1e7;
 constexpr double kMinDynamometerSpeedStep = 1.0, kMaxDynamometerSpeedStep = 1e4;
+///@}
 
 /// \throws OptionError ("intervals") unless kMinPulloutIntervals <= intervals <= kMaxPulloutIntervals.
 inline void check_pullout_intervals(long long intervals) {

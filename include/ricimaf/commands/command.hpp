@@ -40,9 +40,9 @@ enum class OptionScope {
 
 /// One option of a command.
 struct OptionInfo {
-  std::string name; ///< the library and Python name ("rtol", "max_steps", "project")
-  OptionKind kind = OptionKind::Real;
-  OptionScope scope = OptionScope::Everywhere;
+  std::string name;                   ///< the library and Python name ("rtol", "max_steps", "project")
+  OptionKind kind = OptionKind::Real; ///< what kind of value it takes
+  OptionScope scope = OptionScope::Everywhere; ///< where it exists (the command line only, or Python too)
   std::string flags;                ///< the command line's names, CLI11 style ("--rtol", "--output,-o")
   std::string type_name;            ///< the placeholder in --help ("R", "N", "FILE"); empty: CLI11's own
   std::string unit;                 ///< the unit of the value ("1", "1/s", "m, rad, m/s, rad/s"); empty: none
@@ -50,8 +50,10 @@ struct OptionInfo {
   double default_value = 0.0;       ///< Real, Integer, Count; Flag: 1 true, 0 false
   std::string default_text;         ///< Choice: the default word; files: "" (none)
   std::vector<std::string> choices; ///< Choice: the words allowed
+  ///@{
   /// the range allowed [min, max] (Real, Integer, Count), as the command's check() enforces it
   double min = -std::numeric_limits<double>::infinity(), max = std::numeric_limits<double>::infinity();
+  ///@}
   /// where the command line itself checks the range (an option of the command line only): what
   /// its error says after the option's name; empty: checked by the command (check()) or not at all
   std::string allowed;
@@ -86,7 +88,7 @@ struct CommandInfo {
   std::string name;   ///< "simulate", "inverse", "drive", "pullout", "track"
   std::string help;   ///< one line, as the command line's help lists it
   std::string input;  ///< the name of its input option ("scenario", "motion", "tracking"); "" none
-  bool python = true; ///< a Python function of the same name runs it (ricimaf.<name>)
+  bool python = true; ///< a Python function of the same name runs it (ricimaf.NAME)
   std::vector<OptionInfo> options; ///< in the order --help lists them
   std::vector<Report> reports;     ///< besides the base summary (some only for some inputs)
 
@@ -101,17 +103,18 @@ struct CommandInfo {
 /// The value of one option (the member of its kind; `given`: set by the caller rather than the
 /// default).
 struct OptionValue {
-  double real = 0.0;
-  long integer = 0;
-  int count = 0;
-  bool flag = false;
-  std::string text; ///< Choice, files
-  bool given = false;
+  double real = 0.0;  ///< a Real option's value
+  long integer = 0;   ///< an Integer option's value
+  int count = 0;      ///< a Count option's value
+  bool flag = false;  ///< a Flag option's value
+  std::string text;   ///< Choice, files
+  bool given = false; ///< whether the caller set it (else the default)
 };
 
 /// The values of a command's options by name, starting from the description's defaults.
 class OptionValues {
 public:
+  /// The description's defaults for every option of `info`.
   explicit OptionValues(const CommandInfo &info) {
     for (const OptionInfo &o : info.options) {
       OptionValue &v = values_[o.name];
@@ -124,12 +127,19 @@ public:
   }
   /// The value of `name`, to set. \throws std::out_of_range for a name the command does not have.
   OptionValue &at(const std::string &name) { return values_.at(name); }
+  /// The value of `name`. \throws std::out_of_range for a name the command does not have.
   const OptionValue &at(const std::string &name) const { return values_.at(name); }
+  /// The Real value of `name`.
   double real(const std::string &name) const { return at(name).real; }
+  /// The Integer value of `name`.
   long integer(const std::string &name) const { return at(name).integer; }
+  /// The Count value of `name`.
   int count(const std::string &name) const { return at(name).count; }
+  /// The Flag value of `name`.
   bool flag(const std::string &name) const { return at(name).flag; }
+  /// The text of `name` (a Choice's word, a file's path).
   const std::string &text(const std::string &name) const { return at(name).text; }
+  /// Whether `name` was given.
   bool given(const std::string &name) const { return at(name).given; }
 
 private:

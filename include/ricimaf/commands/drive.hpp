@@ -35,7 +35,8 @@ using OwnedElectricalDrive = ElectricalStepperDriveTpl<double, std::vector<Break
 
 /// The settings of `drive`.
 struct DriveOptions {
-  Tolerances tolerances;
+  Tolerances tolerances; ///< rtol, atol, step cap
+  /// IDA on the DAE or the core's Dormand-Prince on the reduced ODE.
   IntegratorKind integrator = IntegratorKind::Ida;
 };
 

@@ -66,9 +66,11 @@ struct IdentifyOptions {
   double step_tolerance = 1e-3;
 };
 
+///@{
 /// The range check() allows.
 constexpr double kMinIdentifyStep = 1e-8, kMaxIdentifyStep = 0.1;
 constexpr int kMaxIdentifyIterations = 10000;
+///@}
 
 /// \throws OptionError for bad tolerances, a step outside [1e-8, 0.1] or max_iterations outside
 ///         [1, 10000].
@@ -175,8 +177,8 @@ inline double &parameter(DriveParams &p, const std::string &key) {
 
 /// One experiment's figures.
 struct ExperimentFit {
-  std::string name;
-  bool holdout = false;
+  std::string name;        ///< the experiment's name in the experiments file
+  bool holdout = false;    ///< true: predicted only, not fitted
   long observations = 0;   ///< log rows x columns used
   double rms_before = 0.0; ///< RMS of the normalised residuals at the start parameters
   double rms_after = 0.0;  ///< the same at the estimate
@@ -184,26 +186,35 @@ struct ExperimentFit {
 
 /// What `identify` found (MODEL.md section 16). Vectors are in the order of `fit`.
 struct IdentifyResult {
-  DriveParams fitted;                     ///< the start parameters with the estimates
-  std::vector<std::string> keys;          ///< the fitted keys
-  std::vector<double> start, estimate;    ///< [the keys' units]
-  std::vector<double> std_error;          ///< sqrt(diag (J^T W J)^-1); inf where unresolved
-  std::vector<double> scale;              ///< s_i: z_i = p_i / s_i
-  std::vector<double> lower, upper;       ///< the bounds used
-  Eigen::MatrixXd correlation;            ///< nan in the rows and columns of unresolved keys
-  std::vector<double> singular_values;    ///< of the weighted Jacobian dr/dz, descending
-  Eigen::MatrixXd singular_directions;    ///< column k: the direction of singular value k (in z)
-  std::vector<std::string> unresolved;    ///< keys, combinations and correlated pairs (see identify())
-  std::vector<std::string> at_bound;      ///< keys that end at a bound
-  double chi2 = 0.0, chi2_reduced = 0.0;  ///< sum r^2 of the fitted experiments; / (n - p)
+  DriveParams fitted;            ///< the start parameters with the estimates
+  std::vector<std::string> keys; ///< the fitted keys
+  ///@{
+  /// the start values and the estimates [the keys' units]
+  std::vector<double> start, estimate;
+  ///@}
+  std::vector<double> std_error; ///< sqrt(diag (J^T W J)^-1); inf where unresolved
+  std::vector<double> scale;     ///< s_i: z_i = p_i / s_i
+  ///@{
+  /// the bounds used [the keys' units]
+  std::vector<double> lower, upper;
+  ///@}
+  Eigen::MatrixXd correlation;         ///< nan in the rows and columns of unresolved keys
+  std::vector<double> singular_values; ///< of the weighted Jacobian dr/dz, descending
+  Eigen::MatrixXd singular_directions; ///< column k: the direction of singular value k (in z)
+  std::vector<std::string> unresolved; ///< keys, combinations and correlated pairs (see identify())
+  std::vector<std::string> at_bound;   ///< keys that end at a bound
+  ///@{
+  /// sum r^2 of the fitted experiments, and that over (n - p)
+  double chi2 = 0.0, chi2_reduced = 0.0;
+  ///@}
   double chi2_start = 0.0;                ///< sum r^2 at the start
   long observations = 0;                  ///< n: fitted residuals
   std::vector<ExperimentFit> experiments; ///< in file order, holdouts included
   int iterations = 0;                     ///< Levenberg-Marquardt iterations
   long simulations = 0;                   ///< runs of simulate() / drive()
   double seconds = 0.0;                   ///< wall time of the fit
-  bool converged = false;
-  std::string stop_reason;
+  bool converged = false;                 ///< whether a convergence test was met
+  std::string stop_reason;                ///< which test stopped the fit, or why it failed
 };
 
 /// The threshold below which a singular value of the scaled Jacobian marks a direction the data
@@ -319,6 +330,7 @@ public:
 /// and their Jacobian by finite differences. Counts the simulations.
 class IdentifyProblem {
 public:
+  /// The problem of fitting `keys` (scaled by `scale`) from `start` to `experiments` with `opt`.
   IdentifyProblem(DriveParams start, std::vector<std::string> keys, std::vector<double> scale,
                   std::vector<const run::Experiment *> experiments, IdentifyOptions opt)
       : base_(std::move(start)), keys_(std::move(keys)), scale_(std::move(scale)),
@@ -344,9 +356,13 @@ public:
 
   /// Number of residuals, and where experiment k's start.
   long size() const { return size_; }
+  /// The first residual of experiment k.
   long offset(std::size_t k) const { return offset_[k]; }
+  /// How many experiments there are.
   std::size_t experiment_count() const { return experiments_.size(); }
+  /// Simulations run so far.
   long simulations() const { return simulations_; }
+  /// The keys' scales s_i (z_i = p_i / s_i).
   const std::vector<double> &scale() const { return scale_; }
 
   /// The parameters at z.
@@ -476,10 +492,10 @@ private:
 
 /// One iteration, for a progress line.
 struct IdentifyIteration {
-  int iteration = 0;
-  double chi2 = 0.0;
-  double lambda = 0.0;
-  long simulations = 0;
+  int iteration = 0;    ///< its number, from 1
+  double chi2 = 0.0;    ///< sum of the squared weighted residuals after it
+  double lambda = 0.0;  ///< the Levenberg-Marquardt damping it used
+  long simulations = 0; ///< simulations so far
 };
 
 namespace detail {

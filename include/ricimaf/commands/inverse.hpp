@@ -14,7 +14,7 @@ namespace commands {
 
 /// The settings of `inverse`.
 struct InverseOptions {
-  Tolerances tolerances;
+  Tolerances tolerances; ///< rtol, atol, step cap
 };
 
 /// The description of `inverse` (command.hpp): the options of every run command; with a stepper

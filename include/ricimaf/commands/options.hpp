@@ -19,11 +19,15 @@ namespace commands {
 /// finite number > 0"; the command line names the option its own way (--rtol).
 class OptionError : public std::invalid_argument {
 public:
+  /// The error of `option` given `value`, with what it allows.
   OptionError(std::string option, std::string value, std::string allowed)
       : std::invalid_argument(option + " = " + value + ": " + allowed), option_(std::move(option)),
         value_(std::move(value)), allowed_(std::move(allowed)) {}
+  /// The option's name as the library spells it.
   const std::string &option() const { return option_; }
+  /// The value given, as text.
   const std::string &value() const { return value_; }
+  /// What the option allows.
   const std::string &allowed() const { return allowed_; }
 
 private:
@@ -43,6 +47,7 @@ struct Tolerances {
   long max_steps = 0;  ///< stop with a solver failure after this many steps; 0: no cap
 };
 
+///@{
 /// The ranges check() allows (docs/reliability.md, "Bounds"). Below kMinRtol a step's relative
 /// error would have to be within ~50 ulp, which the error estimates cannot resolve: the step size
 /// collapses (rtol 1e-20 ran for ever with rk and inverse, IDA fails at t = 0 from 1e-14). Above
@@ -54,6 +59,7 @@ struct Tolerances {
 /// (atol 0.1: bench10 ends 16 m off).
 constexpr double kMinRtol = 1e-14, kMaxRtol = 1e-2;
 constexpr double kMinAtol = 1e-20, kMaxAtol = 1e-3;
+///@}
 
 /// The allowed range of "rtol" or "atol" in words, for messages and help texts.
 inline std::string tolerance_range(const std::string &which) {

@@ -104,6 +104,7 @@ void for_each_field(const run::ElectricalMotorReport &m, F &&f) {
   f("balance_error", "J", m.balance_error);
 }
 
+/// Calls f(name, value) for each figure of an electrical report (the summary's and Python's fields).
 template <typename F>
 void for_each_field(const run::ElectricalReport &s, F &&f) {
   f("motors", "", s.motors);

@@ -20,9 +20,12 @@ namespace commands {
 template <typename Input>
 class IdaRunner {
 public:
+  /// The IDA simulator of the robot `model` under `input` from q0 [m, rad], eta0 [rad/s] (the run loop's
+  /// runner, run/loop.hpp).
   IdaRunner(const Model &model, Input input, const Vector7<double> &q0, const Vector2<double> &eta0,
             const ida::Options &opt)
       : sim_(model, std::move(input), q0, eta0, 0.0, opt) {}
+  /// Integrates to t [s]; false on a solver failure (the runner concept, run/loop.hpp).
   bool advance_to(double t) { return sim_.advance_to(t); }
   /// Reports every accepted IDA step (and a step ended at a sign change of a switching function).
   void observe_steps(run::StepObserver observer) {
@@ -31,9 +34,13 @@ public:
                Vector2<double>(y[IV + coord::THETA_R], y[IV + coord::THETA_L]));
     });
   }
+  /// Why the last advance_to() failed.
   std::string failure() const { return "solver failure: " + sim_.error(); }
+  /// The physics at the time reached.
   TrajectoryRow row() const { return sim_.row(); }
+  /// IDA's steps so far.
   long steps() const { return sim_.stats().steps; }
+  /// The simulator.
   const ida::Simulator<Input> &simulator() const { return sim_; }
 
 private:
@@ -73,10 +80,10 @@ inline ida::Options ida_options(const Tolerances &tol, double alpha, bool projec
 /// How a command integrates: the integrator and the settings of each (only those of `integrator`
 /// are used), and what the IDA settings say of this build (ida_options(); empty for rk).
 struct Integration {
-  IntegratorKind integrator = IntegratorKind::Ida;
-  RkOptionsTpl<double> rk;
-  ida::Options ida;
-  std::vector<std::string> notes;
+  IntegratorKind integrator = IntegratorKind::Ida; ///< which integrator runs
+  RkOptionsTpl<double> rk;                         ///< the rk path's settings
+  ida::Options ida;                                ///< the IDA path's settings
+  std::vector<std::string> notes;                  ///< what the settings say of this build
 };
 
 /// The Integration of a command that runs the IDA path with ida_options(tol, alpha, project,

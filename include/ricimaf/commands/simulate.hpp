@@ -19,11 +19,12 @@ namespace commands {
 
 /// The settings of `simulate`.
 struct SimulateOptions {
-  Tolerances tolerances;
+  Tolerances tolerances; ///< rtol, atol, step cap
+  /// IDA on the DAE or the core's Dormand-Prince on the reduced ODE.
   IntegratorKind integrator = IntegratorKind::Ida;
   double alpha = 0.0; ///< ida: Baumgarte damping [1/s], 0 <= alpha <= kMaxAlpha (MODEL.md section 8)
-  bool interpolate =
-      false;           ///< ida: rows interpolated between free steps (ida::Options::stop_at_outputs false)
+  /// Ida: rows interpolated between free steps (ida::Options::stop_at_outputs false).
+  bool interpolate = false;
   bool project = true; ///< ida: velocity projection after every step (ida::Options::project)
 };
 

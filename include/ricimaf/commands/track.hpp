@@ -30,24 +30,31 @@ namespace commands {
 
 /// The settings of `track`.
 struct TrackOptions {
-  Tolerances tolerances;
+  Tolerances tolerances; ///< rtol, atol, step cap
+  /// IDA on the DAE or the core's Dormand-Prince on the reduced ODE.
   IntegratorKind integrator = IntegratorKind::Ida;
 };
 
 /// The tracking figures of a run (MODEL.md section 14, "Reported per run"), of the robot's true
 /// pose against the reference over the output rows.
 struct TrackingReport {
-  long rows = 0;
-  double rms_position_error = 0.0;                              ///< RMS over the rows of |p_d - p| [m]
-  double max_position_error = 0.0;                              ///< largest |p_d - p| [m]
-  double max_position_time = 0.0;                               ///< its row [s]
-  double rms_heading_error = 0.0;                               ///< RMS of |e_psi| [rad]
-  double max_heading_error = 0.0;                               ///< largest |e_psi| [rad]
-  double max_heading_time = 0.0;                                ///< [s]
-  double final_position_error = 0.0, final_heading_error = 0.0; ///< on the last row [m, rad]
-  long periods = 0;                                             ///< control periods (commands issued)
-  long limited_periods = 0;                                     ///< with a limit active
+  long rows = 0;                   ///< rows of the run
+  double rms_position_error = 0.0; ///< RMS over the rows of |p_d - p| [m]
+  double max_position_error = 0.0; ///< largest |p_d - p| [m]
+  double max_position_time = 0.0;  ///< its row [s]
+  double rms_heading_error = 0.0;  ///< RMS of |e_psi| [rad]
+  double max_heading_error = 0.0;  ///< largest |e_psi| [rad]
+  double max_heading_time = 0.0;   ///< [s]
+  ///@{
+  /// the position and heading errors on the last row [m, rad]
+  double final_position_error = 0.0, final_heading_error = 0.0;
+  ///@}
+  long periods = 0;         ///< control periods (commands issued)
+  long limited_periods = 0; ///< with a limit active
+  ///@{
+  /// periods with the wheel-rate limit, with the acceleration limit active
   long rate_limited = 0, accel_limited = 0;
+  ///@}
   double torque_sq = 0.0; ///< integral of tau^T tau over the run [N^2 m^2 s]
 };
 
@@ -73,8 +80,9 @@ void for_each_field(const TrackingReport &r, F &&f) {
 /// The outcome of `track`: the run (status, base summary; with a stepper drive run.stepper, the
 /// motors' pole slips, lost steps and margins as `drive` reports them) and the tracking figures.
 struct TrackResult {
-  run::RunResult run;
-  TrackingReport tracking;
+  run::RunResult run;      ///< the run's status, summary and reports
+  TrackingReport tracking; ///< the tracking figures
+  /// Whether the run completed.
   bool ok() const { return run.ok(); }
 };
 

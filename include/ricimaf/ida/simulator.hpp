@@ -31,8 +31,9 @@ class Simulator {
 public:
   /// The input's own states (component.hpp: 0 for an input without) and the unknowns, 19 + NZ.
   static constexpr int NZ = detail::Integrator<Input>::NZ;
-  using YVector = typename detail::Integrator<Input>::YVector;
-  using ComponentState = ComponentStateTpl<double, NZ>;
+  using YVector = typename detail::Integrator<Input>::YVector; ///< the DAE's unknowns y = (q, v, lambda) and
+                                                               ///< the inputs' own states
+  using ComponentState = ComponentStateTpl<double, NZ>;        ///< the inputs' own states (component.hpp)
 
   /// \param model the robot (copied)
   /// \param input wheel torques tau(t, q, v) [N m] (held by value; sampled here at t0)
@@ -67,7 +68,9 @@ public:
   Vector2<double> torque() const { return impl_->torque(); }
   /// Solver counters, cumulative over the run.
   Stats stats() const { return impl_->stats(); }
+  /// The robot's model.
   const Model &model() const { return impl_->model(); }
+  /// The wheel-torque input.
   const Input &input() const { return impl_->input(); }
   /// Reports every accepted step: its start and end times [s] and (q, v, lambda) at its end
   /// (detail::Integrator::observe_steps), e.g. a report that must not depend on the output rows.

@@ -67,7 +67,7 @@ struct CsvColumns {
 /// A CSV read by parse_csv_table(): the columns kept (in the header's order, unknown ones
 /// skipped) and the file line of each row, for the caller's own messages about a row.
 struct CsvTable {
-  run::ColumnTable table;
+  run::ColumnTable table;         ///< the columns read, by name
   std::vector<std::size_t> lines; ///< lines[k]: the line (from 1) of row k
 };
 
@@ -109,6 +109,8 @@ inline std::string joined(const std::vector<std::string> &names, const char *sep
 } // namespace detail
 
 /// Parses the text of a CSV of named columns (see the file comment).
+/// \param text   the file's text.
+/// \param spec   the columns wanted (names, units, which are required).
 /// \param source the file name to put in messages.
 /// \throws InputError naming source:line, the column, the value and what is allowed.
 inline CsvTable parse_csv_table(const std::string &text, const std::string &source, const CsvColumns &spec) {

@@ -32,7 +32,9 @@ namespace io {
 /// (run::standard_columns()) for both; `identify` passes the stepper columns for `drive` too
 /// (commands::identify_log_columns()).
 struct LogColumnSets {
+  /// The columns a `simulate` experiment's log may have.
   std::vector<run::ColumnInfo> simulate = run::standard_columns().info();
+  /// The columns a `drive` experiment's log may have.
   std::vector<run::ColumnInfo> drive = run::standard_columns().info();
 };
 

@@ -159,7 +159,7 @@ inline std::vector<ExportBody> export_bodies(const Params &prm) {
 /// motor gives at its wheel, N T_0(0) [N m], and the wheel rate where its pull-out torque ends
 /// [rad/s]. `has` is false without a stepper section.
 struct ExportWheelLimits {
-  bool has = false;
+  bool has = false;      ///< whether the parameters have a stepper section (else no limits)
   double effort = 0.0;   ///< [N m]
   double velocity = 0.0; ///< [rad/s]
 };

@@ -23,8 +23,8 @@ namespace io {
 
 /// The plain values the loaders fill (ricimaf/run/): a scenario, a motion, the output times.
 using Scenario = run::Scenario;
-using Motion = run::Motion;
-using OutputTimes = run::OutputTimes;
+using Motion = run::Motion;           ///< run::Motion, under io:: for the loaders' callers
+using OutputTimes = run::OutputTimes; ///< run::OutputTimes, under io:: for the loaders' callers
 
 /// Upper bound on the number of output rows a scenario or motion file may ask for: 10^8
 /// (docs/reliability.md). At about 500 bytes of CSV a row that is already 50 GB of output, and a

@@ -40,7 +40,7 @@
 namespace ricimaf {
 namespace io {
 
-using Tracking = run::Tracking;
+using Tracking = run::Tracking; ///< run::Tracking, under io:: for the loaders' callers
 
 /// Upper bound on the control periods of a tracking run, duration / period: 10^8 (every period is
 /// an event of the integration; 10^8 of them is a day of the fastest run measured).
@@ -137,6 +137,7 @@ inline std::string resolve_path(const std::string &path, const std::string &base
 } // namespace detail
 
 /// Parses the text of a tracking file (INTERFACE.md "Closed-loop tracking").
+/// \param text     the file's text.
 /// \param source   the file name to put in messages.
 /// \param base_dir the directory relative paths are resolved against (the tracking file's; empty:
 ///                 the paths are kept as written).

@@ -44,7 +44,7 @@ Vector2<double> current_torque_limit(const Drive &drive, const TrajectoryRow &r)
 
 /// One motor's electrical figures over a run (MODEL.md section 15).
 struct ElectricalMotorReport {
-  const char *name = "";
+  const char *name = "";         ///< "right" or "left"
   double max_current = 0.0;      ///< largest |i| = sqrt(i_A^2 + i_B^2) over the rows [A]
   double max_current_time = 0.0; ///< [s]
   double supply_energy = 0.0;    ///< integral of v.i [J] (negative: the motor fed the supply)
@@ -58,7 +58,7 @@ struct ElectricalMotorReport {
 
 /// Both motors (right, left).
 struct ElectricalReport {
-  std::array<ElectricalMotorReport, 2> motors;
+  std::array<ElectricalMotorReport, 2> motors; ///< right, left
 };
 
 /// The electrical part of the one-line summary.
@@ -80,10 +80,12 @@ inline std::string electrical_report_text(const ElectricalReport &e) {
 template <typename Drive>
 class ElectricalMonitor {
 public:
+  /// Follows the rows of a run of `drive` (its electrics' inductance for the energy balance).
   explicit ElectricalMonitor(const Drive &drive) : l_(drive.electrics().inductance()) {
     report_.motors[0].name = "right";
     report_.motors[1].name = "left";
   }
+  /// Adds a row.
   void add(const TrajectoryRow &r) {
     namespace es = electrical_state;
     for (int m = 0; m < 2; ++m) {
@@ -103,6 +105,7 @@ public:
     }
     first_ = false;
   }
+  /// The figures up to the last row.
   const ElectricalReport &result() const { return report_; }
 
 private:

@@ -35,14 +35,17 @@ struct LoggedColumn {
 
 /// One logged run.
 struct Experiment {
-  std::string name;
-  ExperimentCommand command = ExperimentCommand::Simulate;
-  Scenario scenario;                ///< the input when command is Simulate
-  Motion motion;                    ///< the input when command is Drive
-  ColumnTable log;                  ///< t [s] (strictly increasing, within the input's duration) and columns
-  std::vector<LoggedColumn> used;   ///< the columns compared, each present in `log`
-  bool holdout = false;             ///< predicted, not fitted
-  std::string input_path, log_path; ///< where they came from (messages only; may be empty)
+  std::string name;                                        ///< its name (messages, the report)
+  ExperimentCommand command = ExperimentCommand::Simulate; ///< simulate or drive
+  Scenario scenario;                                       ///< the input when command is Simulate
+  Motion motion;                                           ///< the input when command is Drive
+  ColumnTable log;                ///< t [s] (strictly increasing, within the input's duration) and columns
+  std::vector<LoggedColumn> used; ///< the columns compared, each present in `log`
+  bool holdout = false;           ///< predicted, not fitted
+  ///@{
+  /// where the input and the log came from (messages only; may be empty)
+  std::string input_path, log_path;
+  ///@}
 
   /// The input's duration [s].
   double duration() const {
@@ -58,7 +61,7 @@ struct Experiment {
 struct FittedKey {
   std::string key; ///< a key of the parameter file, "inertia.chassis_mass"
   double lower = -std::numeric_limits<double>::infinity(); ///< in the key's unit
-  double upper = std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();  ///< the largest value allowed [the key's unit]
   /// the lower bound itself is not allowed (a parameter that must be > 0 with the default bound 0)
   bool lower_open = false;
   /// the scale of the key [its unit] used for the steps, the Jacobian's columns and the singular

@@ -67,13 +67,14 @@ enum class RunStatus {
 /// The outcome of a run: its status, the failure text, the summary of the rows delivered, and
 /// the reports of the commands that have one (empty otherwise).
 struct RunResult {
-  RunStatus status = RunStatus::Ok;
-  std::string error; ///< why the integrator failed (empty when Ok or Cancelled)
-  RunSummary summary;
+  RunStatus status = RunStatus::Ok;            ///< how the run ended
+  std::string error;                           ///< why the integrator failed (empty when Ok or Cancelled)
+  RunSummary summary;                          ///< the figures of the rows delivered
   std::optional<StepperReport> stepper;        ///< `drive`: the motors' pole slips and margins
   std::optional<TorqueNeedReport> torque_need; ///< `inverse` with a stepper section
   std::optional<ElectricalReport> electrical;  ///< `drive`, `track` with the currents as states (MODEL.md 15)
   std::vector<std::string> notes;              ///< how the run differed from what was asked, and why
+  /// Whether every row was computed.
   bool ok() const { return status == RunStatus::Ok; }
 };
 
@@ -147,11 +148,13 @@ inline std::string rk_failure(double t, RkStatus status) {
 template <typename Input>
 class RkRunner {
 public:
+  /// The reduced-ODE simulator of the robot `model` under `input` from q0 [m, rad], eta0 [rad/s].
   RkRunner(const Model &model, Input input, const Vector7<double> &q0, const Vector2<double> &eta0,
            const RkOptionsTpl<double> &opt)
       : sim_(model, std::move(input), q0, eta0, 0.0, opt), max_steps_(opt.max_steps) {}
   RkRunner(const RkRunner &) = delete; // observe_steps() hands the integrator `this`
   RkRunner &operator=(const RkRunner &) = delete;
+  /// Integrates to t [s]; false on a failure (the runner concept above).
   bool advance_to(double t) { return sim_.advance_to(t); }
   /// Reports every accepted step of the Dormand-Prince integrator (a step redone shorter at a sign
   /// change of a switching function is reported again from its start).
@@ -159,13 +162,17 @@ public:
     observer_ = std::move(observer);
     sim_.observe_steps(observer_ ? &RkRunner::on_step : nullptr, this);
   }
+  /// Why the last advance_to() failed.
   std::string failure() const {
     return rk_failure(sim_.time(), sim_.status()) + (max_steps_ > 0 && sim_.status() == RkStatus::MaxSteps
                                                          ? " (max_steps " + std::to_string(max_steps_) + ")"
                                                          : std::string());
   }
+  /// The physics at the time reached.
   TrajectoryRow row() const { return sim_.row(); }
+  /// The integrator's steps so far.
   long steps() const { return sim_.stats().steps; }
+  /// The simulator.
   const ReducedSimulatorTpl<double, Input> &simulator() const { return sim_; }
 
 private:
@@ -183,12 +190,16 @@ private:
 /// A runner on the motion integrator with the inverse dynamics at each row (MODEL.md section 11).
 class InverseRunner {
 public:
+  /// The motion integrator of the wheel-rate profile `rates` [rad/s against s] from q0 [m, rad] (inverse
+  /// dynamics at each row).
   InverseRunner(const Model &model, Profile rates, const Vector7<double> &q0, const RkOptionsTpl<double> &opt)
       : mi_(model, std::move(rates), q0, 0.0, opt), max_steps_(opt.max_steps) {}
+  /// Integrates to t [s]; false on a failure (the runner concept above).
   bool advance_to(double t) {
     target_ = t;
     return mi_.advance_to(t);
   }
+  /// Why the last advance_to() failed.
   std::string failure() const {
     return "integration failure at t = " + summary_number(mi_.time()) +
            " s while integrating to t = " + summary_number(target_) + " s: " + rk_status_text(mi_.status()) +
@@ -196,8 +207,11 @@ public:
                 ? " (max_steps " + std::to_string(max_steps_) + ")"
                 : std::string());
   }
+  /// The physics at the time reached.
   TrajectoryRow row() const { return mi_.row(); }
+  /// The integrator's steps so far.
   long steps() const { return mi_.stats().steps; }
+  /// The motion integrator.
   const MotionIntegratorTpl<double, Profile> &integrator() const { return mi_; }
 
 private:

@@ -50,8 +50,11 @@ public:
     return add(Column{std::move(name), std::move(unit), std::function<double(const TrajectoryRow &)>(value)});
   }
 
+  /// How many columns there are.
   std::size_t size() const { return columns_.size(); }
+  /// The column k.
   const Column &operator[](std::size_t k) const { return columns_[k]; }
+  /// The columns, in order.
   const std::vector<Column> &columns() const { return columns_; }
   /// Position of the column `name`, or -1.
   int index(const std::string &name) const {

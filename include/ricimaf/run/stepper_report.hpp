@@ -69,15 +69,15 @@ inline Recorder &add_torque_limit_columns(Recorder &rec, const StepperPair &moto
 /// those of the integrator's accepted steps (StepperMonitor), not of the output rows, so they do
 /// not depend on output_step.
 struct MotorReport {
-  const char *name = "";
-  bool slipped = false;            ///< the load angle passed pi (a pole slip)
-  double first_slip = 0.0;         ///< when |delta| first passed pi [s] (0 when it did not)
-  long long lost_steps = 0;        ///< full steps lost at the last row (signed like delta)
-  double max_abs_load_angle = 0.0; ///< largest |delta| over the run [electrical rad]
-  double max_abs_load_angle_time = 0.0;
+  const char *name = "";                ///< "right" or "left"
+  bool slipped = false;                 ///< the load angle passed pi (a pole slip)
+  double first_slip = 0.0;              ///< when |delta| first passed pi [s] (0 when it did not)
+  long long lost_steps = 0;             ///< full steps lost at the last row (signed like delta)
+  double max_abs_load_angle = 0.0;      ///< largest |delta| over the run [electrical rad]
+  double max_abs_load_angle_time = 0.0; ///< when it was reached [s]
   /// smallest 1 - |sin delta| before the first slip [1]: 0 where |delta| passed pi/2
   double min_torque_margin = 1.0;
-  double min_torque_margin_time = 0.0;
+  double min_torque_margin_time = 0.0; ///< when it was reached [s]
 };
 
 /// The two motors over a `drive` run.
@@ -117,6 +117,7 @@ inline std::string stepper_report_text(const StepperReport &s) {
 /// no steps is followed through its rows alone.
 class StepperMonitor {
 public:
+  /// Follows the motors under the commanded angles theta_cmd(t) [rad] and rates eta_cmd(t) [rad/s].
   StepperMonitor(CommandAngles theta_cmd, CommandRates eta_cmd, const StepperPair &motors)
       : theta_cmd_(std::move(theta_cmd)), eta_cmd_(std::move(eta_cmd)), motors_(motors) {
     current_.motors[0].name = shown_.motors[0].name = "right";
@@ -369,9 +370,12 @@ private:
 /// transient (TorqueNeedReport); the default reserve of the firmware's torque check too.
 inline constexpr double kTorqueReserve = 0.3;
 
+/// The torque a motion needs against what the motors give (`inverse` with a stepper section; MODEL.md section
+/// 13).
 struct TorqueNeedReport {
+  /// One motor's figures.
   struct Motor {
-    const char *name = "";
+    const char *name = "";        ///< "right" or "left"
     long rows_over = 0;           ///< rows whose torque no load angle holds (steady margin < 0)
     double first_over = 0.0;      ///< the first of them [s]
     long rows_sudden = 0;         ///< rows whose step from the row before fails the equal-area criterion
@@ -412,10 +416,12 @@ inline std::string torque_need_text(const TorqueNeedReport &s) {
 /// Accumulates the TorqueNeedReport over the rows of an `inverse` run (a run_rows() observer).
 class TorqueNeedMonitor {
 public:
+  /// Compares the rows' torques with what `motors` give.
   explicit TorqueNeedMonitor(const StepperPair &motors) : motors_(motors) {
     r_.motors[0].name = "right";
     r_.motors[1].name = "left";
   }
+  /// Adds a row.
   void add(const TrajectoryRow &row) {
     const int wheel[2] = {coord::THETA_R, coord::THETA_L};
     const StepperMotor &m = motors_.motor();
@@ -448,6 +454,7 @@ public:
     }
     first_ = false;
   }
+  /// The figures up to the last row.
   const TorqueNeedReport &result() const { return r_; }
 
   /// The equal-area criterion (TorqueNeedReport) for a sudden step of the steady load angle from

@@ -18,14 +18,14 @@ namespace run {
 
 /// Slip and lift of one contact over a run (MODEL.md section 10).
 struct ContactSummary {
-  const char *name = "";
+  const char *name = ""; ///< "r", "l" or "caster"
   // slip: N > 0 and grip > mu
-  bool slipped = false;
+  bool slipped = false;       ///< whether any row slipped (N > 0 and grip > mu)
   double first_slip = 0.0;    ///< [s]
   double max_grip = 0.0;      ///< the largest grip of the slipping rows [1]
   double max_grip_time = 0.0; ///< [s]
   // lift: N <= 0 (grip = inf)
-  long lifted_rows = 0;
+  long lifted_rows = 0;         ///< rows with N <= 0
   int lift_spans = 0;           ///< separate stretches of lifted rows
   double first_lift = 0.0;      ///< first row of the first lifted stretch [s]
   double first_lift_last = 0.0; ///< last row of the first lifted stretch [s]
@@ -96,6 +96,8 @@ inline std::string summary_text(const RunSummary &s) {
 /// Accumulates a RunSummary over the rows of a run.
 class SummaryBuilder {
 public:
+  /// \param model the robot (masses for the loads, mu for the slips).
+  /// \param command the command's name, for the summary line.
   /// \param power_balance whether to check dT/dt = P_in - P_diss on every row (from the row's q,
   ///        qdot, qddot and tau; MODEL.md section 7).
   SummaryBuilder(const Model &model, const char *command, bool power_balance) : model_(model) {
@@ -138,6 +140,7 @@ public:
     s.steps = steps;
     return s;
   }
+  /// Rows added so far.
   long rows() const { return s_.rows; }
 
 private:

@@ -21,18 +21,19 @@ struct Tracking {
   double output_step = 0.0; ///< [s], > 0; rows as for a scenario
   /// The robot's start q(0) [m, rad] (off the reference, typically) and wheel rates [rad/s].
   Vector7<double> q0 = Vector7<double>::Zero();
-  Vector2<double> eta0 = Vector2<double>::Zero();
+  Vector2<double> eta0 = Vector2<double>::Zero(); ///< the initial wheel rates [rad/s]
 
-  tracking::ReferenceKind reference_kind = tracking::ReferenceKind::Circle;
-  tracking::CircleTpl<double> circle;
-  tracking::LemniscateTpl<double> lemniscate;
+  tracking::ReferenceKind reference_kind = tracking::ReferenceKind::Circle; ///< circle, lemniscate or samples
+  tracking::CircleTpl<double> circle;         ///< the circle's parameters (reference_kind Circle)
+  tracking::LemniscateTpl<double> lemniscate; ///< the lemniscate's parameters (reference_kind Lemniscate)
   /// The rows of a samples reference (owned here; reference() views them).
   std::vector<tracking::ReferenceSample> samples;
   std::string samples_file; ///< where they came from (the path as resolved), for messages
   bool reverse = false;     ///< drive the path backwards (MODEL.md section 14)
 
+  /// The controller's settings (outer loop, gains, period, limits).
   tracking::ControllerSettingsTpl<double> controller;
-  tracking::SensingSettingsTpl<double> sensing;
+  tracking::SensingSettingsTpl<double> sensing; ///< where the estimates come from
   /// The drive (MODEL.md section 14, "Drives"; tracking/drives.hpp): stepper, or torque with its k_v.
   tracking::DriveSettingsTpl<double> drive;
   /// The controller's parameter file as resolved (empty: the controller uses the robot's model).

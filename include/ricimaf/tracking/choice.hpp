@@ -53,10 +53,10 @@ struct Setting {
   const char *note = "";
 };
 
-/// The tag for_each_alternative() passes: `typename decltype(tag)::type` is the alternative.
+/// The tag for_each_alternative() passes: its member type `type` (decltype(tag)) is the alternative.
 template <typename A>
 struct AlternativeTag {
-  using type = A;
+  using type = A; ///< the alternative's type
 };
 
 namespace detail_choice {

@@ -46,8 +46,8 @@ enum class CasterSensing : int {
 /// Sensor settings.
 template <typename Scalar>
 struct SensingSettingsTpl {
-  PoseSensing pose = PoseSensing::Odometry;
-  CasterSensing caster = CasterSensing::Tracked;
+  PoseSensing pose = PoseSensing::Odometry;      ///< where the pose estimate comes from
+  CasterSensing caster = CasterSensing::Tracked; ///< where the caster angle estimate comes from
   /// Resolution of the wheel-angle readings the odometry and the caster tracking use: counts per
   /// motor revolution of the encoders (pose Odometry), of the step generator's microsteps (pose
   /// Steps); 0: exact angles.
@@ -88,7 +88,9 @@ struct LoopTotalsTpl {
 template <typename Scalar>
 class StepRateDriveTpl {
 public:
+  /// Whether tau depends on the state (the Input concept, input.hpp).
   static constexpr bool kStateDependent = true;
+  /// How many switching functions the input has (the Input concept, input.hpp).
   static constexpr int kSwitches = StepperPairTpl<Scalar>::kSwitches;
   static constexpr bool kSteps = true; ///< theta_cmd exists (PoseSensing::Steps is possible)
   /// theta_cmd(t) is a polynomial in t - t_k that would hold for t < t_k too, but IDA gains
@@ -98,10 +100,13 @@ public:
   /// there (kContinuousAtEvents), IDA steps on.
   static constexpr bool kExtendsBackwards = false;
 
+  /// \param motors the two motors (MODEL.md section 13).
   /// \param ramp true: the step rate ramps over each period (see the class comment).
   StepRateDriveTpl(const StepperPairTpl<Scalar> &motors, bool ramp) : motors_(motors), ramp_(ramp) {}
 
+  /// The two motors (MODEL.md section 13).
   const StepperPairTpl<Scalar> &motors() const { return motors_; }
+  /// Whether the step rate ramps over each period.
   bool ramp() const { return ramp_; }
 
   /// At the first sample t0: the rotors sit at the commanded angles theta0 [rad] (load angle 0)
@@ -142,10 +147,14 @@ public:
     return ramp_ && t < t_k_ + period_ ? t_k_ + period_ : std::numeric_limits<Scalar>::infinity();
   }
 
+  /// The wheel torques (tau_r, tau_l) [N m] at (t, q, v), and their Jacobian into J when it is given (the
+  /// Input concept, input.hpp).
   Vector2<Scalar> torque(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v,
                          InputJacobianTpl<Scalar> *J = nullptr) const {
     return motors_.torque(theta_cmd(t), q, v, J);
   }
+  /// The switching functions g_i, whose sign changes mark kinks of tau in the state (the Input concept,
+  /// input.hpp).
   void switching(const Vector7<Scalar> &v, Scalar *g) const { motors_.switching(v, g); }
 
 private:
@@ -161,7 +170,7 @@ private:
   Vector2<Scalar> theta_k_ = Vector2<Scalar>::Zero(), from_ = Vector2<Scalar>::Zero(),
                   to_ = Vector2<Scalar>::Zero();
 };
-using StepRateDrive = StepRateDriveTpl<double>;
+using StepRateDrive = StepRateDriveTpl<double>; ///< StepRateDriveTpl in double
 
 /// The torque drive of the closed loop (MODEL.md section 14): the wheel torques of the computed-
 /// torque inner loop (computed_torque()) with the controller's model, at the same period, held
@@ -170,15 +179,20 @@ using StepRateDrive = StepRateDriveTpl<double>;
 template <typename Scalar>
 class ComputedTorqueDriveTpl {
 public:
+  /// Whether tau depends on the state (the Input concept, input.hpp).
   static constexpr bool kStateDependent = false;
+  /// How many switching functions the input has (the Input concept, input.hpp).
   static constexpr int kSwitches = 0;
+  /// Whether the drive has commanded wheel angles theta_cmd (PoseSensing::Steps possible).
   static constexpr bool kSteps = false;
   static constexpr bool kExtendsBackwards = true; ///< the held torque, whatever t (input.hpp)
 
   /// \param kv the inner loop's gain k_v [1/s], > 0.
   explicit ComputedTorqueDriveTpl(Scalar kv) : kv_(kv) {}
+  /// The inner loop's gain k_v [1/s].
   Scalar kv() const { return kv_; }
 
+  /// Starts with the wheel rates eta0 [rad/s] as the command in force.
   void start(Scalar, const Vector2<Scalar> &, const Vector2<Scalar> &eta0) { eta_ = eta0; }
   /// A new period: tau = computed_torque(model, sigma_hat, eta_hat, eta, etadot_ff, k_v).
   template <typename Model, typename Estimate>
@@ -192,18 +206,21 @@ public:
   /// The torques held [N m].
   const Vector2<Scalar> &held_torque() const { return tau_; }
 
+  /// The wheel torques (tau_r, tau_l) [N m] at (t, q, v), and their Jacobian into J when it is given (the
+  /// Input concept, input.hpp).
   Vector2<Scalar> torque(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &,
                          InputJacobianTpl<Scalar> *J = nullptr) const {
     if (J) J->setZero();
     return tau_;
   }
+  /// No switching functions (the Input concept, input.hpp).
   void switching(const Vector7<Scalar> &, Scalar *) const {}
 
 private:
   Scalar kv_;
   Vector2<Scalar> eta_ = Vector2<Scalar>::Zero(), tau_ = Vector2<Scalar>::Zero();
 };
-using ComputedTorqueDrive = ComputedTorqueDriveTpl<double>;
+using ComputedTorqueDrive = ComputedTorqueDriveTpl<double>; ///< ComputedTorqueDriveTpl in double
 
 /// The closed loop as an input of input.hpp (MODEL.md section 14): events at t_k = t0 + k T; at
 /// each the sensors, the controller and the drive as in the file comment; the torques those of
@@ -217,7 +234,9 @@ using ComputedTorqueDrive = ComputedTorqueDriveTpl<double>;
 template <typename Scalar, typename Drive>
 class ClosedLoopTpl {
 public:
+  /// Whether tau depends on the state (the Input concept, input.hpp).
   static constexpr bool kStateDependent = Drive::kStateDependent;
+  /// How many switching functions the input has (the Input concept, input.hpp).
   static constexpr int kSwitches = Drive::kSwitches;
   /// A stepper drive's torque is continuous across a sample (theta_cmd is), a torque drive's
   /// jumps (input.hpp): the integrators restart at each sample only for the latter.
@@ -227,15 +246,18 @@ public:
       Drive::kSteps && (input_states<Drive>::value == 0 || input_continuous_at_events<Drive>::value);
   /// The drive's continuous states (component.hpp), forwarded: 0 for the section 13 drives.
   static constexpr int kStates = input_states<Drive>::value;
-  using Z = ComponentStateTpl<Scalar, kStates>;
+  using Z = ComponentStateTpl<Scalar, kStates>; ///< its continuous states: the drive's (component.hpp)
   /// A torque drive's held torque extends to before the sample (input.hpp): IDA keeps its order
   /// across a sample by rebuilding its history for the new torque.
   static constexpr bool kExtendsBackwards = Drive::kExtendsBackwards;
   /// Whether the drive is the stepper drive (commanded wheel angles exist).
   static constexpr bool kStepperDrive = Drive::kSteps;
-  using DriveType = Drive;
+  using DriveType = Drive; ///< the drive the loop commands
 
+  /// \param controller_model the controller's model of the robot (may differ from the simulated one).
   /// \param reference what to track (a samples reference's rows must outlive the loop).
+  /// \param sensing where the estimates come from.
+  /// \param drive the drive that takes the commands.
   /// \param controller the controller's settings (outer loop, gains, period T, limits).
   /// \param t0 the time of the first sample [s] (the integrator's start).
   /// PoseSensing::Steps with a drive without commanded angles falls back to Odometry (the
@@ -250,23 +272,30 @@ public:
   }
 
   // --- the input interface (input.hpp) -------------------------------------------------------
+  /// The wheel torques (tau_r, tau_l) [N m] at (t, q, v), and their Jacobian into J when it is given (the
+  /// Input concept, input.hpp).
   Vector2<Scalar> torque(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v,
                          InputJacobianTpl<Scalar> *J = nullptr) const {
     return drive_.torque(t, q, v, J);
   }
   // --- with the drive's states (component.hpp; kStates > 0) -----------------------------------
+  /// The wheel torques (tau_r, tau_l) [N m] at (t, q, v), and their Jacobian into J when it is given (the
+  /// Input concept, input.hpp).
   template <int NZ = kStates, typename std::enable_if<(NZ > 0), int>::type = 0>
   Vector2<Scalar> torque(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
                          InputJacobianTpl<Scalar> *J = nullptr,
                          Eigen::Matrix<Scalar, 2, NZ> *Jz = nullptr) const {
     return drive_.torque(t, q, v, z, J, Jz);
   }
+  /// dz/dt of its states in their units per second, with the Jacobians when asked (the component concept,
+  /// component.hpp).
   template <int NZ = kStates, typename std::enable_if<(NZ > 0), int>::type = 0>
   Z state_rate(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
                Eigen::Matrix<Scalar, NZ, 14> *Jqv = nullptr,
                Eigen::Matrix<Scalar, NZ, NZ> *Jz = nullptr) const {
     return drive_.state_rate(t, q, v, z, Jqv, Jz);
   }
+  /// The states z at the start time (the component concept, component.hpp).
   template <int NZ = kStates, typename std::enable_if<(NZ > 0), int>::type = 0>
   Z initial_state() const {
     return drive_.initial_state();
@@ -278,6 +307,8 @@ public:
     sample_at(t, q, v, [&] { return drive_.torque(t, q, v, z); });
     drive_.on_event(t, next_event(t));
   }
+  /// The switching functions g_i, whose sign changes mark kinks of tau in the state (the Input concept,
+  /// input.hpp).
   template <int NZ = kStates, typename std::enable_if<(NZ > 0), int>::type = 0>
   void switching(Scalar t, const Vector7<Scalar> &, const Vector7<Scalar> &, const Z &z, Scalar *g) const {
     drive_.switching(t, z, g);
@@ -311,23 +342,32 @@ public:
   void sample(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v) {
     sample_at(t, q, v, [&] { return drive_.torque(t, q, v); });
   }
+  /// The switching functions g_i, whose sign changes mark kinks of tau in the state (the Input concept,
+  /// input.hpp).
   void switching(Scalar, const Vector7<Scalar> &, const Vector7<Scalar> &v, Scalar *g) const {
     drive_.switching(v, g);
   }
 
   // --- what a command reports ----------------------------------------------------------------
 
+  /// The controller's model.
   const ModelTpl<Scalar> &controller_model() const { return model_; }
+  /// The reference tracked.
   const ReferenceTpl<Scalar> &reference() const { return reference_; }
+  /// The controller's settings.
   const ControllerSettingsTpl<Scalar> &controller_settings() const { return controller_.settings(); }
+  /// The sensing settings.
   const SensingSettingsTpl<Scalar> &sensing() const { return sensing_; }
+  /// The drive.
   const Drive &drive() const { return drive_; }
   /// The last sample's estimates and command (in force until the next sample).
   const EstimateTpl<Scalar> &estimate() const { return estimate_; }
+  /// The command of the last sample.
   const TrackingCommandTpl<Scalar> &command() const { return command_; }
   /// The wheel-rate command in force at t [rad/s] (t within the current period): a stepper's
   /// step rate (ramping within the period when the acceleration is limited), a torque drive's eta_c.
   Vector2<Scalar> eta_cmd(Scalar t) const { return drive_.eta_cmd(t); }
+  /// The totals over the periods so far.
   const LoopTotalsTpl<Scalar> &totals() const { return totals_; }
 
 private:
@@ -423,9 +463,10 @@ private:
 template <typename Scalar>
 using StepperLoopTpl = ClosedLoopTpl<Scalar, StepRateDriveTpl<Scalar>>;
 template <typename Scalar>
+/// The closed loop with computed-torque drives (MODEL.md section 14).
 using TorqueLoopTpl = ClosedLoopTpl<Scalar, ComputedTorqueDriveTpl<Scalar>>;
-using StepperLoop = StepperLoopTpl<double>;
-using TorqueLoop = TorqueLoopTpl<double>;
+using StepperLoop = StepperLoopTpl<double>; ///< StepperLoopTpl in double
+using TorqueLoop = TorqueLoopTpl<double>;   ///< TorqueLoopTpl in double
 
 } // namespace tracking
 } // namespace ricimaf

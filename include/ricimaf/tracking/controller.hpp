@@ -36,6 +36,7 @@ struct LimitedRatesTpl {
   Vector2<Scalar> eta = Vector2<Scalar>::Zero(); ///< the command sent [rad/s]
   Scalar rate_scale = Scalar(1);                 ///< s_v in (0, 1]: the target's scale
   Scalar accel_scale = Scalar(1);                ///< s_a in [0, 1]: how far towards the target
+  /// Whether a limit changed the command.
   bool active() const { return rate_scale < Scalar(1) || accel_scale < Scalar(1); }
 };
 
@@ -54,6 +55,7 @@ struct LimitedRatesTpl {
 /// \param eta_c   the outer loop's wheel rates [rad/s].
 /// \param eta_prev the command of the previous period [rad/s].
 /// \param period  T [s], > 0.
+/// \param limits  eta_max [rad/s] and alpha_max [rad/s^2] (infinite: no limit).
 template <typename Scalar>
 LimitedRatesTpl<Scalar> limit_wheel_rates(const Vector2<Scalar> &eta_c, const Vector2<Scalar> &eta_prev,
                                           Scalar period, const WheelLimitsTpl<Scalar> &limits) {
@@ -99,8 +101,8 @@ struct ControllerSettingsTpl {
   /// The outer loop and its gains (default: the choice's first alternative, Kanayama, with its
   /// default gains).
   Outer outer;
-  Scalar period = Scalar(1e-3); ///< T [s], > 0
-  WheelLimitsTpl<Scalar> limits;
+  Scalar period = Scalar(1e-3);  ///< T [s], > 0
+  WheelLimitsTpl<Scalar> limits; ///< the wheel-rate and acceleration limits
 };
 
 /// What one control period commands.
@@ -125,6 +127,7 @@ class TrackingControllerTpl {
 public:
   /// \param model the controller's model (its wheel radius and track width turn twists into
   ///        wheel rates; a torque drive's computed torque uses the same model).
+  /// \param settings the outer loop, its gains, the period T and the limits.
   /// \param initial_rates the wheel rates [rad/s] the robot starts with (the previous command of
   ///        the first period).
   TrackingControllerTpl(const ModelTpl<Scalar> &model, const ControllerSettingsTpl<Scalar, Outer> &settings,
@@ -133,7 +136,9 @@ public:
     visit_choice(outer_, [](auto &loop) { loop.start(); });
   }
 
+  /// The controller's model.
   const ModelTpl<Scalar> &model() const { return model_; }
+  /// The settings.
   const ControllerSettingsTpl<Scalar, Outer> &settings() const { return settings_; }
   /// The last command sent [rad/s].
   const Vector2<Scalar> &previous_rates() const { return previous_; }
@@ -160,8 +165,8 @@ private:
   Outer outer_; ///< the outer loop at work (its own state, if any)
   Vector2<Scalar> previous_;
 };
-using TrackingController = TrackingControllerTpl<double>;
-using TrackingControllerf = TrackingControllerTpl<float>;
+using TrackingController = TrackingControllerTpl<double>; ///< TrackingControllerTpl in double
+using TrackingControllerf = TrackingControllerTpl<float>; ///< TrackingControllerTpl in float
 
 } // namespace tracking
 } // namespace ricimaf

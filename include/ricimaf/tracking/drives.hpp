@@ -27,11 +27,15 @@ namespace tracking {
 /// is limited (StepRateDriveTpl). No settings of its own.
 template <typename Scalar>
 struct StepperDriveSettingsTpl {
+  /// The name the tracking file and Python give this choice (tracking/choice.hpp).
   static constexpr const char *kName = "stepper";
+  /// Calls f(key, value, range) for each setting, in the file's order: the loader, the checks and Python read
+  /// them from it.
   template <typename Self, typename F>
   static void for_each_setting(Self &, F &&) {}
-  using Drive = StepRateDriveTpl<Scalar>;
+  using Drive = StepRateDriveTpl<Scalar>; ///< the drive these settings make
   /// \param robot a model with stepper parameters (the caller checks robot.stepper().has_value()).
+  /// \param controller the controller's settings (a finite acceleration limit makes the step rate ramp).
   Drive make(const DriveModelTpl<Scalar> &robot, const ControllerSettingsTpl<Scalar> &controller) const {
     using std::isfinite;
     return Drive(StepperPairTpl<Scalar>(robot), isfinite(controller.limits.max_accel));
@@ -43,12 +47,16 @@ template <typename Scalar>
 struct TorqueDriveSettingsTpl {
   Scalar kv = Scalar(50); ///< k_v [1/s], > 0, with k_v T < 2 (the sampled inner loop's stability)
 
+  /// The name the tracking file and Python give this choice (tracking/choice.hpp).
   static constexpr const char *kName = "torque";
+  /// Calls f(key, value, range) for each setting, in the file's order: the loader, the checks and Python read
+  /// them from it.
   template <typename Self, typename F>
   static void for_each_setting(Self &d, F &&f) {
     f(Setting{"kv", "1/s", Bound::Positive}, d.kv);
   }
-  using Drive = ComputedTorqueDriveTpl<Scalar>;
+  using Drive = ComputedTorqueDriveTpl<Scalar>; ///< the drive these settings make
+  /// The computed-torque drive of these settings (k_v).
   Drive make(const DriveModelTpl<Scalar> &, const ControllerSettingsTpl<Scalar> &) const { return Drive(kv); }
 };
 

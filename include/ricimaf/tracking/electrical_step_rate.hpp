@@ -34,13 +34,20 @@ namespace tracking {
 template <typename Scalar, bool Stepped = false>
 class ElectricalStepRateDriveTpl {
 public:
+  /// Whether tau depends on the state (the Input concept, input.hpp).
   static constexpr bool kStateDependent = true;
+  /// How many switching functions the input has (the Input concept, input.hpp).
   static constexpr int kSwitches = 4;
+  /// Whether the drive has commanded wheel angles theta_cmd (PoseSensing::Steps possible).
   static constexpr bool kSteps = true;
+  /// Whether a sample's law extends to earlier times (the Input concept, input.hpp).
   static constexpr bool kExtendsBackwards = false;
+  /// Whether tau is continuous in t across its events (the Input concept, input.hpp).
   static constexpr bool kContinuousAtEvents = !Stepped;
-  static constexpr int kStates = electrical_state::COUNT;
-  using Z = ComponentStateTpl<Scalar, kStates>;
+  static constexpr int kStates = electrical_state::COUNT; ///< how many continuous states of its own it has
+                                                          ///< (the component concept, component.hpp)
+  using Z = ComponentStateTpl<Scalar, kStates>; ///< its continuous states: the phase currents [A] (MODEL.md
+                                                ///< section 15)
 
   /// \param motors the motors; \param stepper their parameters (driver and table);
   /// \param ramp as StepRateDriveTpl.
@@ -56,21 +63,32 @@ public:
       level_[m] = electrics().table_level(pair_.per_wheel() * theta0[m]);
   }
 
+  /// The two motors (MODEL.md section 13).
   const StepperPairTpl<Scalar> &motors() const { return rate_.motors(); }
+  /// The phase electrics of one motor (MODEL.md section 15).
   const PhaseElectricsTpl<Scalar> &electrics() const { return pair_.electrics(); }
+  /// The two motors' electrics.
   const ElectricalPairTpl<Scalar> &pair() const { return pair_; }
+  /// Whether the step rate ramps over each period.
   bool ramp() const { return rate_.ramp(); }
 
+  /// Starts at t0 [s] with the wheel angles theta0 [rad] and rates eta0 [rad/s] (the step-rate drive's
+  /// start).
   void start(Scalar t0, const Vector2<Scalar> &theta0, const Vector2<Scalar> &eta0) {
     rate_.start(t0, theta0, eta0);
   }
+  /// Takes the controller's wheel-rate command eta [rad/s] at the sample t [s] for the period [s] (the
+  /// step-rate drive's command).
   template <typename Model, typename Estimate>
   void command(Scalar t, const Vector2<Scalar> &eta, Scalar period, const Vector2<Scalar> &ff,
                const Model &model, const Estimate &estimate) {
     rate_.command(t, eta, period, ff, model, estimate);
   }
+  /// The commanded wheel angles theta_cmd(t) [rad].
   Vector2<Scalar> theta_cmd(Scalar t) const { return rate_.theta_cmd(t); }
+  /// The commanded wheel rates eta_cmd(t) [rad/s].
   Vector2<Scalar> eta_cmd(Scalar t) const { return rate_.eta_cmd(t); }
+  /// The commanded shaft speeds N eta_cmd(t) [rad/s].
   Vector2<Scalar> omega_cmd(Scalar t) const { return electrics().gear_ratio() * rate_.eta_cmd(t); }
 
   /// The table angles [electrical rad] at t (the held levels with a microstepped table).
@@ -84,17 +102,24 @@ public:
                                 ElectricalPairTpl<Scalar>::currents(z, m));
   }
 
+  /// The states z at the start time (the component concept, component.hpp).
   Z initial_state() const { return pair_.initial_state(table_angles_at_start()); }
+  /// The wheel torques (tau_r, tau_l) [N m] at (t, q, v), and their Jacobian into J when it is given (the
+  /// Input concept, input.hpp).
   Vector2<Scalar> torque(Scalar, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
                          InputJacobianTpl<Scalar> *J = nullptr,
                          Eigen::Matrix<Scalar, 2, kStates> *Jz = nullptr) const {
     return pair_.torque(q, v, z, J, Jz);
   }
+  /// dz/dt of its states in their units per second, with the Jacobians when asked (the component concept,
+  /// component.hpp).
   Z state_rate(Scalar t, const Vector7<Scalar> &q, const Vector7<Scalar> &v, const Z &z,
                Eigen::Matrix<Scalar, kStates, 14> *Jqv = nullptr,
                Eigen::Matrix<Scalar, kStates, kStates> *Jz = nullptr) const {
     return pair_.state_rate(table_angles(t), omega_cmd(t), q, v, z, Jqv, Jz);
   }
+  /// The switching functions g_i, whose sign changes mark kinks of tau in the state (the Input concept,
+  /// input.hpp).
   void switching(Scalar t, const Z &z, Scalar *g) const {
     pair_.switching(table_angles(t), omega_cmd(t), z, g);
   }

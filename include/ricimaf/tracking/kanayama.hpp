@@ -41,14 +41,19 @@ struct KanayamaGainsTpl {
   Scalar ky = Scalar(64);     ///< k_y [1/m^2]: omega gets v_d k_y e_y [rad/s]
   Scalar ktheta = Scalar(16); ///< k_theta [1/m]: omega gets |v_d| k_theta sin e_psi [rad/s]
 
+  /// The name the tracking file and Python give this choice (tracking/choice.hpp).
   static constexpr const char *kName = "kanayama";
+  /// Calls f(key, value, range) for each setting, in the file's order: the loader, the checks and Python read
+  /// them from it.
   template <typename Self, typename F>
   static void for_each_setting(Self &g, F &&f) {
     f(Setting{"kx", "1/s", Bound::Positive}, g.kx);
     f(Setting{"ky", "1/m^2", Bound::Positive}, g.ky);
     f(Setting{"ktheta", "1/m", Bound::Positive}, g.ktheta);
   }
+  /// Nothing to reset at the start of a run.
   void start() {}
+  /// The twist command (v [m/s], omega [rad/s]) of Kanayama's law (MODEL.md section 14).
   TwistTpl<Scalar> twist(const OuterLoopInputTpl<Scalar> &in) const {
     return kanayama(in.at, in.error, *this);
   }

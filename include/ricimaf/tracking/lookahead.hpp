@@ -52,13 +52,18 @@ struct LookaheadGainsTpl {
   Scalar distance = Scalar(0.05); ///< L_p [m], != 0: the point P = O + L_p (cos psi, sin psi)
   Scalar k = Scalar(5);           ///< k [1/s], > 0: the point's error decays at k
 
+  /// The name the tracking file and Python give this choice (tracking/choice.hpp).
   static constexpr const char *kName = "lookahead";
+  /// Calls f(key, value, range) for each setting, in the file's order: the loader, the checks and Python read
+  /// them from it.
   template <typename Self, typename F>
   static void for_each_setting(Self &g, F &&f) {
     f(Setting{"distance", "m", Bound::NonZero, "< 0: a point behind the axle"}, g.distance);
     f(Setting{"k", "1/s", Bound::Positive}, g.k);
   }
+  /// Nothing to reset at the start of a run.
   void start() {}
+  /// The twist command (v [m/s], omega [rad/s]) of the look-ahead law (MODEL.md section 14).
   TwistTpl<Scalar> twist(const OuterLoopInputTpl<Scalar> &in) const {
     return lookahead(in.at, in.pose, *this);
   }

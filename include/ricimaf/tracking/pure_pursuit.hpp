@@ -43,14 +43,18 @@ namespace tracking {
 /// circle, its diameter 2 R): beyond it the goal stops at the farthest point of the bend.
 template <typename Scalar>
 class PurePursuitTpl {
+  /// L_d [m], > 0: the goal's distance from the closest path point.
 public:
-  Scalar distance = Scalar(0.2); ///< L_d [m], > 0: the goal's distance from the closest path point
+  Scalar distance = Scalar(0.2);
 
   PurePursuitTpl() = default;
-  /// \param distance L_d [m], > 0.
+  /// \param distance_ L_d [m], > 0.
   explicit PurePursuitTpl(Scalar distance_) : distance(distance_) {}
 
+  /// The name the tracking file and Python give this choice (tracking/choice.hpp).
   static constexpr const char *kName = "pure_pursuit";
+  /// Calls f(key, value, range) for each setting, in the file's order: the loader, the checks and Python read
+  /// them from it.
   template <typename Self, typename F>
   static void for_each_setting(Self &g, F &&f) {
     f(Setting{"distance", "m", Bound::Positive, "the goal's distance from the closest path point"},
@@ -61,8 +65,10 @@ public:
   /// three suffice, since the closest point moves by about v_d T a period.
   enum : int { kMaxIterations = 12 };
 
+  /// Forgets the goal: the first sample searches the whole path.
   void start() { started_ = false; }
 
+  /// The twist command (v [m/s], omega [rad/s]) of pure pursuit (docs/extending.md).
   TwistTpl<Scalar> twist(const OuterLoopInputTpl<Scalar> &in) {
     using std::cos;
     using std::sin;
@@ -81,6 +87,7 @@ public:
 
   /// The reference times [s] of the last period's closest point C and goal G.
   Scalar closest() const { return closest_; }
+  /// The reference time of the goal point [s].
   Scalar goal() const { return goal_; }
 
 private:

@@ -26,17 +26,21 @@ struct ReferenceStateTpl {
   Scalar vdot = Scalar(0);     ///< dv_d/dt [m/s^2]
   Scalar omegadot = Scalar(0); ///< domega_d/dt [rad/s^2]
 };
-using ReferenceState = ReferenceStateTpl<double>;
+using ReferenceState = ReferenceStateTpl<double>; ///< ReferenceStateTpl in double
 
 /// A circle (MODEL.md section 14): centre c, radius R, signed rate W, start phase s0;
 /// s = s0 + W t, p_d = c + R (cos s, sin s), psi_d = s + sign(W) pi/2, v_d = R |W|, omega_d = W.
 template <typename Scalar>
 struct CircleTpl {
-  Scalar cx = Scalar(0), cy = Scalar(0); ///< centre c [m]
-  Scalar radius = Scalar(1);             ///< R [m], > 0
-  Scalar rate = Scalar(0.3);             ///< W [rad/s], != 0 (> 0: counter-clockwise)
-  Scalar start_phase = Scalar(0);        ///< s0 [rad]
+  ///@{
+  /// centre c [m]
+  Scalar cx = Scalar(0), cy = Scalar(0);
+  ///@}
+  Scalar radius = Scalar(1);      ///< R [m], > 0
+  Scalar rate = Scalar(0.3);      ///< W [rad/s], != 0 (> 0: counter-clockwise)
+  Scalar start_phase = Scalar(0); ///< s0 [rad]
 
+  /// The circle's state at time t [s].
   ReferenceStateTpl<Scalar> at(Scalar t) const {
     using std::abs;
     using std::cos;
@@ -65,10 +69,14 @@ struct CircleTpl {
 /// +pi/2 for W < 0, so it is that centre plus atan2's angle wrapped around it, a closed form.
 template <typename Scalar>
 struct LemniscateTpl {
-  Scalar cx = Scalar(0), cy = Scalar(0); ///< centre c [m]
-  Scalar size = Scalar(1);               ///< a [m], > 0 (the curve spans x in c_x +- a)
-  Scalar rate = Scalar(0.3);             ///< W [rad/s], != 0
+  ///@{
+  /// centre c [m]
+  Scalar cx = Scalar(0), cy = Scalar(0);
+  ///@}
+  Scalar size = Scalar(1);   ///< a [m], > 0 (the curve spans x in c_x +- a)
+  Scalar rate = Scalar(0.3); ///< W [rad/s], != 0
 
+  /// The lemniscate's state at time t [s].
   ReferenceStateTpl<Scalar> at(Scalar t) const {
     using std::atan2;
     using std::cos;
@@ -98,13 +106,16 @@ struct LemniscateTpl {
 /// One row of a sampled reference (t, x, y, psi, v, omega), the columns of a samples CSV.
 template <typename Scalar>
 struct ReferenceSampleTpl {
-  Scalar t;     ///< [s], strictly increasing from row to row
-  Scalar x, y;  ///< [m]
+  Scalar t; ///< [s], strictly increasing from row to row
+  ///@{
+  /// the position [m]
+  Scalar x, y;
+  ///@}
   Scalar psi;   ///< [rad], continuous from row to row (unwrapped)
   Scalar v;     ///< [m/s]
   Scalar omega; ///< [rad/s]
 };
-using ReferenceSample = ReferenceSampleTpl<double>;
+using ReferenceSample = ReferenceSampleTpl<double>; ///< ReferenceSampleTpl in double
 
 /// A reference from `count` caller-owned rows (MODEL.md section 14, "samples"): every column
 /// linear in t between rows, so vdot_d and omegadot_d are the slopes of v and omega on the
@@ -116,11 +127,15 @@ class SampledReferenceTpl {
 public:
   SampledReferenceTpl() = default;
   /// \param rows at least one row, strictly increasing t (the loader checks it).
+  /// \param count how many rows there are.
   SampledReferenceTpl(const ReferenceSampleTpl<Scalar> *rows, int count) : rows_(rows), count_(count) {}
 
+  /// How many rows there are.
   int size() const { return count_; }
+  /// The first row.
   const ReferenceSampleTpl<Scalar> *data() const { return rows_; }
 
+  /// The state at time t [s], interpolated between the rows.
   ReferenceStateTpl<Scalar> at(Scalar t) const {
     ReferenceStateTpl<Scalar> r;
     if (count_ <= 0) return r;
@@ -167,6 +182,7 @@ template <typename Scalar>
 class ReferenceTpl {
 public:
   ReferenceTpl() = default;
+  /// The circle `c`, forwards or (reverse) backwards.
   static ReferenceTpl circle(const CircleTpl<Scalar> &c, bool reverse = false) {
     ReferenceTpl r;
     r.kind_ = ReferenceKind::Circle;
@@ -174,6 +190,7 @@ public:
     r.reverse_ = reverse;
     return r;
   }
+  /// The lemniscate `l`, forwards or (reverse) backwards.
   static ReferenceTpl lemniscate(const LemniscateTpl<Scalar> &l, bool reverse = false) {
     ReferenceTpl r;
     r.kind_ = ReferenceKind::Lemniscate;
@@ -190,10 +207,15 @@ public:
     return r;
   }
 
+  /// Circle, lemniscate or samples.
   ReferenceKind kind() const { return kind_; }
+  /// Whether it is driven backwards.
   bool reverse() const { return reverse_; }
+  /// The circle's parameters.
   const CircleTpl<Scalar> &circle_parameters() const { return circle_; }
+  /// The lemniscate's parameters.
   const LemniscateTpl<Scalar> &lemniscate_parameters() const { return lemniscate_; }
+  /// The samples.
   const SampledReferenceTpl<Scalar> &sample_rows() const { return samples_; }
 
   /// The reference at t [s].
@@ -216,8 +238,8 @@ private:
   SampledReferenceTpl<Scalar> samples_;
   bool reverse_ = false;
 };
-using Reference = ReferenceTpl<double>;
-using Referencef = ReferenceTpl<float>;
+using Reference = ReferenceTpl<double>; ///< ReferenceTpl in double
+using Referencef = ReferenceTpl<float>; ///< ReferenceTpl in float
 
 } // namespace tracking
 } // namespace ricimaf

@@ -144,6 +144,7 @@ public:
   }
   /// Encoder totals [counts] since reset (the wheel angle is total * rad_per_count()).
   std::int32_t counts_right() const { return counts_r_; }
+  /// The left wheel's encoder count.
   std::int32_t counts_left() const { return counts_l_; }
 
 private:
@@ -178,8 +179,8 @@ private:
   Scalar psi0_ = Scalar(0);
   Scalar x_ = Scalar(0), y_ = Scalar(0), x_carry_ = Scalar(0), y_carry_ = Scalar(0);
 };
-using WheelOdometry = WheelOdometryTpl<double>;
-using WheelOdometryf = WheelOdometryTpl<float>;
+using WheelOdometry = WheelOdometryTpl<double>; ///< WheelOdometryTpl in double
+using WheelOdometryf = WheelOdometryTpl<float>; ///< WheelOdometryTpl in float
 
 /// Tracking of the unmeasured caster angle (MODEL.md sections 5 and 14): sigma obeys sigmadot =
 /// caster_swivel_rate(sigma, twist). Over a period the odometry increments give the mean twist;
@@ -250,6 +251,7 @@ public:
   Scalar angle() const { return sigma_; }
   /// Substeps the last update used.
   int last_substeps() const { return last_substeps_; }
+  /// The sampling period T [s].
   Scalar period() const { return period_; }
 
 private:
@@ -257,8 +259,8 @@ private:
   Scalar sigma_ = Scalar(0), carry_ = Scalar(0); ///< caster angle [rad] and its Kahan carry
   int last_substeps_ = 0;
 };
-using CasterTracker = CasterTrackerTpl<double>;
-using CasterTrackerf = CasterTrackerTpl<float>;
+using CasterTracker = CasterTrackerTpl<double>; ///< CasterTrackerTpl in double
+using CasterTrackerf = CasterTrackerTpl<float>; ///< CasterTrackerTpl in float
 
 } // namespace tracking
 } // namespace ricimaf
