@@ -1,15 +1,34 @@
 #!/usr/bin/env bash
-# Installs what ricimaf needs on Debian 12 and is missing: the build tools, the libraries
-# (Eigen, SUNDIALS, yaml-cpp, CLI11, Catch2), the ARM cross toolchain for the firmware build,
-# and for Python: the binding's build (pybind11-dev, python3-dev, python3-venv for `pip install .`), what it
-# runs with and is tested with (python3-numpy, python3-pandas, python3-pytest, python3-distributed
-# for Dask), python3-matplotlib, python3-pil and python3-yaml for the plot and animation scripts. Runs apt-get
-# only when something is missing.
+# Installs what ricimaf needs on Debian 12 and is missing; runs apt-get only when something is.
+#
+#   scripts/setup.sh            the simulator: the build tools and the libraries ricimaf-sim is
+#                               built from (Eigen, SUNDIALS, yaml-cpp, CLI11): the README's first
+#                               command
+#   scripts/setup.sh --all      everything the test suite and CI use besides: Catch2, clang-format,
+#                               the ARM cross toolchain of the firmware build, the Python binding's
+#                               build and test stack (pybind11-dev, python3-dev, python3-venv for
+#                               `pip install .`, NumPy, pandas, pytest, Dask's python3-distributed;
+#                               matplotlib, PIL and PyYAML for the plot and animation scripts),
+#                               MuJoCo and urdfdom for the export checks (docs/export.md) and
+#                               doxygen for the API reference (docs/api.md): the README's second command
+#   scripts/setup.sh --fuzz     clang and its runtimes for the libFuzzer targets (scripts/fuzz.sh,
+#                               docs/reliability.md); combines with --all
 set -euo pipefail
-packages=(cmake g++ make libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev catch2
-          gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
-          python3 python3-matplotlib python3-pil python3-yaml clang-format
-          pybind11-dev python3-dev python3-venv python3-numpy python3-pandas python3-pytest python3-distributed)
+packages=(cmake g++ make libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev)
+for arg in "$@"; do
+  case "$arg" in
+  --all)
+    packages+=(catch2 clang-format
+               gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
+               python3 python3-matplotlib python3-pil python3-yaml
+               pybind11-dev python3-dev python3-venv python3-numpy python3-pandas python3-pytest python3-distributed
+               libmujoco-dev liburdfdom-dev doxygen) ;;
+  --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+  *)
+    echo "setup: unknown option '$arg'; the options are --all (the test suite's packages) and --fuzz (clang for the fuzzers)" >&2
+    exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
