@@ -88,6 +88,15 @@ if(RICIMAF_BUILD_CLI AND TARGET ricimaf_io AND TARGET ricimaf_ida AND EXISTS ${P
   add_subdirectory(src/cli)
 endif()
 
+# The tests need Catch2, which the simulator's own setup (the README's first command,
+# scripts/setup.sh without --all) does not install: without it the tests are left out, said once.
+if(RICIMAF_BUILD_TESTS)
+  find_package(Catch2 2 QUIET)
+  if(NOT Catch2_FOUND)
+    message(STATUS "ricimaf: Catch2 not found, the tests are not built (scripts/setup.sh --all installs it)")
+    set(RICIMAF_BUILD_TESTS OFF)
+  endif()
+endif()
 if(RICIMAF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -111,7 +120,13 @@ if((RICIMAF_TOP_LEVEL OR RICIMAF_PYTHON_ONLY) AND TARGET ricimaf_commands AND TA
     set(Python3_EXECUTABLE /usr/bin/python3)
   endif()
   find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module OPTIONAL_COMPONENTS NumPy)
-  if(Python3_FOUND)
+  if(Python3_FOUND AND SKBUILD)
+    # `pip install .`: the pybind11 of the build environment (pyproject.toml: >= 2.12, which reads
+    # NumPy 1.x and 2.x), not Debian's 2.10
+    execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pybind11; print(pybind11.get_cmake_dir())"
+                    OUTPUT_VARIABLE _ricimaf_pybind11_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    find_package(pybind11 2.12 CONFIG REQUIRED HINTS ${_ricimaf_pybind11_dir})
+  elseif(Python3_FOUND)
     find_package(pybind11 2.6 CONFIG QUIET)
   endif()
   # NumPy is needed to run the module, not to build it (pybind11 finds it at run time): a
@@ -155,4 +170,24 @@ install(FILES ${PROJECT_BINARY_DIR}/ricimafConfig.cmake ${PROJECT_BINARY_DIR}/ri
   cmake/FindRicimafSundials.cmake
   DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf/cmake)
 install(FILES data/params.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/ricimaf)
+endif()
+
+# --- the API reference (docs/api.md): `cmake --build build --target docs`, Debian's doxygen ----
+# Every doxygen warning (an undocumented public member, a \param that names no parameter, a broken
+# link) fails the target: WARN_AS_ERROR = FAIL_ON_WARNINGS (all warnings are listed, then it fails).
+if(RICIMAF_TOP_LEVEL AND NOT RICIMAF_PYTHON_ONLY)
+  find_package(Doxygen 1.9 QUIET)
+  if(DOXYGEN_FOUND)
+    set(RICIMAF_DOCS_DIR ${PROJECT_BINARY_DIR}/docs)
+    configure_file(cmake/Doxyfile.in ${RICIMAF_DOCS_DIR}/Doxyfile @ONLY)
+    add_custom_target(docs
+      COMMAND Doxygen::doxygen ${RICIMAF_DOCS_DIR}/Doxyfile
+      COMMAND ${CMAKE_COMMAND} -E echo "docs: no warnings; the reference is ${RICIMAF_DOCS_DIR}/html/index.html"
+      WORKING_DIRECTORY ${RICIMAF_DOCS_DIR}
+      COMMENT "doxygen: the API reference of include/ricimaf" VERBATIM)
+  else()
+    add_custom_target(docs
+      COMMAND ${CMAKE_COMMAND} -E echo "docs: doxygen not found (Debian: apt-get install doxygen; scripts/setup.sh --all)"
+      COMMAND ${CMAKE_COMMAND} -E false)
+  endif()
 endif()
