@@ -67,7 +67,7 @@ TEST_CASE("export refuses wheels no rigid body can be, naming the keys and the b
 
 TEST_CASE("the MJCF needs mass and inertia in every moving body (MuJoCo's bound); the URDF does not") {
   DriveParams p;
-  p.robot.inertia.fork_mass = 0.0; // a massless fork, which MODEL.md allows
+  p.robot.inertia.fork_mass = 0.0; // a massless fork, which docs/model.md allows
   CHECK(contains(message_of([&] { io::robot_mjcf(p); }), "the caster fork has inertia.fork_mass = 0"));
   CHECK_NOTHROW(io::robot_urdf(p));
   p = DriveParams{};

@@ -2,7 +2,7 @@
 // libmujoco-dev, its C API): an engine no one here wrote computes the joint-space mass matrix
 // (mj_fullM of qM after mj_forward, i.e. mj_crb with the armature) and the bias forces
 // (qfrc_bias, mj_rne at zero acceleration) of the file, which must be ricimaf's M(q) and
-// c(q, qdot) of MODEL.md section 7 at random states; likewise the passive forces (-D qdot), the
+// c(q, qdot) of docs/model.md section 7 at random states; likewise the passive forces (-D qdot), the
 // joints' names and order, the actuators and the total mass. For the RICIMAF file (N = 1) and for
 // tests/params/geared_rear_caster.yaml (N = 4, a rear caster, friction), where N^2 J_m and N J_m
 // differ.
@@ -86,7 +86,7 @@ Agreement compare(const char *relative, int states) {
     qadr[i] = m->jnt_qposadr[j];
     vadr[i] = m->jnt_dofadr[j];
     CHECK(qadr[i] == i); // the file keeps the order of q, so that qpos is q
-    // the axes (MODEL.md section 2; docs/export.md): M cannot see the sign of a wheel's axis (a
+    // the axes (docs/model.md section 2; docs/export.md): M cannot see the sign of a wheel's axis (a
     // wheel's row of M is its diagonal alone), so they are checked as written
     const double axes[NQ][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 1, 0}, {0, 1, 0}, {0, 0, 1}, {0, 1, 0}};
     for (int k = 0; k < 3; ++k)
@@ -166,7 +166,7 @@ TEST_CASE("MuJoCo's mass matrix and bias forces of the exported MJCF are ricimaf
 
 TEST_CASE("the MJCF's actuators are the wheel torques, limited by the stepper's torque at the wheel") {
   // tests/params/geared_rear_caster.yaml: R sqrt(2) I_run = 2.1 V < V_s, so T_0(0) = T_hold I_run /
-  // I_rated (MODEL.md section 13), N T_0(0) at the wheel, from the file's numbers
+  // I_rated (docs/model.md section 13), N T_0(0) at the wheel, from the file's numbers
   const double expected = 4.0 * 0.40 * 1.0 / 1.7;
   const DriveParams params = params_file("tests/params/geared_rear_caster.yaml");
   Loaded mj;

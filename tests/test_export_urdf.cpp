@@ -2,7 +2,7 @@
 // liburdfdom-dev, the parser of ROS): the links and joints with their names, types, axes and
 // frames, the limits, the inertias and the transmissions; then the joint-space mass matrix of
 // the parsed tree (forward kinematics and the body Jacobians, written here from the URDF's own
-// frames, plus the transmission's N^2 J_m) against ricimaf's M(q) (MODEL.md section 7) at random
+// frames, plus the transmission's N^2 J_m) against ricimaf's M(q) (docs/model.md section 7) at random
 // states, for data/params.yaml and tests/params/geared_rear_caster.yaml.
 #include <catch2/catch.hpp>
 
@@ -151,7 +151,7 @@ void check_file(const std::string &relative) {
     joints += entry.second ? 1 : 0;
   CHECK(joints == std::size_t(NQ));
   // with a stepper section: N T_0(0) at the wheel, T_0(0) = T_hold I_run / I_rated while
-  // R sqrt(2) I_run <= V_s (MODEL.md section 13; true of both files)
+  // R sqrt(2) I_run <= V_s (docs/model.md section 13; true of both files)
   REQUIRE(params.stepper.has_value());
   const Stepper &st = *params.stepper;
   REQUIRE(st.phase_resistance * std::sqrt(2.0) * st.run_current <= st.supply_voltage);
@@ -194,7 +194,7 @@ void check_file(const std::string &relative) {
       CHECK((!j->dynamics || j->dynamics->damping == 0.0));
     }
   }
-  // the frames (MODEL.md sections 2 and 6): O at the axle height r, the wheels at -+l/2, P at
+  // the frames (docs/model.md sections 2 and 6): O at the axle height r, the wheels at -+l/2, P at
   // (p, 0), the caster wheel at d behind it along h (sigma = 0), all at their axles' heights
   const auto &g = prm.geometry;
   const std::map<std::string, Vector3d> origins = {
@@ -209,7 +209,7 @@ void check_file(const std::string &relative) {
           kEps * 0.1);
   }
 
-  // the inertias of the parameter file, link by link (MODEL.md section 3's keys); the roll and
+  // the inertias of the parameter file, link by link (docs/model.md section 3's keys); the roll and
   // pitch inertias of the chassis and the fork, which planar motion never excites, are their yaw
   // inertias (docs/export.md)
   const auto &in = prm.inertia;

@@ -273,7 +273,7 @@ struct DaeInitialTpl {
 };
 
 /// The consistent initial values of DaeInitialTpl at coordinates q [m, rad], wheel rates eta
-/// [rad/s] and wheel torques tau [N m] (MODEL.md section 8).
+/// [rad/s] and wheel torques tau [N m] (docs/model.md section 8).
 template <typename Scalar, typename D1, typename D2>
 DaeInitialTpl<Scalar> dae_consistent_initial(const ModelTpl<Scalar> &model, const Eigen::MatrixBase<D1> &q,
                                              const Eigen::MatrixBase<D2> &eta, const Vector2<Scalar> &tau) {

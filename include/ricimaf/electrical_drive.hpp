@@ -51,11 +51,11 @@ class ElectricalPairTpl {
   /// How many continuous states of its own it has (the component concept, component.hpp).
 public:
   static constexpr int kStates = electrical_state::COUNT;
-  /// Its continuous states: the phase currents (MODEL.md section 15).
+  /// Its continuous states: the phase currents (docs/model.md section 15).
   using Z = ComponentStateTpl<Scalar, kStates>;
 
   ElectricalPairTpl() = default;
-  /// The two motors' phase electrics (MODEL.md section 15) of `stepper` behind a gearbox of ratio
+  /// The two motors' phase electrics (docs/model.md section 15) of `stepper` behind a gearbox of ratio
   /// `gear_ratio` [-].
   ElectricalPairTpl(const StepperTpl<Scalar> &stepper, Scalar gear_ratio)
       : el_(stepper, gear_ratio), per_wheel_(el_.rotor_teeth() * gear_ratio) {}
@@ -207,7 +207,7 @@ public:
   using Command = StepperDriveTpl<Scalar, Storage>; ///< the step-rate command it follows
   using Profile = typename Command::Profile;        ///< the command's wheel-rate profile [rad/s against s]
   using Z = ComponentStateTpl<Scalar, kStates>; ///< its continuous states: the two motors' phase currents [A]
-                                                ///< (MODEL.md section 15)
+                                                ///< (docs/model.md section 15)
 
   /// \param motors  the motors (for the load angle and the section 13 helpers of the report).
   /// \param stepper the parameters (driver, table, electrical constants), the motors' own.
@@ -222,9 +222,9 @@ public:
 
   /// The step-rate command the drive follows.
   const Command &command() const { return cmd_; }
-  /// The two motors (MODEL.md section 13).
+  /// The two motors (docs/model.md section 13).
   const StepperPairTpl<Scalar> &motors() const { return cmd_.motors(); }
-  /// The phase electrics of one motor (MODEL.md section 15).
+  /// The phase electrics of one motor (docs/model.md section 15).
   const PhaseElectricsTpl<Scalar> &electrics() const { return pair_.electrics(); }
   /// The two motors' electrics.
   const ElectricalPairTpl<Scalar> &pair() const { return pair_; }

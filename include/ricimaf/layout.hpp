@@ -24,7 +24,7 @@ enum : int { NQ = 7, NC = 5, NU = 2, NCONTACT = 3 };
 /// (docs/model.md section 2): `q[coord::PSI]`. Scoped, so `using namespace ricimaf` brings no one-letter
 /// names into a user's scope.
 namespace coord {
-/// The coordinates' positions in q (MODEL.md section 2).
+/// The coordinates' positions in q (docs/model.md section 2).
 enum Index : int { X = 0, Y = 1, PSI = 2, THETA_R = 3, THETA_L = 4, SIGMA = 5, THETA_C = 6 };
 } // namespace coord
 /// The body quasi-velocity nu = (u, w, omega, thetadot_r, thetadot_l, sigmadot, thetadot_c) shares
@@ -32,8 +32,8 @@ enum Index : int { X = 0, Y = 1, PSI = 2, THETA_R = 3, THETA_L = 4, SIGMA = 5, T
 /// rate omega of O in the body frame (`nu[body::U]`); the others are the rates of the coordinates of
 /// the same slot (`nu[coord::SIGMA]` is sigmadot).
 namespace body {
-/// The body twist's positions in nu (MODEL.md section 2): forward speed u [m/s], lateral speed w [m/s], yaw
-/// rate omega [rad/s].
+/// The body twist's positions in nu (docs/model.md section 2): forward speed u [m/s], lateral speed w [m/s],
+/// yaw rate omega [rad/s].
 enum Index : int { U = 0, W = 1, OMEGA = 2 };
 } // namespace body
 /// Index of each constraint row / multiplier (docs/model.md section 5, docs/files.md column order).
@@ -52,7 +52,7 @@ enum Index : int { R = 0, L = 1 };
 } // namespace wheel
 /// Index of each floor contact (docs/model.md section 10): the two driven wheels, then the caster wheel.
 namespace contact {
-/// The floor contacts' positions (MODEL.md section 10): right wheel, left wheel, caster wheel.
+/// The floor contacts' positions (docs/model.md section 10): right wheel, left wheel, caster wheel.
 enum Index : int { R = 0, L = 1, CASTER = 2 };
 } // namespace contact
 

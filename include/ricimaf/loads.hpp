@@ -15,7 +15,7 @@ template <typename Scalar>
 struct ContactLoadsTpl {
   bool determinate = true; ///< false when the three contacts are collinear: loads and grips are NaN
   ///@{
-  /// The normal load of the right wheel, the left wheel and the caster wheel [N] (MODEL.md section 10).
+  /// The normal load of the right wheel, the left wheel and the caster wheel [N] (docs/model.md section 10).
   Scalar normal_r = Scalar(0), normal_l = Scalar(0), normal_caster = Scalar(0);
   ///@}
   ///@{

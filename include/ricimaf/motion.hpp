@@ -274,7 +274,7 @@ public:
   ComponentState z() const { return x_.template tail<NZ>(); }
   /// The whole state (q, eta, the input's states).
   const State &state() const { return x_; }
-  /// The coordinate rates qdot = S(q) eta at time() [m/s, rad/s] (MODEL.md section 5).
+  /// The coordinate rates qdot = S(q) eta at time() [m/s, rad/s] (docs/model.md section 5).
   Vector7<Scalar> qdot() const { return coordinate_rates(model_, q(), eta()); }
   /// The input's torques [N m] at time() and the current state.
   Vector2<Scalar> torque() const { return component::torque(input_, t_, q(), qdot(), z()); }

@@ -68,9 +68,10 @@ struct FrictionTpl {
 /// stepper motors that may drive its wheels are DriveParamsTpl's (drive_params.hpp).
 template <typename Scalar>
 struct ParamsTpl {
-  GeometryTpl<Scalar> geometry; ///< r, l, a, p, d, r_c, h_G [m] (MODEL.md section 3)
-  InertiaTpl<Scalar> inertia;   ///< the five bodies' masses [kg] and inertias [kg m^2] (MODEL.md section 3)
-  MotorTpl<Scalar> motor;       ///< the drive train: J_m [kg m^2], N [-]
+  GeometryTpl<Scalar> geometry; ///< r, l, a, p, d, r_c, h_G [m] (docs/model.md section 3)
+  InertiaTpl<Scalar>
+      inertia;            ///< the five bodies' masses [kg] and inertias [kg m^2] (docs/model.md section 3)
+  MotorTpl<Scalar> motor; ///< the drive train: J_m [kg m^2], N [-]
   FrictionTpl<Scalar> friction; ///< c_w, c_s [N m s/rad], mu [-]
 
   /// p = a + b [m]: the swivel axis position along x_b.

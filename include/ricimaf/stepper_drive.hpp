@@ -102,9 +102,9 @@ public:
   /// How many switching functions the input has (the Input concept, input.hpp).
   static constexpr int kSwitches = StepperPairTpl<Scalar>::kSwitches;
   using Profile = PiecewiseLinearTpl<Scalar, Storage>; ///< the commanded wheel rates [rad/s against s]
-                                                       ///< (MODEL.md section 13)
+                                                       ///< (docs/model.md section 13)
 
-  /// \param motors the two motors (MODEL.md section 13).
+  /// \param motors the two motors (docs/model.md section 13).
   /// \param command the step-rate command as wheel rates (dtheta_r, dtheta_l) [rad/s] against t [s].
   /// \param theta0 the wheel angles at t = 0 [rad] (the rotors sit at the commanded angle: load
   ///        angle 0, docs/model.md section 13).
@@ -144,7 +144,7 @@ public:
     motors_.switching(v, g);
   }
 
-  /// The two motors (MODEL.md section 13).
+  /// The two motors (docs/model.md section 13).
   const StepperPairTpl<Scalar> &motors() const { return motors_; }
   /// The step-rate command as wheel rates [rad/s against s].
   const Profile &command() const { return command_; }

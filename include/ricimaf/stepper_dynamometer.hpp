@@ -224,7 +224,7 @@ struct DynamometerRowTpl {
 /// \param[in] el    the electrical model at gear ratio 1 (the motor alone).
 /// \param[in] rotor_inertia J_m [kg m^2], the rotor's (the load's is in `d`).
 /// \param[in] wheel_radius r [m], for the rows' robot speed.
-/// \param[in] d     the dynamometer's settings (load inertia, acceleration, brake; MODEL.md section 15).
+/// \param[in] d     the dynamometer's settings (load inertia, acceleration, brake; docs/model.md section 15).
 /// \param[in] step_full_steps the grid's step s [full steps/s], > 0.
 /// \param[in] max_rows the most rows given.
 /// \param[in] f     called with each row; returns false to stop.

@@ -62,7 +62,7 @@ public:
     step_ = microsteps_ > 0 ? Scalar(3.14159265358979323846) / Scalar(2 * microsteps_) : Scalar(0);
   }
 
-  /// The driver (MODEL.md section 15): ideal, current or voltage.
+  /// The driver (docs/model.md section 15): ideal, current or voltage.
   StepperDriver driver() const { return driver_; }
   /// mu, microsteps per full step (0: the continuous table).
   int microsteps() const { return microsteps_; }

@@ -41,9 +41,9 @@ constexpr const char *range_text(Range r) {
 class ParamValue {
 public:
   constexpr ParamValue() = default;
-  constexpr ParamValue(double v) : double_(v) {}
-  constexpr ParamValue(float v) : float_(v), kind_(Kind::Float) {}
-  constexpr ParamValue(int v) : int_(v), kind_(Kind::Int) {}
+  constexpr ParamValue(double v) : double_(v) {}                   ///< a double parameter's value
+  constexpr ParamValue(float v) : float_(v), kind_(Kind::Float) {} ///< a float parameter's value
+  constexpr ParamValue(int v) : int_(v), kind_(Kind::Int) {}       ///< an integer parameter's value
   /// The value as a double (exact for every float and int).
   constexpr operator double() const {
     return kind_ == Kind::Float ? double(float_) : kind_ == Kind::Int ? double(int_) : double_;

@@ -17,7 +17,7 @@ def export(
     output: Optional[Union[str, os.PathLike]] = None,
 ) -> str:
     """The robot as a URDF (``format="urdf"``) or MJCF (``"mjcf"``, MuJoCo) model, as
-    ``ricimaf-sim export`` writes it: the bodies of MODEL.md section 6 with their masses [kg], mass
+    ``ricimaf-sim export`` writes it: the bodies of docs/model.md section 6 with their masses [kg], mass
     centres [m] and inertias [kg m^2], the joints named as the coordinates (x, y, psi, theta_r,
     theta_l, sigma, theta_c), the rotor's N^2 J_m on the wheels, D as joint damping
     (docs/export.md). ``params``: a Params or the path of a parameter file. With ``output`` the

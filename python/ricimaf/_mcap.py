@@ -11,13 +11,13 @@ import math
 import os
 from typing import Any, Dict, List, Optional, Sequence, Union
 
-#: the frame of the pose (MODEL.md section 2's world frame W on the floor) and of the robot (O)
+#: the frame of the pose (docs/model.md section 2's world frame W on the floor) and of the robot (O)
 WORLD_FRAME = "odom"
 ROBOT_FRAME = "base_link"
-#: the wheel and caster signals of every run (INTERFACE.md's columns)
+#: the wheel and caster signals of every run (docs/files.md's columns)
 WHEEL_COLUMNS = ("theta_r", "theta_l", "dtheta_r", "dtheta_l", "tau_r", "tau_l", "sigma", "dsigma", "theta_c",
                  "dtheta_c")
-#: the columns every command has (INTERFACE.md: 23 fixed and 6 load columns); a command's own
+#: the columns every command has (docs/files.md: 23 fixed and 6 load columns); a command's own
 #: columns of one motor end in _r or _l and go to /motors
 COMMON_COLUMNS = 29
 

@@ -18,7 +18,7 @@ void bind_export(py::module_ &m) {
       },
       py::arg("params"), py::arg("format"), py::arg("source") = "",
       R"doc(The robot of `params` as a URDF ("urdf") or MJCF ("mjcf") model, as text: the bodies of
-MODEL.md section 6 with their masses [kg], mass centres [m] and inertias [kg m^2], the joints named
+docs/model.md section 6 with their masses [kg], mass centres [m] and inertias [kg m^2], the joints named
 as the coordinates x, y, psi, theta_r, theta_l, sigma, theta_c, the rotor's N^2 J_m on the wheels
 (docs/export.md). `source` is named in the file's first comment. Raises ValueError for another
 format or inertias no rigid body has.)doc");

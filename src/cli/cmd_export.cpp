@@ -54,7 +54,7 @@ void add_export(CLI::App &app, int &exit_code) {
   CLI::App *cmd = app.add_subcommand(
       "export", "the robot of a parameter file as a URDF or MJCF (MuJoCo) model: bodies, joints named as "
                 "the coordinates, masses, inertias (docs/export.md)");
-  cmd->add_option("--params", a->params, "parameter file (YAML, MODEL.md section 3 keys)")
+  cmd->add_option("--params", a->params, "parameter file (YAML, docs/model.md section 3 keys)")
       ->required()
       ->type_name("FILE");
   cmd->add_option("--format", a->format, "urdf: ROS's robot description; mjcf: MuJoCo's model")

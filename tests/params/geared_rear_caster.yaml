@@ -2,7 +2,7 @@
 # wheel and the caster at the rear, so that a check can tell N^2 J_m from N J_m (the default file
 # has N = 1) and catches a sign that only shows with p < 0 and a < 0. Friction is on, so the
 # damping terms D are not zero. Invented values for a robot somewhat smaller than RICIMAF, SI
-# units (MODEL.md section 3); every wheel is a rigid disc: 2 I_d >= J about its diameters.
+# units (docs/model.md section 3); every wheel is a rigid disc: 2 I_d >= J about its diameters.
 
 geometry:
   wheel_radius: 0.03            # r [m]

@@ -123,8 +123,8 @@ inline plan::Limits limits_of(const run::PathSpec &spec) {
 
 /// A plan and what it was made from.
 struct PlanOutput {
-  plan::PlanResult result;
-  plan::Limits limits;
+  plan::PlanResult result;         ///< the plan
+  plan::Limits limits;             ///< the path file's limits
   bool torque_constrained = false; ///< the parameter file has a stepper section and constraints = all
   double mu = 0.0;                 ///< friction.ground_mu
 };

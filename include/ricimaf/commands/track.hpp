@@ -138,8 +138,6 @@ inline OptionInfo window_option() {
   return o;
 }
 
-/// The description of `track` (command.hpp): the options of every run command and the
-/// integrator; the tracking report, and with a stepper drive the stepper report.
 /// --pil CMD (the command line only): the processor in the loop, a program that talks the line
 /// protocol of examples/firmware/qemu/pil_main.cpp on its standard input and output (the firmware
 /// on the emulated board, or its host build); docs/firmware.md.
@@ -155,6 +153,8 @@ inline OptionInfo pil_option() {
   return o;
 }
 
+/// The description of `track` (command.hpp): the options of every run command and the
+/// integrator; the tracking report, and with a stepper drive the stepper report.
 inline const CommandInfo &track_command() {
   static const CommandInfo info = run_command(
       "track",

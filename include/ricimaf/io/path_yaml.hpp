@@ -26,9 +26,12 @@ namespace io {
 /// The limits keys of a path file, in docs/files.md's order.
 inline constexpr const char *kPathLimitKeys = "max_wheel_rate, max_wheel_accel, torque_reserve, grip_reserve";
 
-/// Parses the text of a path file. \param source the file name for messages; \param base_dir the
-/// directory a relative samples file is resolved against (empty: kept as written). A samples path
-/// has samples_file set and no samples (load_path_file() reads them). \throws InputError.
+/// Parses the text of a path file. A samples path has samples_file set and no samples
+/// (load_path_file() reads them).
+/// \param text     the file's text.
+/// \param source   the file name for messages.
+/// \param base_dir the directory a relative samples file is resolved against (empty: kept as written).
+/// \throws InputError.
 inline run::PathSpec parse_path(const std::string &text, const std::string &source,
                                 const std::string &base_dir = "") {
   using detail::KeySet;

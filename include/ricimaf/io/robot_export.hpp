@@ -1,15 +1,15 @@
 /// \file robot_export.hpp
 /// \brief The robot of a parameter file as a URDF or an MJCF (MuJoCo) model (part of
-///        `ricimaf::io`): the five bodies of MODEL.md section 6 with their masses, mass centres
+///        `ricimaf::io`): the five bodies of docs/model.md section 6 with their masses, mass centres
 ///        and inertias, the seven joints named as the coordinates q = (x, y, psi, theta_r,
-///        theta_l, sigma, theta_c) of MODEL.md section 2, the rotor inertia N^2 J_m on the wheel
-///        joints (MuJoCo: `armature`; URDF: a transmission), the viscous friction D of MODEL.md
+///        theta_l, sigma, theta_c) of docs/model.md section 2, the rotor inertia N^2 J_m on the wheel
+///        joints (MuJoCo: `armature`; URDF: a transmission), the viscous friction D of docs/model.md
 ///        section 7 as joint damping. The conventions (axes, signs, the entries planar motion never
 ///        excites and what the files hold there) are docs/export.md's.
 ///
 /// Both files describe the same kinematic tree, so that a rigid-body engine's joint-space mass
-/// matrix and bias forces of it are ricimaf's M(q) and c(q, qdot) (MODEL.md section 7;
-/// tests/test_export.cpp checks MuJoCo's). The floor's rolling constraints A(q) qdot = 0 (MODEL.md
+/// matrix and bias forces of it are ricimaf's M(q) and c(q, qdot) (docs/model.md section 7;
+/// tests/test_export.cpp checks MuJoCo's). The floor's rolling constraints A(q) qdot = 0 (docs/model.md
 /// section 5) are in neither file: neither format has nonholonomic constraints.
 #pragma once
 
@@ -48,7 +48,7 @@ constexpr double kExportFloorHalfWidth = 1000.0;
 /// robot of this size (docs/export.md).
 constexpr double kExportBaseSpeedLimit = 1000.0;
 
-/// One body of the exported tree (MODEL.md section 6), in the frame of its parent body.
+/// One body of the exported tree (docs/model.md section 6), in the frame of its parent body.
 struct ExportBody {
   std::string name;       ///< "chassis", "right_wheel", "left_wheel", "caster_fork", "caster_wheel"
   std::string parent;     ///< the parent body ("" for the chassis, on the world)
@@ -61,10 +61,10 @@ struct ExportBody {
   std::vector<int> joints;
   double axis[3] = {};   ///< the axis of its (last) joint in the body frame (unit)
   double armature = 0.0; ///< reflected rotor inertia on the joint [kg m^2] (wheels: N^2 J_m)
-  double damping = 0.0;  ///< viscous friction on the joint [N m s/rad] (MODEL.md section 7, D)
+  double damping = 0.0;  ///< viscous friction on the joint [N m s/rad] (docs/model.md section 7, D)
 };
 
-/// Whether rigid bodies can have the inertias of `prm` (MODEL.md section 3): an axisymmetric wheel
+/// Whether rigid bodies can have the inertias of `prm` (docs/model.md section 3): an axisymmetric wheel
 /// with spin inertia J about its axle has 2 I >= J about a diameter (the principal moments of any
 /// rigid body satisfy A + B >= C), which MuJoCo enforces. The dynamics of ricimaf does not need it
 /// (only I_wd, J_w + N^2 J_m, I_cd and J_c enter M), the export does. \throws InputError naming
@@ -85,9 +85,9 @@ inline void check_exportable(const Params &prm) {
 }
 
 /// The height of the chassis's mass centre above the floor [m]: the one that puts the whole
-/// robot's mass centre at h_G (geometry.com_height, MODEL.md section 10) with the wheels' at their
+/// robot's mass centre at h_G (geometry.com_height, docs/model.md section 10) with the wheels' at their
 /// axles (r, r_c) and the fork's at the caster axle's height (docs/export.md). Planar motion never
-/// depends on it (MODEL.md section 6).
+/// depends on it (docs/model.md section 6).
 inline double export_chassis_com_height(const Params &prm) {
   const auto &g = prm.geometry;
   const auto &in = prm.inertia;
@@ -96,7 +96,7 @@ inline double export_chassis_com_height(const Params &prm) {
          in.chassis_mass;
 }
 
-/// The five bodies of MODEL.md section 6 as the exported files hold them (docs/export.md): the
+/// The five bodies of docs/model.md section 6 as the exported files hold them (docs/export.md): the
 /// chassis's frame at the axle midpoint O at the axle's height r, x forward, y left, z up; the
 /// wheels' frames at their centres (0, -+l/2, 0), the joint axis +y (a positive angle drives
 /// forward); the fork's frame on the swivel axis P = (p, 0) at the caster axle's height, rotated
@@ -155,7 +155,7 @@ inline std::vector<ExportBody> export_bodies(const Params &prm) {
   return bodies;
 }
 
-/// The wheel joints' limits from the stepper section (MODEL.md section 13): the largest torque a
+/// The wheel joints' limits from the stepper section (docs/model.md section 13): the largest torque a
 /// motor gives at its wheel, N T_0(0) [N m], and the wheel rate where its pull-out torque ends
 /// [rad/s]. `has` is false without a stepper section.
 struct ExportWheelLimits {
@@ -200,7 +200,7 @@ inline std::string comment_text(const std::string &text) {
 constexpr double kMujocoMinimum = 1e-15;
 
 /// Whether MuJoCo can load the bodies of `prm`: it refuses a moving body whose mass or inertia is
-/// kMujocoMinimum or less, which MODEL.md allows (a massless caster; M is then only semi-definite).
+/// kMujocoMinimum or less, which docs/model.md allows (a massless caster; M is then only semi-definite).
 /// \throws InputError naming the body and its keys.
 inline void check_mjcf_exportable(const Params &prm) {
   const auto &in = prm.inertia;

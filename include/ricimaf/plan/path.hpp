@@ -159,6 +159,7 @@ public:
     return pt;
   }
 
+  /// The reference it was built from.
   tracking::ReferenceKind kind() const { return kind_; }
 
 private:

@@ -71,6 +71,7 @@ struct Constraints {
   bool torque = true;  ///< the motors' torque (needs the parameter file's stepper section)
   bool grip = true;    ///< grip and no lift at the three contacts
   bool ringing = true; ///< the load-rate limit that keeps the load angle's ringing in the reserve
+  /// The wheel-rate and acceleration limits alone.
   static Constraints kinematic() { return {false, false, false}; }
 };
 
@@ -134,18 +135,20 @@ struct PlanPoint {
 
 /// A stretch of the path over which one constraint binds.
 struct Stretch {
-  Bound bound = Bound::None;
-  double s0 = 0.0, s1 = 0.0; ///< [m]
-  double t0 = 0.0, t1 = 0.0; ///< [s]
+  Bound bound = Bound::None; ///< the constraint that binds
+  double s0 = 0.0;           ///< where the stretch starts [m]
+  double s1 = 0.0;           ///< where it ends [m]
+  double t0 = 0.0;           ///< when it starts [s]
+  double t1 = 0.0;           ///< when it ends [s]
 };
 
 /// The plan: the profile on the grid, its time, and the binding constraint of each stretch.
 struct PlanResult {
-  std::vector<PlanPoint> points; ///< s_0 = 0 ... s_N = length, from rest to rest
-  double duration = 0.0;         ///< [s]
-  double length = 0.0;           ///< [m]
-  bool reverse = false;          ///< driven backwards
-  std::vector<Stretch> stretches;
+  std::vector<PlanPoint> points;          ///< s_0 = 0 ... s_N = length, from rest to rest
+  double duration = 0.0;                  ///< [s]
+  double length = 0.0;                    ///< [m]
+  bool reverse = false;                   ///< driven backwards
+  std::vector<Stretch> stretches;         ///< the binding constraint along the path, stretch by stretch
   Constraints constraints;                ///< those honoured
   double ringing_rate_min = 0.0;          ///< the smallest load-rate limit rho on the path [1/s] (0: none)
   std::vector<double> ringing_relaxed_at; ///< arc lengths where a steady bound forced a jump [m]
@@ -153,8 +156,8 @@ struct PlanResult {
 
 /// The planner's settings.
 struct PlanOptions {
-  int intervals = 0; ///< grid intervals N (0: one per 5 mm of path, at least 200)
-  Constraints constraints;
+  int intervals = 0;       ///< grid intervals N (0: one per 5 mm of path, at least 200)
+  Constraints constraints; ///< which constraints to honour
 };
 
 /// The default grid: one interval per 5 mm of path, at least 200, at most 200 000.
@@ -187,6 +190,8 @@ inline void check(const Limits &lim) {
 ///         std::invalid_argument when the torque constraint is asked for without a stepper section.
 class Planner {
 public:
+  /// Builds the grid and what each constraint gives at its points; run() plans. The model and the
+  /// path must outlive the planner.
   Planner(const DriveModel &model, const Path &path, bool reverse, const Limits &limits,
           const PlanOptions &options = {})
       : model_(model), path_(path), limits_(limits), opt_(options), e_(reverse ? -1.0 : 1.0) {

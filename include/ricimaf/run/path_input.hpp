@@ -14,7 +14,7 @@ namespace run {
 
 /// A path file (docs/model.md section 17): the geometry of a section 14 reference, the limits, the laps.
 struct PathSpec {
-  tracking::ReferenceKind reference_kind = tracking::ReferenceKind::Circle;
+  tracking::ReferenceKind reference_kind = tracking::ReferenceKind::Circle; ///< which reference
   tracking::CircleTpl<double> circle;         ///< its rate's sign: the direction round
   tracking::LemniscateTpl<double> lemniscate; ///< likewise
   /// The samples' points (x, y are used; the other columns are ignored).

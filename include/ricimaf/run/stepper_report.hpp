@@ -69,11 +69,11 @@ inline Recorder &add_torque_limit_columns(Recorder &rec, const StepperPair &moto
 /// those of the integrator's accepted steps (StepperMonitor), not of the output rows, so they do
 /// not depend on output_step.
 struct MotorReport {
-  const char *name = "";                ///< "right" or "left"
-  bool pole_slip = false;               ///< the load angle passed pi (a pole slip: steps lost; not floor slip)
-  double first_pole_slip = 0.0;         ///< when |delta| first passed pi [s] (0 when it did not)
-  long long lost_steps = 0;             ///< full steps lost at the last row (signed like delta)
-  double max_abs_load_angle = 0.0;      ///< largest |delta| over the run [electrical rad]
+  const char *name = "";           ///< "right" or "left"
+  bool pole_slip = false;          ///< the load angle passed pi (a pole slip: steps lost; not floor slip)
+  double first_pole_slip = 0.0;    ///< when |delta| first passed pi [s] (0 when it did not)
+  long long lost_steps = 0;        ///< full steps lost at the last row (signed like delta)
+  double max_abs_load_angle = 0.0; ///< largest |delta| over the run [electrical rad]
   double max_abs_load_angle_time = 0.0; ///< when it was reached [s]
   /// smallest 1 - |sin delta| before the first slip [1]: 0 where |delta| passed pi/2
   double min_torque_margin = 1.0;
@@ -370,8 +370,8 @@ private:
 /// transient (TorqueNeedReport); the default reserve of the firmware's torque check too.
 inline constexpr double kTorqueReserve = 0.3;
 
-/// The torque a motion needs against what the motors give (`inverse` with a stepper section; MODEL.md section
-/// 13).
+/// The torque a motion needs against what the motors give (`inverse` with a stepper section; docs/model.md
+/// section 13).
 struct TorqueNeedReport {
   /// One motor's figures.
   struct Motor {

@@ -100,11 +100,11 @@ public:
   /// there (kContinuousAtEvents), IDA steps on.
   static constexpr bool kExtendsBackwards = false;
 
-  /// \param motors the two motors (MODEL.md section 13).
+  /// \param motors the two motors (docs/model.md section 13).
   /// \param ramp true: the step rate ramps over each period (see the class comment).
   StepRateDriveTpl(const StepperPairTpl<Scalar> &motors, bool ramp) : motors_(motors), ramp_(ramp) {}
 
-  /// The two motors (MODEL.md section 13).
+  /// The two motors (docs/model.md section 13).
   const StepperPairTpl<Scalar> &motors() const { return motors_; }
   /// Whether the step rate ramps over each period.
   bool ramp() const { return ramp_; }
@@ -222,15 +222,6 @@ private:
 };
 using ComputedTorqueDrive = ComputedTorqueDriveTpl<double>; ///< ComputedTorqueDriveTpl in double
 
-/// The closed loop as an input of input.hpp (docs/model.md section 14): events at t_k = t0 + k T; at
-/// each the sensors, the controller and the drive as in the file comment; the torques those of
-/// the drive. The first sample (at t0, from the integrator's constructor) starts everything from
-/// the robot's initial state: the estimates start at the true initial pose, caster angle and
-/// wheel rates (a surveyed start), the stepper rotors at their commanded angles.
-///
-/// The controller uses its own model (`controller_model`: the odometry's r and l, the caster
-/// tracking's geometry, the computed torque's dynamics), which may differ from the robot's.
-/// \tparam Drive StepRateDriveTpl<Scalar> or ComputedTorqueDriveTpl<Scalar>.
 /// A controller outside the simulator in the loop (processor in the loop: the firmware on an
 /// emulated board, `ricimaf-sim track --pil`, docs/firmware.md). At each control sample k (t = t0 +
 /// k T) `command` is given the true wheel angles (what the encoders see; it quantizes them as its
@@ -240,12 +231,24 @@ using ComputedTorqueDrive = ComputedTorqueDriveTpl<double>; ///< ComputedTorqueD
 /// throw from it (the link broke), which ends the run as its other errors do.
 template <typename Scalar>
 struct ExternalControllerTpl {
+  /// The command for the period that starts at sample k, time t [s], from the wheel angles [rad];
+  /// writes eta [rad/s] (it holds the simulator's own controller's command on entry).
   void (*command)(void *context, long long k, Scalar t, const Vector2<Scalar> &wheel_angles,
                   Vector2<Scalar> &eta) = nullptr;
-  void *context = nullptr;
+  void *context = nullptr; ///< passed to `command` as it is
+  /// Whether there is one.
   explicit operator bool() const { return command != nullptr; }
 };
 
+/// The closed loop as an input of input.hpp (docs/model.md section 14): events at t_k = t0 + k T; at
+/// each the sensors, the controller and the drive as in the file comment; the torques those of
+/// the drive. The first sample (at t0, from the integrator's constructor) starts everything from
+/// the robot's initial state: the estimates start at the true initial pose, caster angle and
+/// wheel rates (a surveyed start), the stepper rotors at their commanded angles.
+///
+/// The controller uses its own model (`controller_model`: the odometry's r and l, the caster
+/// tracking's geometry, the computed torque's dynamics), which may differ from the robot's.
+/// \tparam Drive StepRateDriveTpl<Scalar> or ComputedTorqueDriveTpl<Scalar>.
 template <typename Scalar, typename Drive>
 class ClosedLoopTpl {
 public:
@@ -487,7 +490,7 @@ private:
 template <typename Scalar>
 using StepperLoopTpl = ClosedLoopTpl<Scalar, StepRateDriveTpl<Scalar>>;
 template <typename Scalar>
-/// The closed loop with computed-torque drives (MODEL.md section 14).
+/// The closed loop with computed-torque drives (docs/model.md section 14).
 using TorqueLoopTpl = ClosedLoopTpl<Scalar, ComputedTorqueDriveTpl<Scalar>>;
 using StepperLoop = StepperLoopTpl<double>; ///< StepperLoopTpl in double
 using TorqueLoop = TorqueLoopTpl<double>;   ///< TorqueLoopTpl in double

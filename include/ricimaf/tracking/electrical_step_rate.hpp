@@ -46,8 +46,8 @@ public:
   static constexpr bool kContinuousAtEvents = !Stepped;
   static constexpr int kStates = electrical_state::COUNT; ///< how many continuous states of its own it has
                                                           ///< (the component concept, component.hpp)
-  using Z = ComponentStateTpl<Scalar, kStates>; ///< its continuous states: the phase currents [A] (MODEL.md
-                                                ///< section 15)
+  using Z = ComponentStateTpl<Scalar, kStates>;           ///< its continuous states: the phase currents [A]
+                                                ///< (docs/model.md section 15)
 
   /// \param motors the motors; \param stepper their parameters (driver and table);
   /// \param ramp as StepRateDriveTpl.
@@ -63,9 +63,9 @@ public:
       level_[m] = electrics().table_level(pair_.per_wheel() * theta0[m]);
   }
 
-  /// The two motors (MODEL.md section 13).
+  /// The two motors (docs/model.md section 13).
   const StepperPairTpl<Scalar> &motors() const { return rate_.motors(); }
-  /// The phase electrics of one motor (MODEL.md section 15).
+  /// The phase electrics of one motor (docs/model.md section 15).
   const PhaseElectricsTpl<Scalar> &electrics() const { return pair_.electrics(); }
   /// The two motors' electrics.
   const ElectricalPairTpl<Scalar> &pair() const { return pair_; }

@@ -53,7 +53,7 @@ struct KanayamaGainsTpl {
   }
   /// Nothing to reset at the start of a run.
   void start() {}
-  /// The twist command (v [m/s], omega [rad/s]) of Kanayama's law (MODEL.md section 14).
+  /// The twist command (v [m/s], omega [rad/s]) of Kanayama's law (docs/model.md section 14).
   TwistTpl<Scalar> twist(const OuterLoopInputTpl<Scalar> &in) const {
     return kanayama(in.at, in.error, *this);
   }

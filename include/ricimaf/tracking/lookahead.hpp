@@ -63,7 +63,7 @@ struct LookaheadGainsTpl {
   }
   /// Nothing to reset at the start of a run.
   void start() {}
-  /// The twist command (v [m/s], omega [rad/s]) of the look-ahead law (MODEL.md section 14).
+  /// The twist command (v [m/s], omega [rad/s]) of the look-ahead law (docs/model.md section 14).
   TwistTpl<Scalar> twist(const OuterLoopInputTpl<Scalar> &in) const {
     return lookahead(in.at, in.pose, *this);
   }
