@@ -350,121 +350,123 @@ TEST_CASE("docs/files.md: the path table is the loader's keys, required and defa
                       "0.2}\n",
                 "p.yaml")
                 .laps == number_of(r.fallback));
-  namespace {
+}
 
-  /// The unit cell after each backticked parameter key in docs/model.md's tables (sections 3, 13, 15).
-  std::map<std::string, std::string> model_units() {
-    std::map<std::string, std::string> units;
-    std::istringstream in(read_doc("model.md"));
-    for (std::string line; std::getline(in, line);) {
-      if (line.rfind("|", 0) != 0) continue;
-      std::vector<std::string> cells;
-      std::size_t a = 1;
-      for (std::size_t b; (b = line.find('|', a)) != std::string::npos; a = b + 1)
-        cells.push_back(trim(line.substr(a, b - a)));
-      for (std::size_t i = 0; i + 1 < cells.size() && i < 2; ++i) {
-        const std::string &c = cells[i];
-        if (c.size() > 2 && c.front() == '`' && c.back() == '`' && c.find('.') != std::string::npos) {
-          units[c.substr(1, c.size() - 2)] = cells[i + 1];
-          break;
-        }
-      }
-    }
-    return units;
-  }
+namespace {
 
-  const char *const kStepperSection =
-      "stepper:\n  rotor_teeth: 50\n  holding_torque: 0.4\n  rated_current: 1.7\n"
-      "  phase_resistance: 1.5\n  phase_inductance: 0.0028\n  detent_torque: 0.015\n"
-      "  damping: 0.005\n  supply_voltage: 12\n";
-
-  } // namespace
-
-  TEST_CASE("docs/files.md: the parameter table is the loader's keys, ranges and defaults") {
-    const std::vector<Row> rows = rows_of("Parameter file");
-    Params p;
-    Stepper st;
-    const std::vector<io::detail::ParamSlot> slots = io::detail::param_slots(p, st);
-    // the rows, in file order, are the loader's slots: key, type, range, required
-    std::string generated;
-    for (const io::detail::ParamSlot &slot : slots)
-      generated += "| `" + slot.full + "` | " +
-                   (slot.section == "stepper" ? "with a stepper section" : "all") + " | " +
-                   (slot.driver    ? "word"
-                    : slot.integer ? "integer"
-                                   : "number") +
-                   " | ... | " + io::detail::allowed_text(slot) + " | " +
-                   (slot.required ? "required" : "(a default)") + " |\n";
-    INFO("the loader's parameters (docs/files.md, \"Parameter file\", must list them so):\n" << generated);
-    REQUIRE(rows.size() == slots.size());
-    const std::map<std::string, std::string> units = model_units();
-    for (std::size_t i = 0; i < slots.size(); ++i) {
-      const io::detail::ParamSlot &slot = slots[i];
-      const Row &r = rows[i];
-      INFO(slot.full << " (row " << i + 1 << ": " << r.key << ")");
-      CHECK(r.key == slot.full);
-      CHECK(r.applies == (slot.section == "stepper" ? "with a stepper section" : "all"));
-      CHECK(r.type == (slot.driver ? "word" : slot.integer ? "integer" : "number"));
-      CHECK(r.range == io::detail::allowed_text(slot));
-      CHECK((r.fallback == "required") == slot.required);
-      // the unit is docs/model.md's for the same key
-      REQUIRE(units.count(slot.full) == 1);
-      CHECK(r.unit == units.at(slot.full));
-    }
-
-    // a required key is refused when missing, naming it; a defaulted key loads as documented
-    std::string full;
-    {
-      std::ifstream in(std::string(RICIMAF_SOURCE_DIR) + "/data/params.yaml");
-      std::stringstream ss;
-      ss << in.rdbuf();
-      full = ss.str();
-    }
-    REQUIRE(full.find("stepper:") != std::string::npos);
-    const std::string robot_only = full.substr(0, full.find("stepper:"));
-    // the RICIMAF file with only the required keys: every defaulted key left out
-    const auto without = [](const std::string &text, const std::string &name) {
-      std::istringstream in(text);
-      std::string out;
-      for (std::string l; std::getline(in, l);) {
-        const std::size_t a = l.find_first_not_of(' ');
-        if (a != std::string::npos && a > 0 && l.compare(a, name.size() + 1, name + ":") == 0) continue;
-        out += l + "\n";
-      }
-      return out;
-    };
-    std::string minimal = robot_only;
-    for (const char *k : {"rotor_inertia", "gear_ratio", "axle_viscous", "swivel_viscous", "ground_mu"})
-      minimal = without(minimal, k);
-    minimal += kStepperSection;
-    const DriveParams loaded = io::parse_params(minimal, "p.yaml");
-    REQUIRE(loaded.stepper.has_value());
-    std::map<std::string, std::string> got;
-    for_each_parameter(loaded.robot,
-                       [&](const char *k, const double &v, Range) { got[k] = io::detail::doc_number(v); });
-    for_each_stepper_parameter(*loaded.stepper, [&](const char *k, const auto &v, Range) {
-      using V = std::decay_t<decltype(v)>;
-      if constexpr (std::is_same<V, StepperDriver>::value)
-        got[k] = driver_name(v);
-      else
-        got[k] = io::detail::doc_number(double(v));
-    });
-    for (const Row &r : rows) {
-      INFO(r.key << ": documented default " << r.fallback);
-      const std::string name = r.key.substr(r.key.find('.') + 1);
-      if (r.fallback == "required") {
-        const std::string text = r.key.rfind("stepper.", 0) == 0 ? robot_only + without(kStepperSection, name)
-                                                                 : without(full, name);
-        CHECK_THAT(error_of([&] { io::parse_params(text, "p.yaml"); }), Catch::Contains(r.key));
-      } else if (r.key == "stepper.run_current") {
-        CHECK(r.fallback == "`stepper.rated_current`");
-        CHECK(loaded.stepper->run_current == loaded.stepper->rated_current);
-      } else if (r.key == "stepper.voltage_gradient") {
-        CHECK(r.fallback == "K_m = holding_torque / (sqrt(2) rated_current)");
-        CHECK(loaded.stepper->voltage_gradient ==
-              Approx(default_voltage_gradient(*loaded.stepper)).epsilon(1e-15));
-      } else {
-        CHECK(got.at(r.key) == r.fallback);
+/// The unit cell after each backticked parameter key in docs/model.md's tables (sections 3, 13, 15).
+std::map<std::string, std::string> model_units() {
+  std::map<std::string, std::string> units;
+  std::istringstream in(read_doc("model.md"));
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("|", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::size_t a = 1;
+    for (std::size_t b; (b = line.find('|', a)) != std::string::npos; a = b + 1)
+      cells.push_back(trim(line.substr(a, b - a)));
+    for (std::size_t i = 0; i + 1 < cells.size() && i < 2; ++i) {
+      const std::string &c = cells[i];
+      if (c.size() > 2 && c.front() == '`' && c.back() == '`' && c.find('.') != std::string::npos) {
+        units[c.substr(1, c.size() - 2)] = cells[i + 1];
+        break;
       }
     }
   }
+  return units;
+}
+
+const char *const kStepperSection =
+    "stepper:\n  rotor_teeth: 50\n  holding_torque: 0.4\n  rated_current: 1.7\n"
+    "  phase_resistance: 1.5\n  phase_inductance: 0.0028\n  detent_torque: 0.015\n"
+    "  damping: 0.005\n  supply_voltage: 12\n";
+
+} // namespace
+
+TEST_CASE("docs/files.md: the parameter table is the loader's keys, ranges and defaults") {
+  const std::vector<Row> rows = rows_of("Parameter file");
+  Params p;
+  Stepper st;
+  const std::vector<io::detail::ParamSlot> slots = io::detail::param_slots(p, st);
+  // the rows, in file order, are the loader's slots: key, type, range, required
+  std::string generated;
+  for (const io::detail::ParamSlot &slot : slots)
+    generated += "| `" + slot.full + "` | " + (slot.section == "stepper" ? "with a stepper section" : "all") +
+                 " | " +
+                 (slot.driver    ? "word"
+                  : slot.integer ? "integer"
+                                 : "number") +
+                 " | ... | " + io::detail::allowed_text(slot) + " | " +
+                 (slot.required ? "required" : "(a default)") + " |\n";
+  INFO("the loader's parameters (docs/files.md, \"Parameter file\", must list them so):\n" << generated);
+  REQUIRE(rows.size() == slots.size());
+  const std::map<std::string, std::string> units = model_units();
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    const io::detail::ParamSlot &slot = slots[i];
+    const Row &r = rows[i];
+    INFO(slot.full << " (row " << i + 1 << ": " << r.key << ")");
+    CHECK(r.key == slot.full);
+    CHECK(r.applies == (slot.section == "stepper" ? "with a stepper section" : "all"));
+    CHECK(r.type == (slot.driver ? "word" : slot.integer ? "integer" : "number"));
+    CHECK(r.range == io::detail::allowed_text(slot));
+    CHECK((r.fallback == "required") == slot.required);
+    // the unit is docs/model.md's for the same key
+    REQUIRE(units.count(slot.full) == 1);
+    CHECK(r.unit == units.at(slot.full));
+  }
+
+  // a required key is refused when missing, naming it; a defaulted key loads as documented
+  std::string full;
+  {
+    std::ifstream in(std::string(RICIMAF_SOURCE_DIR) + "/data/params.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    full = ss.str();
+  }
+  REQUIRE(full.find("stepper:") != std::string::npos);
+  const std::string robot_only = full.substr(0, full.find("stepper:"));
+  // the RICIMAF file with only the required keys: every defaulted key left out
+  const auto without = [](const std::string &text, const std::string &name) {
+    std::istringstream in(text);
+    std::string out;
+    for (std::string l; std::getline(in, l);) {
+      const std::size_t a = l.find_first_not_of(' ');
+      if (a != std::string::npos && a > 0 && l.compare(a, name.size() + 1, name + ":") == 0) continue;
+      out += l + "\n";
+    }
+    return out;
+  };
+  std::string minimal = robot_only;
+  for (const char *k : {"rotor_inertia", "gear_ratio", "axle_viscous", "swivel_viscous", "ground_mu"})
+    minimal = without(minimal, k);
+  minimal += kStepperSection;
+  const DriveParams loaded = io::parse_params(minimal, "p.yaml");
+  REQUIRE(loaded.stepper.has_value());
+  std::map<std::string, std::string> got;
+  for_each_parameter(loaded.robot,
+                     [&](const char *k, const double &v, Range) { got[k] = io::detail::doc_number(v); });
+  for_each_stepper_parameter(*loaded.stepper, [&](const char *k, const auto &v, Range) {
+    using V = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same<V, StepperDriver>::value)
+      got[k] = driver_name(v);
+    else
+      got[k] = io::detail::doc_number(double(v));
+  });
+  for (const Row &r : rows) {
+    INFO(r.key << ": documented default " << r.fallback);
+    const std::string name = r.key.substr(r.key.find('.') + 1);
+    if (r.fallback == "required") {
+      const std::string text =
+          r.key.rfind("stepper.", 0) == 0 ? robot_only + without(kStepperSection, name) : without(full, name);
+      CHECK_THAT(error_of([&] { io::parse_params(text, "p.yaml"); }), Catch::Contains(r.key));
+    } else if (r.key == "stepper.run_current") {
+      CHECK(r.fallback == "`stepper.rated_current`");
+      CHECK(loaded.stepper->run_current == loaded.stepper->rated_current);
+    } else if (r.key == "stepper.voltage_gradient") {
+      CHECK(r.fallback == "K_m = holding_torque / (sqrt(2) rated_current)");
+      CHECK(loaded.stepper->voltage_gradient ==
+            Approx(default_voltage_gradient(*loaded.stepper)).epsilon(1e-15));
+    } else {
+      CHECK(got.at(r.key) == r.fallback);
+    }
+  }
+}

@@ -91,13 +91,13 @@ void require_feasible(const DriveModel &model, const plan::PlanResult &r, const 
   const double tol = lim.torque_reserve / 4 + model.stepper()->detent_torque / t0 + 0.02;
   for (const run::MotorReport &m : c.drive.stepper->motors) {
     INFO(m.name << " motor: min margin " << m.min_torque_margin << " at " << m.min_torque_margin_time);
-    CHECK_FALSE(m.slipped);
+    CHECK_FALSE(m.pole_slip);
     CHECK(m.lost_steps == 0);
     CHECK(m.min_torque_margin >= lim.torque_reserve - tol);
   }
   for (const run::ContactSummary &k : c.drive.summary.contacts) {
     INFO(k.name << ": drive's largest grip " << k.max_grip << " at " << k.max_grip_time << " s");
-    CHECK_FALSE(k.slipped);
+    CHECK_FALSE(k.floor_slip);
     CHECK(k.lifted_rows == 0);
   }
   for (const auto &m : c.inverse.torque_need->motors) {
@@ -271,12 +271,19 @@ TEST_CASE("plan: the examples and random paths are feasible for drive and invers
     if (std::string(name) != "lemniscate_fast") CHECK(res.ringing_relaxed_at.empty());
     require_feasible(model, res, commands::limits_of(spec));
   }
+  // Under the sanitizers (CI's second stage) one random path, reversed: the same code paths, two
+  // plans and runs fewer there (each about ten times slower than in Release).
+#if defined(__SANITIZE_ADDRESS__)
+  const int trials = 1;
+#else
+  const int trials = 3;
+#endif
   std::mt19937 rng(20261222);
   std::uniform_real_distribution<double> rate(12, 30), accel(40, 200), reserve(0.2, 0.4), grip(0.1, 0.3);
-  for (int trial = 0; trial < 3; ++trial) {
+  for (int trial = 0; trial < trials; ++trial) {
     const std::vector<tracking::ReferenceSample> rows = random_path(rng, 1.5);
     const plan::Limits lim{rate(rng), accel(rng), reserve(rng), grip(rng)};
-    const bool reverse = trial == 1;
+    const bool reverse = trial == 1 || trials == 1; // the one sanitized trial reversed (the caster at pi)
     INFO("random path " << trial << ": limits " << lim.max_wheel_rate << " rad/s, " << lim.max_wheel_accel
                         << " rad/s^2, reserves " << lim.torque_reserve << ", " << lim.grip_reserve
                         << (reverse ? ", reverse" : ""));

@@ -31,7 +31,7 @@ def test_the_plan_runs_through_drive_without_losing_steps(lap):
     assert {s.bound for s in lap.stretches} >= {"wheel rate", "torque", "ringing"}
     run = ricimaf.drive(PARAMS, lap.motion, integrator="rk")
     for m in run.summary.stepper:
-        assert m.lost_steps == 0 and not m.slipped and m.min_torque_margin > 0.2
+        assert m.lost_steps == 0 and not m.pole_slip and m.min_torque_margin > 0.2
     assert run.summary.t_end == pytest.approx(lap.duration, abs=0.01)
     df = lap.to_pandas()
     assert list(df["bound"])[0] == p["bound"][0] and len(df) == n

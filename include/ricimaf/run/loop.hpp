@@ -72,8 +72,9 @@ struct RunResult {
   RunSummary summary;                          ///< the figures of the rows delivered
   std::optional<StepperReport> stepper;        ///< `drive`: the motors' pole slips and margins
   std::optional<TorqueNeedReport> torque_need; ///< `inverse` with a stepper section
-  std::optional<ElectricalReport> electrical; ///< `drive`, `track` with the currents as states (docs/model.md 15)
-  std::vector<std::string> notes;             ///< how the run differed from what was asked, and why
+  std::optional<ElectricalReport>
+      electrical;                 ///< `drive`, `track` with the currents as states (docs/model.md 15)
+  std::vector<std::string> notes; ///< how the run differed from what was asked, and why
   /// Whether every row was computed.
   bool ok() const { return status == RunStatus::Ok; }
 };

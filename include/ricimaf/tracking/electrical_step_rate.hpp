@@ -47,7 +47,7 @@ public:
   static constexpr int kStates = electrical_state::COUNT; ///< how many continuous states of its own it has
                                                           ///< (the component concept, component.hpp)
   using Z = ComponentStateTpl<Scalar, kStates>;           ///< its continuous states: the phase currents [A]
-                                                ///< (docs/model.md section 15)
+                                                          ///< (docs/model.md section 15)
 
   /// \param motors the motors; \param stepper their parameters (driver and table);
   /// \param ramp as StepRateDriveTpl.
