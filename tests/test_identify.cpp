@@ -323,7 +323,13 @@ TEST_CASE("statistics: the spread of refits of freshly noised logs matches the r
   for (const run::Experiment &e : setup.experiments)
     if (!e.holdout) clean.push_back(model_values(truth, e));
   std::mt19937_64 rng(20261222);
+  // Under the sanitizers (CI's second stage, ten times slower) 5 refits: the quantiles below widen
+  // with K as they should; 20 in the optimised build.
+#if defined(__SANITIZE_ADDRESS__)
+  const int refits = 5;
+#else
   const int refits = 20;
+#endif
   const std::size_t np = setup.fit.size();
   std::vector<double> sum(np, 0.0), sum2(np, 0.0), se(np, 0.0);
   double chi2_sum = 0.0, mahalanobis = 0.0;
@@ -362,14 +368,14 @@ TEST_CASE("statistics: the spread of refits of freshly noised logs matches the r
                           std::pow(1.0 - c + 3.09 * std::sqrt(c), 3));
   };
   const double K = refits;
-  // (1) all keys together: the Mahalanobis distances of K refits, n = K np = 60: 0.53 to 1.66,
+  // (1) all keys together: the Mahalanobis distances of K refits, n = K np (60 at K = 20: 0.53 to 1.66),
   // so standard errors wrong by a factor 1.5 (0.44 or 2.25) fail, and so do wrong correlations
   const auto all = quantiles(K * double(np));
   INFO("mean Mahalanobis distance / np = " << mahalanobis / (K * double(np)) << " in [" << all.first << ", "
                                            << all.second << "]");
   CHECK(mahalanobis / (K * double(np)) > all.first);
   CHECK(mahalanobis / (K * double(np)) < all.second);
-  // (2) each key alone, n = K = 20: 0.29 to 2.25 (a factor 2 in one standard error fails), and
+  // (2) each key alone, n = K (20: 0.29 to 2.25, a factor 2 in one standard error fails), and
   // unbiased: the mean error within 3.3 of its standard error se / sqrt(K) (0.1 %)
   const auto one = quantiles(K);
   for (std::size_t i = 0; i < np; ++i) {
@@ -382,8 +388,8 @@ TEST_CASE("statistics: the spread of refits of freshly noised logs matches the r
     CHECK(std::abs(mean_z) < 3.3);
   }
   // the mean reduced chi-square of K fits of n - p = 1806 degrees of freedom: 1 +- sqrt(2/1806/K)
-  // = 1 +- 0.0074; 4 of those
-  CHECK(std::abs(chi2_sum / K - 1.0) < 0.03);
+  // (= 1 +- 0.0074 at K = 20); 4 of those
+  CHECK(std::abs(chi2_sum / K - 1.0) < 4.0 * std::sqrt(2.0 / 1806.0 / K));
 }
 
 TEST_CASE("a straight-line run cannot determine the chassis yaw inertia: unresolved, no finite std error") {
