@@ -260,7 +260,15 @@ TEST_CASE("plan: the torque split and the caster's geometric state against indep
 
 TEST_CASE("plan: the examples and random paths are feasible for drive and inverse", "[plan][feasible]") {
   const DriveModel model = default_model();
-  for (const char *name : {"lemniscate", "lemniscate_reverse", "circle", "slalom", "lemniscate_fast"}) {
+  // Under the sanitizers (CI's second stage, at -O0 some forty times slower than here) the
+  // shortest example and one random path below, reversed: the same code paths.
+#if defined(__SANITIZE_ADDRESS__)
+  const std::vector<const char *> examples = {"circle"};
+#else
+  const std::vector<const char *> examples = {"lemniscate", "lemniscate_reverse", "circle", "slalom",
+                                              "lemniscate_fast"};
+#endif
+  for (const char *name : examples) {
     INFO(name);
     const run::PathSpec spec = io::load_path_file(kSrc + "/examples/plan/" + name + ".path.yaml");
     const plan::PlanResult res =
@@ -271,8 +279,6 @@ TEST_CASE("plan: the examples and random paths are feasible for drive and invers
     if (std::string(name) != "lemniscate_fast") CHECK(res.ringing_relaxed_at.empty());
     require_feasible(model, res, commands::limits_of(spec));
   }
-  // Under the sanitizers (CI's second stage) one random path, reversed: the same code paths, two
-  // plans and runs fewer there (each about ten times slower than in Release).
 #if defined(__SANITIZE_ADDRESS__)
   const int trials = 1;
 #else
@@ -301,7 +307,12 @@ TEST_CASE("plan: time-optimal, some constraint is active at every point", "[plan
   const DriveModel model = default_model();
   const StepperMotor motor(*model.stepper(), model.params().motor.gear_ratio);
   const double gear = model.params().motor.gear_ratio, bm = model.stepper()->damping;
-  for (const char *name : {"lemniscate", "slalom"})
+#if defined(__SANITIZE_ADDRESS__)
+  const std::vector<const char *> paths = {"slalom"}; // under the sanitizers: one path, both problems
+#else
+  const std::vector<const char *> paths = {"lemniscate", "slalom"};
+#endif
+  for (const char *name : paths)
     for (bool kinematic : {true, false}) {
       INFO(name << (kinematic ? " kinematic" : " all constraints"));
       const run::PathSpec spec = io::load_path_file(kSrc + "/examples/plan/" + name + ".path.yaml");
