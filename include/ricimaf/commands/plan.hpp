@@ -16,6 +16,7 @@
 #include "ricimaf/plan/planner.hpp"
 #include "ricimaf/run/inputs.hpp"
 #include "ricimaf/run/path_input.hpp"
+#include "ricimaf/run/summary.hpp"
 
 namespace ricimaf {
 namespace commands {
@@ -183,11 +184,7 @@ inline run::Motion plan_motion(const plan::PlanResult &r, double output_step) {
 inline std::string plan_motion_yaml(const PlanOutput &out, double output_step) {
   const plan::PlanResult &r = out.result;
   const auto num = detail::plan_number;
-  const auto sh = [](double v) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return std::string(buf);
-  };
+  const auto sh = run::summary_number; // 6 digits, as every summary writes them
   std::ostringstream s;
   s << "# ricimaf-sim plan: the fastest motion along the path (docs/model.md section 17), "
     << detail::plan_short(r.duration) << " s over " << detail::plan_short(r.length) << " m"
